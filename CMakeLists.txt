@@ -1,0 +1,56 @@
+cmake_minimum_required(VERSION 3.22)
+# C is needed: Debian's VTK pulls in MPI's C component.
+project(CageExplorer VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(CAGEX_BUILD_TESTS "Build the test suite" ON)
+option(CAGEX_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(CAGEX_BUILD_GUI "Build the Qt desktop application" ON)
+
+# Order matters: Eigen and OpenMesh through their own config files before CGAL,
+# whose Find modules would otherwise shadow them.
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(OpenMesh CONFIG REQUIRED)
+find_package(CGAL REQUIRED)
+find_package(TBB REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(VTK 9.1 REQUIRED COMPONENTS
+  CommonCore CommonDataModel CommonExecutionModel CommonTransforms
+  FiltersCore FiltersGeneral FiltersModeling FiltersSources FiltersGeometry FiltersHybrid
+  ImagingCore ImagingHybrid
+  IOCore IOXML IOImage IOGeometry IOPLY IOLegacy
+  RenderingCore RenderingOpenGL2 RenderingFreeType RenderingAnnotation
+  InteractionStyle TestingRendering GUISupportQt)
+if(CAGEX_BUILD_GUI)
+  find_package(Qt5 5.15 REQUIRED COMPONENTS Core Gui Widgets OpenGL Test)
+endif()
+
+set(CAGEX_SHARED_DATA "${CMAKE_SOURCE_DIR}/../shared/data" CACHE PATH
+    "Folder of the shared test meshes (tests that need it skip when it is absent)")
+
+# Warnings for the project's own code only (library headers come in as SYSTEM
+# through their imported targets).
+function(cagex_target_defaults target)
+  target_compile_options(${target} PRIVATE -Wall -Wextra)
+  target_compile_features(${target} PUBLIC cxx_std_17)
+endfunction()
+
+add_subdirectory(lib)
+if(EXISTS "${CMAKE_SOURCE_DIR}/app/CMakeLists.txt")
+  add_subdirectory(app)
+endif()
+if(CAGEX_BUILD_GUI AND EXISTS "${CMAKE_SOURCE_DIR}/ui/CMakeLists.txt")
+  add_subdirectory(ui)
+endif()
+if(CAGEX_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

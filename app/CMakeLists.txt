@@ -1,0 +1,18 @@
+# cagex: the command line. Each subcommand lives in its own cmd_*.cpp and
+# registers itself (see command.h), so main.cpp stays a thin dispatcher.
+file(GLOB CAGEX_COMMAND_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cagex/cmd_*.cpp)
+add_executable(cagex cagex/main.cpp cagex/command.cpp ${CAGEX_COMMAND_SOURCES})
+target_link_libraries(cagex PRIVATE cagex_core CLI11::CLI11 nlohmann_json::nlohmann_json)
+foreach(lib cagex_vtk cagex_examples)
+  if(TARGET ${lib})
+    target_link_libraries(cagex PRIVATE ${lib})
+  endif()
+endforeach()
+if(TARGET cagex_vtk)
+  vtk_module_autoinit(TARGETS cagex MODULES ${VTK_LIBRARIES})
+endif()
+cagex_target_defaults(cagex)
+
+if(CAGEX_BUILD_GUI AND EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/cage-explorer/CMakeLists.txt")
+  add_subdirectory(cage-explorer)
+endif()

@@ -1,0 +1,27 @@
+#include "command.h"
+
+#include <algorithm>
+#include <utility>
+#include <vector>
+
+namespace cagex::cli {
+namespace {
+std::vector<std::pair<int, SetupFunction>>& registry() {
+  static std::vector<std::pair<int, SetupFunction>> commands;
+  return commands;
+}
+}  // namespace
+
+bool register_command(int order, SetupFunction setup) {
+  registry().emplace_back(order, setup);
+  return true;
+}
+
+void setup_all_commands(CLI::App& app) {
+  auto commands = registry();
+  std::stable_sort(commands.begin(), commands.end(),
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
+  for (const auto& c : commands) c.second(app);
+}
+
+}  // namespace cagex::cli

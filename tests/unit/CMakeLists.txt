@@ -1,0 +1,6 @@
+# Unit tests of lib/core. Each topic adds its tests in its own fragment
+# (mesh.cmake, coords.cmake, ...), included here.
+file(GLOB fragments CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cmake)
+foreach(fragment ${fragments})
+  include(${fragment})
+endforeach()
