@@ -1,0 +1,68 @@
+// Cage coordinates (paper Eq. 1-3): every point p of a model is written as
+//   p = sum_i phi_i(p) v_i + sum_j psi_j(p) s_j n_j
+// for a closed, outward-oriented triangle cage (v_i vertices, n_j unit face
+// normals, s_j per-face stretch factors). psi is zero for Mean Value and
+// Harmonic coordinates.
+#pragma once
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "cagex/progress.h"
+
+namespace cagex {
+
+// A closed, consistently outward-oriented triangle cage.
+struct Cage {
+  Eigen::MatrixX3d V;  // Nc by 3 vertex positions
+  Eigen::MatrixX3i F;  // Fc by 3 triangles, counter-clockwise seen from outside
+  int num_vertices() const { return static_cast<int>(V.rows()); }
+  int num_faces() const { return static_cast<int>(F.rows()); }
+};
+
+// Throws Error(InvalidCage) when the cage is open, non-manifold, inconsistently
+// oriented, inward oriented, or has degenerate faces; the message says which
+// edge or face and why. name is used in the message (e.g. the file name).
+void check_cage(const Cage& cage, const std::string& name = "cage");
+
+enum class CoordinateKind { MeanValue, Green, Harmonic };
+const char* to_string(CoordinateKind kind);          // "mvc", "gc", "hc"
+CoordinateKind coordinate_kind_from_string(const std::string& s);  // throws InvalidArgument
+
+struct CageCoordinates {
+  CoordinateKind kind = CoordinateKind::MeanValue;
+  Eigen::MatrixXd phi;  // N by Nc, per cage vertex
+  Eigen::MatrixXd psi;  // N by Fc, per cage face (Green only; 0 columns otherwise)
+  // Points found outside the cage (indices into the evaluated points). MVC is
+  // smooth there and still valid; Green coordinates are only evaluated inside;
+  // Harmonic coordinates are undefined outside (the row is left at the nearest
+  // tetrahedron's barycentric extension).
+  std::vector<int> outside;
+  // Cage edge vectors of the rest cage, needed for the Green stretch factors.
+  Eigen::MatrixX3d rest_face_normals;  // Fc by 3, unit outward normals of the rest cage
+};
+
+struct CoordinateOptions {
+  int threads = 0;  // 0: all hardware threads
+  // Harmonic coordinates: target tetrahedron edge length relative to the cage
+  // bounding-box diagonal.
+  double harmonic_resolution = 0.03;
+};
+
+// Coordinates of P (N by 3) with respect to cage (checked with check_cage).
+CageCoordinates compute_coordinates(CoordinateKind kind, const Eigen::MatrixX3d& P,
+                                    const Cage& cage, const CoordinateOptions& options = {},
+                                    Progress* progress = nullptr);
+
+// New positions of the points for the moved cage vertices deformed_V (Nc by 3,
+// same faces as the rest cage): phi * deformed_V, plus for Green coordinates
+// psi * (s_j n_j) with n_j the deformed unit normals and s_j the per-face
+// stretch factors (Lipman et al. 2008, Sec. 4.1).
+Eigen::MatrixX3d deform(const CageCoordinates& coords, const Cage& rest_cage,
+                        const Eigen::MatrixX3d& deformed_V);
+
+// The Green face term only: rows are s_j n_j of the deformed cage (Fc by 3).
+Eigen::MatrixX3d green_scaled_normals(const Cage& rest_cage, const Eigen::MatrixX3d& deformed_V);
+
+}  // namespace cagex
