@@ -1,0 +1,17 @@
+# Google Benchmark programs (not tests: run by hand, results in BENCHMARKS.md).
+# Each topic adds its programs in its own fragment (*.cmake here).
+if(NOT CAGEX_BUILD_BENCHMARKS)
+  return()
+endif()
+find_package(benchmark REQUIRED)
+function(cagex_add_benchmark name)
+  cmake_parse_arguments(B "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${B_SOURCES})
+  target_link_libraries(${name} PRIVATE ${B_LIBS} benchmark::benchmark cagex_test_support)
+  target_compile_definitions(${name} PRIVATE CAGEX_SHARED_DATA_DEFAULT="${CAGEX_SHARED_DATA}")
+  cagex_target_defaults(${name})
+endfunction()
+file(GLOB fragments CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cmake)
+foreach(fragment ${fragments})
+  include(${fragment})
+endforeach()
