@@ -1,0 +1,64 @@
+// Alignment of the source poses onto the target (paper Sec. 3.1).
+// S0 is moved into T0's principal frame by one similarity transform (rotation,
+// translation, optional uniform scale), and the same transform is applied to
+// S1, so that all outputs stay in T0's own frame.
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <string>
+
+#include "cagex/progress.h"
+
+namespace cagex {
+
+enum class AlignMode {
+  None,      // identity: the inputs already share a frame (e.g. the Sumner pairs)
+  Pca,       // principal axes, signs fixed by the third moment, det = +1
+  PcaFlips,  // Pca, then 180-degree flips about the chosen principal axes
+  Matrix,    // an explicit 4x4 matrix given by the user
+  Auto,      // the best of None and the sign variants of Pca, judged by the
+             // symmetric mean closest-point distance between aligned S0 and T0
+};
+const char* to_string(AlignMode mode);                     // "none", "pca", "pca-flips", "matrix", "auto"
+AlignMode align_mode_from_string(const std::string& s);    // throws Error(InvalidArgument)
+
+struct AlignOptions {
+  AlignMode mode = AlignMode::Auto;
+  std::array<bool, 3> flips{false, false, false};  // PcaFlips: flip about T0's principal axis 0, 1, 2
+  Eigen::Matrix4d matrix = Eigen::Matrix4d::Identity();  // Matrix: acts on column vectors [x y z 1]
+  bool scale_to_target = false;  // uniform scale so that S0's RMS radius equals T0's
+};
+
+// The principal frame of a point set: centroid, orthonormal axes (columns,
+// sorted by decreasing variance, det = +1, each sign chosen so that the third
+// moment of the projections is non-negative), and the standard deviations.
+struct PrincipalFrame {
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d axes = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d deviations = Eigen::Vector3d::Zero();
+};
+// P  N by 3 points (N >= 1).
+PrincipalFrame principal_frame(const Eigen::MatrixX3d& P);
+
+struct Alignment {
+  Eigen::Matrix4d transform = Eigen::Matrix4d::Identity();  // p' = R s p + t, homogeneous
+  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();
+  double scale = 1.0;
+  Eigen::Vector3d translation = Eigen::Vector3d::Zero();
+  AlignMode mode_used = AlignMode::None;  // for Auto: the candidate that won (None or Pca)
+  // Symmetric mean closest-point distance between aligned S0 and T0, relative
+  // to T0's bounding-box diagonal (computed for Auto; -1 otherwise).
+  double mismatch = -1.0;
+  std::string description;  // one line for logs and metrics
+};
+
+// S0  N by 3 source rest positions; T0  M by 3 target positions.
+// Throws Error(InvalidArgument) for empty inputs or a singular user matrix.
+Alignment compute_alignment(const Eigen::MatrixX3d& S0, const Eigen::MatrixX3d& T0,
+                            const AlignOptions& options = {}, Progress* progress = nullptr);
+
+// Rows of P (N by 3) mapped by the homogeneous transform T (affine part only).
+Eigen::MatrixX3d apply_transform(const Eigen::Matrix4d& T, const Eigen::MatrixX3d& P);
+
+}  // namespace cagex

@@ -1,0 +1,36 @@
+// Transfer (paper Eq. 4): T1 = A_t V_C1 (+ B_t S(V_C1) N(V_C1) for GC), and the
+// checks of the paper's failure case (Fig. 18): does the deformed cage
+// intersect itself, and how many faces of T1 are inverted relative to T0.
+#pragma once
+
+#include <Eigen/Core>
+#include <vector>
+
+#include "cagex/coordinates.h"
+#include "cagex/mesh.h"
+#include "cagex/progress.h"
+
+namespace cagex {
+
+// coords_t0  coordinates of the target rest points T0 (M by Nc / M by Fc)
+// deformed_V Nc by 3 fitted cage. Returns T1, M by 3, in T0's vertex order.
+Eigen::MatrixX3d transfer(const CageCoordinates& coords_t0, const Cage& rest_cage,
+                          const Eigen::MatrixX3d& deformed_V);
+
+// Faces of mesh whose normal (Newell's method, any polygon) turns by more than
+// 90 degrees from the positions of mesh.V to the positions V1 (#V by 3):
+// dot(n0, n1) < 0. Degenerate faces (zero normal in either) are not counted.
+std::vector<int> inverted_faces(const SurfaceMesh& mesh, const Eigen::MatrixX3d& V1);
+
+struct TransferCheck {
+  int deformed_cage_self_intersections = 0;  // pairs of intersecting deformed cage triangles
+  int inverted_faces = 0;                    // faces of T1 inverted relative to T0
+  int outside_points = 0;                    // target points outside the rest cage
+  std::vector<int> inverted;                 // their indices
+};
+
+// Both checks at once: rest_cage with deformed_V, T0 with T1.
+TransferCheck check_transfer(const Cage& rest_cage, const Eigen::MatrixX3d& deformed_V,
+                             const SurfaceMesh& T0, const Eigen::MatrixX3d& T1);
+
+}  // namespace cagex
