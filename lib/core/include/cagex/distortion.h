@@ -1,0 +1,53 @@
+// Distortion of a deformed mesh against its rest mesh (same vertex count and
+// faces, e.g. T1 or T_op against T0, or S1 against S0), and error to a
+// reference mesh. Every function throws Error(Mismatch) when the two meshes do
+// not share their faces / vertex count, naming both sizes.
+#pragma once
+
+#include <Eigen/Core>
+#include <vector>
+
+#include "cagex/mesh.h"
+
+namespace cagex {
+
+// #F per polygon face: log2(area_deformed / area_rest); 0 = area kept,
+// +1 = doubled, -1 = halved. Degenerate rest faces (area below 1e-14 of the
+// squared bbox diagonal) get 0.
+Eigen::VectorXd face_area_log2_ratio(const SurfaceMesh& rest, const SurfaceMesh& deformed);
+
+// #F per polygon face: conformal (angle) distortion sigma_1 / sigma_2 >= 1 of
+// the per-triangle deformation gradient J (3 by 2, from the rest triangle's
+// own 2D frame to the deformed triangle), 1 = angles kept (rotation plus
+// uniform scale). A polygon face gets the area-weighted mean over its fan
+// triangles. Degenerate triangles are skipped (face value 1 if all are).
+Eigen::VectorXd conformal_distortion(const SurfaceMesh& rest, const SurfaceMesh& deformed);
+
+// The undirected edges of a polygon mesh (each once, from the face loops).
+// E  #E by 2 vertex indices, E(e,0) < E(e,1), sorted.
+Eigen::MatrixX2i mesh_edges(const SurfaceMesh& mesh);
+
+struct EdgeLengthChange {
+  Eigen::MatrixX2i edges;   // #E by 2 (see mesh_edges)
+  Eigen::VectorXd per_edge; // #E relative change l_deformed / l_rest - 1
+  // #V per vertex: the incident edge change of largest magnitude (signed), so
+  // a colour map shows the worst stretch or shrink around each vertex.
+  Eigen::VectorXd per_vertex;
+};
+EdgeLengthChange edge_length_change(const SurfaceMesh& rest, const SurfaceMesh& deformed);
+
+// Faces whose orientation flipped: the deformed face normal points against
+// the rest normal carried along by the best rigid rotation (Kabsch) of the
+// face's vertex neighbourhood (every vertex of every face touching it). Rigid
+// motions and smooth bending flag nothing; a face folded over its neighbours
+// (paper Fig. 18) is flagged. Returns the sorted face indices. Unlike
+// transfer.h's inverted_faces (plain dot(n0, n1) < 0), a large global
+// rotation of the whole mesh flags nothing here.
+std::vector<int> folded_faces(const SurfaceMesh& rest, const SurfaceMesh& deformed);
+
+// Per vertex ||x_v - r_v|| / bbox_diagonal(reference), for two vertex sets in
+// the same order (V and reference #V by 3). Throws Error(Mismatch) on
+// differing counts and Error(InvalidArgument) on a reference of zero size.
+Eigen::VectorXd vertex_reference_error(const Eigen::MatrixX3d& V, const Eigen::MatrixX3d& reference);
+
+}  // namespace cagex

@@ -1,0 +1,168 @@
+// Per-face and per-edge distortion between a rest and a deformed mesh, and the
+// per-vertex error to a reference (architecture: "Quality measures").
+#include "cagex/distortion.h"
+
+#include <Eigen/Geometry>
+#include <Eigen/SVD>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "cagex/error.h"
+
+namespace cagex {
+namespace {
+
+void require_same(const SurfaceMesh& rest, const SurfaceMesh& deformed, const char* what) {
+  if (rest.num_vertices() != deformed.num_vertices() || !rest.same_faces(deformed))
+    throw Error(ErrorKind::Mismatch,
+                std::string(what) + ": rest mesh (" + std::to_string(rest.num_vertices()) +
+                    " vertices, " + std::to_string(rest.num_faces()) + " faces) and deformed mesh (" +
+                    std::to_string(deformed.num_vertices()) + " vertices, " +
+                    std::to_string(deformed.num_faces()) + " faces) do not share their faces");
+}
+
+// Vector area of a polygon face (Newell): its norm is the area, its direction
+// the normal, also for non-planar quads.
+Eigen::Vector3d vector_area(const Eigen::MatrixX3d& V, FaceRef f) {
+  Eigen::Vector3d a = Eigen::Vector3d::Zero();
+  for (int k = 0; k < f.size; ++k) {
+    const Eigen::Vector3d p = V.row(f[k]), q = V.row(f[(k + 1) % f.size]);
+    a += p.cross(q);
+  }
+  return 0.5 * a;
+}
+
+}  // namespace
+
+Eigen::VectorXd face_area_log2_ratio(const SurfaceMesh& rest, const SurfaceMesh& deformed) {
+  require_same(rest, deformed, "area ratio");
+  const double d = bounding_box_diagonal(rest.V);
+  const double tiny = 1e-14 * d * d;
+  Eigen::VectorXd out(rest.num_faces());
+  for (int f = 0; f < rest.num_faces(); ++f) {
+    const double a0 = vector_area(rest.V, rest.face(f)).norm();
+    const double a1 = vector_area(deformed.V, deformed.face(f)).norm();
+    out[f] = a0 > tiny ? std::log2(std::max(a1, tiny) / a0) : 0.0;
+  }
+  return out;
+}
+
+Eigen::VectorXd conformal_distortion(const SurfaceMesh& rest, const SurfaceMesh& deformed) {
+  require_same(rest, deformed, "conformal distortion");
+  std::vector<int> face_of;
+  const Eigen::MatrixX3i T = triangulate(rest, &face_of);
+  const double d = bounding_box_diagonal(rest.V);
+  const double tiny = 1e-14 * d * d;
+  Eigen::VectorXd weighted = Eigen::VectorXd::Zero(rest.num_faces());
+  Eigen::VectorXd weight = Eigen::VectorXd::Zero(rest.num_faces());
+  for (Eigen::Index t = 0; t < T.rows(); ++t) {
+    const Eigen::Vector3d p0 = rest.V.row(T(t, 0)), p1 = rest.V.row(T(t, 1)), p2 = rest.V.row(T(t, 2));
+    const Eigen::Vector3d e1 = p1 - p0, e2 = p2 - p0;
+    const double area = 0.5 * e1.cross(e2).norm();
+    if (!(area > tiny)) continue;
+    // Rest triangle in its own orthonormal 2D frame (u along e1).
+    const Eigen::Vector3d u = e1.normalized();
+    const Eigen::Vector3d w = (e2 - e2.dot(u) * u).normalized();
+    Eigen::Matrix2d R;  // columns: e1, e2 in 2D
+    R << e1.norm(), e2.dot(u), 0.0, e2.dot(w);
+    Eigen::Matrix<double, 3, 2> D;  // columns: deformed e1, e2
+    D.col(0) = (deformed.V.row(T(t, 1)) - deformed.V.row(T(t, 0))).transpose();
+    D.col(1) = (deformed.V.row(T(t, 2)) - deformed.V.row(T(t, 0))).transpose();
+    const Eigen::Matrix<double, 3, 2> J = D * R.inverse();  // deformation gradient
+    const Eigen::Vector2d s = Eigen::JacobiSVD<Eigen::Matrix<double, 3, 2>>(J).singularValues();
+    const double ratio = s[1] > 0.0 ? s[0] / s[1] : std::numeric_limits<double>::infinity();
+    weighted[face_of[t]] += area * std::min(ratio, 1e12);
+    weight[face_of[t]] += area;
+  }
+  Eigen::VectorXd out(rest.num_faces());
+  for (int f = 0; f < rest.num_faces(); ++f) out[f] = weight[f] > 0.0 ? weighted[f] / weight[f] : 1.0;
+  return out;
+}
+
+Eigen::MatrixX2i mesh_edges(const SurfaceMesh& mesh) {
+  std::vector<std::pair<int, int>> e;
+  e.reserve(mesh.num_corners());
+  for (int f = 0; f < mesh.num_faces(); ++f) {
+    const FaceRef r = mesh.face(f);
+    for (int k = 0; k < r.size; ++k) {
+      const int a = r[k], b = r[(k + 1) % r.size];
+      e.emplace_back(std::min(a, b), std::max(a, b));
+    }
+  }
+  std::sort(e.begin(), e.end());
+  e.erase(std::unique(e.begin(), e.end()), e.end());
+  Eigen::MatrixX2i E(static_cast<Eigen::Index>(e.size()), 2);
+  for (std::size_t i = 0; i < e.size(); ++i) E.row(static_cast<Eigen::Index>(i)) << e[i].first, e[i].second;
+  return E;
+}
+
+EdgeLengthChange edge_length_change(const SurfaceMesh& rest, const SurfaceMesh& deformed) {
+  require_same(rest, deformed, "edge length change");
+  EdgeLengthChange out;
+  out.edges = mesh_edges(rest);
+  out.per_edge.resize(out.edges.rows());
+  out.per_vertex = Eigen::VectorXd::Zero(rest.num_vertices());
+  const double tiny = 1e-12 * bounding_box_diagonal(rest.V);
+  for (Eigen::Index e = 0; e < out.edges.rows(); ++e) {
+    const int a = out.edges(e, 0), b = out.edges(e, 1);
+    const double l0 = (rest.V.row(a) - rest.V.row(b)).norm();
+    const double l1 = (deformed.V.row(a) - deformed.V.row(b)).norm();
+    const double c = l0 > tiny ? l1 / l0 - 1.0 : 0.0;
+    out.per_edge[e] = c;
+    for (int v : {a, b})
+      if (std::abs(c) > std::abs(out.per_vertex[v])) out.per_vertex[v] = c;
+  }
+  return out;
+}
+
+std::vector<int> folded_faces(const SurfaceMesh& rest, const SurfaceMesh& deformed) {
+  require_same(rest, deformed, "inverted faces");
+  const int n = rest.num_vertices();
+  std::vector<std::vector<int>> faces_of(n);
+  for (int f = 0; f < rest.num_faces(); ++f)
+    for (int v : rest.face(f)) faces_of[v].push_back(f);
+  const double d = bounding_box_diagonal(rest.V);
+  const double tiny = 1e-14 * d * d;
+
+  std::vector<int> out;
+  std::vector<int> ring;
+  for (int f = 0; f < rest.num_faces(); ++f) {
+    const Eigen::Vector3d n0 = vector_area(rest.V, rest.face(f));
+    const Eigen::Vector3d n1 = vector_area(deformed.V, deformed.face(f));
+    if (!(n0.norm() > tiny) || !(n1.norm() > tiny)) continue;  // degenerate: no orientation
+    ring.clear();
+    for (int v : rest.face(f))
+      for (int g : faces_of[v])
+        for (int u : rest.face(g)) ring.push_back(u);
+    std::sort(ring.begin(), ring.end());
+    ring.erase(std::unique(ring.begin(), ring.end()), ring.end());
+    // Kabsch: best rotation taking the rest neighbourhood onto the deformed one.
+    Eigen::Vector3d c0 = Eigen::Vector3d::Zero(), c1 = Eigen::Vector3d::Zero();
+    for (int u : ring) c0 += rest.V.row(u).transpose(), c1 += deformed.V.row(u).transpose();
+    c0 /= ring.size();
+    c1 /= ring.size();
+    Eigen::Matrix3d H = Eigen::Matrix3d::Zero();
+    for (int u : ring)
+      H += (rest.V.row(u).transpose() - c0) * (deformed.V.row(u).transpose() - c1).transpose();
+    Eigen::JacobiSVD<Eigen::Matrix3d> svd(H, Eigen::ComputeFullU | Eigen::ComputeFullV);
+    Eigen::Matrix3d Dg = Eigen::Matrix3d::Identity();
+    if ((svd.matrixV() * svd.matrixU().transpose()).determinant() < 0.0) Dg(2, 2) = -1.0;
+    const Eigen::Matrix3d Rot = svd.matrixV() * Dg * svd.matrixU().transpose();
+    if ((Rot * n0).dot(n1) < 0.0) out.push_back(f);
+  }
+  return out;
+}
+
+Eigen::VectorXd vertex_reference_error(const Eigen::MatrixX3d& V, const Eigen::MatrixX3d& reference) {
+  if (V.rows() != reference.rows())
+    throw Error(ErrorKind::Mismatch, "reference error: mesh has " + std::to_string(V.rows()) +
+                                         " vertices, reference has " + std::to_string(reference.rows()));
+  const double diag = bounding_box_diagonal(reference);
+  if (!(diag > 0.0))
+    throw Error(ErrorKind::InvalidArgument, "reference error: reference has a zero-size bounding box");
+  return (V - reference).rowwise().norm() / diag;
+}
+
+}  // namespace cagex
