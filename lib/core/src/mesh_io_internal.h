@@ -1,0 +1,98 @@
+// Private helpers shared by the format readers and writers (mesh_io_*.cpp).
+// Not installed, not included outside lib/core/src.
+#pragma once
+
+#include <charconv>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <filesystem>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "cagex/error.h"
+#include "cagex/mesh.h"
+#include "cagex/mesh_io.h"
+
+namespace cagex::io {
+
+// Every message starts with the file as the caller named it.
+[[noreturn]] void fail(ErrorKind kind, const std::string& file, const std::string& what);
+[[noreturn]] void fail_line(ErrorKind kind, const std::string& file, long line,
+                            const std::string& what);
+
+// Exists, is a regular file, is not empty; else the matching Error.
+void check_readable(const std::filesystem::path& path, const std::string& name);
+// The whole file in memory (checked: exists, regular file, readable).
+std::string load_file(const std::filesystem::path& path, const std::string& name);
+
+// Shows a token in a message: printable, at most 32 characters.
+std::string quote(std::string_view token);
+
+// Builds the mesh from interleaved xyz coordinates.
+void set_positions(SurfaceMesh& mesh, const std::vector<double>& xyz);
+
+// Checks that are the same for every format, after reading: at least one
+// face; every index in range (face f, its index, the vertex count).
+void check_faces(const SurfaceMesh& mesh, const std::string& file);
+
+// Text scanning without allocation. A token is a run of non-space bytes.
+inline bool is_space(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f'; }
+
+// Parses [p, end) completely as a double; false if it is not a number.
+// Leading '+' is accepted. Out-of-range values (1e400) parse as +-inf.
+inline bool parse_double(const char* p, const char* end, double& value) {
+  if (p < end && *p == '+') ++p;
+  if (p == end) return false;
+  auto r = std::from_chars(p, end, value, std::chars_format::general);
+  if (r.ec == std::errc::result_out_of_range) {
+    // from_chars leaves value untouched; tell overflow from underflow by the exponent sign.
+    const char* e = p;
+    while (e < end && *e != 'e' && *e != 'E') ++e;
+    const bool underflow = e + 1 < end && e[1] == '-';
+    value = underflow ? 0.0 : (*p == '-' ? -HUGE_VAL : HUGE_VAL);
+    return r.ptr == end;
+  }
+  return r.ec == std::errc() && r.ptr == end;
+}
+
+template <class Int>
+inline bool parse_int(const char* p, const char* end, Int& value) {
+  if (p < end && *p == '+') ++p;
+  if (p == end) return false;
+  auto r = std::from_chars(p, end, value);
+  return r.ec == std::errc() && r.ptr == end;
+}
+
+// Writers: "%.17g" formatting without the locale, appended to out.
+inline void append_double(std::string& out, double v) {
+  char buf[32];
+  auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::general, 17);
+  out.append(buf, r.ptr);
+}
+inline void append_int(std::string& out, long long v) {
+  char buf[24];
+  auto r = std::to_chars(buf, buf + sizeof buf, v);
+  out.append(buf, r.ptr);
+}
+
+// Refuses to write what no reader would read back: non-finite coordinates,
+// indices out of range, faces with fewer than 3 vertices.
+void check_writable(const SurfaceMesh& mesh, const std::string& file);
+
+// Format readers: name is the file as named in messages, data its bytes.
+SurfaceMesh read_obj(const std::string& name, const std::string& data);
+SurfaceMesh read_off(const std::string& name, const std::string& data);
+SurfaceMesh read_ply(const std::string& name, const std::string& data);
+SurfaceMesh read_stl(const std::string& name, const std::string& data);
+// VTK's vtkXMLPolyDataReader (mesh_io_vtp.cpp, the only VTK use in lib/core).
+SurfaceMesh read_vtp(const std::filesystem::path& path, const std::string& name);
+
+// Format writers: append the file's bytes to out.
+void write_obj(std::string& out, const SurfaceMesh& mesh);
+void write_off(std::string& out, const SurfaceMesh& mesh);
+void write_ply(std::string& out, const SurfaceMesh& mesh, bool binary);
+void write_stl(std::string& out, const SurfaceMesh& mesh, bool binary);
+
+}  // namespace cagex::io
