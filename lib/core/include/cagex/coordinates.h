@@ -65,4 +65,8 @@ Eigen::MatrixX3d deform(const CageCoordinates& coords, const Cage& rest_cage,
 // The Green face term only: rows are s_j n_j of the deformed cage (Fc by 3).
 Eigen::MatrixX3d green_scaled_normals(const Cage& rest_cage, const Eigen::MatrixX3d& deformed_V);
 
+// Generalised winding numbers (sum of signed face solid angles / 4 pi) of the
+// points P (N by 3) with respect to the checked cage: 1 inside, 0 outside.
+Eigen::VectorXd winding_numbers(const Eigen::MatrixX3d& P, const Cage& cage, int threads = 0);
+
 }  // namespace cagex

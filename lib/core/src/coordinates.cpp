@@ -1,0 +1,206 @@
+// Dispatch, parallel evaluation over points, and the deformation (paper Eq. 1-3).
+#include <tbb/blocked_range.h>
+#include <tbb/info.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "cage_geometry.h"
+#include "cagex/coordinates.h"
+#include "cagex/error.h"
+
+namespace cagex {
+
+const char* to_string(CoordinateKind kind) {
+  switch (kind) {
+    case CoordinateKind::MeanValue: return "mvc";
+    case CoordinateKind::Green: return "gc";
+    case CoordinateKind::Harmonic: return "hc";
+  }
+  return "mvc";
+}
+
+CoordinateKind coordinate_kind_from_string(const std::string& s) {
+  if (s == "mvc") return CoordinateKind::MeanValue;
+  if (s == "gc") return CoordinateKind::Green;
+  if (s == "hc") return CoordinateKind::Harmonic;
+  throw Error(ErrorKind::InvalidArgument,
+              "coordinate kind '" + s + "' is not one of mvc, gc, hc");
+}
+
+namespace coords_internal {
+
+void parallel_over_points(int n, int threads, Progress* progress, const char* stage,
+                          const std::function<void(int, int)>& body) {
+  if (threads < 0) {
+    throw Error(ErrorKind::InvalidArgument,
+                std::string(stage) + ": threads must be >= 0, got " + std::to_string(threads));
+  }
+  const int concurrency = threads > 0 ? threads : tbb::info::default_concurrency();
+  tbb::task_arena arena(concurrency);
+  // Batches between which progress is reported and cancellation polled (the
+  // Progress object is only called from this thread).
+  const int batches = progress ? std::min(n, 20) : 1;
+  for (int b = 0; b < batches; ++b) {
+    const int begin = static_cast<int>(static_cast<long>(n) * b / batches);
+    const int end = static_cast<int>(static_cast<long>(n) * (b + 1) / batches);
+    check_cancelled(progress, stage);
+    arena.execute([&] {
+      tbb::parallel_for(tbb::blocked_range<int>(begin, end, 64),
+                        [&](const tbb::blocked_range<int>& range) { body(range.begin(), range.end()); });
+    });
+    report(progress, stage, static_cast<double>(end) / std::max(n, 1));
+  }
+  check_cancelled(progress, stage);
+}
+
+}  // namespace coords_internal
+
+namespace {
+
+Eigen::MatrixX3d unit_normals(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F) {
+  Eigen::MatrixX3d N(F.rows(), 3);
+  for (int f = 0; f < F.rows(); ++f) {
+    const Eigen::RowVector3d a = V.row(F(f, 0)), b = V.row(F(f, 1)), c = V.row(F(f, 2));
+    const Eigen::RowVector3d n = (b - a).cross(c - a);
+    N.row(f) = n / n.norm();
+  }
+  return N;
+}
+
+void check_points(const Eigen::MatrixX3d& P) {
+  for (int p = 0; p < P.rows(); ++p) {
+    if (!P.row(p).allFinite()) {
+      throw Error(ErrorKind::NonFinite, "points: point " + std::to_string(p) + " is not finite");
+    }
+  }
+}
+
+}  // namespace
+
+CageCoordinates compute_coordinates(CoordinateKind kind, const Eigen::MatrixX3d& P,
+                                    const Cage& cage, const CoordinateOptions& options,
+                                    Progress* progress) {
+  check_cage(cage);
+  check_points(P);
+  if (kind == CoordinateKind::Harmonic) {
+    return coords_internal::harmonic_coordinates(P, cage, options, progress);
+  }
+  const coords_internal::CageGeometry g = coords_internal::make_cage_geometry(cage);
+  const int n = static_cast<int>(P.rows());
+  CageCoordinates out;
+  out.kind = kind;
+  out.rest_face_normals = unit_normals(cage.V, cage.F);
+  out.phi.resize(n, g.num_vertices);
+  out.psi.resize(n, kind == CoordinateKind::Green ? g.num_faces : 0);
+  std::vector<char> is_outside(n, 0);
+  const long stride = n;
+  if (kind == CoordinateKind::MeanValue) {
+    coords_internal::parallel_over_points(n, options.threads, progress, "mean value coordinates",
+                                 [&](int begin, int end) {
+      coords_internal::Scratch s(g);
+      for (int p = begin; p < end; ++p) {
+        const coords_internal::Vec3 x{P(p, 0), P(p, 1), P(p, 2)};
+        const double winding = coords_internal::mean_value_point(g, x, s, out.phi.data() + p, stride);
+        is_outside[p] = winding < 0.5;
+      }
+    });
+  } else {
+    coords_internal::parallel_over_points(n, options.threads, progress, "green coordinates",
+                                 [&](int begin, int end) {
+      coords_internal::Scratch s(g);
+      for (int p = begin; p < end; ++p) {
+        const coords_internal::Vec3 x{P(p, 0), P(p, 1), P(p, 2)};
+        const double winding =
+            coords_internal::green_point(g, x, s, out.phi.data() + p, out.psi.data() + p, stride);
+        if (winding < 0.5) {
+          // Outside the cage Green's identity gives 0, not x: use mean value
+          // coordinates (affine-exact, smooth) there, psi = 0, and report it.
+          is_outside[p] = 1;
+          coords_internal::mean_value_point(g, x, s, out.phi.data() + p, stride);
+          for (int f = 0; f < g.num_faces; ++f) out.psi(p, f) = 0;
+        }
+      }
+    });
+  }
+  for (int p = 0; p < n; ++p) {
+    if (is_outside[p]) out.outside.push_back(p);
+  }
+  return out;
+}
+
+Eigen::MatrixX3d green_scaled_normals(const Cage& rest_cage, const Eigen::MatrixX3d& deformed_V) {
+  if (deformed_V.rows() != rest_cage.V.rows()) {
+    throw Error(ErrorKind::Mismatch, "deformed cage: " + std::to_string(deformed_V.rows()) +
+                                         " vertices, the rest cage has " +
+                                         std::to_string(rest_cage.V.rows()));
+  }
+  const Eigen::MatrixX3i& F = rest_cage.F;
+  Eigen::MatrixX3d SN(F.rows(), 3);
+  for (int f = 0; f < F.rows(); ++f) {
+    // Lipman et al. 2008, Sec. 4.1: s = sqrt(|u'|^2 |v|^2 - 2 (u'.v')(u.v) + |v'|^2 |u|^2)
+    // / (sqrt(8) area), u, v the edge vectors of the rest face, u', v' deformed.
+    const Eigen::RowVector3d u = rest_cage.V.row(F(f, 1)) - rest_cage.V.row(F(f, 0));
+    const Eigen::RowVector3d v = rest_cage.V.row(F(f, 2)) - rest_cage.V.row(F(f, 0));
+    const Eigen::RowVector3d ud = deformed_V.row(F(f, 1)) - deformed_V.row(F(f, 0));
+    const Eigen::RowVector3d vd = deformed_V.row(F(f, 2)) - deformed_V.row(F(f, 0));
+    const double area = 0.5 * u.cross(v).norm();
+    const double s = std::sqrt(std::max(0.0, ud.squaredNorm() * v.squaredNorm() -
+                                                 2.0 * ud.dot(vd) * u.dot(v) +
+                                                 vd.squaredNorm() * u.squaredNorm())) /
+                     (std::sqrt(8.0) * area);
+    const Eigen::RowVector3d n = ud.cross(vd);
+    const double len = n.norm();
+    if (!(len > 0)) {
+      throw Error(ErrorKind::NumericalFailure,
+                  "deformed cage: face " + std::to_string(f) + " is degenerate (zero area)");
+    }
+    SN.row(f) = s * n / len;
+  }
+  return SN;
+}
+
+Eigen::MatrixX3d deform(const CageCoordinates& coords, const Cage& rest_cage,
+                        const Eigen::MatrixX3d& deformed_V) {
+  if (coords.phi.cols() != deformed_V.rows()) {
+    throw Error(ErrorKind::Mismatch, "deformed cage: " + std::to_string(deformed_V.rows()) +
+                                         " vertices, the coordinates have " +
+                                         std::to_string(coords.phi.cols()) + " columns");
+  }
+  Eigen::MatrixX3d out = coords.phi * deformed_V;
+  if (coords.kind == CoordinateKind::Green && coords.psi.cols() > 0) {
+    out.noalias() += coords.psi * green_scaled_normals(rest_cage, deformed_V);
+  }
+  return out;
+}
+
+Eigen::VectorXd winding_numbers(const Eigen::MatrixX3d& P, const Cage& cage, int threads) {
+  check_cage(cage);
+  const coords_internal::CageGeometry g = coords_internal::make_cage_geometry(cage);
+  const int n = static_cast<int>(P.rows());
+  Eigen::VectorXd w(n);
+  coords_internal::parallel_over_points(n, threads, nullptr, "winding numbers", [&](int begin, int end) {
+    for (int p = begin; p < end; ++p) {
+      const coords_internal::Vec3 x{P(p, 0), P(p, 1), P(p, 2)};
+      double total = 0;
+      for (int f = 0; f < g.num_faces; ++f) {
+        const auto& face = g.faces[f];
+        const coords_internal::Vec3 a0 = g.vertices[face[0]] - x, a1 = g.vertices[face[1]] - x,
+                           a2 = g.vertices[face[2]] - x;
+        const double r0 = std::sqrt(dot(a0, a0)), r1 = std::sqrt(dot(a1, a1)),
+                     r2 = std::sqrt(dot(a2, a2));
+        const double D = dot(a0, cross(a1, a2));
+        total += 2.0 * std::atan2(D, r0 * r1 * r2 + dot(a0, a1) * r2 + dot(a0, a2) * r1 +
+                                         dot(a1, a2) * r0);
+      }
+      w[p] = total / (4.0 * M_PI);
+    }
+  });
+  return w;
+}
+
+}  // namespace cagex

@@ -1,0 +1,6 @@
+# Cage coordinates (issue 3).
+if(TARGET cagex_coords)
+  cagex_add_test(NAME unit_coordinates SOURCES coordinates_test.cpp LIBS cagex_coords LABELS unit)
+  cagex_add_test(NAME unit_coordinates_vtk SOURCES coordinates_vtk_test.cpp
+                 LIBS cagex_coords VTK::CommonDataModel VTK::CommonCore LABELS unit)
+endif()
