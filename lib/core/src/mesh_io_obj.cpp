@@ -190,7 +190,8 @@ SurfaceMesh read_obj(const std::string& name, const std::string& data) {
     if (r.index > counts[slot])
       fail_line(ErrorKind::IndexOutOfRange, name, r.line,
                 "face " + std::to_string(r.face) + " refers to " + element_name(r.what) + " " +
-                    std::to_string(r.index) + ", but the file has " + std::to_string(counts[slot]));
+                    std::to_string(r.index) + ", but the file has " + std::to_string(counts[slot]) + " " +
+                    (r.what == 'v' ? "vertices" : r.what == 't' ? "texture coordinates" : "normals"));
   }
   set_positions(mesh, xyz);
   return mesh;

@@ -102,9 +102,12 @@ SurfaceMesh read_off(const std::string& name, const std::string& data) {
               "unexpected " + quote(std::string_view(tb, static_cast<std::size_t>(te - tb))) + " after the counts");
 
   // Fail fast on impossible counts: a vertex line takes at least 6 bytes
-  // ("0 0 0\n"), a face line at least 8 ("3 0 1 2\n").
+  // ("0 0 0\n"), a face line at least 8 ("3 0 1 2\n"). A file a little
+  // short of that is read until it ends (Truncated, naming the element); one
+  // that claims far more than it can hold is refused before any allocation,
+  // which is so bounded by a few times the file size.
   const unsigned long long nv = count[0], nf = count[1];
-  const unsigned long long avail = lines.remaining() + 2;
+  const unsigned long long avail = 2 * lines.remaining() + 4096;
   if (nv > avail || nf > avail || nv * 6 + nf * 8 > avail)
     fail_line(ErrorKind::TooLarge, name, lines.line(),
               "the header declares " + std::to_string(nv) + " vertices and " + std::to_string(nf) +

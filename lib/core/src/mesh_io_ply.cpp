@@ -255,7 +255,10 @@ SurfaceMesh read_ply(const std::string& name, const std::string& data) {
     }
     need += static_cast<unsigned __int128>(el.count) * min_bytes;
   }
-  if (need > body_size + (binary ? 0 : 1)) {
+  // A file a little short of the need is read until it ends (Truncated, with
+  // the element); a header that claims far more is refused here, so that
+  // what is allocated stays within a few times the file size.
+  if (need > 2 * static_cast<unsigned __int128>(body_size) + 4096) {
     std::string counts;
     for (const Element& el : elements) counts += (counts.empty() ? "" : ", ") + std::to_string(el.count) + " " + el.name;
     fail(ErrorKind::TooLarge, name,

@@ -10,6 +10,7 @@
 // silently dropped.
 #include <vtkCellArray.h>
 #include <vtkCommand.h>
+#include <vtkExecutive.h>
 #include <vtkIdList.h>
 #include <vtkNew.h>
 #include <vtkPoints.h>
@@ -52,6 +53,8 @@ SurfaceMesh read_vtp(const std::filesystem::path& path, const std::string& name)
   reader->AddObserver(vtkCommand::WarningEvent, messages);
   reader->SetReaderErrorObserver(messages);
   reader->SetParserErrorObserver(messages);
+  // The pipeline reports a failed request on its own object: silence it too.
+  reader->GetExecutive()->AddObserver(vtkCommand::ErrorEvent, messages);
   if (!reader->CanReadFile(path.c_str()))
     fail(ErrorKind::ParseError, name, "not a VTK XML PolyData file (no <VTKFile type=\"PolyData\">)");
   reader->SetFileName(path.c_str());

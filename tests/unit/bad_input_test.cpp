@@ -1,0 +1,275 @@
+// The bad-input corpus (issue 2): each case is a file the test writes, the
+// exact ErrorKind read_mesh must throw, and the element the message must name
+// (besides the file). Nothing may crash or allocate by a lying header.
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <cstring>
+#include <fstream>
+#include <random>
+#include <sstream>
+
+#include "cagex/error.h"
+#include "cagex/mesh_io.h"
+#include "cagex/validate.h"
+#include "test_support.h"
+
+namespace {
+
+using cagex::ErrorKind;
+using cagex::SurfaceMesh;
+namespace fs = std::filesystem;
+
+void write_bytes(const fs::path& p, const std::string& bytes) {
+  std::ofstream out(p, std::ios::binary);
+  out << bytes;
+}
+
+std::string read_bytes(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::string garbage(std::size_t n, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::string s(n, '\0');
+  for (char& c : s) c = static_cast<char>(rng() & 0xff);
+  s[0] = '\x01';  // not white space, not a comment: the content must be rejected, not skipped
+  return s;
+}
+
+SurfaceMesh two_quads() {
+  SurfaceMesh m;
+  m.V.resize(6, 3);
+  m.V << 0, 0, 0, 1, 0, 0, 2, 0, 0, 0, 1, 0, 1, 1, 0, 2, 1, 0;
+  m.add_face({0, 1, 4, 3});
+  m.add_face({1, 2, 5, 4});
+  return m;
+}
+
+// A binary file written by our writer, then cut short.
+std::string truncated_binary(const std::string& extension, std::size_t cut) {
+  cagex::test::TempDir dir;
+  cagex::write_mesh(dir / ("whole" + extension), two_quads(), {true});
+  std::string s = read_bytes(dir / ("whole" + extension));
+  s.resize(s.size() - cut);
+  return s;
+}
+
+const char* kPlyHeader =
+    "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+    "element face 1\nproperty list uchar int vertex_indices\nend_header\n";
+
+std::string binary_ply_with_nan() {
+  std::string s =
+      "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty double x\nproperty double y\n"
+      "property double z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n";
+  const double v[9] = {0, 0, 0, 1, 0, 0, 0, std::nan(""), 0};
+  s.append(reinterpret_cast<const char*>(v), sizeof v);
+  s += '\x03';
+  const std::int32_t f[3] = {0, 1, 2};
+  s.append(reinterpret_cast<const char*>(f), sizeof f);
+  return s;
+}
+
+std::string binary_ply_bad_index() {
+  std::string s =
+      "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+      "property float z\nelement face 2\nproperty list uchar int vertex_indices\nend_header\n";
+  const float v[9] = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+  s.append(reinterpret_cast<const char*>(v), sizeof v);
+  const std::int32_t f0[3] = {0, 1, 2}, f1[3] = {0, 2, 3};
+  s += '\x03';
+  s.append(reinterpret_cast<const char*>(f0), sizeof f0);
+  s += '\x03';
+  s.append(reinterpret_cast<const char*>(f1), sizeof f1);
+  return s;
+}
+
+struct BadFile {
+  std::string label;     // test name
+  std::string filename;  // written in a fresh folder (empty contents + is_dir: a folder)
+  std::string contents;
+  ErrorKind kind;
+  std::string element;  // must appear in the message ("" when there is none)
+  bool is_dir = false;
+  bool create = true;
+};
+
+std::vector<BadFile> corpus() {
+  const std::string tri = "v 0 0 0\nv 1 0 0\nv 0 1 0\n";
+  return {
+      {"MissingFile", "missing.obj", "", ErrorKind::FileNotFound, "no such file", false, false},
+      {"Directory", "folder.obj", "", ErrorKind::NotAFile, "directory", true},
+      {"EmptyObj", "empty.obj", "", ErrorKind::EmptyFile, "empty"},
+      {"EmptyPly", "empty.ply", "", ErrorKind::EmptyFile, "empty"},
+      {"CommentsOnlyObj", "comments.obj", "# nothing\n\n   \r\n# here\n", ErrorKind::EmptyFile, "no vertices"},
+      {"UnknownExtension", "mesh.xyz", tri + "f 1 2 3\n", ErrorKind::UnknownFormat, ".xyz"},
+      {"GarbageObj", "garbage.obj", garbage(4096, 1), ErrorKind::ParseError, "line 1"},
+      {"GarbagePly", "garbage.ply", garbage(4096, 2), ErrorKind::ParseError, "PLY"},
+      {"GarbageOff", "garbage.off", garbage(4096, 3), ErrorKind::ParseError, "line 1"},
+      {"GarbageVtp", "garbage.vtp", garbage(4096, 4), ErrorKind::ParseError, "VTK"},
+      {"TruncatedBinaryPly", "cut.ply", truncated_binary(".ply", 6), ErrorKind::Truncated, "face 1"},
+      {"TruncatedBinaryPlyInVertices", "cut2.ply", truncated_binary(".ply", 60), ErrorKind::Truncated, "vertex 4"},
+      {"TruncatedBinaryStl", "cut.stl", truncated_binary(".stl", 20), ErrorKind::Truncated, "triangle 3"},
+      {"TruncatedAsciiOff", "cut.off", "OFF\n4 1 0\n0 0 0\n1 0 0\n", ErrorKind::Truncated, "2 of the 4"},
+      {"PlyWithoutEndHeader", "noend.ply", "ply\nformat ascii 1.0\nelement vertex 3\n", ErrorKind::Truncated,
+       "end_header"},
+      {"OffClaims1e12Faces", "huge.off", "OFF\n3 1000000000000 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n",
+       ErrorKind::TooLarge, "1000000000000 faces"},
+      {"OffClaims1e12Vertices", "huge2.off", "OFF\n1000000000000 1 0\n0 0 0\n", ErrorKind::TooLarge,
+       "1000000000000 vertices"},
+      {"PlyClaims1e12Faces", "huge.ply",
+       "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+       "property float z\nelement face 1000000000000\nproperty list uchar int vertex_indices\nend_header\n" +
+           std::string(36 + 13, '\0'),
+       ErrorKind::TooLarge, "1000000000000 face"},
+      {"AsciiPlyClaims1e12Vertices", "huge2.ply",
+       "ply\nformat ascii 1.0\nelement vertex 1000000000000\nproperty float x\nproperty float y\n"
+       "property float z\nend_header\n0 0 0\n",
+       ErrorKind::TooLarge, "1000000000000 vertex"},
+      {"ObjIndexOutOfRange", "range.obj", tri + "f 1 2 3\nf 1 2 4\n", ErrorKind::IndexOutOfRange,
+       "line 5: face 1 refers to vertex 4"},
+      {"ObjIndexZero", "zero.obj", tri + "f 0 1 2\n", ErrorKind::IndexOutOfRange, "line 4: face 0"},
+      {"ObjNegativeIndexTooFar", "neg.obj", tri + "f -1 -2 -4\n", ErrorKind::IndexOutOfRange, "line 4: face 0"},
+      {"ObjTextureIndexOutOfRange", "vt.obj", tri + "vt 0 0\nf 1/1 2/1 3/2\n", ErrorKind::IndexOutOfRange,
+       "texture coordinate 2"},
+      {"OffIndexOutOfRange", "range.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 3\n", ErrorKind::IndexOutOfRange,
+       "line 6: face 0 refers to vertex 3"},
+      {"PlyIndexOutOfRange", "range.ply", binary_ply_bad_index(), ErrorKind::IndexOutOfRange,
+       "face 1 refers to vertex 3"},
+      {"PlyNegativeIndex", "neg.ply", std::string(kPlyHeader) + "0 0 0\n1 0 0\n0 1 0\n3 0 -1 2\n",
+       ErrorKind::IndexOutOfRange, "face 0 refers to vertex -1"},
+      {"ObjFaceWithTwoVertices", "two.obj", tri + "f 1 2\n", ErrorKind::DegenerateFace, "line 4: face 0 has 2"},
+      {"OffFaceWithTwoVertices", "two.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n2 0 1\n", ErrorKind::DegenerateFace,
+       "line 6: face 0 has 2"},
+      {"PlyFaceWithTwoVertices", "two.ply", std::string(kPlyHeader) + "0 0 0\n1 0 0\n0 1 0\n2 0 1\n",
+       ErrorKind::DegenerateFace, "face 0 has 2"},
+      {"ObjNonNumericCoordinate", "text.obj", "v 0 0 0\nv 1 zero 0\nv 0 1 0\nf 1 2 3\n", ErrorKind::ParseError,
+       "line 2: vertex 1: 'zero'"},
+      {"ObjMissingCoordinate", "short.obj", "v 0 0 0\nv 1 0\nv 0 1 0\nf 1 2 3\n", ErrorKind::ParseError,
+       "line 2: vertex 1 has 2"},
+      {"OffNonNumericCoordinate", "text.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 one 0\n3 0 1 2\n", ErrorKind::ParseError,
+       "line 5: vertex 2"},
+      {"PlyNonNumericCoordinate", "text.ply", std::string(kPlyHeader) + "0 0 0\n1 0 x\n0 1 0\n3 0 1 2\n",
+       ErrorKind::ParseError, "line 11: vertex 1"},
+      {"ObjNaN", "nan.obj", "v 0 0 0\nv 1 nan 0\nv 0 1 0\nf 1 2 3\n", ErrorKind::NonFinite, "line 2: vertex 1"},
+      {"ObjInf", "inf.obj", "v 0 0 0\nv 1 0 0\nv 0 1 -inf\nf 1 2 3\n", ErrorKind::NonFinite, "line 3: vertex 2"},
+      {"ObjOverflowIsInf", "big.obj", "v 0 0 0\nv 1e999 0 0\nv 0 1 0\nf 1 2 3\n", ErrorKind::NonFinite,
+       "line 2: vertex 1"},
+      {"OffNaN", "nan.off", "OFF\n3 1 0\n0 0 0\nNaN 0 0\n0 1 0\n3 0 1 2\n", ErrorKind::NonFinite, "line 4: vertex 1"},
+      {"PlyBinaryNaN", "nan.ply", binary_ply_with_nan(), ErrorKind::NonFinite, "vertex 2"},
+      {"StlAsciiInf", "inf.stl",
+       "solid s\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 inf 0\nendloop\nendfacet\n"
+       "endsolid s\n",
+       ErrorKind::NonFinite, "line 6: facet 0"},
+      {"StlFacetWithFourVertices", "quad.stl",
+       "solid s\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 1 1 0\nvertex 0 1 0\nendloop\n"
+       "endfacet\nendsolid s\n",
+       ErrorKind::ParseError, "facet 0 has more than 3"},
+      {"ObjZeroFaces", "points.obj", tri, ErrorKind::NoFaces, "0 faces"},
+      {"PlyZeroFaces", "points.ply",
+       "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+       "element face 0\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n",
+       ErrorKind::NoFaces, "0 faces"},
+      {"StlZeroFacets", "none.stl", "solid empty\nendsolid empty\n", ErrorKind::NoFaces, "0 faces"},
+      {"ObjUnknownStatement", "stmt.obj", tri + "face 1 2 3\n", ErrorKind::ParseError, "line 4: unknown statement"},
+      {"OffTooManyLines", "extra.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n3 0 1 2\n", ErrorKind::ParseError,
+       "line 7"},
+  };
+}
+
+class BadInput : public ::testing::TestWithParam<BadFile> {};
+
+TEST_P(BadInput, ThrowsTheRightKindNamingFileAndElement) {
+  const BadFile& c = GetParam();
+  cagex::test::TempDir dir("cagex-bad");
+  const fs::path path = dir / c.filename;
+  if (c.is_dir) fs::create_directory(path);
+  else if (c.create) write_bytes(path, c.contents);
+  try {
+    const SurfaceMesh m = cagex::read_mesh(path);
+    FAIL() << c.label << ": read " << m.num_vertices() << " vertices and " << m.num_faces() << " faces, no error";
+  } catch (const cagex::Error& e) {
+    const std::string what = e.what();
+    EXPECT_EQ(e.kind(), c.kind) << "got '" << cagex::to_string(e.kind()) << "': " << what;
+    EXPECT_EQ(what.rfind(path.string() + ": ", 0), 0u) << "the message must start with the file: " << what;
+    if (!c.element.empty()) {
+      EXPECT_NE(what.find(c.element), std::string::npos) << "missing '" << c.element << "' in: " << what;
+    }
+    EXPECT_EQ(what.find('\n'), std::string::npos) << "one line: " << what;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Corpus, BadInput, ::testing::ValuesIn(corpus()),
+                         [](const auto& info) { return info.param.label; });
+
+TEST(BadInput, CorpusHasAtLeastTwentyCases) { EXPECT_GE(corpus().size(), 20u); }
+
+// The sources' pair check.
+TEST(BadInput, PosesWithDifferentVertexCounts) {
+  SurfaceMesh s0 = two_quads(), s1 = two_quads();
+  s1.V.conservativeResize(7, 3);
+  s1.V.row(6) << 5, 5, 5;
+  try {
+    cagex::check_isomorphic(s0, "S0.obj", s1, "S1.obj");
+    FAIL() << "no error";
+  } catch (const cagex::Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::Mismatch);
+    EXPECT_NE(std::string(e.what()).find("S1.obj has 7 vertices, S0.obj has 6"), std::string::npos) << e.what();
+  }
+}
+
+TEST(BadInput, PosesWithTheSameCountButDifferentFaces) {
+  SurfaceMesh s0 = two_quads(), s1;
+  s1.V = s0.V;
+  s1.add_face({0, 1, 4, 3});
+  s1.add_face({1, 2, 4, 5});  // same vertices, other order
+  try {
+    cagex::check_isomorphic(s0, "S0.obj", s1, "S1.obj");
+    FAIL() << "no error";
+  } catch (const cagex::Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::Mismatch);
+    EXPECT_NE(std::string(e.what()).find("face 1: S0.obj has (1 2 5 4), S1.obj has (1 2 4 5)"), std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(BadInput, WritingUnknownExtensionOrIntoAMissingFolder) {
+  cagex::test::TempDir dir;
+  try {
+    cagex::write_mesh(dir / "m.xyz", two_quads());
+    FAIL() << "no error";
+  } catch (const cagex::Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::UnknownFormat);
+  }
+  try {
+    cagex::write_mesh(dir / "no" / "such" / "m.obj", two_quads());
+    FAIL() << "no error";
+  } catch (const cagex::Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::IoError);
+    EXPECT_NE(std::string(e.what()).find("m.obj"), std::string::npos);
+  }
+}
+
+TEST(BadInput, WritingNonFiniteOrOutOfRangeIsRefused) {
+  cagex::test::TempDir dir;
+  SurfaceMesh m = two_quads();
+  m.V(3, 1) = std::nan("");
+  try {
+    cagex::write_mesh(dir / "m.ply", m);
+    FAIL() << "no error";
+  } catch (const cagex::Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::NonFinite);
+    EXPECT_NE(std::string(e.what()).find("vertex 3"), std::string::npos);
+  }
+  SurfaceMesh bad = two_quads();
+  bad.add_face({0, 1, 9});
+  EXPECT_THROW(cagex::write_mesh(dir / "m.obj", bad), cagex::Error);
+  EXPECT_FALSE(fs::exists(dir / "m.obj"));
+  EXPECT_FALSE(fs::exists(dir / "m.ply"));
+}
+
+}  // namespace
