@@ -1,0 +1,75 @@
+// Off-screen rendering of meshes to PNG (needs an X display: VTK 9.1 on
+// Debian has no EGL/OSMesa path; scripts/with-display.sh provides one).
+// A figure is a row of panels; every panel shows the same camera, fit to the
+// principal axes of everything shown, so models side by side compare.
+#pragma once
+
+#include <vtkSmartPointer.h>
+
+#include <Eigen/Core>
+#include <array>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "cagex/quality.h"
+
+class vtkImageData;
+class vtkPolyData;
+
+namespace cagex::vtk {
+
+struct RenderItem {
+  vtkSmartPointer<vtkPolyData> mesh;
+  // Colour by this point or cell array ("" = solid colour). Range and colour
+  // map come from the field data written by attach_map (convert.h).
+  std::string scalars;
+  std::array<double, 3> color{0.87, 0.84, 0.76};
+  double opacity = 1.0;
+  bool wireframe = false;  // draw only the edges (e.g. a cage)
+  bool edges = false;      // surface with its polygon edges on top
+};
+
+struct RenderPanel {
+  std::vector<RenderItem> items;
+  std::string title;  // drawn at the top of the panel
+};
+
+struct RenderOptions {
+  int width = 800;   // per panel, pixels
+  int height = 600;
+  bool scalar_bar = true;  // one bar, for the first coloured item
+  std::string title;       // figure title (on the first panel when non-empty)
+  std::array<double, 3> background{1.0, 1.0, 1.0};
+  // Camera turn away from the principal view (degrees): azimuth about the
+  // up axis, elevation towards it, so the view is not flat-on.
+  double azimuth = 30.0;
+  double elevation = 15.0;
+};
+
+// Camera frame from the principal axes of P (N by 3): the model's longest
+// axis runs across the image, its second axis up, and the view looks along
+// the third (the thinnest) one. Signs: up has a non-negative world-y (else z)
+// component; the view direction makes (right, up, towards viewer) right-handed.
+struct ViewFrame {
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+  Eigen::Vector3d up = Eigen::Vector3d::UnitY();
+  Eigen::Vector3d towards_viewer = Eigen::Vector3d::UnitZ();  // unit, from centre to camera
+};
+ViewFrame principal_view(const Eigen::MatrixX3d& P);
+
+// Renders the panels side by side (width * panels by height pixels) and
+// returns the RGB image. Throws Error(InvalidArgument) for no panels or an
+// empty mesh.
+vtkSmartPointer<vtkImageData> render_panels(const std::vector<RenderPanel>& panels,
+                                            const RenderOptions& options = {});
+
+// Writes image as PNG (atomically: temporary file, then rename); throws
+// Error(IoError) when it cannot.
+void write_png(vtkImageData* image, const std::filesystem::path& path);
+
+// render_panels + write_png.
+void render_to_png(const std::vector<RenderPanel>& panels, const RenderOptions& options,
+                   const std::filesystem::path& path);
+
+}  // namespace cagex::vtk

@@ -1,0 +1,232 @@
+#include "cagex/vtk/render.h"
+
+#include <vtkActor.h>
+#include <vtkCamera.h>
+#include <vtkCellData.h>
+#include <vtkImageData.h>
+#include <vtkLookupTable.h>
+#include <vtkPNGWriter.h>
+#include <vtkPointData.h>
+#include <vtkPolyData.h>
+#include <vtkPolyDataMapper.h>
+#include <vtkPolyDataNormals.h>
+#include <vtkProperty.h>
+#include <vtkRenderWindow.h>
+#include <vtkRenderer.h>
+#include <vtkScalarBarActor.h>
+#include <vtkTextActor.h>
+#include <vtkTextProperty.h>
+#include <vtkWindowToImageFilter.h>
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <system_error>
+
+#include "cagex/error.h"
+#include "cagex/vtk/colormap.h"
+#include "cagex/vtk/convert.h"
+
+namespace cagex::vtk {
+
+ViewFrame principal_view(const Eigen::MatrixX3d& P) {
+  ViewFrame f;
+  if (P.rows() == 0) return f;
+  f.centre = P.colwise().mean().transpose();
+  const Eigen::MatrixX3d C = P.rowwise() - f.centre.transpose();
+  const Eigen::Matrix3d cov = C.transpose() * C / static_cast<double>(P.rows());
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);  // ascending eigenvalues
+  Eigen::Vector3d right = eig.eigenvectors().col(2);
+  Eigen::Vector3d up = eig.eigenvectors().col(1);
+  // Prefer the world's up (y, else z) when the model's second axis is
+  // nearly as long as its first: then which one is "up" is a matter of sign.
+  const double y = up.y(), z = up.z();
+  if (std::abs(y) >= 0.3 ? y < 0 : z < 0) up = -up;
+  if (right.x() < 0) right = -right;
+  f.up = up.normalized();
+  f.towards_viewer = right.cross(f.up).normalized();
+  return f;
+}
+
+namespace {
+
+void add_text(vtkRenderer* r, const std::string& text, int size, double x, double y, int justify) {
+  if (text.empty()) return;
+  auto t = vtkSmartPointer<vtkTextActor>::New();
+  t->SetInput(text.c_str());
+  t->GetTextProperty()->SetFontSize(size);
+  t->GetTextProperty()->SetColor(0.1, 0.1, 0.1);
+  t->GetTextProperty()->SetJustification(justify);
+  t->GetTextProperty()->SetVerticalJustificationToTop();
+  t->GetPositionCoordinate()->SetCoordinateSystemToNormalizedViewport();
+  t->GetPositionCoordinate()->SetValue(x, y);
+  r->AddViewProp(t);
+}
+
+}  // namespace
+
+vtkSmartPointer<vtkImageData> render_panels(const std::vector<RenderPanel>& panels,
+                                            const RenderOptions& options) {
+  if (panels.empty()) throw Error(ErrorKind::InvalidArgument, "render: no panels");
+  // All points of all panels: one camera for the whole figure.
+  std::vector<Eigen::MatrixX3d> all;
+  Eigen::Index total = 0;
+  double bounds[6] = {1e300, -1e300, 1e300, -1e300, 1e300, -1e300};
+  for (const RenderPanel& p : panels)
+    for (const RenderItem& it : p.items) {
+      if (!it.mesh || it.mesh->GetNumberOfPoints() == 0)
+        throw Error(ErrorKind::InvalidArgument, "render: panel '" + p.title + "' has an empty mesh");
+      all.push_back(points_of(it.mesh));
+      total += all.back().rows();
+      double b[6];
+      it.mesh->GetBounds(b);
+      for (int k = 0; k < 3; ++k) {
+        bounds[2 * k] = std::min(bounds[2 * k], b[2 * k]);
+        bounds[2 * k + 1] = std::max(bounds[2 * k + 1], b[2 * k + 1]);
+      }
+    }
+  // The principal frame of the first item of the first panel (the model the
+  // figure is about); the bounds cover everything.
+  const ViewFrame frame = principal_view(all.front());
+  (void)total;
+
+  auto window = vtkSmartPointer<vtkRenderWindow>::New();
+  window->SetOffScreenRendering(1);
+  window->SetMultiSamples(0);
+  window->SetSize(options.width * static_cast<int>(panels.size()), options.height);
+  auto camera = vtkSmartPointer<vtkCamera>::New();
+  const Eigen::Vector3d pos = frame.centre + frame.towards_viewer;
+  camera->SetFocalPoint(frame.centre.data());
+  camera->SetPosition(pos.data());
+  camera->SetViewUp(frame.up.data());
+  camera->Azimuth(options.azimuth);
+  camera->Elevation(options.elevation);
+  camera->OrthogonalizeViewUp();
+  camera->SetViewAngle(30.0);
+
+  bool bar_done = false;
+  const double n = static_cast<double>(panels.size());
+  std::vector<vtkSmartPointer<vtkRenderer>> renderers;
+  for (std::size_t i = 0; i < panels.size(); ++i) {
+    auto r = vtkSmartPointer<vtkRenderer>::New();
+    r->SetViewport(i / n, 0.0, (i + 1) / n, 1.0);
+    r->SetBackground(options.background[0], options.background[1], options.background[2]);
+    r->SetActiveCamera(camera);
+    r->TwoSidedLightingOn();
+    for (const RenderItem& it : panels[i].items) {
+      auto mapper = vtkSmartPointer<vtkPolyDataMapper>::New();
+      if (it.wireframe) {
+        mapper->SetInputData(it.mesh);
+      } else {
+        // Smooth shading: point normals, without splitting sharp edges (the
+        // vertex order, and so point arrays, stay as they are).
+        auto normals = vtkSmartPointer<vtkPolyDataNormals>::New();
+        normals->SetInputData(it.mesh);
+        normals->SplittingOff();
+        normals->ConsistencyOff();
+        normals->ComputePointNormalsOn();
+        normals->ComputeCellNormalsOff();
+        normals->Update();
+        mapper->SetInputData(normals->GetOutput());
+      }
+      auto actor = vtkSmartPointer<vtkActor>::New();
+      actor->SetMapper(mapper);
+      vtkProperty* prop = actor->GetProperty();
+      prop->SetInterpolationToPhong();
+      prop->SetOpacity(it.opacity);
+      prop->SetSpecular(0.15);
+      prop->SetSpecularPower(20.0);
+      ScalarRange range;
+      std::string cmap, title;
+      if (!it.scalars.empty() && map_metadata(it.mesh, it.scalars, &range, &cmap, &title)) {
+        auto lut = make_lookup_table(cmap, range.min, range.max);
+        const bool on_points = it.mesh->GetPointData()->GetArray(it.scalars.c_str()) != nullptr;
+        if (on_points) mapper->SetScalarModeToUsePointFieldData();
+        else mapper->SetScalarModeToUseCellFieldData();
+        mapper->SelectColorArray(it.scalars.c_str());
+        mapper->SetLookupTable(lut);
+        mapper->SetScalarRange(range.min, range.max);
+        mapper->UseLookupTableScalarRangeOn();
+        mapper->ScalarVisibilityOn();
+        mapper->InterpolateScalarsBeforeMappingOn();
+        if (options.scalar_bar && !bar_done) {
+          auto bar = vtkSmartPointer<vtkScalarBarActor>::New();
+          bar->SetLookupTable(lut);
+          bar->SetTitle(title.c_str());
+          bar->SetNumberOfLabels(cmap == "inverted" ? 2 : 5);
+          bar->SetLabelFormat(std::max(std::abs(range.min), std::abs(range.max)) < 0.01 ? "%-#6.2e" : "%-#6.3g");
+          bar->SetOrientationToHorizontal();
+          bar->SetPosition(0.15, 0.02);
+          bar->SetWidth(0.7);
+          bar->SetHeight(0.14);
+          bar->UnconstrainedFontSizeOn();
+          for (vtkTextProperty* tp : {bar->GetTitleTextProperty(), bar->GetLabelTextProperty()}) {
+            tp->SetColor(0.1, 0.1, 0.1);
+            tp->ShadowOff();
+            tp->BoldOff();
+            tp->ItalicOff();
+          }
+          bar->GetTitleTextProperty()->SetFontSize(16);
+          bar->GetLabelTextProperty()->SetFontSize(13);
+          r->AddViewProp(bar);
+          bar_done = true;
+        }
+      } else {
+        mapper->ScalarVisibilityOff();
+        prop->SetColor(it.color[0], it.color[1], it.color[2]);
+      }
+      if (it.wireframe) {
+        prop->SetRepresentationToWireframe();
+        prop->SetLineWidth(1.5);
+        prop->LightingOff();
+        prop->SetColor(it.color[0], it.color[1], it.color[2]);
+      } else if (it.edges) {
+        prop->EdgeVisibilityOn();
+        prop->SetEdgeColor(0.15, 0.15, 0.15);
+        prop->SetLineWidth(1.0);
+      }
+      r->AddActor(actor);
+    }
+    add_text(r, panels[i].title, 18, 0.5, 0.97, VTK_TEXT_CENTERED);
+    if (i == 0) add_text(r, options.title, 20, 0.02, 0.97, VTK_TEXT_LEFT);
+    window->AddRenderer(r);
+    renderers.push_back(r);
+  }
+  // Fit the shared camera to the union of all bounds, leaving room for the
+  // title and the scalar bar.
+  renderers.front()->ResetCamera(bounds);
+  camera->Zoom(0.9);
+  for (auto& r : renderers) r->ResetCameraClippingRange(bounds);
+  window->Render();
+
+  auto grab = vtkSmartPointer<vtkWindowToImageFilter>::New();
+  grab->SetInput(window);
+  grab->SetInputBufferTypeToRGB();
+  grab->ReadFrontBufferOff();
+  grab->Update();
+  auto image = vtkSmartPointer<vtkImageData>::New();
+  image->DeepCopy(grab->GetOutput());
+  window->Finalize();
+  return image;
+}
+
+void write_png(vtkImageData* image, const std::filesystem::path& path) {
+  std::error_code ec;
+  if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path(), ec);
+  const std::filesystem::path tmp = path.string() + ".tmp.png";
+  auto writer = vtkSmartPointer<vtkPNGWriter>::New();
+  writer->SetInputData(image);
+  writer->SetFileName(tmp.string().c_str());
+  writer->Write();
+  if (writer->GetErrorCode() != 0 || !std::filesystem::exists(tmp))
+    throw Error(ErrorKind::IoError, path.string() + ": could not write the PNG");
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) throw Error(ErrorKind::IoError, path.string() + ": " + ec.message());
+}
+
+void render_to_png(const std::vector<RenderPanel>& panels, const RenderOptions& options,
+                   const std::filesystem::path& path) {
+  write_png(render_panels(panels, options), path);
+}
+
+}  // namespace cagex::vtk
