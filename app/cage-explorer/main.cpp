@@ -1,0 +1,109 @@
+// cage-explorer: the Qt desktop application. Options let scripts and tests
+// drive it: open the bundled example or a project, run, take a screenshot,
+// quit when the run ends.
+#include <QApplication>
+#include <QCommandLineParser>
+#include <QTimer>
+
+#include <cstdio>
+#include <cstdlib>
+
+#include "cagex/ui/log_panel.h"
+#include "cagex/ui/main_window.h"
+#include "cagex/ui/pipeline_controller.h"
+#include "cagex/ui/surface_format.h"
+
+using namespace cagex::ui;
+
+int main(int argc, char** argv) {
+  if (!std::getenv("DISPLAY") && !std::getenv("WAYLAND_DISPLAY") && !std::getenv("QT_QPA_PLATFORM")) {
+    std::fprintf(stderr,
+                 "cage-explorer: no display. Run it under X, e.g. scripts/with-display.sh "
+                 "build/app/cage-explorer/cage-explorer --example (starts Xvfb), or use the command "
+                 "line: build/app/cagex run --help\n");
+    return 2;
+  }
+  set_default_surface_format();  // before QApplication
+  QApplication app(argc, argv);
+  QApplication::setOrganizationName("cage-explorer");
+  QApplication::setApplicationName("cage-explorer");
+
+  QCommandLineParser parser;
+  parser.setApplicationDescription("Cage Explorer: transfer a pose change between heterogeneous models through cages");
+  parser.addHelpOption();
+  QCommandLineOption example("example", "Open the bundled example and run it.");
+  QCommandLineOption project("project", "Open a project file (JSON) and run it.", "file");
+  QCommandLineOption s0("s0", "Source rest pose.", "file"), s1("s1", "Source deformed pose.", "file"),
+      t0("t0", "Target.", "file"), reference("reference", "Reference answer for T0.", "file");
+  QCommandLineOption compare("compare", "Comparison mode (MVC vs GC unless --compare-coords).");
+  QCommandLineOption compare_coords("compare-coords", "Coordinates of branch B: mvc, gc, hc.", "kind");
+  QCommandLineOption colour("colour-map", "none, mean-curvature, gaussian-curvature, area-distortion, "
+                            "conformal-distortion, edge-length-change, detail-loss, error-to-reference.", "name");
+  QCommandLineOption layout("layout", "single, grid, side-by-side.", "name");
+  QCommandLineOption screenshot("screenshot", "After the run, save the view area to this PNG.", "file");
+  QCommandLineOption magnification("screenshot-scale", "Screenshot magnification (1-8).", "n", "1");
+  QCommandLineOption transparent("transparent", "Screenshot with a transparent background.");
+  QCommandLineOption active_only("active-view", "Screenshot of the active view only.");
+  QCommandLineOption quit("quit-after-run", "Quit when the run (and the screenshot) is done.");
+  QCommandLineOption verbose("verbose", "Echo the log panel on stderr.");
+  QCommandLineOption size("size", "Window size WxH.", "WxH", "1240x820");
+  for (auto* o : {&example, &project, &s0, &s1, &t0, &reference, &compare, &compare_coords, &colour, &layout,
+                  &screenshot, &magnification, &transparent, &active_only, &quit, &verbose, &size})
+    parser.addOption(*o);
+  parser.process(app);
+
+  MainWindow::Options options;
+  const bool scripted = parser.isSet(example) || parser.isSet(project) || parser.isSet(t0) || parser.isSet(quit);
+  options.open_example_on_first_start = !scripted;
+  options.auto_run = true;
+  MainWindow window(options);
+  const QStringList wh = parser.value(size).split('x');
+  if (wh.size() == 2) window.resize(wh[0].toInt(), wh[1].toInt());
+  if (parser.isSet(verbose) || parser.isSet(quit))
+    QObject::connect(window.log_panel(), &LogPanel::appended, [](int severity, const QString& text) {
+      static const char* names[] = {"info", "warning", "error"};
+      std::fprintf(stderr, "cage-explorer: %s: %s\n", names[severity], text.toLocal8Bit().constData());
+    });
+  window.show();
+
+  PipelineController* controller = window.controller();
+  int exit_code = 0;
+  auto finish = [&](bool ok) {
+    if (parser.isSet(screenshot) &&
+        !window.save_screenshot(parser.value(screenshot), !parser.isSet(active_only),
+                                parser.value(magnification).toInt(), parser.isSet(transparent)))
+      ok = false;
+    if (parser.isSet(quit)) {
+      exit_code = ok ? 0 : 1;
+      QTimer::singleShot(0, &app, [&] { app.exit(exit_code); });
+    }
+  };
+  QTimer::singleShot(0, &window, [&] {
+    if (parser.isSet(layout)) window.set_layout_mode(view_layout_from_key(parser.value(layout)));
+    if (parser.isSet(compare_coords)) controller->set_comparison_setting("coords", parser.value(compare_coords));
+    if (parser.isSet(compare)) controller->set_comparison(true), window.views()->set_comparison(true);
+    if (parser.isSet(colour)) window.set_colour_map(colour_map_from_key(parser.value(colour)));
+    bool started = false;
+    if (parser.isSet(example)) started = window.open_example(false);
+    else if (parser.isSet(project)) started = window.open_project(parser.value(project));
+    if (parser.isSet(s0)) window.load_input(InputSlot::S0, parser.value(s0));
+    if (parser.isSet(s1)) window.load_input(InputSlot::S1, parser.value(s1));
+    if (parser.isSet(t0)) window.load_input(InputSlot::T0, parser.value(t0));
+    if (parser.isSet(reference)) window.load_input(InputSlot::Reference, parser.value(reference));
+    if (!controller->inputs_complete()) {
+      if (parser.isSet(quit)) {
+        std::fprintf(stderr, "cage-explorer: S0, S1 and T0 are needed (see the log)\n");
+        finish(false);
+      }
+      return;
+    }
+    (void)started;
+    QObject::connect(controller, &PipelineController::run_finished, &window, [&](bool ok) {
+      // Let the views take the new results before the screenshot.
+      QTimer::singleShot(100, &window, [&, ok] { finish(ok); });
+    });
+    if (!controller->is_running() && !controller->run()) finish(true);
+  });
+  const int code = app.exec();
+  return code != 0 ? code : exit_code;
+}

@@ -1,0 +1,7 @@
+# Smoke tests of the real main window of cage-explorer (issue 7), under Xvfb
+# (scripts/with-display.sh, QT_QPA_PLATFORM=xcb).
+if(TARGET cagex_ui)
+  cagex_add_test(NAME gui_main_window SOURCES ${CMAKE_CURRENT_LIST_DIR}/gui_main_window_test.cpp
+                 LIBS cagex_ui Qt5::Test LABELS gui render TIMEOUT 120)
+  vtk_module_autoinit(TARGETS gui_main_window MODULES ${VTK_LIBRARIES})
+endif()

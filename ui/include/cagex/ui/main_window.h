@@ -1,0 +1,110 @@
+// The main window of cage-explorer: menus, toolbar, render views, the
+// pipeline graph, per-stage property panels, timeline, log and status-bar
+// progress. It wires parts together; the user actions are small Reaction
+// objects (reactions.h) and the work is PipelineController's.
+#pragma once
+
+#include <QMainWindow>
+#include <QStringList>
+
+#include <array>
+
+#include "cagex/ui/colour_maps.h"
+#include "cagex/ui/pipeline_controller.h"
+#include "cagex/ui/view_area.h"
+
+class QComboBox;
+class QLabel;
+class QMenu;
+class QProgressBar;
+class QStackedWidget;
+class QToolButton;
+
+namespace cagex::ui {
+
+class LogPanel;
+class PipelineGraph;
+class StagePanel;
+class TimelineWidget;
+
+class MainWindow : public QMainWindow {
+  Q_OBJECT
+ public:
+  struct Options {
+    bool open_example_on_first_start = true;
+    bool auto_run = true;  // run after loading / opening a project
+  };
+  explicit MainWindow(const Options& options, QWidget* parent = nullptr);
+  MainWindow() : MainWindow(Options{}) {}
+  ~MainWindow() override;
+
+  PipelineController* controller() const { return controller_; }
+  ViewArea* views() const { return views_; }
+  PipelineGraph* graph() const { return graph_; }
+  LogPanel* log_panel() const { return log_; }
+  TimelineWidget* timeline() const { return timeline_; }
+  StagePanel* panel(StageId stage) const { return panels_[int(stage)]; }
+  QProgressBar* progress_bar() const { return progress_; }
+
+  // Folder of the bundled example models (resources/examples).
+  static QString examples_dir();
+  // Loads S0, S1, T0 and the reference of the bundled example; runs if asked.
+  bool open_example(bool run);
+  bool load_input(InputSlot slot, const QString& path);
+  // Files dropped on the window, or given together: fill S0, S1, T0 in order.
+  void load_files(const QStringList& paths);
+  bool run();
+
+  // Project file: the command line's JSON project (paths relative to it),
+  // plus a "view" object; written atomically.
+  bool save_project(const QString& path);
+  bool open_project(const QString& path);
+  QString project_path() const { return project_path_; }
+  QStringList recent_projects() const;
+
+  // Writes T1, T_op, the cages and the frames (OBJ) into folder.
+  bool export_results(const QString& folder);
+  // The active view or the whole view area, magnified, to PNG.
+  QImage screenshot(bool whole_area, int magnification, bool transparent);
+  bool save_screenshot(const QString& path, bool whole_area = true, int magnification = 1,
+                       bool transparent = false);
+
+  void set_colour_map(ColourMap map);
+  ColourMap colour_map() const { return views_->colour_map(); }
+  void set_range_preset(RangePreset preset);
+  void set_comparison(bool on);
+  bool comparison() const { return controller_->comparison(); }
+  void set_layout_mode(ViewLayout layout);
+  void select_stage(StageId stage);
+
+ protected:
+  void dragEnterEvent(QDragEnterEvent* event) override;
+  void dropEvent(QDropEvent* event) override;
+  void closeEvent(QCloseEvent* event) override;
+
+ private:
+  void build_menus();
+  void build_docks();
+  void on_results();
+  void add_recent(const QString& path);
+  void update_title();
+
+  Options options_;
+  PipelineController* controller_ = nullptr;
+  ViewArea* views_ = nullptr;
+  PipelineGraph* graph_ = nullptr;
+  LogPanel* log_ = nullptr;
+  TimelineWidget* timeline_ = nullptr;
+  QStackedWidget* panel_stack_ = nullptr;
+  std::array<StagePanel*, kStageCount> panels_{};
+  QProgressBar* progress_ = nullptr;
+  QToolButton* cancel_ = nullptr;
+  QLabel* status_text_ = nullptr;
+  QComboBox* colour_box_ = nullptr;
+  QComboBox* preset_box_ = nullptr;
+  QComboBox* compare_coords_box_ = nullptr;
+  QMenu* recent_menu_ = nullptr;
+  QString project_path_;
+};
+
+}  // namespace cagex::ui

@@ -1,0 +1,148 @@
+// The logic side of cage-explorer (Slicer's Logic vs Widgets): owns the VTK
+// pipeline of the transfer (one branch, or two in comparison mode), the input
+// meshes and every stage's state; runs pipeline updates on a worker thread and
+// hands finished copies (DeepCopy) of the outputs to the widgets. No widget
+// code here, and the widgets never touch the pipeline objects.
+#pragma once
+
+#include <QObject>
+#include <QString>
+#include <QStringList>
+#include <QVariant>
+
+#include <array>
+#include <functional>
+#include <memory>
+#include <vector>
+
+#include <vtkSmartPointer.h>
+
+class vtkPolyData;
+class QThread;
+
+namespace cagex::ui {
+
+struct StagePipeline;  // the filters (src/pipeline_binding.h)
+struct RunBook;        // per-filter bookkeeping (src/pipeline_controller.cpp)
+struct RunState;       // what a worker run hands back
+
+// The pipeline's nodes (paper Sec. 3: alignment 3.1, cage 3.2, coordinates,
+// cage fit Eq. 4, transfer, detail optimisation Eq. 5, interpolation Eq. 6).
+enum class StageId { Inputs, Align, Cage, Coordinates, Fit, Transfer, Optimise, Interpolate };
+constexpr int kStageCount = 8;
+const char* stage_name(StageId stage);  // "Inputs", "Align", ...
+const char* stage_key(StageId stage);   // "inputs", "align", ... (project file keys)
+inline StageId stage_at(int index) { return static_cast<StageId>(index); }
+
+enum class NodeState { Empty, OutOfDate, UpToDate, Running, Failed, Warning };
+const char* to_string(NodeState state);
+
+struct NodeStatus {
+  NodeState state = NodeState::Empty;
+  double progress = 0.0;      // of the current run, [0, 1]
+  double last_seconds = -1;   // wall time of the last execution, < 0: never ran
+  int executions = 0;         // filter executions since start (all branches)
+  QString message;            // last warning or error
+};
+
+// The input slots: the two source poses, the target, an optional reference
+// answer for T0 (same vertex order) used by the error colour map.
+enum class InputSlot { S0, S1, T0, Reference };
+constexpr int kInputCount = 4;
+const char* input_name(InputSlot slot);  // "S0", "S1", "T0", "reference"
+
+// One parameter of a stage, bound to the filter: get() reads the filter,
+// set() writes it (the filter's Set* marks it modified only on change).
+struct ParameterSpec {
+  enum Kind { Double, Int, Choice, Bool, Path };
+  QString key;    // project-file key, e.g. "omega"
+  QString label;  // shown in the panel
+  Kind kind = Double;
+  double minimum = 0, maximum = 1;
+  QStringList choices;  // Choice: the values (strings)
+  QString tooltip;
+  std::function<QVariant()> get;
+  std::function<void(const QVariant&)> set;
+};
+
+// Finished copies of one branch's outputs (all optional, null when not made).
+struct BranchResults {
+  vtkSmartPointer<vtkPolyData> aligned_s0, aligned_s1, cage, deformed_cage, t1, t_op;
+  std::vector<vtkSmartPointer<vtkPolyData>> frames;  // T0 -> T_op
+  double seconds = 0;                                 // wall time of the branch's last run
+  QStringList warnings;
+  QString label;  // e.g. "MVC, custom cage"
+};
+
+class PipelineController : public QObject {
+  Q_OBJECT
+ public:
+  explicit PipelineController(QObject* parent = nullptr);
+  ~PipelineController() override;
+
+  // True when the stages are lib/vtk's filters, false while provisional
+  // pass-through stand-ins are used.
+  static bool uses_real_filters();
+
+  // Reads a mesh (lib/core's read_mesh). On failure returns false, logs the
+  // reason and keeps the previous mesh. Refused while a run is going.
+  bool load_input(InputSlot slot, const QString& path);
+  QString input_path(InputSlot slot) const;
+  vtkPolyData* input_mesh(InputSlot slot) const;  // GUI-owned copy, may be null
+
+  const std::vector<ParameterSpec>& parameters(StageId stage) const;
+  QVariant parameter(StageId stage, const QString& key) const;
+  // Writes through to the filter(s); marks downstream nodes out of date.
+  // Refused (false) while running.
+  bool set_parameter(StageId stage, const QString& key, const QVariant& value);
+
+  // Comparison mode: a second branch on the same inputs, with its own
+  // coordinate kind and cage kind (MVC vs GC by default).
+  void set_comparison(bool on);
+  bool comparison() const { return comparison_; }
+  bool set_comparison_setting(const QString& key, const QVariant& value);  // "coords", "cage"
+  QVariant comparison_setting(const QString& key) const;
+
+  const NodeStatus& status(StageId stage) const { return status_[static_cast<int>(stage)]; }
+  bool is_running() const { return worker_ != nullptr; }
+  bool inputs_complete() const;
+  bool anything_out_of_date() const;
+
+  // Starts a run of whatever is out of date; returns false when nothing to
+  // do, inputs are missing, or a run is already going.
+  bool run();
+  void cancel();
+  // For tests and scripts: processes events until the run ends (true) or
+  // msec pass (false).
+  bool wait_for_run(int msec);
+
+  const BranchResults& results(int branch) const { return results_[branch]; }
+
+ signals:
+  void status_changed(cagex::ui::StageId stage);
+  void progress(double fraction, const QString& text);
+  void run_started();
+  void run_finished(bool ok);
+  void results_changed();
+  void inputs_changed();
+  void log_message(int severity, const QString& text);  // 0 info, 1 warning, 2 error
+
+ private:
+  void refresh_states();
+  void on_worker_done();
+  void log(int severity, const QString& text) { emit log_message(severity, text); }
+
+  std::unique_ptr<StagePipeline> pipeline_;
+  std::unique_ptr<RunBook> book_;
+  std::shared_ptr<RunState> run_;
+  std::array<NodeStatus, kStageCount> status_;
+  std::array<QString, kInputCount> input_paths_;
+  std::array<vtkSmartPointer<vtkPolyData>, kInputCount> inputs_;
+  std::array<BranchResults, 2> results_;
+  std::array<std::vector<ParameterSpec>, kStageCount> parameters_;
+  bool comparison_ = false;
+  QThread* worker_ = nullptr;
+  bool cancel_requested_ = false;
+};
+
+}  // namespace cagex::ui

@@ -1,0 +1,110 @@
+// One small object per user action (ParaView's pqReaction): it owns what the
+// action does (on_triggered) and when it is possible (update_enable_state),
+// so that MainWindow only creates them.
+#pragma once
+
+#include <QObject>
+
+#include <functional>
+
+#include "cagex/ui/pipeline_controller.h"
+#include "cagex/ui/view_area.h"
+
+class QAction;
+
+namespace cagex::ui {
+
+class MainWindow;
+
+class Reaction : public QObject {
+  Q_OBJECT
+ public:
+  Reaction(QAction* action, MainWindow* window);
+  QAction* action() const { return action_; }
+
+ protected:
+  virtual void on_triggered() = 0;
+  virtual void update_enable_state();  // default: disabled while a run is going
+  MainWindow* window_;
+  QAction* action_;
+};
+
+class OpenInputReaction : public Reaction {
+ public:
+  OpenInputReaction(QAction* a, MainWindow* w, InputSlot slot) : Reaction(a, w), slot_(slot) {}
+ protected:
+  void on_triggered() override;
+ private:
+  InputSlot slot_;
+};
+
+class OpenProjectReaction : public Reaction {
+ public:
+  using Reaction::Reaction;
+ protected:
+  void on_triggered() override;
+};
+
+class SaveProjectReaction : public Reaction {
+ public:
+  SaveProjectReaction(QAction* a, MainWindow* w, bool save_as) : Reaction(a, w), save_as_(save_as) {}
+ protected:
+  void on_triggered() override;
+ private:
+  bool save_as_;
+};
+
+class OpenExampleReaction : public Reaction {
+ public:
+  using Reaction::Reaction;
+ protected:
+  void on_triggered() override;
+};
+
+class ExportMeshesReaction : public Reaction {
+ public:
+  using Reaction::Reaction;
+ protected:
+  void on_triggered() override;
+  void update_enable_state() override;
+};
+
+class ScreenshotReaction : public Reaction {
+ public:
+  using Reaction::Reaction;
+ protected:
+  void on_triggered() override;
+  void update_enable_state() override {}
+};
+
+class RunReaction : public Reaction {
+ public:
+  using Reaction::Reaction;
+ protected:
+  void on_triggered() override;
+  void update_enable_state() override;
+};
+
+class CancelReaction : public Reaction {
+ public:
+  using Reaction::Reaction;
+ protected:
+  void on_triggered() override;
+  void update_enable_state() override;
+};
+
+// A checkable view setting (show cage, wireframe, edges, scalar bar, linked
+// cameras, comparison) or a plain view command (reset camera, a layout).
+class ViewReaction : public Reaction {
+ public:
+  ViewReaction(QAction* a, MainWindow* w, std::function<void(bool)> apply, bool always_enabled = true)
+      : Reaction(a, w), apply_(std::move(apply)), always_(always_enabled) {}
+ protected:
+  void on_triggered() override;
+  void update_enable_state() override;
+ private:
+  std::function<void(bool)> apply_;
+  bool always_;
+};
+
+}  // namespace cagex::ui

@@ -1,0 +1,81 @@
+// One render view: a QVTKOpenGLNativeWidget with a vtkGenericOpenGLRenderWindow,
+// showing meshes (optionally coloured by a map) and cages (wireframe).
+#pragma once
+
+#include <QImage>
+#include <QWidget>
+
+#include <array>
+#include <vector>
+
+#include <vtkSmartPointer.h>
+
+class QVTKOpenGLNativeWidget;
+class vtkActor;
+class vtkCamera;
+class vtkGenericOpenGLRenderWindow;
+class vtkLookupTable;
+class vtkPolyData;
+class vtkRenderer;
+class vtkScalarBarActor;
+class vtkTextActor;
+
+namespace cagex::ui {
+
+class RenderView : public QWidget {
+  Q_OBJECT
+ public:
+  explicit RenderView(const QString& title, QWidget* parent = nullptr);
+  ~RenderView() override;
+
+  struct Item {
+    vtkSmartPointer<vtkPolyData> mesh;  // active scalars (if any) are coloured by the table
+    bool is_cage = false;
+    std::array<double, 3> offset{{0, 0, 0}};  // actor translation (side-by-side sources)
+  };
+  void set_items(const std::vector<Item>& items);
+  int item_count() const { return int(items_.size()); }
+
+  void set_title(const QString& title);
+  QString title() const { return title_; }
+  void set_annotation(const QString& text);  // lower-left corner: metrics
+  // lut null: plain shading. The scalar bar shows bar_title.
+  void set_colouring(vtkLookupTable* lut, const QString& bar_title);
+  void set_show_cage(bool on);
+  void set_wireframe(bool on);
+  void set_edges(bool on);
+  void set_scalar_bar(bool on);
+
+  void set_camera(vtkCamera* camera);
+  vtkCamera* camera() const;
+  void reset_camera();
+  void render();
+
+  vtkGenericOpenGLRenderWindow* render_window() const;
+  vtkRenderer* renderer() const;
+  QVTKOpenGLNativeWidget* vtk_widget() const { return widget_; }
+
+  // The view's pixels through vtkWindowToImageFilter, magnified, with a
+  // transparent background (alpha) when asked.
+  QImage capture(int magnification = 1, bool transparent = false);
+
+ signals:
+  void camera_moved();
+
+ private:
+  void rebuild();
+
+  QString title_;
+  QVTKOpenGLNativeWidget* widget_ = nullptr;
+  vtkSmartPointer<vtkGenericOpenGLRenderWindow> window_;
+  vtkSmartPointer<vtkRenderer> renderer_;
+  vtkSmartPointer<vtkTextActor> title_actor_, annotation_actor_;
+  vtkSmartPointer<vtkScalarBarActor> scalar_bar_;
+  vtkSmartPointer<vtkLookupTable> lut_;
+  std::vector<Item> items_;
+  std::vector<vtkSmartPointer<vtkActor>> actors_;
+  bool show_cage_ = true, wireframe_ = false, edges_ = false, scalar_bar_on_ = true;
+  unsigned long camera_observer_ = 0;
+};
+
+}  // namespace cagex::ui

@@ -1,0 +1,103 @@
+// The render views and their layout: sources (S0 with the rest cage, S1 with
+// the deformed cage), target T0 with the cage, T1 with the deformed cage, the
+// result T_op / animation frame, and in comparison mode the second branch's
+// result. Shows what PipelineController hands over; computes no geometry.
+#pragma once
+
+#include <QImage>
+#include <QWidget>
+
+#include <array>
+
+#include <vtkSmartPointer.h>
+
+#include "cagex/ui/colour_maps.h"
+#include "cagex/ui/pipeline_controller.h"
+
+class QGridLayout;
+class vtkCamera;
+
+namespace cagex::ui {
+
+class RenderView;
+
+enum class ViewLayout { Single, Grid, SideBySide };
+const char* view_layout_key(ViewLayout layout);  // "single", "grid", "side-by-side"
+ViewLayout view_layout_from_key(const QString& key);
+
+class ViewArea : public QWidget {
+  Q_OBJECT
+ public:
+  enum View { Sources = 0, Target = 1, Transfer = 2, Result = 3, Comparison = 4 };
+  static constexpr int kViewCount = 5;
+
+  explicit ViewArea(const PipelineController* controller, QWidget* parent = nullptr);
+
+  RenderView* view(int index) const { return views_[index]; }
+  RenderView* active_view() const { return views_[active_]; }
+  int active_index() const { return active_; }
+  bool is_visible_in_layout(int index) const;
+
+  void set_layout_mode(ViewLayout layout);
+  ViewLayout layout_mode() const { return layout_; }
+  void set_active_view(int index);           // shown in the single layout
+  void show_stage(StageId stage);            // the view that shows a stage's output
+  void set_comparison(bool on);              // side by side: result A | result B
+  void set_linked_cameras(bool on);
+  bool linked_cameras() const { return linked_; }
+  void set_show_cage(bool on);
+  void set_wireframe(bool on);
+  void set_edges(bool on);
+  void set_scalar_bar(bool on);
+  bool show_cage() const { return show_cage_; }
+  bool wireframe() const { return wireframe_; }
+  bool edges() const { return edges_; }
+  bool scalar_bar() const { return scalar_bar_; }
+
+  void set_colour_map(ColourMap map);
+  ColourMap colour_map() const { return map_; }
+  void set_range_preset(RangePreset preset, std::array<double, 2> fixed = {{0, 1}});
+  RangePreset range_preset() const { return preset_; }
+  std::array<double, 2> colour_range() const { return range_; }
+  QString colour_map_problem() const { return map_problem_; }
+
+  // Animation frame of the result views (clamped); -1: the final T_op.
+  void set_frame(int frame);
+  int frame() const { return frame_; }
+  int frame_count() const;
+
+  void reset_cameras();
+  void render_all();
+  // Re-reads the controller's inputs and results (now, or once when the
+  // event loop comes back: several changes in a row render once).
+  void refresh();
+  void request_refresh();
+
+  // The active view, or all views of the layout composed as on screen.
+  QImage capture(bool whole_area, int magnification, bool transparent);
+
+ private:
+  void relayout();
+  void update_colours();
+  void follow_camera(int from);
+
+  const PipelineController* controller_;
+  std::array<RenderView*, kViewCount> views_{};
+  QGridLayout* grid_ = nullptr;
+  ViewLayout layout_ = ViewLayout::Grid;
+  int active_ = Result;
+  bool comparison_ = false, linked_ = true;
+  bool show_cage_ = true, wireframe_ = false, edges_ = false, scalar_bar_ = true;
+  ColourMap map_ = ColourMap::None;
+  RangePreset preset_ = RangePreset::Auto;
+  std::array<double, 2> fixed_{{0, 1}}, range_{{0, 1}};
+  QString map_problem_;
+  int frame_ = -1;
+  vtkSmartPointer<vtkCamera> shared_camera_;
+  bool follow_pending_ = false;
+  bool refresh_pending_ = false;
+  const void* fitted_target_ = nullptr;  // the meshes the cameras were last fitted to
+  const void* fitted_sources_ = nullptr;
+};
+
+}  // namespace cagex::ui

@@ -1,0 +1,203 @@
+// The quantities come from the colour-map filters. PROVISIONAL while lib/vtk's
+// colour-map filters (issue 6) are not in the tree: curvature from VTK's own
+// vtkCurvatures, area distortion from polygon areas, the error to the
+// reference as plain per-vertex distances; conformal distortion, edge-length
+// change and detail loss say that they are not available yet.
+#include "cagex/ui/colour_maps.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <vtkCellData.h>
+#include <vtkColorTransferFunction.h>
+#include <vtkCurvatures.h>
+#include <vtkDoubleArray.h>
+#include <vtkLookupTable.h>
+#include <vtkMath.h>
+#include <vtkIdList.h>
+#include <vtkPolygon.h>
+#include <vtkPointData.h>
+#include <vtkPolyData.h>
+
+namespace cagex::ui {
+
+const char* colour_map_key(ColourMap map) {
+  static const char* keys[] = {"none", "mean-curvature", "gaussian-curvature", "area-distortion",
+                               "conformal-distortion", "edge-length-change", "detail-loss",
+                               "error-to-reference"};
+  return keys[int(map)];
+}
+const char* colour_map_title(ColourMap map) {
+  static const char* titles[] = {"None", "Mean curvature", "Gaussian curvature",
+                                 "Area distortion (log2)", "Conformal distortion",
+                                 "Edge-length change", "Detail loss", "Error to reference"};
+  return titles[int(map)];
+}
+ColourMap colour_map_from_key(const QString& key) {
+  for (int i = 0; i < kColourMapCount; ++i)
+    if (key == colour_map_key(ColourMap(i))) return ColourMap(i);
+  return ColourMap::None;
+}
+const char* range_preset_key(RangePreset preset) {
+  static const char* keys[] = {"auto", "symmetric", "percentile", "fixed"};
+  return keys[int(preset)];
+}
+RangePreset range_preset_from_key(const QString& key) {
+  for (int i = 0; i < 4; ++i)
+    if (key == range_preset_key(RangePreset(i))) return RangePreset(i);
+  return RangePreset::Auto;
+}
+
+namespace {
+
+std::vector<double> values_of(vtkDataArray* a) {
+  std::vector<double> v(a ? a->GetNumberOfTuples() : 0);
+  for (size_t i = 0; i < v.size(); ++i) v[i] = a->GetComponent(vtkIdType(i), 0);
+  return v;
+}
+
+vtkSmartPointer<vtkDoubleArray> cell_areas(vtkPolyData* mesh) {
+  auto areas = vtkSmartPointer<vtkDoubleArray>::New();
+  areas->SetNumberOfTuples(mesh->GetNumberOfCells());
+  vtkNew<vtkIdList> ids;
+  for (vtkIdType c = 0; c < mesh->GetNumberOfCells(); ++c) {
+    mesh->GetCellPoints(c, ids);
+    double normal[3];
+    areas->SetValue(c, ids->GetNumberOfIds() >= 3
+                           ? vtkPolygon::ComputeArea(mesh->GetPoints(), ids->GetNumberOfIds(),
+                                                     ids->GetPointer(0), normal)
+                           : 0.0);
+  }
+  return areas;
+}
+
+}  // namespace
+
+Colouring colour_mesh(ColourMap map, vtkPolyData* mesh, vtkPolyData* rest, vtkPolyData* reference) {
+  Colouring c;
+  if (!mesh) {
+    c.unavailable = "no mesh";
+    return c;
+  }
+  c.mesh = vtkSmartPointer<vtkPolyData>::New();
+  c.mesh->ShallowCopy(mesh);
+  switch (map) {
+    case ColourMap::None: return c;
+    case ColourMap::MeanCurvature:
+    case ColourMap::GaussianCurvature: {
+      vtkNew<vtkCurvatures> curvature;
+      curvature->SetInputData(mesh);
+      if (map == ColourMap::MeanCurvature) curvature->SetCurvatureTypeToMean();
+      else curvature->SetCurvatureTypeToGaussian();
+      curvature->Update();
+      c.array = map == ColourMap::MeanCurvature ? "Mean_Curvature" : "Gauss_Curvature";
+      vtkDataArray* a = curvature->GetOutput()->GetPointData()->GetArray(c.array.c_str());
+      c.values = values_of(a);
+      c.mesh->GetPointData()->AddArray(a);
+      c.mesh->GetPointData()->SetActiveScalars(c.array.c_str());
+      c.diverging = true;
+      return c;
+    }
+    case ColourMap::AreaDistortion: {
+      if (!rest || rest->GetNumberOfCells() != mesh->GetNumberOfCells()) {
+        c.unavailable = "needs the rest mesh T0";
+        return c;
+      }
+      auto now = cell_areas(mesh), before = cell_areas(rest);
+      auto ratio = vtkSmartPointer<vtkDoubleArray>::New();
+      ratio->SetName("area_distortion");
+      ratio->SetNumberOfTuples(now->GetNumberOfTuples());
+      for (vtkIdType i = 0; i < now->GetNumberOfTuples(); ++i) {
+        const double a = now->GetValue(i), b = before->GetValue(i);
+        ratio->SetValue(i, (a > 0 && b > 0) ? std::log2(a / b) : 0.0);
+      }
+      c.array = "area_distortion";
+      c.on_cells = true;
+      c.values = values_of(ratio);
+      c.mesh->GetCellData()->AddArray(ratio);
+      c.mesh->GetCellData()->SetActiveScalars(c.array.c_str());
+      c.diverging = true;
+      return c;
+    }
+    case ColourMap::ErrorToReference: {
+      if (!reference || reference->GetNumberOfPoints() != mesh->GetNumberOfPoints()) {
+        c.unavailable = reference ? "the reference has another vertex count" : "no reference mesh loaded";
+        return c;
+      }
+      double b[6];
+      reference->GetBounds(b);
+      const double diagonal =
+          std::max(1e-300, std::sqrt((b[1] - b[0]) * (b[1] - b[0]) + (b[3] - b[2]) * (b[3] - b[2]) +
+                                     (b[5] - b[4]) * (b[5] - b[4])));
+      auto error = vtkSmartPointer<vtkDoubleArray>::New();
+      error->SetName("error_to_reference");
+      error->SetNumberOfTuples(mesh->GetNumberOfPoints());
+      for (vtkIdType i = 0; i < mesh->GetNumberOfPoints(); ++i) {
+        double p[3], q[3];
+        mesh->GetPoint(i, p);
+        reference->GetPoint(i, q);
+        error->SetValue(i, std::sqrt(vtkMath::Distance2BetweenPoints(p, q)) / diagonal);
+      }
+      c.array = "error_to_reference";
+      c.values = values_of(error);
+      c.mesh->GetPointData()->AddArray(error);
+      c.mesh->GetPointData()->SetActiveScalars(c.array.c_str());
+      return c;
+    }
+    default:
+      c.unavailable = QString("%1 comes with lib/vtk's colour-map filters (not built)")
+                          .arg(colour_map_title(map));
+      return c;
+  }
+}
+
+std::array<double, 2> shared_range(RangePreset preset, const std::vector<const Colouring*>& maps,
+                                   std::array<double, 2> fixed) {
+  if (preset == RangePreset::Fixed) return fixed;
+  std::vector<double> all;
+  for (const Colouring* c : maps)
+    if (c) all.insert(all.end(), c->values.begin(), c->values.end());
+  all.erase(std::remove_if(all.begin(), all.end(), [](double v) { return !std::isfinite(v); }), all.end());
+  if (all.empty()) return {0.0, 1.0};
+  std::array<double, 2> r;
+  if (preset == RangePreset::Percentile) {
+    std::sort(all.begin(), all.end());
+    auto at = [&](double q) { return all[size_t(q * double(all.size() - 1) + 0.5)]; };
+    r = {at(0.02), at(0.98)};
+  } else {
+    auto [lo, hi] = std::minmax_element(all.begin(), all.end());
+    r = {*lo, *hi};
+  }
+  if (preset == RangePreset::Symmetric) {
+    const double m = std::max(std::abs(r[0]), std::abs(r[1]));
+    r = {-m, m};
+  }
+  if (r[1] <= r[0]) r = {r[0] - 0.5, r[0] + 0.5};
+  return r;
+}
+
+vtkSmartPointer<vtkLookupTable> make_lookup_table(bool diverging, std::array<double, 2> range) {
+  vtkNew<vtkColorTransferFunction> ctf;
+  ctf->SetColorSpaceToDiverging();
+  if (diverging) {  // Moreland's cool-warm
+    ctf->AddRGBPoint(0.0, 0.230, 0.299, 0.754);
+    ctf->AddRGBPoint(0.5, 0.865, 0.865, 0.865);
+    ctf->AddRGBPoint(1.0, 0.706, 0.016, 0.150);
+  } else {  // a sequential dark-blue to yellow ramp (viridis end points)
+    ctf->SetColorSpaceToRGB();
+    ctf->AddRGBPoint(0.0, 0.267, 0.005, 0.329);
+    ctf->AddRGBPoint(0.5, 0.128, 0.567, 0.551);
+    ctf->AddRGBPoint(1.0, 0.993, 0.906, 0.144);
+  }
+  auto lut = vtkSmartPointer<vtkLookupTable>::New();
+  lut->SetNumberOfTableValues(256);
+  for (int i = 0; i < 256; ++i) {
+    double rgb[3];
+    ctf->GetColor(i / 255.0, rgb);
+    lut->SetTableValue(i, rgb[0], rgb[1], rgb[2], 1.0);
+  }
+  lut->SetTableRange(range[0], range[1]);
+  return lut;
+}
+
+}  // namespace cagex::ui

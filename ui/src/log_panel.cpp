@@ -1,0 +1,49 @@
+#include "cagex/ui/log_panel.h"
+
+#include <QDateTime>
+#include <QListWidget>
+#include <QStyle>
+#include <QVBoxLayout>
+
+namespace cagex::ui {
+
+LogPanel::LogPanel(QWidget* parent) : QWidget(parent) {
+  auto* layout = new QVBoxLayout(this);
+  layout->setContentsMargins(0, 0, 0, 0);
+  list_ = new QListWidget(this);
+  list_->setObjectName("log.list");
+  layout->addWidget(list_);
+}
+
+int LogPanel::count() const { return list_->count(); }
+
+int LogPanel::count(int severity) const {
+  int n = 0;
+  for (int i = 0; i < list_->count(); ++i) n += list_->item(i)->data(Qt::UserRole).toInt() == severity;
+  return n;
+}
+
+QStringList LogPanel::entries() const {
+  QStringList out;
+  for (int i = 0; i < list_->count(); ++i) out << list_->item(i)->text();
+  return out;
+}
+
+void LogPanel::append(int severity, const QString& text) {
+  static const QStyle::StandardPixmap icons[] = {QStyle::SP_MessageBoxInformation,
+                                                 QStyle::SP_MessageBoxWarning,
+                                                 QStyle::SP_MessageBoxCritical};
+  static const char* names[] = {"info", "warning", "error"};
+  severity = std::clamp(severity, 0, 2);
+  auto* item = new QListWidgetItem(
+      style()->standardIcon(icons[severity]),
+      QString("%1  %2: %3").arg(QTime::currentTime().toString("HH:mm:ss"), names[severity], text));
+  item->setData(Qt::UserRole, severity);
+  list_->addItem(item);
+  list_->scrollToBottom();
+  emit appended(severity, text);
+}
+
+void LogPanel::clear() { list_->clear(); }
+
+}  // namespace cagex::ui

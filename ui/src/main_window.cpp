@@ -1,0 +1,542 @@
+#include "cagex/ui/main_window.h"
+
+#include <QAction>
+#include <QApplication>
+#include <QCloseEvent>
+#include <QComboBox>
+#include <QDir>
+#include <QDockWidget>
+#include <QDragEnterEvent>
+#include <QDropEvent>
+#include <QFile>
+#include <QFileInfo>
+#include <QLabel>
+#include <QMenuBar>
+#include <QMimeData>
+#include <QProgressBar>
+#include <QSaveFile>
+#include <QSettings>
+#include <QStackedWidget>
+#include <QStatusBar>
+#include <QTimer>
+#include <QToolBar>
+#include <QToolButton>
+#include <QVBoxLayout>
+
+#include <nlohmann/json.hpp>
+
+#include <vtkOBJWriter.h>
+#include <vtkPolyData.h>
+
+#include "cagex/ui/log_panel.h"
+#include "cagex/ui/pipeline_graph.h"
+#include "cagex/ui/reactions.h"
+#include "cagex/ui/render_view.h"
+#include "cagex/ui/stage_panel.h"
+#include "cagex/ui/timeline_widget.h"
+
+namespace cagex::ui {
+
+MainWindow::MainWindow(const Options& options, QWidget* parent)
+    : QMainWindow(parent), options_(options) {
+  setObjectName("cage-explorer");
+  controller_ = new PipelineController(this);
+  auto* central = new QWidget(this);
+  auto* column = new QVBoxLayout(central);
+  column->setContentsMargins(2, 2, 2, 2);
+  views_ = new ViewArea(controller_, central);
+  timeline_ = new TimelineWidget(central);
+  column->addWidget(views_, 1);
+  column->addWidget(timeline_);
+  setCentralWidget(central);
+  build_docks();
+  build_menus();
+
+  progress_ = new QProgressBar(this);
+  progress_->setRange(0, 100);
+  progress_->setMaximumWidth(220);
+  progress_->hide();
+  cancel_ = new QToolButton(this);
+  cancel_->setText("Cancel");
+  cancel_->setToolTip("Stop the run; the last good results stay (Esc)");
+  cancel_->hide();
+  status_text_ = new QLabel(this);
+  statusBar()->addWidget(status_text_, 1);
+  statusBar()->addPermanentWidget(progress_);
+  statusBar()->addPermanentWidget(cancel_);
+  connect(cancel_, &QToolButton::clicked, controller_, &PipelineController::cancel);
+
+  connect(controller_, &PipelineController::log_message, log_, &LogPanel::append);
+  connect(controller_, &PipelineController::log_message, this, [this](int severity, const QString& text) {
+    if (severity > 0) statusBar()->showMessage(text, 8000);
+  });
+  connect(controller_, &PipelineController::run_started, this, [this] {
+    progress_->setValue(0);
+    progress_->show();
+    cancel_->show();
+  });
+  connect(controller_, &PipelineController::progress, this, [this](double f, const QString& text) {
+    progress_->setValue(int(100 * f));
+    status_text_->setText(text);
+  });
+  connect(controller_, &PipelineController::run_finished, this, [this](bool) {
+    progress_->hide();
+    cancel_->hide();
+  });
+  connect(controller_, &PipelineController::results_changed, this, &MainWindow::on_results);
+  connect(controller_, &PipelineController::inputs_changed, this, [this] {
+    views_->request_refresh();
+    update_title();
+  });
+  connect(timeline_, &TimelineWidget::frame_changed, views_, &ViewArea::set_frame);
+  connect(graph_, &PipelineGraph::stage_selected, this, [this](StageId s) {
+    panel_stack_->setCurrentIndex(int(s));
+    views_->show_stage(s);
+  });
+  setAcceptDrops(true);
+  resize(1240, 820);
+  update_title();
+
+  QSettings settings;
+  if (options_.open_example_on_first_start && !settings.value("started_before", false).toBool()) {
+    settings.setValue("started_before", true);
+    QTimer::singleShot(0, this, [this] { open_example(options_.auto_run); });
+  }
+}
+
+MainWindow::~MainWindow() = default;
+
+void MainWindow::build_docks() {
+  graph_ = new PipelineGraph(controller_, this);
+  auto* graph_dock = new QDockWidget("Pipeline", this);
+  graph_dock->setObjectName("dock.pipeline");
+  graph_dock->setWidget(graph_);
+  addDockWidget(Qt::LeftDockWidgetArea, graph_dock);
+
+  panel_stack_ = new QStackedWidget(this);
+  for (int s = 0; s < kStageCount; ++s) {
+    panels_[s] = new StagePanel(controller_, stage_at(s), panel_stack_);
+    panel_stack_->addWidget(panels_[s]);
+    connect(panels_[s], &StagePanel::apply_requested, this, &MainWindow::run);
+  }
+  auto* panel_dock = new QDockWidget("Properties", this);
+  panel_dock->setObjectName("dock.properties");
+  panel_dock->setWidget(panel_stack_);
+  addDockWidget(Qt::RightDockWidgetArea, panel_dock);
+
+  log_ = new LogPanel(this);
+  auto* log_dock = new QDockWidget("Log", this);
+  log_dock->setObjectName("dock.log");
+  log_dock->setWidget(log_);
+  addDockWidget(Qt::BottomDockWidgetArea, log_dock);
+}
+
+void MainWindow::build_menus() {
+  QToolBar* tools = addToolBar("Main");
+  tools->setObjectName("toolbar.main");
+  auto add = [this](QMenu* menu, const QString& text, const QKeySequence& keys = {}) {
+    auto* a = new QAction(text, this);
+    if (!keys.isEmpty()) a->setShortcut(keys);
+    menu->addAction(a);
+    return a;
+  };
+
+  QMenu* file = menuBar()->addMenu("&File");
+  new OpenInputReaction(add(file, "Open source rest pose S0...", QKeySequence(Qt::CTRL | Qt::Key_1)), this, InputSlot::S0);
+  new OpenInputReaction(add(file, "Open source deformed pose S1...", QKeySequence(Qt::CTRL | Qt::Key_2)), this, InputSlot::S1);
+  new OpenInputReaction(add(file, "Open target T0...", QKeySequence(Qt::CTRL | Qt::Key_3)), this, InputSlot::T0);
+  new OpenInputReaction(add(file, "Open reference answer for T0..."), this, InputSlot::Reference);
+  file->addSeparator();
+  QAction* open_project_action = add(file, "&Open project...", QKeySequence::Open);
+  new OpenProjectReaction(open_project_action, this);
+  recent_menu_ = file->addMenu("Recent projects");
+  connect(recent_menu_, &QMenu::aboutToShow, this, [this] {
+    recent_menu_->clear();
+    for (const QString& path : recent_projects())
+      recent_menu_->addAction(path, this, [this, path] { open_project(path); });
+    if (recent_menu_->isEmpty()) recent_menu_->addAction("(none)")->setEnabled(false);
+  });
+  QAction* save = add(file, "&Save project", QKeySequence::Save);
+  new SaveProjectReaction(save, this, false);
+  new SaveProjectReaction(add(file, "Save project &as...", QKeySequence::SaveAs), this, true);
+  file->addSeparator();
+  QAction* example = add(file, "Open the bundled &example", QKeySequence(Qt::CTRL | Qt::Key_E));
+  new OpenExampleReaction(example, this);
+  new ExportMeshesReaction(add(file, "E&xport result meshes...", QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_E)), this);
+  QAction* shot = add(file, "Screens&hot...", QKeySequence(Qt::Key_F12));
+  new ScreenshotReaction(shot, this);
+  file->addSeparator();
+  QAction* quit = add(file, "&Quit", QKeySequence::Quit);
+  connect(quit, &QAction::triggered, this, &QWidget::close);
+
+  QMenu* pipeline = menuBar()->addMenu("&Pipeline");
+  QAction* run_action = add(pipeline, "&Run out-of-date stages", QKeySequence(Qt::Key_F5));
+  new RunReaction(run_action, this);
+  QAction* cancel_action = add(pipeline, "&Cancel", QKeySequence(Qt::Key_Escape));
+  new CancelReaction(cancel_action, this);
+  QAction* compare = add(pipeline, "Co&mparison mode (two branches)", QKeySequence(Qt::CTRL | Qt::Key_M));
+  compare->setCheckable(true);
+  new ViewReaction(compare, this, [this](bool on) { set_comparison(on); }, false);
+
+  QMenu* view = menuBar()->addMenu("&View");
+  auto toggle = [&](const QString& text, bool initial, std::function<void(bool)> f, const QKeySequence& k = {}) {
+    QAction* a = add(view, text, k);
+    a->setCheckable(true);
+    a->setChecked(initial);
+    new ViewReaction(a, this, std::move(f));
+    return a;
+  };
+  QAction* single = add(view, "Single view", QKeySequence(Qt::ALT | Qt::Key_1));
+  QAction* grid = add(view, "2 x 2 grid", QKeySequence(Qt::ALT | Qt::Key_2));
+  QAction* side = add(view, "Side by side", QKeySequence(Qt::ALT | Qt::Key_3));
+  new ViewReaction(single, this, [this](bool) { set_layout_mode(ViewLayout::Single); });
+  new ViewReaction(grid, this, [this](bool) { set_layout_mode(ViewLayout::Grid); });
+  new ViewReaction(side, this, [this](bool) { set_layout_mode(ViewLayout::SideBySide); });
+  view->addSeparator();
+  QAction* reset = add(view, "&Reset camera", QKeySequence(Qt::Key_R));
+  new ViewReaction(reset, this, [this](bool) { views_->reset_cameras(); });
+  toggle("Linked cameras", true, [this](bool on) { views_->set_linked_cameras(on); }, QKeySequence(Qt::Key_L));
+  toggle("Show cage", true, [this](bool on) { views_->set_show_cage(on); }, QKeySequence(Qt::Key_C));
+  toggle("Wireframe", false, [this](bool on) { views_->set_wireframe(on); }, QKeySequence(Qt::Key_W));
+  toggle("Mesh edges", false, [this](bool on) { views_->set_edges(on); }, QKeySequence(Qt::Key_E));
+  toggle("Scalar bar", true, [this](bool on) { views_->set_scalar_bar(on); }, QKeySequence(Qt::Key_B));
+  QAction* play = add(view, "Play / pause animation", QKeySequence(Qt::Key_Space));
+  new ViewReaction(play, this, [this](bool) { timeline_->set_playing(!timeline_->playing()); });
+
+  QMenu* help = menuBar()->addMenu("&Help");
+  help->addAction(example);
+  help->addAction("About Cage Explorer", this, [this] {
+    log_->append(0, "Cage Explorer: pose transfer between heterogeneous models through cages "
+                    "(Meng, Guo, Bonaventura, Sbert, Zhang)");
+  });
+
+  tools->addAction(example);
+  tools->addAction(open_project_action);
+  tools->addAction(save);
+  tools->addSeparator();
+  tools->addAction(run_action);
+  tools->addAction(cancel_action);
+  tools->addSeparator();
+  tools->addAction(single);
+  tools->addAction(grid);
+  tools->addAction(side);
+  tools->addAction(reset);
+  tools->addAction(compare);
+  tools->addSeparator();
+  tools->addWidget(new QLabel(" Colour map ", this));
+  colour_box_ = new QComboBox(this);
+  colour_box_->setObjectName("colour_map");
+  for (int i = 0; i < kColourMapCount; ++i) colour_box_->addItem(colour_map_title(ColourMap(i)), colour_map_key(ColourMap(i)));
+  connect(colour_box_, QOverload<int>::of(&QComboBox::currentIndexChanged), this,
+          [this](int i) { set_colour_map(ColourMap(i)); });
+  tools->addWidget(colour_box_);
+  preset_box_ = new QComboBox(this);
+  preset_box_->setObjectName("range_preset");
+  preset_box_->addItems({"auto", "symmetric", "percentile", "fixed"});
+  preset_box_->setToolTip("Colour range, the same for every compared view");
+  connect(preset_box_, QOverload<int>::of(&QComboBox::currentIndexChanged), this,
+          [this](int i) { set_range_preset(RangePreset(i)); });
+  tools->addWidget(preset_box_);
+  tools->addWidget(new QLabel(" B: ", this));
+  compare_coords_box_ = new QComboBox(this);
+  compare_coords_box_->setObjectName("compare_coords");
+  compare_coords_box_->addItems({"mvc", "gc", "hc"});
+  compare_coords_box_->setCurrentText(controller_->comparison_setting("coords").toString());
+  compare_coords_box_->setToolTip("Coordinates of the comparison branch B");
+  connect(compare_coords_box_, &QComboBox::currentTextChanged, this, [this](const QString& kind) {
+    if (controller_->set_comparison_setting("coords", kind) && comparison() && options_.auto_run) run();
+  });
+  tools->addWidget(compare_coords_box_);
+  tools->addAction(shot);
+}
+
+QString MainWindow::examples_dir() {
+  const QString env = qEnvironmentVariable("CAGEX_EXAMPLES_DIR");
+  if (!env.isEmpty()) return env;
+  const QString beside = QCoreApplication::applicationDirPath() + "/../share/cage-explorer/examples";
+  if (QFileInfo::exists(beside)) return QDir(beside).absolutePath();
+  return QString(CAGEX_UI_SOURCE_DIR) + "/resources/examples";
+}
+
+bool MainWindow::open_example(bool run_after) {
+  const QDir dir(examples_dir());
+  const QString s0 = dir.filePath("quadruped-rest.obj"), s1 = dir.filePath("quadruped-gallop.obj"),
+                t0 = dir.filePath("longneck-rest.obj"), ref = dir.filePath("longneck-gallop-reference.obj");
+  bool ok = load_input(InputSlot::S0, s0) && load_input(InputSlot::S1, s1) && load_input(InputSlot::T0, t0);
+  if (ok && QFileInfo::exists(ref)) load_input(InputSlot::Reference, ref);
+  if (!ok) {
+    log_->append(2, QString("the bundled example is not complete in %1").arg(dir.absolutePath()));
+    return false;
+  }
+  project_path_.clear();
+  update_title();
+  if (run_after) run();
+  return true;
+}
+
+bool MainWindow::load_input(InputSlot slot, const QString& path) {
+  const bool ok = controller_->load_input(slot, path);
+  views_->request_refresh();
+  return ok;
+}
+
+void MainWindow::load_files(const QStringList& paths) {
+  const std::array<InputSlot, 3> order{{InputSlot::S0, InputSlot::S1, InputSlot::T0}};
+  int next = 0;
+  while (next < 3 && controller_->input_mesh(order[next])) ++next;
+  if (next == 3 || paths.size() >= 3) next = 0;
+  for (const QString& path : paths) {
+    if (next >= 3) {
+      log_->append(1, QString("%1: not used (S0, S1 and T0 are set)").arg(path));
+      continue;
+    }
+    if (load_input(order[next], path)) ++next;
+  }
+  if (options_.auto_run && controller_->inputs_complete()) run();
+}
+
+bool MainWindow::run() { return controller_->run(); }
+
+void MainWindow::on_results() {
+  const int frames = views_->frame_count();
+  timeline_->set_frame_count(frames);
+  views_->set_frame(frames - 1);
+  views_->refresh();
+}
+
+namespace {
+QVariant from_json(const nlohmann::json& j) {
+  if (j.is_boolean()) return j.get<bool>();
+  if (j.is_number_integer()) return j.get<int>();
+  if (j.is_number()) return j.get<double>();
+  if (j.is_string()) return QString::fromStdString(j.get<std::string>());
+  return {};
+}
+nlohmann::json to_json(const QVariant& v) {
+  switch (v.type()) {
+    case QVariant::Bool: return v.toBool();
+    case QVariant::Int: return v.toInt();
+    case QVariant::Double: return v.toDouble();
+    default: return v.toString().toStdString();
+  }
+}
+}  // namespace
+
+// The project file. lib/core's project_to_json / project_from_json
+// (project.h) are declared but not yet implemented in the tree, so this writes
+// the same information under one key per stage; switch to project.h's
+// functions when they are built (and keep "view" beside them).
+bool MainWindow::save_project(const QString& path) {
+  const QDir base = QFileInfo(path).absoluteDir();
+  nlohmann::json j;
+  j["format"] = "cage-explorer project";
+  j["version"] = 1;
+  for (int i = 0; i < kInputCount; ++i) {
+    const QString p = controller_->input_path(InputSlot(i));
+    if (!p.isEmpty()) j["inputs"][input_name(InputSlot(i))] = base.relativeFilePath(p).toStdString();
+  }
+  for (int s = 0; s < kStageCount; ++s)
+    for (const ParameterSpec& spec : controller_->parameters(stage_at(s)))
+      j["stages"][stage_key(stage_at(s))][spec.key.toStdString()] = to_json(spec.get());
+  nlohmann::json& v = j["view"];
+  v["layout"] = view_layout_key(views_->layout_mode());
+  v["colour_map"] = colour_map_key(views_->colour_map());
+  v["range_preset"] = range_preset_key(views_->range_preset());
+  v["linked_cameras"] = views_->linked_cameras();
+  v["show_cage"] = views_->show_cage();
+  v["wireframe"] = views_->wireframe();
+  v["edges"] = views_->edges();
+  v["scalar_bar"] = views_->scalar_bar();
+  v["comparison"] = controller_->comparison();
+  v["comparison_coords"] = controller_->comparison_setting("coords").toString().toStdString();
+  v["comparison_cage"] = controller_->comparison_setting("cage").toString().toStdString();
+  QSaveFile out(path);  // temporary file + rename: never half-written
+  const std::string text = j.dump(2) + "\n";
+  if (!out.open(QIODevice::WriteOnly) || out.write(text.data(), qint64(text.size())) != qint64(text.size()) ||
+      !out.commit()) {
+    log_->append(2, QString("%1: could not write the project: %2").arg(path, out.errorString()));
+    return false;
+  }
+  project_path_ = QFileInfo(path).absoluteFilePath();
+  add_recent(project_path_);
+  update_title();
+  log_->append(0, QString("saved project %1").arg(path));
+  return true;
+}
+
+bool MainWindow::open_project(const QString& path) {
+  if (controller_->is_running()) {
+    log_->append(1, QString("%1: not opened, a run is going").arg(path));
+    return false;
+  }
+  QFile file(path);
+  if (!file.open(QIODevice::ReadOnly)) {
+    log_->append(2, QString("%1: could not open the project: %2").arg(path, file.errorString()));
+    return false;
+  }
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(file.readAll().toStdString());
+    if (!j.is_object()) throw std::runtime_error("not a JSON object");
+  } catch (const std::exception& e) {
+    log_->append(2, QString("%1: not a project file: %2").arg(path, e.what()));
+    return false;
+  }
+  const QDir base = QFileInfo(path).absoluteDir();
+  bool ok = true;
+  if (j.contains("inputs"))
+    for (int i = 0; i < kInputCount; ++i) {
+      const char* name = input_name(InputSlot(i));
+      if (j["inputs"].contains(name) && j["inputs"][name].is_string())
+        ok &= load_input(InputSlot(i), base.absoluteFilePath(QString::fromStdString(j["inputs"][name])));
+    }
+  if (j.contains("stages") && j["stages"].is_object())
+    for (int s = 0; s < kStageCount; ++s) {
+      const char* key = stage_key(stage_at(s));
+      if (!j["stages"].contains(key)) continue;
+      for (auto& [name, value] : j["stages"][key].items())
+        if (!controller_->set_parameter(stage_at(s), QString::fromStdString(name), from_json(value)))
+          log_->append(1, QString("%1: unknown parameter %2.%3 ignored").arg(path, key, name.c_str()));
+    }
+  if (j.contains("view") && j["view"].is_object()) {
+    const nlohmann::json& v = j["view"];
+    auto flag = [&](const char* k, bool fallback) { return v.contains(k) ? v[k].get<bool>() : fallback; };
+    auto text = [&](const char* k) { return v.contains(k) ? QString::fromStdString(v[k].get<std::string>()) : QString(); };
+    if (v.contains("comparison_coords")) controller_->set_comparison_setting("coords", text("comparison_coords"));
+    if (v.contains("comparison_cage")) controller_->set_comparison_setting("cage", text("comparison_cage"));
+    compare_coords_box_->setCurrentText(controller_->comparison_setting("coords").toString());
+    views_->set_linked_cameras(flag("linked_cameras", true));
+    views_->set_show_cage(flag("show_cage", true));
+    views_->set_wireframe(flag("wireframe", false));
+    views_->set_edges(flag("edges", false));
+    views_->set_scalar_bar(flag("scalar_bar", true));
+    set_comparison(flag("comparison", false));
+    if (v.contains("layout")) set_layout_mode(view_layout_from_key(text("layout")));
+    if (v.contains("range_preset")) set_range_preset(range_preset_from_key(text("range_preset")));
+    if (v.contains("colour_map")) set_colour_map(colour_map_from_key(text("colour_map")));
+  }
+  for (StagePanel* p : panels_) p->update_widget_from_filter();
+  project_path_ = QFileInfo(path).absoluteFilePath();
+  add_recent(project_path_);
+  update_title();
+  log_->append(ok ? 0 : 1, QString("opened project %1").arg(path));
+  if (options_.auto_run && controller_->inputs_complete()) run();
+  return ok;
+}
+
+QStringList MainWindow::recent_projects() const {
+  return QSettings().value("recent_projects").toStringList();
+}
+
+void MainWindow::add_recent(const QString& path) {
+  QStringList list = recent_projects();
+  list.removeAll(path);
+  list.prepend(path);
+  while (list.size() > 8) list.removeLast();
+  QSettings().setValue("recent_projects", list);
+}
+
+bool MainWindow::export_results(const QString& folder) {
+  const BranchResults& r = controller_->results(0);
+  if (!r.t_op) {
+    log_->append(1, "export: run the pipeline first");
+    return false;
+  }
+  std::vector<std::pair<QString, vtkPolyData*>> files{
+      {"T1.obj", r.t1}, {"T_op.obj", r.t_op}, {"cage.obj", r.cage}, {"cage_deformed.obj", r.deformed_cage}};
+  for (size_t i = 0; i < r.frames.size(); ++i)
+    files.push_back({QString("frame_%1.obj").arg(i, 3, 10, QChar('0')), r.frames[i]});
+  QDir().mkpath(folder);
+  for (auto& [name, mesh] : files) {
+    if (!mesh) continue;
+    const QString target = QDir(folder).filePath(name), temp = target + ".part";
+    vtkNew<vtkOBJWriter> writer;
+    writer->SetInputData(mesh);
+    writer->SetFileName(temp.toUtf8().constData());
+    if (!writer->Write()) {
+      QFile::remove(temp);
+      log_->append(2, QString("%1: could not write").arg(target));
+      return false;
+    }
+    QFile::remove(target);
+    if (!QFile::rename(temp, target)) {
+      log_->append(2, QString("%1: could not rename the temporary file").arg(target));
+      return false;
+    }
+  }
+  log_->append(0, QString("exported %1 meshes into %2").arg(files.size()).arg(folder));
+  return true;
+}
+
+QImage MainWindow::screenshot(bool whole_area, int magnification, bool transparent) {
+  return views_->capture(whole_area, magnification, transparent);
+}
+
+bool MainWindow::save_screenshot(const QString& path, bool whole_area, int magnification, bool transparent) {
+  const QImage image = screenshot(whole_area, magnification, transparent);
+  QSaveFile out(path);
+  if (image.isNull() || !out.open(QIODevice::WriteOnly) || !image.save(&out, "PNG") || !out.commit()) {
+    log_->append(2, QString("%1: could not write the screenshot").arg(path));
+    return false;
+  }
+  log_->append(0, QString("screenshot %1 (%2 x %3)").arg(path).arg(image.width()).arg(image.height()));
+  return true;
+}
+
+void MainWindow::set_colour_map(ColourMap map) {
+  if (colour_box_->currentIndex() != int(map)) {
+    colour_box_->setCurrentIndex(int(map));  // comes back here through the signal
+    return;
+  }
+  views_->set_colour_map(map);
+  if (!views_->colour_map_problem().isEmpty())
+    log_->append(1, QString("%1: %2").arg(colour_map_title(map), views_->colour_map_problem()));
+}
+
+void MainWindow::set_range_preset(RangePreset preset) {
+  if (preset_box_->currentIndex() != int(preset)) {
+    preset_box_->setCurrentIndex(int(preset));
+    return;
+  }
+  views_->set_range_preset(preset, views_->colour_range());
+}
+
+void MainWindow::set_comparison(bool on) {
+  controller_->set_comparison(on);
+  views_->set_comparison(on);
+  if (on && options_.auto_run && controller_->inputs_complete()) run();
+}
+
+void MainWindow::set_layout_mode(ViewLayout layout) { views_->set_layout_mode(layout); }
+
+void MainWindow::select_stage(StageId stage) { graph_->select(stage); }
+
+void MainWindow::dragEnterEvent(QDragEnterEvent* event) {
+  if (event->mimeData()->hasUrls()) event->acceptProposedAction();
+}
+
+void MainWindow::dropEvent(QDropEvent* event) {
+  QStringList paths;
+  for (const QUrl& url : event->mimeData()->urls())
+    if (url.isLocalFile()) paths << url.toLocalFile();
+  std::sort(paths.begin(), paths.end());
+  if (paths.size() == 1 && paths[0].endsWith(".json", Qt::CaseInsensitive)) open_project(paths[0]);
+  else load_files(paths);
+  event->acceptProposedAction();
+}
+
+void MainWindow::closeEvent(QCloseEvent* event) {
+  controller_->cancel();
+  controller_->wait_for_run(10000);
+  event->accept();
+}
+
+void MainWindow::update_title() {
+  QString title = "Cage Explorer";
+  if (!project_path_.isEmpty()) title += " - " + QFileInfo(project_path_).fileName();
+  else if (!controller_->input_path(InputSlot::T0).isEmpty())
+    title += " - " + QFileInfo(controller_->input_path(InputSlot::T0)).fileName();
+  setWindowTitle(title);
+}
+
+}  // namespace cagex::ui

@@ -1,0 +1,230 @@
+// The pipeline's filters and their parameters.
+//
+// PROVISIONAL: lib/vtk's stage filters (issue 6) are not in the tree yet, so
+// every stage is a vtkProvisionalStageFilter that passes its input through
+// (the cage is a box around the aligned source). The parameters are real
+// (names, ranges and defaults of issue 4) and reach the stand-ins, so the
+// pipeline's re-execution, progress, cancel and the panels behave as they will
+// with the real filters. Replace the make_* functions below by the lib/vtk
+// classes when they land.
+#include "pipeline_binding.h"
+
+#include <map>
+#include <memory>
+
+#include "provisional_stage_filter.h"
+
+namespace cagex::ui {
+namespace {
+
+vtkSmartPointer<vtkProvisionalStageFilter> make(int inputs, int outputs, int mode, int pass = 0) {
+  auto f = vtkSmartPointer<vtkProvisionalStageFilter>::New();
+  f->SetPorts(inputs, outputs);
+  f->SetMode(mode);
+  f->SetPassInput(pass);
+  return f;
+}
+
+void build_branch(StagePipeline& p, StageBranch& b) {
+  using F = vtkProvisionalStageFilter;
+  auto s0 = p.producers[0]->GetOutputPort(), s1 = p.producers[1]->GetOutputPort(),
+       t0 = p.producers[2]->GetOutputPort();
+  auto align = make(3, 2, F::Pass);
+  align->SetInputConnection(0, s0);
+  align->SetInputConnection(1, s1);
+  align->SetInputConnection(2, t0);
+  auto cage = make(2, 1, F::BoundingCage);
+  cage->SetInputConnection(0, align->GetOutputPort(0));
+  cage->SetInputConnection(1, t0);
+  auto coords_source = make(2, 1, F::Pass, 0);
+  coords_source->SetInputConnection(0, align->GetOutputPort(0));
+  coords_source->SetInputConnection(1, cage->GetOutputPort());
+  auto coords_target = make(2, 1, F::Pass, 0);
+  coords_target->SetInputConnection(0, t0);
+  coords_target->SetInputConnection(1, cage->GetOutputPort());
+  auto fit = make(3, 1, F::Pass, 2);
+  fit->SetInputConnection(0, coords_source->GetOutputPort());
+  fit->SetInputConnection(1, align->GetOutputPort(1));
+  fit->SetInputConnection(2, cage->GetOutputPort());
+  auto transfer = make(2, 1, F::Pass, 0);
+  transfer->SetInputConnection(0, coords_target->GetOutputPort());
+  transfer->SetInputConnection(1, fit->GetOutputPort());
+  auto optimise = make(2, 1, F::Pass, 1);
+  optimise->SetInputConnection(0, t0);
+  optimise->SetInputConnection(1, transfer->GetOutputPort());
+  auto interpolate = make(2, 1, F::Blend);
+  interpolate->SetInputConnection(0, t0);
+  interpolate->SetInputConnection(1, optimise->GetOutputPort());
+
+  b.algorithms[int(StageId::Align)] = {align};
+  b.algorithms[int(StageId::Cage)] = {cage};
+  b.algorithms[int(StageId::Coordinates)] = {coords_source, coords_target};
+  b.algorithms[int(StageId::Fit)] = {fit};
+  b.algorithms[int(StageId::Transfer)] = {transfer};
+  b.algorithms[int(StageId::Optimise)] = {optimise};
+  b.algorithms[int(StageId::Interpolate)] = {interpolate};
+  b.interpolate = interpolate;
+  b.aligned_s0 = align->GetOutputPort(0);
+  b.aligned_s1 = align->GetOutputPort(1);
+  b.cage = cage->GetOutputPort();
+  b.deformed_cage = fit->GetOutputPort();
+  b.t1 = transfer->GetOutputPort();
+  b.t_op = optimise->GetOutputPort();
+}
+
+vtkProvisionalStageFilter* provisional(const StagePipeline& p, int branch, StageId stage, int i = 0) {
+  return vtkProvisionalStageFilter::SafeDownCast(
+      p.branches[branch].algorithms[int(stage)][i].GetPointer());
+}
+
+// Strings (paths) have no slot in the stand-in's numeric parameters.
+std::map<std::pair<const void*, QString>, QString>& string_parameters() {
+  static std::map<std::pair<const void*, QString>, QString> values;
+  return values;
+}
+
+QVariant get_value(const StagePipeline& p, int branch, StageId stage, const ParameterSpec& spec) {
+  vtkProvisionalStageFilter* f = provisional(p, branch, stage);
+  const std::string key = spec.key.toStdString();
+  switch (spec.kind) {
+    case ParameterSpec::Double: return f->GetParameter(key);
+    case ParameterSpec::Int: return int(f->GetParameter(key));
+    case ParameterSpec::Bool: return f->GetParameter(key) != 0.0;
+    case ParameterSpec::Choice: return spec.choices.value(int(f->GetParameter(key)));
+    case ParameterSpec::Path: return string_parameters()[{f, spec.key}];
+  }
+  return {};
+}
+
+void set_value(StagePipeline& p, int branch, StageId stage, const ParameterSpec& spec,
+               const QVariant& value) {
+  const std::string key = spec.key.toStdString();
+  for (auto& alg : p.branches[branch].algorithms[int(stage)]) {
+    auto* f = vtkProvisionalStageFilter::SafeDownCast(alg.GetPointer());
+    switch (spec.kind) {
+      case ParameterSpec::Double: f->SetParameter(key, value.toDouble()); break;
+      case ParameterSpec::Int: f->SetParameter(key, value.toInt()); break;
+      case ParameterSpec::Bool: f->SetParameter(key, value.toBool() ? 1.0 : 0.0); break;
+      case ParameterSpec::Choice: {
+        const int index = spec.choices.indexOf(value.toString());
+        if (index >= 0) f->SetParameter(key, index);
+        break;
+      }
+      case ParameterSpec::Path: {
+        QString& stored = string_parameters()[{f, spec.key}];
+        if (stored != value.toString()) {
+          stored = value.toString();
+          f->Modified();
+        }
+        break;
+      }
+    }
+    if (stage == StageId::Interpolate && spec.key == "frames") f->SetFrameCount(value.toInt());
+  }
+}
+
+struct Declared {
+  StageId stage;
+  ParameterSpec spec;
+  QVariant initial;
+  bool comparison_owned = false;
+};
+
+std::vector<Declared> declared_parameters() {
+  using P = ParameterSpec;
+  auto spec = [](const char* key, const char* label, P::Kind kind, double lo, double hi,
+                 QStringList choices, const char* tip) {
+    P s;
+    s.key = key, s.label = label, s.kind = kind, s.minimum = lo, s.maximum = hi;
+    s.choices = std::move(choices), s.tooltip = tip;
+    return s;
+  };
+  // Names, choices and defaults of lib/core's options (alignment.h,
+  // cage_builder.h, coordinates.h, cage_fit.h, detail_optimization.h,
+  // interpolation.h), so that the project file is the command line's.
+  return {
+      {StageId::Align, spec("mode", "Alignment", P::Choice, 0, 0, {"auto", "pca", "none", "pca-flips"},
+                            "PCA of the vertices into T0's principal frame (paper 3.1)"), "auto"},
+      {StageId::Align, spec("flip_x", "Flip axis 0", P::Bool, 0, 1, {}, "pca-flips: 180-degree flip"), false},
+      {StageId::Align, spec("flip_y", "Flip axis 1", P::Bool, 0, 1, {}, "pca-flips: 180-degree flip"), false},
+      {StageId::Align, spec("flip_z", "Flip axis 2", P::Bool, 0, 1, {}, "pca-flips: 180-degree flip"), false},
+      {StageId::Align, spec("scale", "Scale to target", P::Bool, 0, 1, {}, "uniform scale to T0's size"), false},
+      {StageId::Cage, spec("kind", "Cage", P::Choice, 0, 0,
+                           {"joint", "custom", "box", "icosahedron", "sphere42", "sphere162", "file"},
+                           "cage kind (paper 3.2, Fig. 4-7)"), "joint", true},
+      {StageId::Cage, spec("vertices", "Vertex budget", P::Int, 4, 400, {}, "custom / joint cages"), 40},
+      {StageId::Cage, spec("margin", "Margin", P::Double, 0, 1, {}, "relative enlargement"), 0.1},
+      {StageId::Cage, spec("file", "Cage file", P::Path, 0, 0, {}, "kind 'file': a closed cage mesh"), QString()},
+      {StageId::Coordinates, spec("kind", "Coordinates", P::Choice, 0, 0, {"mvc", "gc", "hc"},
+                                  "Mean Value (Ju 2005), Green (Lipman 2008), Harmonic (Joshi 2007)"),
+       "mvc", true},
+      {StageId::Fit, spec("mode", "Fit", P::Choice, 0, 0, {"full", "displacement", "paper"},
+                          "cage fit, paper Eq. 4"), "full"},
+      {StageId::Fit, spec("regularizer", "Regulariser", P::Choice, 0, 0, {"tikhonov", "smoothness", "none"},
+                          "towards the rest cage, or cage-edge smoothness"), "tikhonov"},
+      {StageId::Fit, spec("weight", "Weight", P::Double, 0, 10, {},
+                          "scale-free regularisation weight mu (0: off)"), 0.1},
+      {StageId::Optimise, spec("omega", "Omega", P::Double, 0, 100, {},
+                               "weight of ||x - x1||^2 in the detail energy, paper Eq. 5"), 0.1},
+      {StageId::Optimise, spec("iterations", "Iterations", P::Int, 1, 1000, {}, "iteration limit"), 50},
+      {StageId::Interpolate, spec("frames", "Frames", P::Int, 2, 200, {}, "frames T0 -> T_op, both ends included"), 10},
+      {StageId::Interpolate, spec("method", "Method", P::Choice, 0, 0, {"arap", "linear", "geodesic"},
+                                  "interpolation, paper Eq. 6 (Kilian et al. 2007)"), "arap"},
+  };
+}
+
+}  // namespace
+
+std::unique_ptr<StagePipeline> make_stage_pipeline() {
+  auto p = std::make_unique<StagePipeline>();
+  for (auto& producer : p->producers) producer = vtkSmartPointer<vtkTrivialProducer>::New();
+  for (auto& branch : p->branches) build_branch(*p, branch);
+  p->real_filters = false;
+  return p;
+}
+
+std::array<std::vector<ParameterSpec>, kStageCount> bind_parameters(StagePipeline& pipeline) {
+  std::array<std::vector<ParameterSpec>, kStageCount> out;
+  StagePipeline* p = &pipeline;
+  for (Declared& d : declared_parameters()) {
+    ParameterSpec spec = d.spec;
+    const StageId stage = d.stage;
+    const bool owned = d.comparison_owned;
+    ParameterSpec plain = spec;
+    spec.get = [p, stage, plain] { return get_value(*p, 0, stage, plain); };
+    spec.set = [p, stage, plain, owned](const QVariant& v) {
+      set_value(*p, 0, stage, plain, v);
+      if (!owned) set_value(*p, 1, stage, plain, v);
+    };
+    for (int b = 0; b < 2; ++b) set_value(pipeline, b, stage, plain, d.initial);
+    out[int(stage)].push_back(std::move(spec));
+  }
+  // Comparison default: MVC (branch 0) against GC (branch 1), paper Sec. 4.
+  set_branch_setting(pipeline, 1, "coords", "gc");
+  return out;
+}
+
+namespace {
+const Declared* owned_setting(const QString& key) {
+  static const std::vector<Declared> all = declared_parameters();
+  const StageId stage = key == "coords" ? StageId::Coordinates : StageId::Cage;
+  if (key != "coords" && key != "cage") return nullptr;
+  for (const Declared& d : all)
+    if (d.stage == stage && d.spec.key == "kind") return &d;
+  return nullptr;
+}
+}  // namespace
+
+bool set_branch_setting(StagePipeline& pipeline, int branch, const QString& key, const QVariant& value) {
+  const Declared* d = owned_setting(key);
+  if (!d || !d->spec.choices.contains(value.toString())) return false;
+  set_value(pipeline, branch, d->stage, d->spec, value);
+  return true;
+}
+
+QVariant branch_setting(const StagePipeline& pipeline, int branch, const QString& key) {
+  const Declared* d = owned_setting(key);
+  return d ? get_value(pipeline, branch, d->stage, d->spec) : QVariant();
+}
+
+}  // namespace cagex::ui

@@ -1,0 +1,468 @@
+#include "cagex/ui/pipeline_controller.h"
+
+#include <QCoreApplication>
+#include <QElapsedTimer>
+#include <QEventLoop>
+#include <QFileInfo>
+#include <QThread>
+#include <QTimer>
+
+#include <atomic>
+#include <chrono>
+#include <map>
+#include <stdexcept>
+
+#include <vtkAlgorithmOutput.h>
+#include <vtkCallbackCommand.h>
+#include <vtkCommand.h>
+#include <vtkFieldData.h>
+#include <vtkInformation.h>
+#include <vtkPolyData.h>
+#include <vtkStreamingDemandDrivenPipeline.h>
+#include <vtkStringArray.h>
+
+#include "mesh_conversion.h"
+#include "pipeline_binding.h"
+
+namespace cagex::ui {
+
+const char* stage_name(StageId stage) {
+  static const char* names[] = {"Inputs", "Align", "Cage", "Coordinates",
+                                "Fit", "Transfer", "Optimise", "Interpolate"};
+  return names[int(stage)];
+}
+const char* stage_key(StageId stage) {
+  static const char* keys[] = {"inputs", "align", "cage", "coordinates",
+                               "fit", "transfer", "optimise", "interpolate"};
+  return keys[int(stage)];
+}
+const char* to_string(NodeState state) {
+  static const char* names[] = {"empty", "out of date", "up to date", "running", "failed", "warning"};
+  return names[int(state)];
+}
+const char* input_name(InputSlot slot) {
+  static const char* names[] = {"S0", "S1", "T0", "reference"};
+  return names[int(slot)];
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// Watches one filter on the worker thread and posts what it sees to the
+// controller on the GUI thread (queued), so that no widget is touched from
+// the worker.
+class StageObserver : public vtkCommand {
+ public:
+  static StageObserver* New() { return new StageObserver; }
+  PipelineController* controller = nullptr;
+  std::function<void(std::function<void()>)> post;
+  std::function<void(unsigned long, double, QString)> on_event;  // runs on the GUI thread
+  void Execute(vtkObject*, unsigned long event, void* data) override {
+    double value = 0;
+    QString text;
+    if (event == vtkCommand::StartEvent) {
+      start_ = Clock::now();
+    } else if (event == vtkCommand::EndEvent) {
+      value = std::chrono::duration<double>(Clock::now() - start_).count();
+    } else if (event == vtkCommand::ProgressEvent) {
+      value = data ? *static_cast<double*>(data) : 0.0;
+    } else if (event == vtkCommand::ErrorEvent || event == vtkCommand::WarningEvent) {
+      text = QString::fromLocal8Bit(data ? static_cast<const char*>(data) : "").trimmed();
+      if (event == vtkCommand::ErrorEvent) failed = true;
+    }
+    auto handler = on_event;
+    post([handler, event, value, text] { handler(event, value, text); });
+  }
+  std::atomic<bool> failed{false};
+
+ private:
+  Clock::time_point start_;
+};
+
+vtkSmartPointer<vtkPolyData> copy_of(vtkAlgorithmOutput* port) {
+  if (!port) return nullptr;
+  vtkAlgorithm* alg = port->GetProducer();
+  auto* data = vtkPolyData::SafeDownCast(alg->GetOutputDataObject(port->GetIndex()));
+  if (!data || data->GetNumberOfPoints() == 0) return nullptr;
+  auto copy = vtkSmartPointer<vtkPolyData>::New();
+  copy->DeepCopy(data);
+  return copy;
+}
+
+// Warnings that a filter attached to its output as a string array in the
+// field data (issue 6: "warnings attached to the output for the GUI to show").
+QStringList attached_warnings(vtkAlgorithm* alg) {
+  QStringList out;
+  for (int port = 0; port < alg->GetNumberOfOutputPorts(); ++port) {
+    vtkDataObject* data = alg->GetOutputDataObject(port);
+    if (!data || !data->GetFieldData()) continue;
+    vtkFieldData* fd = data->GetFieldData();
+    for (int i = 0; i < fd->GetNumberOfArrays(); ++i) {
+      auto* strings = vtkStringArray::SafeDownCast(fd->GetAbstractArray(i));
+      if (!strings || !strings->GetName() || !QString(strings->GetName()).contains("arning")) continue;
+      for (vtkIdType j = 0; j < strings->GetNumberOfValues(); ++j)
+        out << QString::fromStdString(strings->GetValue(j));
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+struct RunState {
+  std::atomic<bool> cancel{false};
+  std::array<bool, 2> branch_ok{{false, false}};
+  std::array<BranchResults, 2> results;
+  std::array<QStringList, kStageCount> warnings;
+  bool compare = false;
+};
+
+// Per-filter bookkeeping of the controller.
+struct RunBook {
+  std::map<vtkAlgorithm*, vtkMTimeType> run_mtime;  // filter MTime at its last good run
+  std::map<vtkAlgorithm*, vtkSmartPointer<StageObserver>> observers;
+  std::array<double, kStageCount> run_seconds{};
+  std::array<bool, kStageCount> executed{};
+  std::array<bool, kStageCount> failed{};
+  std::array<QStringList, kStageCount> warnings;
+};
+
+PipelineController::PipelineController(QObject* parent)
+    : QObject(parent), pipeline_(make_stage_pipeline()), book_(std::make_unique<RunBook>()) {
+  parameters_ = bind_parameters(*pipeline_);
+  RunBook& book = *book_;
+  for (int b = 0; b < 2; ++b) {
+    for (int s = 0; s < kStageCount; ++s) {
+      for (auto& alg : pipeline_->branches[b].algorithms[s]) {
+        const StageId stage = stage_at(s);
+        vtkNew<StageObserver> obs;
+        obs->post = [this](std::function<void()> f) {
+          QMetaObject::invokeMethod(this, std::move(f), Qt::QueuedConnection);
+        };
+        obs->on_event = [this, stage](unsigned long event, double value, QString text) {
+          RunBook& bk = *book_;
+          NodeStatus& st = status_[int(stage)];
+          if (event == vtkCommand::StartEvent) {
+            st.state = NodeState::Running;
+            st.progress = 0;
+            ++st.executions;
+            bk.executed[int(stage)] = true;
+          } else if (event == vtkCommand::EndEvent) {
+            bk.run_seconds[int(stage)] += value;
+            st.progress = 1;
+          } else if (event == vtkCommand::ProgressEvent) {
+            st.progress = value;
+            emit progress(value, QString("%1: %2%").arg(stage_name(stage)).arg(int(100 * value)));
+          } else if (event == vtkCommand::ErrorEvent) {
+            bk.failed[int(stage)] = true;
+            st.message = text;
+            log(2, QString("%1: %2").arg(stage_name(stage), text));
+          } else if (event == vtkCommand::WarningEvent) {
+            bk.warnings[int(stage)] << text;
+            st.message = text;
+            log(1, QString("%1: %2").arg(stage_name(stage), text));
+          }
+          emit status_changed(stage);
+        };
+        for (unsigned long e : {vtkCommand::StartEvent, vtkCommand::EndEvent, vtkCommand::ProgressEvent,
+                                vtkCommand::ErrorEvent, vtkCommand::WarningEvent})
+          alg->AddObserver(e, obs);
+        book.observers[alg] = obs;
+      }
+    }
+  }
+  if (!pipeline_->real_filters)
+    QTimer::singleShot(0, this, [this] {
+      log(1, "lib/vtk's stage filters are not built: the stages are PROVISIONAL pass-through "
+             "stand-ins (T1 = T0, box cage)");
+    });
+  refresh_states();
+}
+
+PipelineController::~PipelineController() {
+  if (worker_) {
+    cancel();
+    worker_->wait();
+    delete worker_;
+    worker_ = nullptr;
+  }
+}
+
+bool PipelineController::uses_real_filters() { return make_stage_pipeline()->real_filters; }
+
+bool PipelineController::load_input(InputSlot slot, const QString& path) {
+  if (is_running()) {
+    log(1, QString("%1: not loaded, a run is going (cancel it first)").arg(path));
+    return false;
+  }
+  vtkSmartPointer<vtkPolyData> mesh;
+  try {
+    mesh = read_polydata(path);
+  } catch (const std::exception& e) {
+    log(2, QString("could not load %1 as %2: %3 (the previous model is kept)")
+               .arg(path, input_name(slot), QString::fromLocal8Bit(e.what())));
+    return false;
+  }
+  const int i = int(slot);
+  inputs_[i] = mesh;
+  input_paths_[i] = QFileInfo(path).absoluteFilePath();
+  auto pipeline_copy = vtkSmartPointer<vtkPolyData>::New();
+  pipeline_copy->DeepCopy(mesh);
+  pipeline_->producers[i]->SetOutput(pipeline_copy);
+  log(0, QString("loaded %1 = %2 (%3 vertices, %4 faces)")
+             .arg(input_name(slot), QFileInfo(path).fileName())
+             .arg(mesh->GetNumberOfPoints())
+             .arg(mesh->GetNumberOfPolys()));
+  refresh_states();
+  emit inputs_changed();
+  return true;
+}
+
+QString PipelineController::input_path(InputSlot slot) const { return input_paths_[int(slot)]; }
+vtkPolyData* PipelineController::input_mesh(InputSlot slot) const { return inputs_[int(slot)]; }
+
+const std::vector<ParameterSpec>& PipelineController::parameters(StageId stage) const {
+  return parameters_[int(stage)];
+}
+
+QVariant PipelineController::parameter(StageId stage, const QString& key) const {
+  for (const ParameterSpec& p : parameters_[int(stage)])
+    if (p.key == key) return p.get();
+  return {};
+}
+
+bool PipelineController::set_parameter(StageId stage, const QString& key, const QVariant& value) {
+  if (is_running()) return false;
+  for (const ParameterSpec& p : parameters_[int(stage)]) {
+    if (p.key != key) continue;
+    p.set(value);
+    RunBook& book = *book_;
+    for (int s = int(stage); s < kStageCount; ++s) book.failed[s] = false;
+    refresh_states();
+    return true;
+  }
+  return false;
+}
+
+void PipelineController::set_comparison(bool on) {
+  if (on == comparison_ || is_running()) return;
+  comparison_ = on;
+  refresh_states();
+}
+
+bool PipelineController::set_comparison_setting(const QString& key, const QVariant& value) {
+  if (is_running()) return false;
+  const bool ok = set_branch_setting(*pipeline_, 1, key, value);
+  refresh_states();
+  return ok;
+}
+
+QVariant PipelineController::comparison_setting(const QString& key) const {
+  return branch_setting(*pipeline_, 1, key);
+}
+
+bool PipelineController::inputs_complete() const {
+  return inputs_[0] && inputs_[1] && inputs_[2];
+}
+
+bool PipelineController::anything_out_of_date() const {
+  for (const NodeStatus& s : status_)
+    if (s.state == NodeState::OutOfDate || s.state == NodeState::Failed) return true;
+  return false;
+}
+
+void PipelineController::refresh_states() {
+  RunBook& book = *book_;
+  const int branches = comparison_ ? 2 : 1;
+  bool upstream_stale = false;
+  for (int s = 0; s < kStageCount; ++s) {
+    NodeStatus& st = status_[s];
+    const NodeState before = st.state;
+    if (!inputs_complete()) {
+      st.state = NodeState::Empty;
+    } else if (s == 0) {
+      bool stale = false;
+      for (int i = 0; i < 3; ++i) {
+        auto it = book.run_mtime.find(pipeline_->producers[i]);
+        stale |= it == book.run_mtime.end() || pipeline_->producers[i]->GetMTime() > it->second;
+      }
+      st.state = stale ? NodeState::OutOfDate : NodeState::UpToDate;
+      upstream_stale = stale;
+    } else {
+      bool stale = upstream_stale;
+      for (int b = 0; b < branches; ++b)
+        for (auto& alg : pipeline_->branches[b].algorithms[s]) {
+          auto it = book.run_mtime.find(alg);
+          stale |= it == book.run_mtime.end() || alg->GetMTime() > it->second;
+        }
+      if (book.failed[s]) st.state = NodeState::Failed;
+      else if (stale) st.state = NodeState::OutOfDate;
+      else if (!book.warnings[s].isEmpty()) st.state = NodeState::Warning;
+      else st.state = NodeState::UpToDate;
+      upstream_stale = stale;
+    }
+    if (st.state != before) emit status_changed(stage_at(s));
+  }
+}
+
+bool PipelineController::run() {
+  if (worker_) return false;
+  if (!inputs_complete()) {
+    log(1, "run: load S0, S1 and T0 first");
+    return false;
+  }
+  refresh_states();
+  if (!anything_out_of_date()) return false;
+  RunBook& book = *book_;
+  book.run_seconds = {};
+  book.executed = {};
+  book.failed = {};
+  for (auto& w : book.warnings) w.clear();
+  for (auto& [alg, obs] : book.observers) obs->failed = false;
+  cancel_requested_ = false;
+
+  auto state = std::make_shared<RunState>();
+  state->compare = comparison_;
+  run_ = state;
+  StagePipeline* p = pipeline_.get();
+  std::array<QString, 2> labels;
+  for (int b = 0; b < 2; ++b)
+    labels[b] = QString("%1, %2 cage")
+                    .arg(branch_setting(*p, b, "coords").toString().toUpper(),
+                         branch_setting(*p, b, "cage").toString());
+  // The worker: the GUI thread does not touch the pipeline until it ends.
+  worker_ = QThread::create([p, state, labels] {
+    for (int b = 0; b < (state->compare ? 2 : 1); ++b) {
+      StageBranch& branch = p->branches[b];
+      const auto start = Clock::now();
+      vtkAlgorithm* interp = branch.interpolate;
+      bool ok = true;
+      std::vector<vtkSmartPointer<vtkPolyData>> frames;
+      interp->UpdateInformation();
+      vtkInformation* info = interp->GetOutputInformation(0);
+      const auto key = vtkStreamingDemandDrivenPipeline::TIME_STEPS();
+      if (info->Has(key) && info->Length(key) > 0) {
+        const int n = info->Length(key);
+        std::vector<double> steps(info->Get(key), info->Get(key) + n);
+        for (int i = 0; i < n && ok && !state->cancel; ++i) {
+          ok = interp->UpdateTimeStep(steps[i]) != 0;
+          auto frame = vtkSmartPointer<vtkPolyData>::New();
+          if (auto* out = vtkPolyData::SafeDownCast(interp->GetOutputDataObject(0))) frame->DeepCopy(out);
+          frames.push_back(frame);
+        }
+      } else {
+        interp->Update();
+        if (auto* out = vtkPolyData::SafeDownCast(interp->GetOutputDataObject(0))) {
+          auto frame = vtkSmartPointer<vtkPolyData>::New();
+          frame->DeepCopy(out);
+          frames.push_back(frame);
+        }
+      }
+      for (auto& algs : branch.algorithms)
+        for (auto& alg : algs) {
+          ok = ok && alg->GetAbortExecute() == 0;
+          for (auto& w : attached_warnings(alg)) state->results[b].warnings << w;
+        }
+      BranchResults& r = state->results[b];
+      r.aligned_s0 = copy_of(branch.aligned_s0);
+      r.aligned_s1 = copy_of(branch.aligned_s1);
+      r.cage = copy_of(branch.cage);
+      r.deformed_cage = copy_of(branch.deformed_cage);
+      r.t1 = copy_of(branch.t1);
+      r.t_op = copy_of(branch.t_op);
+      r.frames = std::move(frames);
+      r.seconds = std::chrono::duration<double>(Clock::now() - start).count();
+      r.label = labels[b];
+      state->branch_ok[b] = ok && !state->cancel && r.t_op;
+    }
+  });
+  connect(worker_, &QThread::finished, this, &PipelineController::on_worker_done, Qt::QueuedConnection);
+  emit run_started();
+  emit progress(0.0, "running");
+  worker_->start();
+  return true;
+}
+
+void PipelineController::cancel() {
+  if (!worker_) return;
+  cancel_requested_ = true;
+  if (run_) run_->cancel = true;
+  // The filters poll their abort flag (vtkAlgorithm::AbortExecute).
+  for (auto& branch : pipeline_->branches)
+    for (auto& algs : branch.algorithms)
+      for (auto& alg : algs) alg->SetAbortExecute(1);
+  log(1, "cancelling the run");
+}
+
+void PipelineController::on_worker_done() {
+  // Let the queued observer events of the worker arrive first.
+  QCoreApplication::sendPostedEvents(this);
+  worker_->wait();
+  delete worker_;
+  worker_ = nullptr;
+  std::shared_ptr<RunState> state = std::move(run_);
+  RunBook& book = *book_;
+  const int branches = state->compare ? 2 : 1;
+  bool ok = !cancel_requested_;
+  for (int b = 0; b < branches; ++b) ok = ok && state->branch_ok[b];
+  for (int s = 1; s < kStageCount; ++s) ok = ok && !book.failed[s];
+  if (cancel_requested_) {
+    // Partial outputs must run again: mark every filter modified.
+    for (auto& branch : pipeline_->branches)
+      for (auto& algs : branch.algorithms)
+        for (auto& alg : algs) {
+          alg->SetAbortExecute(0);
+          alg->Modified();
+        }
+    log(1, "run cancelled: the last good results stay in place");
+  } else {
+    for (int b = 0; b < branches; ++b) {
+      for (int s = 1; s < kStageCount; ++s) {
+        if (book.failed[s]) continue;
+        bool upstream_failed = false;
+        for (int u = 1; u < s; ++u) upstream_failed |= book.failed[u];
+        if (upstream_failed) continue;
+        for (auto& alg : pipeline_->branches[b].algorithms[s]) book.run_mtime[alg] = alg->GetMTime();
+      }
+    }
+    bool any_failed = false;
+    for (int s = 1; s < kStageCount; ++s) any_failed |= book.failed[s];
+    if (!any_failed)
+      for (auto& producer : pipeline_->producers) book.run_mtime[producer] = producer->GetMTime();
+    for (int b = 0; b < branches; ++b) {
+      for (const QString& w : state->results[b].warnings) {
+        log(1, QString("%1: %2").arg(state->results[b].label, w));
+        book.warnings[int(StageId::Transfer)] << w;
+      }
+      if (state->branch_ok[b]) results_[b] = state->results[b];
+    }
+    if (!ok) log(2, "run failed: the last good results stay in place");
+  }
+  for (int s = 1; s < kStageCount; ++s)
+    if (book.executed[s]) status_[s].last_seconds = book.run_seconds[s];
+  refresh_states();
+  for (int s = 0; s < kStageCount; ++s) emit status_changed(stage_at(s));
+  if (ok) {
+    double total = 0;
+    for (int s = 1; s < kStageCount; ++s) total += book.executed[s] ? book.run_seconds[s] : 0;
+    log(0, QString("run finished in %1 s").arg(total, 0, 'f', 3));
+    emit results_changed();
+  }
+  emit progress(1.0, ok ? "done" : "stopped");
+  emit run_finished(ok);
+}
+
+bool PipelineController::wait_for_run(int msec) {
+  if (!worker_) return true;
+  QEventLoop loop;
+  QTimer timer;
+  timer.setSingleShot(true);
+  connect(&timer, &QTimer::timeout, &loop, &QEventLoop::quit);
+  connect(this, &PipelineController::run_finished, &loop, &QEventLoop::quit);
+  timer.start(msec);
+  loop.exec();
+  return worker_ == nullptr;
+}
+
+}  // namespace cagex::ui

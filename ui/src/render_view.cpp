@@ -1,0 +1,221 @@
+#include "cagex/ui/render_view.h"
+
+#include <QVBoxLayout>
+#include <QVTKOpenGLNativeWidget.h>
+
+#include <vtkActor.h>
+#include <vtkCallbackCommand.h>
+#include <vtkCamera.h>
+#include <vtkDataSetAttributes.h>
+#include <vtkCellData.h>
+#include <vtkGenericOpenGLRenderWindow.h>
+#include <vtkImageData.h>
+#include <vtkLookupTable.h>
+#include <vtkPointData.h>
+#include <vtkPolyData.h>
+#include <vtkPolyDataMapper.h>
+#include <vtkProperty.h>
+#include <vtkRenderWindowInteractor.h>
+#include <vtkRenderer.h>
+#include <vtkScalarBarActor.h>
+#include <vtkTextActor.h>
+#include <vtkTextProperty.h>
+#include <vtkUnsignedCharArray.h>
+#include <vtkWindowToImageFilter.h>
+
+namespace cagex::ui {
+
+RenderView::RenderView(const QString& title, QWidget* parent) : QWidget(parent), title_(title) {
+  auto* layout = new QVBoxLayout(this);
+  layout->setContentsMargins(0, 0, 0, 0);
+  widget_ = new QVTKOpenGLNativeWidget(this);
+  layout->addWidget(widget_);
+  window_ = vtkSmartPointer<vtkGenericOpenGLRenderWindow>::New();
+  window_->SetAlphaBitPlanes(1);
+  widget_->setRenderWindow(window_);
+  renderer_ = vtkSmartPointer<vtkRenderer>::New();
+  renderer_->SetBackground(0.16, 0.17, 0.20);
+  renderer_->SetBackground2(0.36, 0.38, 0.43);
+  renderer_->GradientBackgroundOn();
+  window_->AddRenderer(renderer_);
+
+  title_actor_ = vtkSmartPointer<vtkTextActor>::New();
+  title_actor_->GetTextProperty()->SetFontSize(16);
+  title_actor_->GetTextProperty()->SetColor(0.95, 0.95, 0.95);
+  title_actor_->GetPositionCoordinate()->SetCoordinateSystemToNormalizedViewport();
+  title_actor_->GetTextProperty()->SetVerticalJustificationToTop();
+  title_actor_->SetPosition(0.02, 0.97);
+  title_actor_->SetInput(title.toUtf8().constData());
+  renderer_->AddActor2D(title_actor_);
+  annotation_actor_ = vtkSmartPointer<vtkTextActor>::New();
+  annotation_actor_->GetTextProperty()->SetFontSize(13);
+  annotation_actor_->GetTextProperty()->SetColor(0.9, 0.9, 0.7);
+  annotation_actor_->GetPositionCoordinate()->SetCoordinateSystemToNormalizedViewport();
+  annotation_actor_->SetPosition(0.02, 0.02);
+  renderer_->AddActor2D(annotation_actor_);
+  scalar_bar_ = vtkSmartPointer<vtkScalarBarActor>::New();
+  scalar_bar_->SetNumberOfLabels(5);
+  scalar_bar_->SetWidth(0.1);
+  scalar_bar_->SetHeight(0.6);
+  scalar_bar_->SetPosition(0.88, 0.2);
+  scalar_bar_->GetTitleTextProperty()->SetFontSize(12);
+  scalar_bar_->VisibilityOff();
+  renderer_->AddActor2D(scalar_bar_);
+
+  vtkNew<vtkCallbackCommand> moved;
+  moved->SetClientData(this);
+  moved->SetCallback([](vtkObject*, unsigned long, void* self, void*) {
+    emit static_cast<RenderView*>(self)->camera_moved();
+  });
+  // User input only (not renders), after the interactor style has moved the
+  // camera (lower priority), so that linked views follow without feedback.
+  if (vtkRenderWindowInteractor* interactor = window_->GetInteractor())
+    for (unsigned long e : {vtkCommand::MouseMoveEvent, vtkCommand::MouseWheelForwardEvent,
+                            vtkCommand::MouseWheelBackwardEvent, vtkCommand::KeyPressEvent})
+      interactor->AddObserver(e, moved, -1.0f);
+  setMinimumSize(160, 120);
+}
+
+RenderView::~RenderView() = default;
+
+vtkGenericOpenGLRenderWindow* RenderView::render_window() const { return window_; }
+vtkRenderer* RenderView::renderer() const { return renderer_; }
+
+void RenderView::set_items(const std::vector<Item>& items) {
+  items_ = items;
+  rebuild();
+}
+
+void RenderView::rebuild() {
+  for (auto& a : actors_) renderer_->RemoveActor(a);
+  actors_.clear();
+  for (const Item& item : items_) {
+    if (!item.mesh) continue;
+    vtkNew<vtkPolyDataMapper> mapper;
+    mapper->SetInputData(item.mesh);
+    auto actor = vtkSmartPointer<vtkActor>::New();
+    actor->SetMapper(mapper);
+    actor->SetPosition(item.offset[0], item.offset[1], item.offset[2]);
+    vtkProperty* p = actor->GetProperty();
+    if (item.is_cage) {
+      mapper->ScalarVisibilityOff();
+      p->SetRepresentationToWireframe();
+      p->SetColor(1.0, 0.62, 0.15);
+      p->SetLineWidth(1.5);
+      p->LightingOff();
+      actor->SetVisibility(show_cage_);
+    } else {
+      const bool point_scalars = item.mesh->GetPointData()->GetScalars() != nullptr;
+      const bool cell_scalars = item.mesh->GetCellData()->GetScalars() != nullptr;
+      if (lut_ && (point_scalars || cell_scalars)) {
+        mapper->ScalarVisibilityOn();
+        mapper->SetLookupTable(lut_);
+        mapper->UseLookupTableScalarRangeOn();
+        if (point_scalars) mapper->SetScalarModeToUsePointData();
+        else mapper->SetScalarModeToUseCellData();
+      } else {
+        mapper->ScalarVisibilityOff();
+      }
+      p->SetColor(0.86, 0.84, 0.78);
+      p->SetSpecular(0.2);
+      p->SetSpecularPower(20);
+      p->SetInterpolationToPhong();
+      if (wireframe_) p->SetRepresentationToWireframe();
+      p->SetEdgeVisibility(edges_);
+      p->SetEdgeColor(0.15, 0.15, 0.2);
+    }
+    renderer_->AddActor(actor);
+    actors_.push_back(actor);
+  }
+  scalar_bar_->SetVisibility(lut_ && scalar_bar_on_);
+}
+
+void RenderView::set_title(const QString& title) {
+  title_ = title;
+  title_actor_->SetInput(title.toUtf8().constData());
+}
+
+void RenderView::set_annotation(const QString& text) {
+  annotation_actor_->SetInput(text.toUtf8().constData());
+}
+
+void RenderView::set_colouring(vtkLookupTable* lut, const QString& bar_title) {
+  lut_ = lut;
+  if (lut) {
+    scalar_bar_->SetLookupTable(lut);
+    scalar_bar_->SetTitle(bar_title.toUtf8().constData());
+  }
+  rebuild();
+}
+
+void RenderView::set_show_cage(bool on) {
+  show_cage_ = on;
+  rebuild();
+}
+void RenderView::set_wireframe(bool on) {
+  wireframe_ = on;
+  rebuild();
+}
+void RenderView::set_edges(bool on) {
+  edges_ = on;
+  rebuild();
+}
+void RenderView::set_scalar_bar(bool on) {
+  scalar_bar_on_ = on;
+  rebuild();
+}
+
+void RenderView::set_camera(vtkCamera* camera) { renderer_->SetActiveCamera(camera); }
+vtkCamera* RenderView::camera() const { return renderer_->GetActiveCamera(); }
+
+void RenderView::reset_camera() {
+  renderer_->ResetCamera();
+  renderer_->ResetCameraClippingRange();
+}
+
+void RenderView::render() {
+  renderer_->ResetCameraClippingRange();
+  window_->Render();
+}
+
+QImage RenderView::capture(int magnification, bool transparent) {
+  const bool gradient = renderer_->GetGradientBackground();
+  if (transparent) {
+    renderer_->GradientBackgroundOff();
+    renderer_->SetBackgroundAlpha(0.0);
+  }
+  window_->Render();
+  vtkNew<vtkWindowToImageFilter> grab;
+  grab->SetInput(window_);
+  grab->SetScale(std::max(1, magnification));
+  grab->SetInputBufferTypeToRGBA();
+  grab->ReadFrontBufferOff();
+  grab->ShouldRerenderOn();
+  grab->Update();
+  if (transparent) {
+    renderer_->SetGradientBackground(gradient);
+    renderer_->SetBackgroundAlpha(1.0);
+    window_->Render();
+  }
+  vtkImageData* image = grab->GetOutput();
+  int dims[3];
+  image->GetDimensions(dims);
+  auto* pixels = vtkUnsignedCharArray::SafeDownCast(image->GetPointData()->GetScalars());
+  if (!pixels || dims[0] <= 0 || dims[1] <= 0) return {};
+  QImage out(dims[0], dims[1], QImage::Format_RGBA8888);
+  const int comps = pixels->GetNumberOfComponents();
+  for (int y = 0; y < dims[1]; ++y) {
+    // VTK's rows go bottom-up.
+    const unsigned char* row = pixels->GetPointer(vtkIdType(dims[1] - 1 - y) * dims[0] * comps);
+    uchar* dst = out.scanLine(y);
+    for (int x = 0; x < dims[0]; ++x) {
+      dst[4 * x + 0] = row[comps * x + 0];
+      dst[4 * x + 1] = row[comps * x + 1];
+      dst[4 * x + 2] = row[comps * x + 2];
+      dst[4 * x + 3] = transparent && comps == 4 ? row[comps * x + 3] : 255;
+    }
+  }
+  return out;
+}
+
+}  // namespace cagex::ui

@@ -1,0 +1,143 @@
+#include "cagex/ui/stage_panel.h"
+
+#include <QCheckBox>
+#include <QComboBox>
+#include <QDoubleSpinBox>
+#include <QFormLayout>
+#include <QHBoxLayout>
+#include <QLabel>
+#include <QLineEdit>
+#include <QPushButton>
+#include <QSpinBox>
+#include <QVBoxLayout>
+
+namespace cagex::ui {
+
+StagePanel::StagePanel(PipelineController* controller, StageId stage, QWidget* parent)
+    : QWidget(parent), controller_(controller), stage_(stage) {
+  auto* outer = new QVBoxLayout(this);
+  auto* heading = new QLabel(QString("<b>%1</b>").arg(stage_name(stage)), this);
+  outer->addWidget(heading);
+  status_ = new QLabel(this);
+  status_->setWordWrap(true);
+  outer->addWidget(status_);
+  auto* form = new QFormLayout;
+  outer->addLayout(form);
+  for (const ParameterSpec& spec : controller->parameters(stage)) {
+    QWidget* editor = nullptr;
+    const QString key = spec.key;
+    switch (spec.kind) {
+      case ParameterSpec::Double: {
+        auto* box = new QDoubleSpinBox(this);
+        box->setRange(spec.minimum, spec.maximum);
+        box->setDecimals(4);
+        box->setSingleStep((spec.maximum - spec.minimum) / 100.0);
+        connect(box, QOverload<double>::of(&QDoubleSpinBox::valueChanged), this,
+                [this, key](double v) { edited(key, v); });
+        editor = box;
+        break;
+      }
+      case ParameterSpec::Int: {
+        auto* box = new QSpinBox(this);
+        box->setRange(int(spec.minimum), int(spec.maximum));
+        connect(box, QOverload<int>::of(&QSpinBox::valueChanged), this,
+                [this, key](int v) { edited(key, v); });
+        editor = box;
+        break;
+      }
+      case ParameterSpec::Choice: {
+        auto* box = new QComboBox(this);
+        box->addItems(spec.choices);
+        connect(box, &QComboBox::currentTextChanged, this,
+                [this, key](const QString& v) { edited(key, v); });
+        editor = box;
+        break;
+      }
+      case ParameterSpec::Bool: {
+        auto* box = new QCheckBox(this);
+        connect(box, &QCheckBox::toggled, this, [this, key](bool v) { edited(key, v); });
+        editor = box;
+        break;
+      }
+      case ParameterSpec::Path: {
+        auto* line = new QLineEdit(this);
+        connect(line, &QLineEdit::editingFinished, this,
+                [this, key, line] { edited(key, line->text()); });
+        editor = line;
+        break;
+      }
+    }
+    editor->setToolTip(spec.tooltip);
+    editor->setObjectName(QString("%1.%2").arg(stage_key(stage), key));
+    form->addRow(spec.label, editor);
+    editors_[key] = editor;
+  }
+  if (controller->parameters(stage).empty())
+    outer->addWidget(new QLabel(stage == StageId::Inputs ? "Open S0, S1 and T0 from the File menu "
+                                                           "or drop mesh files on the window."
+                                                         : "No parameters.",
+                                this));
+  auto* buttons = new QHBoxLayout;
+  auto* apply = new QPushButton("Apply", this);
+  apply->setObjectName(QString("%1.apply").arg(stage_key(stage)));
+  apply->setToolTip("Run every stage that is out of date");
+  connect(apply, &QPushButton::clicked, this, &StagePanel::apply_requested);
+  auto_apply_ = new QCheckBox("Auto-apply", this);
+  auto_apply_->setToolTip("Run after every edit");
+  buttons->addWidget(apply);
+  buttons->addWidget(auto_apply_);
+  buttons->addStretch();
+  outer->addLayout(buttons);
+  outer->addStretch();
+  connect(controller, &PipelineController::status_changed, this, [this](StageId s) {
+    if (s == stage_) update_status();
+  });
+  connect(controller, &PipelineController::run_started, this, [this] { setEnabled(false); });
+  connect(controller, &PipelineController::run_finished, this, [this] {
+    setEnabled(true);
+    update_widget_from_filter();
+  });
+  update_widget_from_filter();
+}
+
+QWidget* StagePanel::editor(const QString& key) const {
+  auto it = editors_.find(key);
+  return it == editors_.end() ? nullptr : it->second;
+}
+
+bool StagePanel::auto_apply() const { return auto_apply_->isChecked(); }
+void StagePanel::set_auto_apply(bool on) { auto_apply_->setChecked(on); }
+
+void StagePanel::update_widget_from_filter() {
+  updating_ = true;
+  for (const ParameterSpec& spec : controller_->parameters(stage_)) {
+    QWidget* w = editors_[spec.key];
+    const QVariant v = spec.get();
+    if (auto* d = qobject_cast<QDoubleSpinBox*>(w)) d->setValue(v.toDouble());
+    else if (auto* i = qobject_cast<QSpinBox*>(w)) i->setValue(v.toInt());
+    else if (auto* c = qobject_cast<QComboBox*>(w)) c->setCurrentText(v.toString());
+    else if (auto* b = qobject_cast<QCheckBox*>(w)) b->setChecked(v.toBool());
+    else if (auto* l = qobject_cast<QLineEdit*>(w)) l->setText(v.toString());
+  }
+  updating_ = false;
+  update_status();
+}
+
+void StagePanel::edited(const QString& key, const QVariant& value) {
+  if (updating_) return;
+  if (!controller_->set_parameter(stage_, key, value)) {
+    update_widget_from_filter();  // refused (running): show the filter's value again
+    return;
+  }
+  if (auto_apply()) emit apply_requested();
+}
+
+void StagePanel::update_status() {
+  const NodeStatus& s = controller_->status(stage_);
+  QString text = QString("State: %1").arg(to_string(s.state));
+  if (s.last_seconds >= 0) text += QString(", last run %1 s").arg(s.last_seconds, 0, 'f', 3);
+  if (!s.message.isEmpty()) text += "\n" + s.message;
+  status_->setText(text);
+}
+
+}  // namespace cagex::ui

@@ -1,0 +1,307 @@
+#include "cagex/ui/view_area.h"
+
+#include <QGridLayout>
+#include <QPainter>
+#include <QTimer>
+
+#include <algorithm>
+#include <cmath>
+
+#include <vtkCamera.h>
+#include <vtkLookupTable.h>
+#include <vtkPolyData.h>
+#include <vtkRenderer.h>
+
+#include "cagex/ui/render_view.h"
+
+namespace cagex::ui {
+
+const char* view_layout_key(ViewLayout layout) {
+  static const char* keys[] = {"single", "grid", "side-by-side"};
+  return keys[int(layout)];
+}
+ViewLayout view_layout_from_key(const QString& key) {
+  for (int i = 0; i < 3; ++i)
+    if (key == view_layout_key(ViewLayout(i))) return ViewLayout(i);
+  return ViewLayout::Grid;
+}
+
+ViewArea::ViewArea(const PipelineController* controller, QWidget* parent)
+    : QWidget(parent), controller_(controller) {
+  const char* titles[] = {"Sources: S0 + cage | S1 + deformed cage", "Target T0 + cage",
+                          "Transfer T1 + deformed cage", "Result T_op", "Comparison"};
+  grid_ = new QGridLayout(this);
+  grid_->setContentsMargins(0, 0, 0, 0);
+  grid_->setSpacing(2);
+  shared_camera_ = vtkSmartPointer<vtkCamera>::New();
+  for (int i = 0; i < kViewCount; ++i) {
+    views_[i] = new RenderView(titles[i], this);
+    connect(views_[i], &RenderView::camera_moved, this, [this, i] { follow_camera(i); });
+  }
+  set_linked_cameras(true);
+  relayout();
+}
+
+bool ViewArea::is_visible_in_layout(int index) const {
+  switch (layout_) {
+    case ViewLayout::Single: return index == active_;
+    case ViewLayout::Grid: return comparison_ ? index >= Target : index <= Result;
+    case ViewLayout::SideBySide:
+      return comparison_ ? (index == Result || index == Comparison) : (index == Target || index == Result);
+  }
+  return false;
+}
+
+void ViewArea::relayout() {
+  for (RenderView* v : views_) {
+    grid_->removeWidget(v);
+    v->hide();
+  }
+  int slot = 0;
+  for (int i = 0; i < kViewCount; ++i) {
+    if (!is_visible_in_layout(i)) continue;
+    const int row = layout_ == ViewLayout::Grid ? slot / 2 : 0;
+    const int col = layout_ == ViewLayout::Grid ? slot % 2 : slot;
+    grid_->addWidget(views_[i], row, col);
+    views_[i]->show();
+    ++slot;
+  }
+}
+
+void ViewArea::set_layout_mode(ViewLayout layout) {
+  layout_ = layout;
+  relayout();
+  render_all();
+}
+
+void ViewArea::set_active_view(int index) {
+  active_ = std::clamp(index, 0, kViewCount - 1);
+  if (layout_ == ViewLayout::Single) relayout();
+  render_all();
+}
+
+void ViewArea::show_stage(StageId stage) {
+  static const int view_of[] = {Sources, Sources, Target, Target, Sources, Transfer, Result, Result};
+  set_active_view(view_of[int(stage)]);
+}
+
+void ViewArea::set_comparison(bool on) {
+  comparison_ = on;
+  if (on && layout_ == ViewLayout::Single) layout_ = ViewLayout::SideBySide;
+  if (on) linked_ = true, set_linked_cameras(true);
+  relayout();
+  refresh();
+}
+
+void ViewArea::set_linked_cameras(bool on) {
+  linked_ = on;
+  // The sources view shows S0 and S1 side by side: it keeps its own camera.
+  for (int i = Target; i < kViewCount; ++i) {
+    RenderView* v = views_[i];
+    if (on) {
+      v->set_camera(shared_camera_);
+    } else {
+      vtkNew<vtkCamera> own;
+      own->DeepCopy(shared_camera_);
+      v->set_camera(own);
+    }
+  }
+  render_all();
+}
+
+void ViewArea::follow_camera(int from) {
+  if (!linked_ || follow_pending_) return;
+  follow_pending_ = true;
+  QTimer::singleShot(0, this, [this, from] {
+    follow_pending_ = false;
+    for (int i = 0; i < kViewCount; ++i)
+      if (i != from && views_[i]->isVisible()) views_[i]->render();
+  });
+}
+
+void ViewArea::set_show_cage(bool on) {
+  show_cage_ = on;
+  for (RenderView* v : views_) v->set_show_cage(on);
+  render_all();
+}
+void ViewArea::set_wireframe(bool on) {
+  wireframe_ = on;
+  for (RenderView* v : views_) v->set_wireframe(on);
+  render_all();
+}
+void ViewArea::set_edges(bool on) {
+  edges_ = on;
+  for (RenderView* v : views_) v->set_edges(on);
+  render_all();
+}
+void ViewArea::set_scalar_bar(bool on) {
+  scalar_bar_ = on;
+  for (RenderView* v : views_) v->set_scalar_bar(on);
+  render_all();
+}
+
+void ViewArea::set_colour_map(ColourMap map) {
+  map_ = map;
+  refresh();
+}
+
+void ViewArea::set_range_preset(RangePreset preset, std::array<double, 2> fixed) {
+  preset_ = preset;
+  fixed_ = fixed;
+  refresh();
+}
+
+int ViewArea::frame_count() const { return int(controller_->results(0).frames.size()); }
+
+void ViewArea::set_frame(int frame) {
+  const int n = frame_count();
+  frame_ = n == 0 ? -1 : std::clamp(frame, -1, n - 1);
+  refresh();
+}
+
+void ViewArea::reset_cameras() {
+  views_[Sources]->reset_camera();
+  views_[Target]->reset_camera();
+  for (RenderView* v : views_)
+    if (!linked_) v->reset_camera();
+  render_all();
+}
+
+void ViewArea::render_all() {
+  for (RenderView* v : views_)
+    if (v->isVisible()) v->render();
+}
+
+namespace {
+vtkPolyData* frame_or_final(const BranchResults& r, int frame) {
+  if (frame >= 0 && frame < int(r.frames.size()) && r.frames[frame]) return r.frames[frame];
+  return r.t_op;
+}
+double width_of(vtkPolyData* mesh) {
+  if (!mesh) return 0;
+  double b[6];
+  mesh->GetBounds(b);
+  return b[1] - b[0];
+}
+}  // namespace
+
+void ViewArea::request_refresh() {
+  if (refresh_pending_) return;
+  refresh_pending_ = true;
+  QTimer::singleShot(0, this, [this] {
+    if (refresh_pending_) refresh();
+  });
+}
+
+void ViewArea::refresh() {
+  refresh_pending_ = false;
+  const PipelineController& c = *controller_;
+  const BranchResults& a = c.results(0);
+  const BranchResults& b = c.results(1);
+  vtkPolyData* s0 = a.aligned_s0 ? a.aligned_s0.GetPointer() : c.input_mesh(InputSlot::S0);
+  vtkPolyData* s1 = a.aligned_s1 ? a.aligned_s1.GetPointer() : c.input_mesh(InputSlot::S1);
+  vtkPolyData* t0 = c.input_mesh(InputSlot::T0);
+  vtkPolyData* reference = c.input_mesh(InputSlot::Reference);
+
+  // The colour map goes on the target side; one range over every view shown.
+  std::array<Colouring, kViewCount> colourings;
+  std::array<vtkPolyData*, kViewCount> shown{{nullptr, t0, a.t1, frame_or_final(a, frame_),
+                                              comparison_ ? frame_or_final(b, frame_) : nullptr}};
+  map_problem_.clear();
+  std::vector<const Colouring*> used;
+  for (int i = Target; i < kViewCount; ++i) {
+    if (!shown[i]) continue;
+    if (map_ == ColourMap::None) continue;
+    // T0 is the rest mesh: distortion and error maps are about the results.
+    const bool rest_only = i == Target && map_ != ColourMap::MeanCurvature &&
+                           map_ != ColourMap::GaussianCurvature;
+    if (rest_only) continue;
+    colourings[i] = colour_mesh(map_, shown[i], t0, reference);
+    if (!colourings[i].unavailable.isEmpty()) {
+      map_problem_ = colourings[i].unavailable;
+      colourings[i] = Colouring{};
+      continue;
+    }
+    used.push_back(&colourings[i]);
+  }
+  const bool coloured = !used.empty();
+  bool diverging = false;
+  for (const Colouring* col : used) diverging |= col->diverging;
+  range_ = shared_range(preset_, used, fixed_);
+  vtkSmartPointer<vtkLookupTable> lut = coloured ? make_lookup_table(diverging, range_) : nullptr;
+
+  auto item = [](vtkPolyData* mesh, bool cage, double dx = 0) {
+    RenderView::Item it;
+    it.mesh = mesh;
+    it.is_cage = cage;
+    it.offset = {{dx, 0, 0}};
+    return it;
+  };
+  auto shown_or_plain = [&](int i) -> vtkPolyData* {
+    return colourings[i].mesh ? colourings[i].mesh.GetPointer() : shown[i];
+  };
+  const double dx = 1.3 * std::max(width_of(s0), width_of(s1));
+  views_[Sources]->set_items({item(s0, false), item(a.cage, true), item(s1, false, dx),
+                              item(a.deformed_cage, true, dx)});
+  views_[Target]->set_items({item(shown_or_plain(Target), false), item(a.cage, true)});
+  views_[Transfer]->set_items({item(shown_or_plain(Transfer), false), item(a.deformed_cage, true)});
+  views_[Result]->set_items({item(shown_or_plain(Result), false)});
+  views_[Comparison]->set_items({item(shown_or_plain(Comparison), false)});
+
+  const QString frame_text =
+      frame_ >= 0 ? QString(" (frame %1 / %2)").arg(frame_ + 1).arg(frame_count()) : QString();
+  views_[Result]->set_title((comparison_ ? QString("A: %1").arg(a.label) : QString("Result T_op")) + frame_text);
+  views_[Comparison]->set_title(QString("B: %1").arg(b.label) + frame_text);
+  // Metrics per branch: time, distortion summary, error to the reference.
+  auto metrics = [&](const BranchResults& r) {
+    if (!r.t_op) return QString();
+    QString text = QString("time %1 s").arg(r.seconds, 0, 'f', 3);
+    Colouring area = colour_mesh(ColourMap::AreaDistortion, r.t_op, t0, nullptr);
+    if (area.unavailable.isEmpty() && !area.values.empty()) {
+      double sum = 0;
+      for (double v : area.values) sum += std::abs(v);
+      text += QString("   mean |log2 area ratio| %1").arg(sum / area.values.size(), 0, 'g', 3);
+    }
+    Colouring err = colour_mesh(ColourMap::ErrorToReference, r.t_op, t0, reference);
+    if (err.unavailable.isEmpty() && !err.values.empty()) {
+      double sq = 0;
+      for (double v : err.values) sq += v * v;
+      text += QString("   RMS error / diag %1").arg(std::sqrt(sq / err.values.size()), 0, 'g', 3);
+    }
+    return text;
+  };
+  views_[Result]->set_annotation(metrics(a));
+  views_[Comparison]->set_annotation(comparison_ ? metrics(b) : QString());
+  for (int i = 0; i < kViewCount; ++i)
+    views_[i]->set_colouring(i >= Target && colourings[i].mesh ? lut.GetPointer() : nullptr,
+                             colour_map_title(map_));
+  // Fit the cameras when the shown models change (new inputs, new alignment).
+  if (t0 && t0 != fitted_target_) {
+    fitted_target_ = t0;
+    for (int i = Target; i < kViewCount; ++i)
+      if (i == Target || !linked_) views_[i]->reset_camera();
+  }
+  if (s1 && s1 != fitted_sources_) {
+    fitted_sources_ = s1;
+    views_[Sources]->reset_camera();
+  }
+  render_all();
+}
+
+QImage ViewArea::capture(bool whole_area, int magnification, bool transparent) {
+  if (refresh_pending_) refresh();
+  magnification = std::max(1, magnification);
+  if (!whole_area) return active_view()->capture(magnification, transparent);
+  QImage out(size() * magnification, QImage::Format_RGBA8888);
+  out.fill(transparent ? Qt::transparent : QColor(40, 42, 48));
+  QPainter painter(&out);
+  for (RenderView* v : views_) {
+    if (!v->isVisible()) continue;
+    const QImage part = v->capture(magnification, transparent);
+    painter.drawImage(v->geometry().topLeft() * magnification, part);
+  }
+  painter.end();
+  return out;
+}
+
+}  // namespace cagex::ui
