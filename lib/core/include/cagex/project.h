@@ -5,6 +5,8 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "cagex/pipeline.h"
 
@@ -32,11 +34,12 @@ PipelineInputs read_pipeline_inputs(const PipelineParams& params);
 // else OBJ), cage, cage_deformed, S0_aligned, S1_aligned and metrics.json into
 // params.out. Everything is first written into a temporary folder beside
 // params.out and moved in only when all files exist, so a failure leaves
-// nothing half-written. extra_metrics is merged into metrics.json.
+// nothing half-written. extra_meshes (name with extension, mesh: e.g. T_op,
+// frames) are written alongside; extra_metrics is merged into metrics.json.
 // Returns the list of written file names.
-std::vector<std::string> write_pipeline_outputs(const PipelineParams& params,
-                                                const PipelineResult& result,
-                                                const PipelineInputs& inputs,
-                                                const nlohmann::json& extra_metrics = {});
+std::vector<std::string> write_pipeline_outputs(
+    const PipelineParams& params, const PipelineResult& result,
+    const std::vector<std::pair<std::string, SurfaceMesh>>& extra_meshes = {},
+    const nlohmann::json& extra_metrics = {});
 
 }  // namespace cagex

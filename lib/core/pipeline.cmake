@@ -1,0 +1,25 @@
+# cagex_pipeline: alignment, cages, cage fit, transfer, the whole run and its
+# files (paper Sec. 3.1-3.2, Eq. 3-4). CGAL only in cage_builder.cpp and
+# cage_checks.cpp.
+add_library(cagex_pipeline STATIC
+  src/alignment.cpp
+  src/cage_builder.cpp
+  src/cage_checks.cpp
+  src/cage_file.cpp
+  src/cage_fit.cpp
+  src/transfer.cpp
+  src/pipeline.cpp
+  src/project.cpp)
+target_include_directories(cagex_pipeline PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(cagex_pipeline PUBLIC cagex_mesh Eigen3::Eigen nlohmann_json::nlohmann_json
+  PRIVATE CGAL::CGAL TBB::tbb)
+foreach(lib cagex_coords cagex_detail cagex_quality)
+  if(TARGET ${lib})
+    target_link_libraries(cagex_pipeline PUBLIC ${lib})
+  endif()
+endforeach()
+cagex_target_defaults(cagex_pipeline)
+# cagex run adds --optimize / --frames when the detail library is there.
+if(TARGET cagex_detail)
+  target_compile_definitions(cagex_pipeline PUBLIC CAGEX_HAVE_DETAIL=1)
+endif()

@@ -1,0 +1,191 @@
+// Alignment of the sources onto the target (paper Sec. 3.1): PCA frames with
+// deterministic signs, user overrides, and an automatic choice.
+#include "cagex/alignment.h"
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/LU>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include "cagex/error.h"
+#include "cagex/mesh.h"
+
+namespace cagex {
+
+const char* to_string(AlignMode mode) {
+  switch (mode) {
+    case AlignMode::None: return "none";
+    case AlignMode::Pca: return "pca";
+    case AlignMode::PcaFlips: return "pca-flips";
+    case AlignMode::Matrix: return "matrix";
+    case AlignMode::Auto: return "auto";
+  }
+  return "none";
+}
+
+AlignMode align_mode_from_string(const std::string& s) {
+  for (AlignMode m : {AlignMode::None, AlignMode::Pca, AlignMode::PcaFlips, AlignMode::Matrix,
+                      AlignMode::Auto})
+    if (s == to_string(m)) return m;
+  throw Error(ErrorKind::InvalidArgument,
+              "alignment '" + s + "': expected none, pca, pca-flips, matrix or auto");
+}
+
+PrincipalFrame principal_frame(const Eigen::MatrixX3d& P) {
+  if (P.rows() == 0) throw Error(ErrorKind::InvalidArgument, "principal_frame: no points");
+  PrincipalFrame frame;
+  frame.centroid = P.colwise().mean().transpose();
+  const Eigen::MatrixX3d Q = P.rowwise() - frame.centroid.transpose();
+  const Eigen::Matrix3d C = (Q.transpose() * Q) / static_cast<double>(P.rows());
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(C);
+  // Eigen sorts increasing; we want decreasing variance.
+  for (int k = 0; k < 3; ++k) {
+    frame.axes.col(k) = eig.eigenvectors().col(2 - k);
+    frame.deviations(k) = std::sqrt(std::max(0.0, eig.eigenvalues()(2 - k)));
+  }
+  // Sign of each axis: the third moment of the projections is made
+  // non-negative, which is invariant under rigid motions of the points.
+  for (int k = 0; k < 2; ++k) {
+    const Eigen::VectorXd proj = Q * frame.axes.col(k);
+    if (proj.array().cube().sum() < 0.0) frame.axes.col(k) *= -1.0;
+  }
+  // The third axis follows from det = +1 (a rotation, never a reflection).
+  frame.axes.col(2) = frame.axes.col(0).cross(frame.axes.col(1));
+  return frame;
+}
+
+Eigen::MatrixX3d apply_transform(const Eigen::Matrix4d& T, const Eigen::MatrixX3d& P) {
+  const Eigen::Matrix3d M = T.topLeftCorner<3, 3>();
+  const Eigen::RowVector3d t = T.topRightCorner<3, 1>().transpose();
+  return (P * M.transpose()).rowwise() + t;
+}
+
+namespace {
+
+double rms_radius(const Eigen::MatrixX3d& P, const Eigen::Vector3d& c) {
+  return std::sqrt((P.rowwise() - c.transpose()).rowwise().squaredNorm().mean());
+}
+
+// At most n rows of P, evenly strided (deterministic).
+Eigen::MatrixX3d subsample(const Eigen::MatrixX3d& P, int n) {
+  if (P.rows() <= n) return P;
+  Eigen::MatrixX3d S(n, 3);
+  const double step = static_cast<double>(P.rows()) / n;
+  for (int i = 0; i < n; ++i) S.row(i) = P.row(static_cast<Eigen::Index>(i * step));
+  return S;
+}
+
+// Mean distance from each row of X to its nearest row of Y (brute force on
+// subsamples, enough to rank a handful of candidate alignments).
+double mean_closest(const Eigen::MatrixX3d& X, const Eigen::MatrixX3d& Y) {
+  double sum = 0.0;
+  for (Eigen::Index i = 0; i < X.rows(); ++i)
+    sum += std::sqrt((Y.rowwise() - X.row(i)).rowwise().squaredNorm().minCoeff());
+  return sum / static_cast<double>(X.rows());
+}
+
+Alignment make_alignment(const Eigen::Matrix3d& R, double s, const Eigen::Vector3d& t, AlignMode mode) {
+  Alignment a;
+  a.rotation = R;
+  a.scale = s;
+  a.translation = t;
+  a.transform.setIdentity();
+  a.transform.topLeftCorner<3, 3>() = s * R;
+  a.transform.topRightCorner<3, 1>() = t;
+  a.mode_used = mode;
+  return a;
+}
+
+// p' = s R (p - cS) + cT with R = A_T A_S^T (flip: diagonal of +-1 applied in T's frame).
+Alignment pca_alignment(const PrincipalFrame& fs, const PrincipalFrame& ft, const Eigen::Vector3d& flip,
+                        double s, AlignMode mode) {
+  const Eigen::Matrix3d R = ft.axes * flip.asDiagonal() * fs.axes.transpose();
+  return make_alignment(R, s, ft.centroid - s * R * fs.centroid, mode);
+}
+
+std::string describe(const Alignment& a) {
+  std::ostringstream os;
+  os.precision(6);
+  os << to_string(a.mode_used) << ": scale " << a.scale << ", translation (" << a.translation.x() << ", "
+     << a.translation.y() << ", " << a.translation.z() << "), rotation angle "
+     << std::acos(std::clamp((a.rotation.trace() - 1.0) / 2.0, -1.0, 1.0)) * 180.0 / M_PI << " deg";
+  return os.str();
+}
+
+}  // namespace
+
+Alignment compute_alignment(const Eigen::MatrixX3d& S0, const Eigen::MatrixX3d& T0,
+                            const AlignOptions& options, Progress* progress) {
+  if (S0.rows() == 0 || T0.rows() == 0)
+    throw Error(ErrorKind::InvalidArgument, "alignment: S0 and T0 need at least one vertex each");
+  report(progress, "align", 0.0);
+  Alignment result;
+  if (options.mode == AlignMode::None) {
+    result.mode_used = AlignMode::None;
+  } else if (options.mode == AlignMode::Matrix) {
+    const Eigen::Matrix3d M = options.matrix.topLeftCorner<3, 3>();
+    const double det = M.determinant();
+    if (!std::isfinite(det) || std::abs(det) < 1e-12 * std::pow(M.norm(), 3))
+      throw Error(ErrorKind::InvalidArgument, "alignment matrix: the 3x3 part is singular");
+    result.transform = options.matrix;
+    result.transform.row(3) << 0, 0, 0, 1;
+    // Polar decomposition for the report (rotation and mean scale).
+    Eigen::JacobiSVD<Eigen::Matrix3d> svd(M, Eigen::ComputeFullU | Eigen::ComputeFullV);
+    result.rotation = svd.matrixU() * svd.matrixV().transpose();
+    result.scale = std::cbrt(std::abs(det));
+    result.translation = options.matrix.topRightCorner<3, 1>();
+    result.mode_used = AlignMode::Matrix;
+  } else {
+    const PrincipalFrame fs = principal_frame(S0), ft = principal_frame(T0);
+    double s = 1.0;
+    if (options.scale_to_target) {
+      const double rs = rms_radius(S0, fs.centroid);
+      if (rs > 0) s = rms_radius(T0, ft.centroid) / rs;
+    }
+    Eigen::Vector3d flip(1, 1, 1);
+    if (options.mode == AlignMode::PcaFlips) {
+      // A 180-degree flip about axis k negates the other two axes.
+      for (int k = 0; k < 3; ++k)
+        if (options.flips[k])
+          for (int m = 0; m < 3; ++m)
+            if (m != k) flip(m) *= -1.0;
+    }
+    if (options.mode == AlignMode::Pca || options.mode == AlignMode::PcaFlips) {
+      result = pca_alignment(fs, ft, flip, s, options.mode);
+    } else {  // Auto
+      // Candidates: identity (with the same optional scale about the
+      // centroids) and the four proper sign choices of the PCA frame; the one
+      // whose aligned S0 lies closest to T0 wins. Ties keep the identity.
+      const Eigen::MatrixX3d S = subsample(S0, 1500), T = subsample(T0, 1500);
+      const double diag = std::max(1e-300, bounding_box_diagonal(T0));
+      std::vector<Alignment> candidates;
+      candidates.push_back(make_alignment(Eigen::Matrix3d::Identity(), s,
+                                          options.scale_to_target ? Eigen::Vector3d(ft.centroid - s * fs.centroid)
+                                                                  : Eigen::Vector3d::Zero(),
+                                          AlignMode::None));
+      const double signs[4][3] = {{1, 1, 1}, {1, -1, -1}, {-1, 1, -1}, {-1, -1, 1}};
+      for (const auto& f : signs)
+        candidates.push_back(pca_alignment(fs, ft, Eigen::Vector3d(f[0], f[1], f[2]), s, AlignMode::Pca));
+      double best = std::numeric_limits<double>::infinity();
+      for (std::size_t c = 0; c < candidates.size(); ++c) {
+        check_cancelled(progress, "align");
+        const Eigen::MatrixX3d SA = apply_transform(candidates[c].transform, S);
+        const double d = 0.5 * (mean_closest(SA, T) + mean_closest(T, SA)) / diag;
+        candidates[c].mismatch = d;
+        // The identity wins unless a rotation is clearly better (5% margin).
+        if (d < (c == 0 ? best : 0.95 * best)) {
+          best = d;
+          result = candidates[c];
+        }
+        report(progress, "align", static_cast<double>(c + 1) / candidates.size());
+      }
+    }
+  }
+  result.description = describe(result);
+  report(progress, "align", 1.0);
+  return result;
+}
+
+}  // namespace cagex

@@ -1,0 +1,314 @@
+// Cage construction (paper Sec. 3.2, Fig. 4-7): box, icosahedron, icospheres,
+// and hull cages (convex hull, quadric edge collapse to a vertex budget,
+// re-hulled, enlarged until every model point is inside with a margin).
+// CGAL lives here (convex_hull_3, Surface_mesh_simplification) and in
+// cage_checks.cpp; the interface is plain Eigen.
+#include "cagex/cage_builder.h"
+
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Surface_mesh.h>
+#include <CGAL/Surface_mesh_simplification/Policies/Edge_collapse/Count_stop_predicate.h>
+#include <CGAL/Surface_mesh_simplification/Policies/Edge_collapse/GarlandHeckbert_policies.h>
+#include <CGAL/Surface_mesh_simplification/edge_collapse.h>
+#include <CGAL/convex_hull_3.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <utility>
+
+#include "cagex/error.h"
+
+namespace cagex {
+
+namespace {
+using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
+using Point = Kernel::Point_3;
+using CgalMesh = CGAL::Surface_mesh<Point>;
+
+const char* const kStage = "cage";
+
+struct Box3 {
+  Eigen::Vector3d lo, hi;
+};
+
+Box3 bounds(const std::vector<Eigen::MatrixX3d>& models) {
+  Box3 b{Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()),
+         Eigen::Vector3d::Constant(-std::numeric_limits<double>::infinity())};
+  for (const auto& P : models) {
+    if (P.rows() == 0) continue;
+    b.lo = b.lo.cwiseMin(P.colwise().minCoeff().transpose());
+    b.hi = b.hi.cwiseMax(P.colwise().maxCoeff().transpose());
+  }
+  return b;
+}
+
+Cage box_cage(const Box3& b, double margin) {
+  const Eigen::Vector3d c = 0.5 * (b.lo + b.hi);
+  Eigen::Vector3d h = 0.5 * (b.hi - b.lo);
+  // A flat model still needs a box with volume.
+  const double floor_h = std::max(1e-3 * h.maxCoeff(), 1e-300);
+  h = h.cwiseMax(floor_h) * (1.0 + margin);
+  Cage cage;
+  cage.V.resize(8, 3);
+  for (int i = 0; i < 8; ++i)
+    cage.V.row(i) << c.x() + ((i & 1) ? h.x() : -h.x()), c.y() + ((i & 2) ? h.y() : -h.y()),
+        c.z() + ((i & 4) ? h.z() : -h.z());
+  // Two counter-clockwise (seen from outside) triangles per side.
+  cage.F.resize(12, 3);
+  cage.F << 0, 2, 3, 0, 3, 1,  // z-
+      4, 5, 7, 4, 7, 6,        // z+
+      0, 1, 5, 0, 5, 4,        // y-
+      2, 6, 7, 2, 7, 3,        // y+
+      0, 4, 6, 0, 6, 2,        // x-
+      1, 3, 7, 1, 7, 5;        // x+
+  return cage;
+}
+
+// Unit icosahedron, subdivided `levels` times with vertices pushed to the sphere.
+Cage icosphere(int levels) {
+  const double p = (1.0 + std::sqrt(5.0)) / 2.0;
+  std::vector<Eigen::Vector3d> V = {{-1, p, 0}, {1, p, 0},  {-1, -p, 0}, {1, -p, 0},
+                                    {0, -1, p}, {0, 1, p},  {0, -1, -p}, {0, 1, -p},
+                                    {p, 0, -1}, {p, 0, 1},  {-p, 0, -1}, {-p, 0, 1}};
+  for (auto& v : V) v.normalize();
+  std::vector<std::array<int, 3>> F = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11},
+                                       {1, 5, 9},  {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
+                                       {3, 9, 4},  {3, 4, 2},  {3, 2, 6},   {3, 6, 8},  {3, 8, 9},
+                                       {4, 9, 5},  {2, 4, 11}, {6, 2, 10},  {8, 6, 7},  {9, 8, 1}};
+  for (int l = 0; l < levels; ++l) {
+    std::map<std::pair<int, int>, int> mid;
+    auto midpoint = [&](int a, int b) {
+      const auto key = std::minmax(a, b);
+      auto it = mid.find(key);
+      if (it != mid.end()) return it->second;
+      V.push_back((V[a] + V[b]).normalized());
+      const int id = static_cast<int>(V.size()) - 1;
+      mid.emplace(key, id);
+      return id;
+    };
+    std::vector<std::array<int, 3>> G;
+    for (const auto& f : F) {
+      const int a = midpoint(f[0], f[1]), b = midpoint(f[1], f[2]), c = midpoint(f[2], f[0]);
+      G.push_back({f[0], a, c});
+      G.push_back({f[1], b, a});
+      G.push_back({f[2], c, b});
+      G.push_back({a, b, c});
+    }
+    F = std::move(G);
+  }
+  Cage cage;
+  cage.V.resize(static_cast<Eigen::Index>(V.size()), 3);
+  for (std::size_t i = 0; i < V.size(); ++i) cage.V.row(static_cast<Eigen::Index>(i)) = V[i].transpose();
+  cage.F.resize(static_cast<Eigen::Index>(F.size()), 3);
+  for (std::size_t f = 0; f < F.size(); ++f) {
+    const Eigen::Vector3d a = V[F[f][0]], b = V[F[f][1]], c = V[F[f][2]];
+    const bool outward = (b - a).cross(c - a).dot(a + b + c) > 0;
+    cage.F.row(static_cast<Eigen::Index>(f)) << F[f][0], outward ? F[f][1] : F[f][2], outward ? F[f][2] : F[f][1];
+  }
+  return cage;
+}
+
+// Smallest s such that every point lies in the convex cage scaled by s about
+// c: point p is inside iff n_f . (p - c) <= s d_f for every face plane.
+double containing_scale(const Cage& cage, const Eigen::Vector3d& c, const std::vector<Eigen::MatrixX3d>& models) {
+  const Eigen::Index Fc = cage.F.rows();
+  Eigen::MatrixX3d N(Fc, 3);
+  Eigen::VectorXd d(Fc);
+  for (Eigen::Index f = 0; f < Fc; ++f) {
+    const Eigen::Vector3d a = cage.V.row(cage.F(f, 0)), b = cage.V.row(cage.F(f, 1)), e = cage.V.row(cage.F(f, 2));
+    const Eigen::Vector3d n = (b - a).cross(e - a).normalized();
+    N.row(f) = n.transpose();
+    d(f) = n.dot(a - c);
+    if (!(d(f) > 0)) throw Error(ErrorKind::InvalidCage, "cage: the centre is not inside the convex cage");
+  }
+  double s = 0.0;
+  for (const auto& P : models) {
+    if (P.rows() == 0) continue;
+    const Eigen::MatrixXd proj = (P.rowwise() - c.transpose()) * N.transpose();  // N_k by Fc
+    s = std::max(s, (proj.array().rowwise() / d.transpose().array()).maxCoeff());
+  }
+  return s;
+}
+
+void scale_about(Cage& cage, const Eigen::Vector3d& c, double s) {
+  cage.V = ((cage.V.rowwise() - c.transpose()) * s).rowwise() + c.transpose();
+}
+
+Cage from_cgal(const CgalMesh& m) {
+  Cage cage;
+  std::map<CgalMesh::Vertex_index, int> id;
+  cage.V.resize(static_cast<Eigen::Index>(m.number_of_vertices()), 3);
+  int n = 0;
+  for (auto v : m.vertices()) {
+    const Point& p = m.point(v);
+    cage.V.row(n) << p.x(), p.y(), p.z();
+    id[v] = n++;
+  }
+  cage.F.resize(static_cast<Eigen::Index>(m.number_of_faces()), 3);
+  int f = 0;
+  for (auto face : m.faces()) {
+    int k = 0;
+    for (auto v : CGAL::vertices_around_face(m.halfedge(face), m)) {
+      if (k < 3) cage.F(f, k) = id[v];
+      ++k;
+    }
+    if (k != 3) throw Error(ErrorKind::InvalidCage, "cage: convex hull face with " + std::to_string(k) + " vertices");
+    ++f;
+  }
+  return cage;
+}
+
+Cage hull_of(const std::vector<Point>& points) {
+  CgalMesh hull;
+  CGAL::convex_hull_3(points.begin(), points.end(), hull);
+  if (hull.number_of_faces() < 4 || !CGAL::is_triangle_mesh(hull))
+    throw Error(ErrorKind::InvalidCage, "cage: the points are coplanar, their convex hull has no volume");
+  return from_cgal(hull);
+}
+
+Cage hull_cage(const std::vector<Eigen::MatrixX3d>& models, int budget, Progress* progress) {
+  std::vector<Point> points;
+  for (const auto& P : models)
+    for (Eigen::Index i = 0; i < P.rows(); ++i) points.emplace_back(P(i, 0), P(i, 1), P(i, 2));
+  CgalMesh hull;
+  CGAL::convex_hull_3(points.begin(), points.end(), hull);
+  if (hull.number_of_faces() < 4)
+    throw Error(ErrorKind::InvalidCage, "cage: the models are flat, their convex hull has no volume");
+  report(progress, kStage, 0.3);
+  check_cancelled(progress, kStage);
+  if (static_cast<int>(hull.number_of_vertices()) > budget) {
+    // Quadric error metrics (Garland and Heckbert 1997) on the hull surface.
+    // A closed genus-0 triangle mesh with V vertices has 3V - 6 edges.
+    namespace SMS = CGAL::Surface_mesh_simplification;
+    SMS::Count_stop_predicate<CgalMesh> stop(static_cast<std::size_t>(3 * budget - 6));
+    SMS::GarlandHeckbert_plane_policies<CgalMesh, Kernel> policies(hull);
+    SMS::edge_collapse(hull, stop, CGAL::parameters::get_cost(policies.get_cost()).get_placement(policies.get_placement()));
+    hull.collect_garbage();
+  }
+  report(progress, kStage, 0.6);
+  std::vector<Point> reduced;
+  for (auto v : hull.vertices()) reduced.push_back(hull.point(v));
+  return hull_of(reduced);
+}
+
+// Volume centroid of a closed outward triangle mesh (strictly inside when convex).
+Eigen::Vector3d volume_centroid(const Cage& cage) {
+  Eigen::Vector3d o = cage.V.colwise().mean().transpose(), acc = Eigen::Vector3d::Zero();
+  double vol = 0.0;
+  for (Eigen::Index f = 0; f < cage.F.rows(); ++f) {
+    const Eigen::Vector3d a = cage.V.row(cage.F(f, 0)).transpose() - o, b = cage.V.row(cage.F(f, 1)).transpose() - o,
+                          c = cage.V.row(cage.F(f, 2)).transpose() - o;
+    const double v = a.dot(b.cross(c)) / 6.0;
+    vol += v;
+    acc += v * (a + b + c) / 4.0;
+  }
+  return vol > 0 ? Eigen::Vector3d(o + acc / vol) : o;
+}
+
+}  // namespace
+
+const char* to_string(CageKind kind) {
+  switch (kind) {
+    case CageKind::Box: return "box";
+    case CageKind::Icosahedron: return "icosahedron";
+    case CageKind::Sphere42: return "sphere42";
+    case CageKind::Sphere162: return "sphere162";
+    case CageKind::File: return "file";
+    case CageKind::Custom: return "custom";
+    case CageKind::Joint: return "joint";
+  }
+  return "joint";
+}
+
+CageKind cage_kind_from_string(const std::string& s) {
+  for (CageKind k : {CageKind::Box, CageKind::Icosahedron, CageKind::Sphere42, CageKind::Sphere162, CageKind::File,
+                     CageKind::Custom, CageKind::Joint})
+    if (s == to_string(k)) return k;
+  throw Error(ErrorKind::InvalidArgument,
+              "cage kind '" + s + "': expected box, icosahedron, sphere42, sphere162, custom, joint or a file");
+}
+
+double signed_volume(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F) {
+  const Eigen::Vector3d o = V.rows() ? Eigen::Vector3d(V.colwise().mean().transpose()) : Eigen::Vector3d::Zero();
+  double vol = 0.0;
+  for (Eigen::Index f = 0; f < F.rows(); ++f) {
+    const Eigen::Vector3d a = V.row(F(f, 0)).transpose() - o, b = V.row(F(f, 1)).transpose() - o,
+                          c = V.row(F(f, 2)).transpose() - o;
+    vol += a.dot(b.cross(c)) / 6.0;
+  }
+  return vol;
+}
+
+Cage build_cage(const std::vector<Eigen::MatrixX3d>& models, const CageOptions& options, CageReport* report_out,
+                Progress* progress) {
+  std::size_t total = 0;
+  for (const auto& P : models) total += static_cast<std::size_t>(P.rows());
+  if (models.empty() || total == 0) throw Error(ErrorKind::InvalidArgument, "cage: no model points to enclose");
+  if (!(options.margin >= 0.0) || !std::isfinite(options.margin))
+    throw Error(ErrorKind::InvalidArgument, "cage: margin must be >= 0, got " + std::to_string(options.margin));
+  report(progress, kStage, 0.0);
+  CageReport rep;
+  Cage cage;
+  const Box3 b = bounds(models);
+  const Eigen::Vector3d centre = 0.5 * (b.lo + b.hi);
+  switch (options.kind) {
+    case CageKind::Box:
+      cage = box_cage(b, options.margin);
+      break;
+    case CageKind::Icosahedron:
+    case CageKind::Sphere42:
+    case CageKind::Sphere162: {
+      cage = icosphere(options.kind == CageKind::Icosahedron ? 0 : options.kind == CageKind::Sphere42 ? 1 : 2);
+      cage.V = cage.V.rowwise() + centre.transpose();
+      rep.scale = containing_scale(cage, centre, models) * (1.0 + options.margin);
+      if (!(rep.scale > 0)) rep.scale = 1.0;
+      scale_about(cage, centre, rep.scale);
+      break;
+    }
+    case CageKind::Custom:
+    case CageKind::Joint: {
+      if (options.vertex_budget < 4)
+        throw Error(ErrorKind::InvalidArgument,
+                    "cage: vertex budget must be at least 4, got " + std::to_string(options.vertex_budget));
+      const std::vector<Eigen::MatrixX3d> shape =
+          options.kind == CageKind::Custom ? std::vector<Eigen::MatrixX3d>{models[0]} : models;
+      cage = hull_cage(shape, options.vertex_budget, progress);
+      const Eigen::Vector3d c = volume_centroid(cage);
+      // Enlarge so that every model point (all models, not just the shape's)
+      // is inside, then by the margin.
+      rep.scale = std::max(1.0, containing_scale(cage, c, models)) * (1.0 + options.margin);
+      scale_about(cage, c, rep.scale);
+      break;
+    }
+    case CageKind::File:
+      cage = read_cage_file(options.file, &rep.flipped_orientation);
+      if (rep.flipped_orientation)
+        rep.warnings.push_back(options.file.string() + ": cage faces were inward oriented and have been reversed");
+      break;
+  }
+  check_cancelled(progress, kStage);
+  check_cage(cage, options.kind == CageKind::File ? options.file.string() : std::string("cage"));
+  report(progress, kStage, 0.8);
+  rep.num_vertices = cage.num_vertices();
+  rep.num_faces = cage.num_faces();
+  rep.self_intersecting_pairs = count_self_intersections(cage.V, cage.F);
+  if (rep.self_intersecting_pairs > 0)
+    rep.warnings.push_back("cage: " + std::to_string(rep.self_intersecting_pairs) +
+                           " pairs of cage triangles intersect each other");
+  for (std::size_t k = 0; k < models.size(); ++k) {
+    check_cancelled(progress, kStage);
+    const int out = static_cast<int>(points_outside(cage.V, cage.F, models[k]).size());
+    rep.outside.push_back(out);
+    if (out > 0)
+      rep.warnings.push_back("cage: " + std::to_string(out) + " of " + std::to_string(models[k].rows()) +
+                             " points of model " + std::to_string(k) + " are outside the cage");
+  }
+  report(progress, kStage, 1.0);
+  if (report_out) *report_out = rep;
+  return cage;
+}
+
+}  // namespace cagex
