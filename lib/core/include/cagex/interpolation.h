@@ -10,9 +10,12 @@
 //             space": minimise the path energy
 //               E = sum_i <<X_i, X_i>>_{P_i} + <<X_i, X_i>>_{P_i+1}, X_i = P_i+1 - P_i,
 //             with the isometric metric <<X, X>>_P = sum over edges (p, q) of
-//             <p - q, X_p - X_q>^2 + lambda sum_v ||X_v||^2 (quads get a
-//             diagonal edge), by Gauss-Newton over all intermediate frames
-//             with backtracking, one symbolic analysis, starting from Arap.
+//             w_e <p - q, X_p - X_q>^2 + lambda sum_v ||X_v||^2 (quads get a
+//             diagonal edge; w_e = 1 / lbar_e^4, lbar_e^2 the mean of the
+//             squared endpoint lengths, so each term is a relative strain and
+//             short edges count as much as long ones), by Gauss-Newton over
+//             all intermediate frames with backtracking, one symbolic
+//             analysis, starting from Arap.
 #pragma once
 
 #include <Eigen/Core>
@@ -28,6 +31,19 @@ enum class InterpolationMethod { Linear, Arap, Geodesic };
 const char* to_string(InterpolationMethod method);  // "linear", "arap", "geodesic"
 InterpolationMethod interpolation_method_from_string(const std::string& s);  // throws InvalidArgument
 
+// Where the isometric metric of each step X_i = P_i+1 - P_i is evaluated.
+//   Endpoints  Kilian et al. 2007 / paper Eq. 6: <<X_i,X_i>>_{P_i} + <<X_i,X_i>>_{P_i+1}.
+//              Its residuals <e_i, e_i+1 - e_i> are not zero for a finite
+//              rigid rotation step (they are |e|^2 (cos a - 1)), so on coarse
+//              paths (few frames, large rotations) its minimiser shortens
+//              edges by O(a^2) (about 2 % for 90 degrees in 6 steps).
+//   Midpoint   2 <<X_i,X_i>>_{(P_i + P_i+1) / 2}: the same continuous path
+//              energy, whose residual <(e_i + e_i+1) / 2, e_i+1 - e_i> =
+//              (|e_i+1|^2 - |e_i|^2) / 2 vanishes exactly for rigid steps, so
+//              its minimiser keeps lengths of near-isometric motions at any
+//              frame count. The default.
+enum class PathMetric { Midpoint, Endpoints };
+
 struct InterpolationOptions {
   InterpolationMethod method = InterpolationMethod::Arap;
   int frames = 3;  // n intermediate frames (>= 0)
@@ -35,15 +51,22 @@ struct InterpolationOptions {
   // 1991) from P0 to P1 out before interpolating, and blend it back along the
   // path (rotation by slerp, scale geometrically, centroid linearly).
   bool blend_rigid = false;
-  // Geodesic: lambda = l2_weight * (mean edge length of P0)^2.
-  double l2_weight = 1e-3;
-  int max_iterations = 20;          // Geodesic Gauss-Newton iterations
-  double relative_tolerance = 1e-6; // Geodesic: stop on relative energy change
+  // Geodesic: lambda = l2_weight / (mean edge length of P0)^2. It only has to
+  // remove the isometric metric's null space (bending of flat regions); larger
+  // values pull the path towards the linear one.
+  double l2_weight = 1e-6;
+  PathMetric metric_at = PathMetric::Midpoint;
+  int max_iterations = 10;          // Geodesic Gauss-Newton iterations
+  double relative_tolerance = 1e-4; // Geodesic: stop on relative energy change
 };
 
 struct InterpolationResult {
   std::vector<Eigen::MatrixX3d> frames;  // n + 2, frames.front() == P0, frames.back() == P1 exactly
-  std::vector<double> energy;  // path energy (Geodesic: initial, then per iteration; others: one value)
+  // Path energy (with options.metric_at and l2_weight). Geodesic: at the
+  // starting (Arap) path, then after each iteration, non-increasing; with
+  // blend_rigid it is the energy of the path with the similarity taken out.
+  // Linear and Arap: one value, of the returned path.
+  std::vector<double> energy;
   int iterations = 0;
   double edge_length_deviation_max = 0;   // see edge_length_deviation()
   double edge_length_deviation_mean = 0;
@@ -59,7 +82,7 @@ InterpolationResult interpolate(const SurfaceMesh& P0, const Eigen::MatrixX3d& P
 
 // Path energy of frames (Kilian et al. 2007, isometric metric + lambda L2 term).
 double path_energy(const SurfaceMesh& mesh, const std::vector<Eigen::MatrixX3d>& frames,
-                   double l2_weight = 1e-3);
+                   double l2_weight = 1e-6, PathMetric metric_at = PathMetric::Midpoint);
 
 // Edge-length deviation of a path: for every frame i (t = i / (n + 1)) and
 // edge e, |l_e(P_i) - lbar_e(t)| / lbar_e(t), lbar_e(t) = (1 - t) l_e(P_0) + t

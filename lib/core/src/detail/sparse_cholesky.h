@@ -1,0 +1,34 @@
+// Internal to cagex_detail: a sparse Cholesky factorisation of a symmetric
+// positive definite matrix with the symbolic analysis done once and the
+// numeric factorisation redone when the values change. CHOLMOD (SuiteSparse)
+// when available, Eigen's SimplicialLLT otherwise (or when the environment
+// variable CAGEX_SPARSE_SOLVER=eigen, for comparisons).
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/SparseCore>
+#include <memory>
+
+namespace cagex::detail {
+
+class SparseCholesky {
+ public:
+  SparseCholesky();
+  ~SparseCholesky();
+  SparseCholesky(const SparseCholesky&) = delete;
+  SparseCholesky& operator=(const SparseCholesky&) = delete;
+
+  // A  n by n, symmetric; only its lower triangle is read.
+  void analyze(const Eigen::SparseMatrix<double>& A);
+  // Same pattern as analyze(); false when A is not positive definite.
+  bool factorize(const Eigen::SparseMatrix<double>& A);
+  // B  n by k right-hand sides.
+  Eigen::MatrixXd solve(const Eigen::MatrixXd& B) const;
+  const char* backend() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace cagex::detail

@@ -1,0 +1,155 @@
+// Shape-space interpolation: exact endpoints; a rigid rotation keeps every
+// edge length with Arap and Geodesic while Linear shrinks; edge-length
+// deviation geodesic <= arap <= linear on bent tubes and the horse; the
+// geodesic path energy decreases; rigid blending; bad inputs.
+#include "cagex/interpolation.h"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+
+#include "cagex/error.h"
+#include "cagex/mesh_io.h"
+#include "detail_test_meshes.h"
+#include "test_support.h"
+
+namespace cagex {
+namespace {
+
+Eigen::MatrixX3d rotated(const Eigen::MatrixX3d& V, double angle, const Eigen::Vector3d& axis,
+                         const Eigen::RowVector3d& shift) {
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(angle, axis.normalized()).toRotationMatrix();
+  return (V * R.transpose()).rowwise() + shift;
+}
+
+InterpolationResult run(const SurfaceMesh& P0, const Eigen::MatrixX3d& P1, InterpolationMethod m, int frames,
+                        bool blend_rigid = false) {
+  InterpolationOptions o;
+  o.method = m;
+  o.frames = frames;
+  o.blend_rigid = blend_rigid;
+  return interpolate(P0, P1, o);
+}
+
+const InterpolationMethod kMethods[] = {InterpolationMethod::Linear, InterpolationMethod::Arap,
+                                        InterpolationMethod::Geodesic};
+
+TEST(Interpolation, EndpointsAreExactAndFrameCountIsNPlusTwo) {
+  const SurfaceMesh tube = test::quad_tube(12, 8);
+  const Eigen::MatrixX3d bent = test::bend_along_x(tube.V, 4.0, 1.5);
+  for (InterpolationMethod m : kMethods)
+    for (int n : {0, 1, 4}) {
+      const InterpolationResult r = run(tube, bent, m, n);
+      ASSERT_EQ(static_cast<int>(r.frames.size()), n + 2) << to_string(m);
+      EXPECT_TRUE(r.frames.front() == tube.V) << to_string(m);
+      EXPECT_TRUE(r.frames.back() == bent) << to_string(m);
+      for (const auto& f : r.frames) EXPECT_TRUE(f.allFinite());
+    }
+}
+
+TEST(Interpolation, RigidRotationKeepsEdgeLengthsWithArapAndGeodesic) {
+  const Eigen::Vector3d axis(1, 2, 0.5);
+  const Eigen::RowVector3d shift(0.3, -0.2, 1.0);
+  for (const SurfaceMesh& mesh : {test::icosphere(2), test::quad_torus(16, 8)}) {
+    const Eigen::MatrixX3d P1 = rotated(mesh.V, 0.5 * M_PI, axis, shift);
+    const InterpolationResult lin = run(mesh, P1, InterpolationMethod::Linear, 5);
+    const InterpolationResult arap = run(mesh, P1, InterpolationMethod::Arap, 5);
+    const InterpolationResult geo = run(mesh, P1, InterpolationMethod::Geodesic, 5);
+    EXPECT_GT(lin.edge_length_deviation_max, 0.2);  // the middle frame shrinks by 1 - cos 45
+    EXPECT_LT(arap.edge_length_deviation_max, 1e-9);
+    EXPECT_LT(geo.edge_length_deviation_max, 1e-3);
+    // Linear blending of the similarity keeps the lengths too.
+    const InterpolationResult blended = run(mesh, P1, InterpolationMethod::Linear, 5, true);
+    EXPECT_LT(blended.edge_length_deviation_max, 1e-9);
+  }
+}
+
+// A flat strip in the x-z plane rolled into a cylinder arc about z: an
+// isometric pose change. Arap is exact here (every face only rotates); the
+// geodesic keeps lengths to the bias of its small L2 term; linear shrinks.
+TEST(Interpolation, ArapAndGeodesicKeepLengthsOnARolledStrip) {
+  SurfaceMesh strip = test::quad_grid(24, 4);
+  strip.V.col(0) *= 4.0 / 24.0;
+  strip.V.col(2) = strip.V.col(1) * (1.0 / 4.0);
+  strip.V.col(1).setZero();
+  for (const SurfaceMesh& mesh : {strip, test::triangulated(strip)}) {
+    const Eigen::MatrixX3d rolled = test::bend_along_x(mesh.V, 4.0, 3.0);
+    const InterpolationResult lin = run(mesh, rolled, InterpolationMethod::Linear, 3);
+    const InterpolationResult arap = run(mesh, rolled, InterpolationMethod::Arap, 3);
+    const InterpolationResult geo = run(mesh, rolled, InterpolationMethod::Geodesic, 3);
+    EXPECT_LT(arap.edge_length_deviation_max, lin.edge_length_deviation_max);
+    EXPECT_LT(arap.edge_length_deviation_mean, lin.edge_length_deviation_mean);
+    EXPECT_LT(arap.edge_length_deviation_max, 1e-6);
+    EXPECT_LT(geo.edge_length_deviation_mean, 1e-3);
+    EXPECT_LT(geo.edge_length_deviation_max, 0.01);
+    EXPECT_GT(lin.edge_length_deviation_max, 0.05);
+  }
+}
+
+// On a non-isometric bend (a tube: the inside shrinks, the outside stretches)
+// the geodesic spreads the change of squared lengths evenly; its path energy
+// falls monotonically from the Arap start and ends below Arap and Linear.
+TEST(Interpolation, GeodesicPathEnergyDecreasesOnABentTube) {
+  for (const SurfaceMesh& tube : {test::quad_tube(24, 10), test::triangulated(test::quad_tube(20, 8))}) {
+    const Eigen::MatrixX3d bent = test::bend_along_x(tube.V, 4.0, 2.5);
+    const InterpolationResult lin = run(tube, bent, InterpolationMethod::Linear, 3);
+    const InterpolationResult arap = run(tube, bent, InterpolationMethod::Arap, 3);
+    const InterpolationResult geo = run(tube, bent, InterpolationMethod::Geodesic, 3);
+    EXPECT_LT(arap.edge_length_deviation_mean, lin.edge_length_deviation_mean);
+    ASSERT_GE(geo.energy.size(), 2u);
+    for (std::size_t i = 1; i < geo.energy.size(); ++i) EXPECT_LE(geo.energy[i], geo.energy[i - 1]);
+    EXPECT_NEAR(geo.energy.front(), arap.energy.front(), 1e-9 * arap.energy.front());
+    EXPECT_LT(geo.energy.back(), arap.energy.front());
+    EXPECT_LT(geo.energy.back(), lin.energy.front());
+    EXPECT_NEAR(path_energy(tube, geo.frames), geo.energy.back(), 1e-9 * geo.energy.back());
+  }
+}
+
+TEST(Interpolation, EdgeLengthDeviationOfAUniformScaleIsZero) {
+  // Lengths change uniformly along a linear path between x and 2x.
+  const SurfaceMesh s = test::icosphere(1);
+  const InterpolationResult r = run(s, 2.0 * s.V, InterpolationMethod::Linear, 3);
+  EXPECT_LT(r.edge_length_deviation_max, 1e-12);
+}
+
+TEST(Interpolation, RejectsBadInput) {
+  const SurfaceMesh s = test::icosphere(1);
+  try {
+    run(s, Eigen::MatrixX3d::Zero(3, 3), InterpolationMethod::Arap, 2);
+    FAIL() << "no error for a vertex-count mismatch";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::Mismatch);
+  }
+  try {
+    run(s, s.V, InterpolationMethod::Arap, -1);
+    FAIL() << "no error for frames = -1";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::InvalidArgument);
+  }
+  EXPECT_EQ(interpolation_method_from_string("geodesic"), InterpolationMethod::Geodesic);
+  EXPECT_THROW(interpolation_method_from_string("spline"), Error);
+}
+
+TEST(InterpolationData, HorseGallopPathOrdering) {
+  CAGEX_REQUIRE_SHARED(p0_path, "sumner/horse/horse-reference.obj");
+  CAGEX_REQUIRE_SHARED(p1_path, "sumner/horse/horse-01.obj");
+  const SurfaceMesh P0 = read_mesh(p0_path);
+  const SurfaceMesh P1 = read_mesh(p1_path);
+  // One intermediate frame and a few Gauss-Newton steps keep this test short.
+  const InterpolationResult lin = run(P0, P1.V, InterpolationMethod::Linear, 1);
+  const InterpolationResult arap = run(P0, P1.V, InterpolationMethod::Arap, 1);
+  InterpolationOptions o;
+  o.method = InterpolationMethod::Geodesic;
+  o.frames = 1;
+  o.max_iterations = 4;
+  const InterpolationResult geo = interpolate(P0, P1.V, o);
+  EXPECT_LE(geo.edge_length_deviation_mean, arap.edge_length_deviation_mean);
+  EXPECT_LE(arap.edge_length_deviation_mean, lin.edge_length_deviation_mean);
+  ASSERT_GE(geo.energy.size(), 2u);
+  for (std::size_t i = 1; i < geo.energy.size(); ++i) EXPECT_LE(geo.energy[i], geo.energy[i - 1]);
+  EXPECT_LT(geo.energy.back(), geo.energy.front());
+  EXPECT_TRUE(geo.frames.back() == P1.V);
+}
+
+}  // namespace
+}  // namespace cagex
