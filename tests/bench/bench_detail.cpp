@@ -74,6 +74,8 @@ void BM_DetailOptimization(benchmark::State& state, const std::string& name) {
   state.counters["s_solve"] = r.seconds_solve;
   state.counters["loss_mean_before"] = r.detail_loss_mean_before;
   state.counters["loss_mean_after"] = r.detail_loss_mean_after;
+  state.counters["energy_first"] = r.energy.front();
+  state.counters["energy_last"] = r.energy.back();
   state.counters["peak_rss_MiB"] = peak_rss_mib();
 }
 
@@ -93,6 +95,8 @@ void BM_Interpolation(benchmark::State& state, const std::string& name, cagex::I
   }
   state.counters["vertices"] = p->T0.num_vertices();
   state.counters["iterations"] = r.iterations;
+  state.counters["factorizations"] = r.factorizations;
+  state.counters["s_total"] = r.seconds;
   state.counters["energy_first"] = r.energy.front();
   state.counters["energy_last"] = r.energy.back();
   state.counters["dev_mean"] = r.edge_length_deviation_mean;

@@ -25,9 +25,12 @@ struct DetailOptions {
   // Weight of the data term. L is scale invariant, so omega is dimensionless:
   // small omega restores more detail and lets the shape drift more.
   double omega = 0.1;
-  int max_iterations = 50;
+  // The alternation converges linearly: the first iteration removes most of
+  // the energy (about 90 % on horse and elephant), later ones a few per cent
+  // each, so the default stops after at most 20.
+  int max_iterations = 20;
   // Stop when (E_k-1 - E_k) / E_k-1 falls below this.
-  double relative_tolerance = 1e-4;
+  double relative_tolerance = 1e-3;
   // Where (L x)_v is tiny (below this fraction of r_v) or points to the other
   // side of the surface than on T0 (flip_fallback), use d_v = r_v s_v n_v(x)
   // (s_v the convex/concave sign of delta_v(x0) along T0's normal). An

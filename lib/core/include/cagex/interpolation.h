@@ -56,7 +56,7 @@ struct InterpolationOptions {
   // values pull the path towards the linear one.
   double l2_weight = 1e-6;
   PathMetric metric_at = PathMetric::Midpoint;
-  int max_iterations = 10;          // Geodesic Gauss-Newton iterations
+  int max_iterations = 10;          // Geodesic Gauss-Newton iterations (steps tried)
   double relative_tolerance = 1e-4; // Geodesic: stop on relative energy change
 };
 
@@ -67,7 +67,8 @@ struct InterpolationResult {
   // blend_rigid it is the energy of the path with the similarity taken out.
   // Linear and Arap: one value, of the returned path.
   std::vector<double> energy;
-  int iterations = 0;
+  int iterations = 0;       // Geodesic: accepted Gauss-Newton steps
+  int factorizations = 0;   // Geodesic: numeric factorisations (reused across steps)
   double edge_length_deviation_max = 0;   // see edge_length_deviation()
   double edge_length_deviation_mean = 0;
   double seconds = 0;

@@ -287,8 +287,9 @@ class GeodesicSolver {
 
   // H and the gradient half g = J^T r at the current frames (frames[0] and
   // frames[n+1] fixed).
-  void assemble(const std::vector<Eigen::MatrixX3d>& frames, Eigen::VectorXd& g) {
-    std::fill(H_.valuePtr(), H_.valuePtr() + H_.nonZeros(), 0.0);
+  void assemble(const std::vector<Eigen::MatrixX3d>& frames, Eigen::VectorXd& g, bool with_matrix = true) {
+    with_matrix_ = with_matrix;
+    if (with_matrix) std::fill(H_.valuePtr(), H_.valuePtr() + H_.nonZeros(), 0.0);
     g.setZero(3 * nv_ * n_);
     for (int i = 0; i <= n_; ++i) {
       const Eigen::MatrixX3d& A = frames[i];
@@ -407,6 +408,7 @@ class GeodesicSolver {
   // Adds M to block (row frame jr, vertex v) x (column frame jc, vertex w),
   // where v sits at position p in nbr(w).
   void add_block(int jr, int jc, int w, int p, const Eigen::Matrix3d& M) {
+    if (!with_matrix_) return;
     const int frame_rank = jr - std::max(1, jc - 1);
     const long offset = 3L * (frame_rank * static_cast<long>(nbr_[w].size()) + p);
     double* values = H_.valuePtr();
@@ -439,6 +441,7 @@ class GeodesicSolver {
   int nv_, n_;
   double lambda_;
   bool midpoint_;
+  bool with_matrix_ = true;
   std::vector<std::vector<int>> nbr_;
   std::vector<std::array<int, 4>> pos_;
   std::vector<int> self_pos_;
@@ -457,45 +460,65 @@ void geodesic_refine(const Eigen::MatrixX2i& E, const Eigen::VectorXd& weight, d
   GeodesicSolver solver(E, weight, nv, n, lambda, midpoint);
   detail::SparseCholesky cholesky;
   bool analyzed = false;
+  bool fresh_enough = false;
   Eigen::VectorXd g;
   std::vector<Eigen::MatrixX3d> trial(frames);
   const std::string stage = "interpolation (geodesic)";
+  // The Gauss-Newton matrix changes slowly along the iterations: a
+  // factorisation is reused (a descent direction as long as it is positive
+  // definite) until a step needs heavy backtracking, then refreshed.
+  bool fresh = false;
   for (int it = 0; it < options.max_iterations; ++it) {
     check_cancelled(progress, stage);
-    solver.assemble(frames, g);
-    Eigen::SparseMatrix<double>& H = solver.matrix();
-    if (!analyzed) {
-      cholesky.analyze(H);
-      analyzed = true;
+    const bool refactor = !analyzed || !fresh_enough;
+    solver.assemble(frames, g, refactor);
+    if (refactor) {
+      Eigen::SparseMatrix<double>& H = solver.matrix();
+      if (!analyzed) {
+        cholesky.analyze(H);
+        analyzed = true;
+      }
+      if (!cholesky.factorize(H))
+        throw Error(ErrorKind::NumericalFailure,
+                    "interpolate (geodesic): Gauss-Newton matrix not positive definite");
+      ++result.factorizations;
     }
-    if (!cholesky.factorize(H))
-      throw Error(ErrorKind::NumericalFailure, "interpolate (geodesic): Gauss-Newton matrix not positive definite");
+    fresh = refactor;
     const Eigen::VectorXd step = -cholesky.solve(g);
     // Backtracking (Armijo on the GN model: directional derivative 2 g.step).
     const double slope = 2.0 * g.dot(step);
     double alpha = 1.0;
     double trial_energy = energy;
     bool accepted = false;
-    for (int k = 0; k < 30; ++k) {
+    int halvings = 0;
+    for (; halvings < 30; ++halvings) {
       for (int i = 1; i <= n; ++i)
         for (int v = 0; v < nv; ++v)
           trial[i].row(v) = frames[i].row(v) + alpha * step.segment<3>(3L * ((i - 1) * nv + v)).transpose();
       trial_energy = path_energy_impl(E, weight, trial, lambda, midpoint);
-      if (trial_energy <= energy + 1e-4 * alpha * slope) {
+      if (slope < 0 && trial_energy <= energy + 1e-4 * alpha * slope) {
         accepted = true;
         break;
       }
       alpha *= 0.5;
     }
-    if (!accepted || !(trial_energy <= energy)) break;
+    if (!accepted || !(trial_energy <= energy)) {
+      if (fresh) break;  // even the exact Gauss-Newton step fails: converged
+      fresh_enough = false;
+      continue;
+    }
+    fresh_enough = halvings <= 1;
     const double change = (energy - trial_energy) / std::max(energy, 1e-300);
     std::swap(frames, trial);
     trial = frames;
     energy = trial_energy;
     result.energy.push_back(energy);
-    result.iterations = it + 1;
+    ++result.iterations;
     report(progress, stage, double(it + 1) / options.max_iterations);
-    if (change < options.relative_tolerance) break;
+    if (change < options.relative_tolerance) {
+      if (fresh) break;
+      fresh_enough = false;  // confirm with a fresh Gauss-Newton step
+    }
   }
 }
 
