@@ -8,3 +8,7 @@ add_library(cagex_coords STATIC
   src/coordinates.cpp)
 target_link_libraries(cagex_coords PUBLIC cagex_mesh Eigen3::Eigen PRIVATE TBB::tbb CGAL::CGAL)
 cagex_target_defaults(cagex_coords)
+# Boost.Graph inside CGAL's feature detection trips GCC 12's
+# -Wmaybe-uninitialized (a false positive in the library headers).
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/harmonic_coordinates.cpp
+  PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)

@@ -4,3 +4,7 @@ if(TARGET cagex_coords)
   cagex_add_test(NAME unit_coordinates_vtk SOURCES coordinates_vtk_test.cpp
                  LIBS cagex_coords VTK::CommonDataModel VTK::CommonCore LABELS unit)
 endif()
+if(TARGET cagex_coords)
+  cagex_add_test(NAME unit_coordinates_harmonic SOURCES coordinates_harmonic_test.cpp
+                 LIBS cagex_coords LABELS unit)
+endif()

@@ -4,10 +4,12 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <cmath>
 #include <functional>
 #include <vector>
 
 #include "cagex/coordinates.h"
+#include "fast_math.h"
 
 namespace cagex::coords_internal {
 
@@ -70,7 +72,7 @@ bool on_face(const CageGeometry& g, int f, const Vec3& x, std::array<double, 3>&
 
 // Mean value coordinates of one point (Ju et al. 2005 / Floater et al. 2005):
 // writes Nc weights summing to one into phi_row (stride between entries) and
-// returns the signed solid angle sum / 4 pi (winding number).
+// returns the winding number (1 inside, 0 outside; 1 on the surface).
 double mean_value_point(const CageGeometry& g, const Vec3& x, Scratch& s, double* phi_row,
                         long stride);
 

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include "cage_geometry.h"
 #include "cagex/coordinates.h"
@@ -72,6 +73,15 @@ Eigen::MatrixX3d unit_normals(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i&
   return N;
 }
 
+// Row-major block (rows x cols) into M's rows first_row .. first_row + rows.
+void copy_block(const std::vector<double>& block, int rows, int cols, int first_row,
+                Eigen::MatrixXd& M) {
+  for (int j = 0; j < cols; ++j) {
+    double* column = M.data() + static_cast<std::size_t>(j) * M.rows() + first_row;
+    for (int r = 0; r < rows; ++r) column[r] = block[static_cast<std::size_t>(r) * cols + j];
+  }
+}
+
 void check_points(const Eigen::MatrixX3d& P) {
   for (int p = 0; p < P.rows(); ++p) {
     if (!P.row(p).allFinite()) {
@@ -98,33 +108,44 @@ CageCoordinates compute_coordinates(CoordinateKind kind, const Eigen::MatrixX3d&
   out.phi.resize(n, g.num_vertices);
   out.psi.resize(n, kind == CoordinateKind::Green ? g.num_faces : 0);
   std::vector<char> is_outside(n, 0);
-  const long stride = n;
   if (kind == CoordinateKind::MeanValue) {
     coords_internal::parallel_over_points(n, options.threads, progress, "mean value coordinates",
                                  [&](int begin, int end) {
       coords_internal::Scratch s(g);
+      // Rows of a chunk go into a small row-major block first, then column by
+      // column into phi: contiguous stores instead of one page per entry.
+      const int rows = end - begin;
+      std::vector<double> block(static_cast<std::size_t>(rows) * g.num_vertices);
       for (int p = begin; p < end; ++p) {
         const coords_internal::Vec3 x{P(p, 0), P(p, 1), P(p, 2)};
-        const double winding = coords_internal::mean_value_point(g, x, s, out.phi.data() + p, stride);
+        double* row = block.data() + static_cast<std::size_t>(p - begin) * g.num_vertices;
+        const double winding = coords_internal::mean_value_point(g, x, s, row, 1);
         is_outside[p] = winding < 0.5;
       }
+      copy_block(block, rows, g.num_vertices, begin, out.phi);
     });
   } else {
     coords_internal::parallel_over_points(n, options.threads, progress, "green coordinates",
                                  [&](int begin, int end) {
       coords_internal::Scratch s(g);
+      const int rows = end - begin;
+      std::vector<double> block_phi(static_cast<std::size_t>(rows) * g.num_vertices);
+      std::vector<double> block_psi(static_cast<std::size_t>(rows) * g.num_faces);
       for (int p = begin; p < end; ++p) {
         const coords_internal::Vec3 x{P(p, 0), P(p, 1), P(p, 2)};
-        const double winding =
-            coords_internal::green_point(g, x, s, out.phi.data() + p, out.psi.data() + p, stride);
+        double* phi_row = block_phi.data() + static_cast<std::size_t>(p - begin) * g.num_vertices;
+        double* psi_row = block_psi.data() + static_cast<std::size_t>(p - begin) * g.num_faces;
+        const double winding = coords_internal::green_point(g, x, s, phi_row, psi_row, 1);
         if (winding < 0.5) {
           // Outside the cage Green's identity gives 0, not x: use mean value
           // coordinates (affine-exact, smooth) there, psi = 0, and report it.
           is_outside[p] = 1;
-          coords_internal::mean_value_point(g, x, s, out.phi.data() + p, stride);
-          for (int f = 0; f < g.num_faces; ++f) out.psi(p, f) = 0;
+          coords_internal::mean_value_point(g, x, s, phi_row, 1);
+          for (int f = 0; f < g.num_faces; ++f) psi_row[f] = 0;
         }
       }
+      copy_block(block_phi, rows, g.num_vertices, begin, out.phi);
+      copy_block(block_psi, rows, g.num_faces, begin, out.psi);
     });
   }
   for (int p = 0; p < n; ++p) {

@@ -95,7 +95,7 @@ double green_point(const CageGeometry& g, const Vec3& x, Scratch& s, double* phi
     }
     const double D = dot(a0, ck[1]);
     const double omega =
-        2.0 * std::atan2(D, r[face[0]] * r[face[1]] * r[face[2]] + dot(a0, a1) * r[face[2]] +
+        2.0 * atan2_fast(D, r[face[0]] * r[face[1]] * r[face[2]] + dot(a0, a1) * r[face[2]] +
                                 dot(a0, a2) * r[face[1]] + dot(a1, a2) * r[face[0]]);
     regular_solid_angle += omega;
     for (int k = 0; k < 3; ++k) S += d[k] * Le[k];

@@ -12,7 +12,7 @@
 // diagonal) get that face's barycentric coordinates, points on a vertex the
 // delta; a face whose plane (but not the face) contains x contributes nothing
 // (Ju et al. 2005, Fig. 4). Arc lengths by atan2(|u_a x u_b|, u_a . u_b), which
-// is accurate for all angles.
+// is accurate for all angles (a Cephes-style atan2, see cage_geometry.h).
 #include <cmath>
 
 #include "cage_geometry.h"
@@ -35,12 +35,13 @@ double mean_value_point(const CageGeometry& g, const Vec3& x, Scratch& s, double
     }
   }
   Vec3* u = s.a.data();
-  double* d = s.r.data();
+  double* d = s.r.data();  // inverse distances
   for (int i = 0; i < nv; ++i) {
     const Vec3 a = g.vertices[i] - x;
     const double len = std::sqrt(dot(a, a));
-    d[i] = len;
-    u[i] = (1.0 / len) * a;
+    const double inv = 1.0 / len;
+    d[i] = inv;  // 1 / |v_i - x|
+    u[i] = inv * a;
     s.w[i] = 0;
   }
   // Per edge: c = u_a x u_b and theta / (2 |c|), so that theta/2 n_e = c * that.
@@ -52,9 +53,9 @@ double mean_value_point(const CageGeometry& g, const Vec3& x, Scratch& s, double
     const Vec3 ce = cross(ua, ub);
     const double sn = std::sqrt(dot(ce, ce));
     c[e] = ce;
-    half_theta_over_sin[e] = sn > 0 ? 0.5 * std::atan2(sn, dot(ua, ub)) / sn : 0.0;
+    half_theta_over_sin[e] = sn > 0 ? 0.5 * atan2_fast(sn, dot(ua, ub)) / sn : 0.0;
   }
-  double solid_angle = 0;
+  int crossings = 0;  // exits minus entries of the ray x + t e_x
   for (int f = 0; f < nf; ++f) {
     const auto& fe = g.face_edge[f];
     const auto& face = g.faces[f];
@@ -68,23 +69,33 @@ double mean_value_point(const CageGeometry& g, const Vec3& x, Scratch& s, double
       m = m + half_theta_over_sin[e] * ck[k];
     }
     const Vec3& u0 = u[face[0]];
-    const Vec3& u1 = u[face[1]];
-    const Vec3& u2 = u[face[2]];
     const double D = dot(u0, ck[1]);
-    // Signed solid angle (Van Oosterom and Strackee 1983), for the winding number.
-    solid_angle += 2.0 * std::atan2(D, 1.0 + dot(u0, u1) + dot(u1, u2) + dot(u2, u0));
+    // Winding number by the signed crossings of the ray x + t e_x, t > 0: the
+    // ray passes through the face when the three yz-orientations (c_k).x have
+    // one sign. Each edge's sign comes from its stored (canonical) direction,
+    // with 0 counted as positive, so the two faces of an edge never both claim
+    // (nor both miss) a ray through it: the count is an exact integer.
+    {
+      bool pos[3];
+      for (int k = 0; k < 3; ++k) {
+        const bool canonical_pos = c[fe[k] >> 1].x >= 0;
+        pos[k] = (fe[k] & 1) ? !canonical_pos : canonical_pos;
+      }
+      const double nx = g.normals[f].x;
+      if (pos[0] == pos[1] && pos[1] == pos[2] && D * nx > 0) crossings += nx > 0 ? 1 : -1;
+    }
     if (D == 0) continue;  // x in the plane of the face, outside it: no contribution
     if (std::abs(dot(g.normals[f], g.vertices[face[0]] - x)) <= g.surface_tol) continue;
     const double inv = 1.0 / D;
-    s.w[face[0]] += dot(m, ck[1]) * inv / d[face[0]];
-    s.w[face[1]] += dot(m, ck[2]) * inv / d[face[1]];
-    s.w[face[2]] += dot(m, ck[0]) * inv / d[face[2]];
+    s.w[face[0]] += dot(m, ck[1]) * inv * d[face[0]];
+    s.w[face[1]] += dot(m, ck[2]) * inv * d[face[1]];
+    s.w[face[2]] += dot(m, ck[0]) * inv * d[face[2]];
   }
   double sum = 0;
   for (int i = 0; i < nv; ++i) sum += s.w[i];
   const double inv_sum = 1.0 / sum;
   for (int i = 0; i < nv; ++i) phi_row[i * stride] = s.w[i] * inv_sum;
-  return solid_angle / (4.0 * M_PI);
+  return crossings;
 }
 
 }  // namespace cagex::coords_internal

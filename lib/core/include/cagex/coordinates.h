@@ -41,6 +41,11 @@ struct CageCoordinates {
   std::vector<int> outside;
   // Cage edge vectors of the rest cage, needed for the Green stretch factors.
   Eigen::MatrixX3d rest_face_normals;  // Fc by 3, unit outward normals of the rest cage
+  // Harmonic coordinates only: size of the tetrahedral mesh of the cage
+  // interior and the seconds spent meshing and solving.
+  int harmonic_tetrahedra = 0;
+  int harmonic_mesh_vertices = 0;
+  double harmonic_seconds = 0;
 };
 
 struct CoordinateOptions {
