@@ -1,6 +1,6 @@
 # examples_preview OUTDIR [EXAMPLES_DIR]: renders every bundled example to
-# PNG and a contact sheet (resources/examples/preview.png was made with it:
-#   scripts/with-display.sh build/tests/render/examples_preview resources/examples/preview-out).
+# PNG and a contact sheet; resources/examples/preview.png is OUTDIR/preview.png of
+#   scripts/with-display.sh build/tests/render/examples_preview OUTDIR
 # The ctest renders into the build folder and fails when a file is missing or
 # a creature is not in the picture.
 add_executable(examples_preview examples_preview.cpp)
@@ -13,5 +13,5 @@ vtk_module_autoinit(TARGETS examples_preview
   MODULES VTK::RenderingOpenGL2 VTK::RenderingFreeType VTK::InteractionStyle)
 cagex_target_defaults(examples_preview)
 add_test(NAME render_examples_preview
-  COMMAND examples_preview ${CMAKE_CURRENT_BINARY_DIR}/examples_preview)
+  COMMAND examples_preview ${CMAKE_CURRENT_BINARY_DIR}/examples_preview_out)
 set_tests_properties(render_examples_preview PROPERTIES LABELS render TIMEOUT 120)

@@ -13,6 +13,8 @@
 #include <sstream>
 
 #include "cagex/error.h"
+#include "cagex/mesh_io.h"
+#include "cagex/validate.h"
 #include "examples_test_support.h"
 #include "test_support.h"
 
@@ -384,6 +386,31 @@ TEST(ExamplesBundledFiles, RegenerationReproducesTheCommittedFiles) {
     const double diag = bounding_box_diagonal(meshes[i]->V);
     EXPECT_LT((committed.V - meshes[i]->V).cwiseAbs().maxCoeff(), 1e-6 * diag);
   }
+}
+
+TEST(ExamplesBundledFiles, CoreReaderAndValidationAcceptThem) {
+  // The project's own reader and validation report (lib/core) on the files.
+  const std::filesystem::path dir = cagex::test::source_dir() / "resources" / "examples";
+  const auto names = example_file_names();
+  std::vector<SurfaceMesh> read;
+  for (const std::string& name : names) {
+    SCOPED_TRACE(name);
+    read.push_back(read_mesh(dir / name));
+    const MeshReport r = validate(read.back());
+    const bool open = name.find("open") != std::string::npos;
+    EXPECT_EQ(r.closed, !open);
+    EXPECT_EQ(r.num_boundary_loops, open ? 1 : 0);
+    EXPECT_TRUE(r.is_clean());
+    EXPECT_TRUE(r.consistently_oriented);
+    EXPECT_EQ(r.num_components, 1);
+    EXPECT_EQ(r.num_isolated_vertices, 0);
+    EXPECT_EQ(r.num_duplicate_vertices, 0);
+    EXPECT_EQ(r.euler_characteristic, open ? 1 : 2);
+  }
+  EXPECT_NO_THROW(check_isomorphic(read[0], names[0], read[1], names[1]));
+  for (std::size_t i = 2; i < names.size(); i += 2)
+    EXPECT_NO_THROW(check_isomorphic(read[i], names[i], read[i + 1], names[i + 1]));
+  EXPECT_THROW(check_isomorphic(read[0], names[0], read[2], names[2]), cagex::Error);
 }
 
 }  // namespace
