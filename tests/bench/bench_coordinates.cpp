@@ -72,6 +72,7 @@ cagex::Cage enclosing_cage(const Eigen::MatrixX3d& P, int nv) {
 
 void set_counters(benchmark::State& state, const Eigen::MatrixX3d& P, const cagex::Cage& cage) {
   const double evaluations = static_cast<double>(P.rows()) * cage.F.rows();
+  // Point-face evaluations per CPU second (see ours_args).
   state.counters["point_faces/s"] =
       benchmark::Counter(evaluations, benchmark::Counter::kIsIterationInvariantRate);
   state.counters["points"] = static_cast<double>(P.rows());
@@ -130,14 +131,16 @@ void ours_args(benchmark::internal::Benchmark* b) {
       for (int threads : {1, 2}) b->Args({model, nv, threads});
     }
   }
-  b->ArgNames({"model", "cage", "threads"})->Unit(benchmark::kMillisecond)->UseRealTime();
+  // Rates are per CPU second of the whole process (all threads): on a shared,
+  // overloaded machine wall time says more about the other jobs than about us.
+  b->ArgNames({"model", "cage", "threads"})->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime();
 }
 
 void vtk_args(benchmark::internal::Benchmark* b) {
   for (int model : {0, 1}) {
     for (int nv : {8, 12, 42, 162}) b->Args({model, nv});
   }
-  b->ArgNames({"model", "cage"})->Unit(benchmark::kMillisecond)->UseRealTime();
+  b->ArgNames({"model", "cage"})->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime();
 }
 
 BENCHMARK(BM_MeanValue)->Apply(ours_args);
