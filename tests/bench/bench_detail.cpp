@@ -1,7 +1,7 @@
 // Benchmarks of cagex_detail: detail optimisation (paper Eq. 5) and
 // shape-space interpolation on the elephant (42321 vertices) and the horse
 // (8431). T1 stand-ins: the next pose, smoothed (a cage transfer smears detail).
-//   build-*/tests/bench/bench_detail --benchmark_repetitions=3
+//   build-*/tests/bench/bench_detail --benchmark_repetitions=3 --benchmark_report_aggregates_only=true
 // Counters: per-stage seconds of the last run, iterations, peak RSS (MiB).
 #include <benchmark/benchmark.h>
 #include <sys/resource.h>
@@ -110,7 +110,10 @@ BENCHMARK_CAPTURE(BM_DetailOptimization, elephant, std::string("elephant"))->Uni
 BENCHMARK_CAPTURE(BM_Interpolation, horse_arap, std::string("horse"), M::Arap)->Arg(3)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Interpolation, horse_geodesic, std::string("horse"), M::Geodesic)->Arg(3)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Interpolation, elephant_arap, std::string("elephant"), M::Arap)->Arg(8)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_Interpolation, elephant_geodesic, std::string("elephant"), M::Geodesic)->Arg(8)->Unit(benchmark::kMillisecond)->Iterations(1);
+// The 8-frame elephant geodesic (1 M unknowns: 3 x 42321 x 8) is out
+// of reach of the direct Gauss-Newton solve on this machine; 1 frame shows
+// the per-factorisation cost.
+BENCHMARK_CAPTURE(BM_Interpolation, elephant_geodesic, std::string("elephant"), M::Geodesic)->Arg(1)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 }  // namespace
 

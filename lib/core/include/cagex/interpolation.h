@@ -56,7 +56,10 @@ struct InterpolationOptions {
   // values pull the path towards the linear one.
   double l2_weight = 1e-6;
   PathMetric metric_at = PathMetric::Midpoint;
-  int max_iterations = 10;          // Geodesic Gauss-Newton iterations (steps tried)
+  // Geodesic Gauss-Newton steps tried (each one sparse factorisation of a
+  // 3 V n system at most). Starting from Arap, the first few steps give most
+  // of the (small) energy decrease on near-isometric poses.
+  int max_iterations = 5;
   double relative_tolerance = 1e-4; // Geodesic: stop on relative energy change
 };
 

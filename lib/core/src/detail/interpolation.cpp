@@ -458,7 +458,7 @@ void geodesic_refine(const Eigen::MatrixX2i& E, const Eigen::VectorXd& weight, d
   if (n == 0) return;
   const bool midpoint = options.metric_at == PathMetric::Midpoint;
   GeodesicSolver solver(E, weight, nv, n, lambda, midpoint);
-  detail::SparseCholesky cholesky;
+  detail::SparseCholesky cholesky(/*prefer_cholmod=*/false);
   bool analyzed = false;
   bool fresh_enough = false;
   Eigen::VectorXd g;

@@ -18,10 +18,14 @@ struct SparseCholesky::Impl {
 #endif
 };
 
-SparseCholesky::SparseCholesky() : impl_(std::make_unique<Impl>()) {
+SparseCholesky::SparseCholesky(bool prefer_cholmod) : impl_(std::make_unique<Impl>()) {
 #ifdef CAGEX_HAVE_CHOLMOD
+  impl_->use_cholmod = prefer_cholmod;
   const char* choice = std::getenv("CAGEX_SPARSE_SOLVER");
-  impl_->use_cholmod = !(choice && std::strcmp(choice, "eigen") == 0);
+  if (choice && std::strcmp(choice, "eigen") == 0) impl_->use_cholmod = false;
+  if (choice && std::strcmp(choice, "cholmod") == 0) impl_->use_cholmod = true;
+#else
+  (void)prefer_cholmod;
 #endif
 }
 

@@ -2,7 +2,7 @@
 // positive definite matrix with the symbolic analysis done once and the
 // numeric factorisation redone when the values change. CHOLMOD (SuiteSparse)
 // when available, Eigen's SimplicialLLT otherwise (or when the environment
-// variable CAGEX_SPARSE_SOLVER=eigen, for comparisons).
+// variable CAGEX_SPARSE_SOLVER=eigen or =cholmod, for comparisons).
 #pragma once
 
 #include <Eigen/Core>
@@ -13,7 +13,10 @@ namespace cagex::detail {
 
 class SparseCholesky {
  public:
-  SparseCholesky();
+  // prefer_cholmod: CHOLMOD when compiled in (faster on the 2-ring Laplacian
+  // systems); false: Eigen's SimplicialLLT (measured faster than CHOLMOD with
+  // the reference BLAS on the block-tridiagonal geodesic systems).
+  explicit SparseCholesky(bool prefer_cholmod = true);
   ~SparseCholesky();
   SparseCholesky(const SparseCholesky&) = delete;
   SparseCholesky& operator=(const SparseCholesky&) = delete;
