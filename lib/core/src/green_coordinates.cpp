@@ -25,11 +25,45 @@
 // Omega_f depends on the approach direction at an edge or vertex, but only the
 // sum over the faces containing x matters there (they share beta), and that sum
 // is 4 pi minus the other faces' solid angles (the winding number is one).
+#include <algorithm>
 #include <cmath>
 
 #include "cage_geometry.h"
 
 namespace cagex::coords_internal {
+
+namespace {
+
+// atan2(y, x) with one division: Cephes' atan (fast_math.h) in homogeneous
+// form on the reduced argument N / Dn, then the quadrant fold.
+inline double atan2_one_division(double y, double x) {
+  constexpr double P0 = -8.750608600031904122785e-1, P1 = -1.615753718733365076637e1,
+                   P2 = -7.500855792314704667340e1, P3 = -1.228866684490136173410e2,
+                   P4 = -6.485021904942025371773e1;
+  constexpr double Q0 = 2.485846490142306297962e1, Q1 = 1.650270098316988542046e2,
+                   Q2 = 4.328810604912902668951e2, Q3 = 4.853903996359136964868e2,
+                   Q4 = 1.945506571482613964425e2;
+  constexpr double kMoreBits = 6.123233995736765886130e-17;
+  const double ax = std::abs(x), ay = std::abs(y);
+  if (ay == 0 && ax == 0) return 0.0;
+  const bool big = ay > 2.41421356237309504880 * ax;
+  const bool small = ay <= 0.66 * ax;
+  const double N = big ? -ax : small ? ay : ay - ax;
+  const double Dn = big ? ay : small ? ax : ay + ax;
+  const double base = big ? M_PI_2 + kMoreBits : small ? 0.0 : M_PI_4 + 0.5 * kMoreBits;
+  // Scale to O(1) so that the degree-10 terms neither overflow nor underflow.
+  const double scale = 1.0 / std::max(ax, ay);
+  const double Ns = N * scale, Ds = Dn * scale;
+  const double N2 = Ns * Ns, d2 = Ds * Ds;
+  const double d4 = d2 * d2, d6 = d4 * d2, d8 = d4 * d4, d10 = d8 * d2;
+  const double p = (((P0 * N2 + P1 * d2) * N2 + P2 * d4) * N2 + P3 * d6) * N2 + P4 * d8;
+  const double q = ((((N2 + Q0 * d2) * N2 + Q1 * d4) * N2 + Q2 * d6) * N2 + Q3 * d8) * N2 + Q4 * d10;
+  const double r = base + (Ns * q + Ns * N2 * p) / (Ds * q);  // atan(ay / ax)
+  const double theta = x >= 0 ? r : M_PI - r;
+  return y < 0 ? -theta : theta;
+}
+
+}  // namespace
 
 double green_point(const CageGeometry& g, const Vec3& x, Scratch& s, double* phi_row,
                    double* psi_row, long stride) {
@@ -95,7 +129,7 @@ double green_point(const CageGeometry& g, const Vec3& x, Scratch& s, double* phi
     }
     const double D = dot(a0, ck[1]);
     const double omega =
-        2.0 * atan2_fast(D, r[face[0]] * r[face[1]] * r[face[2]] + dot(a0, a1) * r[face[2]] +
+        2.0 * atan2_one_division(D, r[face[0]] * r[face[1]] * r[face[2]] + dot(a0, a1) * r[face[2]] +
                                 dot(a0, a2) * r[face[1]] + dot(a1, a2) * r[face[0]]);
     regular_solid_angle += omega;
     for (int k = 0; k < 3; ++k) S += d[k] * Le[k];

@@ -19,6 +19,40 @@
 
 namespace cagex::coords_internal {
 
+namespace {
+
+// theta / (2 sin theta) for theta = atan2(sn, c) in (0, pi], sn > 0: the factor
+// that turns u_a x u_b into theta/2 n_e. Cephes' atan (range reduction, 4/5
+// rational; see fast_math.h) in homogeneous form with the reduced argument
+// N / Dn, so that atan, the quadrant fold and the division by sin theta share
+// one division (instead of four) and no table-dependent branch chain.
+inline double half_angle_over_sine(double sn, double c) {
+  constexpr double P0 = -8.750608600031904122785e-1, P1 = -1.615753718733365076637e1,
+                   P2 = -7.500855792314704667340e1, P3 = -1.228866684490136173410e2,
+                   P4 = -6.485021904942025371773e1;
+  constexpr double Q0 = 2.485846490142306297962e1, Q1 = 1.650270098316988542046e2,
+                   Q2 = 4.328810604912902668951e2, Q3 = 4.853903996359136964868e2,
+                   Q4 = 1.945506571482613964425e2;
+  constexpr double kMoreBits = 6.123233995736765886130e-17;
+  const double ax = std::abs(c);
+  const bool big = sn > 2.41421356237309504880 * ax;  // sn / |c| > tan(3 pi / 8)
+  const bool small = sn <= 0.66 * ax;
+  const double N = big ? -ax : small ? sn : sn - ax;
+  const double Dn = big ? sn : small ? ax : sn + ax;
+  const double base = big ? M_PI_2 + kMoreBits : small ? 0.0 : M_PI_4 + 0.5 * kMoreBits;
+  const double N2 = N * N, d2 = Dn * Dn;
+  const double d4 = d2 * d2, d6 = d4 * d2, d8 = d4 * d4, d10 = d8 * d2;
+  const double p = (((P0 * N2 + P1 * d2) * N2 + P2 * d4) * N2 + P3 * d6) * N2 + P4 * d8;
+  const double q = ((((N2 + Q0 * d2) * N2 + Q1 * d4) * N2 + Q2 * d6) * N2 + Q3 * d8) * N2 + Q4 * d10;
+  // atan(sn / |c|) = base + (N q + N N2 p) / (Dn q); theta = that, or pi - that for c < 0.
+  const double frac_num = N * q + N * N2 * p;
+  const double den = Dn * q;
+  const double numerator = c >= 0 ? base * den + frac_num : (M_PI - base) * den - frac_num;
+  return numerator / (2.0 * sn * den);
+}
+
+}  // namespace
+
 double mean_value_point(const CageGeometry& g, const Vec3& x, Scratch& s, double* phi_row,
                         long stride) {
   const int nv = g.num_vertices, nf = g.num_faces, ne = static_cast<int>(g.edges.size());
@@ -53,7 +87,7 @@ double mean_value_point(const CageGeometry& g, const Vec3& x, Scratch& s, double
     const Vec3 ce = cross(ua, ub);
     const double sn = std::sqrt(dot(ce, ce));
     c[e] = ce;
-    half_theta_over_sin[e] = sn > 0 ? 0.5 * atan2_fast(sn, dot(ua, ub)) / sn : 0.0;
+    half_theta_over_sin[e] = sn > 0 ? half_angle_over_sine(sn, dot(ua, ub)) : 0.0;
   }
   int crossings = 0;  // exits minus entries of the ray x + t e_x
   for (int f = 0; f < nf; ++f) {
