@@ -112,6 +112,58 @@ TEST(Interpolation, EdgeLengthDeviationOfAUniformScaleIsZero) {
   EXPECT_LT(r.edge_length_deviation_max, 1e-12);
 }
 
+TEST(Interpolation, EndpointsMetricOfThePaperAlsoDescends) {
+  // Kilian et al.'s form (metric at both ends of each step): monotone energy,
+  // and on a 90-degree rotation in 6 steps it shortens edges by O(step^2)
+  // only (a few per cent), where linear interpolation loses 29 %.
+  const SurfaceMesh sphere = test::icosphere(2);
+  const Eigen::MatrixX3d P1 = rotated(sphere.V, 0.5 * M_PI, Eigen::Vector3d(0, 0, 1), Eigen::RowVector3d::Zero());
+  InterpolationOptions o;
+  o.method = InterpolationMethod::Geodesic;
+  o.metric_at = PathMetric::Endpoints;
+  o.frames = 5;
+  const InterpolationResult r = interpolate(sphere, P1, o);
+  ASSERT_GE(r.energy.size(), 2u);
+  for (std::size_t i = 1; i < r.energy.size(); ++i) EXPECT_LE(r.energy[i], r.energy[i - 1]);
+  EXPECT_LT(r.edge_length_deviation_max, 0.06);
+  EXPECT_NEAR(path_energy(sphere, r.frames, o.l2_weight, PathMetric::Endpoints), r.energy.back(),
+              1e-9 * r.energy.back());
+}
+
+TEST(Interpolation, BlendRigidWithArapOnARotatedScaledBend) {
+  const SurfaceMesh tube = test::quad_tube(16, 8);
+  const Eigen::MatrixX3d P1 =
+      rotated(1.5 * test::bend_along_x(tube.V, 4.0, 1.0), 2.0, Eigen::Vector3d(1, 1, 0), Eigen::RowVector3d(5, 0, 0));
+  for (InterpolationMethod m : kMethods) {
+    const InterpolationResult r = run(tube, P1, m, 3, true);
+    EXPECT_TRUE(r.frames.front() == tube.V);
+    EXPECT_TRUE(r.frames.back() == P1);
+    // Lengths grow by 1.5 along the way: the blended scale keeps the
+    // deviation from uniform growth small even for linear.
+    EXPECT_LT(r.edge_length_deviation_mean, 0.05) << to_string(m);
+  }
+}
+
+struct CancelAfter : Progress {
+  mutable int polls = 0;
+  bool cancelled() const override { return ++polls > 1; }
+};
+
+TEST(Interpolation, CancelThroughProgress) {
+  const SurfaceMesh tube = test::quad_tube(12, 8);
+  const Eigen::MatrixX3d bent = test::bend_along_x(tube.V, 4.0, 1.5);
+  InterpolationOptions o;
+  o.method = InterpolationMethod::Geodesic;
+  o.frames = 4;
+  CancelAfter cancel;
+  try {
+    interpolate(tube, bent, o, &cancel);
+    FAIL() << "not cancelled";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::Cancelled);
+  }
+}
+
 TEST(Interpolation, RejectsBadInput) {
   const SurfaceMesh s = test::icosphere(1);
   try {
