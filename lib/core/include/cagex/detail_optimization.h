@@ -38,6 +38,9 @@ struct DetailOptions {
   // so the energy stays monotone.
   double tiny_fraction = 1e-6;
   bool flip_fallback = true;
+  // After each alternation step, try x + beta (x - x_prev) (beta adapted
+  // between 0.25 and 8) and keep it only if the energy is lower.
+  bool extrapolation = true;
   LaplacianOptions laplacian;
 };
 

@@ -97,6 +97,7 @@ DetailResult optimize_detail(const SurfaceMesh& T0, const Eigen::MatrixX3d& T1,
   summarize(before, result.detail_loss_mean_before, result.detail_loss_max_before);
 
   Eigen::MatrixX3d D(nv, 3);
+  double extrapolation = 1.0;
   for (int it = 0; it < options.max_iterations; ++it) {
     check_cancelled(progress, stage);
     // d-step: the minimiser d_v = r_v (Lx)_v / ||(Lx)_v|| (optionally with the
@@ -136,6 +137,22 @@ DetailResult optimize_detail(const SurfaceMesh& T0, const Eigen::MatrixX3d& T1,
     if (!(energy_new <= energy)) {  // round-off level: stop at the better point
       result.converged = true;
       break;
+    }
+    if (options.extrapolation && it > 0) {
+      // Safeguarded extrapolation along the last step (the alternation
+      // converges linearly, with steps that keep their direction): taken
+      // only when it lowers the exact energy, so monotonicity is kept.
+      const Eigen::MatrixX3d X_try = X_new + extrapolation * (X_new - X);
+      const Eigen::MatrixX3d LX_try = L * X_try;
+      const double energy_try = detail_energy(LX_try, r, X_try, T1, options.omega);
+      if (energy_try < energy_new) {
+        X_new = X_try;
+        LX_new = LX_try;
+        energy_new = energy_try;
+        extrapolation = std::min(2.0 * extrapolation, 8.0);
+      } else {
+        extrapolation = std::max(0.5 * extrapolation, 0.25);
+      }
     }
     const double change = (energy - energy_new) / std::max(energy, 1e-300);
     X = std::move(X_new);
