@@ -11,8 +11,14 @@ target_include_directories(cagex_ui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                     PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(cagex_ui PUBLIC Qt5::Widgets Qt5::Gui Qt5::OpenGL ${VTK_LIBRARIES} cagex_mesh
                                PRIVATE nlohmann_json::nlohmann_json)
-# Bind to lib/vtk's filters when that library exists (issue 6); until then the
+# Bind to lib/vtk's stage filters when they exist (issue 6); without them the
 # stages run through provisional pass-through filters, said so in the log.
+if(EXISTS ${CMAKE_SOURCE_DIR}/lib/vtk/include/cagex/vtk/vtkCageSource.h)
+  set(cagex_ui_vtk_default ON)
+else()
+  set(cagex_ui_vtk_default OFF)
+endif()
+option(CAGEX_UI_USE_VTK_FILTERS "cage-explorer runs lib/vtk's stage filters" ${cagex_ui_vtk_default})
 if(TARGET cagex_vtk AND CAGEX_UI_USE_VTK_FILTERS)
   target_link_libraries(cagex_ui PUBLIC cagex_vtk)
   target_compile_definitions(cagex_ui PRIVATE CAGEX_UI_HAVE_VTK_FILTERS=1)

@@ -43,12 +43,13 @@ int main(int argc, char** argv) {
   QCommandLineOption screenshot("screenshot", "After the run, save the view area to this PNG.", "file");
   QCommandLineOption magnification("screenshot-scale", "Screenshot magnification (1-8).", "n", "1");
   QCommandLineOption transparent("transparent", "Screenshot with a transparent background.");
+  QCommandLineOption window_shot("screenshot-window", "After the run, save the whole window to this PNG.", "file");
   QCommandLineOption active_only("active-view", "Screenshot of the active view only.");
   QCommandLineOption quit("quit-after-run", "Quit when the run (and the screenshot) is done.");
   QCommandLineOption verbose("verbose", "Echo the log panel on stderr.");
   QCommandLineOption size("size", "Window size WxH.", "WxH", "1240x820");
   for (auto* o : {&example, &project, &s0, &s1, &t0, &reference, &compare, &compare_coords, &colour, &layout,
-                  &screenshot, &magnification, &transparent, &active_only, &quit, &verbose, &size})
+                  &screenshot, &window_shot, &magnification, &transparent, &active_only, &quit, &verbose, &size})
     parser.addOption(*o);
   parser.process(app);
 
@@ -73,6 +74,7 @@ int main(int argc, char** argv) {
         !window.save_screenshot(parser.value(screenshot), !parser.isSet(active_only),
                                 parser.value(magnification).toInt(), parser.isSet(transparent)))
       ok = false;
+    if (parser.isSet(window_shot) && !window.save_window_screenshot(parser.value(window_shot))) ok = false;
     if (parser.isSet(quit)) {
       exit_code = ok ? 0 : 1;
       QTimer::singleShot(0, &app, [&] { app.exit(exit_code); });

@@ -1,8 +1,9 @@
-// The quantities come from the colour-map filters. PROVISIONAL while lib/vtk's
-// colour-map filters (issue 6) are not in the tree: curvature from VTK's own
-// vtkCurvatures, area distortion from polygon areas, the error to the
-// reference as plain per-vertex distances; conformal distortion, edge-length
-// change and detail loss say that they are not available yet.
+// The quantities come from lib/vtk's colour-map filters (vtkCurvatureFilter,
+// vtkDistortionFilter, vtkReferenceErrorFilter) and lib/core's detail_loss,
+// so the GUI shows the numbers of the command line and the report. Without
+// lib/vtk (CAGEX_UI_HAVE_VTK_FILTERS unset) a PROVISIONAL fallback: VTK's
+// vtkCurvatures, polygon-area ratios and plain distances; the other maps say
+// that they are not available.
 #include "cagex/ui/colour_maps.h"
 
 #include <algorithm>
@@ -18,6 +19,16 @@
 #include <vtkPolygon.h>
 #include <vtkPointData.h>
 #include <vtkPolyData.h>
+
+#ifdef CAGEX_UI_HAVE_VTK_FILTERS
+#include "cagex/detail_optimization.h"
+#include "cagex/quality.h"
+#include "cagex/vtk/colormap.h"
+#include "cagex/vtk/convert.h"
+#include "cagex/vtk/vtkCurvatureFilter.h"
+#include "cagex/vtk/vtkDistortionFilter.h"
+#include "cagex/vtk/vtkReferenceErrorFilter.h"
+#endif
 
 namespace cagex::ui {
 
@@ -56,7 +67,7 @@ std::vector<double> values_of(vtkDataArray* a) {
   return v;
 }
 
-vtkSmartPointer<vtkDoubleArray> cell_areas(vtkPolyData* mesh) {
+[[maybe_unused]] vtkSmartPointer<vtkDoubleArray> cell_areas(vtkPolyData* mesh) {
   auto areas = vtkSmartPointer<vtkDoubleArray>::New();
   areas->SetNumberOfTuples(mesh->GetNumberOfCells());
   vtkNew<vtkIdList> ids;
@@ -73,6 +84,104 @@ vtkSmartPointer<vtkDoubleArray> cell_areas(vtkPolyData* mesh) {
 
 }  // namespace
 
+#ifdef CAGEX_UI_HAVE_VTK_FILTERS
+namespace {
+// The named array of a colour-map filter's output, with lib/vtk's metadata.
+Colouring from_filter_output(vtkPolyData* out, const std::string& name) {
+  Colouring c;
+  c.mesh = vtkSmartPointer<vtkPolyData>::New();
+  c.mesh->ShallowCopy(out);
+  vtkDataArray* points = out->GetPointData()->GetArray(name.c_str());
+  vtkDataArray* cells = out->GetCellData()->GetArray(name.c_str());
+  if (!points && !cells) {
+    c.unavailable = QString::fromStdString(name + ": not computed (see the log)");
+    c.mesh = nullptr;
+    return c;
+  }
+  c.array = name;
+  c.on_cells = !points;
+  c.values = values_of(points ? points : cells);
+  // Only this array is active, so the mapper colours by it.
+  c.mesh->GetPointData()->SetActiveScalars(points ? name.c_str() : nullptr);
+  c.mesh->GetCellData()->SetActiveScalars(points ? nullptr : name.c_str());
+  cagex::ScalarRange range;
+  if (cagex::vtk::map_metadata(out, name, &range, &c.colormap)) {
+    c.diverging = c.colormap == "cool_warm";
+    c.has_suggested = range.max > range.min;
+    c.suggested = {range.min, range.max};
+  }
+  return c;
+}
+}  // namespace
+
+Colouring colour_mesh(ColourMap map, vtkPolyData* mesh, vtkPolyData* rest, vtkPolyData* reference) {
+  Colouring c;
+  if (!mesh) {
+    c.unavailable = "no mesh";
+    return c;
+  }
+  try {
+    switch (map) {
+      case ColourMap::None:
+        c.mesh = mesh;
+        return c;
+      case ColourMap::MeanCurvature:
+      case ColourMap::GaussianCurvature: {
+        vtkNew<vtkCurvatureFilter> f;
+        f->SetInputData(mesh);
+        f->SetCurvatureType(map == ColourMap::MeanCurvature ? vtkCurvatureFilter::MEAN : vtkCurvatureFilter::GAUSSIAN);
+        f->Update();
+        return from_filter_output(f->GetOutput(), map == ColourMap::MeanCurvature ? "mean_curvature"
+                                                                                  : "gaussian_curvature");
+      }
+      case ColourMap::AreaDistortion:
+      case ColourMap::ConformalDistortion:
+      case ColourMap::EdgeLengthChange: {
+        if (!rest || rest->GetNumberOfPoints() != mesh->GetNumberOfPoints()) {
+          c.unavailable = "needs the rest mesh T0 (same vertices)";
+          return c;
+        }
+        vtkNew<vtkDistortionFilter> f;
+        f->SetInputData(mesh);
+        f->SetRestData(rest);
+        f->Update();
+        return from_filter_output(f->GetOutput(), map == ColourMap::AreaDistortion ? "area_log2_ratio"
+                                                  : map == ColourMap::ConformalDistortion ? "conformal_distortion"
+                                                                                          : "edge_length_change");
+      }
+      case ColourMap::ErrorToReference: {
+        if (!reference || reference->GetNumberOfPoints() != mesh->GetNumberOfPoints()) {
+          c.unavailable = reference ? "the reference has another vertex count" : "no reference mesh loaded";
+          return c;
+        }
+        vtkNew<vtkReferenceErrorFilter> f;
+        f->SetInputData(mesh);
+        f->SetReferenceData(reference);
+        f->Update();
+        return from_filter_output(f->GetOutput(), "reference_error");
+      }
+      case ColourMap::DetailLoss: {
+        if (!rest || rest->GetNumberOfPoints() != mesh->GetNumberOfPoints()) {
+          c.unavailable = "needs the rest mesh T0 (same vertices)";
+          return c;
+        }
+        // | ||L x|| - ||delta(x0)|| | per vertex (paper Eq. 5), lib/core's.
+        const SurfaceMesh t0 = cagex::vtk::from_polydata(rest, "T0");
+        const QualityMap m = magnitude_map("detail_loss", "Detail loss",
+                                           detail_loss(t0, cagex::vtk::points_of(mesh)));
+        auto out = vtkSmartPointer<vtkPolyData>::New();
+        out->ShallowCopy(mesh);
+        cagex::vtk::attach_map(out, m);
+        return from_filter_output(out, "detail_loss");
+      }
+    }
+  } catch (const std::exception& e) {
+    c.unavailable = QString::fromLocal8Bit(e.what());
+  }
+  return c;
+}
+
+#else
 Colouring colour_mesh(ColourMap map, vtkPolyData* mesh, vtkPolyData* rest, vtkPolyData* reference) {
   Colouring c;
   if (!mesh) {
@@ -150,10 +259,17 @@ Colouring colour_mesh(ColourMap map, vtkPolyData* mesh, vtkPolyData* rest, vtkPo
       return c;
   }
 }
+#endif
 
 std::array<double, 2> shared_range(RangePreset preset, const std::vector<const Colouring*>& maps,
                                    std::array<double, 2> fixed) {
   if (preset == RangePreset::Fixed) return fixed;
+  if (preset == RangePreset::Auto && !maps.empty() &&
+      std::all_of(maps.begin(), maps.end(), [](const Colouring* c) { return c && c->has_suggested; })) {
+    std::array<double, 2> r = maps[0]->suggested;
+    for (const Colouring* c : maps) r = {std::min(r[0], c->suggested[0]), std::max(r[1], c->suggested[1])};
+    return r;
+  }
   std::vector<double> all;
   for (const Colouring* c : maps)
     if (c) all.insert(all.end(), c->values.begin(), c->values.end());
@@ -176,7 +292,13 @@ std::array<double, 2> shared_range(RangePreset preset, const std::vector<const C
   return r;
 }
 
-vtkSmartPointer<vtkLookupTable> make_lookup_table(bool diverging, std::array<double, 2> range) {
+vtkSmartPointer<vtkLookupTable> make_lookup_table(bool diverging, std::array<double, 2> range,
+                                                  const std::string& colormap) {
+#ifdef CAGEX_UI_HAVE_VTK_FILTERS
+  if (!colormap.empty()) return cagex::vtk::make_lookup_table(colormap, range[0], range[1]);
+#else
+  (void)colormap;
+#endif
   vtkNew<vtkColorTransferFunction> ctf;
   ctf->SetColorSpaceToDiverging();
   if (diverging) {  // Moreland's cool-warm

@@ -13,6 +13,7 @@
 #include <QLabel>
 #include <QMenuBar>
 #include <QMimeData>
+#include <QPainter>
 #include <QProgressBar>
 #include <QSaveFile>
 #include <QSettings>
@@ -480,6 +481,26 @@ bool MainWindow::save_screenshot(const QString& path, bool whole_area, int magni
     return false;
   }
   log_->append(0, QString("screenshot %1 (%2 x %3)").arg(path).arg(image.width()).arg(image.height()));
+  return true;
+}
+
+QImage MainWindow::window_screenshot() {
+  QImage image = grab().toImage().convertToFormat(QImage::Format_RGBA8888);
+  QPainter painter(&image);
+  const QImage views = views_->capture(true, 1, false);
+  painter.drawImage(views_->mapTo(this, QPoint(0, 0)) * (image.width() / std::max(1, width())), views);
+  painter.end();
+  return image;
+}
+
+bool MainWindow::save_window_screenshot(const QString& path) {
+  const QImage image = window_screenshot();
+  QSaveFile out(path);
+  if (image.isNull() || !out.open(QIODevice::WriteOnly) || !image.save(&out, "PNG") || !out.commit()) {
+    log_->append(2, QString("%1: could not write the screenshot").arg(path));
+    return false;
+  }
+  log_->append(0, QString("window screenshot %1 (%2 x %3)").arg(path).arg(image.width()).arg(image.height()));
   return true;
 }
 

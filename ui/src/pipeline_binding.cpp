@@ -1,12 +1,11 @@
 // The pipeline's filters and their parameters.
 //
-// PROVISIONAL: lib/vtk's stage filters (issue 6) are not in the tree yet, so
-// every stage is a vtkProvisionalStageFilter that passes its input through
-// (the cage is a box around the aligned source). The parameters are real
-// (names, ranges and defaults of issue 4) and reach the stand-ins, so the
-// pipeline's re-execution, progress, cancel and the panels behave as they will
-// with the real filters. Replace the make_* functions below by the lib/vtk
-// classes when they land.
+// With lib/vtk built (CAGEX_UI_HAVE_VTK_FILTERS), every stage is lib/vtk's
+// filter for it (issue 6) and the parameters go through the filters' Set/Get
+// methods. Without it, PROVISIONAL stand-ins (vtkProvisionalStageFilter: pass
+// the input through, a box cage) keep the GUI's pipeline machinery working;
+// the log says so. The parameters carry lib/core's names, choices and
+// defaults either way, so the project file is the same.
 #include "pipeline_binding.h"
 
 #include <map>
@@ -14,10 +13,28 @@
 
 #include "provisional_stage_filter.h"
 
+#ifdef CAGEX_UI_HAVE_VTK_FILTERS
+#include <vtkExecutive.h>
+#include <vtkPolyData.h>
+
+#include "cagex/alignment.h"
+#include "cagex/cage_builder.h"
+#include "cagex/cage_fit.h"
+#include "cagex/coordinates.h"
+#include "cagex/interpolation.h"
+#include "cagex/vtk/vtkCageAlignmentFilter.h"
+#include "cagex/vtk/vtkCageCoordinatesFilter.h"
+#include "cagex/vtk/vtkCageFitFilter.h"
+#include "cagex/vtk/vtkCageSource.h"
+#include "cagex/vtk/vtkCageTransferFilter.h"
+#include "cagex/vtk/vtkDetailOptimizationFilter.h"
+#include "cagex/vtk/vtkShapeInterpolationFilter.h"
+#endif
+
 namespace cagex::ui {
 namespace {
 
-vtkSmartPointer<vtkProvisionalStageFilter> make(int inputs, int outputs, int mode, int pass = 0) {
+[[maybe_unused]] vtkSmartPointer<vtkProvisionalStageFilter> make(int inputs, int outputs, int mode, int pass = 0) {
   auto f = vtkSmartPointer<vtkProvisionalStageFilter>::New();
   f->SetPorts(inputs, outputs);
   f->SetMode(mode);
@@ -25,7 +42,7 @@ vtkSmartPointer<vtkProvisionalStageFilter> make(int inputs, int outputs, int mod
   return f;
 }
 
-void build_branch(StagePipeline& p, StageBranch& b) {
+[[maybe_unused]] void build_branch(StagePipeline& p, StageBranch& b) {
   using F = vtkProvisionalStageFilter;
   auto s0 = p.producers[0]->GetOutputPort(), s1 = p.producers[1]->GetOutputPort(),
        t0 = p.producers[2]->GetOutputPort();
@@ -64,6 +81,11 @@ void build_branch(StagePipeline& p, StageBranch& b) {
   b.algorithms[int(StageId::Optimise)] = {optimise};
   b.algorithms[int(StageId::Interpolate)] = {interpolate};
   b.interpolate = interpolate;
+  vtkProvisionalStageFilter* blend = interpolate;
+  b.frame_count = [blend] { return blend->GetFrameCount(); };
+  b.update_frame = [blend](int i) {
+    return blend->UpdateTimeStep(double(i) / std::max(1, blend->GetFrameCount() - 1)) != 0;
+  };
   b.aligned_s0 = align->GetOutputPort(0);
   b.aligned_s1 = align->GetOutputPort(1);
   b.cage = cage->GetOutputPort();
@@ -71,6 +93,157 @@ void build_branch(StagePipeline& p, StageBranch& b) {
   b.t1 = transfer->GetOutputPort();
   b.t_op = optimise->GetOutputPort();
 }
+
+#ifdef CAGEX_UI_HAVE_VTK_FILTERS
+// lib/vtk's stage filters (issue 6), wired as the paper's pipeline.
+void build_real_branch(StagePipeline& p, StageBranch& b) {
+  auto s0 = p.producers[0]->GetOutputPort(), s1 = p.producers[1]->GetOutputPort(),
+       t0 = p.producers[2]->GetOutputPort();
+  auto align = vtkSmartPointer<vtkCageAlignmentFilter>::New();
+  align->SetSourceRestConnection(s0);
+  align->SetSourcePoseConnection(s1);
+  align->SetTargetConnection(t0);
+  auto cage = vtkSmartPointer<vtkCageSource>::New();  // models: aligned S0 and T0 (joint cage)
+  cage->AddInputConnection(0, align->GetOutputPort(0));
+  cage->AddInputConnection(0, t0);
+  auto coords_source = vtkSmartPointer<vtkCageCoordinatesFilter>::New();
+  coords_source->SetInputConnection(0, align->GetOutputPort(0));
+  coords_source->SetCageConnection(cage->GetOutputPort());
+  auto coords_target = vtkSmartPointer<vtkCageCoordinatesFilter>::New();
+  coords_target->SetInputConnection(0, t0);
+  coords_target->SetCageConnection(cage->GetOutputPort());
+  auto fit = vtkSmartPointer<vtkCageFitFilter>::New();
+  fit->SetInputConnection(0, coords_source->GetOutputPort());
+  fit->SetSourcePoseConnection(align->GetOutputPort(1));
+  fit->SetCageConnection(cage->GetOutputPort());
+  auto transfer = vtkSmartPointer<vtkCageTransferFilter>::New();
+  transfer->SetInputConnection(0, coords_target->GetOutputPort());
+  transfer->SetCageConnection(cage->GetOutputPort());
+  transfer->SetDeformedCageConnection(fit->GetOutputPort());
+  auto optimise = vtkSmartPointer<vtkDetailOptimizationFilter>::New();
+  optimise->SetInputConnection(0, t0);
+  optimise->SetTransferredConnection(transfer->GetOutputPort());
+  auto interpolate = vtkSmartPointer<vtkShapeInterpolationFilter>::New();
+  interpolate->SetInputConnection(0, t0);
+  interpolate->SetTargetConnection(optimise->GetOutputPort());
+
+  b.algorithms[int(StageId::Align)] = {align};
+  b.algorithms[int(StageId::Cage)] = {cage};
+  b.algorithms[int(StageId::Coordinates)] = {coords_source, coords_target};
+  b.algorithms[int(StageId::Fit)] = {fit};
+  b.algorithms[int(StageId::Transfer)] = {transfer};
+  b.algorithms[int(StageId::Optimise)] = {optimise};
+  b.algorithms[int(StageId::Interpolate)] = {interpolate};
+  b.interpolate = interpolate;
+  vtkShapeInterpolationFilter* path = interpolate;
+  // NumberOfFrames counts the intermediate frames; both ends are shown too.
+  b.frame_count = [path] { return path->GetNumberOfFrames() + 2; };
+  b.update_frame = [path](int i) {
+    path->SetFrameIndex(i);
+    return path->GetExecutive()->Update() != 0;
+  };
+  b.aligned_s0 = align->GetOutputPort(0);
+  b.aligned_s1 = align->GetOutputPort(1);
+  b.cage = cage->GetOutputPort();
+  b.deformed_cage = fit->GetOutputPort();
+  b.t1 = transfer->GetOutputPort();
+  b.t_op = optimise->GetOutputPort();
+}
+
+struct RealAccess {
+  std::function<QVariant(vtkAlgorithm*)> get;
+  std::function<void(vtkAlgorithm*, const QVariant&)> set;
+};
+
+template <class F, class Get, class Set>
+RealAccess access(Get get, Set set) {
+  return {[get](vtkAlgorithm* a) { return QVariant(get(F::SafeDownCast(a))); },
+          [set](vtkAlgorithm* a, const QVariant& v) { set(F::SafeDownCast(a), v); }};
+}
+
+QString qs(const char* s) { return QString::fromLatin1(s); }
+
+// The filters take lib/core's enums as ints; names through lib/core's
+// to_string / *_from_string, so that they match the command line.
+const RealAccess* real_access(StageId stage, const QString& key) {
+  using A = vtkCageAlignmentFilter;
+  static const std::map<std::pair<int, QString>, RealAccess> table = {
+      {{int(StageId::Align), "mode"},
+       access<A>([](A* f) { return qs(to_string(AlignMode(f->GetMode()))); },
+                 [](A* f, const QVariant& v) { f->SetMode(int(align_mode_from_string(v.toString().toStdString()))); })},
+      {{int(StageId::Align), "flip_x"},
+       access<A>([](A* f) { return f->GetFlips()[0] != 0; },
+                 [](A* f, const QVariant& v) { f->SetFlips(v.toBool(), f->GetFlips()[1], f->GetFlips()[2]); })},
+      {{int(StageId::Align), "flip_y"},
+       access<A>([](A* f) { return f->GetFlips()[1] != 0; },
+                 [](A* f, const QVariant& v) { f->SetFlips(f->GetFlips()[0], v.toBool(), f->GetFlips()[2]); })},
+      {{int(StageId::Align), "flip_z"},
+       access<A>([](A* f) { return f->GetFlips()[2] != 0; },
+                 [](A* f, const QVariant& v) { f->SetFlips(f->GetFlips()[0], f->GetFlips()[1], v.toBool()); })},
+      {{int(StageId::Align), "scale"},
+       access<A>([](A* f) { return f->GetScaleToTarget() != 0; },
+                 [](A* f, const QVariant& v) { f->SetScaleToTarget(v.toBool()); })},
+      {{int(StageId::Cage), "kind"},
+       access<vtkCageSource>([](vtkCageSource* f) { return qs(to_string(CageKind(f->GetCageKind()))); },
+                             [](vtkCageSource* f, const QVariant& v) {
+                               f->SetCageKind(int(cage_kind_from_string(v.toString().toStdString())));
+                             })},
+      {{int(StageId::Cage), "vertices"},
+       access<vtkCageSource>([](vtkCageSource* f) { return f->GetVertexBudget(); },
+                             [](vtkCageSource* f, const QVariant& v) { f->SetVertexBudget(v.toInt()); })},
+      {{int(StageId::Cage), "margin"},
+       access<vtkCageSource>([](vtkCageSource* f) { return f->GetMargin(); },
+                             [](vtkCageSource* f, const QVariant& v) { f->SetMargin(v.toDouble()); })},
+      {{int(StageId::Cage), "file"},
+       access<vtkCageSource>([](vtkCageSource* f) { return QString::fromUtf8(f->GetFileName() ? f->GetFileName() : ""); },
+                             [](vtkCageSource* f, const QVariant& v) {
+                               const QByteArray s = v.toString().toUtf8();
+                               f->SetFileName(s.isEmpty() ? nullptr : s.constData());
+                             })},
+      {{int(StageId::Coordinates), "kind"},
+       access<vtkCageCoordinatesFilter>(
+           [](vtkCageCoordinatesFilter* f) { return qs(to_string(CoordinateKind(f->GetCoordinateKind()))); },
+           [](vtkCageCoordinatesFilter* f, const QVariant& v) {
+             f->SetCoordinateKind(int(coordinate_kind_from_string(v.toString().toStdString())));
+           })},
+      {{int(StageId::Fit), "mode"},
+       access<vtkCageFitFilter>([](vtkCageFitFilter* f) { return qs(to_string(FitMode(f->GetFitMode()))); },
+                                [](vtkCageFitFilter* f, const QVariant& v) {
+                                  f->SetFitMode(int(fit_mode_from_string(v.toString().toStdString())));
+                                })},
+      {{int(StageId::Fit), "regularizer"},
+       access<vtkCageFitFilter>([](vtkCageFitFilter* f) { return qs(to_string(Regularizer(f->GetRegularizer()))); },
+                                [](vtkCageFitFilter* f, const QVariant& v) {
+                                  f->SetRegularizer(int(regularizer_from_string(v.toString().toStdString())));
+                                })},
+      {{int(StageId::Fit), "weight"},
+       access<vtkCageFitFilter>([](vtkCageFitFilter* f) { return f->GetWeight(); },
+                                [](vtkCageFitFilter* f, const QVariant& v) { f->SetWeight(v.toDouble()); })},
+      {{int(StageId::Optimise), "omega"},
+       access<vtkDetailOptimizationFilter>([](vtkDetailOptimizationFilter* f) { return f->GetOmega(); },
+                                           [](vtkDetailOptimizationFilter* f, const QVariant& v) {
+                                             f->SetOmega(v.toDouble());
+                                           })},
+      {{int(StageId::Optimise), "iterations"},
+       access<vtkDetailOptimizationFilter>([](vtkDetailOptimizationFilter* f) { return f->GetMaxIterations(); },
+                                           [](vtkDetailOptimizationFilter* f, const QVariant& v) {
+                                             f->SetMaxIterations(v.toInt());
+                                           })},
+      {{int(StageId::Interpolate), "frames"},
+       access<vtkShapeInterpolationFilter>(
+           [](vtkShapeInterpolationFilter* f) { return f->GetNumberOfFrames() + 2; },
+           [](vtkShapeInterpolationFilter* f, const QVariant& v) { f->SetNumberOfFrames(std::max(0, v.toInt() - 2)); })},
+      {{int(StageId::Interpolate), "method"},
+       access<vtkShapeInterpolationFilter>(
+           [](vtkShapeInterpolationFilter* f) { return qs(to_string(InterpolationMethod(f->GetMethod()))); },
+           [](vtkShapeInterpolationFilter* f, const QVariant& v) {
+             f->SetMethod(int(interpolation_method_from_string(v.toString().toStdString())));
+           })},
+  };
+  auto it = table.find({int(stage), key});
+  return it == table.end() ? nullptr : &it->second;
+}
+#endif
 
 vtkProvisionalStageFilter* provisional(const StagePipeline& p, int branch, StageId stage, int i = 0) {
   return vtkProvisionalStageFilter::SafeDownCast(
@@ -84,6 +257,12 @@ std::map<std::pair<const void*, QString>, QString>& string_parameters() {
 }
 
 QVariant get_value(const StagePipeline& p, int branch, StageId stage, const ParameterSpec& spec) {
+#ifdef CAGEX_UI_HAVE_VTK_FILTERS
+  if (p.real_filters) {
+    const RealAccess* a = real_access(stage, spec.key);
+    return a ? a->get(p.branches[branch].algorithms[int(stage)][0]) : QVariant();
+  }
+#endif
   vtkProvisionalStageFilter* f = provisional(p, branch, stage);
   const std::string key = spec.key.toStdString();
   switch (spec.kind) {
@@ -98,6 +277,14 @@ QVariant get_value(const StagePipeline& p, int branch, StageId stage, const Para
 
 void set_value(StagePipeline& p, int branch, StageId stage, const ParameterSpec& spec,
                const QVariant& value) {
+#ifdef CAGEX_UI_HAVE_VTK_FILTERS
+  if (p.real_filters) {
+    const RealAccess* a = real_access(stage, spec.key);
+    if (a)
+      for (auto& alg : p.branches[branch].algorithms[int(stage)]) a->set(alg, value);
+    return;
+  }
+#endif
   const std::string key = spec.key.toStdString();
   for (auto& alg : p.branches[branch].algorithms[int(stage)]) {
     auto* f = vtkProvisionalStageFilter::SafeDownCast(alg.GetPointer());
@@ -178,8 +365,13 @@ std::vector<Declared> declared_parameters() {
 std::unique_ptr<StagePipeline> make_stage_pipeline() {
   auto p = std::make_unique<StagePipeline>();
   for (auto& producer : p->producers) producer = vtkSmartPointer<vtkTrivialProducer>::New();
+#ifdef CAGEX_UI_HAVE_VTK_FILTERS
+  for (auto& branch : p->branches) build_real_branch(*p, branch);
+  p->real_filters = true;
+#else
   for (auto& branch : p->branches) build_branch(*p, branch);
   p->real_filters = false;
+#endif
   return p;
 }
 

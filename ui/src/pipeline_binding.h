@@ -4,6 +4,8 @@
 #pragma once
 
 #include <array>
+#include <functional>
+#include <memory>
 #include <vector>
 
 #include <vtkAlgorithm.h>
@@ -18,6 +20,10 @@ struct StageBranch {
   // Every filter of each stage (Coordinates has two: sources and target).
   std::array<std::vector<vtkSmartPointer<vtkAlgorithm>>, kStageCount> algorithms;
   vtkAlgorithm* interpolate = nullptr;  // the end of the branch
+  // The interpolation's frames: how many, and update the filter to frame i
+  // (returns false on failure). Called on the worker thread.
+  std::function<int()> frame_count;
+  std::function<bool(int)> update_frame;
   // Outputs copied to the views after a run.
   vtkAlgorithmOutput* aligned_s0 = nullptr;
   vtkAlgorithmOutput* aligned_s1 = nullptr;

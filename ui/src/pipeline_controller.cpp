@@ -339,30 +339,20 @@ bool PipelineController::run() {
       vtkAlgorithm* interp = branch.interpolate;
       bool ok = true;
       std::vector<vtkSmartPointer<vtkPolyData>> frames;
-      interp->UpdateInformation();
-      vtkInformation* info = interp->GetOutputInformation(0);
-      const auto key = vtkStreamingDemandDrivenPipeline::TIME_STEPS();
-      if (info->Has(key) && info->Length(key) > 0) {
-        const int n = info->Length(key);
-        std::vector<double> steps(info->Get(key), info->Get(key) + n);
-        for (int i = 0; i < n && ok && !state->cancel; ++i) {
-          ok = interp->UpdateTimeStep(steps[i]) != 0;
-          auto frame = vtkSmartPointer<vtkPolyData>::New();
-          if (auto* out = vtkPolyData::SafeDownCast(interp->GetOutputDataObject(0))) frame->DeepCopy(out);
-          frames.push_back(frame);
-        }
-      } else {
-        interp->Update();
-        if (auto* out = vtkPolyData::SafeDownCast(interp->GetOutputDataObject(0))) {
-          auto frame = vtkSmartPointer<vtkPolyData>::New();
-          frame->DeepCopy(out);
-          frames.push_back(frame);
-        }
+      const int n = branch.frame_count();
+      for (int i = 0; i < n && ok && !state->cancel; ++i) {
+        ok = branch.update_frame(i);
+        auto frame = vtkSmartPointer<vtkPolyData>::New();
+        if (auto* out = vtkPolyData::SafeDownCast(interp->GetOutputDataObject(0))) frame->DeepCopy(out);
+        frames.push_back(frame);
       }
-      for (auto& algs : branch.algorithms)
-        for (auto& alg : algs) {
+      for (int s = 0; s < kStageCount; ++s)
+        for (auto& alg : branch.algorithms[s]) {
           ok = ok && alg->GetAbortExecute() == 0;
-          for (auto& w : attached_warnings(alg)) state->results[b].warnings << w;
+          for (auto& w : attached_warnings(alg)) {
+            state->results[b].warnings << w;
+            if (!state->warnings[s].contains(w)) state->warnings[s] << w;
+          }
         }
       BranchResults& r = state->results[b];
       r.aligned_s0 = copy_of(branch.aligned_s0);
@@ -430,13 +420,16 @@ void PipelineController::on_worker_done() {
     for (int s = 1; s < kStageCount; ++s) any_failed |= book.failed[s];
     if (!any_failed)
       for (auto& producer : pipeline_->producers) book.run_mtime[producer] = producer->GetMTime();
-    for (int b = 0; b < branches; ++b) {
-      for (const QString& w : state->results[b].warnings) {
-        log(1, QString("%1: %2").arg(state->results[b].label, w));
-        book.warnings[int(StageId::Transfer)] << w;
+    // Warnings the filters attached to their outputs (points outside the
+    // cage, a self-intersecting deformed cage, inverted faces), on their node.
+    for (int s = 1; s < kStageCount; ++s)
+      for (const QString& w : state->warnings[s]) {
+        log(1, QString("%1: %2").arg(stage_name(stage_at(s)), w));
+        book.warnings[s] << w;
+        status_[s].message = w;
       }
+    for (int b = 0; b < branches; ++b)
       if (state->branch_ok[b]) results_[b] = state->results[b];
-    }
     if (!ok) log(2, "run failed: the last good results stay in place");
   }
   for (int s = 1; s < kStageCount; ++s)

@@ -226,9 +226,13 @@ void ViewArea::refresh() {
   }
   const bool coloured = !used.empty();
   bool diverging = false;
-  for (const Colouring* col : used) diverging |= col->diverging;
+  std::string colormap;
+  for (const Colouring* col : used) {
+    diverging |= col->diverging;
+    if (colormap.empty()) colormap = col->colormap;
+  }
   range_ = shared_range(preset_, used, fixed_);
-  vtkSmartPointer<vtkLookupTable> lut = coloured ? make_lookup_table(diverging, range_) : nullptr;
+  vtkSmartPointer<vtkLookupTable> lut = coloured ? make_lookup_table(diverging, range_, colormap) : nullptr;
 
   auto item = [](vtkPolyData* mesh, bool cage, double dx = 0) {
     RenderView::Item it;

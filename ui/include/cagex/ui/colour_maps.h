@@ -41,6 +41,9 @@ struct Colouring {
   std::string array;
   std::vector<double> values;  // the array's values, for ranges and summaries
   bool diverging = false;      // signed quantity: a diverging colour table
+  bool has_suggested = false;  // the filter's suggested display range
+  std::array<double, 2> suggested{{0, 1}};
+  std::string colormap;        // lib/vtk's colour-map name ("cool_warm", "viridis", ...)
   QString unavailable;         // non-empty: why the map cannot be shown
 };
 
@@ -48,13 +51,16 @@ struct Colouring {
 // for distortion maps); reference: the answer (same vertex order, may be null).
 Colouring colour_mesh(ColourMap map, vtkPolyData* mesh, vtkPolyData* rest, vtkPolyData* reference);
 
-// One range for every compared view: auto = [min, max] over all; symmetric =
+// One range for every compared view: auto = the union of the filters'
+// suggested ranges (robust: percentile or symmetric quantile), else [min, max]; symmetric =
 // [-m, m] with m the largest magnitude; percentile = the 2nd and 98th
 // percentiles; fixed = the given range.
 std::array<double, 2> shared_range(RangePreset preset, const std::vector<const Colouring*>& maps,
                                    std::array<double, 2> fixed);
 
-// Diverging (blue-white-red) for signed maps, sequential otherwise.
-vtkSmartPointer<vtkLookupTable> make_lookup_table(bool diverging, std::array<double, 2> range);
+// Diverging (blue-white-red) for signed maps, sequential otherwise; lib/vtk's
+// table for colormap when it is built and the name is given.
+vtkSmartPointer<vtkLookupTable> make_lookup_table(bool diverging, std::array<double, 2> range,
+                                                  const std::string& colormap = {});
 
 }  // namespace cagex::ui

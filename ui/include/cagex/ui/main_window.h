@@ -68,6 +68,10 @@ class MainWindow : public QMainWindow {
   QImage screenshot(bool whole_area, int magnification, bool transparent);
   bool save_screenshot(const QString& path, bool whole_area = true, int magnification = 1,
                        bool transparent = false);
+  // The whole window as on screen (widgets by Qt, the render views by
+  // vtkWindowToImageFilter pasted in place), for documentation.
+  QImage window_screenshot();
+  bool save_window_screenshot(const QString& path);
 
   void set_colour_map(ColourMap map);
   ColourMap colour_map() const { return views_->colour_map(); }
