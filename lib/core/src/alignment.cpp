@@ -127,7 +127,7 @@ Alignment compute_alignment(const Eigen::MatrixX3d& S0, const Eigen::MatrixX3d& 
   } else if (options.mode == AlignMode::Matrix) {
     const Eigen::Matrix3d M = options.matrix.topLeftCorner<3, 3>();
     const double det = M.determinant();
-    if (!std::isfinite(det) || std::abs(det) < 1e-12 * std::pow(M.norm(), 3))
+    if (!std::isfinite(det) || std::abs(det) <= 1e-12 * std::pow(M.norm(), 3))
       throw Error(ErrorKind::InvalidArgument, "alignment matrix: the 3x3 part is singular");
     result.transform = options.matrix;
     result.transform.row(3) << 0, 0, 0, 1;

@@ -1,0 +1,152 @@
+// Cage fit (paper Eq. 3-4) and transfer: exact recovery of affine pose changes
+// (MVC linear precision) and rotations (GC), identity preservation, rank
+// deficiency detection, the smoothness energy, inverted-face counting.
+#include <gtest/gtest.h>
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
+#include <cmath>
+#include <random>
+
+#include "cagex/cage_builder.h"
+#include "cagex/cage_fit.h"
+#include "cagex/error.h"
+#include "cagex/transfer.h"
+
+namespace {
+
+Eigen::MatrixX3d cloud(int n, double r, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-r, r);
+  Eigen::MatrixX3d P(n, 3);
+  for (int i = 0; i < n; ++i) P.row(i) << u(rng), 0.6 * u(rng), 0.4 * u(rng) + 0.1 * r;
+  return P;
+}
+
+cagex::Cage sphere_cage(const Eigen::MatrixX3d& P, cagex::CageKind kind) {
+  cagex::CageOptions opt;
+  opt.kind = kind;
+  return cagex::build_cage({P}, opt);
+}
+
+TEST(CageFit, MvcRecoversAnAffinePoseChangeExactly) {
+  for (double scale : {1e-6, 1.0, 1e6}) {
+    const Eigen::MatrixX3d S0 = cloud(800, scale, 1);
+    const cagex::Cage cage = sphere_cage(S0, cagex::CageKind::Sphere42);
+    const auto coords = cagex::compute_coordinates(cagex::CoordinateKind::MeanValue, S0, cage);
+    Eigen::Matrix3d M;
+    M << 1.2, 0.1, 0.0, -0.2, 0.9, 0.3, 0.05, 0.0, 1.1;
+    const Eigen::RowVector3d t(0.3 * scale, -0.1 * scale, 0.2 * scale);
+    const Eigen::MatrixX3d S1 = (S0 * M.transpose()).rowwise() + t;
+    cagex::FitOptions opt;
+    opt.regularizer = cagex::Regularizer::None;
+    for (cagex::FitMode mode : {cagex::FitMode::Paper, cagex::FitMode::Displacement, cagex::FitMode::Full}) {
+      opt.mode = mode;
+      const cagex::FitResult r = cagex::fit_cage(coords, cage, S0, S1, opt);
+      EXPECT_LT(r.residual_relative, 1e-8) << cagex::to_string(mode) << " at scale " << scale;
+      // Transferring the fitted cage to the same points reproduces S1.
+      const Eigen::MatrixX3d T1 = cagex::transfer(coords, cage, r.deformed_cage_V);
+      EXPECT_LT((T1 - S1).rowwise().norm().maxCoeff() / cagex::bounding_box_diagonal(S1), 1e-7);
+      EXPECT_FALSE(r.rank_deficient);
+      EXPECT_EQ(r.rank, cage.num_vertices());
+    }
+  }
+}
+
+TEST(CageFit, RegularisedFitPreservesIdentity) {
+  const Eigen::MatrixX3d S0 = cloud(600, 1.0, 2);
+  const cagex::Cage cage = sphere_cage(S0, cagex::CageKind::Icosahedron);
+  for (cagex::CoordinateKind kind : {cagex::CoordinateKind::MeanValue, cagex::CoordinateKind::Green}) {
+    const auto coords = cagex::compute_coordinates(kind, S0, cage);
+    for (cagex::Regularizer reg : {cagex::Regularizer::Tikhonov, cagex::Regularizer::Smoothness}) {
+      for (cagex::FitMode mode : {cagex::FitMode::Displacement, cagex::FitMode::Full}) {
+        cagex::FitOptions opt;
+        opt.mode = mode;
+        opt.regularizer = reg;
+        const cagex::FitResult r = cagex::fit_cage(coords, cage, S0, S0, opt);
+        EXPECT_LT((r.deformed_cage_V - cage.V).norm() / cagex::bounding_box_diagonal(cage.V), 1e-9)
+            << cagex::to_string(kind) << " " << cagex::to_string(mode) << " " << cagex::to_string(reg);
+        const Eigen::MatrixX3d T1 = cagex::transfer(coords, cage, r.deformed_cage_V);
+        EXPECT_LT((T1 - S0).rowwise().norm().maxCoeff() / cagex::bounding_box_diagonal(S0), 1e-7);
+      }
+    }
+  }
+}
+
+TEST(CageFit, GreenFullFitRecoversARotation) {
+  const Eigen::MatrixX3d S0 = cloud(500, 1.0, 3);
+  const cagex::Cage cage = sphere_cage(S0, cagex::CageKind::Icosahedron);
+  const auto coords = cagex::compute_coordinates(cagex::CoordinateKind::Green, S0, cage);
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(0.4, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+  const Eigen::MatrixX3d S1 = (S0 * R.transpose()).rowwise() + Eigen::RowVector3d(0.1, 0.2, -0.3);
+  cagex::FitOptions opt;
+  opt.mode = cagex::FitMode::Full;
+  opt.regularizer = cagex::Regularizer::None;
+  const cagex::FitResult r = cagex::fit_cage(coords, cage, S0, S1, opt);
+  EXPECT_LT(r.residual_relative, 1e-6);
+  EXPECT_GE(r.iterations, 1);
+  for (std::size_t i = 1; i < r.energy.size(); ++i) EXPECT_LE(r.energy[i], r.energy[i - 1]);
+  // The paper's phi-only fit cannot reproduce the full GC map.
+  opt.mode = cagex::FitMode::Paper;
+  const cagex::FitResult p = cagex::fit_cage(coords, cage, S0, S1, opt);
+  EXPECT_GT(p.full_map_residual_relative, r.residual_relative);
+}
+
+TEST(CageFit, RankDeficiencyIsDetected) {
+  // A few points in one corner of a 162-vertex cage cannot constrain it.
+  const Eigen::MatrixX3d big = cloud(400, 1.0, 4);
+  const cagex::Cage cage = sphere_cage(big, cagex::CageKind::Sphere162);
+  const Eigen::MatrixX3d S0 = cloud(6, 0.05, 5).rowwise() + Eigen::RowVector3d(0.3, 0.1, 0.0);
+  const auto coords = cagex::compute_coordinates(cagex::CoordinateKind::MeanValue, S0, cage);
+  cagex::FitOptions opt;
+  opt.regularizer = cagex::Regularizer::None;
+  const Eigen::MatrixX3d S1 = S0 * 1.1;
+  const cagex::FitResult r = cagex::fit_cage(coords, cage, S0, S1, opt);
+  EXPECT_TRUE(r.rank_deficient);
+  EXPECT_LE(r.rank, 6);
+  EXPECT_FALSE(r.warnings.empty());
+  // Regularised, the answer is finite and close to the rest cage.
+  opt.regularizer = cagex::Regularizer::Tikhonov;
+  const cagex::FitResult t = cagex::fit_cage(coords, cage, S0, S1, opt);
+  EXPECT_TRUE(t.deformed_cage_V.allFinite());
+  EXPECT_LT(t.displacement_norm, 0.5);
+}
+
+TEST(CageFit, SmoothnessMatrixIsALaplacian) {
+  const cagex::Cage cage = sphere_cage(cloud(100, 1.0, 6), cagex::CageKind::Sphere42);
+  const Eigen::MatrixXd L = cagex::cage_smoothness_matrix(cage);
+  EXPECT_LT((L - L.transpose()).norm(), 1e-12 * L.norm());
+  EXPECT_LT((L * Eigen::VectorXd::Ones(L.rows())).norm(), 1e-12 * L.norm());
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(L);
+  EXPECT_GT(eig.eigenvalues()(0), -1e-12 * L.norm());
+  EXPECT_GT(eig.eigenvalues()(1), 1e-9 * L.norm());  // connected: one zero eigenvalue
+}
+
+TEST(CageFit, MismatchedInputsAreErrors) {
+  const Eigen::MatrixX3d S0 = cloud(50, 1.0, 7);
+  const cagex::Cage cage = sphere_cage(S0, cagex::CageKind::Icosahedron);
+  const auto coords = cagex::compute_coordinates(cagex::CoordinateKind::MeanValue, S0, cage);
+  EXPECT_THROW(cagex::fit_cage(coords, cage, S0, S0.topRows(10)), cagex::Error);
+  EXPECT_THROW(cagex::fit_cage(coords, cage, S0.topRows(10), S0.topRows(10)), cagex::Error);
+}
+
+TEST(Transfer, InvertedFacesOfPolygonMeshes) {
+  cagex::SurfaceMesh quad;
+  quad.V.resize(6, 3);
+  quad.V << 0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0, 2, 0, 0, 2, 1, 0;
+  quad.add_face({0, 1, 2, 3});
+  quad.add_face({1, 4, 5, 2});
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(1.0, Eigen::Vector3d(0.3, 1, 0.2).normalized()).toRotationMatrix();
+  EXPECT_TRUE(cagex::inverted_faces(quad, quad.V * R.transpose()).empty());
+  Eigen::MatrixX3d mirrored = quad.V;
+  mirrored.col(0) *= -1.0;
+  EXPECT_EQ(cagex::inverted_faces(quad, mirrored).size(), 2u);
+  Eigen::MatrixX3d fold = quad.V;
+  fold(4, 0) = 0.5;  // the second quad folds back over the first
+  fold(5, 0) = 0.5;
+  const std::vector<int> inv = cagex::inverted_faces(quad, fold);
+  ASSERT_EQ(inv.size(), 1u);
+  EXPECT_EQ(inv[0], 1);
+}
+
+}  // namespace
