@@ -12,7 +12,7 @@
 // diagonal) get that face's barycentric coordinates, points on a vertex the
 // delta; a face whose plane (but not the face) contains x contributes nothing
 // (Ju et al. 2005, Fig. 4). Arc lengths by atan2(|u_a x u_b|, u_a . u_b), which
-// is accurate for all angles (a Cephes-style atan2, see cage_geometry.h).
+// is accurate for all angles (Cephes atan, see half_angle_over_sine).
 #include <cmath>
 
 #include "cage_geometry.h"

@@ -34,12 +34,12 @@ struct CageCoordinates {
   CoordinateKind kind = CoordinateKind::MeanValue;
   Eigen::MatrixXd phi;  // N by Nc, per cage vertex
   Eigen::MatrixXd psi;  // N by Fc, per cage face (Green only; 0 columns otherwise)
-  // Points found outside the cage (indices into the evaluated points). MVC is
-  // smooth there and still valid; Green coordinates are only evaluated inside;
-  // Harmonic coordinates are undefined outside (the row is left at the nearest
-  // tetrahedron's barycentric extension).
+  // Points found outside the cage (indices into the evaluated points, ascending;
+  // points on the cage surface count as inside). MVC is smooth there and still
+  // valid; Green coordinates are only defined inside, so outside rows hold mean
+  // value coordinates instead (psi row zero); Harmonic coordinates are undefined
+  // outside (the row is left at the nearest tetrahedron's barycentric extension).
   std::vector<int> outside;
-  // Cage edge vectors of the rest cage, needed for the Green stretch factors.
   Eigen::MatrixX3d rest_face_normals;  // Fc by 3, unit outward normals of the rest cage
   // Harmonic coordinates only: size of the tetrahedral mesh of the cage
   // interior and the seconds spent meshing and solving.
@@ -56,6 +56,8 @@ struct CoordinateOptions {
 };
 
 // Coordinates of P (N by 3) with respect to cage (checked with check_cage).
+// Throws Error(InvalidCage) for a bad cage, NonFinite for a non-finite point,
+// Cancelled when progress asks, NumericalFailure when harmonic meshing fails.
 CageCoordinates compute_coordinates(CoordinateKind kind, const Eigen::MatrixX3d& P,
                                     const Cage& cage, const CoordinateOptions& options = {},
                                     Progress* progress = nullptr);
