@@ -61,29 +61,37 @@ bool has_zero_area(const SurfaceMesh& mesh, const FaceRef& r) {
 }
 
 // Is the link of a vertex (one edge prev-next per incident face) a single
-// path or a single cycle? links holds the edges as pairs.
-bool is_single_fan(std::vector<std::pair<int, int>>& links, std::vector<int>& nodes) {
-  nodes.clear();
-  for (const auto& e : links) nodes.push_back(e.first), nodes.push_back(e.second);
-  std::sort(nodes.begin(), nodes.end());
-  // Degrees: each node appears once per incident link edge in the sorted list.
+// path or a single cycle? Scratch buffers are reused across vertices.
+struct FanScratch {
+  std::vector<int> nodes, parent;
+};
+
+bool is_single_fan(const std::pair<int, int>* links, int m, FanScratch& s) {
+  s.nodes.clear();
+  for (int i = 0; i < m; ++i) s.nodes.push_back(links[i].first), s.nodes.push_back(links[i].second);
+  std::sort(s.nodes.begin(), s.nodes.end());
+  // Each node appears once per incident link edge: at most twice.
   int distinct = 0;
-  for (std::size_t i = 0; i < nodes.size();) {
+  for (std::size_t i = 0; i < s.nodes.size();) {
     std::size_t j = i;
-    while (j < nodes.size() && nodes[j] == nodes[i]) ++j;
+    while (j < s.nodes.size() && s.nodes[j] == s.nodes[i]) ++j;
     if (j - i > 2) return false;
     ++distinct;
     i = j;
   }
-  const int m = static_cast<int>(links.size());
   if (m != distinct && m != distinct - 1) return false;
-  nodes.erase(std::unique(nodes.begin(), nodes.end()), nodes.end());
-  DisjointSets sets(distinct);
-  auto id = [&](int v) { return static_cast<int>(std::lower_bound(nodes.begin(), nodes.end(), v) - nodes.begin()); };
+  s.nodes.erase(std::unique(s.nodes.begin(), s.nodes.end()), s.nodes.end());
+  s.parent.resize(distinct);
+  std::iota(s.parent.begin(), s.parent.end(), 0);
+  auto find = [&](int x) {
+    while (s.parent[x] != x) x = s.parent[x] = s.parent[s.parent[x]];
+    return x;
+  };
+  auto id = [&](int v) { return static_cast<int>(std::lower_bound(s.nodes.begin(), s.nodes.end(), v) - s.nodes.begin()); };
   int components = distinct;
-  for (const auto& e : links) {
-    const int a = sets.find(id(e.first)), b = sets.find(id(e.second));
-    if (a != b) sets.unite(a, b), --components;
+  for (int i = 0; i < m; ++i) {
+    const int a = find(id(links[i].first)), b = find(id(links[i].second));
+    if (a != b) s.parent[a] = b, --components;
   }
   return components == 1;
 }
@@ -187,12 +195,11 @@ MeshReport validate(const SurfaceMesh& mesh) {
     for (int k = 0; k < face.size; ++k)
       link_of[fill[face[k]]++] = {face[(k + face.size - 1) % face.size], face[(k + 1) % face.size]};
   }
-  std::vector<std::pair<int, int>> links;
-  std::vector<int> scratch;
+  FanScratch scratch;
   for (int v = 0; v < nv; ++v) {
     if (start[v] == start[v + 1]) continue;
-    links.assign(link_of.begin() + start[v], link_of.begin() + start[v + 1]);
-    if (!is_single_fan(links, scratch)) note(r.non_manifold_vertices, r.num_non_manifold_vertices, v);
+    if (!is_single_fan(link_of.data() + start[v], start[v + 1] - start[v], scratch))
+      note(r.non_manifold_vertices, r.num_non_manifold_vertices, v);
   }
 
   // Duplicate vertices: equal positions, the later index is the duplicate.
