@@ -1,0 +1,54 @@
+// The whole transfer (align, joint 40-vertex cage, coordinates, fit, transfer,
+// checks) on the horse, file reading excluded (issue 4's speed goal: < 0.1 s
+// with GC). Per-stage seconds are reported as counters.
+#include <benchmark/benchmark.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <map>
+
+#include "cagex/mesh_io.h"
+#include "cagex/pipeline.h"
+
+namespace {
+
+std::filesystem::path data_dir() {
+  const char* env = std::getenv("CAGEX_SHARED_DATA");
+  return env ? std::filesystem::path(env) : std::filesystem::path(CAGEX_SHARED_DATA_DEFAULT);
+}
+
+void run(benchmark::State& state, const char* target, cagex::CoordinateKind kind) {
+  const auto dir = data_dir() / "sumner";
+  if (!std::filesystem::exists(dir / "horse/horse-01.obj")) {
+    state.SkipWithError("shared data not found");
+    return;
+  }
+  cagex::PipelineInputs in;
+  in.s0 = cagex::read_mesh(dir / "horse/horse-reference.obj");
+  in.s1 = cagex::read_mesh(dir / "horse/horse-01.obj");
+  in.t0 = {cagex::read_mesh(dir / target / (std::string(target) + "-reference.obj"))};
+  cagex::PipelineParams params;
+  params.coords = kind;
+  params.cage.kind = cagex::CageKind::Joint;
+  params.cage.vertex_budget = 40;
+  params.align.mode = cagex::AlignMode::None;
+  std::map<std::string, double> stages;
+  for (auto _ : state) {
+    const cagex::PipelineResult r = cagex::run_transfer(in, params);
+    for (const auto& [name, s] : r.stage_seconds) stages[name] += s;
+    benchmark::DoNotOptimize(r.targets[0].T1.V.data());
+  }
+  for (const auto& [name, s] : stages)
+    state.counters[name] = benchmark::Counter(s / static_cast<double>(state.iterations()));
+}
+
+void BM_Pipeline_HorseSelf_GC(benchmark::State& s) { run(s, "horse", cagex::CoordinateKind::Green); }
+void BM_Pipeline_HorseToCamel_GC(benchmark::State& s) { run(s, "camel", cagex::CoordinateKind::Green); }
+void BM_Pipeline_HorseSelf_MVC(benchmark::State& s) { run(s, "horse", cagex::CoordinateKind::MeanValue); }
+BENCHMARK(BM_Pipeline_HorseSelf_GC)->Unit(benchmark::kMillisecond)->MinTime(2.0)->UseRealTime();
+BENCHMARK(BM_Pipeline_HorseToCamel_GC)->Unit(benchmark::kMillisecond)->MinTime(2.0)->UseRealTime();
+BENCHMARK(BM_Pipeline_HorseSelf_MVC)->Unit(benchmark::kMillisecond)->MinTime(2.0)->UseRealTime();
+
+}  // namespace
+
+BENCHMARK_MAIN();

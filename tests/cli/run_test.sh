@@ -1,0 +1,74 @@
+#!/bin/sh
+# End-to-end tests of `cagex run` and `cagex deform` on the project's own
+# examples: outputs, metrics.json, kept faces, bad input, nothing half-written.
+# usage: run_test.sh CAGEX_BINARY SOURCE_DIR
+set -u
+CAGEX=$1
+SRC=$2
+EX=$SRC/resources/examples
+if [ ! -f "$EX/quadruped-rest.obj" ]; then echo "skip: no examples in $EX"; exit 0; fi
+TMP=$(mktemp -d)
+trap 'rm -rf "$TMP"' EXIT
+fail=0
+check() { if ! eval "$1"; then echo "FAIL: $2"; fail=1; else echo "ok: $2"; fi; }
+
+# 1. A run with a quad target and a reference answer.
+"$CAGEX" run --s0 "$EX/quadruped-rest.obj" --s1 "$EX/quadruped-gallop.obj" \
+  --t0 "$EX/longneck-quad-rest.obj" --reference "$EX/longneck-quad-gallop-reference.obj" \
+  --out "$TMP/out" --quiet
+check "[ \$? -eq 0 ]" "run exits 0"
+for f in T1.obj cage.obj cage_deformed.obj S0_aligned.obj S1_aligned.obj metrics.json; do
+  check "[ -s '$TMP/out/$f' ]" "writes $f"
+done
+# Quads stay quads: as many faces with 4 corners in T1 as in T0.
+q0=$(grep -c '^f [^ ]* [^ ]* [^ ]* [^ ]*$' "$EX/longneck-quad-rest.obj")
+q1=$(grep -c '^f [^ ]* [^ ]* [^ ]* [^ ]*$' "$TMP/out/T1.obj")
+check "[ '$q0' -gt 0 ] && [ '$q0' -eq '$q1' ]" "quad faces kept ($q0 -> $q1)"
+python3 - "$TMP/out/metrics.json" <<'PY' || fail=1
+import json, sys
+m = json.load(open(sys.argv[1]))
+t = m["targets"][0]
+for key in ("stage_seconds", "sizes", "fit", "cage", "warnings", "params"):
+    assert key in m, key
+assert m["sizes"]["Nc"] > 0 and m["sizes"]["Fc"] > 0
+assert t["reference"]["rms"] < t["do_nothing"]["rms"], t
+assert t["outside_points"] == 0
+print("ok: metrics.json: error %.4f vs do nothing %.4f" % (t["reference"]["rms"], t["do_nothing"]["rms"]))
+PY
+
+# 2. Project file round trip: --save-project, then `cagex run PROJECT`.
+"$CAGEX" run --s0 "$EX/quadruped-rest.obj" --s1 "$EX/quadruped-gallop.obj" --t0 "$EX/longneck-rest.obj" \
+  --coords gc --cage box --out "$TMP/out2" --save-project "$TMP/p.json" --quiet
+check "[ \$? -eq 0 ] && [ -s '$TMP/p.json' ]" "save project"
+"$CAGEX" run "$TMP/p.json" --out "$TMP/out3" --quiet
+check "[ \$? -eq 0 ] && [ -s '$TMP/out3/T1.obj' ]" "run from project file"
+check "grep -q '\"coords\": \"gc\"' '$TMP/out3/metrics.json'" "project parameters used"
+
+# 3. Bad input: one line on stderr naming the file, non-zero exit, no output folder.
+"$CAGEX" run --s0 "$EX/quadruped-rest.obj" --s1 "$EX/longneck-rest.obj" --t0 "$EX/longneck-rest.obj" \
+  --out "$TMP/bad" 2> "$TMP/err.txt"
+rc=$?
+check "[ $rc -ne 0 ]" "mismatched S1 fails (exit $rc)"
+check "[ \$(wc -l < '$TMP/err.txt') -eq 1 ] && grep -q 'longneck-rest.obj' '$TMP/err.txt'" "one line naming the file: $(cat "$TMP/err.txt")"
+check "[ ! -e '$TMP/bad' ]" "nothing written on failure"
+"$CAGEX" run --s0 "$TMP/missing.obj" --s1 "$EX/quadruped-gallop.obj" --t0 "$EX/longneck-rest.obj" \
+  --out "$TMP/bad" 2> "$TMP/err.txt"
+check "[ \$? -ne 0 ] && grep -q 'missing.obj' '$TMP/err.txt' && [ ! -e '$TMP/bad' ]" "missing file: $(cat "$TMP/err.txt")"
+check "[ -z \"\$(ls -A '$TMP' | grep tmp-)\" ]" "no temporary folder left"
+
+# 4. cagex deform: moving the cage rigidly moves the model rigidly.
+awk '/^v /{printf "v %.9f %.9f %.9f\n", $2 + 1.0, $3 - 0.5, $4 + 2.0; next} {print}' "$TMP/out/cage.obj" > "$TMP/moved_cage.obj"
+"$CAGEX" deform --model "$EX/longneck-rest.obj" --cage "$TMP/out/cage.obj" --deformed-cage "$TMP/moved_cage.obj" \
+  --coords mvc --out "$TMP/deformed.obj" --quiet
+check "[ \$? -eq 0 ] && [ -s '$TMP/deformed.obj' ]" "deform runs"
+python3 - "$EX/longneck-rest.obj" "$TMP/deformed.obj" <<'PY' || fail=1
+import sys
+def verts(p):
+    return [tuple(map(float, l.split()[1:4])) for l in open(p) if l.startswith("v ")]
+a, b = verts(sys.argv[1]), verts(sys.argv[2])
+assert len(a) == len(b)
+err = max(abs(q[0] - p[0] - 1.0) + abs(q[1] - p[1] + 0.5) + abs(q[2] - p[2] - 2.0) for p, q in zip(a, b))
+assert err < 1e-6, err
+print("ok: deform reproduces a translation (max error %.2e)" % err)
+PY
+exit $fail
