@@ -10,16 +10,21 @@
 #include <array>
 #include <filesystem>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "cagex/quality.h"
+#include <vtkPolyData.h>
 
 class vtkImageData;
-class vtkPolyData;
+
 
 namespace cagex::vtk {
 
 struct RenderItem {
+  RenderItem() = default;
+  RenderItem(vtkSmartPointer<vtkPolyData> m, std::string array = {})
+      : mesh(std::move(m)), scalars(std::move(array)) {}
   vtkSmartPointer<vtkPolyData> mesh;
   // Colour by this point or cell array ("" = solid colour). Range and colour
   // map come from the field data written by attach_map (convert.h).
