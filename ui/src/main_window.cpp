@@ -223,7 +223,10 @@ void MainWindow::build_menus() {
   tools->addAction(side);
   tools->addAction(reset);
   tools->addAction(compare);
-  tools->addSeparator();
+  // Colour maps and the comparison's branch B on a second row.
+  addToolBarBreak();
+  tools = addToolBar("Colour map");
+  tools->setObjectName("toolbar.colour");
   tools->addWidget(new QLabel(" Colour map ", this));
   colour_box_ = new QComboBox(this);
   colour_box_->setObjectName("colour_map");
