@@ -36,13 +36,18 @@ ViewFrame principal_view(const Eigen::MatrixX3d& P) {
   const Eigen::MatrixX3d C = P.rowwise() - f.centre.transpose();
   const Eigen::Matrix3d cov = C.transpose() * C / static_cast<double>(P.rows());
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);  // ascending eigenvalues
-  Eigen::Vector3d right = eig.eigenvectors().col(2);
-  Eigen::Vector3d up = eig.eigenvectors().col(1);
-  // Prefer the world's up (y, else z) when the model's second axis is
-  // nearly as long as its first: then which one is "up" is a matter of sign.
-  const double y = up.y(), z = up.z();
-  if (std::abs(y) >= 0.3 ? y < 0 : z < 0) up = -up;
-  if (right.x() < 0) right = -right;
+  // Snap the longest axis and the second one to the nearest world axes, so
+  // that models made axis-aligned (y or z up) are seen square from the side
+  // and nearly symmetric shapes get a stable view.
+  auto snap = [](const Eigen::Vector3d& a, int skip) {
+    int best = -1;
+    for (int k = 0; k < 3; ++k)
+      if (k != skip && (best < 0 || std::abs(a[k]) > std::abs(a[best]))) best = k;
+    return best;
+  };
+  const int r_axis = snap(eig.eigenvectors().col(2), -1);
+  const int u_axis = snap(eig.eigenvectors().col(1), r_axis);
+  Eigen::Vector3d right = Eigen::Vector3d::Unit(r_axis), up = Eigen::Vector3d::Unit(u_axis);
   f.up = up.normalized();
   f.towards_viewer = right.cross(f.up).normalized();
   return f;

@@ -43,7 +43,8 @@ struct QualityMap {
 };
 
 // The maps of one mesh: "mean_curvature", "gaussian_curvature" (vertex,
-// symmetric, cool_warm).
+// symmetric over the 0.9 quantile of |values|: thin parts such as ears
+// would otherwise wash out the body; cool_warm).
 std::vector<QualityMap> curvature_maps(const SurfaceMesh& mesh);
 
 // The maps of a deformed mesh against its rest mesh:

@@ -52,9 +52,9 @@ ScalarRange percentile_range(const Eigen::VectorXd& values, double lo, double hi
 std::vector<QualityMap> curvature_maps(const SurfaceMesh& mesh) {
   const VertexCurvature c = vertex_curvature(mesh);
   QualityMap h{"mean_curvature", "Mean curvature H", Association::Vertex, c.mean,
-               RangeKind::Symmetric, symmetric_range(c.mean), "cool_warm"};
+               RangeKind::Symmetric, symmetric_range(c.mean, 0.9), "cool_warm"};
   QualityMap k{"gaussian_curvature", "Gaussian curvature K", Association::Vertex, c.gaussian,
-               RangeKind::Symmetric, symmetric_range(c.gaussian), "cool_warm"};
+               RangeKind::Symmetric, symmetric_range(c.gaussian, 0.9), "cool_warm"};
   return {h, k};
 }
 

@@ -52,10 +52,10 @@ struct RenderOptions {
   double elevation = 15.0;
 };
 
-// Camera frame from the principal axes of P (N by 3): the model's longest
-// axis runs across the image, its second axis up, and the view looks along
-// the third (the thinnest) one. Signs: up has a non-negative world-y (else z)
-// component; the view direction makes (right, up, towards viewer) right-handed.
+// Camera frame from the principal axes of P (N by 3), each snapped to the
+// nearest world axis: the model's longest axis runs across the image (to the
+// right along +), its second axis up (+), and the view looks along the third
+// (the thinnest) one, (right, up, towards viewer) right-handed.
 struct ViewFrame {
   Eigen::Vector3d centre = Eigen::Vector3d::Zero();
   Eigen::Vector3d up = Eigen::Vector3d::UnitY();
