@@ -13,6 +13,7 @@
 
 #include "cagex/error.h"
 #include "cagex/project.h"
+#include "cagex/vtk/screenshots.h"
 #include "command.h"
 #ifdef CAGEX_HAVE_DETAIL
 #include "cagex/detail_optimization.h"
@@ -71,7 +72,7 @@ struct RunArgs {
   std::vector<int> flips;
   std::vector<double> matrix;
   bool scale = false, quiet = false, json_progress = false;
-  bool optimize = false;
+  bool optimize = false, screenshots = false, edges = false;
   double omega = -1.0;
   int frames = 0;
   std::string interp = "geodesic";
@@ -215,6 +216,16 @@ void run(const RunArgs& a, CLI::App* sub) {
   progress.report("write", 1.0);
   progress.finish();
   if (!a.save_project.empty()) write_project(a.save_project, params);
+  if (a.screenshots) {
+    // Rendered from the finished outputs (the same code as `cagex render DIR`),
+    // so the pictures show exactly what was written. Needs an X display.
+    vtk::ScreenshotOptions shots;
+    shots.edges = a.edges;
+    const auto pngs = vtk::write_run_screenshots(params.out, shots);
+    if (!a.quiet)
+      std::cout << "wrote " << pngs.size() << " screenshots to " << (params.out / "screenshots").string()
+                << "\n";
+  }
 
   if (!a.quiet) {
     for (const auto& w : result.warnings) std::cerr << "cagex: warning: " << w << "\n";
@@ -269,6 +280,9 @@ void setup(CLI::App& app) {
       ->check(CLI::NonNegativeNumber);
   sub->add_option("--interp", args->interp, "linear|arap|geodesic")->capture_default_str();
   sub->add_option("--save-project", args->save_project, "Also write the parameters used as a project file");
+  sub->add_flag("--screenshots", args->screenshots,
+                "Render one PNG per stage output and colour map into DIR/screenshots (needs an X display)");
+  sub->add_flag("--edges", args->edges, "With --screenshots: draw polygon edges (e.g. of quad meshes)");
   sub->add_flag("--quiet", args->quiet, "No progress or summary");
   sub->add_flag("--json-progress", args->json_progress, "Progress as JSON lines on stderr");
   sub->callback([args, sub] { run(*args, sub); });

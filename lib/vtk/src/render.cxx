@@ -19,6 +19,7 @@
 #include <vtkWindowToImageFilter.h>
 
 #include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <system_error>
@@ -36,20 +37,25 @@ ViewFrame principal_view(const Eigen::MatrixX3d& P) {
   const Eigen::MatrixX3d C = P.rowwise() - f.centre.transpose();
   const Eigen::Matrix3d cov = C.transpose() * C / static_cast<double>(P.rows());
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);  // ascending eigenvalues
-  // Snap the longest axis and the second one to the nearest world axes, so
-  // that models made axis-aligned (y or z up) are seen square from the side
-  // and nearly symmetric shapes get a stable view.
-  auto snap = [](const Eigen::Vector3d& a, int skip) {
-    int best = -1;
-    for (int k = 0; k < 3; ++k)
-      if (k != skip && (best < 0 || std::abs(a[k]) > std::abs(a[best]))) best = k;
-    return best;
-  };
-  const int r_axis = snap(eig.eigenvectors().col(2), -1);
-  const int u_axis = snap(eig.eigenvectors().col(1), r_axis);
-  Eigen::Vector3d right = Eigen::Vector3d::Unit(r_axis), up = Eigen::Vector3d::Unit(u_axis);
-  f.up = up.normalized();
-  f.towards_viewer = right.cross(f.up).normalized();
+  // View along the world axis nearest the thinnest principal direction (a
+  // creature is seen from its side), with world y up (world z when looking
+  // along y): models made y-up or z-up are then seen upright, and nearly
+  // symmetric shapes get a stable view. A small azimuth and elevation give a
+  // three-quarter view that shows depth.
+  int view_axis = 0;
+  const Eigen::Vector3d thin = eig.eigenvectors().col(0);
+  for (int k = 1; k < 3; ++k)
+    if (std::abs(thin[k]) > std::abs(thin[view_axis])) view_axis = k;
+  const Eigen::Vector3d up = Eigen::Vector3d::Unit(view_axis == 1 ? 2 : 1);
+  Eigen::Vector3d towards = Eigen::Vector3d::Unit(view_axis);
+  if (view_axis == 0) towards = -towards;  // keep a right-handed (right, up, towards) frame
+  if (up.cross(towards).norm() < 0.5) towards = Eigen::Vector3d::UnitZ();
+  const double azimuth = 15.0 * M_PI / 180.0, elevation = 15.0 * M_PI / 180.0;
+  towards = Eigen::AngleAxisd(azimuth, up) * towards;
+  const Eigen::Vector3d right = up.cross(towards).normalized();
+  towards = Eigen::AngleAxisd(-elevation, right) * towards;
+  f.towards_viewer = towards.normalized();
+  f.up = towards.cross(right).normalized();
   return f;
 }
 
