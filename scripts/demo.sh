@@ -1,15 +1,41 @@
 #!/usr/bin/env bash
-# The main job on the bundled example: installs what is missing, builds, and
-# runs the whole pipeline on the project's own example creatures, writing to
-# the folder it names (default: out/demo).
+# The main job on the bundled example: installs what is missing, builds, runs
+# the whole pipeline (align, joint cage, coordinates, fit, transfer, detail
+# optimisation, 3 geodesic frames, screenshots) on the project's own example
+# creatures, the quad-dominant and the open target too, and then opens the
+# desktop application on the same example. Results go to the folder named
+# (default: out/demo). Without a usable display (or with CI set) the window is
+# run once under Xvfb to a screenshot instead, and the way to open it is printed.
 set -euo pipefail
 top="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${CAGEX_BUILD_DIR:-$top/build}"
 out="${1:-$top/out/demo}"
 "$top/scripts/build.sh"
-examples="$top/resources/examples"
+cagex="$build/app/cagex"
+gui="$build/app/cage-explorer/cage-explorer"
+ex="$top/resources/examples"
+display="$top/scripts/with-display.sh"
+
 mkdir -p "$out"
-for f in "$examples"/*.obj; do
-  "$build/app/cagex" info "$f"
-done
-echo "demo: results in $out"
+run() {  # run NAME TARGET REFERENCE [extra options]
+  local name=$1 target=$2 reference=$3
+  shift 3
+  echo "== cagex run: quadruped-rest -> quadruped-gallop onto $target"
+  "$display" "$cagex" run --s0 "$ex/quadruped-rest.obj" --s1 "$ex/quadruped-gallop.obj" \
+    --t0 "$ex/$target" --reference "$ex/$reference" \
+    --optimize --frames 3 --interp geodesic --screenshots --out "$out/$name" "$@"
+}
+run longneck longneck-rest.obj longneck-gallop-reference.obj
+run longneck-quad longneck-quad-rest.obj longneck-quad-gallop-reference.obj --edges
+run longneck-open longneck-open-rest.obj longneck-open-gallop-reference.obj
+
+echo "== results: $out/{longneck,longneck-quad,longneck-open}/ (meshes, metrics.json, screenshots/)"
+if [ -z "${CI:-}" ] && [ -n "${DISPLAY:-}" ] && xdpyinfo >/dev/null 2>&1 && [ -t 0 ]; then
+  echo "== opening cage-explorer on the bundled example"
+  exec "$gui" --example
+fi
+echo "== cage-explorer on the bundled example (no interactive display: one run under Xvfb)"
+"$display" "$gui" --example --quit-after-run --screenshot-window "$out/cage-explorer.png"
+echo "   window screenshot: $out/cage-explorer.png"
+echo "   to use the window: run scripts/demo.sh from a desktop session, or"
+echo "   $gui --example   (under X; on a headless machine: xvfb-run -a -s '-screen 0 1280x1024x24' ...)"
