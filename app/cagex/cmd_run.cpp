@@ -75,7 +75,7 @@ struct RunArgs {
   bool optimize = false, screenshots = false, edges = false;
   double omega = -1.0;
   int frames = 0;
-  std::string interp = "geodesic";
+  std::string interp = "arap";
 };
 
 cagex::PipelineParams make_params(const RunArgs& a, CLI::App* sub) {
