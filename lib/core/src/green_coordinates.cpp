@@ -37,17 +37,11 @@ namespace {
 // atan2(y, x) with one division: Cephes' atan (fast_math.h) in homogeneous
 // form on the reduced argument N / Dn, then the quadrant fold.
 inline double atan2_one_division(double y, double x) {
-  constexpr double P0 = -8.750608600031904122785e-1, P1 = -1.615753718733365076637e1,
-                   P2 = -7.500855792314704667340e1, P3 = -1.228866684490136173410e2,
-                   P4 = -6.485021904942025371773e1;
-  constexpr double Q0 = 2.485846490142306297962e1, Q1 = 1.650270098316988542046e2,
-                   Q2 = 4.328810604912902668951e2, Q3 = 4.853903996359136964868e2,
-                   Q4 = 1.945506571482613964425e2;
-  constexpr double kMoreBits = 6.123233995736765886130e-17;
+  using namespace cephes_atan;
   const double ax = std::abs(x), ay = std::abs(y);
   if (ay == 0 && ax == 0) return 0.0;
-  const bool big = ay > 2.41421356237309504880 * ax;
-  const bool small = ay <= 0.66 * ax;
+  const bool big = ay > kTan3PiOver8 * ax;
+  const bool small = ay <= kReduceBelow * ax;
   const double N = big ? -ax : small ? ay : ay - ax;
   const double Dn = big ? ay : small ? ax : ay + ax;
   const double base = big ? M_PI_2 + kMoreBits : small ? 0.0 : M_PI_4 + 0.5 * kMoreBits;

@@ -27,16 +27,10 @@ namespace {
 // N / Dn, so that atan, the quadrant fold and the division by sin theta share
 // one division (instead of four) and no table-dependent branch chain.
 inline double half_angle_over_sine(double sn, double c) {
-  constexpr double P0 = -8.750608600031904122785e-1, P1 = -1.615753718733365076637e1,
-                   P2 = -7.500855792314704667340e1, P3 = -1.228866684490136173410e2,
-                   P4 = -6.485021904942025371773e1;
-  constexpr double Q0 = 2.485846490142306297962e1, Q1 = 1.650270098316988542046e2,
-                   Q2 = 4.328810604912902668951e2, Q3 = 4.853903996359136964868e2,
-                   Q4 = 1.945506571482613964425e2;
-  constexpr double kMoreBits = 6.123233995736765886130e-17;
+  using namespace cephes_atan;
   const double ax = std::abs(c);
-  const bool big = sn > 2.41421356237309504880 * ax;  // sn / |c| > tan(3 pi / 8)
-  const bool small = sn <= 0.66 * ax;
+  const bool big = sn > kTan3PiOver8 * ax;  // sn / |c| > tan(3 pi / 8)
+  const bool small = sn <= kReduceBelow * ax;
   const double N = big ? -ax : small ? sn : sn - ax;
   const double Dn = big ? sn : small ? ax : sn + ax;
   const double base = big ? M_PI_2 + kMoreBits : small ? 0.0 : M_PI_4 + 0.5 * kMoreBits;
