@@ -23,3 +23,8 @@ cagex_target_defaults(cagex_pipeline)
 if(TARGET cagex_detail)
   target_compile_definitions(cagex_pipeline PUBLIC CAGEX_HAVE_DETAIL=1)
 endif()
+# CGAL's Garland-Heckbert quadric storage copies a default-constructed Eigen
+# 4x4 matrix, which trips GCC 12's -Wmaybe-uninitialized inside the library
+# headers (a false positive, not the project's code).
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/cage_builder.cpp
+  PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
