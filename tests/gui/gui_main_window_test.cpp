@@ -17,6 +17,7 @@
 
 #include <vtkPolyData.h>
 
+#include "cagex/project.h"
 #include "cagex/ui/log_panel.h"
 #include "cagex/ui/main_window.h"
 #include "cagex/ui/pipeline_graph.h"
@@ -205,6 +206,15 @@ TEST(GuiMainWindow, ProjectSavesAndReloadsTheParameters) {
     w->set_colour_map(ColourMap::GaussianCurvature);
     w->set_layout_mode(ViewLayout::SideBySide);
     ASSERT_TRUE(w->save_project(path));
+    // The file is the command line's project format (`cagex run project.json`).
+    const cagex::PipelineParams cli = cagex::read_project(dir / "project.json");
+    EXPECT_EQ(cli.cage.kind, cagex::CageKind::Box);
+    EXPECT_EQ(cli.fit.mode, cagex::FitMode::Displacement);
+    EXPECT_DOUBLE_EQ(cli.omega, 0.37);
+    EXPECT_EQ(cli.frames, 5) << "7 frames with both ends are 5 between";
+    EXPECT_TRUE(cli.align.scale_to_target);
+    ASSERT_EQ(cli.t0.size(), 1u);
+    EXPECT_TRUE(std::filesystem::exists(cli.t0.front())) << cli.t0.front();
     for (int s = 0; s < kStageCount; ++s)
       for (const ParameterSpec& p : c->parameters(stage_at(s))) saved[{s, p.key}] = p.get();
     EXPECT_TRUE(w->recent_projects().contains(w->project_path()));

@@ -24,11 +24,14 @@
 #include <QToolButton>
 #include <QVBoxLayout>
 
+#include <algorithm>
+#include <filesystem>
 #include <nlohmann/json.hpp>
 
 #include <vtkOBJWriter.h>
 #include <vtkPolyData.h>
 
+#include "cagex/project.h"
 #include "cagex/ui/log_panel.h"
 #include "cagex/ui/pipeline_graph.h"
 #include "cagex/ui/reactions.h"
@@ -308,40 +311,84 @@ void MainWindow::on_results() {
   views_->refresh();
 }
 
+
+// The project file is the command line's (lib/core project.h: `cagex run
+// PROJECT.json` runs a project saved here): the stage parameters map onto
+// PipelineParams; what only the window has (view settings, the optimiser's
+// iteration limit) goes under "view", which the command line ignores.
 namespace {
-QVariant from_json(const nlohmann::json& j) {
-  if (j.is_boolean()) return j.get<bool>();
-  if (j.is_number_integer()) return j.get<int>();
-  if (j.is_number()) return j.get<double>();
-  if (j.is_string()) return QString::fromStdString(j.get<std::string>());
-  return {};
+
+std::string text_parameter(const PipelineController& c, StageId stage, const char* key) {
+  return c.parameter(stage, key).toString().toStdString();
 }
-nlohmann::json to_json(const QVariant& v) {
-  switch (v.type()) {
-    case QVariant::Bool: return v.toBool();
-    case QVariant::Int: return v.toInt();
-    case QVariant::Double: return v.toDouble();
-    default: return v.toString().toStdString();
-  }
+
+PipelineParams params_from_controller(const PipelineController& c) {
+  PipelineParams p;
+  auto path = [&](InputSlot slot) { return std::filesystem::path(c.input_path(slot).toStdString()); };
+  p.s0 = path(InputSlot::S0);
+  p.s1 = path(InputSlot::S1);
+  if (!c.input_path(InputSlot::T0).isEmpty()) p.t0 = {path(InputSlot::T0)};
+  if (!c.input_path(InputSlot::Reference).isEmpty()) p.reference = {path(InputSlot::Reference)};
+  p.align.mode = align_mode_from_string(text_parameter(c, StageId::Align, "mode"));
+  p.align.flips = {c.parameter(StageId::Align, "flip_x").toBool(), c.parameter(StageId::Align, "flip_y").toBool(),
+                   c.parameter(StageId::Align, "flip_z").toBool()};
+  p.align.scale_to_target = c.parameter(StageId::Align, "scale").toBool();
+  p.cage.kind = cage_kind_from_string(text_parameter(c, StageId::Cage, "kind"));
+  p.cage.vertex_budget = c.parameter(StageId::Cage, "vertices").toInt();
+  p.cage.margin = c.parameter(StageId::Cage, "margin").toDouble();
+  p.cage.file = text_parameter(c, StageId::Cage, "file");
+  p.coords = coordinate_kind_from_string(text_parameter(c, StageId::Coordinates, "kind"));
+  p.fit.mode = fit_mode_from_string(text_parameter(c, StageId::Fit, "mode"));
+  p.fit.regularizer = regularizer_from_string(text_parameter(c, StageId::Fit, "regularizer"));
+  p.fit.weight = c.parameter(StageId::Fit, "weight").toDouble();
+  p.optimize = true;  // the window always runs the Optimise node
+  p.omega = c.parameter(StageId::Optimise, "omega").toDouble();
+  // The window counts frames with both ends, the command line the ones between.
+  p.frames = std::max(0, c.parameter(StageId::Interpolate, "frames").toInt() - 2);
+  p.interp = text_parameter(c, StageId::Interpolate, "method");
+  return p;
 }
+
+// Returns false (after logging) when a parameter was refused.
+bool apply_params_to_controller(PipelineController& c, const PipelineParams& p, LogPanel& log,
+                                const QString& file) {
+  bool ok = true;
+  auto set = [&](StageId stage, const char* key, const QVariant& value) {
+    if (!c.set_parameter(stage, key, value)) {
+      log.append(1, QString("%1: parameter %2 = %3 not accepted").arg(file, key, value.toString()));
+      ok = false;
+    }
+  };
+  set(StageId::Align, "mode", to_string(p.align.mode));
+  set(StageId::Align, "flip_x", p.align.flips[0]);
+  set(StageId::Align, "flip_y", p.align.flips[1]);
+  set(StageId::Align, "flip_z", p.align.flips[2]);
+  set(StageId::Align, "scale", p.align.scale_to_target);
+  set(StageId::Cage, "kind", to_string(p.cage.kind));
+  set(StageId::Cage, "vertices", p.cage.vertex_budget);
+  set(StageId::Cage, "margin", p.cage.margin);
+  set(StageId::Cage, "file", QString::fromStdString(p.cage.file.string()));
+  set(StageId::Coordinates, "kind", to_string(p.coords));
+  set(StageId::Fit, "mode", to_string(p.fit.mode));
+  set(StageId::Fit, "regularizer", to_string(p.fit.regularizer));
+  set(StageId::Fit, "weight", p.fit.weight);
+  if (p.omega > 0) set(StageId::Optimise, "omega", p.omega);
+  if (p.frames > 0) set(StageId::Interpolate, "frames", p.frames + 2);
+  set(StageId::Interpolate, "method", QString::fromStdString(p.interp));
+  return ok;
+}
+
 }  // namespace
 
-// The project file. lib/core's project_to_json / project_from_json
-// (project.h) are declared but not yet implemented in the tree, so this writes
-// the same information under one key per stage; switch to project.h's
-// functions when they are built (and keep "view" beside them).
 bool MainWindow::save_project(const QString& path) {
   const QDir base = QFileInfo(path).absoluteDir();
   nlohmann::json j;
-  j["format"] = "cage-explorer project";
-  j["version"] = 1;
-  for (int i = 0; i < kInputCount; ++i) {
-    const QString p = controller_->input_path(InputSlot(i));
-    if (!p.isEmpty()) j["inputs"][input_name(InputSlot(i))] = base.relativeFilePath(p).toStdString();
+  try {
+    j = project_to_json(params_from_controller(*controller_), base.absolutePath().toStdString());
+  } catch (const std::exception& e) {
+    log_->append(2, QString("%1: could not save the project: %2").arg(path, e.what()));
+    return false;
   }
-  for (int s = 0; s < kStageCount; ++s)
-    for (const ParameterSpec& spec : controller_->parameters(stage_at(s)))
-      j["stages"][stage_key(stage_at(s))][spec.key.toStdString()] = to_json(spec.get());
   nlohmann::json& v = j["view"];
   v["layout"] = view_layout_key(views_->layout_mode());
   v["colour_map"] = colour_map_key(views_->colour_map());
@@ -354,6 +401,7 @@ bool MainWindow::save_project(const QString& path) {
   v["comparison"] = controller_->comparison();
   v["comparison_coords"] = controller_->comparison_setting("coords").toString().toStdString();
   v["comparison_cage"] = controller_->comparison_setting("cage").toString().toStdString();
+  v["optimise_iterations"] = controller_->parameter(StageId::Optimise, "iterations").toInt();
   QSaveFile out(path);  // temporary file + rename: never half-written
   const std::string text = j.dump(2) + "\n";
   if (!out.open(QIODevice::WriteOnly) || out.write(text.data(), qint64(text.size())) != qint64(text.size()) ||
@@ -387,21 +435,26 @@ bool MainWindow::open_project(const QString& path) {
     return false;
   }
   const QDir base = QFileInfo(path).absoluteDir();
+  PipelineParams params;
+  try {
+    params = project_from_json(j, base.absolutePath().toStdString(), path.toStdString());
+  } catch (const std::exception& e) {
+    log_->append(2, QString("%1: not a project file: %2").arg(path, e.what()));
+    return false;
+  }
   bool ok = true;
-  if (j.contains("inputs"))
-    for (int i = 0; i < kInputCount; ++i) {
-      const char* name = input_name(InputSlot(i));
-      if (j["inputs"].contains(name) && j["inputs"][name].is_string())
-        ok &= load_input(InputSlot(i), base.absoluteFilePath(QString::fromStdString(j["inputs"][name])));
-    }
-  if (j.contains("stages") && j["stages"].is_object())
-    for (int s = 0; s < kStageCount; ++s) {
-      const char* key = stage_key(stage_at(s));
-      if (!j["stages"].contains(key)) continue;
-      for (auto& [name, value] : j["stages"][key].items())
-        if (!controller_->set_parameter(stage_at(s), QString::fromStdString(name), from_json(value)))
-          log_->append(1, QString("%1: unknown parameter %2.%3 ignored").arg(path, key, name.c_str()));
-    }
+  auto load = [&](InputSlot slot, const std::filesystem::path& p) {
+    if (!p.empty()) ok &= load_input(slot, QString::fromStdString(p.string()));
+  };
+  load(InputSlot::S0, params.s0);
+  load(InputSlot::S1, params.s1);
+  if (!params.t0.empty()) load(InputSlot::T0, params.t0.front());
+  if (params.t0.size() > 1)
+    log_->append(1, QString("%1: %2 targets; the window shows the first").arg(path).arg(params.t0.size()));
+  if (!params.reference.empty()) load(InputSlot::Reference, params.reference.front());
+  ok &= apply_params_to_controller(*controller_, params, *log_, path);
+  if (j.contains("view") && j["view"].is_object() && j["view"].contains("optimise_iterations"))
+    controller_->set_parameter(StageId::Optimise, "iterations", j["view"]["optimise_iterations"].get<int>());
   if (j.contains("view") && j["view"].is_object()) {
     const nlohmann::json& v = j["view"];
     auto flag = [&](const char* k, bool fallback) { return v.contains(k) ? v[k].get<bool>() : fallback; };
