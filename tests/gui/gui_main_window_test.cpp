@@ -163,6 +163,15 @@ TEST(GuiMainWindow, ComparisonModeRunsTwoBranchesOnOneScale) {
   EXPECT_EQ(views->view(ViewArea::Result)->camera(), views->view(ViewArea::Comparison)->camera());
   const QImage shot = w->screenshot(true, 1, false);
   EXPECT_GT(distinct_colours(shot), 50);
+  // Branch B's cage from the toolbar, as a user would: only B changes.
+  auto* cage_box = w->findChild<QComboBox*>("compare_cage");
+  ASSERT_NE(cage_box, nullptr);
+  cage_box->setCurrentText("box");
+  EXPECT_EQ(w->controller()->comparison_setting("cage").toString(), "box");
+  w->run();
+  ASSERT_TRUE(w->controller()->wait_for_run(kRunTimeoutMs));
+  EXPECT_TRUE(w->controller()->results(1).label.contains("box")) << w->controller()->results(1).label.toStdString();
+  EXPECT_TRUE(w->controller()->results(0).label.contains("joint")) << w->controller()->results(0).label.toStdString();
   // Leaving the comparison keeps branch A's results.
   w->set_comparison(false);
   EXPECT_FALSE(views->is_visible_in_layout(ViewArea::Comparison));

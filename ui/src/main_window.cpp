@@ -254,6 +254,15 @@ void MainWindow::build_menus() {
     if (controller_->set_comparison_setting("coords", kind) && comparison() && options_.auto_run) run();
   });
   tools->addWidget(compare_coords_box_);
+  compare_cage_box_ = new QComboBox(this);
+  compare_cage_box_->setObjectName("compare_cage");
+  compare_cage_box_->addItems({"joint", "custom", "box", "icosahedron", "sphere42", "sphere162"});
+  compare_cage_box_->setCurrentText(controller_->comparison_setting("cage").toString());
+  compare_cage_box_->setToolTip("Cage of the comparison branch B");
+  connect(compare_cage_box_, &QComboBox::currentTextChanged, this, [this](const QString& kind) {
+    if (controller_->set_comparison_setting("cage", kind) && comparison() && options_.auto_run) run();
+  });
+  tools->addWidget(compare_cage_box_);
   tools->addAction(shot);
 }
 
@@ -462,6 +471,7 @@ bool MainWindow::open_project(const QString& path) {
     if (v.contains("comparison_coords")) controller_->set_comparison_setting("coords", text("comparison_coords"));
     if (v.contains("comparison_cage")) controller_->set_comparison_setting("cage", text("comparison_cage"));
     compare_coords_box_->setCurrentText(controller_->comparison_setting("coords").toString());
+    compare_cage_box_->setCurrentText(controller_->comparison_setting("cage").toString());
     views_->set_linked_cameras(flag("linked_cameras", true));
     views_->set_show_cage(flag("show_cage", true));
     views_->set_wireframe(flag("wireframe", false));

@@ -107,6 +107,7 @@ class MainWindow : public QMainWindow {
   QComboBox* colour_box_ = nullptr;
   QComboBox* preset_box_ = nullptr;
   QComboBox* compare_coords_box_ = nullptr;
+  QComboBox* compare_cage_box_ = nullptr;
   QMenu* recent_menu_ = nullptr;
   QString project_path_;
 };
