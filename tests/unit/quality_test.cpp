@@ -10,66 +10,15 @@
 #include "cagex/distortion.h"
 #include "cagex/error.h"
 #include "cagex/quality.h"
+#include "test_meshes.h"
 
 namespace {
 
 using cagex::SurfaceMesh;
 
-// Icosphere of radius r: icosahedron, subdivided `levels` times, projected.
-SurfaceMesh icosphere(int levels, double r) {
-  const double t = (1.0 + std::sqrt(5.0)) / 2.0;
-  std::vector<Eigen::Vector3d> P = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0},
-                                    {0, -1, t}, {0, 1, t}, {0, -1, -t}, {0, 1, -t},
-                                    {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
-  std::vector<Eigen::Vector3i> F = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11},
-                                    {1, 5, 9},  {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
-                                    {3, 9, 4},  {3, 4, 2},  {3, 2, 6},   {3, 6, 8},  {3, 8, 9},
-                                    {4, 9, 5},  {2, 4, 11}, {6, 2, 10},  {8, 6, 7},  {9, 8, 1}};
-  for (int l = 0; l < levels; ++l) {
-    std::map<std::pair<int, int>, int> mid;
-    auto midpoint = [&](int a, int b) {
-      auto key = std::minmax(a, b);
-      auto it = mid.find(key);
-      if (it != mid.end()) return it->second;
-      P.push_back((P[a] + P[b]) / 2.0);
-      return mid[key] = static_cast<int>(P.size()) - 1;
-    };
-    std::vector<Eigen::Vector3i> G;
-    for (const auto& f : F) {
-      const int a = midpoint(f[0], f[1]), b = midpoint(f[1], f[2]), c = midpoint(f[2], f[0]);
-      G.push_back({f[0], a, c});
-      G.push_back({f[1], b, a});
-      G.push_back({f[2], c, b});
-      G.push_back({a, b, c});
-    }
-    F = G;
-  }
-  Eigen::MatrixX3d V(P.size(), 3);
-  for (std::size_t i = 0; i < P.size(); ++i) V.row(i) = r * P[i].normalized().transpose();
-  Eigen::MatrixX3i T(F.size(), 3);
-  for (std::size_t i = 0; i < F.size(); ++i) T.row(i) = F[i].transpose();
-  return SurfaceMesh::from_triangles(V, T);
-}
-
-// A regular n x n grid of quads in the plane z = 0 over [0,1]^2.
-SurfaceMesh quad_grid(int n) {
-  SurfaceMesh m;
-  m.V.resize((n + 1) * (n + 1), 3);
-  for (int j = 0; j <= n; ++j)
-    for (int i = 0; i <= n; ++i) m.V.row(j * (n + 1) + i) << double(i) / n, double(j) / n, 0.0;
-  for (int j = 0; j < n; ++j)
-    for (int i = 0; i < n; ++i) {
-      const int a = j * (n + 1) + i;
-      m.add_face({a, a + 1, a + n + 2, a + n + 1});
-    }
-  return m;
-}
-
-SurfaceMesh moved(const SurfaceMesh& m, const Eigen::Matrix3d& A, const Eigen::Vector3d& t) {
-  SurfaceMesh out = m;
-  out.V = (m.V * A.transpose()).rowwise() + t.transpose();
-  return out;
-}
+using cagex::test::icosphere;
+using cagex::test::moved;
+using cagex::test::quad_grid;
 
 class SphereCurvature : public ::testing::TestWithParam<double> {};
 

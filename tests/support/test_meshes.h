@@ -1,4 +1,4 @@
-// Procedural meshes for the filter and render tests (no files needed).
+// Procedural meshes shared by the unit, filter and render tests (no files needed).
 #pragma once
 
 #include <Eigen/Core>
