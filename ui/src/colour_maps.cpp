@@ -1,9 +1,6 @@
 // The quantities come from lib/vtk's colour-map filters (vtkCurvatureFilter,
 // vtkDistortionFilter, vtkReferenceErrorFilter) and lib/core's detail_loss,
-// so the GUI shows the numbers of the command line and the report. Without
-// lib/vtk (CAGEX_UI_HAVE_VTK_FILTERS unset) a PROVISIONAL fallback: VTK's
-// vtkCurvatures, polygon-area ratios and plain distances; the other maps say
-// that they are not available.
+// so the GUI shows the numbers of the command line and the report.
 #include "cagex/ui/colour_maps.h"
 
 #include <algorithm>
@@ -11,16 +8,11 @@
 
 #include <vtkCellData.h>
 #include <vtkColorTransferFunction.h>
-#include <vtkCurvatures.h>
 #include <vtkDoubleArray.h>
 #include <vtkLookupTable.h>
-#include <vtkMath.h>
-#include <vtkIdList.h>
-#include <vtkPolygon.h>
 #include <vtkPointData.h>
 #include <vtkPolyData.h>
 
-#ifdef CAGEX_UI_HAVE_VTK_FILTERS
 #include "cagex/detail_optimization.h"
 #include "cagex/quality.h"
 #include "cagex/vtk/colormap.h"
@@ -28,7 +20,6 @@
 #include "cagex/vtk/vtkCurvatureFilter.h"
 #include "cagex/vtk/vtkDistortionFilter.h"
 #include "cagex/vtk/vtkReferenceErrorFilter.h"
-#endif
 
 namespace cagex::ui {
 
@@ -67,24 +58,8 @@ std::vector<double> values_of(vtkDataArray* a) {
   return v;
 }
 
-[[maybe_unused]] vtkSmartPointer<vtkDoubleArray> cell_areas(vtkPolyData* mesh) {
-  auto areas = vtkSmartPointer<vtkDoubleArray>::New();
-  areas->SetNumberOfTuples(mesh->GetNumberOfCells());
-  vtkNew<vtkIdList> ids;
-  for (vtkIdType c = 0; c < mesh->GetNumberOfCells(); ++c) {
-    mesh->GetCellPoints(c, ids);
-    double normal[3];
-    areas->SetValue(c, ids->GetNumberOfIds() >= 3
-                           ? vtkPolygon::ComputeArea(mesh->GetPoints(), ids->GetNumberOfIds(),
-                                                     ids->GetPointer(0), normal)
-                           : 0.0);
-  }
-  return areas;
-}
-
 }  // namespace
 
-#ifdef CAGEX_UI_HAVE_VTK_FILTERS
 namespace {
 // The named array of a colour-map filter's output, with lib/vtk's metadata.
 Colouring from_filter_output(vtkPolyData* out, const std::string& name) {
@@ -181,85 +156,6 @@ Colouring colour_mesh(ColourMap map, vtkPolyData* mesh, vtkPolyData* rest, vtkPo
   return c;
 }
 
-#else
-Colouring colour_mesh(ColourMap map, vtkPolyData* mesh, vtkPolyData* rest, vtkPolyData* reference) {
-  Colouring c;
-  if (!mesh) {
-    c.unavailable = "no mesh";
-    return c;
-  }
-  c.mesh = vtkSmartPointer<vtkPolyData>::New();
-  c.mesh->ShallowCopy(mesh);
-  switch (map) {
-    case ColourMap::None: return c;
-    case ColourMap::MeanCurvature:
-    case ColourMap::GaussianCurvature: {
-      vtkNew<vtkCurvatures> curvature;
-      curvature->SetInputData(mesh);
-      if (map == ColourMap::MeanCurvature) curvature->SetCurvatureTypeToMean();
-      else curvature->SetCurvatureTypeToGaussian();
-      curvature->Update();
-      c.array = map == ColourMap::MeanCurvature ? "Mean_Curvature" : "Gauss_Curvature";
-      vtkDataArray* a = curvature->GetOutput()->GetPointData()->GetArray(c.array.c_str());
-      c.values = values_of(a);
-      c.mesh->GetPointData()->AddArray(a);
-      c.mesh->GetPointData()->SetActiveScalars(c.array.c_str());
-      c.diverging = true;
-      return c;
-    }
-    case ColourMap::AreaDistortion: {
-      if (!rest || rest->GetNumberOfCells() != mesh->GetNumberOfCells()) {
-        c.unavailable = "needs the rest mesh T0";
-        return c;
-      }
-      auto now = cell_areas(mesh), before = cell_areas(rest);
-      auto ratio = vtkSmartPointer<vtkDoubleArray>::New();
-      ratio->SetName("area_distortion");
-      ratio->SetNumberOfTuples(now->GetNumberOfTuples());
-      for (vtkIdType i = 0; i < now->GetNumberOfTuples(); ++i) {
-        const double a = now->GetValue(i), b = before->GetValue(i);
-        ratio->SetValue(i, (a > 0 && b > 0) ? std::log2(a / b) : 0.0);
-      }
-      c.array = "area_distortion";
-      c.on_cells = true;
-      c.values = values_of(ratio);
-      c.mesh->GetCellData()->AddArray(ratio);
-      c.mesh->GetCellData()->SetActiveScalars(c.array.c_str());
-      c.diverging = true;
-      return c;
-    }
-    case ColourMap::ErrorToReference: {
-      if (!reference || reference->GetNumberOfPoints() != mesh->GetNumberOfPoints()) {
-        c.unavailable = reference ? "the reference has another vertex count" : "no reference mesh loaded";
-        return c;
-      }
-      double b[6];
-      reference->GetBounds(b);
-      const double diagonal =
-          std::max(1e-300, std::sqrt((b[1] - b[0]) * (b[1] - b[0]) + (b[3] - b[2]) * (b[3] - b[2]) +
-                                     (b[5] - b[4]) * (b[5] - b[4])));
-      auto error = vtkSmartPointer<vtkDoubleArray>::New();
-      error->SetName("error_to_reference");
-      error->SetNumberOfTuples(mesh->GetNumberOfPoints());
-      for (vtkIdType i = 0; i < mesh->GetNumberOfPoints(); ++i) {
-        double p[3], q[3];
-        mesh->GetPoint(i, p);
-        reference->GetPoint(i, q);
-        error->SetValue(i, std::sqrt(vtkMath::Distance2BetweenPoints(p, q)) / diagonal);
-      }
-      c.array = "error_to_reference";
-      c.values = values_of(error);
-      c.mesh->GetPointData()->AddArray(error);
-      c.mesh->GetPointData()->SetActiveScalars(c.array.c_str());
-      return c;
-    }
-    default:
-      c.unavailable = QString("%1 comes with lib/vtk's colour-map filters (not built)")
-                          .arg(colour_map_title(map));
-      return c;
-  }
-}
-#endif
 
 std::array<double, 2> shared_range(RangePreset preset, const std::vector<const Colouring*>& maps,
                                    std::array<double, 2> fixed) {
@@ -294,11 +190,7 @@ std::array<double, 2> shared_range(RangePreset preset, const std::vector<const C
 
 vtkSmartPointer<vtkLookupTable> make_lookup_table(bool diverging, std::array<double, 2> range,
                                                   const std::string& colormap) {
-#ifdef CAGEX_UI_HAVE_VTK_FILTERS
   if (!colormap.empty()) return cagex::vtk::make_lookup_table(colormap, range[0], range[1]);
-#else
-  (void)colormap;
-#endif
   vtkNew<vtkColorTransferFunction> ctf;
   ctf->SetColorSpaceToDiverging();
   if (diverging) {  // Moreland's cool-warm

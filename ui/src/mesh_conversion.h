@@ -1,7 +1,6 @@
-// Reading a mesh file into vtkPolyData for the GUI. Uses lib/core's read_mesh
-// (faces kept as read: quads stay quads) when it is built, VTK's readers
-// otherwise. Throws std::runtime_error (cagex::Error from read_mesh) whose
-// message names the file and the reason.
+// Reading a mesh file into vtkPolyData for the GUI: lib/core's read_mesh
+// (faces kept as read: quads stay quads) and lib/vtk's conversion. Throws
+// cagex::Error whose message names the file and the reason.
 #pragma once
 
 #include <QString>

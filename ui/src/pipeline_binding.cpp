@@ -1,19 +1,13 @@
 // The pipeline's filters and their parameters.
 //
-// With lib/vtk built (CAGEX_UI_HAVE_VTK_FILTERS), every stage is lib/vtk's
-// filter for it (issue 6) and the parameters go through the filters' Set/Get
-// methods. Without it, PROVISIONAL stand-ins (vtkProvisionalStageFilter: pass
-// the input through, a box cage) keep the GUI's pipeline machinery working;
-// the log says so. The parameters carry lib/core's names, choices and
-// defaults either way, so the project file is the same.
+// Every stage is lib/vtk's filter for it (issue 6); the parameters go through
+// the filters' Set/Get methods and carry lib/core's names, choices and
+// defaults, so the project file is the command line's.
 #include "pipeline_binding.h"
 
 #include <map>
 #include <memory>
 
-#include "provisional_stage_filter.h"
-
-#ifdef CAGEX_UI_HAVE_VTK_FILTERS
 #include <vtkExecutive.h>
 #include <vtkPolyData.h>
 
@@ -29,72 +23,10 @@
 #include "cagex/vtk/vtkCageTransferFilter.h"
 #include "cagex/vtk/vtkDetailOptimizationFilter.h"
 #include "cagex/vtk/vtkShapeInterpolationFilter.h"
-#endif
 
 namespace cagex::ui {
 namespace {
 
-[[maybe_unused]] vtkSmartPointer<vtkProvisionalStageFilter> make(int inputs, int outputs, int mode, int pass = 0) {
-  auto f = vtkSmartPointer<vtkProvisionalStageFilter>::New();
-  f->SetPorts(inputs, outputs);
-  f->SetMode(mode);
-  f->SetPassInput(pass);
-  return f;
-}
-
-[[maybe_unused]] void build_branch(StagePipeline& p, StageBranch& b) {
-  using F = vtkProvisionalStageFilter;
-  auto s0 = p.producers[0]->GetOutputPort(), s1 = p.producers[1]->GetOutputPort(),
-       t0 = p.producers[2]->GetOutputPort();
-  auto align = make(3, 2, F::Pass);
-  align->SetInputConnection(0, s0);
-  align->SetInputConnection(1, s1);
-  align->SetInputConnection(2, t0);
-  auto cage = make(2, 1, F::BoundingCage);
-  cage->SetInputConnection(0, align->GetOutputPort(0));
-  cage->SetInputConnection(1, t0);
-  auto coords_source = make(2, 1, F::Pass, 0);
-  coords_source->SetInputConnection(0, align->GetOutputPort(0));
-  coords_source->SetInputConnection(1, cage->GetOutputPort());
-  auto coords_target = make(2, 1, F::Pass, 0);
-  coords_target->SetInputConnection(0, t0);
-  coords_target->SetInputConnection(1, cage->GetOutputPort());
-  auto fit = make(3, 1, F::Pass, 2);
-  fit->SetInputConnection(0, coords_source->GetOutputPort());
-  fit->SetInputConnection(1, align->GetOutputPort(1));
-  fit->SetInputConnection(2, cage->GetOutputPort());
-  auto transfer = make(2, 1, F::Pass, 0);
-  transfer->SetInputConnection(0, coords_target->GetOutputPort());
-  transfer->SetInputConnection(1, fit->GetOutputPort());
-  auto optimise = make(2, 1, F::Pass, 1);
-  optimise->SetInputConnection(0, t0);
-  optimise->SetInputConnection(1, transfer->GetOutputPort());
-  auto interpolate = make(2, 1, F::Blend);
-  interpolate->SetInputConnection(0, t0);
-  interpolate->SetInputConnection(1, optimise->GetOutputPort());
-
-  b.algorithms[int(StageId::Align)] = {align};
-  b.algorithms[int(StageId::Cage)] = {cage};
-  b.algorithms[int(StageId::Coordinates)] = {coords_source, coords_target};
-  b.algorithms[int(StageId::Fit)] = {fit};
-  b.algorithms[int(StageId::Transfer)] = {transfer};
-  b.algorithms[int(StageId::Optimise)] = {optimise};
-  b.algorithms[int(StageId::Interpolate)] = {interpolate};
-  b.interpolate = interpolate;
-  vtkProvisionalStageFilter* blend = interpolate;
-  b.frame_count = [blend] { return blend->GetFrameCount(); };
-  b.update_frame = [blend](int i) {
-    return blend->UpdateTimeStep(double(i) / std::max(1, blend->GetFrameCount() - 1)) != 0;
-  };
-  b.aligned_s0 = align->GetOutputPort(0);
-  b.aligned_s1 = align->GetOutputPort(1);
-  b.cage = cage->GetOutputPort();
-  b.deformed_cage = fit->GetOutputPort();
-  b.t1 = transfer->GetOutputPort();
-  b.t_op = optimise->GetOutputPort();
-}
-
-#ifdef CAGEX_UI_HAVE_VTK_FILTERS
 // lib/vtk's stage filters (issue 6), wired as the paper's pipeline.
 void build_real_branch(StagePipeline& p, StageBranch& b) {
   auto s0 = p.producers[0]->GetOutputPort(), s1 = p.producers[1]->GetOutputPort(),
@@ -243,71 +175,17 @@ const RealAccess* real_access(StageId stage, const QString& key) {
   auto it = table.find({int(stage), key});
   return it == table.end() ? nullptr : &it->second;
 }
-#endif
-
-vtkProvisionalStageFilter* provisional(const StagePipeline& p, int branch, StageId stage, int i = 0) {
-  return vtkProvisionalStageFilter::SafeDownCast(
-      p.branches[branch].algorithms[int(stage)][i].GetPointer());
-}
-
-// Strings (paths) have no slot in the stand-in's numeric parameters.
-std::map<std::pair<const void*, QString>, QString>& string_parameters() {
-  static std::map<std::pair<const void*, QString>, QString> values;
-  return values;
-}
 
 QVariant get_value(const StagePipeline& p, int branch, StageId stage, const ParameterSpec& spec) {
-#ifdef CAGEX_UI_HAVE_VTK_FILTERS
-  if (p.real_filters) {
-    const RealAccess* a = real_access(stage, spec.key);
-    return a ? a->get(p.branches[branch].algorithms[int(stage)][0]) : QVariant();
-  }
-#endif
-  vtkProvisionalStageFilter* f = provisional(p, branch, stage);
-  const std::string key = spec.key.toStdString();
-  switch (spec.kind) {
-    case ParameterSpec::Double: return f->GetParameter(key);
-    case ParameterSpec::Int: return int(f->GetParameter(key));
-    case ParameterSpec::Bool: return f->GetParameter(key) != 0.0;
-    case ParameterSpec::Choice: return spec.choices.value(int(f->GetParameter(key)));
-    case ParameterSpec::Path: return string_parameters()[{f, spec.key}];
-  }
-  return {};
+  const RealAccess* a = real_access(stage, spec.key);
+  return a ? a->get(p.branches[branch].algorithms[int(stage)][0]) : QVariant();
 }
 
 void set_value(StagePipeline& p, int branch, StageId stage, const ParameterSpec& spec,
                const QVariant& value) {
-#ifdef CAGEX_UI_HAVE_VTK_FILTERS
-  if (p.real_filters) {
-    const RealAccess* a = real_access(stage, spec.key);
-    if (a)
-      for (auto& alg : p.branches[branch].algorithms[int(stage)]) a->set(alg, value);
-    return;
-  }
-#endif
-  const std::string key = spec.key.toStdString();
-  for (auto& alg : p.branches[branch].algorithms[int(stage)]) {
-    auto* f = vtkProvisionalStageFilter::SafeDownCast(alg.GetPointer());
-    switch (spec.kind) {
-      case ParameterSpec::Double: f->SetParameter(key, value.toDouble()); break;
-      case ParameterSpec::Int: f->SetParameter(key, value.toInt()); break;
-      case ParameterSpec::Bool: f->SetParameter(key, value.toBool() ? 1.0 : 0.0); break;
-      case ParameterSpec::Choice: {
-        const int index = spec.choices.indexOf(value.toString());
-        if (index >= 0) f->SetParameter(key, index);
-        break;
-      }
-      case ParameterSpec::Path: {
-        QString& stored = string_parameters()[{f, spec.key}];
-        if (stored != value.toString()) {
-          stored = value.toString();
-          f->Modified();
-        }
-        break;
-      }
-    }
-    if (stage == StageId::Interpolate && spec.key == "frames") f->SetFrameCount(value.toInt());
-  }
+  const RealAccess* a = real_access(stage, spec.key);
+  if (a)
+    for (auto& alg : p.branches[branch].algorithms[int(stage)]) a->set(alg, value);
 }
 
 struct Declared {
@@ -365,13 +243,7 @@ std::vector<Declared> declared_parameters() {
 std::unique_ptr<StagePipeline> make_stage_pipeline() {
   auto p = std::make_unique<StagePipeline>();
   for (auto& producer : p->producers) producer = vtkSmartPointer<vtkTrivialProducer>::New();
-#ifdef CAGEX_UI_HAVE_VTK_FILTERS
   for (auto& branch : p->branches) build_real_branch(*p, branch);
-  p->real_filters = true;
-#else
-  for (auto& branch : p->branches) build_branch(*p, branch);
-  p->real_filters = false;
-#endif
   return p;
 }
 

@@ -36,7 +36,6 @@ struct StageBranch {
 struct StagePipeline {
   std::array<vtkSmartPointer<vtkTrivialProducer>, kInputCount> producers;
   std::array<StageBranch, 2> branches;  // [1] runs in comparison mode only
-  bool real_filters = false;
 };
 
 std::unique_ptr<StagePipeline> make_stage_pipeline();

@@ -172,11 +172,6 @@ PipelineController::PipelineController(QObject* parent)
       }
     }
   }
-  if (!pipeline_->real_filters)
-    QTimer::singleShot(0, this, [this] {
-      log(1, "lib/vtk's stage filters are not built: the stages are PROVISIONAL pass-through "
-             "stand-ins (T1 = T0, box cage)");
-    });
   refresh_states();
 }
 
@@ -188,8 +183,6 @@ PipelineController::~PipelineController() {
     worker_ = nullptr;
   }
 }
-
-bool PipelineController::uses_real_filters() { return make_stage_pipeline()->real_filters; }
 
 bool PipelineController::load_input(InputSlot slot, const QString& path) {
   if (is_running()) {

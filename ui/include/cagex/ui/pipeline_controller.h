@@ -80,10 +80,6 @@ class PipelineController : public QObject {
   explicit PipelineController(QObject* parent = nullptr);
   ~PipelineController() override;
 
-  // True when the stages are lib/vtk's filters, false while provisional
-  // pass-through stand-ins are used.
-  static bool uses_real_filters();
-
   // Reads a mesh (lib/core's read_mesh). On failure returns false, logs the
   // reason and keeps the previous mesh. Refused while a run is going.
   bool load_input(InputSlot slot, const QString& path);
