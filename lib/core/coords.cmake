@@ -5,6 +5,7 @@ add_library(cagex_coords STATIC
   src/mean_value_coordinates.cpp
   src/green_coordinates.cpp
   src/harmonic_coordinates.cpp
+  src/coords_batch.cpp
   src/coordinates.cpp)
 target_link_libraries(cagex_coords PUBLIC cagex_mesh Eigen3::Eigen PRIVATE TBB::tbb CGAL::CGAL)
 cagex_target_defaults(cagex_coords)
@@ -12,3 +13,8 @@ cagex_target_defaults(cagex_coords)
 # -Wmaybe-uninitialized (a false positive in the library headers).
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/harmonic_coordinates.cpp
   PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
+# The batched kernels need vectorisable sqrt and division: no errno, no
+# rounding-mode dependence (the global -frounding-math is for CGAL, which this
+# file does not use) and selects that may evaluate both sides.
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/coords_batch.cpp
+  PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-fno-rounding-math;-fno-trapping-math")

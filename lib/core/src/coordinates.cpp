@@ -7,10 +7,19 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <mutex>
 #include <string>
 #include <vector>
 
+#if defined(__linux__)
+#include <sys/mman.h>
+#endif
+
 #include "cage_geometry.h"
+#include "coords_batch.h"
 #include "cagex/coordinates.h"
 #include "cagex/error.h"
 
@@ -35,6 +44,23 @@ CoordinateKind coordinate_kind_from_string(const std::string& s) {
 
 namespace coords_internal {
 
+namespace {
+
+// One arena per concurrency, kept for the life of the process: creating an
+// arena per call (and waking its workers into it) cost more than the whole
+// evaluation of a small model (horse with an 8-vertex cage, about 1 ms).
+// task_arena::execute may be called from several threads at once.
+tbb::task_arena& shared_arena(int concurrency) {
+  static std::mutex mutex;
+  static std::map<int, std::unique_ptr<tbb::task_arena>> arenas;
+  std::lock_guard<std::mutex> lock(mutex);
+  auto& arena = arenas[concurrency];
+  if (!arena) arena = std::make_unique<tbb::task_arena>(concurrency);
+  return *arena;
+}
+
+}  // namespace
+
 void parallel_over_points(int n, int threads, Progress* progress, const char* stage,
                           const std::function<void(int, int)>& body) {
   if (threads < 0) {
@@ -42,7 +68,7 @@ void parallel_over_points(int n, int threads, Progress* progress, const char* st
                 std::string(stage) + ": threads must be >= 0, got " + std::to_string(threads));
   }
   const int concurrency = threads > 0 ? threads : tbb::info::default_concurrency();
-  tbb::task_arena arena(concurrency);
+  tbb::task_arena& arena = shared_arena(concurrency);
   // Batches between which progress is reported and cancellation polled (the
   // Progress object is only called from this thread).
   const int batches = progress ? std::min(n, 20) : 1;
@@ -82,6 +108,26 @@ void copy_block(const std::vector<double>& block, int rows, int cols, int first_
   }
 }
 
+// Asks the kernel to back a large, not yet touched output matrix with 2 MiB
+// pages. On the benchmark machine (a VM) a 4 KiB page fault costs about
+// 15 us, so first-touch faults took longer than the coordinates themselves for
+// the elephant with a 162-vertex cage (55 MB phi: 240 ms of faults); with huge
+// pages 4 ms. Only whole 2 MiB blocks inside the matrix are advised; the call
+// is a hint (failure is harmless) and does not change the memory's contents.
+void advise_huge_pages(double* data, std::size_t count) {
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+  constexpr std::uintptr_t kHuge = std::uintptr_t(2) << 20;
+  const std::uintptr_t first = reinterpret_cast<std::uintptr_t>(data);
+  const std::uintptr_t last = first + count * sizeof(double);
+  if (count * sizeof(double) < 4 * kHuge) return;
+  const std::uintptr_t begin = (first + kHuge - 1) & ~(kHuge - 1), end = last & ~(kHuge - 1);
+  if (end > begin) madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
+#else
+  (void)data;
+  (void)count;
+#endif
+}
+
 void check_points(const Eigen::MatrixX3d& P) {
   for (int p = 0; p < P.rows(); ++p) {
     if (!P.row(p).allFinite()) {
@@ -107,22 +153,51 @@ CageCoordinates compute_coordinates(CoordinateKind kind, const Eigen::MatrixX3d&
   out.rest_face_normals = unit_normals(cage.V, cage.F);
   out.phi.resize(n, g.num_vertices);
   out.psi.resize(n, kind == CoordinateKind::Green ? g.num_faces : 0);
+  advise_huge_pages(out.phi.data(), static_cast<std::size_t>(out.phi.size()));
+  advise_huge_pages(out.psi.data(), static_cast<std::size_t>(out.psi.size()));
   std::vector<char> is_outside(n, 0);
   if (kind == CoordinateKind::MeanValue) {
-    coords_internal::parallel_over_points(n, options.threads, progress, "mean value coordinates",
-                                 [&](int begin, int end) {
+    // Batches of kBatch points (SIMD lanes, coords_batch.h); parallel chunks
+    // are whole batches, so only the last batch of all is partly filled.
+    constexpr int W = coords_internal::kBatch;
+    const coords_internal::BatchIsa isa = coords_internal::best_batch_isa();
+    const int num_batches = (n + W - 1) / W;
+    coords_internal::parallel_over_points(num_batches, options.threads, progress,
+                                          "mean value coordinates", [&](int b_begin, int b_end) {
       coords_internal::Scratch s(g);
+      coords_internal::BatchScratch bs(g);
+      const int nv = g.num_vertices;
+      const int begin = b_begin * W, end = std::min(n, b_end * W);
       // Rows of a chunk go into a small row-major block first, then column by
       // column into phi: contiguous stores instead of one page per entry.
       const int rows = end - begin;
-      std::vector<double> block(static_cast<std::size_t>(rows) * g.num_vertices);
-      for (int p = begin; p < end; ++p) {
-        const coords_internal::Vec3 x{P(p, 0), P(p, 1), P(p, 2)};
-        double* row = block.data() + static_cast<std::size_t>(p - begin) * g.num_vertices;
-        const double winding = coords_internal::mean_value_point(g, x, s, row, 1);
-        is_outside[p] = winding < 0.5;
+      std::vector<double> block(static_cast<std::size_t>(rows) * nv);
+      std::vector<double> tail(static_cast<std::size_t>(W) * nv);
+      double X[3 * W], winding[W];
+      for (int p0 = begin; p0 < end; p0 += W) {
+        const int lanes = std::min(W, end - p0);
+        for (int l = 0; l < W; ++l) {
+          const int q = p0 + std::min(l, lanes - 1);  // a short batch repeats its last point
+          for (int k = 0; k < 3; ++k) X[k * W + l] = P(q, k);
+        }
+        double* rows_out = block.data() + static_cast<std::size_t>(p0 - begin) * nv;
+        double* target = lanes == W ? rows_out : tail.data();
+        const unsigned scalar_lanes =
+            coords_internal::mean_value_batch(g, X, bs, target, nv, winding, isa);
+        for (int l = 0; l < lanes; ++l) {
+          double* row = rows_out + static_cast<std::size_t>(l) * nv;
+          if (scalar_lanes & (1u << l)) {
+            // On or near the surface, or in a face's plane: exact per-point code.
+            const coords_internal::Vec3 x{X[l], X[W + l], X[2 * W + l]};
+            winding[l] = coords_internal::mean_value_point(g, x, s, row, 1);
+          } else if (target != rows_out) {
+            std::copy(target + static_cast<std::size_t>(l) * nv,
+                      target + static_cast<std::size_t>(l + 1) * nv, row);
+          }
+          is_outside[p0 + l] = winding[l] < 0.5;
+        }
       }
-      copy_block(block, rows, g.num_vertices, begin, out.phi);
+      copy_block(block, rows, nv, begin, out.phi);
     });
   } else {
     coords_internal::parallel_over_points(n, options.threads, progress, "green coordinates",

@@ -1,6 +1,17 @@
 // Private to cagex_coords: constants of the elementary functions used by the
-// per-point kernels.
+// per-point kernels, and the branch-free half-angle factor shared by the
+// scalar and the batched (SIMD) mean value kernels.
 #pragma once
+
+#include <cmath>
+
+// Forces inlining into the ISA-specific batch kernels (coords_batch.cpp), so
+// that the helpers are compiled for the caller's target (AVX2, AVX-512).
+#if defined(__GNUC__)
+#define CAGEX_ALWAYS_INLINE inline __attribute__((always_inline))
+#else
+#define CAGEX_ALWAYS_INLINE inline
+#endif
 
 namespace cagex::coords_internal::cephes_atan {
 
@@ -21,3 +32,32 @@ constexpr double kTan3PiOver8 = 2.41421356237309504880;
 constexpr double kReduceBelow = 0.66;
 
 }  // namespace cagex::coords_internal::cephes_atan
+
+namespace cagex::coords_internal {
+
+// theta / (2 sin theta) for theta = atan2(sn, c) in (0, pi], sn > 0: the factor
+// that turns u_a x u_b into theta/2 n_e (mean value coordinates, Floater et
+// al. 2005, Sec. 3). Cephes' atan in homogeneous form with the reduced
+// argument N / Dn, so that atan, the quadrant fold and the division by
+// sin theta share one division (instead of four). No branches (selects only),
+// so that a loop over points of it vectorises.
+CAGEX_ALWAYS_INLINE double half_angle_over_sine(double sn, double c) {
+  using namespace cephes_atan;
+  const double ax = std::abs(c);
+  const bool big = sn > kTan3PiOver8 * ax;  // sn / |c| > tan(3 pi / 8)
+  const bool small = sn <= kReduceBelow * ax;
+  const double N = big ? -ax : small ? sn : sn - ax;
+  const double Dn = big ? sn : small ? ax : sn + ax;
+  const double base = big ? M_PI_2 + kMoreBits : small ? 0.0 : M_PI_4 + 0.5 * kMoreBits;
+  const double N2 = N * N, d2 = Dn * Dn;
+  const double d4 = d2 * d2, d6 = d4 * d2, d8 = d4 * d4, d10 = d8 * d2;
+  const double p = (((P0 * N2 + P1 * d2) * N2 + P2 * d4) * N2 + P3 * d6) * N2 + P4 * d8;
+  const double q = ((((N2 + Q0 * d2) * N2 + Q1 * d4) * N2 + Q2 * d6) * N2 + Q3 * d8) * N2 + Q4 * d10;
+  // atan(sn / |c|) = base + (N q + N N2 p) / (Dn q); theta = that, or pi - that for c < 0.
+  const double frac_num = N * q + N * N2 * p;
+  const double den = Dn * q;
+  const double numerator = c >= 0 ? base * den + frac_num : (M_PI - base) * den - frac_num;
+  return numerator / (2.0 * sn * den);
+}
+
+}  // namespace cagex::coords_internal

@@ -1,0 +1,58 @@
+// Private to cagex_coords: batched (SIMD) coordinate kernels that evaluate
+// kBatch points at once in structure-of-arrays form. Every per-vertex,
+// per-edge and per-face quantity is an array of kBatch doubles and the work is
+// written as branch-free loops over the lanes, which the compiler vectorises.
+// Each kernel is compiled three times (generic x86-64 / SSE2, AVX2 + FMA,
+// AVX-512) and the best one the CPU supports is chosen at run time, so the
+// build needs no -march flag.
+//
+// Points the batched code does not treat (within 2 surface_tol of a face
+// plane, in the plane of a face, Green's exterior points) are flagged in the
+// returned lane mask and must be evaluated by the scalar per-point kernels
+// (mean_value_point, green_point), which give their exact boundary values.
+#pragma once
+
+#include <vector>
+
+#include "cage_geometry.h"
+
+namespace cagex::coords_internal {
+
+constexpr int kBatch = 8;  // points per batch (lanes)
+
+enum class BatchIsa { Generic, Avx2Fma, Avx512 };
+
+// Best instruction set of this CPU for the batch kernels (cached).
+BatchIsa best_batch_isa();
+// Whether this CPU can run isa.
+bool batch_isa_supported(BatchIsa isa);
+const char* to_string(BatchIsa isa);
+
+// Scratch for one cage, kBatch lanes (allocated once per chunk of points).
+struct BatchScratch {
+  explicit BatchScratch(const CageGeometry& g);
+  std::vector<double> ax, ay, az;  // Nc x kBatch: u_i (MVC) or v_i - x (GC)
+  std::vector<double> r;           // Nc x kBatch: 1/|v_i - x| (MVC) or |v_i - x| (GC)
+  std::vector<double> cx, cy, cz;  // E x kBatch: per edge a_a x a_b
+  std::vector<double> ev;          // E x kBatch: theta/(2|c|) (MVC) or L_e (GC)
+  std::vector<double> w;           // Nc x kBatch accumulated weights
+};
+
+// Mean value coordinates (as mean_value_point) of the kBatch points with
+// coordinates X[l], X[kBatch + l], X[2 kBatch + l], l < kBatch. Writes row l
+// (Nc weights) at phi + l * phi_stride and the winding number at winding[l].
+// Returns the mask of lanes (bit l) whose outputs are not written and must
+// come from mean_value_point.
+unsigned mean_value_batch(const CageGeometry& g, const double* X, BatchScratch& s, double* phi,
+                          long phi_stride, double* winding, BatchIsa isa);
+
+// Green coordinates (as green_point) of kBatch points: phi rows at
+// phi + l * phi_stride (Nc), psi rows at psi + l * psi_stride (Fc), winding
+// numbers. Lanes in the returned mask (near the surface, or outside the cage
+// where the formula does not hold) are not written and must come from
+// green_point.
+unsigned green_batch(const CageGeometry& g, const double* X, BatchScratch& s, double* phi,
+                     long phi_stride, double* psi, long psi_stride, double* winding,
+                     BatchIsa isa);
+
+}  // namespace cagex::coords_internal
