@@ -17,4 +17,4 @@ set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/harmonic_coordinates
 # rounding-mode dependence (the global -frounding-math is for CGAL, which this
 # file does not use) and selects that may evaluate both sides.
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/coords_batch.cpp
-  PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-fno-rounding-math;-fno-trapping-math")
+  PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-fno-rounding-math;-fno-trapping-math;-ffp-contract=off")

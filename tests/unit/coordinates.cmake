@@ -8,3 +8,10 @@ if(TARGET cagex_coords)
   cagex_add_test(NAME unit_coordinates_harmonic SOURCES coordinates_harmonic_test.cpp
                  LIBS cagex_coords LABELS unit)
 endif()
+# Batched (SIMD) kernels against the scalar ones: includes the private
+# headers of lib/core/src.
+if(TARGET cagex_coords)
+  cagex_add_test(NAME unit_coordinates_batch SOURCES coordinates_batch_test.cpp
+                 LIBS cagex_coords LABELS unit)
+  target_include_directories(unit_coordinates_batch PRIVATE ${PROJECT_SOURCE_DIR}/lib/core/src)
+endif()

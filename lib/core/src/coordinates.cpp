@@ -200,27 +200,56 @@ CageCoordinates compute_coordinates(CoordinateKind kind, const Eigen::MatrixX3d&
       copy_block(block, rows, nv, begin, out.phi);
     });
   } else {
-    coords_internal::parallel_over_points(n, options.threads, progress, "green coordinates",
-                                 [&](int begin, int end) {
+    constexpr int W = coords_internal::kBatch;
+    const coords_internal::BatchIsa isa = coords_internal::best_batch_isa();
+    const int num_batches = (n + W - 1) / W;
+    coords_internal::parallel_over_points(num_batches, options.threads, progress,
+                                          "green coordinates", [&](int b_begin, int b_end) {
       coords_internal::Scratch s(g);
+      coords_internal::BatchScratch bs(g);
+      const int nv = g.num_vertices, nf = g.num_faces;
+      const int begin = b_begin * W, end = std::min(n, b_end * W);
       const int rows = end - begin;
-      std::vector<double> block_phi(static_cast<std::size_t>(rows) * g.num_vertices);
-      std::vector<double> block_psi(static_cast<std::size_t>(rows) * g.num_faces);
-      for (int p = begin; p < end; ++p) {
-        const coords_internal::Vec3 x{P(p, 0), P(p, 1), P(p, 2)};
-        double* phi_row = block_phi.data() + static_cast<std::size_t>(p - begin) * g.num_vertices;
-        double* psi_row = block_psi.data() + static_cast<std::size_t>(p - begin) * g.num_faces;
-        const double winding = coords_internal::green_point(g, x, s, phi_row, psi_row, 1);
-        if (winding < 0.5) {
-          // Outside the cage Green's identity gives 0, not x: use mean value
-          // coordinates (affine-exact, smooth) there, psi = 0, and report it.
-          is_outside[p] = 1;
-          coords_internal::mean_value_point(g, x, s, phi_row, 1);
-          for (int f = 0; f < g.num_faces; ++f) psi_row[f] = 0;
+      std::vector<double> block_phi(static_cast<std::size_t>(rows) * nv);
+      std::vector<double> block_psi(static_cast<std::size_t>(rows) * nf);
+      std::vector<double> tail_phi(static_cast<std::size_t>(W) * nv);
+      std::vector<double> tail_psi(static_cast<std::size_t>(W) * nf);
+      double X[3 * W], winding[W];
+      for (int p0 = begin; p0 < end; p0 += W) {
+        const int lanes = std::min(W, end - p0);
+        for (int l = 0; l < W; ++l) {
+          const int q = p0 + std::min(l, lanes - 1);  // a short batch repeats its last point
+          for (int k = 0; k < 3; ++k) X[k * W + l] = P(q, k);
+        }
+        double* phi_out = block_phi.data() + static_cast<std::size_t>(p0 - begin) * nv;
+        double* psi_out = block_psi.data() + static_cast<std::size_t>(p0 - begin) * nf;
+        const bool full = lanes == W;
+        const unsigned scalar_lanes = coords_internal::green_batch(
+            g, X, bs, full ? phi_out : tail_phi.data(), nv, full ? psi_out : tail_psi.data(), nf,
+            winding, isa);
+        for (int l = 0; l < lanes; ++l) {
+          double* phi_row = phi_out + static_cast<std::size_t>(l) * nv;
+          double* psi_row = psi_out + static_cast<std::size_t>(l) * nf;
+          if (scalar_lanes & (1u << l)) {
+            // On or near the surface, on an edge's line, or outside: per-point code.
+            const coords_internal::Vec3 x{X[l], X[W + l], X[2 * W + l]};
+            if (coords_internal::green_point(g, x, s, phi_row, psi_row, 1) < 0.5) {
+              // Outside the cage Green's identity gives 0, not x: use mean value
+              // coordinates (affine-exact, smooth) there, psi = 0, and report it.
+              is_outside[p0 + l] = 1;
+              coords_internal::mean_value_point(g, x, s, phi_row, 1);
+              std::fill(psi_row, psi_row + nf, 0.0);
+            }
+          } else if (!full) {
+            std::copy(tail_phi.data() + static_cast<std::size_t>(l) * nv,
+                      tail_phi.data() + static_cast<std::size_t>(l + 1) * nv, phi_row);
+            std::copy(tail_psi.data() + static_cast<std::size_t>(l) * nf,
+                      tail_psi.data() + static_cast<std::size_t>(l + 1) * nf, psi_row);
+          }
         }
       }
-      copy_block(block_phi, rows, g.num_vertices, begin, out.phi);
-      copy_block(block_psi, rows, g.num_faces, begin, out.psi);
+      copy_block(block_phi, rows, nv, begin, out.phi);
+      copy_block(block_psi, rows, nf, begin, out.psi);
     });
   }
   for (int p = 0; p < n; ++p) {

@@ -12,7 +12,9 @@
 #include "coords_batch.h"
 
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
+#include <cstring>
 #include <string>
 
 #include "fast_math.h"
@@ -179,6 +181,235 @@ CAGEX_ALWAYS_INLINE unsigned mean_value_body(const CageGeometry& g, const double
   return mask;
 }
 
+// ---------------------------------------------------------------------------
+// Green coordinates, see green_point (green_coordinates.cpp) for the closed
+// form. Per edge the log integral L_e and per face the solid angle each cost
+// one division (homogeneous Cephes log and atan), no table or branch.
+
+template <typename To, typename From>
+CAGEX_ALWAYS_INLINE To bits_as(From from) {
+  static_assert(sizeof(To) == sizeof(From));
+  To to;
+  std::memcpy(&to, &from, sizeof(To));
+  return to;
+}
+
+// Exponent field of a positive finite double, as a double (no int->double
+// conversion instruction needed: the field is put into the mantissa of 2^52).
+CAGEX_ALWAYS_INLINE double exponent_field(std::uint64_t bits) {
+  return bits_as<double>((bits >> 52) | 0x4330000000000000ull) - 4503599627370496.0;
+}
+
+// The mantissa of a positive finite double, in [1, 2).
+CAGEX_ALWAYS_INLINE double mantissa(std::uint64_t bits) {
+  return bits_as<double>((bits & 0x000fffffffffffffull) | 0x3ff0000000000000ull);
+}
+
+// log(N / D) for positive normal N, D with one division. N = 2^eN mN and
+// D = 2^eD mD (mantissas by bit operations), y = mN / mD brought into
+// [sqrt(1/2), sqrt(2)] by a factor 2, and Cephes' log (Moshier 1989)
+// log y = z + z^3 R(z^2) / S(z^2), z = 2 (y - 1) / (y + 1), evaluated in
+// homogeneous form z = a / b; ln 2 split in two parts as in Cephes.
+CAGEX_ALWAYS_INLINE double log_ratio(double N, double D) {
+  constexpr double R0 = -7.89580278884799154124e-1, R1 = 1.63866645699558079767e1,
+                   R2 = -6.41409952958715622951e1;
+  constexpr double S0 = -3.56722798256324312549e1, S1 = 3.12093766372244180303e2,
+                   S2 = -7.69691943550460008604e2;
+  constexpr double kLn2Hi = 0.693359375, kLn2Lo = -2.121944400546905827679e-4;
+  const std::uint64_t bn = bits_as<std::uint64_t>(N), bd = bits_as<std::uint64_t>(D);
+  double e = exponent_field(bn) - exponent_field(bd);
+  double mn = mantissa(bn), md = mantissa(bd);
+  const bool up = mn > M_SQRT2 * md;      // y > sqrt(2): y / 2
+  const bool down = mn < M_SQRT1_2 * md;  // y < sqrt(1/2): 2 y
+  md = up ? 2.0 * md : md;
+  mn = down ? 2.0 * mn : mn;
+  e = up ? e + 1.0 : down ? e - 1.0 : e;
+  const double a = 2.0 * (mn - md), b = mn + md;
+  const double a2 = a * a, b2 = b * b, b4 = b2 * b2;
+  const double Rh = (R0 * a2 + R1 * b2) * a2 + R2 * b4;                    // R(z^2) b^4
+  const double Sh = ((a2 + S0 * b2) * a2 + S1 * b4) * a2 + S2 * b4 * b2;  // S(z^2) b^6
+  const double log_y = (a * Sh + a * a2 * Rh) / (b * Sh);
+  return (log_y + e * kLn2Lo) + e * kLn2Hi;
+}
+
+// atan2(y, x) as atan2_one_division in green_coordinates.cpp, branch-free:
+// the arguments are scaled by a power of two (exact, by bit operations)
+// instead of by 1 / max(|x|, |y|).
+CAGEX_ALWAYS_INLINE double atan2_batch(double y, double x) {
+  using namespace cephes_atan;
+  const double ax = std::abs(x), ay = std::abs(y);
+  const bool big = ay > kTan3PiOver8 * ax;
+  const bool small = ay <= kReduceBelow * ax;
+  const double N = big ? -ax : small ? ay : ay - ax;
+  const double Dn = big ? ay : small ? ax : ay + ax;
+  const double base = big ? M_PI_2 + kMoreBits : small ? 0.0 : M_PI_4 + 0.5 * kMoreBits;
+  const std::uint64_t top = bits_as<std::uint64_t>(ax > ay ? ax : ay) >> 52;  // exponent field
+  const double scale = bits_as<double>((2046ull - top) << 52);  // 2^(1023 - e): |args| ~ 1
+  const double Ns = N * scale, Ds = Dn * scale;
+  const double N2 = Ns * Ns, d2 = Ds * Ds;
+  const double d4 = d2 * d2, d6 = d4 * d2, d8 = d4 * d4, d10 = d8 * d2;
+  const double p = (((P0 * N2 + P1 * d2) * N2 + P2 * d4) * N2 + P3 * d6) * N2 + P4 * d8;
+  const double q = ((((N2 + Q0 * d2) * N2 + Q1 * d4) * N2 + Q2 * d6) * N2 + Q3 * d8) * N2 + Q4 * d10;
+  const double r = base + (Ns * q + Ns * N2 * p) / (Ds * q);  // atan(ay / ax)
+  const double theta = x >= 0 ? r : M_PI - r;
+  const double signed_theta = y < 0 ? -theta : theta;
+  return (ax == 0) & (ay == 0) ? 0.0 : signed_theta;
+}
+
+// Vertex stage of Green coordinates: a_i = v_i - x and r_i = |a_i|.
+CAGEX_ALWAYS_INLINE void gc_vertices(const Vec3* __restrict V, int nv, const double* __restrict xs,
+                                     const double* __restrict ys, const double* __restrict zs,
+                                     double* __restrict ax, double* __restrict ay,
+                                     double* __restrict az, double* __restrict r,
+                                     double* __restrict w) {
+  for (int i = 0; i < nv; ++i) {
+    const double vx = V[i].x, vy = V[i].y, vz = V[i].z;
+    for (int l = 0; l < W; ++l) {
+      const double x = vx - xs[l], y = vy - ys[l], z = vz - zs[l];
+      ax[i * W + l] = x;
+      ay[i * W + l] = y;
+      az[i * W + l] = z;
+      r[i * W + l] = std::sqrt(x * x + y * y + z * z);
+      w[i * W + l] = 0;
+    }
+  }
+}
+
+// Edge stage: c = a_a x a_b and L_e = log(p_b / p_a), p = r + s written
+// without cancellation (rho^2 / (r - s) for s < 0) and the ratio as one
+// fraction. Lanes where a p is not a positive normal number (x on the edge's
+// line) are flagged for the scalar code.
+CAGEX_ALWAYS_INLINE void gc_edges(const std::array<int, 2>* __restrict E, int ne,
+                                  const double* __restrict edge_t, const double* __restrict ax,
+                                  const double* __restrict ay, const double* __restrict az,
+                                  const double* __restrict r, double* __restrict cx,
+                                  double* __restrict cy, double* __restrict cz,
+                                  double* __restrict L, double* __restrict flag) {
+  constexpr double kMin = 2.2250738585072014e-308, kMax = 1.7976931348623157e308;
+  for (int e = 0; e < ne; ++e) {
+    const int a = E[e][0] * W, b = E[e][1] * W;
+    // Unit direction of the edge and 1 / |v_b - v_a|^2 (per cage).
+    const double tx = edge_t[4 * e], ty = edge_t[4 * e + 1], tz = edge_t[4 * e + 2],
+                 inv_tt = edge_t[4 * e + 3];
+    for (int l = 0; l < W; ++l) {
+      const double pax = ax[a + l], pay = ay[a + l], paz = az[a + l];
+      const double pbx = ax[b + l], pby = ay[b + l], pbz = az[b + l];
+      const double x = pay * pbz - paz * pby, y = paz * pbx - pax * pbz, z = pax * pby - pay * pbx;
+      cx[e * W + l] = x;
+      cy[e * W + l] = y;
+      cz[e * W + l] = z;
+      const double sa = pax * tx + pay * ty + paz * tz, sb = pbx * tx + pby * ty + pbz * tz;
+      const double rho2 = (x * x + y * y + z * z) * inv_tt;
+      const double ra = r[a + l], rb = r[b + l];
+      // p_a = na / da, p_b = nb / db.
+      const double na = sa >= 0 ? ra + sa : rho2, da = sa >= 0 ? 1.0 : ra - sa;
+      const double nb = sb >= 0 ? rb + sb : rho2, db = sb >= 0 ? 1.0 : rb - sb;
+      const double num = nb * da, den = db * na;
+      const bool ok = (num >= kMin) & (num <= kMax) & (den >= kMin) & (den <= kMax);
+      const double value = log_ratio(num, den);
+      L[e * W + l] = ok ? value : 0.0;
+      flag[l] = ok ? flag[l] : 1.0;
+    }
+  }
+}
+
+// Face stage: solid angle, psi = (sum d_e L_e - h Omega) / (4 pi) and
+// phi_k += q . c_{k+1} / (8 pi A) with q = Omega n - sum L_e nu_e.
+CAGEX_ALWAYS_INLINE void gc_faces(const CageGeometry& g, const double* __restrict ax,
+                                  const double* __restrict ay, const double* __restrict az,
+                                  const double* __restrict r, const double* __restrict cx,
+                                  const double* __restrict cy, const double* __restrict cz,
+                                  const double* __restrict L, double* __restrict w,
+                                  double* __restrict psi, double* __restrict solid) {
+  constexpr double inv4pi = 0.25 / M_PI;
+  for (int f = 0; f < g.num_faces; ++f) {
+    const auto& fe = g.face_edge[f];
+    const auto& face = g.faces[f];
+    const int e0 = (fe[0] >> 1) * W, e1 = (fe[1] >> 1) * W, e2 = (fe[2] >> 1) * W;
+    const double s0 = (fe[0] & 1) ? -1.0 : 1.0, s1 = (fe[1] & 1) ? -1.0 : 1.0,
+                 s2 = (fe[2] & 1) ? -1.0 : 1.0;
+    const double nx = g.normals[f].x, ny = g.normals[f].y, nz = g.normals[f].z;
+    const auto& nu = g.edge_normals[f];
+    const double u0x = nu[0].x, u0y = nu[0].y, u0z = nu[0].z;
+    const double u1x = nu[1].x, u1y = nu[1].y, u1z = nu[1].z;
+    const double u2x = nu[2].x, u2y = nu[2].y, u2z = nu[2].z;
+    const double scale = inv4pi / g.double_area[f];
+    const int i0 = face[0] * W, i1 = face[1] * W, i2 = face[2] * W;
+    double add0[W], add1[W], add2[W];
+    for (int l = 0; l < W; ++l) {
+      const double a0x = ax[i0 + l], a0y = ay[i0 + l], a0z = az[i0 + l];
+      const double a1x = ax[i1 + l], a1y = ay[i1 + l], a1z = az[i1 + l];
+      const double a2x = ax[i2 + l], a2y = ay[i2 + l], a2z = az[i2 + l];
+      const double r0 = r[i0 + l], r1 = r[i1 + l], r2 = r[i2 + l];
+      const double c0x = s0 * cx[e0 + l], c0y = s0 * cy[e0 + l], c0z = s0 * cz[e0 + l];
+      const double c1x = s1 * cx[e1 + l], c1y = s1 * cy[e1 + l], c1z = s1 * cz[e1 + l];
+      const double c2x = s2 * cx[e2 + l], c2y = s2 * cy[e2 + l], c2z = s2 * cz[e2 + l];
+      const double L0 = L[e0 + l], L1 = L[e1 + l], L2 = L[e2 + l];
+      const double h = nx * a0x + ny * a0y + nz * a0z;
+      const double d0 = u0x * a0x + u0y * a0y + u0z * a0z;
+      const double d1 = u1x * a1x + u1y * a1y + u1z * a1z;
+      const double d2 = u2x * a2x + u2y * a2y + u2z * a2z;
+      const double D = a0x * c1x + a0y * c1y + a0z * c1z;
+      const double den = r0 * r1 * r2 + (a0x * a1x + a0y * a1y + a0z * a1z) * r2 +
+                         (a0x * a2x + a0y * a2y + a0z * a2z) * r1 +
+                         (a1x * a2x + a1y * a2y + a1z * a2z) * r0;
+      const double omega = 2.0 * atan2_batch(D, den);
+      solid[l] += omega;
+      psi[f * W + l] = (d0 * L0 + d1 * L1 + d2 * L2 - h * omega) * inv4pi;
+      const double qx = omega * nx - (L0 * u0x + L1 * u1x + L2 * u2x);
+      const double qy = omega * ny - (L0 * u0y + L1 * u1y + L2 * u2y);
+      const double qz = omega * nz - (L0 * u0z + L1 * u1z + L2 * u2z);
+      add0[l] = (qx * c1x + qy * c1y + qz * c1z) * scale;
+      add1[l] = (qx * c2x + qy * c2y + qz * c2z) * scale;
+      add2[l] = (qx * c0x + qy * c0y + qz * c0z) * scale;
+    }
+    for (int l = 0; l < W; ++l) w[i0 + l] += add0[l];
+    for (int l = 0; l < W; ++l) w[i1 + l] += add1[l];
+    for (int l = 0; l < W; ++l) w[i2 + l] += add2[l];
+  }
+}
+
+CAGEX_ALWAYS_INLINE unsigned green_body(const CageGeometry& g, const double* X, BatchScratch& s,
+                                        double* phi, long phi_stride, double* psi,
+                                        long psi_stride, double* winding) {
+  const int nv = g.num_vertices, nf = g.num_faces, ne = static_cast<int>(g.edges.size());
+  CAGEX_LOAD_LANES(X);
+  double flag[W];
+  for (int l = 0; l < W; ++l) flag[l] = 0;
+  flag_near_face_planes(g, xs, ys, zs, flag);
+  gc_vertices(g.vertices.data(), nv, xs, ys, zs, s.ax.data(), s.ay.data(), s.az.data(),
+              s.r.data(), s.w.data());
+  gc_edges(g.edges.data(), ne, s.edge_t.data(), s.ax.data(), s.ay.data(), s.az.data(),
+           s.r.data(), s.cx.data(), s.cy.data(), s.cz.data(), s.ev.data(), flag);
+  double solid[W];
+  for (int l = 0; l < W; ++l) solid[l] = 0;
+  gc_faces(g, s.ax.data(), s.ay.data(), s.az.data(), s.r.data(), s.cx.data(), s.cy.data(),
+           s.cz.data(), s.ev.data(), s.w.data(), s.fv.data(), solid);
+  constexpr double inv4pi = 0.25 / M_PI;
+  double wind[W];
+  for (int l = 0; l < W; ++l) {
+    wind[l] = solid[l] * inv4pi;
+    flag[l] = wind[l] < 0.5 ? 1.0 : flag[l];  // outside: the formula does not hold
+  }
+  const unsigned mask = lane_mask(flag);
+  const double* w = s.w.data();
+  const double* fv = s.fv.data();
+  for (int l = 0; l < W; ++l) {
+    if (mask & (1u << l)) continue;
+    double* phi_row = phi + l * phi_stride;
+    for (int i = 0; i < nv; ++i) phi_row[i] = w[i * W + l];
+    double* psi_row = psi + l * psi_stride;
+    for (int f = 0; f < nf; ++f) psi_row[f] = fv[f * W + l];
+    winding[l] = wind[l];
+  }
+  return mask;
+}
+
+unsigned green_generic(const CageGeometry& g, const double* X, BatchScratch& s, double* phi,
+                       long phi_stride, double* psi, long psi_stride, double* winding) {
+  return green_body(g, X, s, phi, phi_stride, psi, psi_stride, winding);
+}
+
 unsigned mean_value_generic(const CageGeometry& g, const double* X, BatchScratch& s, double* phi,
                             long phi_stride, double* winding) {
   return mean_value_body(g, X, s, phi, phi_stride, winding);
@@ -197,6 +428,18 @@ __attribute__((target("arch=x86-64-v4,prefer-vector-width=512"))) unsigned mean_
     double* winding) {
   return mean_value_body(g, X, s, phi, phi_stride, winding);
 }
+
+__attribute__((target("arch=x86-64-v3"))) unsigned green_avx2(
+    const CageGeometry& g, const double* X, BatchScratch& s, double* phi, long phi_stride,
+    double* psi, long psi_stride, double* winding) {
+  return green_body(g, X, s, phi, phi_stride, psi, psi_stride, winding);
+}
+
+__attribute__((target("arch=x86-64-v4,prefer-vector-width=512"))) unsigned green_avx512(
+    const CageGeometry& g, const double* X, BatchScratch& s, double* phi, long phi_stride,
+    double* psi, long psi_stride, double* winding) {
+  return green_body(g, X, s, phi, phi_stride, psi, psi_stride, winding);
+}
 #endif
 
 }  // namespace
@@ -204,7 +447,18 @@ __attribute__((target("arch=x86-64-v4,prefer-vector-width=512"))) unsigned mean_
 BatchScratch::BatchScratch(const CageGeometry& g)
     : ax(g.num_vertices * W), ay(g.num_vertices * W), az(g.num_vertices * W),
       r(g.num_vertices * W), cx(g.edges.size() * W), cy(g.edges.size() * W),
-      cz(g.edges.size() * W), ev(g.edges.size() * W), w(g.num_vertices * W) {}
+      cz(g.edges.size() * W), ev(g.edges.size() * W), w(g.num_vertices * W),
+      fv(g.num_faces * W), edge_t(4 * g.edges.size()) {
+  for (std::size_t e = 0; e < g.edges.size(); ++e) {
+    const Vec3 t = g.vertices[g.edges[e][1]] - g.vertices[g.edges[e][0]];
+    const double tt = dot(t, t);
+    const double inv_len = 1.0 / std::sqrt(tt);
+    edge_t[4 * e] = t.x * inv_len;
+    edge_t[4 * e + 1] = t.y * inv_len;
+    edge_t[4 * e + 2] = t.z * inv_len;
+    edge_t[4 * e + 3] = 1.0 / tt;
+  }
+}
 
 bool batch_isa_supported(BatchIsa isa) {
   switch (isa) {
@@ -256,6 +510,17 @@ unsigned mean_value_batch(const CageGeometry& g, const double* X, BatchScratch& 
 #endif
   (void)isa;
   return mean_value_generic(g, X, s, phi, phi_stride, winding);
+}
+
+unsigned green_batch(const CageGeometry& g, const double* X, BatchScratch& s, double* phi,
+                     long phi_stride, double* psi, long psi_stride, double* winding,
+                     BatchIsa isa) {
+#ifdef CAGEX_BATCH_X86
+  if (isa == BatchIsa::Avx512) return green_avx512(g, X, s, phi, phi_stride, psi, psi_stride, winding);
+  if (isa == BatchIsa::Avx2Fma) return green_avx2(g, X, s, phi, phi_stride, psi, psi_stride, winding);
+#endif
+  (void)isa;
+  return green_generic(g, X, s, phi, phi_stride, psi, psi_stride, winding);
 }
 
 }  // namespace cagex::coords_internal

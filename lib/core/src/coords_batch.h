@@ -36,6 +36,8 @@ struct BatchScratch {
   std::vector<double> cx, cy, cz;  // E x kBatch: per edge a_a x a_b
   std::vector<double> ev;          // E x kBatch: theta/(2|c|) (MVC) or L_e (GC)
   std::vector<double> w;           // Nc x kBatch accumulated weights
+  std::vector<double> fv;          // Fc x kBatch: psi (GC)
+  std::vector<double> edge_t;      // E x 4: unit direction of edge a->b, 1/|v_b - v_a|^2 (per cage)
 };
 
 // Mean value coordinates (as mean_value_point) of the kBatch points with
