@@ -128,25 +128,29 @@ Comparison compare(bool green, const CageGeometry& g, const std::vector<Eigen::R
       const Eigen::RowVector3d& x = P[p0 + std::min(l, lanes - 1)];
       for (int k = 0; k < 3; ++k) X[k * W + l] = x[k];
     }
-    const unsigned mask = green ? green_batch(g, X, bs, phi.data(), nv, psi.data(), nf, winding, isa)
-                                : mean_value_batch(g, X, bs, phi.data(), nv, winding, isa);
+    // Column-major W x Nc (W x Fc) blocks, of which the first lanes rows are written.
+    const unsigned mask = green ? green_batch(g, X, bs, phi.data(), psi.data(), W, lanes, winding, isa)
+                                : mean_value_batch(g, X, bs, phi.data(), W, lanes, winding, isa);
+    std::vector<double> row_phi(nv), row_psi(nf);
     for (int l = 0; l < lanes; ++l) {
       if (mask & (1u << l)) {
         ++c.scalar;
         continue;
       }
       ++c.batched;
+      for (int i = 0; i < nv; ++i) row_phi[i] = phi[static_cast<std::size_t>(i) * W + l];
+      for (int f = 0; f < nf; ++f) row_psi[f] = psi[static_cast<std::size_t>(f) * W + l];
       const Vec3 x{X[l], X[W + l], X[2 * W + l]};
       double ref_winding;
       if (green) {
         ref_winding = green_point(g, x, s, ref_phi.data(), ref_psi.data(), 1);
-        c.worst = std::max(c.worst, row_error(psi.data() + l * nf, ref_psi.data(), nf, 0.0));
+        c.worst = std::max(c.worst, row_error(row_psi.data(), ref_psi.data(), nf, 0.0));
         EXPECT_NEAR(winding[l], ref_winding, 1e-12);
       } else {
         ref_winding = mean_value_point(g, x, s, ref_phi.data(), 1);
         EXPECT_EQ(winding[l], ref_winding);  // exact integer crossings
       }
-      c.worst = std::max(c.worst, row_error(phi.data() + l * nv, ref_phi.data(), nv, 1.0));
+      c.worst = std::max(c.worst, row_error(row_phi.data(), ref_phi.data(), nv, 1.0));
     }
   }
   return c;

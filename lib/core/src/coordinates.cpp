@@ -99,15 +99,6 @@ Eigen::MatrixX3d unit_normals(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i&
   return N;
 }
 
-// Row-major block (rows x cols) into M's rows first_row .. first_row + rows.
-void copy_block(const std::vector<double>& block, int rows, int cols, int first_row,
-                Eigen::MatrixXd& M) {
-  for (int j = 0; j < cols; ++j) {
-    double* column = M.data() + static_cast<std::size_t>(j) * M.rows() + first_row;
-    for (int r = 0; r < rows; ++r) column[r] = block[static_cast<std::size_t>(r) * cols + j];
-  }
-}
-
 // Asks the kernel to back a large, not yet touched output matrix with 2 MiB
 // pages. On the benchmark machine (a VM) a 4 KiB page fault costs about
 // 15 us, so first-touch faults took longer than the coordinates themselves for
@@ -156,102 +147,54 @@ CageCoordinates compute_coordinates(CoordinateKind kind, const Eigen::MatrixX3d&
   advise_huge_pages(out.phi.data(), static_cast<std::size_t>(out.phi.size()));
   advise_huge_pages(out.psi.data(), static_cast<std::size_t>(out.psi.size()));
   std::vector<char> is_outside(n, 0);
-  if (kind == CoordinateKind::MeanValue) {
-    // Batches of kBatch points (SIMD lanes, coords_batch.h); parallel chunks
-    // are whole batches, so only the last batch of all is partly filled.
-    constexpr int W = coords_internal::kBatch;
-    const coords_internal::BatchIsa isa = coords_internal::best_batch_isa();
-    const int num_batches = (n + W - 1) / W;
-    coords_internal::parallel_over_points(num_batches, options.threads, progress,
-                                          "mean value coordinates", [&](int b_begin, int b_end) {
-      coords_internal::Scratch s(g);
-      coords_internal::BatchScratch bs(g);
-      const int nv = g.num_vertices;
-      const int begin = b_begin * W, end = std::min(n, b_end * W);
-      // Rows of a chunk go into a small row-major block first, then column by
-      // column into phi: contiguous stores instead of one page per entry.
-      const int rows = end - begin;
-      std::vector<double> block(static_cast<std::size_t>(rows) * nv);
-      std::vector<double> tail(static_cast<std::size_t>(W) * nv);
-      double X[3 * W], winding[W];
-      for (int p0 = begin; p0 < end; p0 += W) {
-        const int lanes = std::min(W, end - p0);
-        for (int l = 0; l < W; ++l) {
-          const int q = p0 + std::min(l, lanes - 1);  // a short batch repeats its last point
-          for (int k = 0; k < 3; ++k) X[k * W + l] = P(q, k);
-        }
-        double* rows_out = block.data() + static_cast<std::size_t>(p0 - begin) * nv;
-        double* target = lanes == W ? rows_out : tail.data();
-        const unsigned scalar_lanes =
-            coords_internal::mean_value_batch(g, X, bs, target, nv, winding, isa);
-        for (int l = 0; l < lanes; ++l) {
-          double* row = rows_out + static_cast<std::size_t>(l) * nv;
-          if (scalar_lanes & (1u << l)) {
-            // On or near the surface, or in a face's plane: exact per-point code.
-            const coords_internal::Vec3 x{X[l], X[W + l], X[2 * W + l]};
-            winding[l] = coords_internal::mean_value_point(g, x, s, row, 1);
-          } else if (target != rows_out) {
-            std::copy(target + static_cast<std::size_t>(l) * nv,
-                      target + static_cast<std::size_t>(l + 1) * nv, row);
+  // Batches of kBatch points (SIMD lanes, coords_batch.h) written straight
+  // into the column-major phi / psi; parallel chunks are whole batches, so
+  // only the last batch of all is partly filled. Points on or near the
+  // surface (and, for Green, outside) are redone by the per-point code.
+  constexpr int W = coords_internal::kBatch;
+  const coords_internal::BatchIsa isa = coords_internal::best_batch_isa();
+  const int num_batches = (n + W - 1) / W;
+  const bool green = kind == CoordinateKind::Green;
+  coords_internal::parallel_over_points(
+      num_batches, options.threads, progress, green ? "green coordinates" : "mean value coordinates",
+      [&](int b_begin, int b_end) {
+        coords_internal::Scratch s(g);
+        coords_internal::BatchScratch bs(g);
+        const int nf = g.num_faces;
+        const int begin = b_begin * W, end = std::min(n, b_end * W);
+        double X[3 * W], winding[W];
+        for (int p0 = begin; p0 < end; p0 += W) {
+          const int lanes = std::min(W, end - p0);
+          for (int l = 0; l < W; ++l) {
+            const int q = p0 + std::min(l, lanes - 1);  // a short batch repeats its last point
+            for (int k = 0; k < 3; ++k) X[k * W + l] = P(q, k);
           }
-          is_outside[p0 + l] = winding[l] < 0.5;
-        }
-      }
-      copy_block(block, rows, nv, begin, out.phi);
-    });
-  } else {
-    constexpr int W = coords_internal::kBatch;
-    const coords_internal::BatchIsa isa = coords_internal::best_batch_isa();
-    const int num_batches = (n + W - 1) / W;
-    coords_internal::parallel_over_points(num_batches, options.threads, progress,
-                                          "green coordinates", [&](int b_begin, int b_end) {
-      coords_internal::Scratch s(g);
-      coords_internal::BatchScratch bs(g);
-      const int nv = g.num_vertices, nf = g.num_faces;
-      const int begin = b_begin * W, end = std::min(n, b_end * W);
-      const int rows = end - begin;
-      std::vector<double> block_phi(static_cast<std::size_t>(rows) * nv);
-      std::vector<double> block_psi(static_cast<std::size_t>(rows) * nf);
-      std::vector<double> tail_phi(static_cast<std::size_t>(W) * nv);
-      std::vector<double> tail_psi(static_cast<std::size_t>(W) * nf);
-      double X[3 * W], winding[W];
-      for (int p0 = begin; p0 < end; p0 += W) {
-        const int lanes = std::min(W, end - p0);
-        for (int l = 0; l < W; ++l) {
-          const int q = p0 + std::min(l, lanes - 1);  // a short batch repeats its last point
-          for (int k = 0; k < 3; ++k) X[k * W + l] = P(q, k);
-        }
-        double* phi_out = block_phi.data() + static_cast<std::size_t>(p0 - begin) * nv;
-        double* psi_out = block_psi.data() + static_cast<std::size_t>(p0 - begin) * nf;
-        const bool full = lanes == W;
-        const unsigned scalar_lanes = coords_internal::green_batch(
-            g, X, bs, full ? phi_out : tail_phi.data(), nv, full ? psi_out : tail_psi.data(), nf,
-            winding, isa);
-        for (int l = 0; l < lanes; ++l) {
-          double* phi_row = phi_out + static_cast<std::size_t>(l) * nv;
-          double* psi_row = psi_out + static_cast<std::size_t>(l) * nf;
-          if (scalar_lanes & (1u << l)) {
-            // On or near the surface, on an edge's line, or outside: per-point code.
-            const coords_internal::Vec3 x{X[l], X[W + l], X[2 * W + l]};
-            if (coords_internal::green_point(g, x, s, phi_row, psi_row, 1) < 0.5) {
-              // Outside the cage Green's identity gives 0, not x: use mean value
-              // coordinates (affine-exact, smooth) there, psi = 0, and report it.
-              is_outside[p0 + l] = 1;
-              coords_internal::mean_value_point(g, x, s, phi_row, 1);
-              std::fill(psi_row, psi_row + nf, 0.0);
+          double* phi_out = out.phi.data() + p0;
+          const unsigned scalar_lanes =
+              green ? coords_internal::green_batch(g, X, bs, phi_out, out.psi.data() + p0, n, lanes,
+                                                   winding, isa)
+                    : coords_internal::mean_value_batch(g, X, bs, phi_out, n, lanes, winding, isa);
+          for (int l = 0; l < lanes; ++l) {
+            const int p = p0 + l;
+            if (scalar_lanes & (1u << l)) {
+              const coords_internal::Vec3 x{X[l], X[W + l], X[2 * W + l]};
+              if (!green) {
+                winding[l] = coords_internal::mean_value_point(g, x, s, out.phi.data() + p, n);
+              } else if (coords_internal::green_point(g, x, s, out.phi.data() + p,
+                                                      out.psi.data() + p, n) < 0.5) {
+                // Outside the cage Green's identity gives 0, not x: use mean value
+                // coordinates (affine-exact, smooth) there, psi = 0, and report it.
+                winding[l] = 0;
+                coords_internal::mean_value_point(g, x, s, out.phi.data() + p, n);
+                for (int f = 0; f < nf; ++f) out.psi(p, f) = 0;
+              } else {
+                winding[l] = 1;
+              }
             }
-          } else if (!full) {
-            std::copy(tail_phi.data() + static_cast<std::size_t>(l) * nv,
-                      tail_phi.data() + static_cast<std::size_t>(l + 1) * nv, phi_row);
-            std::copy(tail_psi.data() + static_cast<std::size_t>(l) * nf,
-                      tail_psi.data() + static_cast<std::size_t>(l + 1) * nf, psi_row);
+            is_outside[p] = winding[l] < 0.5;
           }
         }
-      }
-      copy_block(block_phi, rows, nv, begin, out.phi);
-      copy_block(block_psi, rows, nf, begin, out.psi);
-    });
-  }
+      });
   for (int p = 0; p < n; ++p) {
     if (is_outside[p]) out.outside.push_back(p);
   }

@@ -149,7 +149,7 @@ CAGEX_ALWAYS_INLINE void mvc_faces(const CageGeometry& g, const double* __restri
 // Mean value coordinates, see mean_value_point (mean_value_coordinates.cpp)
 // for the derivation; the steps and their order are the same.
 CAGEX_ALWAYS_INLINE unsigned mean_value_body(const CageGeometry& g, const double* X,
-                                             BatchScratch& s, double* phi, long phi_stride,
+                                             BatchScratch& s, double* phi, long ld, int lanes,
                                              double* winding) {
   const int nv = g.num_vertices, ne = static_cast<int>(g.edges.size());
   CAGEX_LOAD_LANES(X);
@@ -171,14 +171,19 @@ CAGEX_ALWAYS_INLINE unsigned mean_value_body(const CageGeometry& g, const double
     for (int l = 0; l < W; ++l) inv_sum[l] += w[i * W + l];
   }
   for (int l = 0; l < W; ++l) inv_sum[l] = 1.0 / inv_sum[l];
-  const unsigned mask = lane_mask(flag);
-  for (int l = 0; l < W; ++l) {
-    if (mask & (1u << l)) continue;
-    double* row = phi + l * phi_stride;
-    for (int i = 0; i < nv; ++i) row[i] = w[i * W + l] * inv_sum[l];
-    winding[l] = crossings[l];
+  // Column i of the output holds the lanes' weights of vertex i: one
+  // contiguous run of W doubles (straight into the column-major phi).
+  if (lanes == W) {
+    for (int i = 0; i < nv; ++i) {
+      for (int l = 0; l < W; ++l) phi[i * ld + l] = w[i * W + l] * inv_sum[l];
+    }
+  } else {
+    for (int i = 0; i < nv; ++i) {
+      for (int l = 0; l < lanes; ++l) phi[i * ld + l] = w[i * W + l] * inv_sum[l];
+    }
   }
-  return mask;
+  for (int l = 0; l < W; ++l) winding[l] = crossings[l];
+  return lane_mask(flag);
 }
 
 // ---------------------------------------------------------------------------
@@ -370,8 +375,8 @@ CAGEX_ALWAYS_INLINE void gc_faces(const CageGeometry& g, const double* __restric
 }
 
 CAGEX_ALWAYS_INLINE unsigned green_body(const CageGeometry& g, const double* X, BatchScratch& s,
-                                        double* phi, long phi_stride, double* psi,
-                                        long psi_stride, double* winding) {
+                                        double* phi, double* psi, long ld, int lanes,
+                                        double* winding) {
   const int nv = g.num_vertices, nf = g.num_faces, ne = static_cast<int>(g.edges.size());
   CAGEX_LOAD_LANES(X);
   double flag[W];
@@ -391,54 +396,61 @@ CAGEX_ALWAYS_INLINE unsigned green_body(const CageGeometry& g, const double* X, 
     wind[l] = solid[l] * inv4pi;
     flag[l] = wind[l] < 0.5 ? 1.0 : flag[l];  // outside: the formula does not hold
   }
-  const unsigned mask = lane_mask(flag);
   const double* w = s.w.data();
   const double* fv = s.fv.data();
-  for (int l = 0; l < W; ++l) {
-    if (mask & (1u << l)) continue;
-    double* phi_row = phi + l * phi_stride;
-    for (int i = 0; i < nv; ++i) phi_row[i] = w[i * W + l];
-    double* psi_row = psi + l * psi_stride;
-    for (int f = 0; f < nf; ++f) psi_row[f] = fv[f * W + l];
-    winding[l] = wind[l];
+  if (lanes == W) {
+    for (int i = 0; i < nv; ++i) {
+      for (int l = 0; l < W; ++l) phi[i * ld + l] = w[i * W + l];
+    }
+    for (int f = 0; f < nf; ++f) {
+      for (int l = 0; l < W; ++l) psi[f * ld + l] = fv[f * W + l];
+    }
+  } else {
+    for (int i = 0; i < nv; ++i) {
+      for (int l = 0; l < lanes; ++l) phi[i * ld + l] = w[i * W + l];
+    }
+    for (int f = 0; f < nf; ++f) {
+      for (int l = 0; l < lanes; ++l) psi[f * ld + l] = fv[f * W + l];
+    }
   }
-  return mask;
+  for (int l = 0; l < W; ++l) winding[l] = wind[l];
+  return lane_mask(flag);
 }
 
 unsigned green_generic(const CageGeometry& g, const double* X, BatchScratch& s, double* phi,
-                       long phi_stride, double* psi, long psi_stride, double* winding) {
-  return green_body(g, X, s, phi, phi_stride, psi, psi_stride, winding);
+                       double* psi, long ld, int lanes, double* winding) {
+  return green_body(g, X, s, phi, psi, ld, lanes, winding);
 }
 
 unsigned mean_value_generic(const CageGeometry& g, const double* X, BatchScratch& s, double* phi,
-                            long phi_stride, double* winding) {
-  return mean_value_body(g, X, s, phi, phi_stride, winding);
+                            long ld, int lanes, double* winding) {
+  return mean_value_body(g, X, s, phi, ld, lanes, winding);
 }
 
 #if defined(__GNUC__) && defined(__x86_64__)
 #define CAGEX_BATCH_X86 1
 __attribute__((target("arch=x86-64-v3"))) unsigned mean_value_avx2(
-    const CageGeometry& g, const double* X, BatchScratch& s, double* phi, long phi_stride,
-    double* winding) {
-  return mean_value_body(g, X, s, phi, phi_stride, winding);
+    const CageGeometry& g, const double* X, BatchScratch& s, double* phi, long ld,
+    int lanes, double* winding) {
+  return mean_value_body(g, X, s, phi, ld, lanes, winding);
 }
 
 __attribute__((target("arch=x86-64-v4,prefer-vector-width=512"))) unsigned mean_value_avx512(
-    const CageGeometry& g, const double* X, BatchScratch& s, double* phi, long phi_stride,
-    double* winding) {
-  return mean_value_body(g, X, s, phi, phi_stride, winding);
+    const CageGeometry& g, const double* X, BatchScratch& s, double* phi, long ld,
+    int lanes, double* winding) {
+  return mean_value_body(g, X, s, phi, ld, lanes, winding);
 }
 
 __attribute__((target("arch=x86-64-v3"))) unsigned green_avx2(
-    const CageGeometry& g, const double* X, BatchScratch& s, double* phi, long phi_stride,
-    double* psi, long psi_stride, double* winding) {
-  return green_body(g, X, s, phi, phi_stride, psi, psi_stride, winding);
+    const CageGeometry& g, const double* X, BatchScratch& s, double* phi, double* psi,
+    long ld, int lanes, double* winding) {
+  return green_body(g, X, s, phi, psi, ld, lanes, winding);
 }
 
 __attribute__((target("arch=x86-64-v4,prefer-vector-width=512"))) unsigned green_avx512(
-    const CageGeometry& g, const double* X, BatchScratch& s, double* phi, long phi_stride,
-    double* psi, long psi_stride, double* winding) {
-  return green_body(g, X, s, phi, phi_stride, psi, psi_stride, winding);
+    const CageGeometry& g, const double* X, BatchScratch& s, double* phi, double* psi,
+    long ld, int lanes, double* winding) {
+  return green_body(g, X, s, phi, psi, ld, lanes, winding);
 }
 #endif
 
@@ -503,24 +515,23 @@ const char* to_string(BatchIsa isa) {
 }
 
 unsigned mean_value_batch(const CageGeometry& g, const double* X, BatchScratch& s, double* phi,
-                          long phi_stride, double* winding, BatchIsa isa) {
+                          long ld, int lanes, double* winding, BatchIsa isa) {
 #ifdef CAGEX_BATCH_X86
-  if (isa == BatchIsa::Avx512) return mean_value_avx512(g, X, s, phi, phi_stride, winding);
-  if (isa == BatchIsa::Avx2Fma) return mean_value_avx2(g, X, s, phi, phi_stride, winding);
+  if (isa == BatchIsa::Avx512) return mean_value_avx512(g, X, s, phi, ld, lanes, winding);
+  if (isa == BatchIsa::Avx2Fma) return mean_value_avx2(g, X, s, phi, ld, lanes, winding);
 #endif
   (void)isa;
-  return mean_value_generic(g, X, s, phi, phi_stride, winding);
+  return mean_value_generic(g, X, s, phi, ld, lanes, winding);
 }
 
 unsigned green_batch(const CageGeometry& g, const double* X, BatchScratch& s, double* phi,
-                     long phi_stride, double* psi, long psi_stride, double* winding,
-                     BatchIsa isa) {
+                     double* psi, long ld, int lanes, double* winding, BatchIsa isa) {
 #ifdef CAGEX_BATCH_X86
-  if (isa == BatchIsa::Avx512) return green_avx512(g, X, s, phi, phi_stride, psi, psi_stride, winding);
-  if (isa == BatchIsa::Avx2Fma) return green_avx2(g, X, s, phi, phi_stride, psi, psi_stride, winding);
+  if (isa == BatchIsa::Avx512) return green_avx512(g, X, s, phi, psi, ld, lanes, winding);
+  if (isa == BatchIsa::Avx2Fma) return green_avx2(g, X, s, phi, psi, ld, lanes, winding);
 #endif
   (void)isa;
-  return green_generic(g, X, s, phi, phi_stride, psi, psi_stride, winding);
+  return green_generic(g, X, s, phi, psi, ld, lanes, winding);
 }
 
 }  // namespace cagex::coords_internal

@@ -10,6 +10,8 @@
 // plane, in the plane of a face, Green's exterior points) are flagged in the
 // returned lane mask and must be evaluated by the scalar per-point kernels
 // (mean_value_point, green_point), which give their exact boundary values.
+// The kernels write straight into the column-major coordinate matrices (one
+// contiguous run of kBatch rows per column).
 #pragma once
 
 #include <vector>
@@ -41,20 +43,22 @@ struct BatchScratch {
 };
 
 // Mean value coordinates (as mean_value_point) of the kBatch points with
-// coordinates X[l], X[kBatch + l], X[2 kBatch + l], l < kBatch. Writes row l
-// (Nc weights) at phi + l * phi_stride and the winding number at winding[l].
-// Returns the mask of lanes (bit l) whose outputs are not written and must
-// come from mean_value_point.
+// coordinates X[l], X[kBatch + l], X[2 kBatch + l], l < kBatch (a short batch
+// repeats a point). Writes the weights of lanes l < lanes column-major, as
+// rows 0 .. lanes-1 of a matrix with leading dimension ld:
+// phi[i * ld + l] = phi_i(x_l), i < Nc (so phi can be the first row of a
+// batch in an N x Nc column-major matrix, ld = N), and winding[l], l < kBatch.
+// Returns the mask of lanes (bit l) whose outputs are not valid and must be
+// overwritten by mean_value_point (on or near a face, in a face's plane).
 unsigned mean_value_batch(const CageGeometry& g, const double* X, BatchScratch& s, double* phi,
-                          long phi_stride, double* winding, BatchIsa isa);
+                          long ld, int lanes, double* winding, BatchIsa isa);
 
-// Green coordinates (as green_point) of kBatch points: phi rows at
-// phi + l * phi_stride (Nc), psi rows at psi + l * psi_stride (Fc), winding
-// numbers. Lanes in the returned mask (near the surface, or outside the cage
-// where the formula does not hold) are not written and must come from
-// green_point.
+// Green coordinates (as green_point) of kBatch points, laid out as in
+// mean_value_batch: phi[i * ld + l] (i < Nc) and psi[f * ld + l] (f < Fc) for
+// l < lanes, winding[l]. Lanes in the returned mask (on or near a face, on an
+// edge's line, or outside the cage where the formula does not hold) must be
+// overwritten by green_point (and its exterior treatment).
 unsigned green_batch(const CageGeometry& g, const double* X, BatchScratch& s, double* phi,
-                     long phi_stride, double* psi, long psi_stride, double* winding,
-                     BatchIsa isa);
+                     double* psi, long ld, int lanes, double* winding, BatchIsa isa);
 
 }  // namespace cagex::coords_internal
