@@ -15,6 +15,7 @@ set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/harmonic_coordinates
   PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
 # The batched kernels need vectorisable sqrt and division: no errno, no
 # rounding-mode dependence (the global -frounding-math is for CGAL, which this
-# file does not use) and selects that may evaluate both sides.
+# file does not use) and selects that may evaluate both sides; no FMA
+# contraction, so that every ISA variant rounds as the scalar kernels do.
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/coords_batch.cpp
   PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-fno-rounding-math;-fno-trapping-math;-ffp-contract=off")

@@ -2,7 +2,7 @@
 // the scalar per-point kernels they replace: mean value and Green coordinates
 // of random interior, exterior and near-surface points equal to 1e-13
 // relative, for every instruction-set variant this CPU can run (generic,
-// AVX2 + FMA, AVX-512), and through compute_coordinates (whichever variant it
+// AVX2, AVX-512), and through compute_coordinates (whichever variant it
 // dispatches to) with a point count that is not a multiple of the batch.
 #include <gtest/gtest.h>
 
@@ -90,7 +90,7 @@ std::vector<Eigen::RowVector3d> exterior_points(const Cage& c, int count, unsign
 
 std::vector<BatchIsa> runnable_isas() {
   std::vector<BatchIsa> out;
-  for (BatchIsa isa : {BatchIsa::Generic, BatchIsa::Avx2Fma, BatchIsa::Avx512}) {
+  for (BatchIsa isa : {BatchIsa::Generic, BatchIsa::Avx2, BatchIsa::Avx512}) {
     if (batch_isa_supported(isa)) out.push_back(isa);
   }
   return out;

@@ -4,7 +4,7 @@
 // closed form), for kBatch points at once. See coords_batch.h.
 //
 // Each kernel body is an always-inline function of plain loops over the
-// lanes; thin wrappers compile it for the generic target, for AVX2 + FMA
+// lanes; thin wrappers compile it for the generic target, for AVX2
 // (x86-64-v3) and for AVX-512 (x86-64-v4), and the caller picks one with
 // best_batch_isa() (__builtin_cpu_supports). Selects instead of branches in
 // the lane loops; points needing the exact boundary treatment are flagged and
@@ -427,7 +427,7 @@ unsigned mean_value_generic(const CageGeometry& g, const double* X, BatchScratch
   return mean_value_body(g, X, s, phi, ld, lanes, winding);
 }
 
-#if defined(__GNUC__) && defined(__x86_64__)
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
 #define CAGEX_BATCH_X86 1
 __attribute__((target("arch=x86-64-v3"))) unsigned mean_value_avx2(
     const CageGeometry& g, const double* X, BatchScratch& s, double* phi, long ld,
@@ -476,13 +476,9 @@ bool batch_isa_supported(BatchIsa isa) {
   switch (isa) {
     case BatchIsa::Generic: return true;
 #ifdef CAGEX_BATCH_X86
-    case BatchIsa::Avx2Fma:
-      return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma") &&
-             __builtin_cpu_supports("bmi2");
-    case BatchIsa::Avx512:
-      return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") &&
-             __builtin_cpu_supports("avx512vl") && __builtin_cpu_supports("avx512bw") &&
-             batch_isa_supported(BatchIsa::Avx2Fma);
+    // The whole micro-architecture level the variant was compiled for.
+    case BatchIsa::Avx2: return __builtin_cpu_supports("x86-64-v3") != 0;
+    case BatchIsa::Avx512: return __builtin_cpu_supports("x86-64-v4") != 0;
 #else
     default: return false;
 #endif
@@ -494,12 +490,12 @@ BatchIsa best_batch_isa() {
   static const BatchIsa best = [] {
     if (const char* env = std::getenv("CAGEX_BATCH_ISA")) {
       const std::string want(env);
-      for (BatchIsa isa : {BatchIsa::Generic, BatchIsa::Avx2Fma, BatchIsa::Avx512}) {
+      for (BatchIsa isa : {BatchIsa::Generic, BatchIsa::Avx2, BatchIsa::Avx512}) {
         if (want == to_string(isa) && batch_isa_supported(isa)) return isa;
       }
     }
     if (batch_isa_supported(BatchIsa::Avx512)) return BatchIsa::Avx512;
-    if (batch_isa_supported(BatchIsa::Avx2Fma)) return BatchIsa::Avx2Fma;
+    if (batch_isa_supported(BatchIsa::Avx2)) return BatchIsa::Avx2;
     return BatchIsa::Generic;
   }();
   return best;
@@ -508,7 +504,7 @@ BatchIsa best_batch_isa() {
 const char* to_string(BatchIsa isa) {
   switch (isa) {
     case BatchIsa::Generic: return "generic";
-    case BatchIsa::Avx2Fma: return "avx2";
+    case BatchIsa::Avx2: return "avx2";
     case BatchIsa::Avx512: return "avx512";
   }
   return "generic";
@@ -518,7 +514,7 @@ unsigned mean_value_batch(const CageGeometry& g, const double* X, BatchScratch& 
                           long ld, int lanes, double* winding, BatchIsa isa) {
 #ifdef CAGEX_BATCH_X86
   if (isa == BatchIsa::Avx512) return mean_value_avx512(g, X, s, phi, ld, lanes, winding);
-  if (isa == BatchIsa::Avx2Fma) return mean_value_avx2(g, X, s, phi, ld, lanes, winding);
+  if (isa == BatchIsa::Avx2) return mean_value_avx2(g, X, s, phi, ld, lanes, winding);
 #endif
   (void)isa;
   return mean_value_generic(g, X, s, phi, ld, lanes, winding);
@@ -528,7 +524,7 @@ unsigned green_batch(const CageGeometry& g, const double* X, BatchScratch& s, do
                      double* psi, long ld, int lanes, double* winding, BatchIsa isa) {
 #ifdef CAGEX_BATCH_X86
   if (isa == BatchIsa::Avx512) return green_avx512(g, X, s, phi, psi, ld, lanes, winding);
-  if (isa == BatchIsa::Avx2Fma) return green_avx2(g, X, s, phi, psi, ld, lanes, winding);
+  if (isa == BatchIsa::Avx2) return green_avx2(g, X, s, phi, psi, ld, lanes, winding);
 #endif
   (void)isa;
   return green_generic(g, X, s, phi, psi, ld, lanes, winding);

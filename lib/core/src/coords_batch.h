@@ -2,9 +2,13 @@
 // kBatch points at once in structure-of-arrays form. Every per-vertex,
 // per-edge and per-face quantity is an array of kBatch doubles and the work is
 // written as branch-free loops over the lanes, which the compiler vectorises.
-// Each kernel is compiled three times (generic x86-64 / SSE2, AVX2 + FMA,
-// AVX-512) and the best one the CPU supports is chosen at run time, so the
-// build needs no -march flag.
+// Each kernel is compiled three times (generic x86-64 / SSE2, x86-64-v3 /
+// AVX2, x86-64-v4 / AVX-512) and the best one the CPU supports is chosen at
+// run time (environment CAGEX_BATCH_ISA=generic|avx2|avx512 overrides it), so
+// the build needs no -march flag. The file is compiled without floating-point
+// contraction (no FMA): every variant then rounds exactly as the scalar
+// kernels do, and the batched mean value coordinates are bitwise equal to
+// mean_value_point's on every CPU.
 //
 // Points the batched code does not treat (within 2 surface_tol of a face
 // plane, in the plane of a face, Green's exterior points) are flagged in the
@@ -22,7 +26,7 @@ namespace cagex::coords_internal {
 
 constexpr int kBatch = 8;  // points per batch (lanes)
 
-enum class BatchIsa { Generic, Avx2Fma, Avx512 };
+enum class BatchIsa { Generic, Avx2, Avx512 };
 
 // Best instruction set of this CPU for the batch kernels (cached).
 BatchIsa best_batch_isa();
