@@ -49,12 +49,13 @@ namespace {
 // One arena per concurrency, kept for the life of the process: creating an
 // arena per call (and waking its workers into it) cost more than the whole
 // evaluation of a small model (horse with an 8-vertex cage, about 1 ms).
-// task_arena::execute may be called from several threads at once.
+// task_arena::execute may be called from several threads at once. The map
+// is never destroyed (no arena outlives TBB's own globals at exit).
 tbb::task_arena& shared_arena(int concurrency) {
   static std::mutex mutex;
-  static std::map<int, std::unique_ptr<tbb::task_arena>> arenas;
+  static auto* arenas = new std::map<int, std::unique_ptr<tbb::task_arena>>();
   std::lock_guard<std::mutex> lock(mutex);
-  auto& arena = arenas[concurrency];
+  auto& arena = (*arenas)[concurrency];
   if (!arena) arena = std::make_unique<tbb::task_arena>(concurrency);
   return *arena;
 }
