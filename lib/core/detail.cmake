@@ -7,7 +7,7 @@ add_library(cagex_detail STATIC
   ${CMAKE_CURRENT_SOURCE_DIR}/src/detail/detail_optimization.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/detail/interpolation.cpp)
 target_include_directories(cagex_detail PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(cagex_detail PUBLIC cagex_mesh Eigen3::Eigen)
+target_link_libraries(cagex_detail PUBLIC cagex_mesh Eigen3::Eigen PRIVATE TBB::tbb)
 find_path(CAGEX_CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse)
 find_library(CAGEX_CHOLMOD_LIBRARY cholmod)
 if(CAGEX_CHOLMOD_INCLUDE_DIR AND CAGEX_CHOLMOD_LIBRARY)

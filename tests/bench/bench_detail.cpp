@@ -96,7 +96,11 @@ void BM_Interpolation(benchmark::State& state, const std::string& name, cagex::I
   state.counters["vertices"] = p->T0.num_vertices();
   state.counters["iterations"] = r.iterations;
   state.counters["factorizations"] = r.factorizations;
+  state.counters["cg_iterations"] = r.cg_iterations;
   state.counters["s_total"] = r.seconds;
+  state.counters["s_start"] = r.seconds_start;
+  state.counters["s_precond"] = r.seconds_preconditioner;
+  state.counters["s_refine"] = r.seconds_refine;
   state.counters["energy_first"] = r.energy.front();
   state.counters["energy_last"] = r.energy.back();
   state.counters["dev_mean"] = r.edge_length_deviation_mean;
@@ -110,10 +114,9 @@ BENCHMARK_CAPTURE(BM_DetailOptimization, elephant, std::string("elephant"))->Uni
 BENCHMARK_CAPTURE(BM_Interpolation, horse_arap, std::string("horse"), M::Arap)->Arg(3)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Interpolation, horse_geodesic, std::string("horse"), M::Geodesic)->Arg(3)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Interpolation, elephant_arap, std::string("elephant"), M::Arap)->Arg(8)->Unit(benchmark::kMillisecond);
-// The 8-frame elephant geodesic (1 M unknowns: 3 x 42321 x 8) is out
-// of reach of the direct Gauss-Newton solve on this machine; 1 frame shows
-// the per-factorisation cost.
-BENCHMARK_CAPTURE(BM_Interpolation, elephant_geodesic, std::string("elephant"), M::Geodesic)->Arg(1)->Unit(benchmark::kMillisecond)->Iterations(1);
+// The 8-frame elephant geodesic: 1 M unknowns (3 x 42321 x 8), solved by the
+// inexact Gauss-Newton with one factorised 127k preconditioner.
+BENCHMARK_CAPTURE(BM_Interpolation, elephant_geodesic, std::string("elephant"), M::Geodesic)->Arg(8)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -13,9 +13,12 @@
 //             w_e <p - q, X_p - X_q>^2 + lambda sum_v ||X_v||^2 (quads get a
 //             diagonal edge; w_e = 1 / lbar_e^4, lbar_e^2 the mean of the
 //             squared endpoint lengths, so each term is a relative strain and
-//             short edges count as much as long ones), by Gauss-Newton over
-//             all intermediate frames with backtracking, one symbolic
-//             analysis, starting from Arap.
+//             short edges count as much as long ones), by an inexact
+//             Gauss-Newton over all intermediate frames, starting from Arap:
+//             each step solves J^T J d = -J^T r matrix-free by conjugate
+//             gradients preconditioned with one factorised metric block
+//             (time-Kronecker form, see interpolation.cpp), then backtracks
+//             on the true path energy.
 #pragma once
 
 #include <Eigen/Core>
@@ -56,11 +59,25 @@ struct InterpolationOptions {
   // values pull the path towards the linear one.
   double l2_weight = 1e-6;
   PathMetric metric_at = PathMetric::Midpoint;
-  // Geodesic Gauss-Newton steps tried (each one sparse factorisation of a
-  // 3 V n system at most). Starting from Arap, the first few steps give most
-  // of the (small) energy decrease on near-isometric poses.
-  int max_iterations = 5;
+  // Geodesic: outer (inexact) Gauss-Newton steps tried. Each step is a
+  // preconditioned conjugate-gradient solve of the Gauss-Newton system (at
+  // most cg_max_iterations products with J^T J, no factorisation: the
+  // preconditioner is factorised once per call) and a backtracking line
+  // search. Starting from Arap, the first few steps give most of the (small)
+  // energy decrease on near-isometric poses.
+  int max_iterations = 4;
   double relative_tolerance = 1e-4; // Geodesic: stop on relative energy change
+  // Geodesic: CG stops at ||J^T J d + J^T r|| <= eta ||J^T r||, eta =
+  // cg_tolerance on the first step, then the Eisenstat-Walker forcing term
+  // (tighter as the gradient falls, never above cg_tolerance).
+  double cg_tolerance = 0.1;
+  int cg_max_iterations = 5;
+  // Geodesic: the preconditioner's shift, relative to 1 / (mean edge length
+  // of P0)^2 (the metric's stiffness along an edge is about 1 / length^2).
+  // It damps the bending directions, where the isometric metric has only
+  // the tiny l2 term and the Gauss-Newton model is poor, as a
+  // Levenberg-Marquardt term would (0.1 to 1 descend fastest on the horse).
+  double preconditioner_damping = 0.3;
 };
 
 struct InterpolationResult {
@@ -71,10 +88,16 @@ struct InterpolationResult {
   // Linear and Arap: one value, of the returned path.
   std::vector<double> energy;
   int iterations = 0;       // Geodesic: accepted Gauss-Newton steps
-  int factorizations = 0;   // Geodesic: numeric factorisations (reused across steps)
+  int factorizations = 0;   // Geodesic: sparse factorisations (the preconditioner: 1)
+  int cg_iterations = 0;    // Geodesic: conjugate-gradient iterations, all steps
   double edge_length_deviation_max = 0;   // see edge_length_deviation()
   double edge_length_deviation_mean = 0;
   double seconds = 0;
+  // Stages: the starting path (Linear or Arap), the geodesic's preconditioner
+  // (assembly and factorisation) and its Gauss-Newton steps.
+  double seconds_start = 0;
+  double seconds_preconditioner = 0;
+  double seconds_refine = 0;
 };
 
 // P0  the first pose (faces and positions); P1  #V by 3 positions of the last.

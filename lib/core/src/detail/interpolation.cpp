@@ -8,11 +8,15 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <memory>
 #include <numeric>
 
 #include "cagex/error.h"
 #include "cagex/laplacian.h"
 #include "sparse_cholesky.h"
+
+#include <tbb/parallel_for.h>
+#include <tbb/task_group.h>
 
 namespace cagex {
 namespace {
@@ -170,8 +174,11 @@ std::vector<Eigen::MatrixX3d> arap_path(const SurfaceMesh& mesh, const Eigen::Ma
     c1.row(c) /= count(c);
   }
 
-  for (int i = 1; i <= n; ++i) {
-    check_cancelled(progress, "interpolation (arap)");
+  // Right-hand sides of all frames (in parallel, frame by frame), then one
+  // solve with 3 n columns.
+  check_cancelled(progress, "interpolation (arap)");
+  Eigen::MatrixXd br(nr, 3 * n);
+  tbb::parallel_for(1, n + 1, [&](int i) {
     const double t = frame_time(i, n);
     Eigen::MatrixX3d b = Eigen::MatrixX3d::Zero(nv, 3);
     for (int f = 0; f < nf; ++f) {
@@ -188,15 +195,18 @@ std::vector<Eigen::MatrixX3d> arap_path(const SurfaceMesh& mesh, const Eigen::Ma
         b.row(q) -= g;
       }
     }
-    Eigen::MatrixXd br(nr, 3);
     for (int v = 0; v < nv; ++v)
-      if (reduced[v] >= 0) br.row(reduced[v]) = b.row(v);
-    const Eigen::MatrixXd xr = nr > 0 ? cholesky.solve(br) : br;
+      if (reduced[v] >= 0) br.block<1, 3>(reduced[v], 3 * (i - 1)) = b.row(v);
+  });
+  check_cancelled(progress, "interpolation (arap)");
+  const Eigen::MatrixXd xr = nr > 0 ? cholesky.solve(br) : br;
+  for (int i = 1; i <= n; ++i) {
+    const double t = frame_time(i, n);
     Eigen::MatrixX3d& X = frames[i];  // unused vertices keep the linear position
     Eigen::MatrixX3d mean = Eigen::MatrixX3d::Zero(nc, 3);
     for (int v = 0; v < nv; ++v) {
       if (comp_of[v] < 0) continue;
-      X.row(v) = reduced[v] >= 0 ? Eigen::RowVector3d(xr.row(reduced[v])) : Eigen::RowVector3d::Zero();
+      X.row(v) = reduced[v] >= 0 ? Eigen::RowVector3d(xr.block<1, 3>(reduced[v], 3 * (i - 1))) : Eigen::RowVector3d::Zero();
       mean.row(comp_of[v]) += X.row(v);
     }
     for (int v = 0; v < nv; ++v) {
@@ -211,33 +221,62 @@ std::vector<Eigen::MatrixX3d> arap_path(const SurfaceMesh& mesh, const Eigen::Ma
 
 // ---- shape-space geodesic ----------------------------------------------------
 
-// Per step i (frames i -> i+1) and edge (a, b), with e_k = p^k_a - p^k_b:
-// two residuals <e_i, e_i+1 - e_i> and <e_i+1, e_i+1 - e_i> (the isometric
-// metric at P_i and at P_i+1), plus sqrt(2 lambda) (X_i)_v for the L2 term.
+// Per step i (frames i -> i+1) and edge (a, b), with ea = p^i_a - p^i_b and
+// eb = p^i+1_a - p^i+1_b, the residuals of the path energy, weighted by
+// sqrt(w_e), and their gradients with respect to ea and eb.
+//   Midpoint   r = sqrt(2) <(ea + eb) / 2, eb - ea> = (|eb|^2 - |ea|^2) / sqrt(2).
+//   Endpoints  r0 = <ea, eb - ea> (metric at P_i), r1 = <eb, eb - ea> (at P_i+1).
+struct EdgeResiduals {
+  int count = 1;
+  double r[2] = {0, 0};
+  Eigen::Vector3d ga[2], gb[2];
+};
+
+inline EdgeResiduals edge_residuals(const Eigen::Vector3d& ea, const Eigen::Vector3d& eb, double sw,
+                                    bool midpoint) {
+  EdgeResiduals res;
+  if (midpoint) {
+    constexpr double s = 0.70710678118654752;  // 1 / sqrt(2)
+    res.count = 1;
+    res.r[0] = sw * s * (eb.squaredNorm() - ea.squaredNorm());
+    res.ga[0] = (-2.0 * s * sw) * ea;
+    res.gb[0] = (2.0 * s * sw) * eb;
+  } else {
+    const Eigen::Vector3d d = eb - ea;
+    res.count = 2;
+    res.r[0] = sw * ea.dot(d);
+    res.r[1] = sw * eb.dot(d);
+    res.ga[0] = sw * (eb - 2.0 * ea);
+    res.gb[0] = sw * ea;
+    res.ga[1] = -sw * eb;
+    res.gb[1] = sw * (2.0 * eb - ea);
+  }
+  return res;
+}
+
 double path_energy_impl(const Eigen::MatrixX2i& E, const Eigen::VectorXd& weight,
                         const std::vector<Eigen::MatrixX3d>& frames, double lambda, bool midpoint) {
-  double energy = 0;
-  for (std::size_t i = 0; i + 1 < frames.size(); ++i) {
+  const int steps = static_cast<int>(frames.size()) - 1;
+  if (steps <= 0) return 0.0;
+  // Per-step sums, added in a fixed order (the result does not depend on the
+  // thread schedule, so the monotonicity tests compare like with like).
+  std::vector<double> per_step(steps, 0.0);
+  tbb::parallel_for(0, steps, [&](int i) {
     const Eigen::MatrixX3d& A = frames[i];
     const Eigen::MatrixX3d& B = frames[i + 1];
+    double energy = 0;
     for (int e = 0; e < E.rows(); ++e) {
       const Eigen::Vector3d ea = A.row(E(e, 0)) - A.row(E(e, 1));
       const Eigen::Vector3d eb = B.row(E(e, 0)) - B.row(E(e, 1));
-      const Eigen::Vector3d d = eb - ea;
-      if (midpoint) {
-        const double r = 0.5 * (eb.squaredNorm() - ea.squaredNorm());  // <(ea + eb) / 2, d>
-        energy += weight(e) * 2.0 * r * r;
-      } else {
-        const double r0 = ea.dot(d), r1 = eb.dot(d);
-        energy += weight(e) * (r0 * r0 + r1 * r1);
-      }
+      const EdgeResiduals res = edge_residuals(ea, eb, std::sqrt(weight(e)), midpoint);
+      for (int k = 0; k < res.count; ++k) energy += res.r[k] * res.r[k];
     }
-    energy += 2.0 * lambda * (B - A).squaredNorm();
-  }
-  return energy;
+    per_step[i] = energy + 2.0 * lambda * (B - A).squaredNorm();
+  });
+  return std::accumulate(per_step.begin(), per_step.end(), 0.0);
 }
 
-// Per-edge weights 1 / lbar_e^2 with lbar_e^2 = (l_e(P0)^2 + l_e(P1)^2) / 2, so
+// Per-edge weights 1 / lbar_e^4 with lbar_e^2 = (l_e(P0)^2 + l_e(P1)^2) / 2, so
 // that each residual <e, X_e> / lbar^2 is a relative strain rate and short
 // edges count as much as long ones (zero-length edges get weight 0).
 Eigen::VectorXd edge_weights(const Eigen::MatrixX2i& E, const Eigen::MatrixX3d& P0, const Eigen::MatrixX3d& P1) {
@@ -257,183 +296,124 @@ double mean_edge_length(const Eigen::MatrixX2i& E, const Eigen::MatrixX3d& V) {
   return sum / static_cast<double>(E.rows());
 }
 
-// Gauss-Newton over the n intermediate frames (3 V n unknowns). The normal
-// matrix H = J^T J has a fixed block pattern: block (frame j, vertex v) couples
-// to (frame j', vertex w) for |j - j'| <= 1 and w in {v} + N(v); it is built
-// once, the symbolic factorisation is done once, and each iteration rewrites
-// the values in place.
-class GeodesicSolver {
+// The path energy as a nonlinear least-squares problem over the n
+// intermediate frames, matrix-free. Unknowns: x(3 ((j - 1) V + v) + c) for
+// frame j = 1..n, vertex v, coordinate c (frames 0 and n + 1 are fixed).
+// Residual rows: edge_residuals() per step and edge, and sqrt(2 lambda) (P_i+1
+// - P_i)_v. Step i involves frames i and i + 1 only, so J^T J is
+// block-tridiagonal in time; frame j gets the contributions of steps j - 1
+// (as the step's end) and j (as its start), computed frame by frame in
+// parallel without write conflicts.
+class GeodesicProblem {
  public:
-  GeodesicSolver(const Eigen::MatrixX2i& E, const Eigen::VectorXd& weight, int nv, int n, double lambda,
-                 bool midpoint)
-      : E_(E), sqrt_weight_(weight.cwiseSqrt()), nv_(nv), n_(n), lambda_(lambda), midpoint_(midpoint) {
-    nbr_.assign(nv, {});
-    for (int v = 0; v < nv; ++v) nbr_[v].push_back(v);
-    for (int e = 0; e < E.rows(); ++e) {
-      nbr_[E(e, 0)].push_back(E(e, 1));
-      nbr_[E(e, 1)].push_back(E(e, 0));
-    }
-    for (auto& list : nbr_) std::sort(list.begin(), list.end());
-    // Positions inside the neighbour lists: (a in a), (b in a), (a in b), (b in b).
-    pos_.resize(E.rows());
-    for (int e = 0; e < E.rows(); ++e) {
-      const int a = E(e, 0), b = E(e, 1);
-      pos_[e] = {position(a, a), position(a, b), position(b, a), position(b, b)};
-    }
-    self_pos_.resize(nv);
-    for (int v = 0; v < nv; ++v) self_pos_[v] = position(v, v);
-    build_pattern();
+  GeodesicProblem(const Eigen::MatrixX2i& E, const Eigen::VectorXd& weight, int nv, int n, double lambda,
+                  bool midpoint)
+      : E_(E), sqrt_weight_(weight.cwiseSqrt()), nv_(nv), n_(n), lambda_(lambda), midpoint_(midpoint) {}
+
+  long size() const { return 3L * nv_ * n_; }
+
+  // g = J^T r at frames (the energy's gradient is 2 g).
+  void gradient(const std::vector<Eigen::MatrixX3d>& frames, Eigen::VectorXd& g) const {
+    g.setZero(size());
+    tbb::parallel_for(1, n_ + 1, [&](int j) { accumulate_frame(j, frames, nullptr, g); });
   }
 
-  // H and the gradient half g = J^T r at the current frames (frames[0] and
-  // frames[n+1] fixed).
-  void assemble(const std::vector<Eigen::MatrixX3d>& frames, Eigen::VectorXd& g, bool with_matrix = true) {
-    with_matrix_ = with_matrix;
-    if (with_matrix) std::fill(H_.valuePtr(), H_.valuePtr() + H_.nonZeros(), 0.0);
-    g.setZero(3 * nv_ * n_);
-    for (int i = 0; i <= n_; ++i) {
+  // y = J^T J x at frames.
+  void gauss_newton_product(const std::vector<Eigen::MatrixX3d>& frames, const Eigen::VectorXd& x,
+                            Eigen::VectorXd& y) const {
+    y.setZero(size());
+    tbb::parallel_for(1, n_ + 1, [&](int j) { accumulate_frame(j, frames, &x, y); });
+  }
+
+  // The diagonal block of J^T J for frame j (3 V by 3 V, lower triangle):
+  // sum over edges of the 3 by 3 blocks sum_k g_k g_k^T of both steps at frame
+  // j, plus the L2 term's 4 lambda I.
+  // prev, cur, next: frames j - 1, j, j + 1.
+  Eigen::SparseMatrix<double> frame_block(const Eigen::MatrixX3d& prev, const Eigen::MatrixX3d& cur,
+                                          const Eigen::MatrixX3d& next) const {
+    std::vector<Eigen::Triplet<double>> triplets;
+    triplets.reserve(static_cast<std::size_t>(E_.rows()) * 21 + 3L * nv_);
+    for (int e = 0; e < E_.rows(); ++e) {
+      const int a = E_(e, 0), b = E_(e, 1);
+      Eigen::Matrix3d M = Eigen::Matrix3d::Zero();
+      const double sw = sqrt_weight_(e);
+      {  // step j - 1: frame j is its end
+        const EdgeResiduals res = edge_residuals(edge(prev, e), edge(cur, e), sw, midpoint_);
+        for (int k = 0; k < res.count; ++k) M += res.gb[k] * res.gb[k].transpose();
+      }
+      {  // step j: frame j is its start
+        const EdgeResiduals res = edge_residuals(edge(cur, e), edge(next, e), sw, midpoint_);
+        for (int k = 0; k < res.count; ++k) M += res.ga[k] * res.ga[k].transpose();
+      }
+      const int lo = std::min(a, b), hi = std::max(a, b);
+      for (int c = 0; c < 3; ++c)
+        for (int r = 0; r < 3; ++r) {
+          if (r >= c) {
+            triplets.emplace_back(3 * a + r, 3 * a + c, M(r, c));
+            triplets.emplace_back(3 * b + r, 3 * b + c, M(r, c));
+          }
+          triplets.emplace_back(3 * hi + r, 3 * lo + c, -M(r, c));  // (row hi, column lo)
+        }
+    }
+    for (int i = 0; i < 3 * nv_; ++i) triplets.emplace_back(i, i, 4.0 * lambda_);
+    Eigen::SparseMatrix<double> M(3 * nv_, 3 * nv_);
+    M.setFromTriplets(triplets.begin(), triplets.end());
+    return M;
+  }
+
+ private:
+  Eigen::Vector3d edge(const Eigen::MatrixX3d& X, int e) const {
+    return X.row(E_(e, 0)) - X.row(E_(e, 1));
+  }
+  // Displacement of edge e in frame j under direction x (zero for the fixed frames).
+  Eigen::Vector3d edge_direction(const Eigen::VectorXd& x, int j, int e) const {
+    if (j < 1 || j > n_) return Eigen::Vector3d::Zero();
+    const long base = 3L * (j - 1) * nv_;
+    return x.segment<3>(base + 3L * E_(e, 0)) - x.segment<3>(base + 3L * E_(e, 1));
+  }
+  Eigen::Vector3d vertex_value(const Eigen::VectorXd& x, int j, int v) const {
+    if (j < 1 || j > n_) return Eigen::Vector3d::Zero();
+    return x.segment<3>(3L * ((j - 1) * nv_ + v));
+  }
+
+  // Frame j's rows of J^T r (x == nullptr) or of J^T J x.
+  void accumulate_frame(int j, const std::vector<Eigen::MatrixX3d>& frames, const Eigen::VectorXd* x,
+                        Eigen::VectorXd& out) const {
+    const long base = 3L * (j - 1) * nv_;
+    for (int side = 0; side < 2; ++side) {
+      const int i = side == 0 ? j - 1 : j;  // step i: frames i, i + 1; frame j is its end (side 0) or start (1)
       const Eigen::MatrixX3d& A = frames[i];
       const Eigen::MatrixX3d& B = frames[i + 1];
-      const int fa = i, fb = i + 1;  // frame numbers; variables are 1..n
       for (int e = 0; e < E_.rows(); ++e) {
         const Eigen::Vector3d ea = A.row(E_(e, 0)) - A.row(E_(e, 1));
         const Eigen::Vector3d eb = B.row(E_(e, 0)) - B.row(E_(e, 1));
-        const Eigen::Vector3d d = eb - ea;
-        // r0 = <ea, eb - ea>: d/dea = eb - 2 ea, d/deb = ea.
-        // r1 = <eb, eb - ea>: d/dea = -eb,       d/deb = 2 eb - ea.
-        double r0, r1;
-        Eigen::Vector3d g0a, g0b, g1a, g1b;
-        if (midpoint_) {
-          // r = sqrt(2) <(ea + eb) / 2, eb - ea> = (|eb|^2 - |ea|^2) / sqrt(2).
-          constexpr double s = 1.4142135623730951;
-          r0 = s * 0.5 * (eb.squaredNorm() - ea.squaredNorm());
-          g0a = -s * ea;
-          g0b = s * eb;
-          r1 = 0.0;
-          g1a.setZero();
-          g1b.setZero();
+        const EdgeResiduals res = edge_residuals(ea, eb, sqrt_weight_(e), midpoint_);
+        Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+        if (x) {
+          const Eigen::Vector3d da = edge_direction(*x, i, e), db = edge_direction(*x, i + 1, e);
+          for (int k = 0; k < res.count; ++k) {
+            const double c = res.ga[k].dot(da) + res.gb[k].dot(db);
+            sum += c * (side == 0 ? res.gb[k] : res.ga[k]);
+          }
         } else {
-          r0 = ea.dot(d);
-          r1 = eb.dot(d);
-          g0a = eb - 2.0 * ea;
-          g0b = ea;
-          g1a = -eb;
-          g1b = 2.0 * eb - ea;
+          for (int k = 0; k < res.count; ++k) sum += res.r[k] * (side == 0 ? res.gb[k] : res.ga[k]);
         }
-        const double sw = sqrt_weight_(e);
-        r0 *= sw;
-        r1 *= sw;
-        g0a *= sw;
-        g0b *= sw;
-        g1a *= sw;
-        g1b *= sw;
-        const Eigen::Matrix3d Maa = g0a * g0a.transpose() + g1a * g1a.transpose();
-        const Eigen::Matrix3d Mab = g0a * g0b.transpose() + g1a * g1b.transpose();
-        const Eigen::Matrix3d Mbb = g0b * g0b.transpose() + g1b * g1b.transpose();
-        const Eigen::Vector3d ga = r0 * g0a + r1 * g1a, gb = r0 * g0b + r1 * g1b;
-        if (fa >= 1) {
-          add_edge_block(e, fa, fa, Maa);
-          add_gradient(g, fa, e, ga);
-        }
-        if (fb <= n_) {
-          add_edge_block(e, fb, fb, Mbb);
-          add_gradient(g, fb, e, gb);
-        }
-        if (fa >= 1 && fb <= n_) {
-          add_edge_block(e, fa, fb, Mab);
-          add_edge_block(e, fb, fa, Mab.transpose());
-        }
-      }
-      // L2 term 2 lambda ||B - A||^2 as residual sqrt(2 lambda) (B - A).
-      const double w = 2.0 * lambda_;
-      for (int v = 0; v < nv_; ++v) {
-        const Eigen::Vector3d x = B.row(v) - A.row(v);
-        if (fa >= 1) {
-          add_block(fa, fa, v, self_pos_[v], w * Eigen::Matrix3d::Identity());
-          add_vertex_gradient(g, fa, v, -w * x);
-        }
-        if (fb <= n_) {
-          add_block(fb, fb, v, self_pos_[v], w * Eigen::Matrix3d::Identity());
-          add_vertex_gradient(g, fb, v, w * x);
-        }
-        if (fa >= 1 && fb <= n_) {
-          add_block(fa, fb, v, self_pos_[v], -w * Eigen::Matrix3d::Identity());
-          add_block(fb, fa, v, self_pos_[v], -w * Eigen::Matrix3d::Identity());
-        }
+        out.segment<3>(base + 3L * E_(e, 0)) += sum;
+        out.segment<3>(base + 3L * E_(e, 1)) -= sum;
       }
     }
-  }
-
-  Eigen::SparseMatrix<double>& matrix() { return H_; }
-
- private:
-  int position(int list_owner, int v) const {
-    const auto& list = nbr_[list_owner];
-    return static_cast<int>(std::lower_bound(list.begin(), list.end(), v) - list.begin());
-  }
-  int block_index(int frame, int v) const { return (frame - 1) * nv_ + v; }
-
-  // Column-major scalar pattern: scalar column 3C+q (C = block (j, w)) holds,
-  // for j' = j-1, j, j+1 (valid ones) and v in nbr(w), the rows 3(j', v) + 0..2.
-  void build_pattern() {
-    const long nb = static_cast<long>(nv_) * n_;
-    const long ncols = 3 * nb;
-    H_.resize(ncols, ncols);
-    std::vector<int> outer(ncols + 1, 0);
-    long nnz = 0;
-    for (int j = 1; j <= n_; ++j)
-      for (int w = 0; w < nv_; ++w) {
-        const int frames_here = (j > 1) + 1 + (j < n_);
-        const long col_nnz = 3L * frames_here * static_cast<long>(nbr_[w].size());
-        for (int q = 0; q < 3; ++q) {
-          outer[3 * block_index(j, w) + q] = static_cast<int>(nnz);
-          nnz += col_nnz;
-        }
+    // L2 term 2 lambda sum_i ||P_i+1 - P_i||^2.
+    const double w = 2.0 * lambda_;
+    for (int v = 0; v < nv_; ++v) {
+      Eigen::Vector3d value;
+      if (x) {
+        value = 2.0 * vertex_value(*x, j, v) - vertex_value(*x, j - 1, v) - vertex_value(*x, j + 1, v);
+      } else {
+        value = 2.0 * Eigen::Vector3d(frames[j].row(v)) - Eigen::Vector3d(frames[j - 1].row(v)) -
+                Eigen::Vector3d(frames[j + 1].row(v));
       }
-    outer[ncols] = static_cast<int>(nnz);
-    H_.resizeNonZeros(nnz);
-    std::copy(outer.begin(), outer.end(), H_.outerIndexPtr());
-    int* inner = H_.innerIndexPtr();
-    for (int j = 1; j <= n_; ++j)
-      for (int w = 0; w < nv_; ++w)
-        for (int q = 0; q < 3; ++q) {
-          long k = outer[3 * block_index(j, w) + q];
-          for (int jj = std::max(1, j - 1); jj <= std::min(n_, j + 1); ++jj)
-            for (int v : nbr_[w])
-              for (int r = 0; r < 3; ++r) inner[k++] = 3 * block_index(jj, v) + r;
-        }
-    std::fill(H_.valuePtr(), H_.valuePtr() + nnz, 0.0);
-  }
-
-  // Adds M to block (row frame jr, vertex v) x (column frame jc, vertex w),
-  // where v sits at position p in nbr(w).
-  void add_block(int jr, int jc, int w, int p, const Eigen::Matrix3d& M) {
-    if (!with_matrix_) return;
-    const int frame_rank = jr - std::max(1, jc - 1);
-    const long offset = 3L * (frame_rank * static_cast<long>(nbr_[w].size()) + p);
-    double* values = H_.valuePtr();
-    const int* outer = H_.outerIndexPtr();
-    const int col = 3 * block_index(jc, w);
-    for (int q = 0; q < 3; ++q) {
-      double* column = values + outer[col + q] + offset;
-      for (int r = 0; r < 3; ++r) column[r] += M(r, q);
+      out.segment<3>(base + 3L * v) += w * value;
     }
-  }
-  // Edge (a, b): derivative wrt p_a is +d/de, wrt p_b is -d/de.
-  void add_edge_block(int e, int jr, int jc, const Eigen::Matrix3d& M) {
-    const auto& p = pos_[e];
-    const int a = E_(e, 0), b = E_(e, 1);
-    add_block(jr, jc, a, p[0], M);   // (a, a)
-    add_block(jr, jc, a, p[1], -M);  // row b, column a
-    add_block(jr, jc, b, p[2], -M);  // row a, column b
-    add_block(jr, jc, b, p[3], M);   // (b, b)
-  }
-  void add_gradient(Eigen::VectorXd& g, int frame, int e, const Eigen::Vector3d& ge) const {
-    add_vertex_gradient(g, frame, E_(e, 0), ge);
-    add_vertex_gradient(g, frame, E_(e, 1), -ge);
-  }
-  void add_vertex_gradient(Eigen::VectorXd& g, int frame, int v, const Eigen::Vector3d& x) const {
-    g.segment<3>(3L * block_index(frame, v)) += x;
   }
 
   const Eigen::MatrixX2i& E_;
@@ -441,85 +421,198 @@ class GeodesicSolver {
   int nv_, n_;
   double lambda_;
   bool midpoint_;
-  bool with_matrix_ = true;
-  std::vector<std::vector<int>> nbr_;
-  std::vector<std::array<int, 4>> pos_;
-  std::vector<int> self_pos_;
-  Eigen::SparseMatrix<double> H_;
 };
 
-void geodesic_refine(const Eigen::MatrixX2i& E, const Eigen::VectorXd& weight, double lambda, std::vector<Eigen::MatrixX3d>& frames,
-                     const InterpolationOptions& options, InterpolationResult& result,
+// Preconditioner for J^T J, factorised once. If every frame were P0 moved
+// rigidly, with vertex v of frame j rotated by R_jv, the Gauss-Newton matrix
+// would be exactly
+//   H = R (T (x) K0) R^T,
+// T = tridiag(-1, 2, -1) the n by n second difference in time, K0 half the
+// diagonal block of a path that stays at P0 (the metric's stiffness at P0:
+// sum over edges of w_e e e^T blocks, stiff along edges, soft in bending,
+// only lambda in the null space), R = blockdiag(R_jv) orthogonal: frame j's
+// diagonal block is 2 R_j K0 R_j^T and the coupling of neighbours -R_j K0
+// R_j+1^T. So P = R (T (x) K0) R^T keeps the metric's strong anisotropy
+// aligned with the current edges (a rotation-blind T (x) K0 does not: for a
+// leg that turns by 20 degrees the stiff edge direction of one frame falls
+// into the soft bending directions of another, and CG stalls), costs one
+// sparse Cholesky factorisation of K0 (3 V by 3 V), and is inverted through
+// T's eigenvectors (the discrete sine transform Q): P^-1 = R (Q (x) I)
+// (Lambda^-1 (x) K0^-1) (Q (x) I) R^T, i.e. one solve with n right-hand sides.
+// R_jv: the rotation of the polar decomposition of sum over the edges (v, u)
+// of w_e e_j e_0^T (the local step of as-rigid-as-possible fitting).
+class RotatedTimeKroneckerPreconditioner {
+ public:
+  RotatedTimeKroneckerPreconditioner(const Eigen::SparseMatrix<double>& K0, int n)
+      : n_(n),
+        nv_(static_cast<int>(K0.rows() / 3)),
+        // Supernodal only for the large factors (measured with OpenBLAS on 2
+        // cores: the horse's 25k system, flops / nnz(L) = 105, factorises and
+        // solves 2x faster simplicial; the elephant's 127k, ratio 226, is
+        // faster supernodal).
+        cholesky_(true, 150.0) {
+    cholesky_.analyze(K0);
+    if (!cholesky_.factorize(K0))
+      throw Error(ErrorKind::NumericalFailure,
+                  "interpolate (geodesic): preconditioner (metric stiffness at P0) not positive definite");
+    Q_.resize(n_, n_);
+    mu_.resize(n_);
+    for (int k = 0; k < n_; ++k) {
+      mu_(k) = 2.0 - 2.0 * std::cos(M_PI * (k + 1) / (n_ + 1));
+      for (int j = 0; j < n_; ++j)
+        Q_(j, k) = std::sqrt(2.0 / (n_ + 1)) * std::sin(M_PI * (j + 1) * (k + 1) / (n_ + 1));
+    }
+  }
+
+  // The rotations R_jv of the frames 1..n relative to frames[0].
+  void set_rotations(const Eigen::MatrixX2i& E, const Eigen::VectorXd& weight,
+                     const std::vector<Eigen::MatrixX3d>& frames) {
+    rotations_.resize(static_cast<std::size_t>(n_) * nv_);
+    const Eigen::MatrixX3d& P0 = frames[0];
+    tbb::parallel_for(1, n_ + 1, [&](int j) {
+      std::vector<Eigen::Matrix3d> S(nv_, Eigen::Matrix3d::Zero());
+      for (int e = 0; e < E.rows(); ++e) {
+        const int a = E(e, 0), b = E(e, 1);
+        const Eigen::Vector3d e0 = P0.row(a) - P0.row(b), ej = frames[j].row(a) - frames[j].row(b);
+        const Eigen::Matrix3d C = weight(e) * ej * e0.transpose();
+        S[a] += C;
+        S[b] += C;
+      }
+      for (int v = 0; v < nv_; ++v) rotations_[static_cast<std::size_t>(j - 1) * nv_ + v] = polar_rotation(S[v]);
+    });
+  }
+  const char* backend() const { return cholesky_.backend(); }
+
+  void apply(const Eigen::VectorXd& r, Eigen::VectorXd& z) const {
+    const long m = 3L * nv_;
+    Eigen::MatrixXd R(m, n_);  // column j - 1 = frame j, rotated back to P0
+    for (int j = 0; j < n_; ++j)
+      for (int v = 0; v < nv_; ++v)
+        R.col(j).segment<3>(3L * v) = rotation(j, v).transpose() * r.segment<3>(j * m + 3L * v);
+    Eigen::MatrixXd Y = R * Q_;
+    for (int k = 0; k < n_; ++k) Y.col(k) /= mu_(k);
+    const Eigen::MatrixXd S = cholesky_.solve(Y) * Q_;
+    z.resize(r.size());
+    for (int j = 0; j < n_; ++j)
+      for (int v = 0; v < nv_; ++v) z.segment<3>(j * m + 3L * v) = rotation(j, v) * S.col(j).segment<3>(3L * v);
+  }
+
+ private:
+  static Eigen::Matrix3d polar_rotation(const Eigen::Matrix3d& S) {
+    if (!(S.squaredNorm() > 0)) return Eigen::Matrix3d::Identity();
+    Eigen::JacobiSVD<Eigen::Matrix3d> svd(S, Eigen::ComputeFullU | Eigen::ComputeFullV);
+    Eigen::Matrix3d U = svd.matrixU();
+    if ((U * svd.matrixV().transpose()).determinant() < 0) U.col(2) *= -1;
+    return U * svd.matrixV().transpose();
+  }
+  const Eigen::Matrix3d& rotation(int j, int v) const { return rotations_[static_cast<std::size_t>(j) * nv_ + v]; }
+
+  int n_, nv_;
+  detail::SparseCholesky cholesky_;
+  Eigen::MatrixXd Q_;   // n by n, symmetric orthogonal
+  Eigen::VectorXd mu_;  // eigenvalues of T
+  std::vector<Eigen::Matrix3d> rotations_;  // frame-major, n V
+};
+
+// Inexact (truncated) Gauss-Newton: each step solves J^T J d = -J^T r by
+// preconditioned conjugate gradients to a relative residual eta (Eisenstat and
+// Walker 1996, choice 2), matrix-free; CG iterates started at 0 are descent
+// directions for any number of iterations, and a backtracking line search on
+// the true path energy keeps E non-increasing.
+// The metric stiffness at P0 (half the diagonal block of a path that stays
+// at P0), shifted by the damping, factorised; it needs only P0, so it is
+// built while the starting path is computed.
+std::unique_ptr<RotatedTimeKroneckerPreconditioner> geodesic_preconditioner(
+    const Eigen::MatrixX2i& E, const Eigen::VectorXd& weight, const Eigen::MatrixX3d& P0, double lambda, int n,
+    const InterpolationOptions& options) {
+  const GeodesicProblem problem(E, weight, static_cast<int>(P0.rows()), n, lambda,
+                                options.metric_at == PathMetric::Midpoint);
+  Eigen::SparseMatrix<double> K0 = 0.5 * problem.frame_block(P0, P0, P0);
+  const double h = mean_edge_length(E, P0);
+  const double mu = h > 0 ? options.preconditioner_damping / (h * h) : options.preconditioner_damping;
+  for (int i = 0; i < K0.rows(); ++i) K0.coeffRef(i, i) += mu;
+  return std::make_unique<RotatedTimeKroneckerPreconditioner>(K0, n);
+}
+
+void geodesic_refine(const Eigen::MatrixX2i& E, const Eigen::VectorXd& weight, double lambda,
+                     std::vector<Eigen::MatrixX3d>& frames, const InterpolationOptions& options,
+                     RotatedTimeKroneckerPreconditioner* preconditioner_ptr, InterpolationResult& result,
                      Progress* progress) {
   const int n = static_cast<int>(frames.size()) - 2;
   const int nv = static_cast<int>(frames[0].rows());
-  double energy = path_energy_impl(E, weight, frames, lambda, options.metric_at == PathMetric::Midpoint);
-  result.energy.push_back(energy);
-  if (n == 0) return;
   const bool midpoint = options.metric_at == PathMetric::Midpoint;
-  GeodesicSolver solver(E, weight, nv, n, lambda, midpoint);
-  detail::SparseCholesky cholesky(/*prefer_cholmod=*/false);
-  bool analyzed = false;
-  bool fresh_enough = false;
-  Eigen::VectorXd g;
-  std::vector<Eigen::MatrixX3d> trial(frames);
+  double energy = path_energy_impl(E, weight, frames, lambda, midpoint);
+  result.energy.push_back(energy);
+  if (n == 0 || options.max_iterations == 0 || !preconditioner_ptr) return;
   const std::string stage = "interpolation (geodesic)";
-  // The Gauss-Newton matrix changes slowly along the iterations: a
-  // factorisation is reused (a descent direction as long as it is positive
-  // definite) until a step needs heavy backtracking, then refreshed.
-  bool fresh = false;
+  const GeodesicProblem problem(E, weight, nv, n, lambda, midpoint);
+  auto t0 = Clock::now();
+  preconditioner_ptr->set_rotations(E, weight, frames);
+  result.seconds_preconditioner += std::chrono::duration<double>(Clock::now() - t0).count();
+  const RotatedTimeKroneckerPreconditioner& preconditioner = *preconditioner_ptr;
+
+  t0 = Clock::now();
+  Eigen::VectorXd g, b, x, r, z, p, Hp;
+  std::vector<Eigen::MatrixX3d> trial(frames);
+  double eta = options.cg_tolerance;
+  double g_norm_prev = 0;
   for (int it = 0; it < options.max_iterations; ++it) {
     check_cancelled(progress, stage);
-    const bool refactor = !analyzed || !fresh_enough;
-    solver.assemble(frames, g, refactor);
-    if (refactor) {
-      Eigen::SparseMatrix<double>& H = solver.matrix();
-      if (!analyzed) {
-        cholesky.analyze(H);
-        analyzed = true;
-      }
-      if (!cholesky.factorize(H))
-        throw Error(ErrorKind::NumericalFailure,
-                    "interpolate (geodesic): Gauss-Newton matrix not positive definite");
-      ++result.factorizations;
+    problem.gradient(frames, g);
+    const double g_norm = g.norm();
+    if (!(g_norm > 0)) break;
+    if (it > 0) {  // Eisenstat-Walker choice 2, safeguarded
+      const double ratio = g_norm / g_norm_prev;
+      eta = std::min(options.cg_tolerance, std::max(0.9 * ratio * ratio, 0.9 * eta * eta));
     }
-    fresh = refactor;
-    const Eigen::VectorXd step = -cholesky.solve(g);
-    // Backtracking (Armijo on the GN model: directional derivative 2 g.step).
-    const double slope = 2.0 * g.dot(step);
-    double alpha = 1.0;
+    g_norm_prev = g_norm;
+    // PCG on J^T J x = -g from x = 0.
+    b = -g;
+    x.setZero(b.size());
+    r = b;
+    preconditioner.apply(r, z);
+    p = z;
+    double rz = r.dot(z);
+    for (int k = 0; k < options.cg_max_iterations; ++k) {
+      problem.gauss_newton_product(frames, p, Hp);
+      const double pHp = p.dot(Hp);
+      if (!(pHp > 0)) break;
+      const double alpha = rz / pHp;
+      x += alpha * p;
+      r -= alpha * Hp;
+      ++result.cg_iterations;
+      if (r.norm() <= eta * g_norm) break;
+      preconditioner.apply(r, z);
+      const double rz_new = r.dot(z);
+      p = z + (rz_new / rz) * p;
+      rz = rz_new;
+    }
+    // Backtracking (Armijo on the directional derivative 2 g.x of E).
+    const double slope = 2.0 * g.dot(x);
+    double step = 1.0;
     double trial_energy = energy;
     bool accepted = false;
-    int halvings = 0;
-    for (; halvings < 30; ++halvings) {
+    for (int halvings = 0; halvings < 30 && slope < 0; ++halvings) {
       for (int i = 1; i <= n; ++i)
-        for (int v = 0; v < nv; ++v)
-          trial[i].row(v) = frames[i].row(v) + alpha * step.segment<3>(3L * ((i - 1) * nv + v)).transpose();
+        trial[i] = frames[i] + step * Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>>(
+                                          x.data() + 3L * (i - 1) * nv, nv, 3);
       trial_energy = path_energy_impl(E, weight, trial, lambda, midpoint);
-      if (slope < 0 && trial_energy <= energy + 1e-4 * alpha * slope) {
+      if (trial_energy <= energy + 1e-4 * step * slope) {
         accepted = true;
         break;
       }
-      alpha *= 0.5;
+      step *= 0.5;
     }
-    if (!accepted || !(trial_energy <= energy)) {
-      if (fresh) break;  // even the exact Gauss-Newton step fails: converged
-      fresh_enough = false;
-      continue;
-    }
-    fresh_enough = halvings <= 1;
+    if (!accepted || !(trial_energy <= energy)) break;  // no descent left at round-off level
     const double change = (energy - trial_energy) / std::max(energy, 1e-300);
     std::swap(frames, trial);
-    trial = frames;
     energy = trial_energy;
     result.energy.push_back(energy);
     ++result.iterations;
     report(progress, stage, double(it + 1) / options.max_iterations);
-    if (change < options.relative_tolerance) {
-      if (fresh) break;
-      fresh_enough = false;  // confirm with a fresh Gauss-Newton step
-    }
+    if (change < options.relative_tolerance) break;
   }
+  result.seconds_refine = std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
 // Umeyama 1991 similarity P1 ~ s R P0 + t, and its blend along the path.
@@ -636,13 +729,36 @@ InterpolationResult interpolate(const SurfaceMesh& P0, const Eigen::MatrixX3d& P
   const double h = mean_edge_length(E, P0.V);
   const double lambda = h > 0 ? options.l2_weight / (h * h) : options.l2_weight;
   const Eigen::VectorXd weight = edge_weights(E, P0.V, target);
-  if (options.method == InterpolationMethod::Linear) {
-    result.frames = linear_path(P0.V, target, n);
-  } else {
-    result.frames = arap_path(P0, P0.V, target, n, progress);
+  // The geodesic's preconditioner depends on P0 only: factorise it on a
+  // second core while this thread computes the starting (Arap) path, which
+  // is the one that talks to progress.
+  std::unique_ptr<RotatedTimeKroneckerPreconditioner> preconditioner;
+  tbb::task_group tasks;
+  if (options.method == InterpolationMethod::Geodesic && n > 0 && options.max_iterations > 0)
+    tasks.run([&] {
+      const auto t = Clock::now();
+      preconditioner = geodesic_preconditioner(E, weight, P0.V, lambda, n, options);
+      result.factorizations = 1;
+      result.seconds_preconditioner = std::chrono::duration<double>(Clock::now() - t).count();
+    });
+  const auto start_path = Clock::now();
+  try {
+    if (options.method == InterpolationMethod::Linear) {
+      result.frames = linear_path(P0.V, target, n);
+    } else {
+      result.frames = arap_path(P0, P0.V, target, n, progress);
+    }
+  } catch (...) {
+    try {
+      tasks.wait();
+    } catch (...) {
+    }
+    throw;
   }
+  result.seconds_start = std::chrono::duration<double>(Clock::now() - start_path).count();
+  tasks.wait();  // rethrows a failed factorisation
   if (options.method == InterpolationMethod::Geodesic) {
-    geodesic_refine(E, weight, lambda, result.frames, options, result, progress);
+    geodesic_refine(E, weight, lambda, result.frames, options, preconditioner.get(), result, progress);
   }
   if (options.blend_rigid)
     for (int i = 1; i <= n; ++i) result.frames[i] = sim.apply(result.frames[i], frame_time(i, n));

@@ -27,9 +27,11 @@ bool corner_cotangents(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const
   return true;
 }
 
-// Adds the cotangent stiffness of triangle (i, j, k) (local indices into Sl).
+// Adds the cotangent stiffness of triangle (i, j, k) (local indices into Sl;
+// a fixed-size 3 by 3 for plain triangles, so the common case allocates nothing).
+template <typename Matrix>
 void add_triangle_stiffness(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
-                            const Eigen::Vector3d& c, int i, int j, int k, Eigen::MatrixXd& Sl) {
+                            const Eigen::Vector3d& c, int i, int j, int k, Matrix& Sl) {
   double cot[3];
   if (!corner_cotangents(a, b, c, cot)) return;
   const int idx[3] = {i, j, k};
@@ -99,7 +101,7 @@ Eigen::SparseMatrix<double> stiffness_matrix(const SurfaceMesh& mesh, const Eige
     const int n = face.size;
     if (n < 3) continue;
     if (n == 3) {
-      Eigen::MatrixXd Sl = Eigen::MatrixXd::Zero(3, 3);
+      Eigen::Matrix3d Sl = Eigen::Matrix3d::Zero();
       add_triangle_stiffness(V.row(face[0]), V.row(face[1]), V.row(face[2]), 0, 1, 2, Sl);
       for (int i = 0; i < 3; ++i)
         for (int j = 0; j < 3; ++j)

@@ -18,14 +18,16 @@ struct SparseCholesky::Impl {
 #endif
 };
 
-SparseCholesky::SparseCholesky(bool prefer_cholmod) : impl_(std::make_unique<Impl>()) {
+SparseCholesky::SparseCholesky(bool prefer_cholmod, double supernodal_switch) : impl_(std::make_unique<Impl>()) {
 #ifdef CAGEX_HAVE_CHOLMOD
   impl_->use_cholmod = prefer_cholmod;
+  if (supernodal_switch > 0) impl_->cholmod.cholmod().supernodal_switch = supernodal_switch;
   const char* choice = std::getenv("CAGEX_SPARSE_SOLVER");
   if (choice && std::strcmp(choice, "eigen") == 0) impl_->use_cholmod = false;
   if (choice && std::strcmp(choice, "cholmod") == 0) impl_->use_cholmod = true;
 #else
   (void)prefer_cholmod;
+  (void)supernodal_switch;
 #endif
 }
 

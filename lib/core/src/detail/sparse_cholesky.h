@@ -16,7 +16,9 @@ class SparseCholesky {
   // prefer_cholmod: CHOLMOD when compiled in (faster on the 2-ring Laplacian
   // systems); false: Eigen's SimplicialLLT (measured faster than CHOLMOD with
   // the reference BLAS on the block-tridiagonal geodesic systems).
-  explicit SparseCholesky(bool prefer_cholmod = true);
+  // supernodal_switch: CHOLMOD's rule, supernodal when flops / nnz(L) >= this
+  // (CHOLMOD's default 40; 0 keeps it).
+  explicit SparseCholesky(bool prefer_cholmod = true, double supernodal_switch = 0);
   ~SparseCholesky();
   SparseCholesky(const SparseCholesky&) = delete;
   SparseCholesky& operator=(const SparseCholesky&) = delete;
