@@ -7,6 +7,8 @@
 #include <filesystem>
 #include <map>
 
+#include "cagex/cage_builder.h"
+#include "cagex/cage_fit.h"
 #include "cagex/mesh_io.h"
 #include "cagex/pipeline.h"
 
@@ -48,6 +50,55 @@ void BM_Pipeline_HorseSelf_MVC(benchmark::State& s) { run(s, "horse", cagex::Coo
 BENCHMARK(BM_Pipeline_HorseSelf_GC)->Unit(benchmark::kMillisecond)->MinTime(2.0)->UseRealTime();
 BENCHMARK(BM_Pipeline_HorseToCamel_GC)->Unit(benchmark::kMillisecond)->MinTime(2.0)->UseRealTime();
 BENCHMARK(BM_Pipeline_HorseSelf_MVC)->Unit(benchmark::kMillisecond)->MinTime(2.0)->UseRealTime();
+
+// The stages of the horse GC run on their own, to see where the time goes.
+struct HorseInputs {
+  Eigen::MatrixX3d S0, S1;
+  bool ok = false;
+};
+const HorseInputs& horse() {
+  static const HorseInputs h = [] {
+    HorseInputs x;
+    const auto dir = data_dir() / "sumner/horse";
+    if (!std::filesystem::exists(dir / "horse-01.obj")) return x;
+    x.S0 = cagex::read_mesh(dir / "horse-reference.obj").V;
+    x.S1 = cagex::read_mesh(dir / "horse-01.obj").V;
+    x.ok = true;
+    return x;
+  }();
+  return h;
+}
+
+void BM_Stage_JointCage40(benchmark::State& state) {
+  const HorseInputs& h = horse();
+  if (!h.ok) return state.SkipWithError("shared data not found");
+  cagex::CageOptions o;
+  o.kind = cagex::CageKind::Joint;
+  o.vertex_budget = 40;
+  for (auto _ : state) benchmark::DoNotOptimize(cagex::build_cage({h.S0, h.S0}, o).V.data());
+}
+void BM_Stage_PointsOutside(benchmark::State& state) {
+  const HorseInputs& h = horse();
+  if (!h.ok) return state.SkipWithError("shared data not found");
+  cagex::CageOptions o;
+  o.kind = cagex::CageKind::Joint;
+  const cagex::Cage cage = cagex::build_cage({h.S0}, o);
+  for (auto _ : state) benchmark::DoNotOptimize(cagex::points_outside(cage.V, cage.F, h.S0).size());
+}
+void BM_Stage_FitGCFull(benchmark::State& state) {
+  const HorseInputs& h = horse();
+  if (!h.ok) return state.SkipWithError("shared data not found");
+  cagex::CageOptions o;
+  o.kind = cagex::CageKind::Joint;
+  const cagex::Cage cage = cagex::build_cage({h.S0}, o);
+  const cagex::CageCoordinates c = cagex::compute_coordinates(cagex::CoordinateKind::Green, h.S0, cage);
+  int iterations = 0;
+  for (auto _ : state) iterations = cagex::fit_cage(c, cage, h.S0, h.S1).iterations;
+  state.counters["gauss_newton_iterations"] = iterations;
+}
+BENCHMARK(BM_Stage_JointCage40)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_Stage_PointsOutside)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_Stage_FitGCFull)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 

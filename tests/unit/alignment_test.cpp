@@ -111,3 +111,38 @@ TEST(Alignment, EmptyInputIsAnError) {
 }
 
 }  // namespace
+
+namespace {
+
+// The best-fit affine baseline (issue 4's table): an exact affine image is
+// recovered to rounding, the least-squares answer is the projection for noisy
+// data (residual orthogonal to [P 1]), and flat or mismatched inputs fail.
+TEST(BestFitAffine, RecoversAnExactAffineMap) {
+  const Eigen::MatrixX3d P = asymmetric_cloud(500, 3);
+  Eigen::Matrix3d A;
+  A << 1.3, 0.2, -0.4, 0.1, 0.7, 0.5, -0.2, 0.3, 2.1;
+  const Eigen::RowVector3d t(5.0, -2.0, 0.25);
+  const Eigen::MatrixX3d Q = (P * A.transpose()).rowwise() + t;
+  const Eigen::Matrix4d T = cagex::best_fit_affine(P, Q);
+  EXPECT_LT((T.topLeftCorner<3, 3>() - A).norm(), 1e-12);
+  EXPECT_LT((T.topRightCorner<3, 1>() - t.transpose()).norm(), 1e-11);
+  EXPECT_EQ(T.row(3), Eigen::RowVector4d(0, 0, 0, 1));
+}
+
+TEST(BestFitAffine, ResidualIsOrthogonalToTheAffineFunctions) {
+  const Eigen::MatrixX3d P = asymmetric_cloud(400, 4), Q = asymmetric_cloud(400, 5);
+  const Eigen::MatrixX3d R = cagex::apply_transform(cagex::best_fit_affine(P, Q), P) - Q;
+  Eigen::MatrixXd X(P.rows(), 4);
+  X << P, Eigen::VectorXd::Ones(P.rows());
+  EXPECT_LT((X.transpose() * R).cwiseAbs().maxCoeff(), 1e-9 * Q.cwiseAbs().maxCoeff() * P.rows());
+}
+
+TEST(BestFitAffine, FlatOrMismatchedInputIsAnError) {
+  Eigen::MatrixX3d flat = asymmetric_cloud(50, 6);
+  flat.col(2).setConstant(1.0);
+  EXPECT_THROW(cagex::best_fit_affine(flat, flat), cagex::Error);
+  const Eigen::MatrixX3d P = asymmetric_cloud(50, 7);
+  EXPECT_THROW(cagex::best_fit_affine(P, P.topRows(40)), cagex::Error);
+}
+
+}  // namespace

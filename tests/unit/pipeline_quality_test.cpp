@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "cagex/alignment.h"
 #include "cagex/mesh_io.h"
 #include "cagex/pipeline.h"
 #include "test_support.h"
@@ -26,7 +27,7 @@ struct Config {
 };
 
 struct Score {
-  double error = 0, error_offset_removed = 0, do_nothing = 0;
+  double error = 0, error_offset_removed = 0, do_nothing = 0, affine = 0;
   int inverted = 0, outside = 0;
 };
 
@@ -58,12 +59,16 @@ Score run_poses(const fs::path& dir, const std::string& src, const std::string& 
     s.error += e.rms / poses;
     s.error_offset_removed += e.rms_offset_removed / poses;
     s.do_nothing += cagex::reference_error(T0.V, R.V).rms / poses;
+    // Baseline: one best-fit affine map S0 -> S1 applied to T0.
+    s.affine += cagex::reference_error(cagex::apply_transform(cagex::best_fit_affine(S0.V, S1.V), T0.V), R.V).rms / poses;
     s.inverted += static_cast<int>(cagex::inverted_faces(T0, T1).size());
     std::printf("  %s -> %s pose %02d %-38s error %.4f (offset removed %.4f)\n", src.c_str(), tgt.c_str(), p, c.name,
                 e.rms, e.rms_offset_removed);
   }
-  std::printf("%s -> %s %-40s mean error %.4f (offset removed %.4f), do nothing %.4f, inverted faces %d, outside %d\n",
-              src.c_str(), tgt.c_str(), c.name, s.error, s.error_offset_removed, s.do_nothing, s.inverted, s.outside);
+  std::printf("%s -> %s %-40s mean error %.4f (offset removed %.4f), do nothing %.4f, best affine %.4f, "
+              "inverted faces %d, outside %d\n",
+              src.c_str(), tgt.c_str(), c.name, s.error, s.error_offset_removed, s.do_nothing, s.affine, s.inverted,
+              s.outside);
   return s;
 }
 
@@ -89,6 +94,8 @@ TEST(PipelineQuality, HorseToCamel) {
   const Score mvc = run_poses(dir, "horse", "camel", 5, kMvcJointTikhonov);
   EXPECT_LE(mvc.error, 0.0525);
   EXPECT_EQ(mvc.outside, 0);
+  EXPECT_NEAR(mvc.affine, 0.088, 0.002);  // the baseline row
+  EXPECT_LT(mvc.error, 0.7 * mvc.affine);
   const Score gc = run_poses(dir, "horse", "camel", 5, kGcJointFull);
   EXPECT_LE(gc.error, 0.055);
   EXPECT_LT(gc.error, gc.do_nothing);
@@ -97,7 +104,10 @@ TEST(PipelineQuality, HorseToCamel) {
 TEST(PipelineQuality, CatToLion) {
   CAGEX_REQUIRE_SHARED(dir, "sumner");
   EXPECT_LT(run_poses(dir, "cat", "lion", 4, kMvcBoxPaper).error, 0.180 * 1.1);
-  EXPECT_LE(run_poses(dir, "cat", "lion", 4, kMvcJointTikhonov).error, 0.155);
+  const Score mvc = run_poses(dir, "cat", "lion", 4, kMvcJointTikhonov);
+  EXPECT_LE(mvc.error, 0.155);
+  EXPECT_NEAR(mvc.affine, 0.175, 0.002);
+  EXPECT_LT(mvc.error, mvc.affine);
   EXPECT_LE(run_poses(dir, "cat", "lion", 4, kGcJointFull).error, 0.155);
 }
 

@@ -2,6 +2,7 @@
 // deterministic signs, user overrides, and an automatic choice.
 #include "cagex/alignment.h"
 
+#include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 #include <algorithm>
@@ -60,6 +61,26 @@ Eigen::MatrixX3d apply_transform(const Eigen::Matrix4d& T, const Eigen::MatrixX3
   const Eigen::Matrix3d M = T.topLeftCorner<3, 3>();
   const Eigen::RowVector3d t = T.topRightCorner<3, 1>().transpose();
   return (P * M.transpose()).rowwise() + t;
+}
+
+Eigen::Matrix4d best_fit_affine(const Eigen::MatrixX3d& from, const Eigen::MatrixX3d& to) {
+  if (from.rows() != to.rows())
+    throw Error(ErrorKind::Mismatch, "affine fit: " + std::to_string(from.rows()) + " source points but " +
+                                         std::to_string(to.rows()) + " target points");
+  if (from.rows() < 4) throw Error(ErrorKind::InvalidArgument, "affine fit: needs at least 4 points");
+  // Centred normal equations: A (X^T X) = Y^T X with X, Y the centred points.
+  const Eigen::RowVector3d cf = from.colwise().mean(), ct = to.colwise().mean();
+  const Eigen::MatrixX3d X = from.rowwise() - cf, Y = to.rowwise() - ct;
+  const Eigen::Matrix3d XtX = X.transpose() * X, YtX = Y.transpose() * X;
+  const Eigen::LDLT<Eigen::Matrix3d> ldlt(XtX);
+  const Eigen::Vector3d d = ldlt.vectorD().cwiseAbs();
+  if (ldlt.info() != Eigen::Success || !(d.minCoeff() > 1e-12 * d.maxCoeff()))
+    throw Error(ErrorKind::NumericalFailure, "affine fit: the source points are flat (rank < 3)");
+  const Eigen::Matrix3d A = ldlt.solve(YtX.transpose()).transpose();
+  Eigen::Matrix4d T = Eigen::Matrix4d::Identity();
+  T.topLeftCorner<3, 3>() = A;
+  T.topRightCorner<3, 1>() = ct.transpose() - A * cf.transpose();
+  return T;
 }
 
 namespace {

@@ -17,6 +17,7 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <set>
 #include <utility>
 
 #include "cagex/error.h"
@@ -124,12 +125,14 @@ double containing_scale(const Cage& cage, const Eigen::Vector3d& c, const std::v
     d(f) = n.dot(a - c);
     if (!(d(f) > 0)) throw Error(ErrorKind::InvalidCage, "cage: the centre is not inside the convex cage");
   }
+  // Planes scaled so that the test is n_f . (p - c) <= s: one pass, no N by Fc matrix.
+  for (Eigen::Index f = 0; f < Fc; ++f) N.row(f) /= d(f);
   double s = 0.0;
-  for (const auto& P : models) {
-    if (P.rows() == 0) continue;
-    const Eigen::MatrixXd proj = (P.rowwise() - c.transpose()) * N.transpose();  // N_k by Fc
-    s = std::max(s, (proj.array().rowwise() / d.transpose().array()).maxCoeff());
-  }
+  for (const auto& P : models)
+    for (Eigen::Index i = 0; i < P.rows(); ++i) {
+      const Eigen::RowVector3d q = P.row(i) - c.transpose();
+      for (Eigen::Index f = 0; f < Fc; ++f) s = std::max(s, N(f, 0) * q.x() + N(f, 1) * q.y() + N(f, 2) * q.z());
+    }
   return s;
 }
 
@@ -169,10 +172,67 @@ Cage hull_of(const std::vector<Point>& points) {
   return from_cgal(hull);
 }
 
-Cage hull_cage(const std::vector<Eigen::MatrixX3d>& models, int budget, Progress* progress) {
-  std::vector<Point> points;
+// The points that can be vertices of the convex hull of all models
+// (Akl-Toussaint): the extreme points in 26 directions span a polytope inside
+// the hull; points strictly inside it (by a margin far above rounding) cannot
+// be hull vertices and are dropped. Exact duplicates (S0 and T0 are often the
+// same model) are dropped too, keeping the first: they only cost the hull
+// exact fallbacks. The input order of the kept points is preserved.
+std::vector<Point> hull_candidates(const std::vector<Eigen::MatrixX3d>& models) {
+  std::vector<Eigen::Vector3d> dirs;
+  for (int x = -1; x <= 1; ++x)
+    for (int y = -1; y <= 1; ++y)
+      for (int z = -1; z <= 1; ++z)
+        if (x || y || z) dirs.emplace_back(Eigen::Vector3d(x, y, z).normalized());
+  std::vector<double> best(dirs.size(), -std::numeric_limits<double>::infinity());
+  std::vector<Eigen::Vector3d> extreme(dirs.size());
+  double extent = 0.0;
   for (const auto& P : models)
-    for (Eigen::Index i = 0; i < P.rows(); ++i) points.emplace_back(P(i, 0), P(i, 1), P(i, 2));
+    for (Eigen::Index i = 0; i < P.rows(); ++i) {
+      const Eigen::Vector3d p = P.row(i).transpose();
+      extent = std::max(extent, p.cwiseAbs().maxCoeff());
+      for (std::size_t d = 0; d < dirs.size(); ++d) {
+        const double h = dirs[d].dot(p);
+        if (h > best[d]) best[d] = h, extreme[d] = p;
+      }
+    }
+  std::vector<Point> all;
+  auto collect_all = [&] {
+    for (const auto& P : models)
+      for (Eigen::Index i = 0; i < P.rows(); ++i) all.emplace_back(P(i, 0), P(i, 1), P(i, 2));
+  };
+  std::vector<Point> seeds;
+  for (const auto& e : extreme) seeds.emplace_back(e.x(), e.y(), e.z());
+  CgalMesh inner;
+  CGAL::convex_hull_3(seeds.begin(), seeds.end(), inner);
+  if (inner.number_of_faces() < 4 || !CGAL::is_triangle_mesh(inner)) {
+    collect_all();  // flat extreme set: no filter
+    return all;
+  }
+  const Cage poly = from_cgal(inner);
+  std::vector<Eigen::Vector3d> n(static_cast<std::size_t>(poly.F.rows()));
+  std::vector<double> off(n.size());
+  for (Eigen::Index f = 0; f < poly.F.rows(); ++f) {
+    const Eigen::Vector3d a = poly.V.row(poly.F(f, 0)), b = poly.V.row(poly.F(f, 1)), c = poly.V.row(poly.F(f, 2));
+    n[f] = (b - a).cross(c - a).normalized();
+    off[f] = n[f].dot(a);
+  }
+  // Rounding of n.p is a few ulps of the coordinates' magnitude.
+  const double margin = 1e-9 * std::max(extent, 1e-300);
+  std::vector<Point> kept;
+  std::set<std::array<double, 3>> seen;
+  for (const auto& P : models)
+    for (Eigen::Index i = 0; i < P.rows(); ++i) {
+      const Eigen::Vector3d p = P.row(i).transpose();
+      bool inside = true;
+      for (std::size_t f = 0; f < n.size() && inside; ++f) inside = n[f].dot(p) < off[f] - margin;
+      if (!inside && seen.insert({p.x(), p.y(), p.z()}).second) kept.emplace_back(p.x(), p.y(), p.z());
+    }
+  return kept;
+}
+
+Cage hull_cage(const std::vector<Eigen::MatrixX3d>& models, int budget, Progress* progress) {
+  const std::vector<Point> points = hull_candidates(models);
   CgalMesh hull;
   CGAL::convex_hull_3(points.begin(), points.end(), hull);
   if (hull.number_of_faces() < 4)
@@ -252,6 +312,13 @@ Cage build_cage(const std::vector<Eigen::MatrixX3d>& models, const CageOptions& 
   report(progress, kStage, 0.0);
   CageReport rep;
   Cage cage;
+  // Convex cages scaled to contain every point with a margin enclose them by
+  // construction: n_f . (p - c) <= s_max d_f for every face, and the cage is
+  // scaled by s_max (1 + margin), so every point is strictly inside with a
+  // relative gap of margin, far above rounding. Then the exact point-in-cage
+  // test below can be skipped.
+  bool encloses_by_construction = false;
+  constexpr double kProvenMargin = 1e-6;
   const Box3 b = bounds(models);
   const Eigen::Vector3d centre = 0.5 * (b.lo + b.hi);
   switch (options.kind) {
@@ -265,6 +332,7 @@ Cage build_cage(const std::vector<Eigen::MatrixX3d>& models, const CageOptions& 
       cage.V = cage.V.rowwise() + centre.transpose();
       rep.scale = containing_scale(cage, centre, models) * (1.0 + options.margin);
       if (!(rep.scale > 0)) rep.scale = 1.0;
+      else encloses_by_construction = options.margin >= kProvenMargin;
       scale_about(cage, centre, rep.scale);
       break;
     }
@@ -281,6 +349,7 @@ Cage build_cage(const std::vector<Eigen::MatrixX3d>& models, const CageOptions& 
       // is inside, then by the margin.
       rep.scale = std::max(1.0, containing_scale(cage, c, models)) * (1.0 + options.margin);
       scale_about(cage, c, rep.scale);
+      encloses_by_construction = options.margin >= kProvenMargin;
       break;
     }
     case CageKind::File:
@@ -300,7 +369,8 @@ Cage build_cage(const std::vector<Eigen::MatrixX3d>& models, const CageOptions& 
                            " pairs of cage triangles intersect each other");
   for (std::size_t k = 0; k < models.size(); ++k) {
     check_cancelled(progress, kStage);
-    const int out = static_cast<int>(points_outside(cage.V, cage.F, models[k]).size());
+    const int out =
+        encloses_by_construction ? 0 : static_cast<int>(points_outside(cage.V, cage.F, models[k]).size());
     rep.outside.push_back(out);
     if (out > 0)
       rep.warnings.push_back("cage: " + std::to_string(out) + " of " + std::to_string(models[k].rows()) +

@@ -3,6 +3,8 @@
 // the complete Green-coordinates map (Lipman et al. 2008, Eq. 1).
 #include "cagex/cage_fit.h"
 
+#include <tbb/parallel_for.h>
+
 #include <Eigen/Cholesky>
 #include <Eigen/Geometry>
 #include <algorithm>
@@ -11,6 +13,7 @@
 #include <map>
 #include <sstream>
 #include <utility>
+#include <vector>
 
 #include "cagex/error.h"
 #include "cagex/mesh.h"
@@ -93,24 +96,98 @@ Factorised factorise(const Eigen::MatrixXd& M, const std::string& what) {
   return f;
 }
 
-// The Green face term g(V) (Fc by 3, rows s_j n_j) and its Jacobian by central
-// differences: G[k] is Fc by 3Nc, d g(:, k) / d x with x = [V(:,0); V(:,1); V(:,2)].
-void face_term_jacobian(const Cage& rest, const Eigen::MatrixX3d& V, double h, std::array<Eigen::MatrixXd, 3>& G) {
-  const Eigen::Index Nc = V.rows(), Fc = rest.F.rows();
-  for (auto& g : G) g.setZero(Fc, 3 * Nc);
-  Eigen::MatrixX3d Vp = V;
-  for (Eigen::Index i = 0; i < Nc; ++i) {
-    for (int l = 0; l < 3; ++l) {
-      const double x = V(i, l);
-      Vp(i, l) = x + h;
-      const Eigen::MatrixX3d gp = green_scaled_normals(rest, Vp);
-      Vp(i, l) = x - h;
-      const Eigen::MatrixX3d gm = green_scaled_normals(rest, Vp);
-      Vp(i, l) = x;
-      const Eigen::MatrixX3d d = (gp - gm) / (2.0 * h);
-      for (int k = 0; k < 3; ++k) G[k].col(l * Nc + i) = d.col(k);
-    }
+// s_j n_j of one face (Lipman et al. 2008, Sec. 4.1) from its rest edge
+// products uu = |u|^2, vv = |v|^2, uv = u.v and 8^(1/2) times its rest area,
+// at the deformed corners a, b, c. Same formula as green_scaled_normals.
+Eigen::Vector3d face_scaled_normal(double uu, double vv, double uv, double area8, const Eigen::Vector3d& a,
+                                   const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
+  const Eigen::Vector3d ud = b - a, vd = c - a;
+  const double s = std::sqrt(std::max(0.0, ud.squaredNorm() * vv - 2.0 * ud.dot(vd) * uv + vd.squaredNorm() * uu)) /
+                   area8;
+  const Eigen::Vector3d n = ud.cross(vd);
+  const double len = n.norm();
+  return len > 0 ? Eigen::Vector3d(s * n / len) : Eigen::Vector3d::Zero();
+}
+
+// The Jacobian of the Green face term g(V) (Fc by 3, rows s_j n_j) with
+// respect to x = [V(:,0); V(:,1); V(:,2)]. Face f depends on its own three
+// corners only: J[f](k, 3 c + l) = d g(f, k) / d V(F(f, c), l), by central
+// differences per face and corner. G_k (Fc by 3Nc, the derivative of column k)
+// is never formed; the products below use the 9 non-zeros of each row.
+struct FaceJacobian {
+  const Eigen::MatrixX3i* F = nullptr;
+  Eigen::Index Nc = 0;
+  std::vector<Eigen::Matrix<double, 3, 9>> J;
+
+  // Column index in x of corner c, coordinate l of face f.
+  Eigen::Index col(Eigen::Index f, int c, int l) const { return l * Nc + (*F)(f, c); }
+  // M G_k for M (r by Fc): r by 3Nc.
+  Eigen::MatrixXd right(const Eigen::MatrixXd& M, int k) const {
+    Eigen::MatrixXd out = Eigen::MatrixXd::Zero(M.rows(), 3 * Nc);
+    for (Eigen::Index f = 0; f < F->rows(); ++f)
+      for (int c = 0; c < 3; ++c)
+        for (int l = 0; l < 3; ++l) out.col(col(f, c, l)) += J[f](k, 3 * c + l) * M.col(f);
+    return out;
   }
+  // G_k^T Y for Y (Fc by m): 3Nc by m.
+  Eigen::MatrixXd left_transpose(const Eigen::MatrixXd& Y, int k) const {
+    Eigen::MatrixXd out = Eigen::MatrixXd::Zero(3 * Nc, Y.cols());
+    for (Eigen::Index f = 0; f < F->rows(); ++f)
+      for (int c = 0; c < 3; ++c)
+        for (int l = 0; l < 3; ++l) out.row(col(f, c, l)) += J[f](k, 3 * c + l) * Y.row(f);
+    return out;
+  }
+};
+
+FaceJacobian face_term_jacobian(const Cage& rest, const Eigen::MatrixX3d& V, double h) {
+  FaceJacobian G;
+  G.F = &rest.F;
+  G.Nc = V.rows();
+  G.J.resize(static_cast<std::size_t>(rest.F.rows()));
+  for (Eigen::Index f = 0; f < rest.F.rows(); ++f) {
+    const int i0 = rest.F(f, 0), i1 = rest.F(f, 1), i2 = rest.F(f, 2);
+    const Eigen::Vector3d u = (rest.V.row(i1) - rest.V.row(i0)).transpose();
+    const Eigen::Vector3d v = (rest.V.row(i2) - rest.V.row(i0)).transpose();
+    const double uu = u.squaredNorm(), vv = v.squaredNorm(), uv = u.dot(v);
+    const double area8 = std::sqrt(8.0) * 0.5 * u.cross(v).norm();
+    std::array<Eigen::Vector3d, 3> p = {V.row(i0).transpose(), V.row(i1).transpose(), V.row(i2).transpose()};
+    for (int c = 0; c < 3; ++c)
+      for (int l = 0; l < 3; ++l) {
+        const double x = p[c](l);
+        p[c](l) = x + h;
+        const Eigen::Vector3d gp = face_scaled_normal(uu, vv, uv, area8, p[0], p[1], p[2]);
+        p[c](l) = x - h;
+        const Eigen::Vector3d gm = face_scaled_normal(uu, vv, uv, area8, p[0], p[1], p[2]);
+        p[c](l) = x;
+        G.J[f].col(3 * c + l) = (gp - gm) / (2.0 * h);
+      }
+  }
+  return G;
+}
+
+// X^T Y for tall X (N by a) and Y (N by b): partial products over fixed row
+// blocks in parallel (the products with the N source rows dominate the fit's
+// cost), summed in block order so that the result does not depend on the
+// thread schedule. With same = true (Y is X) only the lower triangle is
+// accumulated (rank updates, half the work) and mirrored at the end.
+Eigen::MatrixXd gram(const Eigen::MatrixXd& X, const Eigen::MatrixXd& Y, bool same = false) {
+  const Eigen::Index N = X.rows();
+  constexpr Eigen::Index kBlock = 1024;
+  const Eigen::Index blocks = std::max<Eigen::Index>(1, (N + kBlock - 1) / kBlock);
+  std::vector<Eigen::MatrixXd> part(static_cast<std::size_t>(blocks));
+  tbb::parallel_for(Eigen::Index(0), blocks, [&](Eigen::Index k) {
+    const Eigen::Index begin = k * kBlock, rows = std::min(N, begin + kBlock) - begin;
+    Eigen::MatrixXd& acc = part[static_cast<std::size_t>(k)];
+    acc.setZero(X.cols(), Y.cols());
+    if (same)
+      acc.selfadjointView<Eigen::Lower>().rankUpdate(X.middleRows(begin, rows).transpose());
+    else
+      acc.noalias() += X.middleRows(begin, rows).transpose() * Y.middleRows(begin, rows);
+  });
+  Eigen::MatrixXd G = part[0];
+  for (std::size_t k = 1; k < part.size(); ++k) G += part[k];
+  if (same) G = G.selfadjointView<Eigen::Lower>();
+  return G;
 }
 
 }  // namespace
@@ -140,9 +217,7 @@ FitResult fit_cage(const CageCoordinates& coords, const Cage& rest, const Eigen:
   const Eigen::MatrixX3d P0 = S0.rowwise() - c, P1 = S1.rowwise() - c, V0 = rest.V.rowwise() - c;
   const Eigen::MatrixXd& A = coords.phi;
 
-  Eigen::MatrixXd AtA = Eigen::MatrixXd::Zero(Nc, Nc);
-  AtA.selfadjointView<Eigen::Lower>().rankUpdate(A.transpose());
-  AtA = AtA.selfadjointView<Eigen::Lower>();
+  const Eigen::MatrixXd AtA = gram(A, A, true);
   const double fro2 = AtA.trace();  // ||A||_F^2
   check_cancelled(progress, kStage);
 
@@ -196,11 +271,9 @@ FitResult fit_cage(const CageCoordinates& coords, const Cage& rest, const Eigen:
     // Gauss-Newton on E(V) = ||A V + B g(V) - P1||^2 + lambda^2 tr(dV^T R dV).
     // Every product with the N rows is precomputed once, so an iteration costs
     // O(Nc^2 Fc) whatever the model size.
-    const Eigen::MatrixXd AtB = A.transpose() * B;
-    Eigen::MatrixXd BtB = Eigen::MatrixXd::Zero(Fc, Fc);
-    BtB.selfadjointView<Eigen::Lower>().rankUpdate(B.transpose());
-    BtB = BtB.selfadjointView<Eigen::Lower>();
-    const Eigen::MatrixX3d AtP1 = A.transpose() * P1, BtP1 = B.transpose() * P1;
+    const Eigen::MatrixXd AtB = gram(A, B);
+    const Eigen::MatrixXd BtB = gram(B, B, true);
+    const Eigen::MatrixX3d AtP1 = gram(A, P1), BtP1 = gram(B, P1);
     const double p1sq = P1.squaredNorm();
     auto energy = [&](const Eigen::MatrixX3d& X, const Eigen::MatrixX3d& g) {
       double e = p1sq;
@@ -220,22 +293,21 @@ FitResult fit_cage(const CageCoordinates& coords, const Cage& rest, const Eigen:
     Eigen::MatrixX3d g = gfun(V);
     double E = energy(V, g);
     res.energy.push_back(E);
-    std::array<Eigen::MatrixXd, 3> G;
     const Eigen::Index n3 = 3 * Nc;
     for (int it = 0; it < options.max_iterations; ++it) {
       check_cancelled(progress, kStage);
-      face_term_jacobian(rest, V.rowwise() + c, h, G);
+      const FaceJacobian G = face_term_jacobian(rest, V.rowwise() + c, h);
       Eigen::MatrixXd H = Eigen::MatrixXd::Zero(n3, n3);
       Eigen::VectorXd grad = Eigen::VectorXd::Zero(n3);
       for (int k = 0; k < 3; ++k) {
         H.block(k * Nc, k * Nc, Nc, Nc) += AtA + lambda2 * R;
-        const Eigen::MatrixXd X = AtB * G[k];  // Nc by 3Nc
+        const Eigen::MatrixXd X = G.right(AtB, k);  // AtB G_k, Nc by 3Nc
         H.middleRows(k * Nc, Nc) += X;
         H.middleCols(k * Nc, Nc) += X.transpose();
-        H += G[k].transpose() * (BtB * G[k]);
+        H += G.left_transpose(G.right(BtB, k), k);  // G_k^T BtB G_k
         const Eigen::VectorXd x = V.col(k), gk = g.col(k);
         grad.segment(k * Nc, Nc) += AtA * x + AtB * gk - AtP1.col(k) + lambda2 * (R * (x - V0.col(k)));
-        grad += G[k].transpose() * (AtB.transpose() * x + BtB * gk - BtP1.col(k));
+        grad += G.left_transpose(AtB.transpose() * x + BtB * gk - BtP1.col(k), k);
       }
       Eigen::LDLT<Eigen::MatrixXd> step(H);
       if (step.info() != Eigen::Success)

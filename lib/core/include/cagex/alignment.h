@@ -61,4 +61,11 @@ Alignment compute_alignment(const Eigen::MatrixX3d& S0, const Eigen::MatrixX3d& 
 // Rows of P (N by 3) mapped by the homogeneous transform T (affine part only).
 Eigen::MatrixX3d apply_transform(const Eigen::Matrix4d& T, const Eigen::MatrixX3d& P);
 
+// The affine map (homogeneous 4x4, last row 0 0 0 1) minimising
+// sum_i |A from_i + t - to_i|^2 over the rows of from and to (N by 3 each,
+// same order): the "one best-fit affine map for everything" baseline that a
+// cage transfer has to beat (issue 4). Throws Error(Mismatch) for different
+// row counts and Error(NumericalFailure) when from is flat (rank < 3).
+Eigen::Matrix4d best_fit_affine(const Eigen::MatrixX3d& from, const Eigen::MatrixX3d& to);
+
 }  // namespace cagex
