@@ -456,19 +456,37 @@ __attribute__((target("arch=x86-64-v4,prefer-vector-width=512"))) unsigned green
 
 }  // namespace
 
-BatchScratch::BatchScratch(const CageGeometry& g)
-    : ax(g.num_vertices * W), ay(g.num_vertices * W), az(g.num_vertices * W),
-      r(g.num_vertices * W), cx(g.edges.size() * W), cy(g.edges.size() * W),
-      cz(g.edges.size() * W), ev(g.edges.size() * W), w(g.num_vertices * W),
-      fv(g.num_faces * W), edge_t(4 * g.edges.size()) {
-  for (std::size_t e = 0; e < g.edges.size(); ++e) {
+BatchScratch::BatchScratch(const CageGeometry& g) {
+  const std::size_t nv = g.num_vertices, ne = g.edges.size(), nf = g.num_faces;
+  // Sizes in doubles, each rounded up to a whole cache line (8 doubles).
+  auto line = [](std::size_t n) { return (n + 7) / 8 * 8; };
+  const std::size_t total = 5 * line(nv * W) + 4 * line(ne * W) + line(nf * W) + line(4 * ne);
+  storage_.reset(new double[total + 8]);  // uninitialised
+  double* next = storage_.get();
+  next += (8 - (reinterpret_cast<std::uintptr_t>(next) / sizeof(double)) % 8) % 8;  // 64-byte aligned
+  auto take = [&](Array& a, std::size_t n) {
+    a.p = next;
+    next += line(n);
+  };
+  take(ax, nv * W);
+  take(ay, nv * W);
+  take(az, nv * W);
+  take(r, nv * W);
+  take(w, nv * W);
+  take(cx, ne * W);
+  take(cy, ne * W);
+  take(cz, ne * W);
+  take(ev, ne * W);
+  take(fv, nf * W);
+  take(edge_t, 4 * ne);
+  for (std::size_t e = 0; e < ne; ++e) {
     const Vec3 t = g.vertices[g.edges[e][1]] - g.vertices[g.edges[e][0]];
     const double tt = dot(t, t);
     const double inv_len = 1.0 / std::sqrt(tt);
-    edge_t[4 * e] = t.x * inv_len;
-    edge_t[4 * e + 1] = t.y * inv_len;
-    edge_t[4 * e + 2] = t.z * inv_len;
-    edge_t[4 * e + 3] = 1.0 / tt;
+    edge_t.p[4 * e] = t.x * inv_len;
+    edge_t.p[4 * e + 1] = t.y * inv_len;
+    edge_t.p[4 * e + 2] = t.z * inv_len;
+    edge_t.p[4 * e + 3] = 1.0 / tt;
   }
 }
 

@@ -18,6 +18,7 @@
 // contiguous run of kBatch rows per column).
 #pragma once
 
+#include <memory>
 #include <vector>
 
 #include "cage_geometry.h"
@@ -34,16 +35,27 @@ BatchIsa best_batch_isa();
 bool batch_isa_supported(BatchIsa isa);
 const char* to_string(BatchIsa isa);
 
-// Scratch for one cage, kBatch lanes (allocated once per chunk of points).
+// Scratch for one cage, kBatch lanes (allocated once per chunk of points):
+// one uninitialised, 64-byte aligned allocation (every entry is written before
+// it is read; each array starts on a cache line, so a lane vector never
+// straddles two).
 struct BatchScratch {
   explicit BatchScratch(const CageGeometry& g);
-  std::vector<double> ax, ay, az;  // Nc x kBatch: u_i (MVC) or v_i - x (GC)
-  std::vector<double> r;           // Nc x kBatch: 1/|v_i - x| (MVC) or |v_i - x| (GC)
-  std::vector<double> cx, cy, cz;  // E x kBatch: per edge a_a x a_b
-  std::vector<double> ev;          // E x kBatch: theta/(2|c|) (MVC) or L_e (GC)
-  std::vector<double> w;           // Nc x kBatch accumulated weights
-  std::vector<double> fv;          // Fc x kBatch: psi (GC)
-  std::vector<double> edge_t;      // E x 4: unit direction of edge a->b, 1/|v_b - v_a|^2 (per cage)
+  struct Array {
+    double* p = nullptr;
+    double* data() { return p; }
+    const double* data() const { return p; }
+  };
+  Array ax, ay, az;  // Nc x kBatch: u_i (MVC) or v_i - x (GC)
+  Array r;           // Nc x kBatch: 1/|v_i - x| (MVC) or |v_i - x| (GC)
+  Array cx, cy, cz;  // E x kBatch: per edge a_a x a_b
+  Array ev;          // E x kBatch: theta/(2|c|) (MVC) or L_e (GC)
+  Array w;           // Nc x kBatch accumulated weights
+  Array fv;          // Fc x kBatch: psi (GC)
+  Array edge_t;      // E x 4: unit direction of edge a->b, 1/|v_b - v_a|^2 (per cage)
+
+ private:
+  std::unique_ptr<double[]> storage_;
 };
 
 // Mean value coordinates (as mean_value_point) of the kBatch points with
