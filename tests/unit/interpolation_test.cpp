@@ -105,6 +105,56 @@ TEST(Interpolation, GeodesicPathEnergyDecreasesOnABentTube) {
   }
 }
 
+// The inexact Gauss-Newton keeps E monotone whatever the inner solve: one CG
+// iteration per step (a preconditioned gradient step), the default, or a
+// tight solve; more inner iterations reach a lower energy in as many steps.
+TEST(Interpolation, GeodesicEnergyIsMonotoneForAnyInnerSolve) {
+  const SurfaceMesh tube = test::triangulated(test::quad_tube(20, 8));
+  const Eigen::MatrixX3d bent = test::bend_along_x(tube.V, 4.0, 2.5);
+  std::vector<double> last;
+  for (int cg : {1, 5, 40}) {
+    InterpolationOptions o;
+    o.method = InterpolationMethod::Geodesic;
+    o.frames = 4;
+    o.max_iterations = 4;
+    o.cg_max_iterations = cg;
+    o.cg_tolerance = 1e-3;
+    o.relative_tolerance = 0;
+    const InterpolationResult r = interpolate(tube, bent, o);
+    ASSERT_GE(r.energy.size(), 2u) << cg;
+    for (std::size_t i = 1; i < r.energy.size(); ++i) EXPECT_LE(r.energy[i], r.energy[i - 1]) << cg;
+    EXPECT_LT(r.energy.back(), r.energy.front()) << cg;
+    EXPECT_LE(r.cg_iterations, cg * r.iterations + cg) << cg;
+    EXPECT_EQ(r.factorizations, 1);
+    EXPECT_NEAR(path_energy(tube, r.frames), r.energy.back(), 1e-9 * r.energy.back());
+    last.push_back(r.energy.back());
+  }
+  EXPECT_LE(last[1], last[0]);
+  EXPECT_LE(last[2], last[1] * (1 + 1e-9));
+}
+
+// For a rigid motion the starting (Arap) path is rigid, so the
+// rotation-aligned preconditioner is the Gauss-Newton matrix up to its
+// (here tiny) damping shift: the inner solve converges to 1e-6 in a few
+// iterations (without the rotations, as first tried, CG stalled on the
+// horse: residual 0.96 of the start after 20 iterations).
+TEST(Interpolation, GeodesicPreconditionerFollowsRotations) {
+  const SurfaceMesh sphere = test::icosphere(3);
+  const Eigen::MatrixX3d P1 = rotated(sphere.V, 0.6 * M_PI, Eigen::Vector3d(1, 0.5, 0.2), Eigen::RowVector3d(1, 2, 3));
+  InterpolationOptions o;
+  o.method = InterpolationMethod::Geodesic;
+  o.frames = 6;
+  o.max_iterations = 1;
+  o.cg_max_iterations = 100;
+  o.cg_tolerance = 1e-6;
+  o.preconditioner_damping = 1e-6;
+  const InterpolationResult r = interpolate(sphere, P1, o);
+  // 11.5k unknowns, relative residual 1e-6: measured 4 iterations.
+  EXPECT_LE(r.cg_iterations, 6);
+  EXPECT_EQ(r.iterations, 1);
+  EXPECT_LT(r.edge_length_deviation_max, 1e-4);
+}
+
 TEST(Interpolation, EdgeLengthDeviationOfAUniformScaleIsZero) {
   // Lengths change uniformly along a linear path between x and 2x.
   const SurfaceMesh s = test::icosphere(1);
@@ -187,19 +237,16 @@ TEST(InterpolationData, HorseGallopPathOrdering) {
   CAGEX_REQUIRE_SHARED(p1_path, "sumner/horse/horse-01.obj");
   const SurfaceMesh P0 = read_mesh(p0_path);
   const SurfaceMesh P1 = read_mesh(p1_path);
-  // One intermediate frame and a few Gauss-Newton steps keep this test short.
-  const InterpolationResult lin = run(P0, P1.V, InterpolationMethod::Linear, 1);
-  const InterpolationResult arap = run(P0, P1.V, InterpolationMethod::Arap, 1);
-  InterpolationOptions o;
-  o.method = InterpolationMethod::Geodesic;
-  o.frames = 1;
-  o.max_iterations = 4;
-  const InterpolationResult geo = interpolate(P0, P1.V, o);
+  // The paper's 3 frames, default options (inexact Gauss-Newton).
+  const InterpolationResult lin = run(P0, P1.V, InterpolationMethod::Linear, 3);
+  const InterpolationResult arap = run(P0, P1.V, InterpolationMethod::Arap, 3);
+  const InterpolationResult geo = run(P0, P1.V, InterpolationMethod::Geodesic, 3);
   EXPECT_LE(geo.edge_length_deviation_mean, arap.edge_length_deviation_mean);
   EXPECT_LE(arap.edge_length_deviation_mean, lin.edge_length_deviation_mean);
   ASSERT_GE(geo.energy.size(), 2u);
   for (std::size_t i = 1; i < geo.energy.size(); ++i) EXPECT_LE(geo.energy[i], geo.energy[i - 1]);
-  EXPECT_LT(geo.energy.back(), geo.energy.front());
+  EXPECT_LT(geo.energy.back(), 0.99 * geo.energy.front());  // measured: 328.2 -> 318.3
+  EXPECT_LT(geo.energy.back(), lin.energy.front());
   EXPECT_TRUE(geo.frames.back() == P1.V);
 }
 

@@ -325,46 +325,7 @@ class GeodesicProblem {
     tbb::parallel_for(1, n_ + 1, [&](int j) { accumulate_frame(j, frames, &x, y); });
   }
 
-  // The diagonal block of J^T J for frame j (3 V by 3 V, lower triangle):
-  // sum over edges of the 3 by 3 blocks sum_k g_k g_k^T of both steps at frame
-  // j, plus the L2 term's 4 lambda I.
-  // prev, cur, next: frames j - 1, j, j + 1.
-  Eigen::SparseMatrix<double> frame_block(const Eigen::MatrixX3d& prev, const Eigen::MatrixX3d& cur,
-                                          const Eigen::MatrixX3d& next) const {
-    std::vector<Eigen::Triplet<double>> triplets;
-    triplets.reserve(static_cast<std::size_t>(E_.rows()) * 21 + 3L * nv_);
-    for (int e = 0; e < E_.rows(); ++e) {
-      const int a = E_(e, 0), b = E_(e, 1);
-      Eigen::Matrix3d M = Eigen::Matrix3d::Zero();
-      const double sw = sqrt_weight_(e);
-      {  // step j - 1: frame j is its end
-        const EdgeResiduals res = edge_residuals(edge(prev, e), edge(cur, e), sw, midpoint_);
-        for (int k = 0; k < res.count; ++k) M += res.gb[k] * res.gb[k].transpose();
-      }
-      {  // step j: frame j is its start
-        const EdgeResiduals res = edge_residuals(edge(cur, e), edge(next, e), sw, midpoint_);
-        for (int k = 0; k < res.count; ++k) M += res.ga[k] * res.ga[k].transpose();
-      }
-      const int lo = std::min(a, b), hi = std::max(a, b);
-      for (int c = 0; c < 3; ++c)
-        for (int r = 0; r < 3; ++r) {
-          if (r >= c) {
-            triplets.emplace_back(3 * a + r, 3 * a + c, M(r, c));
-            triplets.emplace_back(3 * b + r, 3 * b + c, M(r, c));
-          }
-          triplets.emplace_back(3 * hi + r, 3 * lo + c, -M(r, c));  // (row hi, column lo)
-        }
-    }
-    for (int i = 0; i < 3 * nv_; ++i) triplets.emplace_back(i, i, 4.0 * lambda_);
-    Eigen::SparseMatrix<double> M(3 * nv_, 3 * nv_);
-    M.setFromTriplets(triplets.begin(), triplets.end());
-    return M;
-  }
-
  private:
-  Eigen::Vector3d edge(const Eigen::MatrixX3d& X, int e) const {
-    return X.row(E_(e, 0)) - X.row(E_(e, 1));
-  }
   // Displacement of edge e in frame j under direction x (zero for the fixed frames).
   Eigen::Vector3d edge_direction(const Eigen::VectorXd& x, int j, int e) const {
     if (j < 1 || j > n_) return Eigen::Vector3d::Zero();
@@ -519,19 +480,62 @@ class RotatedTimeKroneckerPreconditioner {
 // Walker 1996, choice 2), matrix-free; CG iterates started at 0 are descent
 // directions for any number of iterations, and a backtracking line search on
 // the true path energy keeps E non-increasing.
-// The metric stiffness at P0 (half the diagonal block of a path that stays
-// at P0), shifted by the damping, factorised; it needs only P0, so it is
-// built while the starting path is computed.
+// K0 of the preconditioner, 3 V by 3 V, lower triangle, assembled straight
+// into compressed columns: half the Gauss-Newton diagonal block of a path
+// that stays at P0. With ea = eb = e both metrics give 4 w_e e e^T per edge
+// and frame, so K0 = sum over edges of the blocks 2 w_e e e^T (at (a, a),
+// (b, b), and minus at (a, b)) plus (2 lambda + shift) I.
+Eigen::SparseMatrix<double> metric_stiffness(const Eigen::MatrixX2i& E, const Eigen::VectorXd& weight,
+                                             const Eigen::MatrixX3d& P0, double diagonal) {
+  const int nv = static_cast<int>(P0.rows());
+  std::vector<std::vector<std::pair<int, int>>> later(nv);  // (neighbour v > w, edge)
+  for (int e = 0; e < E.rows(); ++e) {
+    const int lo = std::min(E(e, 0), E(e, 1)), hi = std::max(E(e, 0), E(e, 1));
+    if (lo != hi) later[lo].emplace_back(hi, e);
+  }
+  std::vector<int> outer(3L * nv + 1, 0);
+  for (int w = 0; w < nv; ++w) {
+    std::sort(later[w].begin(), later[w].end());
+    for (int c = 0; c < 3; ++c) outer[3 * w + c + 1] = outer[3 * w + c] + (3 - c) + 3 * static_cast<int>(later[w].size());
+  }
+  Eigen::SparseMatrix<double> K(3 * nv, 3 * nv);
+  K.resizeNonZeros(outer.back());
+  std::copy(outer.begin(), outer.end(), K.outerIndexPtr());
+  int* inner = K.innerIndexPtr();
+  double* values = K.valuePtr();
+  std::vector<Eigen::Matrix3d> diag(nv, diagonal * Eigen::Matrix3d::Identity());
+  std::vector<Eigen::Matrix3d> block(E.rows());
+  for (int e = 0; e < E.rows(); ++e) {
+    const Eigen::Vector3d d = P0.row(E(e, 0)) - P0.row(E(e, 1));
+    block[e] = 2.0 * weight(e) * d * d.transpose();
+    diag[E(e, 0)] += block[e];
+    diag[E(e, 1)] += block[e];
+  }
+  for (int w = 0; w < nv; ++w)
+    for (int c = 0; c < 3; ++c) {
+      int k = outer[3 * w + c];
+      for (int r = c; r < 3; ++r) {
+        inner[k] = 3 * w + r;
+        values[k++] = diag[w](r, c);
+      }
+      for (const auto& [v, e] : later[w])
+        for (int r = 0; r < 3; ++r) {
+          inner[k] = 3 * v + r;
+          values[k++] = -block[e](r, c);
+        }
+    }
+  return K;
+}
+
+// The preconditioner's factor; it needs only P0, so it is built while the
+// starting path is computed.
 std::unique_ptr<RotatedTimeKroneckerPreconditioner> geodesic_preconditioner(
     const Eigen::MatrixX2i& E, const Eigen::VectorXd& weight, const Eigen::MatrixX3d& P0, double lambda, int n,
     const InterpolationOptions& options) {
-  const GeodesicProblem problem(E, weight, static_cast<int>(P0.rows()), n, lambda,
-                                options.metric_at == PathMetric::Midpoint);
-  Eigen::SparseMatrix<double> K0 = 0.5 * problem.frame_block(P0, P0, P0);
   const double h = mean_edge_length(E, P0);
-  const double mu = h > 0 ? options.preconditioner_damping / (h * h) : options.preconditioner_damping;
-  for (int i = 0; i < K0.rows(); ++i) K0.coeffRef(i, i) += mu;
-  return std::make_unique<RotatedTimeKroneckerPreconditioner>(K0, n);
+  const double shift = h > 0 ? options.preconditioner_damping / (h * h) : options.preconditioner_damping;
+  return std::make_unique<RotatedTimeKroneckerPreconditioner>(metric_stiffness(E, weight, P0, 2.0 * lambda + shift),
+                                                              n);
 }
 
 void geodesic_refine(const Eigen::MatrixX2i& E, const Eigen::VectorXd& weight, double lambda,
