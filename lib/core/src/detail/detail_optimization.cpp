@@ -97,6 +97,7 @@ DetailResult optimize_detail(const SurfaceMesh& T0, const Eigen::MatrixX3d& T1,
   summarize(before, result.detail_loss_mean_before, result.detail_loss_max_before);
 
   Eigen::MatrixX3d D(nv, 3);
+  Eigen::MatrixXd rhs, solution;  // kept between iterations (solve_into reuses the workspace)
   double extrapolation = 1.0;
   for (int it = 0; it < options.max_iterations; ++it) {
     check_cancelled(progress, stage);
@@ -119,8 +120,9 @@ DetailResult optimize_detail(const SurfaceMesh& T0, const Eigen::MatrixX3d& T1,
       }
     };
     auto x_step = [&]() -> Eigen::MatrixX3d {
-      const Eigen::MatrixXd rhs = Lt * D + w2X1;
-      return cholesky.solve(rhs);
+      rhs = Lt * D + w2X1;
+      cholesky.solve_into(rhs, solution);
+      return solution;
     };
     build_targets(true);
     Eigen::MatrixX3d X_new = x_step();

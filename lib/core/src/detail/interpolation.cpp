@@ -142,7 +142,9 @@ std::vector<Eigen::MatrixX3d> arap_path(const SurfaceMesh& mesh, const Eigen::Ma
   for (int i = 0; i < nr; ++i) diag_mean += K.coeff(i, i);
   diag_mean = nr ? diag_mean / nr : 1.0;
   for (int i = 0; i < nr; ++i) K.coeffRef(i, i) += 1e-12 * (diag_mean > 0 ? diag_mean : 1.0);
-  detail::SparseCholesky cholesky;
+  // Simplicial (no BLAS): it runs while the geodesic's supernodal
+  // preconditioner factorises on the other core.
+  detail::SparseCholesky cholesky(true, 1e300);
   if (nr > 0) {
     cholesky.analyze(K);
     if (!cholesky.factorize(K))
@@ -444,18 +446,22 @@ class RotatedTimeKroneckerPreconditioner {
   }
   const char* backend() const { return cholesky_.backend(); }
 
+  // z = P^-1 r (buffers kept between calls; one caller at a time).
   void apply(const Eigen::VectorXd& r, Eigen::VectorXd& z) const {
     const long m = 3L * nv_;
-    Eigen::MatrixXd R(m, n_);  // column j - 1 = frame j, rotated back to P0
-    for (int j = 0; j < n_; ++j)
+    R_.resize(m, n_);  // column j - 1 = frame j, rotated back to P0
+    tbb::parallel_for(0, n_, [&](int j) {
       for (int v = 0; v < nv_; ++v)
-        R.col(j).segment<3>(3L * v) = rotation(j, v).transpose() * r.segment<3>(j * m + 3L * v);
-    Eigen::MatrixXd Y = R * Q_;
-    for (int k = 0; k < n_; ++k) Y.col(k) /= mu_(k);
-    const Eigen::MatrixXd S = cholesky_.solve(Y) * Q_;
+        R_.col(j).segment<3>(3L * v) = rotation(j, v).transpose() * r.segment<3>(j * m + 3L * v);
+    });
+    Y_.noalias() = R_ * Q_;
+    for (int k = 0; k < n_; ++k) Y_.col(k) /= mu_(k);
+    cholesky_.solve_into(Y_, S_);
+    R_.noalias() = S_ * Q_;
     z.resize(r.size());
-    for (int j = 0; j < n_; ++j)
-      for (int v = 0; v < nv_; ++v) z.segment<3>(j * m + 3L * v) = rotation(j, v) * S.col(j).segment<3>(3L * v);
+    tbb::parallel_for(0, n_, [&](int j) {
+      for (int v = 0; v < nv_; ++v) z.segment<3>(j * m + 3L * v) = rotation(j, v) * R_.col(j).segment<3>(3L * v);
+    });
   }
 
  private:
@@ -473,6 +479,7 @@ class RotatedTimeKroneckerPreconditioner {
   Eigen::MatrixXd Q_;   // n by n, symmetric orthogonal
   Eigen::VectorXd mu_;  // eigenvalues of T
   std::vector<Eigen::Matrix3d> rotations_;  // frame-major, n V
+  mutable Eigen::MatrixXd R_, Y_, S_;        // 3 V by n work space of apply()
 };
 
 // Inexact (truncated) Gauss-Newton: each step solves J^T J d = -J^T r by

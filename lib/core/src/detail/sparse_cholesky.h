@@ -29,6 +29,9 @@ class SparseCholesky {
   bool factorize(const Eigen::SparseMatrix<double>& A);
   // B  n by k right-hand sides.
   Eigen::MatrixXd solve(const Eigen::MatrixXd& B) const;
+  // The same into X, reusing the solver's workspace between calls (for many
+  // repeated solves of the same size). Not thread-safe: one caller at a time.
+  void solve_into(const Eigen::MatrixXd& B, Eigen::MatrixXd& X) const;
   const char* backend() const;
 
  private:
