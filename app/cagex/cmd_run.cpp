@@ -66,7 +66,7 @@ struct RunArgs {
   std::string project, save_project;
   std::string s0, s1, out;
   std::vector<std::string> t0, reference;
-  std::string cage = "joint", coords = "mvc", fit = "full", regularizer = "tikhonov", align = "auto";
+  std::string cage = "joint", coords = "mvc", fit = "full", regularizer = "linear", align = "auto";
   int cage_vertices = 40, threads = 0;
   double cage_margin = 0.1, regularize = 0.1;
   std::vector<int> flips;
@@ -263,7 +263,7 @@ void setup(CLI::App& app) {
   sub->add_option("--fit", args->fit,
                   "paper (Eq. 4, phi only) | displacement (fit the pose change) | full (Gauss-Newton on the full map)")
       ->capture_default_str();
-  sub->add_option("--regularizer", args->regularizer, "tikhonov | smoothness (cage-edge cotangent energy)")
+  sub->add_option("--regularizer", args->regularizer, "linear (towards the rest cage under the source's best-fit linear map) | tikhonov (towards the rest cage) | smoothness (cage-edge cotangent energy) | none")
       ->capture_default_str();
   sub->add_option("--regularize", args->regularize, "Scale-free regularisation weight mu; 0 turns it off")
       ->capture_default_str()->check(CLI::NonNegativeNumber);

@@ -125,7 +125,9 @@ int main(int argc, char** argv) {
         double mu;
       };
       const std::vector<Row> rows = {{Regularizer::Tikhonov, 0.05}, {Regularizer::Tikhonov, 0.1},
-                                     {Regularizer::Tikhonov, 0.2},  {Regularizer::Smoothness, 0.03},
+                                     {Regularizer::Tikhonov, 0.2},  {Regularizer::Linear, 0.05},
+                                     {Regularizer::Linear, 0.1},    {Regularizer::Linear, 0.2},
+                                     {Regularizer::Smoothness, 0.03},
                                      {Regularizer::Smoothness, 0.1},  {Regularizer::Smoothness, 0.3},
                                      {Regularizer::Smoothness, 1.0},  {Regularizer::Smoothness, 3.0}};
       for (const Row& row : rows) {

@@ -6,6 +6,7 @@
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 #include <cmath>
+#include <cstdio>
 #include <random>
 
 #include "cagex/cage_builder.h"
@@ -58,7 +59,8 @@ TEST(CageFit, RegularisedFitPreservesIdentity) {
   const cagex::Cage cage = sphere_cage(S0, cagex::CageKind::Icosahedron);
   for (cagex::CoordinateKind kind : {cagex::CoordinateKind::MeanValue, cagex::CoordinateKind::Green}) {
     const auto coords = cagex::compute_coordinates(kind, S0, cage);
-    for (cagex::Regularizer reg : {cagex::Regularizer::Tikhonov, cagex::Regularizer::Smoothness}) {
+    for (cagex::Regularizer reg :
+         {cagex::Regularizer::Tikhonov, cagex::Regularizer::Smoothness, cagex::Regularizer::Linear}) {
       for (cagex::FitMode mode : {cagex::FitMode::Displacement, cagex::FitMode::Full}) {
         cagex::FitOptions opt;
         opt.mode = mode;
@@ -71,6 +73,47 @@ TEST(CageFit, RegularisedFitPreservesIdentity) {
       }
     }
   }
+}
+
+// The default regulariser pulls the cage towards the source's best linear map
+// and leaves translations to the data, so an affine pose change is reproduced
+// exactly however strong the weight, where Tikhonov (towards the rest cage)
+// shrinks it: a translation by about 1 % at the default weight.
+TEST(CageFit, LinearRegulariserReproducesLinearPoseChanges) {
+  const Eigen::MatrixX3d S0 = cloud(700, 1.0, 8);
+  const cagex::Cage cage = sphere_cage(S0, cagex::CageKind::Sphere42);
+  const auto coords = cagex::compute_coordinates(cagex::CoordinateKind::MeanValue, S0, cage);
+  const Eigen::RowVector3d c = S0.colwise().mean();
+  Eigen::Matrix3d M;
+  M << 1.1, 0.2, 0.0, -0.1, 0.95, 0.25, 0.0, 0.1, 1.2;
+  const Eigen::RowVector3d shift = c + Eigen::RowVector3d(0.2, -0.1, 0.3);
+  const Eigen::MatrixX3d S1 = ((S0.rowwise() - c) * M.transpose()).rowwise() + shift;
+  const double diag = cagex::bounding_box_diagonal(S1);
+  cagex::FitOptions opt;
+  opt.mode = cagex::FitMode::Displacement;
+  opt.weight = 1.0;  // strong
+  opt.regularizer = cagex::Regularizer::Linear;
+  const cagex::FitResult lin = cagex::fit_cage(coords, cage, S0, S1, opt);
+  EXPECT_LT(lin.residual_relative, 1e-10);
+  opt.regularizer = cagex::Regularizer::Tikhonov;
+  const cagex::FitResult tik = cagex::fit_cage(coords, cage, S0, S1, opt);
+  EXPECT_GT(tik.residual_relative, 1e-3);
+  // Pure translation by a tenth of the diagonal, default weight.
+  opt.weight = 0.1;
+  const Eigen::RowVector3d t(0.1 * diag, 0, 0);
+  const Eigen::MatrixX3d S2 = S0.rowwise() + t;
+  double moved[2];
+  int k = 0;
+  for (cagex::Regularizer reg : {cagex::Regularizer::Linear, cagex::Regularizer::Tikhonov}) {
+    opt.regularizer = reg;
+    const cagex::FitResult r = cagex::fit_cage(coords, cage, S0, S2, opt);
+    const Eigen::MatrixX3d T = cagex::transfer(coords, cage, r.deformed_cage_V);
+    moved[k] = (T - S0).col(0).mean() / t.x();
+    std::printf("%s: translation reproduced to %.6f\n", cagex::to_string(reg), moved[k++]);
+  }
+  EXPECT_NEAR(moved[0], 1.0, 1e-10);
+  EXPECT_LT(moved[1], 0.999);
+  EXPECT_GT(moved[1], 0.98);
 }
 
 TEST(CageFit, GreenFullFitRecoversARotation) {

@@ -83,6 +83,10 @@ const Config kMvcJointTikhonov{"MVC joint 40, Tikhonov", C::MeanValue, K::Joint,
 // mu = 0.2 is the best weight for GC on these pairs (0.1 for MVC); the
 // curve is flat between 0.05 and 0.3 (BENCHMARKS.md, "Transfer pipeline").
 const Config kGcJointFull{"GC joint 40, full GN + Tikhonov 0.2", C::Green, K::Joint, M::Full, Rg::Tikhonov, 0.2};
+// The defaults of cagex run: regularised towards the source's best linear map,
+// translations left to the data (exact for affine pose changes).
+const Config kMvcJointLinear{"MVC joint 40, linear (default)", C::MeanValue, K::Joint, M::Displacement, Rg::Linear};
+const Config kGcJointLinear{"GC joint 40, full GN + linear (default)", C::Green, K::Joint, M::Full, Rg::Linear};
 
 TEST(PipelineQuality, HorseToCamel) {
   CAGEX_REQUIRE_SHARED(dir, "sumner");
@@ -99,6 +103,9 @@ TEST(PipelineQuality, HorseToCamel) {
   const Score gc = run_poses(dir, "horse", "camel", 5, kGcJointFull);
   EXPECT_LE(gc.error, 0.055);
   EXPECT_LT(gc.error, gc.do_nothing);
+  // The defaults meet the goals here.
+  EXPECT_LE(run_poses(dir, "horse", "camel", 5, kMvcJointLinear).error, 0.052);
+  EXPECT_LE(run_poses(dir, "horse", "camel", 5, kGcJointLinear).error, 0.055);
 }
 
 TEST(PipelineQuality, CatToLion) {
@@ -109,6 +116,16 @@ TEST(PipelineQuality, CatToLion) {
   EXPECT_NEAR(mvc.affine, 0.175, 0.002);
   EXPECT_LT(mvc.error, mvc.affine);
   EXPECT_LE(run_poses(dir, "cat", "lion", 4, kGcJointFull).error, 0.155);
+  // The defaults move the cat's translation over exactly, which the lion's
+  // pinned vertex does not follow: the raw error is above Tikhonov's (0.157
+  // against 0.150), the shape error (mean offset removed) well below it.
+  for (const Config* c : {&kMvcJointLinear, &kGcJointLinear}) {
+    const Score d = run_poses(dir, "cat", "lion", 4, *c);
+    EXPECT_LE(d.error, 0.17) << c->name;
+    EXPECT_LT(d.error, d.affine) << c->name;
+    EXPECT_LE(d.error_offset_removed, 0.055) << c->name;
+    EXPECT_LT(d.error_offset_removed, mvc.error_offset_removed) << c->name;
+  }
 }
 
 TEST(PipelineQuality, SelfTransferOfTheHorse) {

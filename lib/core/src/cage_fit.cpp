@@ -15,6 +15,7 @@
 #include <utility>
 #include <vector>
 
+#include "cagex/alignment.h"
 #include "cagex/error.h"
 #include "cagex/mesh.h"
 
@@ -40,14 +41,16 @@ const char* to_string(Regularizer r) {
     case Regularizer::None: return "none";
     case Regularizer::Tikhonov: return "tikhonov";
     case Regularizer::Smoothness: return "smoothness";
+    case Regularizer::Linear: return "linear";
   }
   return "none";
 }
 
 Regularizer regularizer_from_string(const std::string& s) {
-  for (Regularizer r : {Regularizer::None, Regularizer::Tikhonov, Regularizer::Smoothness})
+  for (Regularizer r : {Regularizer::None, Regularizer::Tikhonov, Regularizer::Smoothness, Regularizer::Linear})
     if (s == to_string(r)) return r;
-  throw Error(ErrorKind::InvalidArgument, "regulariser '" + s + "': expected none, tikhonov or smoothness");
+  throw Error(ErrorKind::InvalidArgument,
+              "regulariser '" + s + "': expected none, tikhonov, smoothness or linear");
 }
 
 Eigen::MatrixXd cage_smoothness_matrix(const Cage& cage) {
@@ -233,10 +236,26 @@ FitResult fit_cage(const CageCoordinates& coords, const Cage& rest, const Eigen:
   // Regulariser: lambda^2 R with a scale-free weight (cagex FitOptions::weight).
   Eigen::MatrixXd R = Eigen::MatrixXd::Zero(Nc, Nc);
   double lambda2 = 0.0;
+  // The regulariser's centre: the rest cage, or (Linear) the rest cage under
+  // the source's best-fit linear map about its centroid (V0 is centred there).
+  Eigen::MatrixX3d Vprior = V0;
   if (options.regularizer != Regularizer::None && options.weight > 0) {
-    if (options.regularizer == Regularizer::Tikhonov) {
+    if (options.regularizer == Regularizer::Tikhonov || options.regularizer == Regularizer::Linear) {
       R.setIdentity();
       lambda2 = options.weight * fro2 / static_cast<double>(Nc);
+      if (options.regularizer == Regularizer::Linear) {
+        // Translations are left to the data term (R = I - 1 1^T / Nc; A 1 = 1
+        // keeps the normal matrix definite), so any affine pose change is
+        // reproduced exactly.
+        R.array() -= 1.0 / static_cast<double>(Nc);
+        try {
+          const Eigen::Matrix3d M = best_fit_affine(P0, P1).topLeftCorner<3, 3>();
+          Vprior = V0 * M.transpose();
+        } catch (const Error&) {
+          res.warnings.push_back("fit: the source is flat, no linear map to regularise towards: "
+                                 "regularised towards the rest cage instead");
+        }
+      }
     } else {
       R = cage_smoothness_matrix(rest);
       lambda2 = options.weight * fro2 / std::max(1e-300, R.trace());
@@ -259,16 +278,16 @@ FitResult fit_cage(const CageCoordinates& coords, const Cage& rest, const Eigen:
   // displacement mode fits the pose change, so S1 = S0 gives the rest cage.
   Eigen::MatrixX3d V;
   if (options.mode == FitMode::Paper) {
-    const Eigen::MatrixX3d rhs = A.transpose() * P1 + lambda2 * R * V0;
+    const Eigen::MatrixX3d rhs = A.transpose() * P1 + lambda2 * R * Vprior;
     V = M.ldlt.solve(rhs);
   } else {
-    const Eigen::MatrixX3d rhs = A.transpose() * (P1 - P0);
+    const Eigen::MatrixX3d rhs = A.transpose() * (P1 - P0) + lambda2 * R * (Vprior - V0);
     V = V0 + M.ldlt.solve(rhs);
   }
 
   const Eigen::MatrixXd& B = coords.psi;
   if (green && options.mode == FitMode::Full) {
-    // Gauss-Newton on E(V) = ||A V + B g(V) - P1||^2 + lambda^2 tr(dV^T R dV).
+    // Gauss-Newton on E(V) = ||A V + B g(V) - P1||^2 + lambda^2 tr(D^T R D), D = V - Vprior.
     // Every product with the N rows is precomputed once, so an iteration costs
     // O(Nc^2 Fc) whatever the model size.
     const Eigen::MatrixXd AtB = gram(A, B);
@@ -281,7 +300,7 @@ FitResult fit_cage(const CageCoordinates& coords, const Cage& rest, const Eigen:
         const Eigen::VectorXd x = X.col(k), gk = g.col(k);
         e += x.dot(AtA * x) + 2.0 * x.dot(AtB * gk) + gk.dot(BtB * gk) - 2.0 * x.dot(AtP1.col(k)) -
              2.0 * gk.dot(BtP1.col(k));
-        const Eigen::VectorXd d = x - V0.col(k);
+        const Eigen::VectorXd d = x - Vprior.col(k);
         e += lambda2 * d.dot(R * d);
       }
       return std::max(0.0, e);
@@ -306,7 +325,7 @@ FitResult fit_cage(const CageCoordinates& coords, const Cage& rest, const Eigen:
         H.middleCols(k * Nc, Nc) += X.transpose();
         H += G.left_transpose(G.right(BtB, k), k);  // G_k^T BtB G_k
         const Eigen::VectorXd x = V.col(k), gk = g.col(k);
-        grad.segment(k * Nc, Nc) += AtA * x + AtB * gk - AtP1.col(k) + lambda2 * (R * (x - V0.col(k)));
+        grad.segment(k * Nc, Nc) += AtA * x + AtB * gk - AtP1.col(k) + lambda2 * (R * (x - Vprior.col(k)));
         grad += G.left_transpose(AtB.transpose() * x + BtB * gk - BtP1.col(k), k);
       }
       Eigen::LDLT<Eigen::MatrixXd> step(H);

@@ -19,8 +19,8 @@ class CAGEX_VTK_EXPORT vtkCageFitFilter : public vtkPolyDataAlgorithm {
   // cagex::FitMode: 0 paper, 1 displacement, 2 full.
   vtkSetClampMacro(FitMode, int, 0, 2);
   vtkGetMacro(FitMode, int);
-  // cagex::Regularizer: 0 none, 1 tikhonov, 2 smoothness.
-  vtkSetClampMacro(Regularizer, int, 0, 2);
+  // cagex::Regularizer: 0 none, 1 tikhonov, 2 smoothness, 3 linear (the default).
+  vtkSetClampMacro(Regularizer, int, 0, 3);
   vtkGetMacro(Regularizer, int);
   vtkSetClampMacro(Weight, double, 0.0, 1e6);
   vtkGetMacro(Weight, double);
@@ -35,7 +35,7 @@ class CAGEX_VTK_EXPORT vtkCageFitFilter : public vtkPolyDataAlgorithm {
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
 
   int FitMode = 2;
-  int Regularizer = 1;
+  int Regularizer = 3;
   double Weight = 0.1;
   int MaxIterations = 20;
 
