@@ -228,6 +228,13 @@ TEST(Interpolation, RejectsBadInput) {
   } catch (const Error& e) {
     EXPECT_EQ(e.kind(), ErrorKind::InvalidArgument);
   }
+  InterpolationOptions bad;
+  bad.method = InterpolationMethod::Geodesic;
+  bad.preconditioner_damping = -1;
+  EXPECT_THROW(interpolate(s, s.V, bad), Error);
+  bad.preconditioner_damping = 0.3;
+  bad.cg_max_iterations = -1;
+  EXPECT_THROW(interpolate(s, s.V, bad), Error);
   EXPECT_EQ(interpolation_method_from_string("geodesic"), InterpolationMethod::Geodesic);
   EXPECT_THROW(interpolation_method_from_string("spline"), Error);
 }

@@ -723,6 +723,11 @@ InterpolationResult interpolate(const SurfaceMesh& P0, const Eigen::MatrixX3d& P
     throw Error(ErrorKind::InvalidArgument, "interpolate: frames must be >= 0, got " + std::to_string(options.frames));
   if (!(options.l2_weight > 0))
     throw Error(ErrorKind::InvalidArgument, "interpolate: l2_weight must be positive");
+  if (options.max_iterations < 0 || options.cg_max_iterations < 0)
+    throw Error(ErrorKind::InvalidArgument, "interpolate: max_iterations and cg_max_iterations must be >= 0");
+  if (!(options.preconditioner_damping >= 0) || !std::isfinite(options.preconditioner_damping))
+    throw Error(ErrorKind::InvalidArgument, "interpolate: preconditioner_damping must be >= 0, got " +
+                                                std::to_string(options.preconditioner_damping));
   const int n = options.frames;
   report(progress, "interpolation", 0.0);
 
