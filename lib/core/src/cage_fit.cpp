@@ -132,13 +132,11 @@ struct FaceJacobian {
         for (int l = 0; l < 3; ++l) out.col(col(f, c, l)) += J[f](k, 3 * c + l) * M.col(f);
     return out;
   }
-  // G_k^T Y for Y (Fc by m): 3Nc by m.
+  // G_k^T Y for Y (Fc by m): 3Nc by m, as (Y^T G_k)^T so that every update
+  // is a contiguous column.
   Eigen::MatrixXd left_transpose(const Eigen::MatrixXd& Y, int k) const {
-    Eigen::MatrixXd out = Eigen::MatrixXd::Zero(3 * Nc, Y.cols());
-    for (Eigen::Index f = 0; f < F->rows(); ++f)
-      for (int c = 0; c < 3; ++c)
-        for (int l = 0; l < 3; ++l) out.row(col(f, c, l)) += J[f](k, 3 * c + l) * Y.row(f);
-    return out;
+    const Eigen::MatrixXd Yt = Y.transpose();
+    return right(Yt, k).transpose();
   }
 };
 
