@@ -62,15 +62,9 @@ DetailResult optimize_detail(const SurfaceMesh& T0, const Eigen::MatrixX3d& T1,
   auto t0 = Clock::now();
   const Eigen::SparseMatrix<double> L = row_normalized_laplacian(T0, options.laplacian);
   const Eigen::SparseMatrix<double> Lt = L.transpose();
-  Eigen::SparseMatrix<double> K = Lt * L;
-  {
-    Eigen::SparseMatrix<double> I(nv, nv);
-    I.setIdentity();
-    K += w2 * I;
-  }
+  // L^T L + omega^2 I, factorised from L^T without forming the product.
   detail::SparseCholesky cholesky;
-  cholesky.analyze(K);
-  if (!cholesky.factorize(K))
+  if (!cholesky.factorize_normal(Lt, w2))
     throw Error(ErrorKind::NumericalFailure,
                 "optimize_detail: factorisation of L^T L + omega^2 I failed (" +
                     std::to_string(nv) + " vertices)");

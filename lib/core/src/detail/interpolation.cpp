@@ -585,6 +585,7 @@ void geodesic_refine(const Eigen::MatrixX2i& E, const Eigen::VectorXd& weight, d
     p = z;
     double rz = r.dot(z);
     for (int k = 0; k < options.cg_max_iterations; ++k) {
+      check_cancelled(progress, stage);
       problem.gauss_newton_product(frames, p, Hp);
       const double pHp = p.dot(Hp);
       if (!(pHp > 0)) break;

@@ -46,6 +46,29 @@ class CholmodKeepingWorkspace
 
   bool supernodal() const { return m_cholmodFactor && m_cholmodFactor->is_super; }
 
+  // A A^T + beta I from A itself (CHOLMOD's unsymmetric mode: the product is
+  // never formed; the ordering is of A A^T). Solves then go through
+  // solve_into (Eigen's own solve() does not know this factor).
+  bool analyze_normal(const Eigen::SparseMatrix<double>& A) {
+    cholmod_sparse a = Eigen::viewAsCholmod(A);
+    if (m_cholmodFactor) cholmod_free_factor(&m_cholmodFactor, &cholmod());
+    // AMD on the pattern of A A^T (CHOLMOD's unsymmetric default, COLAMD,
+    // gave more fill: slower solves).
+    cholmod().nmethods = 1;
+    cholmod().method[0].ordering = CHOLMOD_AMD;
+    m_cholmodFactor = cholmod_analyze(&a, &cholmod());
+    return m_cholmodFactor != nullptr;
+  }
+  bool factorize_normal(const Eigen::SparseMatrix<double>& A, double beta) {
+    if (!m_cholmodFactor) return false;
+    cholmod_sparse a = Eigen::viewAsCholmod(A);
+    double shift[2] = {beta, 0.0};
+    std::unique_lock<std::mutex> lock(blas_mutex(), std::defer_lock);
+    if (supernodal()) lock.lock();
+    return cholmod_factorize_p(&a, shift, nullptr, 0, m_cholmodFactor, &cholmod()) &&
+           cholmod().status == CHOLMOD_OK;
+  }
+
   bool solve_into(const Eigen::MatrixXd& B, Eigen::MatrixXd& X) const {
     if (!m_cholmodFactor) return false;
     cholmod_common& common = const_cast<CholmodKeepingWorkspace*>(this)->cholmod();  // workspace only
@@ -97,6 +120,7 @@ struct SparseCholesky::Impl {
   Eigen::SimplicialLLT<Eigen::SparseMatrix<double>, Eigen::Lower> eigen_llt;
 #ifdef CAGEX_HAVE_CHOLMOD
   CholmodKeepingWorkspace cholmod;
+  bool normal = false;  // factor of factorize_normal(): solve through solve_into only
 #endif
 };
 
@@ -141,6 +165,11 @@ bool SparseCholesky::factorize(const Eigen::SparseMatrix<double>& A) {
 Eigen::MatrixXd SparseCholesky::solve(const Eigen::MatrixXd& B) const {
 #ifdef CAGEX_HAVE_CHOLMOD
   if (impl_->use_cholmod) {
+    if (impl_->normal) {
+      Eigen::MatrixXd X;
+      impl_->cholmod.solve_into(B, X);
+      return X;
+    }
     std::unique_lock<std::mutex> lock(blas_mutex(), std::defer_lock);
     if (impl_->cholmod.supernodal()) lock.lock();
     return impl_->cholmod.solve(B);
@@ -154,6 +183,21 @@ void SparseCholesky::solve_into(const Eigen::MatrixXd& B, Eigen::MatrixXd& X) co
   if (impl_->use_cholmod && impl_->cholmod.solve_into(B, X)) return;
 #endif
   X = solve(B);
+}
+
+bool SparseCholesky::factorize_normal(const Eigen::SparseMatrix<double>& A, double beta) {
+#ifdef CAGEX_HAVE_CHOLMOD
+  if (impl_->use_cholmod) {
+    impl_->normal = true;
+    return impl_->cholmod.analyze_normal(A) && impl_->cholmod.factorize_normal(A, beta);
+  }
+#endif
+  Eigen::SparseMatrix<double> K = A * A.transpose();
+  Eigen::SparseMatrix<double> I(K.rows(), K.cols());
+  I.setIdentity();
+  K += beta * I;
+  analyze(K);
+  return factorize(K);
 }
 
 const char* SparseCholesky::backend() const { return impl_->use_cholmod ? "cholmod" : "eigen-simplicial-llt"; }

@@ -27,6 +27,9 @@ class SparseCholesky {
   void analyze(const Eigen::SparseMatrix<double>& A);
   // Same pattern as analyze(); false when A is not positive definite.
   bool factorize(const Eigen::SparseMatrix<double>& A);
+  // Analyses and factorises A A^T + beta I (A n by m, any pattern) without
+  // forming A A^T when CHOLMOD is used; false when not positive definite.
+  bool factorize_normal(const Eigen::SparseMatrix<double>& A, double beta);
   // B  n by k right-hand sides.
   Eigen::MatrixXd solve(const Eigen::MatrixXd& B) const;
   // The same into X, reusing the solver's workspace between calls (for many
