@@ -5,11 +5,16 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <chrono>
 #include <map>
 
 #include "cagex/cage_builder.h"
 #include "cagex/cage_fit.h"
 #include "cagex/mesh_io.h"
+#ifdef CAGEX_BENCH_WHOLE_RUN
+#include "cagex/detail_optimization.h"
+#include "cagex/interpolation.h"
+#endif
 #include "cagex/pipeline.h"
 
 namespace {
@@ -99,6 +104,49 @@ void BM_Stage_FitGCFull(benchmark::State& state) {
 BENCHMARK(BM_Stage_JointCage40)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_Stage_PointsOutside)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_Stage_FitGCFull)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+#ifdef CAGEX_BENCH_WHOLE_RUN
+// Issue 5's goal: the horse's whole run (align, joint 40-vertex cage, GC,
+// fit, transfer, detail optimisation, 3 geodesic frames), file reading
+// excluded; the same for horse -> camel. Per-stage seconds as counters.
+void whole_run(benchmark::State& state, const char* target) {
+  const auto dir = data_dir() / "sumner";
+  if (!std::filesystem::exists(dir / "horse/horse-01.obj")) return state.SkipWithError("shared data not found");
+  cagex::PipelineInputs in;
+  in.s0 = cagex::read_mesh(dir / "horse/horse-reference.obj");
+  in.s1 = cagex::read_mesh(dir / "horse/horse-01.obj");
+  in.t0 = {cagex::read_mesh(dir / target / (std::string(target) + "-reference.obj"))};
+  cagex::PipelineParams params;
+  params.coords = cagex::CoordinateKind::Green;
+  params.cage.kind = cagex::CageKind::Joint;
+  params.cage.vertex_budget = 40;
+  cagex::InterpolationOptions io;
+  io.method = cagex::InterpolationMethod::Geodesic;
+  io.frames = 3;
+  std::map<std::string, double> stages;
+  auto seconds_since = [](std::chrono::steady_clock::time_point t) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+  };
+  for (auto _ : state) {
+    auto t = std::chrono::steady_clock::now();
+    const cagex::PipelineResult r = cagex::run_transfer(in, params);
+    stages["transfer_total"] += seconds_since(t);
+    t = std::chrono::steady_clock::now();
+    const cagex::DetailResult d = cagex::optimize_detail(in.t0[0], r.targets[0].T1.V, {});
+    stages["optimize"] += seconds_since(t);
+    t = std::chrono::steady_clock::now();
+    const cagex::InterpolationResult f = cagex::interpolate(in.t0[0], d.X, io);
+    stages["geodesic_3"] += seconds_since(t);
+    benchmark::DoNotOptimize(f.frames.back().data());
+  }
+  for (const auto& [name, s] : stages)
+    state.counters[name] = benchmark::Counter(s / static_cast<double>(state.iterations()));
+}
+void BM_WholeRun_HorseSelf_GC(benchmark::State& s) { whole_run(s, "horse"); }
+void BM_WholeRun_HorseToCamel_GC(benchmark::State& s) { whole_run(s, "camel"); }
+BENCHMARK(BM_WholeRun_HorseSelf_GC)->Unit(benchmark::kMillisecond)->MinTime(2.0)->UseRealTime();
+BENCHMARK(BM_WholeRun_HorseToCamel_GC)->Unit(benchmark::kMillisecond)->MinTime(2.0)->UseRealTime();
+#endif
 
 }  // namespace
 
