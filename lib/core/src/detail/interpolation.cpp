@@ -386,6 +386,52 @@ class GeodesicProblem {
   bool midpoint_;
 };
 
+// Rotation factor of the polar decomposition of S (det +1): scaled Newton
+// iteration X <- (z X + X^-T / z) / 2, z = |det X|^(-1/3) (Higham 1986), a
+// few 3 by 3 inverses instead of an SVD; SVD for singular or reflecting S.
+Eigen::Matrix3d polar_rotation(const Eigen::Matrix3d& S) {
+  const double size = S.norm();
+  if (!(size > 0)) return Eigen::Matrix3d::Identity();
+  Eigen::Matrix3d X = S / size;
+  if (X.determinant() > 1e-6) {
+    for (int it = 0; it < 20; ++it) {
+      const double z = std::pow(std::abs(X.determinant()), -1.0 / 3.0);
+      const Eigen::Matrix3d next = 0.5 * (z * X + X.inverse().transpose() / z);
+      const double change = (next - X).squaredNorm();
+      X = next;
+      if (change < 1e-20) return X;
+    }
+    if ((X.transpose() * X - Eigen::Matrix3d::Identity()).squaredNorm() < 1e-16) return X;
+  }
+  Eigen::JacobiSVD<Eigen::Matrix3d> svd(S, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Eigen::Matrix3d U = svd.matrixU();
+  if ((U * svd.matrixV().transpose()).determinant() < 0) U.col(2) *= -1;
+  return U * svd.matrixV().transpose();
+}
+
+// R_jv for frames j = 1..n: the rotation of the polar decomposition of the
+// sum over the edges (v, u) of w_e e_j e_0^T (the local step of
+// as-rigid-as-possible fitting), frame-major (n V).
+std::vector<Eigen::Matrix3d> fit_vertex_rotations(const Eigen::MatrixX2i& E, const Eigen::VectorXd& weight,
+                                                  const std::vector<Eigen::MatrixX3d>& frames) {
+  const int n = static_cast<int>(frames.size()) - 2;
+  const int nv = static_cast<int>(frames[0].rows());
+  std::vector<Eigen::Matrix3d> rotations(static_cast<std::size_t>(std::max(n, 0)) * nv);
+  const Eigen::MatrixX3d& P0 = frames[0];
+  tbb::parallel_for(1, n + 1, [&](int j) {
+    std::vector<Eigen::Matrix3d> S(nv, Eigen::Matrix3d::Zero());
+    for (int e = 0; e < E.rows(); ++e) {
+      const int a = E(e, 0), b = E(e, 1);
+      const Eigen::Vector3d e0 = P0.row(a) - P0.row(b), ej = frames[j].row(a) - frames[j].row(b);
+      const Eigen::Matrix3d C = weight(e) * ej * e0.transpose();
+      S[a] += C;
+      S[b] += C;
+    }
+    for (int v = 0; v < nv; ++v) rotations[static_cast<std::size_t>(j - 1) * nv + v] = polar_rotation(S[v]);
+  });
+  return rotations;
+}
+
 // Preconditioner for J^T J, factorised once. If every frame were P0 moved
 // rigidly, with vertex v of frame j rotated by R_jv, the Gauss-Newton matrix
 // would be exactly
@@ -427,23 +473,8 @@ class RotatedTimeKroneckerPreconditioner {
     }
   }
 
-  // The rotations R_jv of the frames 1..n relative to frames[0].
-  void set_rotations(const Eigen::MatrixX2i& E, const Eigen::VectorXd& weight,
-                     const std::vector<Eigen::MatrixX3d>& frames) {
-    rotations_.resize(static_cast<std::size_t>(n_) * nv_);
-    const Eigen::MatrixX3d& P0 = frames[0];
-    tbb::parallel_for(1, n_ + 1, [&](int j) {
-      std::vector<Eigen::Matrix3d> S(nv_, Eigen::Matrix3d::Zero());
-      for (int e = 0; e < E.rows(); ++e) {
-        const int a = E(e, 0), b = E(e, 1);
-        const Eigen::Vector3d e0 = P0.row(a) - P0.row(b), ej = frames[j].row(a) - frames[j].row(b);
-        const Eigen::Matrix3d C = weight(e) * ej * e0.transpose();
-        S[a] += C;
-        S[b] += C;
-      }
-      for (int v = 0; v < nv_; ++v) rotations_[static_cast<std::size_t>(j - 1) * nv_ + v] = polar_rotation(S[v]);
-    });
-  }
+  // R_jv, frame-major (n V), from fit_vertex_rotations().
+  void set_rotations(std::vector<Eigen::Matrix3d> rotations) { rotations_ = std::move(rotations); }
   const char* backend() const { return cholesky_.backend(); }
 
   // z = P^-1 r (buffers kept between calls; one caller at a time).
@@ -465,13 +496,6 @@ class RotatedTimeKroneckerPreconditioner {
   }
 
  private:
-  static Eigen::Matrix3d polar_rotation(const Eigen::Matrix3d& S) {
-    if (!(S.squaredNorm() > 0)) return Eigen::Matrix3d::Identity();
-    Eigen::JacobiSVD<Eigen::Matrix3d> svd(S, Eigen::ComputeFullU | Eigen::ComputeFullV);
-    Eigen::Matrix3d U = svd.matrixU();
-    if ((U * svd.matrixV().transpose()).determinant() < 0) U.col(2) *= -1;
-    return U * svd.matrixV().transpose();
-  }
   const Eigen::Matrix3d& rotation(int j, int v) const { return rotations_[static_cast<std::size_t>(j) * nv_ + v]; }
 
   int n_, nv_;
@@ -547,8 +571,8 @@ std::unique_ptr<RotatedTimeKroneckerPreconditioner> geodesic_preconditioner(
 
 void geodesic_refine(const Eigen::MatrixX2i& E, const Eigen::VectorXd& weight, double lambda,
                      std::vector<Eigen::MatrixX3d>& frames, const InterpolationOptions& options,
-                     RotatedTimeKroneckerPreconditioner* preconditioner_ptr, InterpolationResult& result,
-                     Progress* progress) {
+                     RotatedTimeKroneckerPreconditioner* preconditioner_ptr, std::vector<Eigen::Matrix3d> rotations,
+                     InterpolationResult& result, Progress* progress) {
   const int n = static_cast<int>(frames.size()) - 2;
   const int nv = static_cast<int>(frames[0].rows());
   const bool midpoint = options.metric_at == PathMetric::Midpoint;
@@ -557,12 +581,10 @@ void geodesic_refine(const Eigen::MatrixX2i& E, const Eigen::VectorXd& weight, d
   if (n == 0 || options.max_iterations == 0 || !preconditioner_ptr) return;
   const std::string stage = "interpolation (geodesic)";
   const GeodesicProblem problem(E, weight, nv, n, lambda, midpoint);
-  auto t0 = Clock::now();
-  preconditioner_ptr->set_rotations(E, weight, frames);
-  result.seconds_preconditioner += std::chrono::duration<double>(Clock::now() - t0).count();
+  preconditioner_ptr->set_rotations(std::move(rotations));
   const RotatedTimeKroneckerPreconditioner& preconditioner = *preconditioner_ptr;
 
-  t0 = Clock::now();
+  auto t0 = Clock::now();
   Eigen::VectorXd g, b, x, r, z, p, Hp;
   std::vector<Eigen::MatrixX3d> trial(frames);
   double eta = options.cg_tolerance;
@@ -773,9 +795,28 @@ InterpolationResult interpolate(const SurfaceMesh& P0, const Eigen::MatrixX3d& P
     throw;
   }
   result.seconds_start = std::chrono::duration<double>(Clock::now() - start_path).count();
+  // The preconditioner's rotations need the starting path, not its factor:
+  // fit them while the factorisation may still run.
+  std::vector<Eigen::Matrix3d> rotations;
+  double seconds_rotations = 0;
+  if (options.method == InterpolationMethod::Geodesic && n > 0 && options.max_iterations > 0) {
+    const auto t = Clock::now();
+    try {
+      rotations = fit_vertex_rotations(E, weight, result.frames);
+    } catch (...) {
+      try {
+        tasks.wait();
+      } catch (...) {
+      }
+      throw;
+    }
+    seconds_rotations = std::chrono::duration<double>(Clock::now() - t).count();
+  }
   tasks.wait();  // rethrows a failed factorisation
+  result.seconds_preconditioner += seconds_rotations;
   if (options.method == InterpolationMethod::Geodesic) {
-    geodesic_refine(E, weight, lambda, result.frames, options, preconditioner.get(), result, progress);
+    geodesic_refine(E, weight, lambda, result.frames, options, preconditioner.get(), std::move(rotations), result,
+                    progress);
   }
   if (options.blend_rigid)
     for (int i = 1; i <= n; ++i) result.frames[i] = sim.apply(result.frames[i], frame_time(i, n));
