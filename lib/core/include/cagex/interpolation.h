@@ -64,8 +64,9 @@ struct InterpolationOptions {
   // most cg_max_iterations products with J^T J, no factorisation: the
   // preconditioner is factorised once per call) and a backtracking line
   // search. Starting from Arap, the first few steps give most of the (small)
-  // energy decrease on near-isometric poses.
-  int max_iterations = 4;
+  // energy decrease on near-isometric poses (horse, 3 frames: 328.2 -> 319.5
+  // in 3 steps, 318.3 in 4; the direct solver needed 5 for 324.8).
+  int max_iterations = 3;
   double relative_tolerance = 1e-4; // Geodesic: stop on relative energy change
   // Geodesic: CG stops at ||J^T J d + J^T r|| <= eta ||J^T r||, eta =
   // cg_tolerance on the first step, then the Eisenstat-Walker forcing term
