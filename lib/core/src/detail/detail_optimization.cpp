@@ -9,6 +9,9 @@
 #include "cagex/error.h"
 #include "sparse_cholesky.h"
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 namespace cagex {
 namespace {
 
@@ -23,6 +26,19 @@ Eigen::VectorXd row_norms(const Eigen::MatrixX3d& M) { return M.rowwise().norm()
 double detail_energy(const Eigen::MatrixX3d& LX, const Eigen::VectorXd& r, const Eigen::MatrixX3d& X,
                      const Eigen::MatrixX3d& X1, double omega) {
   return (row_norms(LX) - r).squaredNorm() + omega * omega * (X - X1).squaredNorm();
+}
+
+// out = A X for a row-major sparse A, rows in parallel (TBB).
+using RowSparse = Eigen::SparseMatrix<double, Eigen::RowMajor>;
+void multiply(const RowSparse& A, const Eigen::MatrixX3d& X, Eigen::MatrixX3d& out) {
+  out.resize(A.rows(), 3);
+  tbb::parallel_for(tbb::blocked_range<int>(0, static_cast<int>(A.rows()), 4096), [&](const tbb::blocked_range<int>& rows) {
+    for (int i = rows.begin(); i != rows.end(); ++i) {
+      Eigen::RowVector3d sum = Eigen::RowVector3d::Zero();
+      for (RowSparse::InnerIterator it(A, i); it; ++it) sum += it.value() * X.row(it.col());
+      out.row(i) = sum;
+    }
+  });
 }
 
 void summarize(const Eigen::VectorXd& loss, double& mean, double& max) {
@@ -62,6 +78,7 @@ DetailResult optimize_detail(const SurfaceMesh& T0, const Eigen::MatrixX3d& T1,
   auto t0 = Clock::now();
   const Eigen::SparseMatrix<double> L = row_normalized_laplacian(T0, options.laplacian);
   const Eigen::SparseMatrix<double> Lt = L.transpose();
+  const RowSparse L_rows = L, Lt_rows = Lt;  // for the parallel products of the iterations
   // L^T L + omega^2 I, factorised from L^T without forming the product.
   detail::SparseCholesky cholesky;
   if (!cholesky.factorize_normal(Lt, w2))
@@ -92,18 +109,26 @@ DetailResult optimize_detail(const SurfaceMesh& T0, const Eigen::MatrixX3d& T1,
 
   Eigen::MatrixX3d D(nv, 3);
   Eigen::MatrixXd rhs, solution;  // kept between iterations (solve_into reuses the workspace)
+  Eigen::MatrixX3d LtD;
   double extrapolation = 1.0;
   for (int it = 0; it < options.max_iterations; ++it) {
     check_cancelled(progress, stage);
     // d-step: the minimiser d_v = r_v (Lx)_v / ||(Lx)_v|| (optionally with the
     // normal fallback where (Lx)_v is tiny or flipped).
+    auto needs_fallback = [&](int v) {
+      const double len = LX.row(v).norm();
+      const bool tiny = !(len > options.tiny_fraction * r(v)) || len == 0.0;
+      const bool flipped = sign(v) != 0.0 && LX.row(v).dot(N0.row(v)) * sign(v) < 0.0;
+      return tiny || (options.flip_fallback && flipped);
+    };
     auto build_targets = [&](bool fallback) {
-      const Eigen::MatrixX3d N = fallback ? vertex_normals(T0, X) : Eigen::MatrixX3d();
+      // The current normals only when some vertex needs them.
+      bool any = false;
+      for (int v = 0; fallback && v < nv && !any; ++v) any = needs_fallback(v);
+      const Eigen::MatrixX3d N = any ? vertex_normals(T0, X) : Eigen::MatrixX3d();
       for (int v = 0; v < nv; ++v) {
         const double len = LX.row(v).norm();
-        const bool tiny = !(len > options.tiny_fraction * r(v)) || len == 0.0;
-        const bool flipped = sign(v) != 0.0 && LX.row(v).dot(N0.row(v)) * sign(v) < 0.0;
-        if (fallback && (tiny || (options.flip_fallback && flipped)) && N.row(v).squaredNorm() > 0) {
+        if (any && needs_fallback(v) && N.row(v).squaredNorm() > 0) {
           const double s = sign(v) != 0.0 ? sign(v) : 1.0;
           D.row(v) = r(v) * s * N.row(v);
         } else if (len > 0) {
@@ -114,20 +139,22 @@ DetailResult optimize_detail(const SurfaceMesh& T0, const Eigen::MatrixX3d& T1,
       }
     };
     auto x_step = [&]() -> Eigen::MatrixX3d {
-      rhs = Lt * D + w2X1;
+      multiply(Lt_rows, D, LtD);
+      rhs = LtD + w2X1;
       cholesky.solve_into(rhs, solution);
       return solution;
     };
     build_targets(true);
     Eigen::MatrixX3d X_new = x_step();
-    Eigen::MatrixX3d LX_new = L * X_new;
+    Eigen::MatrixX3d LX_new;
+    multiply(L_rows, X_new, LX_new);
     double energy_new = detail_energy(LX_new, r, X_new, T1, options.omega);
     if (energy_new > energy) {
       // The fallback targets are not the exact minimiser: redo the step with
       // the exact d, for which E(x_new) <= E(x_new, d) <= E(x, d) = E(x).
       build_targets(false);
       X_new = x_step();
-      LX_new = L * X_new;
+      multiply(L_rows, X_new, LX_new);
       energy_new = detail_energy(LX_new, r, X_new, T1, options.omega);
     }
     if (!(energy_new <= energy)) {  // round-off level: stop at the better point
@@ -139,7 +166,8 @@ DetailResult optimize_detail(const SurfaceMesh& T0, const Eigen::MatrixX3d& T1,
       // converges linearly, with steps that keep their direction): taken
       // only when it lowers the exact energy, so monotonicity is kept.
       const Eigen::MatrixX3d X_try = X_new + extrapolation * (X_new - X);
-      const Eigen::MatrixX3d LX_try = L * X_try;
+      Eigen::MatrixX3d LX_try;
+      multiply(L_rows, X_try, LX_try);
       const double energy_try = detail_energy(LX_try, r, X_try, T1, options.omega);
       if (energy_try < energy_new) {
         X_new = X_try;
