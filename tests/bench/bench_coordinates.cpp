@@ -7,6 +7,8 @@
 //   bench_coordinates                      all benchmarks
 //   bench_coordinates --peak-rss           peak resident memory of the elephant
 //                                          with the 162-vertex Green cage
+//   CAGEX_BATCH_ISA=generic|avx2|avx512 bench_coordinates
+//                                          forces one SIMD variant of the kernels
 // Shared meshes from $CAGEX_SHARED_DATA (default: the configured ../shared/data).
 #include <benchmark/benchmark.h>
 #include <sys/resource.h>
