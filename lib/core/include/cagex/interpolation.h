@@ -17,8 +17,9 @@
 //             Gauss-Newton over all intermediate frames, starting from Arap:
 //             each step solves J^T J d = -J^T r matrix-free by conjugate
 //             gradients preconditioned with one factorised metric block
-//             (time-Kronecker form, see interpolation.cpp), then backtracks
-//             on the true path energy.
+//             K0 at P0, coupled in time and turned by the per-vertex
+//             rotations of the starting path (P = R (T x K0) R^T, see
+//             interpolation.cpp), then backtracks on the true path energy.
 #pragma once
 
 #include <Eigen/Core>
