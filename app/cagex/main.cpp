@@ -4,9 +4,12 @@
 #include <iostream>
 
 #include "cagex/error.h"
+#include "cagex/memory.h"
 #include "command.h"
 
 int main(int argc, char** argv) {
+  // Large meshes: fewer, cheaper first-touch page faults (cagex/memory.h).
+  cagex::prefer_huge_pages();
   CLI::App app{"cagex: shape exploration of heterogeneous 3D models with cages"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "cagex 0.1.0");

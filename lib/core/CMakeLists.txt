@@ -8,7 +8,7 @@
 #   cagex_quality   curvature, distortion, error measures              (quality.cmake)
 #   cagex_pipeline  alignment, cages, cage fit, transfer, the run      (pipeline.cmake)
 
-add_library(cagex_mesh STATIC src/mesh.cpp src/error.cpp)
+add_library(cagex_mesh STATIC src/mesh.cpp src/error.cpp src/memory.cpp)
 target_include_directories(cagex_mesh PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(cagex_mesh PUBLIC Eigen3::Eigen)
 cagex_target_defaults(cagex_mesh)

@@ -2,6 +2,8 @@
 // deterministic signs, user overrides, and an automatic choice.
 #include "cagex/alignment.h"
 
+#include <tbb/parallel_for.h>
+
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
@@ -9,6 +11,7 @@
 #include <cmath>
 #include <limits>
 #include <sstream>
+#include <vector>
 
 #include "cagex/error.h"
 #include "cagex/mesh.h"
@@ -99,12 +102,28 @@ Eigen::MatrixX3d subsample(const Eigen::MatrixX3d& P, int n) {
 }
 
 // Mean distance from each row of X to its nearest row of Y (brute force on
-// subsamples, enough to rank a handful of candidate alignments).
+// subsamples, enough to rank a handful of candidate alignments): Y's columns
+// are contiguous (Eigen is column-major), so the inner loop vectorises; rows
+// of X in parallel, summed in a fixed order.
 double mean_closest(const Eigen::MatrixX3d& X, const Eigen::MatrixX3d& Y) {
+  const Eigen::Index n = X.rows(), m = Y.rows();
+  const double *yx = Y.col(0).data(), *yy = Y.col(1).data(), *yz = Y.col(2).data();
+  std::vector<double> nearest(static_cast<std::size_t>(n));
+  tbb::parallel_for(Eigen::Index(0), n, Eigen::Index(64), [&](Eigen::Index begin) {
+    const Eigen::Index end = std::min(n, begin + 64);
+    for (Eigen::Index i = begin; i < end; ++i) {
+      const double px = X(i, 0), py = X(i, 1), pz = X(i, 2);
+      double best = std::numeric_limits<double>::infinity();
+      for (Eigen::Index j = 0; j < m; ++j) {
+        const double dx = yx[j] - px, dy = yy[j] - py, dz = yz[j] - pz;
+        best = std::min(best, dx * dx + dy * dy + dz * dz);
+      }
+      nearest[static_cast<std::size_t>(i)] = std::sqrt(best);
+    }
+  });
   double sum = 0.0;
-  for (Eigen::Index i = 0; i < X.rows(); ++i)
-    sum += std::sqrt((Y.rowwise() - X.row(i)).rowwise().squaredNorm().minCoeff());
-  return sum / static_cast<double>(X.rows());
+  for (double d : nearest) sum += d;
+  return sum / static_cast<double>(std::max<Eigen::Index>(n, 1));
 }
 
 Alignment make_alignment(const Eigen::Matrix3d& R, double s, const Eigen::Vector3d& t, AlignMode mode) {

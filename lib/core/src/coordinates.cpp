@@ -111,7 +111,7 @@ void advise_huge_pages(double* data, std::size_t count) {
   constexpr std::uintptr_t kHuge = std::uintptr_t(2) << 20;
   const std::uintptr_t first = reinterpret_cast<std::uintptr_t>(data);
   const std::uintptr_t last = first + count * sizeof(double);
-  if (count * sizeof(double) < 4 * kHuge) return;
+  if (count * sizeof(double) < 2 * kHuge) return;
   const std::uintptr_t begin = (first + kHuge - 1) & ~(kHuge - 1), end = last & ~(kHuge - 1);
   if (end > begin) madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
 #else
