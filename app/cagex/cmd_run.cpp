@@ -75,7 +75,7 @@ struct RunArgs {
   bool optimize = false, screenshots = false, edges = false;
   double omega = -1.0;
   int frames = 0;
-  std::string interp = "arap";
+  std::string interp = "geodesic";
 };
 
 cagex::PipelineParams make_params(const RunArgs& a, CLI::App* sub) {
@@ -278,7 +278,7 @@ void setup(CLI::App& app) {
   sub->add_option("--omega", args->omega, "Weight of the optimisation's data term");
   sub->add_option("--frames", args->frames, "Intermediate frames between T0 and the result")
       ->check(CLI::NonNegativeNumber);
-  sub->add_option("--interp", args->interp, "linear|arap|geodesic")->capture_default_str();
+  sub->add_option("--interp", args->interp, "geodesic (paper Eq. 6) | arap | linear")->capture_default_str();
   sub->add_option("--save-project", args->save_project, "Also write the parameters used as a project file");
   sub->add_flag("--screenshots", args->screenshots,
                 "Render one PNG per stage output and colour map into DIR/screenshots (needs an X display)");

@@ -43,7 +43,7 @@ struct PipelineParams {
   bool optimize = false;
   double omega = -1.0;  // < 0: the optimiser's default
   int frames = 0;
-  std::string interp = "arap";  // linear | arap | geodesic (slow on large meshes: BENCHMARKS.md)
+  std::string interp = "geodesic";  // geodesic (paper Eq. 6) | arap | linear
 };
 
 // Error of a result against a known answer (same vertex order), relative to
