@@ -198,7 +198,7 @@ Alignment compute_alignment(const Eigen::MatrixX3d& S0, const Eigen::MatrixX3d& 
       // Candidates: identity (with the same optional scale about the
       // centroids) and the four proper sign choices of the PCA frame; the one
       // whose aligned S0 lies closest to T0 wins. Ties keep the identity.
-      const Eigen::MatrixX3d S = subsample(S0, 1500), T = subsample(T0, 1500);
+      const Eigen::MatrixX3d S = subsample(S0, 1000), T = subsample(T0, 1000);
       const double diag = std::max(1e-300, bounding_box_diagonal(T0));
       std::vector<Alignment> candidates;
       candidates.push_back(make_alignment(Eigen::Matrix3d::Identity(), s,
