@@ -180,6 +180,8 @@ void run(const RunArgs& a, CLI::App* sub) {
                            {"detail_loss_max_before", dr.detail_loss_max_before},
                            {"detail_loss_mean_after", dr.detail_loss_mean_after},
                            {"detail_loss_max_after", dr.detail_loss_max_after},
+                           {"seconds_factorize", dr.seconds_factorize},
+                           {"seconds_solve", dr.seconds_solve},
                            {"seconds", std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count()}};
       const std::vector<int> inv = inverted_faces(T0, end.V);
       if (!inv.empty())
@@ -204,6 +206,10 @@ void run(const RunArgs& a, CLI::App* sub) {
                                 {"energy", ir.energy},
                                 {"edge_length_deviation_max", ir.edge_length_deviation_max},
                                 {"edge_length_deviation_mean", ir.edge_length_deviation_mean},
+                                {"cg_iterations", ir.cg_iterations},
+                                {"seconds_start", ir.seconds_start},
+                                {"seconds_preconditioner", ir.seconds_preconditioner},
+                                {"seconds_refine", ir.seconds_refine},
                                 {"seconds", std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count()}};
     }
 #else
