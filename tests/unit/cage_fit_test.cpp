@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <random>
+#include <string>
 
 #include "cagex/cage_builder.h"
 #include "cagex/cage_fit.h"
@@ -114,6 +115,23 @@ TEST(CageFit, LinearRegulariserReproducesLinearPoseChanges) {
   EXPECT_NEAR(moved[0], 1.0, 1e-10);
   EXPECT_LT(moved[1], 0.999);
   EXPECT_GT(moved[1], 0.98);
+}
+
+// A flat source has no best-fit linear map: the linear regulariser falls back
+// to Tikhonov with a warning, and the fit stays finite and identity-preserving.
+TEST(CageFit, LinearRegulariserOnAFlatSourceFallsBackToTikhonov) {
+  Eigen::MatrixX3d S0 = cloud(300, 1.0, 9);
+  S0.col(2).setConstant(0.1);
+  const cagex::Cage cage = sphere_cage(S0, cagex::CageKind::Icosahedron);
+  const auto coords = cagex::compute_coordinates(cagex::CoordinateKind::MeanValue, S0, cage);
+  cagex::FitOptions opt;
+  opt.regularizer = cagex::Regularizer::Linear;
+  const cagex::FitResult same = cagex::fit_cage(coords, cage, S0, S0, opt);
+  ASSERT_FALSE(same.warnings.empty());
+  EXPECT_NE(same.warnings.front().find("flat"), std::string::npos) << same.warnings.front();
+  EXPECT_LT((same.deformed_cage_V - cage.V).norm() / cagex::bounding_box_diagonal(cage.V), 1e-9);
+  const cagex::FitResult moved = cagex::fit_cage(coords, cage, S0, S0 * 1.1, opt);
+  EXPECT_TRUE(moved.deformed_cage_V.allFinite());
 }
 
 TEST(CageFit, GreenFullFitRecoversARotation) {

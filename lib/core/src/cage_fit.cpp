@@ -245,10 +245,10 @@ FitResult fit_cage(const CageCoordinates& coords, const Cage& rest, const Eigen:
         // Translations are left to the data term (R = I - 1 1^T / Nc; A 1 = 1
         // keeps the normal matrix definite), so any affine pose change is
         // reproduced exactly.
-        R.array() -= 1.0 / static_cast<double>(Nc);
         try {
           const Eigen::Matrix3d M = best_fit_affine(P0, P1).topLeftCorner<3, 3>();
           Vprior = V0 * M.transpose();
+          R.array() -= 1.0 / static_cast<double>(Nc);
         } catch (const Error&) {
           res.warnings.push_back("fit: the source is flat, no linear map to regularise towards: "
                                  "regularised towards the rest cage instead");
