@@ -6,6 +6,7 @@
 
 #include <vtkCallbackCommand.h>
 #include <vtkCommand.h>
+#include <vtkNew.h>
 #include <vtkPolyData.h>
 #include <vtkSmartPointer.h>
 #include <vtkTrivialProducer.h>
@@ -197,6 +198,30 @@ TEST(StageFilters, MissingInputIsAnErrorNotACrash) {
   fit->AddObserver(vtkCommand::ErrorEvent, c);
   fit->Update();
   EXPECT_EQ(errors, 1);
+}
+
+}  // namespace
+
+namespace {
+
+// A stage reports its own warnings only: the upstream "warnings" array that a
+// shallow copy of its input would bring along is dropped, and the input's
+// array is not appended to.
+TEST(StageFilters, WarningsBelongToTheStageThatRaisedThem) {
+  auto t0 = producer(kT0);
+  vtkSmartPointer<vtkPolyData> t1 = cv::to_polydata(bent(kT0, 3.0));
+  cv::add_warning(t1, "upstream: 3 faces of T1 are inverted");
+  auto t1p = vtkSmartPointer<vtkTrivialProducer>::New();
+  t1p->SetOutput(t1);
+  vtkNew<vtkDetailOptimizationFilter> detail;
+  detail->SetInputConnection(t0->GetOutputPort());
+  detail->SetTransferredConnection(t1p->GetOutputPort());
+  detail->SetMaxIterations(1);  // and so it warns that it did not converge
+  detail->Update();
+  const std::vector<std::string> own = cv::warnings_of(detail->GetOutput());
+  for (const std::string& w : own) EXPECT_EQ(w.find("upstream"), std::string::npos) << w;
+  EXPECT_FALSE(own.empty());
+  EXPECT_EQ(cv::warnings_of(t1), std::vector<std::string>{"upstream: 3 faces of T1 are inverted"});
 }
 
 }  // namespace

@@ -166,6 +166,13 @@ void add_warning(vtkDataObject* output, const std::string& message) {
   w->InsertNextValue(message);
 }
 
+void shallow_copy_without_warnings(vtkDataObject* output, vtkDataObject* input) {
+  output->ShallowCopy(input);
+  // ShallowCopy gives output its own vtkFieldData sharing input's arrays:
+  // removing the array here leaves input's untouched.
+  if (output->GetFieldData()) output->GetFieldData()->RemoveArray("warnings");
+}
+
 std::vector<std::string> warnings_of(vtkDataObject* data) {
   std::vector<std::string> out;
   auto* w = vtkStringArray::SafeDownCast(data ? data->GetFieldData()->GetAbstractArray("warnings") : nullptr);

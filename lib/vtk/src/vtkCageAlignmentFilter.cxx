@@ -56,8 +56,8 @@ int vtkCageAlignmentFilter::RequestData(vtkInformation*, vtkInformationVector** 
     o.scale_to_target = this->ScaleToTarget != 0;
     cv::AlgorithmProgress progress(this);
     const cagex::Alignment a = cagex::compute_alignment(S0, cv::points_of(t0), o, &progress);
-    o0->ShallowCopy(s0);
-    o1->ShallowCopy(s1);
+    cagex::vtk::shallow_copy_without_warnings(o0, s0);
+    cagex::vtk::shallow_copy_without_warnings(o1, s1);
     cv::set_points(o0, cagex::apply_transform(a.transform, S0));
     cv::set_points(o1, cagex::apply_transform(a.transform, S1));
     for (vtkPolyData* o : {o0, o1}) {

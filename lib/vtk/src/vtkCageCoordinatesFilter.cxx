@@ -31,7 +31,7 @@ int vtkCageCoordinatesFilter::RequestData(vtkInformation*, vtkInformationVector*
     cv::AlgorithmProgress progress(this);
     const cagex::CageCoordinates coords = cagex::compute_coordinates(
         static_cast<cagex::CoordinateKind>(this->CoordinateKind), cv::points_of(model), c, o, &progress);
-    output->ShallowCopy(model);
+    cagex::vtk::shallow_copy_without_warnings(output, model);
     cv::attach_coordinates(output, coords);
     if (!coords.outside.empty())
       cv::add_warning(output, std::to_string(coords.outside.size()) + " of " +

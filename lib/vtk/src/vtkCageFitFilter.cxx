@@ -34,7 +34,7 @@ int vtkCageFitFilter::RequestData(vtkInformation*, vtkInformationVector** in, vt
     o.max_iterations = this->MaxIterations;
     cv::AlgorithmProgress progress(this);
     const cagex::FitResult r = cagex::fit_cage(coords, c, cv::points_of(s0), cv::points_of(s1), o, &progress);
-    output->ShallowCopy(cage);
+    cagex::vtk::shallow_copy_without_warnings(output, cage);
     cv::set_points(output, r.deformed_cage_V);
     cv::set_field_scalar(output, "fit_residual_relative", r.residual_relative);
     cv::set_field_scalar(output, "fit_rank_deficient", r.rank_deficient ? 1.0 : 0.0);

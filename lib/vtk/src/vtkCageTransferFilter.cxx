@@ -36,7 +36,7 @@ int vtkCageTransferFilter::RequestData(vtkInformation*, vtkInformationVector** i
     const Eigen::MatrixX3d T1 = cagex::transfer(coords, c, V1);
     const cagex::SurfaceMesh mesh = cv::from_polydata(t0, "T0");
     const cagex::TransferCheck check = cagex::check_transfer(c, V1, mesh, T1);
-    output->ShallowCopy(t0);
+    cagex::vtk::shallow_copy_without_warnings(output, t0);
     for (const char* n : {"cage_phi", "cage_psi", "cage_rest_face_normals", "cage_coordinate_kind", "cage_outside"})
       output->GetFieldData()->RemoveArray(n);  // T1 is not where the coordinates were taken
     cv::set_points(output, T1);

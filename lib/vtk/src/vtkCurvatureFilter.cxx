@@ -21,7 +21,7 @@ int vtkCurvatureFilter::RequestData(vtkInformation*, vtkInformationVector** inpu
     const cagex::SurfaceMesh mesh = cagex::vtk::from_polydata(input, "curvature input");
     this->UpdateProgress(0.1);
     const std::vector<cagex::QualityMap> maps = cagex::curvature_maps(mesh);
-    output->ShallowCopy(input);
+    cagex::vtk::shallow_copy_without_warnings(output, input);
     for (const cagex::QualityMap& m : maps) cagex::vtk::attach_map(output, m);
     output->GetPointData()->SetActiveScalars(maps[this->CurvatureType].name.c_str());
     this->UpdateProgress(1.0);

@@ -9,6 +9,7 @@
 
 #include "cagex/detail_optimization.h"
 #include "cagex/quality.h"
+#include "cagex/transfer.h"
 #include "cagex/vtk/convert.h"
 #include "cagex/vtk/stage_data.h"
 #include "stage_common.h"
@@ -34,7 +35,7 @@ int vtkDetailOptimizationFilter::RequestData(vtkInformation*, vtkInformationVect
     o.relative_tolerance = this->RelativeTolerance;
     cv::AlgorithmProgress progress(this);
     const cagex::DetailResult r = cagex::optimize_detail(rest, cv::points_of(t1), o, &progress);
-    output->ShallowCopy(t1);
+    cagex::vtk::shallow_copy_without_warnings(output, t1);
     cv::set_points(output, r.X);
     cv::attach_map(output, cagex::magnitude_map("detail_loss", "Detail loss | |Lx| - |L x0| |",
                                                 cagex::detail_loss(rest, r.X, o.laplacian)));
@@ -45,6 +46,10 @@ int vtkDetailOptimizationFilter::RequestData(vtkInformation*, vtkInformationVect
     output->GetFieldData()->AddArray(energy);
     cv::set_field_scalar(output, "detail_iterations", r.iterations);
     cv::set_field_scalar(output, "detail_converged", r.converged ? 1.0 : 0.0);
+    const std::size_t inverted = cagex::inverted_faces(rest, r.X).size();
+    cv::set_field_scalar(output, "inverted_face_count", static_cast<double>(inverted));
+    if (inverted > 0)
+      cv::add_warning(output, std::to_string(inverted) + " faces of T_op are inverted relative to T0");
     if (!r.converged)
       cv::add_warning(output, "detail optimisation stopped after " + std::to_string(r.iterations) +
                                   " iterations without converging");

@@ -30,7 +30,7 @@ int vtkDistortionFilter::RequestData(vtkInformation*, vtkInformationVector** inp
     const cagex::SurfaceMesh r = cagex::vtk::from_polydata(rest, "rest surface");
     this->UpdateProgress(0.1);
     const std::vector<cagex::QualityMap> maps = cagex::distortion_maps(r, d);
-    output->ShallowCopy(deformed);
+    cagex::vtk::shallow_copy_without_warnings(output, deformed);
     for (const cagex::QualityMap& m : maps) cagex::vtk::attach_map(output, m);
     const int inverted = static_cast<int>(maps[INVERTED].values.sum());
     cagex::vtk::set_field_scalar(output, "inverted_face_count", inverted);

@@ -34,7 +34,7 @@ int vtkReferenceErrorFilter::RequestData(vtkInformation*, vtkInformationVector**
   try {
     const cagex::QualityMap m =
         cagex::reference_error_map(cagex::vtk::points_of(input), cagex::vtk::points_of(reference));
-    output->ShallowCopy(input);
+    cagex::vtk::shallow_copy_without_warnings(output, input);
     cagex::vtk::attach_map(output, m);
     output->GetPointData()->SetActiveScalars(m.name.c_str());
     const double n = static_cast<double>(std::max<Eigen::Index>(1, m.values.size()));

@@ -70,7 +70,7 @@ int vtkShapeInterpolationFilter::RequestData(vtkInformation*, vtkInformationVect
     }
     const int n = static_cast<int>(this->Cache.size());
     const int i = std::min(this->FrameIndex, n - 1);
-    output->ShallowCopy(p0);
+    cagex::vtk::shallow_copy_without_warnings(output, p0);
     cv::set_points(output, this->Cache[i]);
     cv::set_field_scalar(output, "frame_time", n > 1 ? double(i) / (n - 1) : 0.0);
     cv::set_field_scalar(output, "edge_length_deviation_max", this->CacheDeviation);

@@ -44,6 +44,10 @@ bool map_metadata(vtkDataObject* data, const std::string& name, ScalarRange* ran
 
 // Warnings as field data string array "warnings" (appended).
 void add_warning(vtkDataObject* output, const std::string& message);
+// output->ShallowCopy(input) without input's "warnings": a stage reports its
+// own warnings only, and add_warning never appends to its input's (shared)
+// array.
+void shallow_copy_without_warnings(vtkDataObject* output, vtkDataObject* input);
 std::vector<std::string> warnings_of(vtkDataObject* data);
 
 // Field data scalar "<name>" (1 double); get returns fallback when absent.
