@@ -269,7 +269,7 @@ void setup(CLI::App& app) {
   sub->add_option("--fit", args->fit,
                   "paper (Eq. 4, phi only) | displacement (fit the pose change) | full (Gauss-Newton on the full map)")
       ->capture_default_str();
-  sub->add_option("--regularizer", args->regularizer, "linear (towards the rest cage under the source's best-fit linear map) | tikhonov (towards the rest cage) | smoothness (cage-edge cotangent energy) | none")
+  sub->add_option("--regularizer", args->regularizer, "linear (towards the rest cage under the source's best-fit linear map) | affine (the same, translation left to the data) | tikhonov (towards the rest cage) | smoothness (cage-edge cotangent energy) | none")
       ->capture_default_str();
   sub->add_option("--regularize", args->regularize, "Scale-free regularisation weight mu; 0 turns it off")
       ->capture_default_str()->check(CLI::NonNegativeNumber);

@@ -127,6 +127,7 @@ int main(int argc, char** argv) {
       const std::vector<Row> rows = {{Regularizer::Tikhonov, 0.05}, {Regularizer::Tikhonov, 0.1},
                                      {Regularizer::Tikhonov, 0.2},  {Regularizer::Linear, 0.05},
                                      {Regularizer::Linear, 0.1},    {Regularizer::Linear, 0.2},
+                                     {Regularizer::Affine, 0.1},
                                      {Regularizer::Smoothness, 0.03},
                                      {Regularizer::Smoothness, 0.1},  {Regularizer::Smoothness, 0.3},
                                      {Regularizer::Smoothness, 1.0},  {Regularizer::Smoothness, 3.0}};

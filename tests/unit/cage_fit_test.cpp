@@ -7,6 +7,7 @@
 #include <Eigen/Geometry>
 #include <cmath>
 #include <cstdio>
+#include <map>
 #include <random>
 #include <string>
 
@@ -61,7 +62,8 @@ TEST(CageFit, RegularisedFitPreservesIdentity) {
   for (cagex::CoordinateKind kind : {cagex::CoordinateKind::MeanValue, cagex::CoordinateKind::Green}) {
     const auto coords = cagex::compute_coordinates(kind, S0, cage);
     for (cagex::Regularizer reg :
-         {cagex::Regularizer::Tikhonov, cagex::Regularizer::Smoothness, cagex::Regularizer::Linear}) {
+         {cagex::Regularizer::Tikhonov, cagex::Regularizer::Smoothness, cagex::Regularizer::Linear,
+          cagex::Regularizer::Affine}) {
       for (cagex::FitMode mode : {cagex::FitMode::Displacement, cagex::FitMode::Full}) {
         cagex::FitOptions opt;
         opt.mode = mode;
@@ -76,62 +78,68 @@ TEST(CageFit, RegularisedFitPreservesIdentity) {
   }
 }
 
-// The default regulariser pulls the cage towards the source's best linear map
-// and leaves translations to the data, so an affine pose change is reproduced
-// exactly however strong the weight, where Tikhonov (towards the rest cage)
-// shrinks it: a translation by about 1 % at the default weight.
-TEST(CageFit, LinearRegulariserReproducesLinearPoseChanges) {
+// The linear-map regularisers pull the cage towards the source's best linear
+// map: a linear pose change about the centroid is reproduced exactly however
+// strong the weight, where Tikhonov (towards the rest cage) shrinks it. Affine
+// also leaves translations to the data and reproduces any affine pose change;
+// Linear (the default) damps a translation like Tikhonov does.
+TEST(CageFit, LinearMapRegularisersReproduceLinearPoseChanges) {
   const Eigen::MatrixX3d S0 = cloud(700, 1.0, 8);
   const cagex::Cage cage = sphere_cage(S0, cagex::CageKind::Sphere42);
   const auto coords = cagex::compute_coordinates(cagex::CoordinateKind::MeanValue, S0, cage);
   const Eigen::RowVector3d c = S0.colwise().mean();
   Eigen::Matrix3d M;
   M << 1.1, 0.2, 0.0, -0.1, 0.95, 0.25, 0.0, 0.1, 1.2;
-  const Eigen::RowVector3d shift = c + Eigen::RowVector3d(0.2, -0.1, 0.3);
-  const Eigen::MatrixX3d S1 = ((S0.rowwise() - c) * M.transpose()).rowwise() + shift;
+  const Eigen::MatrixX3d S1 = ((S0.rowwise() - c) * M.transpose()).rowwise() + c;
+  const Eigen::RowVector3d shift(0.2, -0.1, 0.3);
+  const Eigen::MatrixX3d S1t = S1.rowwise() + shift;
   const double diag = cagex::bounding_box_diagonal(S1);
   cagex::FitOptions opt;
   opt.mode = cagex::FitMode::Displacement;
   opt.weight = 1.0;  // strong
   opt.regularizer = cagex::Regularizer::Linear;
-  const cagex::FitResult lin = cagex::fit_cage(coords, cage, S0, S1, opt);
-  EXPECT_LT(lin.residual_relative, 1e-10);
+  EXPECT_LT(cagex::fit_cage(coords, cage, S0, S1, opt).residual_relative, 1e-10);
+  opt.regularizer = cagex::Regularizer::Affine;
+  EXPECT_LT(cagex::fit_cage(coords, cage, S0, S1, opt).residual_relative, 1e-10);
+  EXPECT_LT(cagex::fit_cage(coords, cage, S0, S1t, opt).residual_relative, 1e-10);
   opt.regularizer = cagex::Regularizer::Tikhonov;
-  const cagex::FitResult tik = cagex::fit_cage(coords, cage, S0, S1, opt);
-  EXPECT_GT(tik.residual_relative, 1e-3);
+  EXPECT_GT(cagex::fit_cage(coords, cage, S0, S1, opt).residual_relative, 1e-3);
   // Pure translation by a tenth of the diagonal, default weight.
   opt.weight = 0.1;
   const Eigen::RowVector3d t(0.1 * diag, 0, 0);
   const Eigen::MatrixX3d S2 = S0.rowwise() + t;
-  double moved[2];
-  int k = 0;
-  for (cagex::Regularizer reg : {cagex::Regularizer::Linear, cagex::Regularizer::Tikhonov}) {
+  std::map<cagex::Regularizer, double> moved;
+  for (cagex::Regularizer reg : {cagex::Regularizer::Affine, cagex::Regularizer::Linear, cagex::Regularizer::Tikhonov}) {
     opt.regularizer = reg;
     const cagex::FitResult r = cagex::fit_cage(coords, cage, S0, S2, opt);
     const Eigen::MatrixX3d T = cagex::transfer(coords, cage, r.deformed_cage_V);
-    moved[k] = (T - S0).col(0).mean() / t.x();
-    std::printf("%s: translation reproduced to %.6f\n", cagex::to_string(reg), moved[k++]);
+    moved[reg] = (T - S0).col(0).mean() / t.x();
+    std::printf("%s: translation reproduced to %.6f\n", cagex::to_string(reg), moved[reg]);
   }
-  EXPECT_NEAR(moved[0], 1.0, 1e-10);
-  EXPECT_LT(moved[1], 0.999);
-  EXPECT_GT(moved[1], 0.98);
+  EXPECT_NEAR(moved[cagex::Regularizer::Affine], 1.0, 1e-10);
+  for (cagex::Regularizer reg : {cagex::Regularizer::Linear, cagex::Regularizer::Tikhonov}) {
+    EXPECT_LT(moved[reg], 0.999);
+    EXPECT_GT(moved[reg], 0.98);
+  }
 }
 
-// A flat source has no best-fit linear map: the linear regulariser falls back
+// A flat source has no best-fit linear map: the linear-map regularisers fall back
 // to Tikhonov with a warning, and the fit stays finite and identity-preserving.
-TEST(CageFit, LinearRegulariserOnAFlatSourceFallsBackToTikhonov) {
+TEST(CageFit, LinearMapRegulariserOnAFlatSourceFallsBackToTikhonov) {
   Eigen::MatrixX3d S0 = cloud(300, 1.0, 9);
   S0.col(2).setConstant(0.1);
   const cagex::Cage cage = sphere_cage(S0, cagex::CageKind::Icosahedron);
   const auto coords = cagex::compute_coordinates(cagex::CoordinateKind::MeanValue, S0, cage);
-  cagex::FitOptions opt;
-  opt.regularizer = cagex::Regularizer::Linear;
-  const cagex::FitResult same = cagex::fit_cage(coords, cage, S0, S0, opt);
-  ASSERT_FALSE(same.warnings.empty());
-  EXPECT_NE(same.warnings.front().find("flat"), std::string::npos) << same.warnings.front();
-  EXPECT_LT((same.deformed_cage_V - cage.V).norm() / cagex::bounding_box_diagonal(cage.V), 1e-9);
-  const cagex::FitResult moved = cagex::fit_cage(coords, cage, S0, S0 * 1.1, opt);
-  EXPECT_TRUE(moved.deformed_cage_V.allFinite());
+  for (cagex::Regularizer reg : {cagex::Regularizer::Linear, cagex::Regularizer::Affine}) {
+    cagex::FitOptions opt;
+    opt.regularizer = reg;
+    const cagex::FitResult same = cagex::fit_cage(coords, cage, S0, S0, opt);
+    ASSERT_FALSE(same.warnings.empty());
+    EXPECT_NE(same.warnings.front().find("flat"), std::string::npos) << same.warnings.front();
+    EXPECT_LT((same.deformed_cage_V - cage.V).norm() / cagex::bounding_box_diagonal(cage.V), 1e-9);
+    const cagex::FitResult moved = cagex::fit_cage(coords, cage, S0, S0 * 1.1, opt);
+    EXPECT_TRUE(moved.deformed_cage_V.allFinite());
+  }
 }
 
 TEST(CageFit, GreenFullFitRecoversARotation) {

@@ -83,10 +83,12 @@ const Config kMvcJointTikhonov{"MVC joint 40, Tikhonov", C::MeanValue, K::Joint,
 // mu = 0.2 is the best weight for GC on these pairs (0.1 for MVC); the
 // curve is flat between 0.05 and 0.3 (BENCHMARKS.md, "Transfer pipeline").
 const Config kGcJointFull{"GC joint 40, full GN + Tikhonov 0.2", C::Green, K::Joint, M::Full, Rg::Tikhonov, 0.2};
-// The defaults of cagex run: regularised towards the source's best linear map,
-// translations left to the data (exact for affine pose changes).
+// The defaults of cagex run: regularised towards the source's best linear map.
 const Config kMvcJointLinear{"MVC joint 40, linear (default)", C::MeanValue, K::Joint, M::Displacement, Rg::Linear};
 const Config kGcJointLinear{"GC joint 40, full GN + linear (default)", C::Green, K::Joint, M::Full, Rg::Linear};
+// The same with translations left to the data (exact for affine pose changes).
+const Config kMvcJointAffine{"MVC joint 40, affine", C::MeanValue, K::Joint, M::Displacement, Rg::Affine};
+const Config kGcJointAffine{"GC joint 40, full GN + affine", C::Green, K::Joint, M::Full, Rg::Affine};
 
 TEST(PipelineQuality, HorseToCamel) {
   CAGEX_REQUIRE_SHARED(dir, "sumner");
@@ -103,9 +105,11 @@ TEST(PipelineQuality, HorseToCamel) {
   const Score gc = run_poses(dir, "horse", "camel", 5, kGcJointFull);
   EXPECT_LE(gc.error, 0.055);
   EXPECT_LT(gc.error, gc.do_nothing);
-  // The defaults meet the goals here.
+  // The defaults meet the goals here, and so does affine.
   EXPECT_LE(run_poses(dir, "horse", "camel", 5, kMvcJointLinear).error, 0.052);
   EXPECT_LE(run_poses(dir, "horse", "camel", 5, kGcJointLinear).error, 0.055);
+  EXPECT_LE(run_poses(dir, "horse", "camel", 5, kMvcJointAffine).error, 0.052);
+  EXPECT_LE(run_poses(dir, "horse", "camel", 5, kGcJointAffine).error, 0.055);
 }
 
 TEST(PipelineQuality, CatToLion) {
@@ -116,15 +120,22 @@ TEST(PipelineQuality, CatToLion) {
   EXPECT_NEAR(mvc.affine, 0.175, 0.002);
   EXPECT_LT(mvc.error, mvc.affine);
   EXPECT_LE(run_poses(dir, "cat", "lion", 4, kGcJointFull).error, 0.155);
-  // The defaults move the cat's translation over exactly, which the lion's
-  // pinned vertex does not follow: the raw error is above Tikhonov's (0.157
-  // against 0.150), the shape error (mean offset removed) well below it.
+  // The defaults meet the goal too, with a lower shape error (mean offset
+  // removed) than Tikhonov's.
   for (const Config* c : {&kMvcJointLinear, &kGcJointLinear}) {
+    const Score d = run_poses(dir, "cat", "lion", 4, *c);
+    EXPECT_LE(d.error, 0.155) << c->name;
+    EXPECT_LE(d.error_offset_removed, 0.057) << c->name;
+    EXPECT_LT(d.error_offset_removed, mvc.error_offset_removed) << c->name;
+  }
+  // affine moves the cat's translation over exactly, which the lion's pinned
+  // vertex does not follow: its raw error is above the goal (0.157 / 0.167),
+  // its shape error the lowest of all.
+  for (const Config* c : {&kMvcJointAffine, &kGcJointAffine}) {
     const Score d = run_poses(dir, "cat", "lion", 4, *c);
     EXPECT_LE(d.error, 0.17) << c->name;
     EXPECT_LT(d.error, d.affine) << c->name;
     EXPECT_LE(d.error_offset_removed, 0.055) << c->name;
-    EXPECT_LT(d.error_offset_removed, mvc.error_offset_removed) << c->name;
   }
 }
 

@@ -225,7 +225,7 @@ std::vector<Declared> declared_parameters() {
        "mvc", true},
       {StageId::Fit, spec("mode", "Fit", P::Choice, 0, 0, {"full", "displacement", "paper"},
                           "cage fit, paper Eq. 4"), "full"},
-      {StageId::Fit, spec("regularizer", "Regulariser", P::Choice, 0, 0, {"linear", "tikhonov", "smoothness", "none"},
+      {StageId::Fit, spec("regularizer", "Regulariser", P::Choice, 0, 0, {"linear", "affine", "tikhonov", "smoothness", "none"},
                           "towards the source's best linear map, the rest cage, or cage-edge smoothness"), "linear"},
       {StageId::Fit, spec("weight", "Weight", P::Double, 0, 10, {},
                           "scale-free regularisation weight mu (0: off)"), 0.1},

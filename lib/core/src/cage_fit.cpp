@@ -42,15 +42,17 @@ const char* to_string(Regularizer r) {
     case Regularizer::Tikhonov: return "tikhonov";
     case Regularizer::Smoothness: return "smoothness";
     case Regularizer::Linear: return "linear";
+    case Regularizer::Affine: return "affine";
   }
   return "none";
 }
 
 Regularizer regularizer_from_string(const std::string& s) {
-  for (Regularizer r : {Regularizer::None, Regularizer::Tikhonov, Regularizer::Smoothness, Regularizer::Linear})
+  for (Regularizer r : {Regularizer::None, Regularizer::Tikhonov, Regularizer::Smoothness, Regularizer::Linear,
+                        Regularizer::Affine})
     if (s == to_string(r)) return r;
   throw Error(ErrorKind::InvalidArgument,
-              "regulariser '" + s + "': expected none, tikhonov, smoothness or linear");
+              "regulariser '" + s + "': expected none, tikhonov, smoothness, linear or affine");
 }
 
 Eigen::MatrixXd cage_smoothness_matrix(const Cage& cage) {
@@ -234,21 +236,24 @@ FitResult fit_cage(const CageCoordinates& coords, const Cage& rest, const Eigen:
   // Regulariser: lambda^2 R with a scale-free weight (cagex FitOptions::weight).
   Eigen::MatrixXd R = Eigen::MatrixXd::Zero(Nc, Nc);
   double lambda2 = 0.0;
-  // The regulariser's centre: the rest cage, or (Linear) the rest cage under
-  // the source's best-fit linear map about its centroid (V0 is centred there).
+  // The regulariser's centre: the rest cage, or (Linear, Affine) the rest cage
+  // under the source's best-fit linear map about its centroid (V0 is centred
+  // there).
   Eigen::MatrixX3d Vprior = V0;
   if (options.regularizer != Regularizer::None && options.weight > 0) {
-    if (options.regularizer == Regularizer::Tikhonov || options.regularizer == Regularizer::Linear) {
+    const bool linear_prior =
+        options.regularizer == Regularizer::Linear || options.regularizer == Regularizer::Affine;
+    if (options.regularizer == Regularizer::Tikhonov || linear_prior) {
       R.setIdentity();
       lambda2 = options.weight * fro2 / static_cast<double>(Nc);
-      if (options.regularizer == Regularizer::Linear) {
-        // Translations are left to the data term (R = I - 1 1^T / Nc; A 1 = 1
-        // keeps the normal matrix definite), so any affine pose change is
-        // reproduced exactly.
+      if (linear_prior) {
         try {
           const Eigen::Matrix3d M = best_fit_affine(P0, P1).topLeftCorner<3, 3>();
           Vprior = V0 * M.transpose();
-          R.array() -= 1.0 / static_cast<double>(Nc);
+          // Affine: translations are left to the data term (R = I - 1 1^T /
+          // Nc; A 1 = 1 keeps the normal matrix definite), so any affine pose
+          // change is reproduced exactly.
+          if (options.regularizer == Regularizer::Affine) R.array() -= 1.0 / static_cast<double>(Nc);
         } catch (const Error&) {
           res.warnings.push_back("fit: the source is flat, no linear map to regularise towards: "
                                  "regularised towards the rest cage instead");

@@ -29,23 +29,27 @@ enum class Regularizer {
   None,        // plain least squares (ill-posed for cage vertices the source barely constrains)
   Tikhonov,    // lambda^2 ||dV||^2 (towards the rest cage)
   Smoothness,  // lambda^2 sum over cage edges w_ij |dV_i - dV_j|^2, clipped cotangent weights
-  // lambda^2 ||C (dV - (M - I) V_C0)||^2: Tikhonov towards the rest cage
-  // under M, the linear part of the best-fit affine map S0 -> S1, with C = I -
-  // 1 1^T / Nc removing the mean, so that translations are the data term's
-  // alone. Cage vertices the source barely constrains follow the source's
-  // overall stretch and rotation instead of staying at rest, and every affine
-  // pose change is reproduced exactly (Tikhonov shrinks it, e.g. a translation
-  // by about 1 % at mu 0.1). The default. Falls back to Tikhonov when S0 is flat.
+  // lambda^2 ||dV - (M - I) V_C0||^2 (V_C0 relative to S0's centroid):
+  // Tikhonov towards the rest cage under M, the linear part of the best-fit
+  // affine map S0 -> S1. Cage vertices the source barely constrains follow the
+  // source's overall stretch and rotation instead of staying at rest; a linear
+  // pose change about the centroid is reproduced exactly. A translation is
+  // damped as by Tikhonov (about 0.8 % at mu 0.1). The default. Falls back to
+  // Tikhonov when S0 is flat.
   Linear,
+  // The same with the mean removed, lambda^2 ||C (dV - (M - I) V_C0)||^2,
+  // C = I - 1 1^T / Nc: translations are the data term's alone, so every
+  // affine pose change, translation included, is reproduced exactly.
+  Affine,
 };
-const char* to_string(Regularizer r);                     // "none", "tikhonov", "smoothness", "linear"
+const char* to_string(Regularizer r);  // "none", "tikhonov", "smoothness", "linear", "affine"
 Regularizer regularizer_from_string(const std::string& s);  // throws Error(InvalidArgument)
 
 struct FitOptions {
   FitMode mode = FitMode::Full;
   Regularizer regularizer = Regularizer::Linear;
-  // Scale-free weight mu: lambda^2 = mu ||A_s||_F^2 / Nc for Tikhonov and
-  // Linear, mu ||A_s||_F^2 / trace(L) for Smoothness (A_s = phi of the source).
+  // Scale-free weight mu: lambda^2 = mu ||A_s||_F^2 / Nc for Tikhonov, Linear
+  // and Affine, mu ||A_s||_F^2 / trace(L) for Smoothness (A_s = phi of the source).
   // 0 turns regularisation off.
   double weight = 0.1;
   int max_iterations = 20;     // Full (Gauss-Newton)

@@ -19,8 +19,8 @@ class CAGEX_VTK_EXPORT vtkCageFitFilter : public vtkPolyDataAlgorithm {
   // cagex::FitMode: 0 paper, 1 displacement, 2 full.
   vtkSetClampMacro(FitMode, int, 0, 2);
   vtkGetMacro(FitMode, int);
-  // cagex::Regularizer: 0 none, 1 tikhonov, 2 smoothness, 3 linear (the default).
-  vtkSetClampMacro(Regularizer, int, 0, 3);
+  // cagex::Regularizer: 0 none, 1 tikhonov, 2 smoothness, 3 linear (the default), 4 affine.
+  vtkSetClampMacro(Regularizer, int, 0, 4);
   vtkGetMacro(Regularizer, int);
   vtkSetClampMacro(Weight, double, 0.0, 1e6);
   vtkGetMacro(Weight, double);
