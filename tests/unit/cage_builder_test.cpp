@@ -121,3 +121,33 @@ TEST(CageBuilder, BadOptionsAreErrors) {
 }
 
 }  // namespace
+
+namespace {
+
+// Hull cages are a function of the points alone: the same points give
+// bitwise the same cage whatever the heap looked like before (convex_hull_3's
+// output order follows memory addresses; the builder puts it in a canonical
+// order), and so does the transfer built on them.
+TEST(CageBuilder, HullCagesDoNotDependOnTheHeap) {
+  const auto models = two_models(1.0);
+  for (cagex::CageKind kind : {cagex::CageKind::Joint, cagex::CageKind::Custom}) {
+    cagex::CageOptions opt;
+    opt.kind = kind;
+    opt.vertex_budget = 30;
+    const cagex::Cage first = cagex::build_cage(models, opt);
+    std::mt19937 rng(11);
+    std::vector<std::vector<char>> clutter;
+    for (int round = 0; round < 6; ++round) {
+      // Leave blocks of odd sizes allocated (and free a few) between builds.
+      for (int k = 0; k < 50; ++k) clutter.emplace_back(16 + rng() % 4000, 'x');
+      for (int k = 0; k < 20; ++k) clutter.erase(clutter.begin() + static_cast<long>(rng() % clutter.size()));
+      const cagex::Cage again = cagex::build_cage(models, opt);
+      ASSERT_EQ(again.V.rows(), first.V.rows());
+      ASSERT_EQ(again.F.rows(), first.F.rows());
+      EXPECT_TRUE((again.V.array() == first.V.array()).all()) << cagex::to_string(kind) << " round " << round;
+      EXPECT_TRUE((again.F.array() == first.F.array()).all()) << cagex::to_string(kind) << " round " << round;
+    }
+  }
+}
+
+}  // namespace

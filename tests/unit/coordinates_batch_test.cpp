@@ -264,3 +264,25 @@ TEST(BatchKernels, ComputeCoordinatesEqualsScalar) {
     }
   }
 }
+
+// The coordinates do not depend on how the points are split between threads:
+// one thread, two threads and two threads with the other core busy (so that
+// TBB hands out different chunks) give bitwise the same phi and psi.
+TEST(BatchKernels, ResultsDoNotDependOnTheThreadSchedule) {
+  for (const auto& nc : cages()) {
+    std::vector<Eigen::RowVector3d> pts = random_inside_points(nc.cage, 2000, 43);
+    for (const auto& p : near_surface_points(nc.cage, 47)) pts.push_back(p);
+    const Eigen::MatrixX3d P = to_matrix(pts);
+    for (cagex::CoordinateKind kind : {cagex::CoordinateKind::MeanValue, cagex::CoordinateKind::Green}) {
+      cagex::CoordinateOptions one, two;
+      one.threads = 1;
+      two.threads = 2;
+      const cagex::CageCoordinates a = cagex::compute_coordinates(kind, P, nc.cage, one);
+      for (int run = 0; run < 4; ++run) {
+        const cagex::CageCoordinates b = cagex::compute_coordinates(kind, P, nc.cage, two);
+        EXPECT_TRUE((a.phi.array() == b.phi.array()).all()) << nc.name << " " << cagex::to_string(kind);
+        EXPECT_TRUE((a.psi.array() == b.psi.array()).all()) << nc.name << " " << cagex::to_string(kind);
+      }
+    }
+  }
+}

@@ -18,6 +18,7 @@
 #include <limits>
 #include <map>
 #include <set>
+#include <tuple>
 #include <utility>
 
 #include "cagex/error.h"
@@ -164,12 +165,52 @@ Cage from_cgal(const CgalMesh& m) {
   return cage;
 }
 
+// The same cage with its vertices in lexicographic order and its faces (each
+// rotated to start at its smallest index) sorted. convex_hull_3 returns the
+// hull's vertices and faces in an order that depends on memory addresses, so
+// on what other threads allocated meanwhile; the cage, and everything the
+// quadric simplification does with it, must not.
+Cage canonical(const Cage& in) {
+  const Eigen::Index n = in.V.rows();
+  std::vector<int> order(static_cast<std::size_t>(n));
+  for (Eigen::Index i = 0; i < n; ++i) order[static_cast<std::size_t>(i)] = static_cast<int>(i);
+  std::sort(order.begin(), order.end(), [&](int a, int b) {
+    return std::make_tuple(in.V(a, 0), in.V(a, 1), in.V(a, 2)) < std::make_tuple(in.V(b, 0), in.V(b, 1), in.V(b, 2));
+  });
+  std::vector<int> new_index(static_cast<std::size_t>(n));
+  Cage out;
+  out.V.resize(n, 3);
+  for (Eigen::Index k = 0; k < n; ++k) {
+    out.V.row(k) = in.V.row(order[static_cast<std::size_t>(k)]);
+    new_index[static_cast<std::size_t>(order[static_cast<std::size_t>(k)])] = static_cast<int>(k);
+  }
+  std::vector<std::array<int, 3>> faces;
+  for (Eigen::Index f = 0; f < in.F.rows(); ++f) {
+    std::array<int, 3> t = {new_index[in.F(f, 0)], new_index[in.F(f, 1)], new_index[in.F(f, 2)]};
+    std::rotate(t.begin(), std::min_element(t.begin(), t.end()), t.end());  // keeps the orientation
+    faces.push_back(t);
+  }
+  std::sort(faces.begin(), faces.end());
+  out.F.resize(static_cast<Eigen::Index>(faces.size()), 3);
+  for (std::size_t f = 0; f < faces.size(); ++f)
+    out.F.row(static_cast<Eigen::Index>(f)) << faces[f][0], faces[f][1], faces[f][2];
+  return out;
+}
+
+CgalMesh to_cgal_mesh(const Cage& c) {
+  CgalMesh m;
+  std::vector<CgalMesh::Vertex_index> vs;
+  for (Eigen::Index i = 0; i < c.V.rows(); ++i) vs.push_back(m.add_vertex(Point(c.V(i, 0), c.V(i, 1), c.V(i, 2))));
+  for (Eigen::Index f = 0; f < c.F.rows(); ++f) m.add_face(vs[c.F(f, 0)], vs[c.F(f, 1)], vs[c.F(f, 2)]);
+  return m;
+}
+
 Cage hull_of(const std::vector<Point>& points) {
   CgalMesh hull;
   CGAL::convex_hull_3(points.begin(), points.end(), hull);
   if (hull.number_of_faces() < 4 || !CGAL::is_triangle_mesh(hull))
     throw Error(ErrorKind::InvalidCage, "cage: the points are coplanar, their convex hull has no volume");
-  return from_cgal(hull);
+  return canonical(from_cgal(hull));
 }
 
 // The points that can be vertices of the convex hull of all models
@@ -233,10 +274,11 @@ std::vector<Point> hull_candidates(const std::vector<Eigen::MatrixX3d>& models) 
 
 Cage hull_cage(const std::vector<Eigen::MatrixX3d>& models, int budget, Progress* progress) {
   const std::vector<Point> points = hull_candidates(models);
-  CgalMesh hull;
-  CGAL::convex_hull_3(points.begin(), points.end(), hull);
-  if (hull.number_of_faces() < 4)
+  CgalMesh first;
+  CGAL::convex_hull_3(points.begin(), points.end(), first);
+  if (first.number_of_faces() < 4)
     throw Error(ErrorKind::InvalidCage, "cage: the models are flat, their convex hull has no volume");
+  CgalMesh hull = to_cgal_mesh(canonical(from_cgal(first)));
   report(progress, kStage, 0.3);
   check_cancelled(progress, kStage);
   if (static_cast<int>(hull.number_of_vertices()) > budget) {
