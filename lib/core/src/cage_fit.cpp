@@ -101,19 +101,6 @@ Factorised factorise(const Eigen::MatrixXd& M, const std::string& what) {
   return f;
 }
 
-// s_j n_j of one face (Lipman et al. 2008, Sec. 4.1) from its rest edge
-// products uu = |u|^2, vv = |v|^2, uv = u.v and 8^(1/2) times its rest area,
-// at the deformed corners a, b, c. Same formula as green_scaled_normals.
-Eigen::Vector3d face_scaled_normal(double uu, double vv, double uv, double area8, const Eigen::Vector3d& a,
-                                   const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
-  const Eigen::Vector3d ud = b - a, vd = c - a;
-  const double s = std::sqrt(std::max(0.0, ud.squaredNorm() * vv - 2.0 * ud.dot(vd) * uv + vd.squaredNorm() * uu)) /
-                   area8;
-  const Eigen::Vector3d n = ud.cross(vd);
-  const double len = n.norm();
-  return len > 0 ? Eigen::Vector3d(s * n / len) : Eigen::Vector3d::Zero();
-}
-
 // The Jacobian of the Green face term g(V) (Fc by 3, rows s_j n_j) with
 // respect to x = [V(:,0); V(:,1); V(:,2)]. Face f depends on its own three
 // corners only: J[f](k, 3 c + l) = d g(f, k) / d V(F(f, c), l), by central
@@ -151,16 +138,20 @@ FaceJacobian face_term_jacobian(const Cage& rest, const Eigen::MatrixX3d& V, dou
     const int i0 = rest.F(f, 0), i1 = rest.F(f, 1), i2 = rest.F(f, 2);
     const Eigen::Vector3d u = (rest.V.row(i1) - rest.V.row(i0)).transpose();
     const Eigen::Vector3d v = (rest.V.row(i2) - rest.V.row(i0)).transpose();
-    const double uu = u.squaredNorm(), vv = v.squaredNorm(), uv = u.dot(v);
-    const double area8 = std::sqrt(8.0) * 0.5 * u.cross(v).norm();
     std::array<Eigen::Vector3d, 3> p = {V.row(i0).transpose(), V.row(i1).transpose(), V.row(i2).transpose()};
+    // A face that degenerates under the perturbation contributes 0 there.
+    auto face_term = [&] {
+      Eigen::Vector3d sn;
+      green_scaled_normal(u, v, p[1] - p[0], p[2] - p[0], sn);
+      return sn;
+    };
     for (int c = 0; c < 3; ++c)
       for (int l = 0; l < 3; ++l) {
         const double x = p[c](l);
         p[c](l) = x + h;
-        const Eigen::Vector3d gp = face_scaled_normal(uu, vv, uv, area8, p[0], p[1], p[2]);
+        const Eigen::Vector3d gp = face_term();
         p[c](l) = x - h;
-        const Eigen::Vector3d gm = face_scaled_normal(uu, vv, uv, area8, p[0], p[1], p[2]);
+        const Eigen::Vector3d gm = face_term();
         p[c](l) = x;
         G.J[f].col(3 * c + l) = (gp - gm) / (2.0 * h);
       }

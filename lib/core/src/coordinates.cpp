@@ -211,26 +211,37 @@ Eigen::MatrixX3d green_scaled_normals(const Cage& rest_cage, const Eigen::Matrix
   const Eigen::MatrixX3i& F = rest_cage.F;
   Eigen::MatrixX3d SN(F.rows(), 3);
   for (int f = 0; f < F.rows(); ++f) {
-    // Lipman et al. 2008, Sec. 4.1: s = sqrt(|u'|^2 |v|^2 - 2 (u'.v')(u.v) + |v'|^2 |u|^2)
-    // / (sqrt(8) area), u, v the edge vectors of the rest face, u', v' deformed.
-    const Eigen::RowVector3d u = rest_cage.V.row(F(f, 1)) - rest_cage.V.row(F(f, 0));
-    const Eigen::RowVector3d v = rest_cage.V.row(F(f, 2)) - rest_cage.V.row(F(f, 0));
-    const Eigen::RowVector3d ud = deformed_V.row(F(f, 1)) - deformed_V.row(F(f, 0));
-    const Eigen::RowVector3d vd = deformed_V.row(F(f, 2)) - deformed_V.row(F(f, 0));
-    const double area = 0.5 * u.cross(v).norm();
-    const double s = std::sqrt(std::max(0.0, ud.squaredNorm() * v.squaredNorm() -
-                                                 2.0 * ud.dot(vd) * u.dot(v) +
-                                                 vd.squaredNorm() * u.squaredNorm())) /
-                     (std::sqrt(8.0) * area);
-    const Eigen::RowVector3d n = ud.cross(vd);
-    const double len = n.norm();
-    if (!(len > 0)) {
+    auto edge = [&](const Eigen::MatrixX3d& V, int k) -> Eigen::Vector3d {
+      return (V.row(F(f, k)) - V.row(F(f, 0))).transpose();
+    };
+    Eigen::Vector3d sn;
+    if (!green_scaled_normal(edge(rest_cage.V, 1), edge(rest_cage.V, 2), edge(deformed_V, 1), edge(deformed_V, 2),
+                             sn)) {
       throw Error(ErrorKind::NumericalFailure,
                   "deformed cage: face " + std::to_string(f) + " is degenerate (zero area)");
     }
-    SN.row(f) = s * n / len;
+    SN.row(f) = sn.transpose();
   }
   return SN;
+}
+
+bool green_scaled_normal(const Eigen::Vector3d& u, const Eigen::Vector3d& v, const Eigen::Vector3d& ud,
+                         const Eigen::Vector3d& vd, Eigen::Vector3d& sn) {
+  // Lipman et al. 2008, Sec. 4.1: s = sqrt(|u'|^2 |v|^2 - 2 (u'.v')(u.v) + |v'|^2 |u|^2)
+  // / (sqrt(8) area), u, v the edge vectors of the rest face, u', v' deformed.
+  const double area = 0.5 * u.cross(v).norm();
+  const double s =
+      std::sqrt(std::max(0.0, ud.squaredNorm() * v.squaredNorm() - 2.0 * ud.dot(vd) * u.dot(v) +
+                                  vd.squaredNorm() * u.squaredNorm())) /
+      (std::sqrt(8.0) * area);
+  const Eigen::Vector3d n = ud.cross(vd);
+  const double len = n.norm();
+  if (!(len > 0)) {
+    sn.setZero();
+    return false;
+  }
+  sn = s * n / len;
+  return true;
 }
 
 Eigen::MatrixX3d deform(const CageCoordinates& coords, const Cage& rest_cage,

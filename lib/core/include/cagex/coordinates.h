@@ -72,6 +72,12 @@ Eigen::MatrixX3d deform(const CageCoordinates& coords, const Cage& rest_cage,
 // The Green face term only: rows are s_j n_j of the deformed cage (Fc by 3).
 Eigen::MatrixX3d green_scaled_normals(const Cage& rest_cage, const Eigen::MatrixX3d& deformed_V);
 
+// One face of it: u, v the rest face's edge vectors (corner 0 to 1 and 0 to
+// 2), ud, vd the deformed ones. Returns false (and sn = 0) when the deformed
+// face has zero area.
+bool green_scaled_normal(const Eigen::Vector3d& u, const Eigen::Vector3d& v, const Eigen::Vector3d& ud,
+                         const Eigen::Vector3d& vd, Eigen::Vector3d& sn);
+
 // Generalised winding numbers (sum of signed face solid angles / 4 pi) of the
 // points P (N by 3) with respect to the checked cage: 1 inside, 0 outside.
 Eigen::VectorXd winding_numbers(const Eigen::MatrixX3d& P, const Cage& cage, int threads = 0);
