@@ -5,8 +5,6 @@
 // cage_checks.cpp; the interface is plain Eigen.
 #include "cagex/cage_builder.h"
 
-#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
-#include <CGAL/Surface_mesh.h>
 #include <CGAL/Surface_mesh_simplification/Policies/Edge_collapse/Count_stop_predicate.h>
 #include <CGAL/Surface_mesh_simplification/Policies/Edge_collapse/GarlandHeckbert_policies.h>
 #include <CGAL/Surface_mesh_simplification/edge_collapse.h>
@@ -22,13 +20,14 @@
 #include <utility>
 
 #include "cagex/error.h"
+#include "cgal_surface.h"
 
 namespace cagex {
 
 namespace {
-using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
-using Point = Kernel::Point_3;
-using CgalMesh = CGAL::Surface_mesh<Point>;
+using cgal_internal::CgalMesh;
+using cgal_internal::Kernel;
+using cgal_internal::Point;
 
 const char* const kStage = "cage";
 
@@ -197,14 +196,6 @@ Cage canonical(const Cage& in) {
   return out;
 }
 
-CgalMesh to_cgal_mesh(const Cage& c) {
-  CgalMesh m;
-  std::vector<CgalMesh::Vertex_index> vs;
-  for (Eigen::Index i = 0; i < c.V.rows(); ++i) vs.push_back(m.add_vertex(Point(c.V(i, 0), c.V(i, 1), c.V(i, 2))));
-  for (Eigen::Index f = 0; f < c.F.rows(); ++f) m.add_face(vs[c.F(f, 0)], vs[c.F(f, 1)], vs[c.F(f, 2)]);
-  return m;
-}
-
 Cage hull_of(const std::vector<Point>& points) {
   CgalMesh hull;
   CGAL::convex_hull_3(points.begin(), points.end(), hull);
@@ -278,7 +269,8 @@ Cage hull_cage(const std::vector<Eigen::MatrixX3d>& models, int budget, Progress
   CGAL::convex_hull_3(points.begin(), points.end(), first);
   if (first.number_of_faces() < 4)
     throw Error(ErrorKind::InvalidCage, "cage: the models are flat, their convex hull has no volume");
-  CgalMesh hull = to_cgal_mesh(canonical(from_cgal(first)));
+  const Cage canonical_hull = canonical(from_cgal(first));
+  CgalMesh hull = cgal_internal::to_cgal(canonical_hull.V, canonical_hull.F);
   report(progress, kStage, 0.3);
   check_cancelled(progress, kStage);
   if (static_cast<int>(hull.number_of_vertices()) > budget) {

@@ -3,10 +3,8 @@
 #include <CGAL/AABB_face_graph_triangle_primitive.h>
 #include <CGAL/AABB_traits.h>
 #include <CGAL/AABB_tree.h>
-#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Polygon_mesh_processing/self_intersections.h>
 #include <CGAL/Side_of_triangle_mesh.h>
-#include <CGAL/Surface_mesh.h>
 
 #include <iterator>
 #include <utility>
@@ -14,13 +12,11 @@
 
 #include "cagex/cage_builder.h"
 #include "cagex/error.h"
+#include "cgal_surface.h"
 
 namespace cagex {
 
-namespace {
-using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
-using Point = Kernel::Point_3;
-using CgalMesh = CGAL::Surface_mesh<Point>;
+namespace cgal_internal {
 
 CgalMesh to_cgal(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F) {
   CgalMesh m;
@@ -38,7 +34,13 @@ CgalMesh to_cgal(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F) {
   }
   return m;
 }
-}  // namespace
+
+}  // namespace cgal_internal
+
+using cgal_internal::CgalMesh;
+using cgal_internal::Kernel;
+using cgal_internal::Point;
+using cgal_internal::to_cgal;
 
 std::vector<int> points_outside(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, const Eigen::MatrixX3d& P) {
   const CgalMesh m = to_cgal(V, F);
