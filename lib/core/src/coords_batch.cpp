@@ -191,13 +191,6 @@ CAGEX_ALWAYS_INLINE unsigned mean_value_body(const CageGeometry& g, const double
 // form. Per edge the log integral L_e and per face the solid angle each cost
 // one division (homogeneous Cephes log and atan), no table or branch.
 
-template <typename To, typename From>
-CAGEX_ALWAYS_INLINE To bits_as(From from) {
-  static_assert(sizeof(To) == sizeof(From));
-  To to;
-  std::memcpy(&to, &from, sizeof(To));
-  return to;
-}
 
 // Exponent field of a positive finite double, as a double (no int->double
 // conversion instruction needed: the field is put into the mantissa of 2^52).
@@ -237,29 +230,6 @@ CAGEX_ALWAYS_INLINE double log_ratio(double N, double D) {
   return (log_y + e * kLn2Lo) + e * kLn2Hi;
 }
 
-// atan2(y, x) as atan2_one_division in green_coordinates.cpp, branch-free:
-// the arguments are scaled by a power of two (exact, by bit operations)
-// instead of by 1 / max(|x|, |y|).
-CAGEX_ALWAYS_INLINE double atan2_batch(double y, double x) {
-  using namespace cephes_atan;
-  const double ax = std::abs(x), ay = std::abs(y);
-  const bool big = ay > kTan3PiOver8 * ax;
-  const bool small = ay <= kReduceBelow * ax;
-  const double N = big ? -ax : small ? ay : ay - ax;
-  const double Dn = big ? ay : small ? ax : ay + ax;
-  const double base = big ? M_PI_2 + kMoreBits : small ? 0.0 : M_PI_4 + 0.5 * kMoreBits;
-  const std::uint64_t top = bits_as<std::uint64_t>(ax > ay ? ax : ay) >> 52;  // exponent field
-  const double scale = bits_as<double>((2046ull - top) << 52);  // 2^(1023 - e): |args| ~ 1
-  const double Ns = N * scale, Ds = Dn * scale;
-  const double N2 = Ns * Ns, d2 = Ds * Ds;
-  const double d4 = d2 * d2, d6 = d4 * d2, d8 = d4 * d4, d10 = d8 * d2;
-  const double p = (((P0 * N2 + P1 * d2) * N2 + P2 * d4) * N2 + P3 * d6) * N2 + P4 * d8;
-  const double q = ((((N2 + Q0 * d2) * N2 + Q1 * d4) * N2 + Q2 * d6) * N2 + Q3 * d8) * N2 + Q4 * d10;
-  const double r = base + (Ns * q + Ns * N2 * p) / (Ds * q);  // atan(ay / ax)
-  const double theta = x >= 0 ? r : M_PI - r;
-  const double signed_theta = y < 0 ? -theta : theta;
-  return (ax == 0) & (ay == 0) ? 0.0 : signed_theta;
-}
 
 // Vertex stage of Green coordinates: a_i = v_i - x and r_i = |a_i|.
 CAGEX_ALWAYS_INLINE void gc_vertices(const Vec3* __restrict V, int nv, const double* __restrict xs,
@@ -358,7 +328,7 @@ CAGEX_ALWAYS_INLINE void gc_faces(const CageGeometry& g, const double* __restric
       const double den = r0 * r1 * r2 + (a0x * a1x + a0y * a1y + a0z * a1z) * r2 +
                          (a0x * a2x + a0y * a2y + a0z * a2z) * r1 +
                          (a1x * a2x + a1y * a2y + a1z * a2z) * r0;
-      const double omega = 2.0 * atan2_batch(D, den);
+      const double omega = 2.0 * atan2_one_division(D, den);
       solid[l] += omega;
       psi[f * W + l] = (d0 * L0 + d1 * L1 + d2 * L2 - h * omega) * inv4pi;
       const double qx = omega * nx - (L0 * u0x + L1 * u1x + L2 * u2x);

@@ -4,6 +4,8 @@
 #pragma once
 
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 
 // Forces inlining into the ISA-specific batch kernels (coords_batch.cpp), so
 // that the helpers are compiled for the caller's target (AVX2, AVX-512).
@@ -58,6 +60,42 @@ CAGEX_ALWAYS_INLINE double half_angle_over_sine(double sn, double c) {
   const double den = Dn * q;
   const double numerator = c >= 0 ? base * den + frac_num : (M_PI - base) * den - frac_num;
   return numerator / (2.0 * sn * den);
+}
+
+// The bits of from reinterpreted as a To of the same size.
+template <typename To, typename From>
+CAGEX_ALWAYS_INLINE To bits_as(From from) {
+  static_assert(sizeof(To) == sizeof(From));
+  To to;
+  std::memcpy(&to, &from, sizeof(To));
+  return to;
+}
+
+// atan2(y, x) of finite arguments with one division: Cephes' atan in
+// homogeneous form on the reduced argument N / Dn, then the quadrant fold
+// (Green coordinates' solid angles; about 10x more accurate near a face than
+// acos). Branch-free, so that a loop over points of it vectorises; the
+// arguments are scaled to O(1) by a power of two (exact, by bit operations) so
+// that the degree-10 terms neither overflow nor underflow.
+CAGEX_ALWAYS_INLINE double atan2_one_division(double y, double x) {
+  using namespace cephes_atan;
+  const double ax = std::abs(x), ay = std::abs(y);
+  const bool big = ay > kTan3PiOver8 * ax;
+  const bool small = ay <= kReduceBelow * ax;
+  const double N = big ? -ax : small ? ay : ay - ax;
+  const double Dn = big ? ay : small ? ax : ay + ax;
+  const double base = big ? M_PI_2 + kMoreBits : small ? 0.0 : M_PI_4 + 0.5 * kMoreBits;
+  const std::uint64_t top = bits_as<std::uint64_t>(ax > ay ? ax : ay) >> 52;  // exponent field
+  const double scale = bits_as<double>((2046ull - top) << 52);  // 2^(1023 - e): |args| ~ 1
+  const double Ns = N * scale, Ds = Dn * scale;
+  const double N2 = Ns * Ns, d2 = Ds * Ds;
+  const double d4 = d2 * d2, d6 = d4 * d2, d8 = d4 * d4, d10 = d8 * d2;
+  const double p = (((P0 * N2 + P1 * d2) * N2 + P2 * d4) * N2 + P3 * d6) * N2 + P4 * d8;
+  const double q = ((((N2 + Q0 * d2) * N2 + Q1 * d4) * N2 + Q2 * d6) * N2 + Q3 * d8) * N2 + Q4 * d10;
+  const double r = base + (Ns * q + Ns * N2 * p) / (Ds * q);  // atan(ay / ax)
+  const double theta = x >= 0 ? r : M_PI - r;
+  const double signed_theta = y < 0 ? -theta : theta;
+  return (ax == 0) & (ay == 0) ? 0.0 : signed_theta;
 }
 
 }  // namespace cagex::coords_internal

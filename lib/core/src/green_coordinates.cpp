@@ -32,33 +32,6 @@
 
 namespace cagex::coords_internal {
 
-namespace {
-
-// atan2(y, x) with one division: Cephes' atan (fast_math.h) in homogeneous
-// form on the reduced argument N / Dn, then the quadrant fold.
-inline double atan2_one_division(double y, double x) {
-  using namespace cephes_atan;
-  const double ax = std::abs(x), ay = std::abs(y);
-  if (ay == 0 && ax == 0) return 0.0;
-  const bool big = ay > kTan3PiOver8 * ax;
-  const bool small = ay <= kReduceBelow * ax;
-  const double N = big ? -ax : small ? ay : ay - ax;
-  const double Dn = big ? ay : small ? ax : ay + ax;
-  const double base = big ? M_PI_2 + kMoreBits : small ? 0.0 : M_PI_4 + 0.5 * kMoreBits;
-  // Scale to O(1) so that the degree-10 terms neither overflow nor underflow.
-  const double scale = 1.0 / std::max(ax, ay);
-  const double Ns = N * scale, Ds = Dn * scale;
-  const double N2 = Ns * Ns, d2 = Ds * Ds;
-  const double d4 = d2 * d2, d6 = d4 * d2, d8 = d4 * d4, d10 = d8 * d2;
-  const double p = (((P0 * N2 + P1 * d2) * N2 + P2 * d4) * N2 + P3 * d6) * N2 + P4 * d8;
-  const double q = ((((N2 + Q0 * d2) * N2 + Q1 * d4) * N2 + Q2 * d6) * N2 + Q3 * d8) * N2 + Q4 * d10;
-  const double r = base + (Ns * q + Ns * N2 * p) / (Ds * q);  // atan(ay / ax)
-  const double theta = x >= 0 ? r : M_PI - r;
-  return y < 0 ? -theta : theta;
-}
-
-}  // namespace
-
 double green_point(const CageGeometry& g, const Vec3& x, Scratch& s, double* phi_row,
                    double* psi_row, long stride) {
   const int nv = g.num_vertices, nf = g.num_faces, ne = static_cast<int>(g.edges.size());
