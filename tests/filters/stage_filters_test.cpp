@@ -29,16 +29,6 @@ namespace {
 namespace cv = cagex::vtk;
 using cagex::SurfaceMesh;
 
-SurfaceMesh bent(const SurfaceMesh& m, double radius) {
-  SurfaceMesh out = m;
-  for (int v = 0; v < m.num_vertices(); ++v) {
-    const double x = m.V(v, 0), y = m.V(v, 1);
-    const double a = x / radius, rr = radius - y;
-    out.V.row(v) << rr * std::sin(a), radius - rr * std::cos(a), m.V(v, 2);
-  }
-  return out;
-}
-
 vtkSmartPointer<vtkTrivialProducer> producer(const SurfaceMesh& m) {
   auto p = vtkSmartPointer<vtkTrivialProducer>::New();
   p->SetOutput(cv::to_polydata(m));
@@ -121,7 +111,7 @@ const SurfaceMesh kT0 = cagex::test::moved(cagex::test::quad_torus(24, 12, 0.75,
                                            Eigen::Matrix3d::Identity(), {0.1, 0.0, 0.0});
 
 TEST(StageFilters, ParameterChangesReexecuteOnlyDownstream) {
-  Pipeline p(kS0, bent(kS0, 3.0), kT0);
+  Pipeline p(kS0, cagex::test::bent(kS0, 3.0), kT0);
   p.interp->Update();
   EXPECT_EQ(p.delta(expect({})), expect({"align", "cage", "coords_s", "coords_t", "fit", "transfer", "detail", "interp"}));
 
@@ -170,7 +160,7 @@ TEST(StageFilters, QuadTargetStaysQuadAndIdentityPoseReproducesTarget) {
 }
 
 TEST(StageFilters, BentSourceBendsTheTarget) {
-  Pipeline p(kS0, bent(kS0, 3.0), kT0);
+  Pipeline p(kS0, cagex::test::bent(kS0, 3.0), kT0);
   p.transfer->Update();
   // The bend lifts the ends (large |x|) in +y: so does the target's.
   const Eigen::MatrixX3d T1 = cv::points_of(p.transfer->GetOutput());
@@ -209,7 +199,7 @@ namespace {
 // array is not appended to.
 TEST(StageFilters, WarningsBelongToTheStageThatRaisedThem) {
   auto t0 = producer(kT0);
-  vtkSmartPointer<vtkPolyData> t1 = cv::to_polydata(bent(kT0, 3.0));
+  vtkSmartPointer<vtkPolyData> t1 = cv::to_polydata(cagex::test::bent(kT0, 3.0));
   cv::add_warning(t1, "upstream: 3 faces of T1 are inverted");
   auto t1p = vtkSmartPointer<vtkTrivialProducer>::New();
   t1p->SetOutput(t1);

@@ -27,18 +27,6 @@ vtkSmartPointer<vtkPolyData> with_maps(const SurfaceMesh& m, const std::vector<c
   return pd;
 }
 
-// Bend about the z axis: x runs along an arc, so the inside of the bend is
-// compressed and the outside stretched.
-SurfaceMesh bent(const SurfaceMesh& m, double radius) {
-  SurfaceMesh out = m;
-  for (int v = 0; v < m.num_vertices(); ++v) {
-    const double x = m.V(v, 0), y = m.V(v, 1);
-    const double a = x / radius, rr = radius - y;
-    out.V.row(v) << rr * std::sin(a), radius - rr * std::cos(a), m.V(v, 2);
-  }
-  return out;
-}
-
 SurfaceMesh box_cage(const SurfaceMesh& m, double margin) {
   const Eigen::Vector3d lo = m.V.colwise().minCoeff().transpose(), hi = m.V.colwise().maxCoeff().transpose();
   const Eigen::Vector3d c = (lo + hi) / 2, h = (hi - lo) / 2 * (1 + margin);
@@ -67,7 +55,7 @@ bool make_case(const std::string& name, std::vector<cv::RenderPanel>* panels, cv
   }
   if (name == "distortion_side_by_side") {
     const SurfaceMesh rest = cagex::test::bumpy_ellipsoid(3);
-    const SurfaceMesh deformed = bent(rest, 3.0);
+    const SurfaceMesh deformed = cagex::test::bent(rest, 3.0);
     cv::RenderItem cage{cv::to_polydata(box_cage(rest, 0.1))};
     cage.wireframe = true;
     cage.color = {0.1, 0.3, 0.8};

@@ -98,4 +98,16 @@ inline SurfaceMesh moved(const SurfaceMesh& m, const Eigen::Matrix3d& A, const E
   return out;
 }
 
+// Bend about the z axis: x runs along an arc of the given radius, so the
+// inside of the bend is compressed and the outside stretched.
+inline SurfaceMesh bent(const SurfaceMesh& m, double radius) {
+  SurfaceMesh out = m;
+  for (int v = 0; v < m.num_vertices(); ++v) {
+    const double x = m.V(v, 0), y = m.V(v, 1);
+    const double a = x / radius, rr = radius - y;
+    out.V.row(v) << rr * std::sin(a), radius - rr * std::cos(a), m.V(v, 2);
+  }
+  return out;
+}
+
 }  // namespace cagex::test
