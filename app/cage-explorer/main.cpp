@@ -45,11 +45,13 @@ int main(int argc, char** argv) {
   QCommandLineOption transparent("transparent", "Screenshot with a transparent background.");
   QCommandLineOption window_shot("screenshot-window", "After the run, save the whole window to this PNG.", "file");
   QCommandLineOption active_only("active-view", "Screenshot of the active view only.");
+  QCommandLineOption export_dir("export", "After the run, write into this folder the files `cagex run --out` writes "
+                                "(comparison: branch B in its B/ folder).", "folder");
   QCommandLineOption quit("quit-after-run", "Quit when the run (and the screenshot) is done.");
   QCommandLineOption verbose("verbose", "Echo the log panel on stderr.");
   QCommandLineOption size("size", "Window size WxH.", "WxH", "1240x820");
   for (auto* o : {&example, &project, &s0, &s1, &t0, &reference, &compare, &compare_coords, &colour, &layout,
-                  &screenshot, &window_shot, &magnification, &transparent, &active_only, &quit, &verbose, &size})
+                  &screenshot, &window_shot, &export_dir, &magnification, &transparent, &active_only, &quit, &verbose, &size})
     parser.addOption(*o);
   parser.process(app);
 
@@ -75,6 +77,7 @@ int main(int argc, char** argv) {
                                 parser.value(magnification).toInt(), parser.isSet(transparent)))
       ok = false;
     if (parser.isSet(window_shot) && !window.save_window_screenshot(parser.value(window_shot))) ok = false;
+    if (parser.isSet(export_dir) && !window.export_results(parser.value(export_dir))) ok = false;
     if (parser.isSet(quit)) {
       exit_code = ok ? 0 : 1;
       QTimer::singleShot(0, &app, [&] { app.exit(exit_code); });

@@ -8,21 +8,14 @@ add_library(cagex_pipeline STATIC
   src/cage_file.cpp
   src/cage_fit.cpp
   src/transfer.cpp
+  src/parameters.cpp
   src/pipeline.cpp
   src/project.cpp)
 target_include_directories(cagex_pipeline PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(cagex_pipeline PUBLIC cagex_mesh Eigen3::Eigen nlohmann_json::nlohmann_json
+target_link_libraries(cagex_pipeline
+  PUBLIC cagex_mesh cagex_coords cagex_detail cagex_quality Eigen3::Eigen nlohmann_json::nlohmann_json
   PRIVATE CGAL::CGAL TBB::tbb)
-foreach(lib cagex_coords cagex_detail cagex_quality)
-  if(TARGET ${lib})
-    target_link_libraries(cagex_pipeline PUBLIC ${lib})
-  endif()
-endforeach()
 cagex_target_defaults(cagex_pipeline)
-# cagex run adds --optimize / --frames when the detail library is there.
-if(TARGET cagex_detail)
-  target_compile_definitions(cagex_pipeline PUBLIC CAGEX_HAVE_DETAIL=1)
-endif()
 # CGAL's Garland-Heckbert quadric storage copies a default-constructed Eigen
 # 4x4 matrix, which trips GCC 12's -Wmaybe-uninitialized inside the library
 # headers (a false positive, not the project's code).

@@ -39,9 +39,11 @@ void run(benchmark::State& state, const char* target, cagex::CoordinateKind kind
   params.cage.kind = cagex::CageKind::Joint;
   params.cage.vertex_budget = 40;
   params.align.mode = cagex::AlignMode::None;
+  params.optimize = false;  // the transfer stages alone
+  params.interpolation.frames = 0;
   std::map<std::string, double> stages;
   for (auto _ : state) {
-    const cagex::PipelineResult r = cagex::run_transfer(in, params);
+    const cagex::PipelineResult r = cagex::run_pipeline(in, params);
     for (const auto& [name, s] : r.stage_seconds) stages[name] += s;
     benchmark::DoNotOptimize(r.targets[0].T1.V.data());
   }
@@ -120,24 +122,14 @@ void whole_run(benchmark::State& state, const char* target) {
   params.coords = cagex::CoordinateKind::Green;
   params.cage.kind = cagex::CageKind::Joint;
   params.cage.vertex_budget = 40;
-  cagex::InterpolationOptions io;
-  io.method = cagex::InterpolationMethod::Geodesic;
-  io.frames = 3;
+  params.optimize = true;  // the defaults: detail optimisation, 3 geodesic frames
+  params.interpolation.method = cagex::InterpolationMethod::Geodesic;
+  params.interpolation.frames = 3;
   std::map<std::string, double> stages;
-  auto seconds_since = [](std::chrono::steady_clock::time_point t) {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
-  };
   for (auto _ : state) {
-    auto t = std::chrono::steady_clock::now();
-    const cagex::PipelineResult r = cagex::run_transfer(in, params);
-    stages["transfer_total"] += seconds_since(t);
-    t = std::chrono::steady_clock::now();
-    const cagex::DetailResult d = cagex::optimize_detail(in.t0[0], r.targets[0].T1.V, {});
-    stages["optimize"] += seconds_since(t);
-    t = std::chrono::steady_clock::now();
-    const cagex::InterpolationResult f = cagex::interpolate(in.t0[0], d.X, io);
-    stages["geodesic_3"] += seconds_since(t);
-    benchmark::DoNotOptimize(f.frames.back().data());
+    const cagex::PipelineResult r = cagex::run_pipeline(in, params);
+    for (const auto& [name, s] : r.stage_seconds) stages[name] += s;
+    benchmark::DoNotOptimize(r.targets[0].frames.back().data());
   }
   for (const auto& [name, s] : stages)
     state.counters[name] = benchmark::Counter(s / static_cast<double>(state.iterations()));

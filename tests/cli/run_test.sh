@@ -42,7 +42,39 @@ PY
 check "[ \$? -eq 0 ] && [ -s '$TMP/p.json' ]" "save project"
 "$CAGEX" run "$TMP/p.json" --out "$TMP/out3" --quiet
 check "[ \$? -eq 0 ] && [ -s '$TMP/out3/T1.obj' ]" "run from project file"
-check "grep -q '\"coords\": \"gc\"' '$TMP/out3/metrics.json'" "project parameters used"
+python3 - "$TMP/out3/metrics.json" <<'PY' || fail=1
+import json, sys
+p = json.load(open(sys.argv[1]))["params"]
+assert p["coordinates"]["kind"] == "gc" and p["cage"]["kind"] == "box", p
+print("ok: project parameters used")
+PY
+
+# 2b. Project values are checked like options: one line naming the file and key.
+for bad in '"interpolation": {"frames": 2.7}' '"interpolation": {"frames": -5}' '"frames": 1e10' \
+           '"detail": {"omega": -1}' '"cage": {"vertices": 4294967296}' '"fit": {"mode": "fast"}' \
+           '"coordinates": {"kind": 3}' '"colour": 1'; do
+  printf '{"s0": "%s", "s1": "%s", "t0": ["%s"], %s}\n' "$EX/quadruped-rest.obj" "$EX/quadruped-gallop.obj" \
+    "$EX/longneck-rest.obj" "$bad" > "$TMP/bad.json"
+  "$CAGEX" run "$TMP/bad.json" --out "$TMP/bad" 2> "$TMP/err.txt"
+  rc=$?
+  check "[ $rc -eq 2 ] && [ \$(wc -l < '$TMP/err.txt') -eq 1 ] && grep -q 'bad.json' '$TMP/err.txt' && [ ! -e '$TMP/bad' ]" \
+    "project $bad refused: $(cat "$TMP/err.txt")"
+done
+"$CAGEX" run --s0 "$EX/quadruped-rest.obj" --s1 "$EX/quadruped-gallop.obj" --t0 "$EX/longneck-rest.obj" \
+  --omega nan --out "$TMP/bad" 2> "$TMP/err.txt"
+check "[ \$? -eq 2 ] && grep -q 'omega' '$TMP/err.txt'" "--omega nan refused: $(cat "$TMP/err.txt")"
+# A version 1 project (before the parameter table) still reads.
+printf '{"s0": "%s", "s1": "%s", "t0": ["%s"], "coords": "gc", "omega": -1, "frames": 2, "interp": "arap", "optimize": true, "align": {"flips": [false, false, false]}}\n' \
+  "$EX/quadruped-rest.obj" "$EX/quadruped-gallop.obj" "$EX/longneck-rest.obj" > "$TMP/v1.json"
+"$CAGEX" run "$TMP/v1.json" --out "$TMP/out-v1" --quiet
+check "[ \$? -eq 0 ] && [ -s '$TMP/out-v1/frame_003.obj' ] && [ ! -e '$TMP/out-v1/frame_004.obj' ]" "version 1 project runs"
+
+# 2c. Several targets: every target gets T1, T_op and its frames (paper Fig. 17).
+"$CAGEX" run --s0 "$EX/quadruped-rest.obj" --s1 "$EX/quadruped-gallop.obj" --t0 "$EX/longneck-rest.obj" \
+  --t0 "$EX/longneck-quad-rest.obj" --frames 2 --out "$TMP/multi" --quiet
+for f in T1_0.obj T1_1.obj T_op_0.obj T_op_1.obj frame_0_000.obj frame_0_003.obj frame_1_000.obj frame_1_003.obj; do
+  check "[ -s '$TMP/multi/$f' ]" "several targets: writes $f"
+done
 
 # 3. Bad input: one line on stderr naming the file, non-zero exit, no output folder.
 "$CAGEX" run --s0 "$EX/quadruped-rest.obj" --s1 "$EX/longneck-rest.obj" --t0 "$EX/longneck-rest.obj" \

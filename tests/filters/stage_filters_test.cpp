@@ -14,7 +14,11 @@
 #include <map>
 #include <string>
 
+#include "cagex/mesh_io.h"
+#include "cagex/parameters.h"
+#include "cagex/project.h"
 #include "cagex/vtk/convert.h"
+#include "cagex/vtk/stage_pipeline.h"
 #include "cagex/vtk/vtkCageAlignmentFilter.h"
 #include "cagex/vtk/vtkCageCoordinatesFilter.h"
 #include "cagex/vtk/vtkCageFitFilter.h"
@@ -23,6 +27,7 @@
 #include "cagex/vtk/vtkDetailOptimizationFilter.h"
 #include "cagex/vtk/vtkShapeInterpolationFilter.h"
 #include "test_meshes.h"
+#include "test_support.h"
 
 namespace {
 
@@ -35,45 +40,32 @@ vtkSmartPointer<vtkTrivialProducer> producer(const SurfaceMesh& m) {
   return p;
 }
 
+// The window's wiring (cagex::vtk::make_stage_branch) on three producers.
 struct Pipeline {
   vtkSmartPointer<vtkTrivialProducer> s0, s1, t0;
-  vtkSmartPointer<vtkCageAlignmentFilter> align = vtkSmartPointer<vtkCageAlignmentFilter>::New();
-  vtkSmartPointer<vtkCageSource> cage = vtkSmartPointer<vtkCageSource>::New();
-  vtkSmartPointer<vtkCageCoordinatesFilter> coords_s = vtkSmartPointer<vtkCageCoordinatesFilter>::New();
-  vtkSmartPointer<vtkCageCoordinatesFilter> coords_t = vtkSmartPointer<vtkCageCoordinatesFilter>::New();
-  vtkSmartPointer<vtkCageFitFilter> fit = vtkSmartPointer<vtkCageFitFilter>::New();
-  vtkSmartPointer<vtkCageTransferFilter> transfer = vtkSmartPointer<vtkCageTransferFilter>::New();
-  vtkSmartPointer<vtkDetailOptimizationFilter> detail = vtkSmartPointer<vtkDetailOptimizationFilter>::New();
-  vtkSmartPointer<vtkShapeInterpolationFilter> interp = vtkSmartPointer<vtkShapeInterpolationFilter>::New();
+  cagex::PipelineParams params;
+  cv::StageBranch branch;
+  vtkCageAlignmentFilter* align;
+  vtkCageSource* cage;
+  vtkCageCoordinatesFilter *coords_s, *coords_t;
+  vtkCageFitFilter* fit;
+  vtkCageTransferFilter* transfer;
+  vtkDetailOptimizationFilter* detail;
+  vtkShapeInterpolationFilter* interp;
   std::map<std::string, int> runs;
   std::vector<vtkSmartPointer<vtkCallbackCommand>> observers;
 
   Pipeline(const SurfaceMesh& S0, const SurfaceMesh& S1, const SurfaceMesh& T0)
-      : s0(producer(S0)), s1(producer(S1)), t0(producer(T0)) {
-    align->SetSourceRestConnection(s0->GetOutputPort());
-    align->SetSourcePoseConnection(s1->GetOutputPort());
-    align->SetTargetConnection(t0->GetOutputPort());
-    align->SetMode(0);  // the procedural inputs share a frame
-    cage->AddInputConnection(0, align->GetOutputPort(0));
-    cage->AddInputConnection(0, t0->GetOutputPort());
-    cage->SetCageKind(0);  // box
-    coords_s->SetInputConnection(align->GetOutputPort(0));
-    coords_s->SetCageConnection(cage->GetOutputPort());
-    coords_t->SetInputConnection(t0->GetOutputPort());
-    coords_t->SetCageConnection(cage->GetOutputPort());
-    fit->SetInputConnection(coords_s->GetOutputPort());
-    fit->SetSourcePoseConnection(align->GetOutputPort(1));
-    fit->SetCageConnection(cage->GetOutputPort());
-    fit->SetFitMode(1);  // displacement: identity-preserving
-    transfer->SetInputConnection(coords_t->GetOutputPort());
-    transfer->SetCageConnection(cage->GetOutputPort());
-    transfer->SetDeformedCageConnection(fit->GetOutputPort());
-    detail->SetInputConnection(t0->GetOutputPort());
-    detail->SetTransferredConnection(transfer->GetOutputPort());
-    interp->SetInputConnection(t0->GetOutputPort());
-    interp->SetTargetConnection(detail->GetOutputPort());
-    interp->SetMethod(0);
-    interp->SetNumberOfFrames(2);
+      : s0(producer(S0)), s1(producer(S1)), t0(producer(T0)),
+        branch(cv::make_stage_branch(s0->GetOutputPort(), s1->GetOutputPort(), t0->GetOutputPort())) {
+    align = branch.align, cage = branch.cage, coords_s = branch.coords_source, coords_t = branch.coords_target;
+    fit = branch.fit, transfer = branch.transfer, detail = branch.detail, interp = branch.interpolate;
+    params.align.mode = cagex::AlignMode::None;  // the procedural inputs share a frame
+    params.cage.kind = cagex::CageKind::Box;
+    params.fit.mode = cagex::FitMode::Displacement;  // identity-preserving
+    params.interpolation.method = cagex::InterpolationMethod::Linear;
+    params.interpolation.frames = 2;
+    cv::apply_parameters(branch, params);
     count("align", align);
     count("cage", cage);
     count("coords_s", coords_s);
@@ -120,12 +112,14 @@ TEST(StageFilters, ParameterChangesReexecuteOnlyDownstream) {
   EXPECT_EQ(p.delta(before), expect({})) << "changing nothing re-executes nothing";
 
   before = p.runs;
-  p.detail->SetOmega(0.5);
+  p.params.detail.omega = 0.5;
+  cv::apply_parameters(p.branch, p.params);
   p.interp->Update();
   EXPECT_EQ(p.delta(before), expect({"detail", "interp"}));
 
   before = p.runs;
-  p.cage->SetCageKind(1);  // icosahedron
+  p.params.cage.kind = cagex::CageKind::Icosahedron;
+  cv::apply_parameters(p.branch, p.params);
   p.interp->Update();
   EXPECT_EQ(p.delta(before), expect({"cage", "coords_s", "coords_t", "fit", "transfer", "detail", "interp"}));
 
@@ -206,12 +200,102 @@ TEST(StageFilters, WarningsBelongToTheStageThatRaisedThem) {
   vtkNew<vtkDetailOptimizationFilter> detail;
   detail->SetInputConnection(t0->GetOutputPort());
   detail->SetTransferredConnection(t1p->GetOutputPort());
-  detail->SetMaxIterations(1);  // and so it warns that it did not converge
+  cagex::DetailOptions o;
+  o.max_iterations = 1;  // and so it warns that it did not converge
+  detail->SetOptions(o);
   detail->Update();
   const std::vector<std::string> own = cv::warnings_of(detail->GetOutput());
   for (const std::string& w : own) EXPECT_EQ(w.find("upstream"), std::string::npos) << w;
   EXPECT_FALSE(own.empty());
   EXPECT_EQ(cv::warnings_of(t1), std::vector<std::string>{"upstream: 3 faces of T1 are inverted"});
+}
+
+}  // namespace
+
+namespace {
+
+// Issue 11: the window's pipeline (the filters) and `cagex run`'s
+// (run_pipeline) give the same result for the same parameters, to the last
+// bit, and the same metrics apart from the stage times.
+void expect_same_run(const SurfaceMesh& S0, const SurfaceMesh& S1, const SurfaceMesh& T0, const SurfaceMesh& R,
+                     const cagex::PipelineParams& params) {
+  Pipeline p(S0, S1, T0);
+  cv::apply_parameters(p.branch, params);
+  for (int i = 0; i < cv::frame_count(p.branch); ++i) ASSERT_TRUE(cv::update_frame(p.branch, i));
+  const cagex::PipelineResult filters = cv::collect_result(p.branch, &R);
+  cagex::PipelineInputs in;
+  in.s0 = S0, in.s1 = S1, in.t0 = {T0}, in.references = {R};
+  const cagex::PipelineResult core = cagex::run_pipeline(in, params);
+  ASSERT_EQ(filters.targets.size(), 1u);
+  const cagex::TargetResult &a = filters.targets[0], &b = core.targets[0];
+  EXPECT_TRUE(a.T1.V == b.T1.V) << "T1 differs";
+  EXPECT_TRUE(a.T1.same_faces(b.T1));
+  EXPECT_EQ(a.optimized, b.optimized);
+  EXPECT_TRUE(a.T_op.V == b.T_op.V) << "T_op differs";
+  ASSERT_EQ(a.frames.size(), b.frames.size());
+  for (std::size_t f = 0; f < a.frames.size(); ++f) EXPECT_TRUE(a.frames[f] == b.frames[f]) << "frame " << f;
+  EXPECT_TRUE(filters.deformed_cage_V == core.deformed_cage_V);
+  // metrics.json without the times.
+  auto strip = [](nlohmann::json m) {
+    m.erase("stage_seconds");
+    m.erase("total_seconds");
+    for (auto& t : m["targets"]) {
+      for (const char* k : {"optimize", "interpolation"})
+        if (t.contains(k))
+          for (const char* s : {"seconds", "seconds_factorize", "seconds_solve", "seconds_start",
+                                "seconds_preconditioner", "seconds_refine"})
+            t[k].erase(s);
+    }
+    for (const char* k : {"optimize", "interpolation"}) m.erase(k);
+    return m;
+  };
+  EXPECT_EQ(strip(cagex::metrics_json(params, filters)).dump(1), strip(cagex::metrics_json(params, core)).dump(1));
+}
+
+TEST(StageFilters, FiltersAndRunPipelineGiveTheSameResult) {
+  cagex::PipelineParams params;
+  params.align.mode = cagex::AlignMode::None;
+  const SurfaceMesh S1 = cagex::test::bent(kS0, 3.0);
+  const SurfaceMesh R = cagex::test::bent(kT0, 3.0);
+  expect_same_run(kS0, S1, kT0, R, params);  // the defaults: every stage
+  params.coords = cagex::CoordinateKind::Green;
+  params.cage.kind = cagex::CageKind::Sphere42;
+  params.interpolation.method = cagex::InterpolationMethod::Arap;
+  params.optimize = false;
+  expect_same_run(kS0, S1, kT0, R, params);
+}
+
+TEST(StageFilters, ExamplesThroughTheFiltersEqualRunPipeline) {
+  const std::filesystem::path ex = cagex::test::source_dir() / "resources/examples";
+  if (!std::filesystem::exists(ex / "quadruped-rest.obj")) GTEST_SKIP() << "no examples in " << ex;
+  expect_same_run(cagex::read_mesh(ex / "quadruped-rest.obj"), cagex::read_mesh(ex / "quadruped-gallop.obj"),
+                  cagex::read_mesh(ex / "longneck-rest.obj"), cagex::read_mesh(ex / "longneck-gallop-reference.obj"),
+                  cagex::PipelineParams{});
+}
+
+// No filter states a default of its own: a new branch carries the core's.
+TEST(StageFilters, FilterDefaultsAreTheCoreDefaults) {
+  auto a = producer(kS0), b = producer(kS0), c = producer(kT0);
+  vtkNew<vtkCageAlignmentFilter> align;
+  vtkNew<vtkCageSource> cage;
+  vtkNew<vtkCageCoordinatesFilter> coords;
+  vtkNew<vtkCageFitFilter> fit;
+  vtkNew<vtkDetailOptimizationFilter> detail;
+  vtkNew<vtkShapeInterpolationFilter> interp;
+  cagex::PipelineParams p;
+  p.align = align->GetOptions();
+  p.cage = cage->GetOptions();
+  p.coords = coords->GetCoordinateKind();
+  p.coord_options = coords->GetOptions();
+  p.fit = fit->GetOptions();
+  p.optimize = detail->GetEnabled();
+  p.detail = detail->GetOptions();
+  p.interpolation = interp->GetOptions();
+  const cv::StageBranch branch = cv::make_stage_branch(a->GetOutputPort(), b->GetOutputPort(), c->GetOutputPort());
+  for (const cagex::ParameterInfo& info : cagex::parameter_table()) {
+    EXPECT_EQ(info.get(p), cagex::parameter_default(info)) << info.key;
+    EXPECT_EQ(info.get(cv::branch_parameters(branch)), cagex::parameter_default(info)) << info.key;
+  }
 }
 
 }  // namespace

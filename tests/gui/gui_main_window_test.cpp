@@ -7,6 +7,7 @@
 #include <QApplication>
 #include <QComboBox>
 #include <QDoubleSpinBox>
+#include <QSpinBox>
 #include <QFile>
 #include <QStandardPaths>
 #include <QTimer>
@@ -17,6 +18,7 @@
 
 #include <vtkPolyData.h>
 
+#include "cagex/parameters.h"
 #include "cagex/project.h"
 #include "cagex/ui/log_panel.h"
 #include "cagex/ui/main_window.h"
@@ -95,7 +97,8 @@ TEST(GuiMainWindow, RunsTheBundledExampleToTheEnd) {
   vtkPolyData* t0 = w->controller()->input_mesh(InputSlot::T0);
   EXPECT_EQ(r.t_op->GetNumberOfPoints(), t0->GetNumberOfPoints());
   EXPECT_EQ(r.t_op->GetNumberOfPolys(), t0->GetNumberOfPolys());
-  const int frames = w->controller()->parameter(StageId::Interpolate, "frames").toInt();
+  // The frames between T0 and T_op and both ends.
+  const int frames = w->controller()->parameter(StageId::Interpolate, "interpolation.frames").toInt() + 2;
   EXPECT_EQ(int(r.frames.size()), frames);
   EXPECT_EQ(w->timeline()->frame_count(), frames);
   // The graph shows the state and the time of each node.
@@ -207,11 +210,15 @@ TEST(GuiMainWindow, ProjectSavesAndReloadsTheParameters) {
     auto w = make_window();
     ASSERT_TRUE(w->open_example(false));
     PipelineController* c = w->controller();
-    ASSERT_TRUE(c->set_parameter(StageId::Optimise, "omega", 0.37));
-    ASSERT_TRUE(c->set_parameter(StageId::Cage, "kind", "box"));
-    ASSERT_TRUE(c->set_parameter(StageId::Interpolate, "frames", 7));
-    ASSERT_TRUE(c->set_parameter(StageId::Fit, "mode", "displacement"));
-    ASSERT_TRUE(c->set_parameter(StageId::Align, "scale", true));
+    ASSERT_TRUE(c->set_parameter(StageId::Optimise, "detail.omega", 0.37));
+    ASSERT_TRUE(c->set_parameter(StageId::Cage, "cage.kind", "box"));
+    ASSERT_TRUE(c->set_parameter(StageId::Interpolate, "interpolation.frames", 7));
+    ASSERT_TRUE(c->set_parameter(StageId::Fit, "fit.mode", "displacement"));
+    ASSERT_TRUE(c->set_parameter(StageId::Align, "align.scale_to_target", true));
+    // Values the core refuses are refused here too, with the reason logged.
+    EXPECT_FALSE(c->set_parameter(StageId::Interpolate, "interpolation.frames", 2.5));
+    EXPECT_FALSE(c->set_parameter(StageId::Optimise, "detail.omega", -1.0));
+    EXPECT_TRUE(w->log_panel()->entries().last().contains("detail.omega"));
     w->set_colour_map(ColourMap::GaussianCurvature);
     w->set_layout_mode(ViewLayout::SideBySide);
     ASSERT_TRUE(w->save_project(path));
@@ -219,8 +226,8 @@ TEST(GuiMainWindow, ProjectSavesAndReloadsTheParameters) {
     const cagex::PipelineParams cli = cagex::read_project(dir / "project.json");
     EXPECT_EQ(cli.cage.kind, cagex::CageKind::Box);
     EXPECT_EQ(cli.fit.mode, cagex::FitMode::Displacement);
-    EXPECT_DOUBLE_EQ(cli.omega, 0.37);
-    EXPECT_EQ(cli.frames, 5) << "7 frames with both ends are 5 between";
+    EXPECT_DOUBLE_EQ(cli.detail.omega, 0.37);
+    EXPECT_EQ(cli.interpolation.frames, 7) << "the window counts frames as the command line does";
     EXPECT_TRUE(cli.align.scale_to_target);
     ASSERT_EQ(cli.t0.size(), 1u);
     EXPECT_TRUE(std::filesystem::exists(cli.t0.front())) << cli.t0.front();
@@ -233,12 +240,12 @@ TEST(GuiMainWindow, ProjectSavesAndReloadsTheParameters) {
   for (const auto& [key, value] : saved)
     EXPECT_EQ(w->controller()->parameter(stage_at(key.first), key.second), value)
         << stage_name(stage_at(key.first)) << "." << key.second.toStdString();
-  EXPECT_DOUBLE_EQ(w->controller()->parameter(StageId::Optimise, "omega").toDouble(), 0.37);
+  EXPECT_DOUBLE_EQ(w->controller()->parameter(StageId::Optimise, "detail.omega").toDouble(), 0.37);
   EXPECT_EQ(w->colour_map(), ColourMap::GaussianCurvature);
   EXPECT_EQ(w->views()->layout_mode(), ViewLayout::SideBySide);
   EXPECT_TRUE(w->controller()->inputs_complete());
   // The panel shows the filter's value.
-  auto* omega = qobject_cast<QDoubleSpinBox*>(w->panel(StageId::Optimise)->editor("omega"));
+  auto* omega = qobject_cast<QDoubleSpinBox*>(w->panel(StageId::Optimise)->editor("detail.omega"));
   ASSERT_NE(omega, nullptr);
   EXPECT_DOUBLE_EQ(omega->value(), 0.37);
 }
@@ -253,7 +260,7 @@ TEST(GuiMainWindow, ChangingOmegaRerunsOnlyOptimiseAndInterpolate) {
   EXPECT_FALSE(c->run()) << "nothing is out of date";
 
   // Through the property panel, as a user would.
-  auto* omega = qobject_cast<QDoubleSpinBox*>(w->panel(StageId::Optimise)->editor("omega"));
+  auto* omega = qobject_cast<QDoubleSpinBox*>(w->panel(StageId::Optimise)->editor("detail.omega"));
   ASSERT_NE(omega, nullptr);
   omega->setValue(omega->value() * 2 + 0.05);
   EXPECT_EQ(c->status(StageId::Optimise).state, NodeState::OutOfDate);
@@ -290,10 +297,10 @@ TEST(GuiMainWindow, ABadFileIsLoggedAndTheAppStaysUsable) {
   EXPECT_TRUE(w->log_panel()->entries().last().contains("missing.obj"));
   EXPECT_EQ(w->controller()->input_mesh(InputSlot::T0), before) << "the previous model is kept";
   // Still usable: a parameter change runs through.
-  ASSERT_TRUE(w->controller()->set_parameter(StageId::Interpolate, "frames", 5));
+  ASSERT_TRUE(w->controller()->set_parameter(StageId::Interpolate, "interpolation.frames", 5));
   ASSERT_TRUE(w->run());
   ASSERT_TRUE(w->controller()->wait_for_run(kRunTimeoutMs));
-  EXPECT_EQ(int(w->controller()->results(0).frames.size()), 5);
+  EXPECT_EQ(int(w->controller()->results(0).frames.size()), 5 + 2);
 }
 
 TEST(GuiMainWindow, CancelKeepsTheLastGoodResults) {
@@ -301,7 +308,7 @@ TEST(GuiMainWindow, CancelKeepsTheLastGoodResults) {
   auto w = make_window();
   ASSERT_TRUE(run_example(*w));
   vtkPolyData* good = w->controller()->results(0).t_op;
-  ASSERT_TRUE(w->controller()->set_parameter(StageId::Cage, "kind", "box"));
+  ASSERT_TRUE(w->controller()->set_parameter(StageId::Cage, "cage.kind", "box"));
   ASSERT_TRUE(w->run());
   w->controller()->cancel();
   ASSERT_TRUE(w->controller()->wait_for_run(kRunTimeoutMs));
@@ -315,6 +322,39 @@ TEST(GuiMainWindow, CancelKeepsTheLastGoodResults) {
   w->run();
   ASSERT_TRUE(w->controller()->wait_for_run(kRunTimeoutMs));
   EXPECT_FALSE(w->controller()->anything_out_of_date());
+}
+
+
+// The panels are made from lib/core's parameter table: every parameter shown
+// starts at the core's default, with the core's range.
+TEST(GuiMainWindow, PanelDefaultsAreTheCoreDefaults) {
+  auto w = make_window();
+  for (int s = 0; s < kStageCount; ++s)
+    for (const ParameterSpec& spec : w->controller()->parameters(stage_at(s))) {
+      const cagex::ParameterInfo& info = cagex::parameter_info(spec.key.toStdString());
+      const nlohmann::json d = cagex::parameter_default(info);
+      const QVariant v = spec.get();
+      if (d.is_boolean()) {
+        EXPECT_EQ(v.toBool(), d.get<bool>()) << info.key;
+      } else if (d.is_number()) {
+        EXPECT_EQ(v.toDouble(), d.get<double>()) << info.key;
+      } else if (d.is_string()) {
+        EXPECT_EQ(v.toString().toStdString(), d.get<std::string>()) << info.key;
+      }
+      EXPECT_EQ(spec.minimum, info.minimum) << info.key;
+      EXPECT_EQ(spec.maximum, info.maximum) << info.key;
+      QWidget* editor = w->panel(stage_at(s))->editor(spec.key);
+      ASSERT_NE(editor, nullptr) << info.key;
+      if (auto* box = qobject_cast<QDoubleSpinBox*>(editor)) {
+        EXPECT_DOUBLE_EQ(box->value(), d.get<double>()) << info.key;
+      }
+      if (auto* box = qobject_cast<QSpinBox*>(editor)) {
+        EXPECT_EQ(box->value(), d.get<int>()) << info.key;
+      }
+      if (auto* box = qobject_cast<QComboBox*>(editor)) {
+        EXPECT_EQ(box->currentText().toStdString(), d.get<std::string>()) << info.key;
+      }
+    }
 }
 
 int main(int argc, char** argv) {

@@ -149,9 +149,11 @@ TEST(PipelineQuality, SelfTransferOfTheHorse) {
   in.references = {in.s1};
   cagex::PipelineParams params;
   params.align.mode = cagex::AlignMode::None;
+  params.optimize = false;  // the transfer alone
+  params.interpolation.frames = 0;
   for (C kind : {C::MeanValue, C::Green}) {
     params.coords = kind;
-    const cagex::PipelineResult r = cagex::run_transfer(in, params);
+    const cagex::PipelineResult r = cagex::run_pipeline(in, params);
     ASSERT_TRUE(r.targets[0].error.has_value());
     std::printf("self-transfer horse-01, %s: error %.4f, do nothing %.4f, fit residual %.4f\n", cagex::to_string(kind),
                 r.targets[0].error->rms, r.targets[0].do_nothing_error->rms, r.fit.residual_relative);
@@ -174,9 +176,9 @@ TEST(PipelineQuality, ProjectExamples) {
     in.references.push_back(cagex::read_mesh(ex / (std::string(t) + "-gallop-reference.obj")));
   }
   for (C kind : {C::MeanValue, C::Green}) {
-    cagex::PipelineParams params;
+    cagex::PipelineParams params;  // the defaults: every stage, for every target
     params.coords = kind;
-    const cagex::PipelineResult r = cagex::run_transfer(in, params);
+    const cagex::PipelineResult r = cagex::run_pipeline(in, params);
     ASSERT_EQ(r.targets.size(), 3u);
     for (std::size_t k = 0; k < 3; ++k) {
       const auto& t = r.targets[k];
@@ -186,6 +188,14 @@ TEST(PipelineQuality, ProjectExamples) {
                   cagex::to_string(kind), k, t.error->rms, t.error->rms_offset_removed, t.do_nothing_error->rms,
                   t.check.inverted_faces);
       EXPECT_LT(t.error->rms, t.do_nothing_error->rms);
+      // Every target gets every stage (paper Fig. 17: one cage for all).
+      ASSERT_TRUE(t.optimized);
+      EXPECT_TRUE(t.T_op.same_faces(in.t0[k]));
+      ASSERT_TRUE(t.error_optimized.has_value());
+      EXPECT_LT(t.error_optimized->rms, t.do_nothing_error->rms);
+      ASSERT_EQ(static_cast<int>(t.frames.size()), params.interpolation.frames + 2);
+      EXPECT_EQ(t.frames.front(), in.t0[k].V);
+      EXPECT_EQ(t.frames.back(), t.T_op.V);
     }
     EXPECT_TRUE(r.targets[1].T1.max_face_size() == 4);
   }

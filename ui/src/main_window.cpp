@@ -28,7 +28,6 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
-#include <vtkOBJWriter.h>
 #include <vtkPolyData.h>
 
 #include "cagex/project.h"
@@ -322,78 +321,14 @@ void MainWindow::on_results() {
 
 
 // The project file is the command line's (lib/core project.h: `cagex run
-// PROJECT.json` runs a project saved here): the stage parameters map onto
-// PipelineParams; what only the window has (view settings, the optimiser's
-// iteration limit) goes under "view", which the command line ignores.
-namespace {
-
-std::string text_parameter(const PipelineController& c, StageId stage, const char* key) {
-  return c.parameter(stage, key).toString().toStdString();
-}
-
-PipelineParams params_from_controller(const PipelineController& c) {
-  PipelineParams p;
-  auto path = [&](InputSlot slot) { return std::filesystem::path(c.input_path(slot).toStdString()); };
-  p.s0 = path(InputSlot::S0);
-  p.s1 = path(InputSlot::S1);
-  if (!c.input_path(InputSlot::T0).isEmpty()) p.t0 = {path(InputSlot::T0)};
-  if (!c.input_path(InputSlot::Reference).isEmpty()) p.reference = {path(InputSlot::Reference)};
-  p.align.mode = align_mode_from_string(text_parameter(c, StageId::Align, "mode"));
-  p.align.flips = {c.parameter(StageId::Align, "flip_x").toBool(), c.parameter(StageId::Align, "flip_y").toBool(),
-                   c.parameter(StageId::Align, "flip_z").toBool()};
-  p.align.scale_to_target = c.parameter(StageId::Align, "scale").toBool();
-  p.cage.kind = cage_kind_from_string(text_parameter(c, StageId::Cage, "kind"));
-  p.cage.vertex_budget = c.parameter(StageId::Cage, "vertices").toInt();
-  p.cage.margin = c.parameter(StageId::Cage, "margin").toDouble();
-  p.cage.file = text_parameter(c, StageId::Cage, "file");
-  p.coords = coordinate_kind_from_string(text_parameter(c, StageId::Coordinates, "kind"));
-  p.fit.mode = fit_mode_from_string(text_parameter(c, StageId::Fit, "mode"));
-  p.fit.regularizer = regularizer_from_string(text_parameter(c, StageId::Fit, "regularizer"));
-  p.fit.weight = c.parameter(StageId::Fit, "weight").toDouble();
-  p.optimize = true;  // the window always runs the Optimise node
-  p.omega = c.parameter(StageId::Optimise, "omega").toDouble();
-  // The window counts frames with both ends, the command line the ones between.
-  p.frames = std::max(0, c.parameter(StageId::Interpolate, "frames").toInt() - 2);
-  p.interp = text_parameter(c, StageId::Interpolate, "method");
-  return p;
-}
-
-// Returns false (after logging) when a parameter was refused.
-bool apply_params_to_controller(PipelineController& c, const PipelineParams& p, LogPanel& log,
-                                const QString& file) {
-  bool ok = true;
-  auto set = [&](StageId stage, const char* key, const QVariant& value) {
-    if (!c.set_parameter(stage, key, value)) {
-      log.append(1, QString("%1: parameter %2 = %3 not accepted").arg(file, key, value.toString()));
-      ok = false;
-    }
-  };
-  set(StageId::Align, "mode", to_string(p.align.mode));
-  set(StageId::Align, "flip_x", p.align.flips[0]);
-  set(StageId::Align, "flip_y", p.align.flips[1]);
-  set(StageId::Align, "flip_z", p.align.flips[2]);
-  set(StageId::Align, "scale", p.align.scale_to_target);
-  set(StageId::Cage, "kind", to_string(p.cage.kind));
-  set(StageId::Cage, "vertices", p.cage.vertex_budget);
-  set(StageId::Cage, "margin", p.cage.margin);
-  set(StageId::Cage, "file", QString::fromStdString(p.cage.file.string()));
-  set(StageId::Coordinates, "kind", to_string(p.coords));
-  set(StageId::Fit, "mode", to_string(p.fit.mode));
-  set(StageId::Fit, "regularizer", to_string(p.fit.regularizer));
-  set(StageId::Fit, "weight", p.fit.weight);
-  if (p.omega > 0) set(StageId::Optimise, "omega", p.omega);
-  if (p.frames > 0) set(StageId::Interpolate, "frames", p.frames + 2);
-  set(StageId::Interpolate, "method", QString::fromStdString(p.interp));
-  return ok;
-}
-
-}  // namespace
-
+// PROJECT.json` runs a project saved here): the controller's parameters are
+// lib/core's PipelineParams; what only the window has (view settings, the
+// comparison's branch B) goes under "view", which the command line ignores.
 bool MainWindow::save_project(const QString& path) {
   const QDir base = QFileInfo(path).absoluteDir();
   nlohmann::json j;
   try {
-    j = project_to_json(params_from_controller(*controller_), base.absolutePath().toStdString());
+    j = project_to_json(controller_->params(), base.absolutePath().toStdString());
   } catch (const std::exception& e) {
     log_->append(2, QString("%1: could not save the project: %2").arg(path, e.what()));
     return false;
@@ -410,7 +345,6 @@ bool MainWindow::save_project(const QString& path) {
   v["comparison"] = controller_->comparison();
   v["comparison_coords"] = controller_->comparison_setting("coords").toString().toStdString();
   v["comparison_cage"] = controller_->comparison_setting("cage").toString().toStdString();
-  v["optimise_iterations"] = controller_->parameter(StageId::Optimise, "iterations").toInt();
   QSaveFile out(path);  // temporary file + rename: never half-written
   const std::string text = j.dump(2) + "\n";
   if (!out.open(QIODevice::WriteOnly) || out.write(text.data(), qint64(text.size())) != qint64(text.size()) ||
@@ -461,9 +395,7 @@ bool MainWindow::open_project(const QString& path) {
   if (params.t0.size() > 1)
     log_->append(1, QString("%1: %2 targets; the window shows the first").arg(path).arg(params.t0.size()));
   if (!params.reference.empty()) load(InputSlot::Reference, params.reference.front());
-  ok &= apply_params_to_controller(*controller_, params, *log_, path);
-  if (j.contains("view") && j["view"].is_object() && j["view"].contains("optimise_iterations"))
-    controller_->set_parameter(StageId::Optimise, "iterations", j["view"]["optimise_iterations"].get<int>());
+  controller_->set_params(params);
   if (j.contains("view") && j["view"].is_object()) {
     const nlohmann::json& v = j["view"];
     auto flag = [&](const char* k, bool fallback) { return v.contains(k) ? v[k].get<bool>() : fallback; };
@@ -503,35 +435,29 @@ void MainWindow::add_recent(const QString& path) {
   QSettings().setValue("recent_projects", list);
 }
 
+// The files `cagex run` writes for the same project (lib/core's
+// write_pipeline_outputs: the same names, meshes and metrics.json, written
+// atomically); in comparison mode branch B's go into folder/B.
 bool MainWindow::export_results(const QString& folder) {
-  const BranchResults& r = controller_->results(0);
-  if (!r.t_op) {
-    log_->append(1, "export: run the pipeline first");
-    return false;
-  }
-  std::vector<std::pair<QString, vtkPolyData*>> files{
-      {"T1.obj", r.t1}, {"T_op.obj", r.t_op}, {"cage.obj", r.cage}, {"cage_deformed.obj", r.deformed_cage}};
-  for (size_t i = 0; i < r.frames.size(); ++i)
-    files.push_back({QString("frame_%1.obj").arg(i, 3, 10, QChar('0')), r.frames[i]});
-  QDir().mkpath(folder);
-  for (auto& [name, mesh] : files) {
-    if (!mesh) continue;
-    const QString target = QDir(folder).filePath(name), temp = target + ".part";
-    vtkNew<vtkOBJWriter> writer;
-    writer->SetInputData(mesh);
-    writer->SetFileName(temp.toUtf8().constData());
-    if (!writer->Write()) {
-      QFile::remove(temp);
-      log_->append(2, QString("%1: could not write").arg(target));
+  const int branches = controller_->comparison() ? 2 : 1;
+  for (int b = 0; b < branches; ++b)
+    if (!controller_->results(b).result) {
+      log_->append(1, "export: run the pipeline first");
       return false;
     }
-    QFile::remove(target);
-    if (!QFile::rename(temp, target)) {
-      log_->append(2, QString("%1: could not rename the temporary file").arg(target));
+  for (int b = 0; b < branches; ++b) {
+    const BranchResults& r = controller_->results(b);
+    PipelineParams params = r.params;
+    params.out = std::filesystem::path(folder.toStdString()) / (b == 0 ? "" : "B");
+    if (b == 0) params.out = std::filesystem::path(folder.toStdString());
+    try {
+      const std::vector<std::string> names = write_pipeline_outputs(params, *r.result);
+      log_->append(0, QString("exported %1 files into %2").arg(names.size()).arg(QString::fromStdString(params.out.string())));
+    } catch (const std::exception& e) {
+      log_->append(2, QString("export: %1").arg(QString::fromLocal8Bit(e.what())));
       return false;
     }
   }
-  log_->append(0, QString("exported %1 meshes into %2").arg(files.size()).arg(folder));
   return true;
 }
 

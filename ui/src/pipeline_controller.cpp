@@ -21,6 +21,9 @@
 #include <vtkStreamingDemandDrivenPipeline.h>
 #include <vtkStringArray.h>
 
+#include "cagex/error.h"
+#include "cagex/parameters.h"
+#include "cagex/vtk/convert.h"
 #include "mesh_conversion.h"
 #include "pipeline_binding.h"
 
@@ -108,6 +111,28 @@ QStringList attached_warnings(vtkAlgorithm* alg) {
   return out;
 }
 
+nlohmann::json to_json(const ParameterSpec& spec, const QVariant& v) {
+  switch (spec.kind) {
+    case ParameterSpec::Bool: return v.toBool();
+    case ParameterSpec::Int:
+      // A fractional value is refused by the check, not truncated here.
+      if (v.type() == QVariant::Double) return v.toDouble();
+      return v.toLongLong();
+    case ParameterSpec::Double: return v.toDouble();
+    case ParameterSpec::Choice:
+    case ParameterSpec::Path: return v.toString().toStdString();
+  }
+  return nullptr;
+}
+
+QVariant to_variant(const nlohmann::json& j) {
+  if (j.is_boolean()) return j.get<bool>();
+  if (j.is_number_integer()) return j.get<int>();
+  if (j.is_number()) return j.get<double>();
+  if (j.is_string()) return QString::fromStdString(j.get<std::string>());
+  return QString::fromStdString(j.dump());
+}
+
 }  // namespace
 
 struct RunState {
@@ -116,6 +141,8 @@ struct RunState {
   std::array<BranchResults, 2> results;
   std::array<QStringList, kStageCount> warnings;
   bool compare = false;
+  std::shared_ptr<const SurfaceMesh> reference;  // for the result's errors, or null
+  std::array<PipelineParams, 2> params;
 };
 
 // Per-filter bookkeeping of the controller.
@@ -130,11 +157,19 @@ struct RunBook {
 
 PipelineController::PipelineController(QObject* parent)
     : QObject(parent), pipeline_(make_stage_pipeline()), book_(std::make_unique<RunBook>()) {
-  parameters_ = bind_parameters(*pipeline_);
+  parameters_ = parameter_specs();
+  for (auto& specs : parameters_)
+    for (ParameterSpec& spec : specs) {
+      const std::string key = spec.key.toStdString();
+      spec.get = [this, key] { return to_variant(get_parameter(params_[0], key)); };
+    }
+  // Comparison default: MVC (A) against GC (B), paper Sec. 4.
+  set_parameter_text(params_[1], "coordinates.kind", "gc", "comparison");
+  for (int b = 0; b < 2; ++b) cagex::vtk::apply_parameters(pipeline_->branches[b], params_[b]);
   RunBook& book = *book_;
   for (int b = 0; b < 2; ++b) {
     for (int s = 0; s < kStageCount; ++s) {
-      for (auto& alg : pipeline_->branches[b].algorithms[s]) {
+      for (vtkAlgorithm* alg : stage_algorithms(pipeline_->branches[b], stage_at(s))) {
         const StageId stage = stage_at(s);
         vtkNew<StageObserver> obs;
         obs->post = [this](std::function<void()> f) {
@@ -229,7 +264,16 @@ bool PipelineController::set_parameter(StageId stage, const QString& key, const 
   if (is_running()) return false;
   for (const ParameterSpec& p : parameters_[int(stage)]) {
     if (p.key != key) continue;
-    p.set(value);
+    const std::string k = key.toStdString();
+    try {
+      const nlohmann::json v = to_json(p, value);
+      cagex::set_parameter(params_[0], k, v, "window");
+      if (!comparison_owned(k)) cagex::set_parameter(params_[1], k, v, "window");
+    } catch (const cagex::Error& e) {
+      log(2, QString::fromStdString(e.what()));
+      return false;
+    }
+    for (int b = 0; b < 2; ++b) cagex::vtk::apply_parameters(pipeline_->branches[b], params_[b]);
     RunBook& book = *book_;
     for (int s = int(stage); s < kStageCount; ++s) book.failed[s] = false;
     refresh_states();
@@ -238,21 +282,59 @@ bool PipelineController::set_parameter(StageId stage, const QString& key, const 
   return false;
 }
 
+PipelineParams PipelineController::params(int branch) const {
+  PipelineParams p = params_[branch];
+  auto path = [&](InputSlot slot) { return std::filesystem::path(input_path(slot).toStdString()); };
+  p.s0 = path(InputSlot::S0);
+  p.s1 = path(InputSlot::S1);
+  if (!input_path(InputSlot::T0).isEmpty()) p.t0 = {path(InputSlot::T0)};
+  if (!input_path(InputSlot::Reference).isEmpty()) p.reference = {path(InputSlot::Reference)};
+  return p;
+}
+
+void PipelineController::set_params(const PipelineParams& params) {
+  if (is_running()) return;
+  PipelineParams b = params;
+  b.coords = params_[1].coords;  // the comparison's own settings
+  b.cage.kind = params_[1].cage.kind;
+  params_ = {params, b};
+  for (int i = 0; i < 2; ++i) cagex::vtk::apply_parameters(pipeline_->branches[i], params_[i]);
+  for (bool& f : book_->failed) f = false;
+  refresh_states();
+}
+
 void PipelineController::set_comparison(bool on) {
   if (on == comparison_ || is_running()) return;
   comparison_ = on;
   refresh_states();
 }
 
+namespace {
+const char* comparison_key(const QString& key) {
+  if (key == "coords") return "coordinates.kind";
+  if (key == "cage") return "cage.kind";
+  return nullptr;
+}
+}  // namespace
+
 bool PipelineController::set_comparison_setting(const QString& key, const QVariant& value) {
   if (is_running()) return false;
-  const bool ok = set_branch_setting(*pipeline_, 1, key, value);
+  const char* k = comparison_key(key);
+  if (!k) return false;
+  try {
+    cagex::set_parameter(params_[1], k, value.toString().toStdString(), "comparison");
+  } catch (const cagex::Error& e) {
+    log(2, QString::fromStdString(e.what()));
+    return false;
+  }
+  cagex::vtk::apply_parameters(pipeline_->branches[1], params_[1]);
   refresh_states();
-  return ok;
+  return true;
 }
 
 QVariant PipelineController::comparison_setting(const QString& key) const {
-  return branch_setting(*pipeline_, 1, key);
+  const char* k = comparison_key(key);
+  return k ? to_variant(get_parameter(params_[1], k)) : QVariant();
 }
 
 bool PipelineController::inputs_complete() const {
@@ -285,7 +367,7 @@ void PipelineController::refresh_states() {
     } else {
       bool stale = upstream_stale;
       for (int b = 0; b < branches; ++b)
-        for (auto& alg : pipeline_->branches[b].algorithms[s]) {
+        for (vtkAlgorithm* alg : stage_algorithms(pipeline_->branches[b], stage_at(s))) {
           auto it = book.run_mtime.find(alg);
           stale |= it == book.run_mtime.end() || alg->GetMTime() > it->second;
         }
@@ -317,30 +399,33 @@ bool PipelineController::run() {
 
   auto state = std::make_shared<RunState>();
   state->compare = comparison_;
+  for (int b = 0; b < 2; ++b) state->params[b] = params(b);
+  if (inputs_[int(InputSlot::Reference)])
+    state->reference = std::make_shared<const SurfaceMesh>(
+        cagex::vtk::from_polydata(inputs_[int(InputSlot::Reference)], "reference"));
   run_ = state;
   StagePipeline* p = pipeline_.get();
   std::array<QString, 2> labels;
   for (int b = 0; b < 2; ++b)
-    labels[b] = QString("%1, %2 cage")
-                    .arg(branch_setting(*p, b, "coords").toString().toUpper(),
-                         branch_setting(*p, b, "cage").toString());
+    labels[b] = QString("%1, %2 cage").arg(QString(cagex::to_string(params_[b].coords)).toUpper(),
+                                           QString(cagex::to_string(params_[b].cage.kind)));
   // The worker: the GUI thread does not touch the pipeline until it ends.
   worker_ = QThread::create([p, state, labels] {
     for (int b = 0; b < (state->compare ? 2 : 1); ++b) {
-      StageBranch& branch = p->branches[b];
+      cagex::vtk::StageBranch& branch = p->branches[b];
       const auto start = Clock::now();
       vtkAlgorithm* interp = branch.interpolate;
       bool ok = true;
       std::vector<vtkSmartPointer<vtkPolyData>> frames;
-      const int n = branch.frame_count();
+      const int n = cagex::vtk::frame_count(branch);
       for (int i = 0; i < n && ok && !state->cancel; ++i) {
-        ok = branch.update_frame(i);
+        ok = cagex::vtk::update_frame(branch, i);
         auto frame = vtkSmartPointer<vtkPolyData>::New();
         if (auto* out = vtkPolyData::SafeDownCast(interp->GetOutputDataObject(0))) frame->DeepCopy(out);
         frames.push_back(frame);
       }
       for (int s = 0; s < kStageCount; ++s)
-        for (auto& alg : branch.algorithms[s]) {
+        for (vtkAlgorithm* alg : stage_algorithms(branch, stage_at(s))) {
           ok = ok && alg->GetAbortExecute() == 0;
           for (auto& w : attached_warnings(alg)) {
             state->results[b].warnings << w;
@@ -348,12 +433,21 @@ bool PipelineController::run() {
           }
         }
       BranchResults& r = state->results[b];
-      r.aligned_s0 = copy_of(branch.aligned_s0);
-      r.aligned_s1 = copy_of(branch.aligned_s1);
-      r.cage = copy_of(branch.cage);
-      r.deformed_cage = copy_of(branch.deformed_cage);
-      r.t1 = copy_of(branch.t1);
-      r.t_op = copy_of(branch.t_op);
+      r.aligned_s0 = copy_of(branch.align->GetOutputPort(0));
+      r.aligned_s1 = copy_of(branch.align->GetOutputPort(1));
+      r.cage = copy_of(branch.cage->GetOutputPort());
+      r.deformed_cage = copy_of(branch.fit->GetOutputPort());
+      r.t1 = copy_of(branch.transfer->GetOutputPort());
+      r.t_op = copy_of(branch.detail->GetOutputPort());
+      r.params = state->params[b];
+      if (ok && !state->cancel) {
+        try {
+          r.result = std::make_shared<const PipelineResult>(
+              cagex::vtk::collect_result(branch, state->reference.get()));
+        } catch (const std::exception&) {
+          ok = false;  // the filters reported why
+        }
+      }
       r.frames = std::move(frames);
       r.seconds = std::chrono::duration<double>(Clock::now() - start).count();
       r.label = labels[b];
@@ -373,8 +467,8 @@ void PipelineController::cancel() {
   if (run_) run_->cancel = true;
   // The filters poll their abort flag (vtkAlgorithm::AbortExecute).
   for (auto& branch : pipeline_->branches)
-    for (auto& algs : branch.algorithms)
-      for (auto& alg : algs) alg->SetAbortExecute(1);
+    for (int s = 0; s < kStageCount; ++s)
+      for (vtkAlgorithm* alg : stage_algorithms(branch, stage_at(s))) alg->SetAbortExecute(1);
   log(1, "cancelling the run");
 }
 
@@ -393,8 +487,8 @@ void PipelineController::on_worker_done() {
   if (cancel_requested_) {
     // Partial outputs must run again: mark every filter modified.
     for (auto& branch : pipeline_->branches)
-      for (auto& algs : branch.algorithms)
-        for (auto& alg : algs) {
+      for (int s = 0; s < kStageCount; ++s)
+        for (vtkAlgorithm* alg : stage_algorithms(branch, stage_at(s))) {
           alg->SetAbortExecute(0);
           alg->Modified();
         }
@@ -406,7 +500,8 @@ void PipelineController::on_worker_done() {
         bool upstream_failed = false;
         for (int u = 1; u < s; ++u) upstream_failed |= book.failed[u];
         if (upstream_failed) continue;
-        for (auto& alg : pipeline_->branches[b].algorithms[s]) book.run_mtime[alg] = alg->GetMTime();
+        for (vtkAlgorithm* alg : stage_algorithms(pipeline_->branches[b], stage_at(s)))
+          book.run_mtime[alg] = alg->GetMTime();
       }
     }
     bool any_failed = false;

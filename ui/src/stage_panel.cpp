@@ -31,7 +31,7 @@ StagePanel::StagePanel(PipelineController* controller, StageId stage, QWidget* p
         auto* box = new QDoubleSpinBox(this);
         box->setRange(spec.minimum, spec.maximum);
         box->setDecimals(4);
-        box->setSingleStep((spec.maximum - spec.minimum) / 100.0);
+        box->setSingleStep(spec.step > 0 ? spec.step : (spec.maximum - spec.minimum) / 100.0);
         connect(box, QOverload<double>::of(&QDoubleSpinBox::valueChanged), this,
                 [this, key](double v) { edited(key, v); });
         editor = box;

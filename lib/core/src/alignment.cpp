@@ -18,24 +18,8 @@
 
 namespace cagex {
 
-const char* to_string(AlignMode mode) {
-  switch (mode) {
-    case AlignMode::None: return "none";
-    case AlignMode::Pca: return "pca";
-    case AlignMode::PcaFlips: return "pca-flips";
-    case AlignMode::Matrix: return "matrix";
-    case AlignMode::Auto: return "auto";
-  }
-  return "none";
-}
-
-AlignMode align_mode_from_string(const std::string& s) {
-  for (AlignMode m : {AlignMode::None, AlignMode::Pca, AlignMode::PcaFlips, AlignMode::Matrix,
-                      AlignMode::Auto})
-    if (s == to_string(m)) return m;
-  throw Error(ErrorKind::InvalidArgument,
-              "alignment '" + s + "': expected none, pca, pca-flips, matrix or auto");
-}
+const char* to_string(AlignMode mode) { return enum_name(kAlignModeNames, mode); }
+AlignMode align_mode_from_string(const std::string& s) { return enum_from_name(kAlignModeNames, s, "alignment"); }
 
 PrincipalFrame principal_frame(const Eigen::MatrixX3d& P) {
   if (P.rows() == 0) throw Error(ErrorKind::InvalidArgument, "principal_frame: no points");

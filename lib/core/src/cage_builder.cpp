@@ -304,26 +304,8 @@ Eigen::Vector3d volume_centroid(const Cage& cage) {
 
 }  // namespace
 
-const char* to_string(CageKind kind) {
-  switch (kind) {
-    case CageKind::Box: return "box";
-    case CageKind::Icosahedron: return "icosahedron";
-    case CageKind::Sphere42: return "sphere42";
-    case CageKind::Sphere162: return "sphere162";
-    case CageKind::File: return "file";
-    case CageKind::Custom: return "custom";
-    case CageKind::Joint: return "joint";
-  }
-  return "joint";
-}
-
-CageKind cage_kind_from_string(const std::string& s) {
-  for (CageKind k : {CageKind::Box, CageKind::Icosahedron, CageKind::Sphere42, CageKind::Sphere162, CageKind::File,
-                     CageKind::Custom, CageKind::Joint})
-    if (s == to_string(k)) return k;
-  throw Error(ErrorKind::InvalidArgument,
-              "cage kind '" + s + "': expected box, icosahedron, sphere42, sphere162, custom, joint or a file");
-}
+const char* to_string(CageKind kind) { return enum_name(kCageKindNames, kind); }
+CageKind cage_kind_from_string(const std::string& s) { return enum_from_name(kCageKindNames, s, "cage kind"); }
 
 double signed_volume(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F) {
   const Eigen::Vector3d o = V.rows() ? Eigen::Vector3d(V.colwise().mean().transpose()) : Eigen::Vector3d::Zero();
@@ -399,16 +381,15 @@ Cage build_cage(const std::vector<Eigen::MatrixX3d>& models, const CageOptions& 
   rep.num_faces = cage.num_faces();
   rep.self_intersecting_pairs = count_self_intersections(cage.V, cage.F);
   if (rep.self_intersecting_pairs > 0)
-    rep.warnings.push_back("cage: " + std::to_string(rep.self_intersecting_pairs) +
+    rep.warnings.push_back(std::to_string(rep.self_intersecting_pairs) +
                            " pairs of cage triangles intersect each other");
   for (std::size_t k = 0; k < models.size(); ++k) {
     check_cancelled(progress, kStage);
     const int out =
         encloses_by_construction ? 0 : static_cast<int>(points_outside(cage.V, cage.F, models[k]).size());
+    // Reported per point set by the coordinates stage, which knows what the
+    // coordinate kind does outside (pipeline.h, outside_warnings).
     rep.outside.push_back(out);
-    if (out > 0)
-      rep.warnings.push_back("cage: " + std::to_string(out) + " of " + std::to_string(models[k].rows()) +
-                             " points of model " + std::to_string(k) + " are outside the cage");
   }
   report(progress, kStage, 1.0);
   if (report_out) *report_out = rep;

@@ -21,38 +21,11 @@
 
 namespace cagex {
 
-const char* to_string(FitMode mode) {
-  switch (mode) {
-    case FitMode::Paper: return "paper";
-    case FitMode::Displacement: return "displacement";
-    case FitMode::Full: return "full";
-  }
-  return "full";
-}
-
-FitMode fit_mode_from_string(const std::string& s) {
-  for (FitMode m : {FitMode::Paper, FitMode::Displacement, FitMode::Full})
-    if (s == to_string(m)) return m;
-  throw Error(ErrorKind::InvalidArgument, "fit mode '" + s + "': expected paper, displacement or full");
-}
-
-const char* to_string(Regularizer r) {
-  switch (r) {
-    case Regularizer::None: return "none";
-    case Regularizer::Tikhonov: return "tikhonov";
-    case Regularizer::Smoothness: return "smoothness";
-    case Regularizer::Linear: return "linear";
-    case Regularizer::Affine: return "affine";
-  }
-  return "none";
-}
-
+const char* to_string(FitMode mode) { return enum_name(kFitModeNames, mode); }
+FitMode fit_mode_from_string(const std::string& s) { return enum_from_name(kFitModeNames, s, "fit mode"); }
+const char* to_string(Regularizer r) { return enum_name(kRegularizerNames, r); }
 Regularizer regularizer_from_string(const std::string& s) {
-  for (Regularizer r : {Regularizer::None, Regularizer::Tikhonov, Regularizer::Smoothness, Regularizer::Linear,
-                        Regularizer::Affine})
-    if (s == to_string(r)) return r;
-  throw Error(ErrorKind::InvalidArgument,
-              "regulariser '" + s + "': expected none, tikhonov, smoothness, linear or affine");
+  return enum_from_name(kRegularizerNames, s, "regulariser");
 }
 
 Eigen::MatrixXd cage_smoothness_matrix(const Cage& cage) {

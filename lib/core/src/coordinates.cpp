@@ -25,21 +25,9 @@
 
 namespace cagex {
 
-const char* to_string(CoordinateKind kind) {
-  switch (kind) {
-    case CoordinateKind::MeanValue: return "mvc";
-    case CoordinateKind::Green: return "gc";
-    case CoordinateKind::Harmonic: return "hc";
-  }
-  return "mvc";
-}
-
+const char* to_string(CoordinateKind kind) { return enum_name(kCoordinateKindNames, kind); }
 CoordinateKind coordinate_kind_from_string(const std::string& s) {
-  if (s == "mvc") return CoordinateKind::MeanValue;
-  if (s == "gc") return CoordinateKind::Green;
-  if (s == "hc") return CoordinateKind::Harmonic;
-  throw Error(ErrorKind::InvalidArgument,
-              "coordinate kind '" + s + "' is not one of mvc, gc, hc");
+  return enum_from_name(kCoordinateKindNames, s, "coordinate kind");
 }
 
 namespace coords_internal {

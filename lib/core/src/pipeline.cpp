@@ -1,5 +1,5 @@
-// run_transfer: the stages of paper Sec. 3.1-3.2 and Eq. 4 chained on meshes
-// in memory, with per-stage timing, checks and warnings.
+// run_pipeline: the stages of paper Sec. 3 chained on meshes in memory, for
+// every target, with per-stage timing, checks and warnings.
 #include "cagex/pipeline.h"
 
 #include <algorithm>
@@ -7,24 +7,9 @@
 #include <cmath>
 
 #include "cagex/error.h"
+#include "cagex/parameters.h"
 
 namespace cagex {
-
-ReferenceError reference_error(const Eigen::MatrixX3d& X, const Eigen::MatrixX3d& R) {
-  if (X.rows() != R.rows())
-    throw Error(ErrorKind::Mismatch, "reference: " + std::to_string(X.rows()) + " vertices against an answer of " +
-                                         std::to_string(R.rows()));
-  ReferenceError e;
-  if (X.rows() == 0) return e;
-  const double diag = std::max(1e-300, bounding_box_diagonal(R));
-  const Eigen::MatrixX3d D = X - R;
-  const Eigen::VectorXd d2 = D.rowwise().squaredNorm();
-  e.rms = std::sqrt(d2.mean()) / diag;
-  e.max = std::sqrt(d2.maxCoeff()) / diag;
-  const Eigen::MatrixX3d Dc = D.rowwise() - D.colwise().mean();
-  e.rms_offset_removed = std::sqrt(Dc.rowwise().squaredNorm().mean()) / diag;
-  return e;
-}
 
 namespace {
 
@@ -53,9 +38,89 @@ SurfaceMesh with_positions(const SurfaceMesh& mesh, const Eigen::MatrixX3d& V) {
   return m;
 }
 
+void append(std::vector<std::string>& out, const std::string& prefix, const std::vector<std::string>& in) {
+  for (const auto& w : in) out.push_back(prefix + w);
+}
+
 }  // namespace
 
-PipelineResult run_transfer(const PipelineInputs& in, const PipelineParams& params, Progress* progress) {
+std::vector<std::string> PipelineResult::warnings() const {
+  std::vector<std::string> out;
+  append(out, "cage: ", cage_report.warnings);
+  append(out, "coordinates: ", coordinate_warnings);
+  append(out, "fit: ", fit.warnings);
+  for (std::size_t k = 0; k < targets.size(); ++k) {
+    const std::string tag = targets.size() > 1 ? "target " + std::to_string(k) + ": " : std::string();
+    append(out, tag + "transfer: ", targets[k].transfer_warnings);
+    append(out, tag + "optimise: ", targets[k].detail_warnings);
+  }
+  return out;
+}
+
+std::size_t main_target(const std::vector<SurfaceMesh>& targets) {
+  std::size_t best = 0;
+  for (std::size_t k = 1; k < targets.size(); ++k)
+    if (targets[k].num_vertices() > targets[best].num_vertices()) best = k;
+  return best;
+}
+
+std::vector<std::string> outside_warnings(CoordinateKind kind, int outside, int total, const std::string& what) {
+  if (outside <= 0) return {};
+  const std::string count = std::to_string(outside) + " of " + std::to_string(total) + " " + what + " points";
+  switch (kind) {
+    case CoordinateKind::MeanValue:
+      return {count + " are outside the cage, where mean value coordinates extrapolate (the result there is not a"
+                      " cage deformation); enlarge the cage (--cage-margin) or use a cage that encloses them"};
+    case CoordinateKind::Green:
+      return {count + " are outside the cage, where Green coordinates are not valid (mean value coordinates are"
+                      " used there)"};
+    case CoordinateKind::Harmonic:
+      return {count + " are outside the cage, where harmonic coordinates are not defined"};
+  }
+  return {};
+}
+
+TransferStage transfer_target(const CageCoordinates& coords_t0, const Cage& cage, const Eigen::MatrixX3d& deformed_V,
+                              const SurfaceMesh& T0, bool check_cage, int cage_intersections) {
+  if (deformed_V.rows() != cage.V.rows())
+    throw Error(ErrorKind::Mismatch, "transfer: the deformed cage has " + std::to_string(deformed_V.rows()) +
+                                         " vertices, the rest cage " + std::to_string(cage.V.rows()));
+  TransferStage st;
+  st.T1 = with_positions(T0, transfer(coords_t0, cage, deformed_V));
+  st.check.inverted = inverted_faces(T0, st.T1.V);
+  st.check.inverted_faces = static_cast<int>(st.check.inverted.size());
+  st.check.outside_points = static_cast<int>(coords_t0.outside.size());
+  st.check.deformed_cage_self_intersections =
+      check_cage ? count_self_intersections(deformed_V, cage.F) : cage_intersections;
+  if (check_cage && st.check.deformed_cage_self_intersections > 0)
+    st.warnings.push_back("the deformed cage intersects itself (" +
+                          std::to_string(st.check.deformed_cage_self_intersections) +
+                          " triangle pairs, paper Fig. 18); regularise the fit more strongly");
+  if (st.check.inverted_faces > 0)
+    st.warnings.push_back(std::to_string(st.check.inverted_faces) + " of " + std::to_string(T0.num_faces()) +
+                          " faces of T1 are inverted relative to T0");
+  append(st.warnings, "", outside_warnings(coords_t0.kind, st.check.outside_points, T0.num_vertices(), "target"));
+  return st;
+}
+
+DetailStage optimize_target(const SurfaceMesh& T0, const SurfaceMesh& T1, const DetailOptions& options,
+                            Progress* progress) {
+  DetailStage st;
+  st.detail = optimize_detail(T0, T1.V, options, progress);
+  st.T_op = with_positions(T1, st.detail.X);
+  st.detail.X.resize(0, 3);
+  st.inverted_faces = static_cast<int>(inverted_faces(T0, st.T_op.V).size());
+  if (st.inverted_faces > 0)
+    st.warnings.push_back(std::to_string(st.inverted_faces) + " of " + std::to_string(T0.num_faces()) +
+                          " faces of T_op are inverted relative to T0");
+  if (!st.detail.converged)
+    st.warnings.push_back("detail optimisation stopped after " + std::to_string(st.detail.iterations) +
+                          " iterations without converging (detail.max_iterations)");
+  return st;
+}
+
+PipelineResult run_pipeline(const PipelineInputs& in, const PipelineParams& params, Progress* progress) {
+  validate_parameters(params, "run");
   if (in.t0.empty()) throw Error(ErrorKind::InvalidArgument, "run: no target (T0) given");
   if (in.s0.num_vertices() == 0) throw Error(ErrorKind::InvalidArgument, "run: S0 has no vertices");
   if (in.s1.num_vertices() != in.s0.num_vertices())
@@ -71,87 +136,79 @@ PipelineResult run_transfer(const PipelineInputs& in, const PipelineParams& para
   PipelineResult res;
   StageTimer timer(res.stage_seconds);
   res.num_source_points = in.s0.num_vertices();
-  // The cage is built on the target with the most vertices (paper Fig. 17).
-  std::size_t main_target = 0;
-  for (std::size_t k = 1; k < in.t0.size(); ++k)
-    if (in.t0[k].num_vertices() > in.t0[main_target].num_vertices()) main_target = k;
+  const std::size_t main = main_target(in.t0);
 
   // 1. Alignment (paper Sec. 3.1): the sources move onto the target.
   timer.start();
-  res.alignment = compute_alignment(in.s0.V, in.t0[main_target].V, params.align, progress);
+  res.alignment = compute_alignment(in.s0.V, in.t0[main].V, params.align, progress);
   res.S0_aligned = with_positions(in.s0, apply_transform(res.alignment.transform, in.s0.V));
   res.S1_aligned = with_positions(in.s1, apply_transform(res.alignment.transform, in.s1.V));
   timer.stop("align");
   check_cancelled(progress, "align");
 
-  // 2. Cage (paper Sec. 3.2), enclosing aligned S0 and the targets.
+  // 2. Cage (paper Sec. 3.2), enclosing aligned S0 and the main target.
   timer.start();
-  std::vector<Eigen::MatrixX3d> models{res.S0_aligned.V, in.t0[main_target].V};
-  res.cage = build_cage(models, params.cage, &res.cage_report, progress);
-  // Report the outside counts for every target, in input order, after S0.
-  {
-    std::vector<int> outside{res.cage_report.outside.at(0)};
-    for (std::size_t k = 0; k < in.t0.size(); ++k)
-      outside.push_back(k == main_target ? res.cage_report.outside.at(1)
-                                         : static_cast<int>(points_outside(res.cage.V, res.cage.F, in.t0[k].V).size()));
-    res.cage_report.outside = outside;
-  }
-  for (const auto& w : res.cage_report.warnings) res.warnings.push_back(w);
+  res.cage = build_cage({res.S0_aligned.V, in.t0[main].V}, params.cage, &res.cage_report, progress);
   timer.stop("cage");
-  if (params.coords == CoordinateKind::Green && res.cage_report.outside[0] > 0)
-    res.warnings.push_back("coordinates: Green coordinates are not valid at the " +
-                           std::to_string(res.cage_report.outside[0]) + " source points outside the cage");
 
   // 3. Coordinates of the source.
   timer.start();
   const CageCoordinates cs = compute_coordinates(params.coords, res.S0_aligned.V, res.cage, params.coord_options, progress);
+  res.coordinate_warnings =
+      outside_warnings(params.coords, static_cast<int>(cs.outside.size()), in.s0.num_vertices(), "source");
   timer.stop("coordinates_source");
 
   // 4. Fit (paper Eq. 4).
   timer.start();
   res.fit = fit_cage(cs, res.cage, res.S0_aligned.V, res.S1_aligned.V, params.fit, progress);
   res.deformed_cage_V = res.fit.deformed_cage_V;
-  for (const auto& w : res.fit.warnings) res.warnings.push_back(w);
   timer.stop("fit");
 
-  // 5. Transfer to every target, 6. checks (paper Fig. 18).
+  // 5. Every target: transfer and checks (paper Fig. 18), detail (Eq. 5),
+  // path (Eq. 6), errors against the reference.
+  std::vector<int> outside{static_cast<int>(cs.outside.size())};
   for (std::size_t k = 0; k < in.t0.size(); ++k) {
-    const std::string tag = in.t0.size() > 1 ? "target " + std::to_string(k) + ": " : std::string();
+    const SurfaceMesh& T0 = in.t0[k];
     timer.start();
-    const CageCoordinates ct = compute_coordinates(params.coords, in.t0[k].V, res.cage, params.coord_options, progress);
+    const CageCoordinates ct = compute_coordinates(params.coords, T0.V, res.cage, params.coord_options, progress);
     timer.stop("coordinates_target");
     timer.start();
+    TransferStage ts = transfer_target(ct, res.cage, res.deformed_cage_V, T0, k == 0,
+                                       k == 0 ? 0 : res.targets[0].check.deformed_cage_self_intersections);
     TargetResult tr;
-    tr.T1 = with_positions(in.t0[k], transfer(ct, res.cage, res.deformed_cage_V));
+    tr.T1 = std::move(ts.T1);
+    tr.check = std::move(ts.check);
+    tr.transfer_warnings = std::move(ts.warnings);
+    outside.push_back(tr.check.outside_points);
     timer.stop("transfer");
     check_cancelled(progress, "transfer");
-    timer.start();
-    tr.check.inverted = inverted_faces(in.t0[k], tr.T1.V);
-    tr.check.inverted_faces = static_cast<int>(tr.check.inverted.size());
-    tr.check.outside_points = res.cage_report.outside[k + 1];
-    if (k == 0) {
-      tr.check.deformed_cage_self_intersections = count_self_intersections(res.deformed_cage_V, res.cage.F);
-      if (tr.check.deformed_cage_self_intersections > 0)
-        res.warnings.push_back("fit: the deformed cage intersects itself (" +
-                               std::to_string(tr.check.deformed_cage_self_intersections) +
-                               " triangle pairs, paper Fig. 18); regularise the fit more strongly");
-    } else {
-      tr.check.deformed_cage_self_intersections = res.targets[0].check.deformed_cage_self_intersections;
+    if (params.optimize) {
+      timer.start();
+      DetailStage ds = optimize_target(T0, tr.T1, params.detail, progress);
+      tr.optimized = true;
+      tr.T_op = std::move(ds.T_op);
+      tr.detail = std::move(ds.detail);
+      tr.T_op_inverted_faces = ds.inverted_faces;
+      tr.detail_warnings = std::move(ds.warnings);
+      timer.stop("optimize");
     }
-    if (tr.check.inverted_faces > 0)
-      res.warnings.push_back(tag + "transfer: " + std::to_string(tr.check.inverted_faces) + " of " +
-                             std::to_string(in.t0[k].num_faces()) + " faces of T1 are inverted relative to T0");
-    if (tr.check.outside_points > 0 && params.coords != CoordinateKind::MeanValue)
-      res.warnings.push_back(tag + "transfer: " + std::to_string(tr.check.outside_points) +
-                             " target points are outside the cage, where " + to_string(params.coords) +
-                             " coordinates are not valid");
+    if (params.interpolation.frames > 0) {
+      timer.start();
+      tr.interpolation = interpolate(T0, tr.result().V, params.interpolation, progress);
+      tr.frames = std::move(tr.interpolation.frames);
+      tr.interpolation.frames.clear();
+      timer.stop("interpolate");
+    }
     if (!in.references.empty() && in.references[k].num_vertices() > 0) {
       tr.error = reference_error(tr.T1.V, in.references[k].V);
-      tr.do_nothing_error = reference_error(in.t0[k].V, in.references[k].V);
+      if (tr.optimized) tr.error_optimized = reference_error(tr.T_op.V, in.references[k].V);
+      tr.do_nothing_error = reference_error(T0.V, in.references[k].V);
     }
-    timer.stop("checks");
     res.targets.push_back(std::move(tr));
   }
+  // The cage report counts outside points of the source and of every target,
+  // in input order (the builder saw only the main target).
+  res.cage_report.outside = outside;
   report(progress, "done", 1.0);
   return res;
 }

@@ -12,6 +12,7 @@
 
 #include "cagex/error.h"
 #include "cagex/mesh_io.h"
+#include "cagex/parameters.h"
 
 namespace cagex {
 
@@ -34,14 +35,6 @@ fs::path unrel(const std::string& s, const fs::path& base) {
   if (s.empty()) return {};
   const fs::path p(s);
   return p.is_absolute() || base.empty() ? p : (base / p).lexically_normal();
-}
-
-void reject_unknown(const json& j, const std::set<std::string>& keys, const std::string& where,
-                    const std::string& file) {
-  if (!j.is_object()) throw Error(ErrorKind::ParseError, file + ": " + where + " must be a JSON object");
-  for (auto it = j.begin(); it != j.end(); ++it)
-    if (!keys.count(it.key()))
-      throw Error(ErrorKind::ParseError, file + ": unknown key '" + where + (where.empty() ? "" : ".") + it.key() + "'");
 }
 
 template <class T>
@@ -68,10 +61,41 @@ std::string output_extension(const fs::path& input, const SurfaceMesh& mesh) {
   return ".obj";
 }
 
-SurfaceMesh cage_mesh(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F) { return SurfaceMesh::from_triangles(V, F); }
-
 json reference_json(const ReferenceError& e) {
   return {{"rms", e.rms}, {"max", e.max}, {"rms_offset_removed", e.rms_offset_removed}};
+}
+
+// Sets j[a][b]... = v for the key path "a.b".
+void put_path(json& j, const std::string& key, const json& v) {
+  json* node = &j;
+  std::size_t begin = 0;
+  for (std::size_t dot; (dot = key.find('.', begin)) != std::string::npos; begin = dot + 1)
+    node = &(*node)[key.substr(begin, dot - begin)];
+  (*node)[key.substr(begin)] = v;
+}
+
+// The leaves of a project's parameter objects as key paths ("fit.weight").
+void flatten(const json& j, const std::string& prefix, std::vector<std::pair<std::string, const json*>>& out) {
+  for (auto it = j.begin(); it != j.end(); ++it) {
+    const std::string key = prefix.empty() ? it.key() : prefix + "." + it.key();
+    if (it.value().is_object()) flatten(it.value(), key, out);
+    else out.emplace_back(key, &it.value());
+  }
+}
+
+// Version 1 project keys (before the parameter table) and their keys now.
+const std::vector<std::pair<std::string, std::string>>& legacy_keys() {
+  static const std::vector<std::pair<std::string, std::string>> keys = {
+      {"coords", "coordinates.kind"},          {"harmonic_resolution", "coordinates.harmonic_resolution"},
+      {"threads", "coordinates.threads"},      {"optimize", "detail.enabled"},
+      {"omega", "detail.omega"},               {"frames", "interpolation.frames"},
+      {"interp", "interpolation.method"}};
+  return keys;
+}
+
+const std::set<std::string>& path_keys() {
+  static const std::set<std::string> keys = {"s0", "s1", "t0", "reference", "out"};
+  return keys;
 }
 
 }  // namespace
@@ -85,42 +109,25 @@ json project_to_json(const PipelineParams& p, const fs::path& base) {
   j["reference"] = json::array();
   for (const auto& r : p.reference) j["reference"].push_back(rel(r, base));
   j["out"] = rel(p.out, base);
-  std::vector<double> m(16);
-  for (int r = 0; r < 4; ++r)
-    for (int c = 0; c < 4; ++c) m[4 * r + c] = p.align.matrix(r, c);
-  j["align"] = {{"mode", to_string(p.align.mode)},
-                {"flips", {p.align.flips[0], p.align.flips[1], p.align.flips[2]}},
-                {"matrix", m},
-                {"scale_to_target", p.align.scale_to_target}};
-  j["cage"] = {{"kind", to_string(p.cage.kind)},
-               {"vertices", p.cage.vertex_budget},
-               {"margin", p.cage.margin},
-               {"file", rel(p.cage.file, base)}};
-  j["coords"] = to_string(p.coords);
-  j["harmonic_resolution"] = p.coord_options.harmonic_resolution;
-  j["threads"] = p.coord_options.threads;
-  j["fit"] = {{"mode", to_string(p.fit.mode)},
-              {"regularizer", to_string(p.fit.regularizer)},
-              {"weight", p.fit.weight},
-              {"max_iterations", p.fit.max_iterations},
-              {"tolerance", p.fit.tolerance}};
-  j["optimize"] = p.optimize;
-  j["omega"] = p.omega;
-  j["frames"] = p.frames;
-  j["interp"] = p.interp;
+  for (const ParameterInfo& info : parameter_table()) {
+    json v = info.get(p);
+    if (info.type == ParameterType::Path) v = rel(fs::path(v.get<std::string>()), base);
+    put_path(j, info.key, v);
+  }
   return j;
 }
 
 PipelineParams project_from_json(const json& j, const fs::path& base, const std::string& file) {
-  reject_unknown(j,
-                 {"s0", "s1", "t0", "reference", "out", "align", "cage", "coords", "harmonic_resolution", "threads",
-                  "fit", "optimize", "omega", "frames", "interp", "view", "version"},
-                 "", file);
+  if (!j.is_object()) throw Error(ErrorKind::ParseError, file + ": a project file is a JSON object");
   PipelineParams p;
   std::string s;
-  if (j.contains("s0")) { get_if(j, "s0", s, file); p.s0 = unrel(s, base); }
-  if (j.contains("s1")) { get_if(j, "s1", s, file); p.s1 = unrel(s, base); }
-  if (j.contains("out")) { get_if(j, "out", s, file); p.out = unrel(s, base); }
+  auto text = [&](const char* key) {
+    if (!j.at(key).is_string()) throw Error(ErrorKind::ParseError, file + ": " + key + ": a path (string) expected");
+    return j.at(key).get<std::string>();
+  };
+  if (j.contains("s0")) p.s0 = unrel(text("s0"), base);
+  if (j.contains("s1")) p.s1 = unrel(text("s1"), base);
+  if (j.contains("out")) p.out = unrel(text("out"), base);
   auto path_list = [&](const char* key, std::vector<fs::path>& out) {
     if (!j.contains(key)) return;
     std::vector<std::string> v;
@@ -130,55 +137,47 @@ PipelineParams project_from_json(const json& j, const fs::path& base, const std:
   };
   path_list("t0", p.t0);
   path_list("reference", p.reference);
-  if (j.contains("align")) {
-    const json& a = j.at("align");
-    reject_unknown(a, {"mode", "flips", "matrix", "scale_to_target"}, "align", file);
-    if (a.contains("mode")) { get_if(a, "mode", s, file); p.align.mode = align_mode_from_string(s); }
-    if (a.contains("flips")) {
-      std::vector<bool> f;
-      get_if(a, "flips", f, file);
-      if (f.size() != 3) throw Error(ErrorKind::ParseError, file + ": align.flips must have 3 entries");
-      for (int k = 0; k < 3; ++k) p.align.flips[k] = f[k];
+  std::vector<std::pair<std::string, const json*>> leaves;
+  for (auto it = j.begin(); it != j.end(); ++it) {
+    if (path_keys().count(it.key()) || it.key() == "view" || it.key() == "version") continue;
+    if (it.value().is_object()) flatten(it.value(), it.key(), leaves);
+    else leaves.emplace_back(it.key(), &it.value());
+  }
+  for (auto [key, value] : leaves) {
+    // Version 1 wrote "omega": -1 for "the optimiser's default".
+    if (key == "omega" && value->is_number() && value->get<double>() == -1.0) continue;
+    for (const auto& [old_key, new_key] : legacy_keys())
+      if (key == old_key) key = new_key;
+    if (key == "align.flips") {  // version 1: [bool, bool, bool]
+      if (!value->is_array() || value->size() != 3)
+        throw Error(ErrorKind::ParseError, file + ": align.flips must have 3 entries");
+      for (int k = 0; k < 3; ++k)
+        set_parameter(p, "align.flip_axis_" + std::to_string(k + 1), (*value)[k], file);
+      continue;
     }
-    if (a.contains("matrix")) {
-      std::vector<double> m;
-      get_if(a, "matrix", m, file);
-      if (m.size() != 16 && m.size() != 12)
-        throw Error(ErrorKind::ParseError, file + ": align.matrix must have 12 or 16 numbers (row-major)");
-      for (std::size_t i = 0; i < m.size(); ++i) p.align.matrix(static_cast<int>(i / 4), static_cast<int>(i % 4)) = m[i];
+    const ParameterInfo* info = nullptr;
+    for (const ParameterInfo& candidate : parameter_table())
+      if (candidate.key == key) info = &candidate;
+    if (!info) throw Error(ErrorKind::ParseError, file + ": unknown key '" + key + "'");
+    try {
+      if (info->type == ParameterType::Path && value->is_string())
+        set_parameter(p, key, unrel(value->get<std::string>(), base).string(), file);
+      else
+        set_parameter(p, key, *value, file);
+    } catch (const Error& e) {
+      throw Error(ErrorKind::ParseError, e.what());
     }
-    get_if(a, "scale_to_target", p.align.scale_to_target, file);
   }
-  if (j.contains("cage")) {
-    const json& c = j.at("cage");
-    reject_unknown(c, {"kind", "vertices", "margin", "file"}, "cage", file);
-    if (c.contains("kind")) { get_if(c, "kind", s, file); p.cage.kind = cage_kind_from_string(s); }
-    get_if(c, "vertices", p.cage.vertex_budget, file);
-    get_if(c, "margin", p.cage.margin, file);
-    if (c.contains("file")) { get_if(c, "file", s, file); p.cage.file = unrel(s, base); }
-  }
-  if (j.contains("coords")) { get_if(j, "coords", s, file); p.coords = coordinate_kind_from_string(s); }
-  get_if(j, "harmonic_resolution", p.coord_options.harmonic_resolution, file);
-  get_if(j, "threads", p.coord_options.threads, file);
-  if (j.contains("fit")) {
-    const json& f = j.at("fit");
-    reject_unknown(f, {"mode", "regularizer", "weight", "max_iterations", "tolerance"}, "fit", file);
-    if (f.contains("mode")) { get_if(f, "mode", s, file); p.fit.mode = fit_mode_from_string(s); }
-    if (f.contains("regularizer")) { get_if(f, "regularizer", s, file); p.fit.regularizer = regularizer_from_string(s); }
-    get_if(f, "weight", p.fit.weight, file);
-    get_if(f, "max_iterations", p.fit.max_iterations, file);
-    get_if(f, "tolerance", p.fit.tolerance, file);
-  }
-  get_if(j, "optimize", p.optimize, file);
-  get_if(j, "omega", p.omega, file);
-  get_if(j, "frames", p.frames, file);
-  get_if(j, "interp", p.interp, file);
   return p;
 }
 
 PipelineParams read_project(const fs::path& path) {
+  std::error_code ec;
+  const fs::file_status st = fs::status(path, ec);
+  if (ec || !fs::exists(st)) throw Error(ErrorKind::FileNotFound, path.string() + ": no such project file");
+  // A FIFO or device would block or never end: only regular files.
+  if (!fs::is_regular_file(st)) throw Error(ErrorKind::NotAFile, path.string() + ": not a regular file");
   std::ifstream in(path);
-  if (!fs::exists(path)) throw Error(ErrorKind::FileNotFound, path.string() + ": no such project file");
   if (!in) throw Error(ErrorKind::IoError, path.string() + ": cannot open");
   json j;
   try {
@@ -215,7 +214,7 @@ void write_text_atomic(const fs::path& path, const std::string& text) {
 void write_project(const fs::path& path, const PipelineParams& params) {
   const fs::path base = fs::absolute(path).parent_path();
   json j = project_to_json(params, base);
-  j["version"] = 1;
+  j["version"] = 2;  // 2: the parameter table's keys (parameters.h)
   write_text_atomic(path, j.dump(2) + "\n");
 }
 
@@ -268,8 +267,43 @@ json metrics_json(const PipelineParams& params, const PipelineResult& r) {
                {"outside_points", t.check.outside_points},
                {"deformed_cage_self_intersections", t.check.deformed_cage_self_intersections}};
     if (t.error) tj["reference"] = reference_json(*t.error);
+    if (t.error_optimized) tj["reference_optimized"] = reference_json(*t.error_optimized);
     if (t.do_nothing_error) tj["do_nothing"] = reference_json(*t.do_nothing_error);
+    if (t.optimized) {
+      const DetailResult& d = t.detail;
+      tj["optimize"] = {{"omega", params.detail.omega},
+                        {"iterations", d.iterations},
+                        {"converged", d.converged},
+                        {"energy", d.energy},
+                        {"inverted_faces", t.T_op_inverted_faces},
+                        {"detail_loss_mean_before", d.detail_loss_mean_before},
+                        {"detail_loss_max_before", d.detail_loss_max_before},
+                        {"detail_loss_mean_after", d.detail_loss_mean_after},
+                        {"detail_loss_max_after", d.detail_loss_max_after},
+                        {"seconds_factorize", d.seconds_factorize},
+                        {"seconds_solve", d.seconds_solve}};
+    }
+    if (!t.frames.empty()) {
+      const InterpolationResult& ir = t.interpolation;
+      tj["interpolation"] = {{"method", to_string(params.interpolation.method)},
+                             {"frames", params.interpolation.frames},
+                             {"iterations", ir.iterations},
+                             {"energy", ir.energy},
+                             {"edge_length_deviation_max", ir.edge_length_deviation_max},
+                             {"edge_length_deviation_mean", ir.edge_length_deviation_mean},
+                             {"cg_iterations", ir.cg_iterations},
+                             {"seconds_start", ir.seconds_start},
+                             {"seconds_preconditioner", ir.seconds_preconditioner},
+                             {"seconds_refine", ir.seconds_refine},
+                             {"seconds", ir.seconds}};
+    }
     m["targets"].push_back(tj);
+  }
+  // The first target's stages at the top level as well (the single-target
+  // layout that scripts read).
+  if (!m["targets"].empty()) {
+    for (const char* key : {"optimize", "interpolation"})
+      if (m["targets"][0].contains(key)) m[key] = m["targets"][0][key];
   }
   json st = json::object();
   double total = 0.0;
@@ -279,8 +313,35 @@ json metrics_json(const PipelineParams& params, const PipelineResult& r) {
   }
   m["stage_seconds"] = st;
   m["total_seconds"] = total;
-  m["warnings"] = r.warnings;
+  m["warnings"] = r.warnings();
   return m;
+}
+
+std::vector<std::string> output_file_names(const PipelineParams& p, const PipelineResult& r) {
+  std::vector<std::string> names;
+  const bool several = r.targets.size() > 1;
+  for (std::size_t k = 0; k < r.targets.size(); ++k) {
+    const TargetResult& t = r.targets[k];
+    const std::string tag = several ? "_" + std::to_string(k) : std::string();
+    const std::string ext = output_extension(k < p.t0.size() ? p.t0[k] : fs::path("x.obj"), t.T1);
+    names.push_back("T1" + tag + ext);
+    if (t.optimized) names.push_back("T_op" + tag + ext);
+    for (std::size_t f = 0; f < t.frames.size(); ++f) names.push_back(frame_file_name(f, t.frames.size(), tag) + ext);
+  }
+  names.push_back("cage.obj");
+  names.push_back("cage_deformed.obj");
+  names.push_back("S0_aligned" + output_extension(p.s0, r.S0_aligned));
+  names.push_back("S1_aligned" + output_extension(p.s1, r.S1_aligned));
+  return names;
+}
+
+std::string frame_file_name(std::size_t index, std::size_t count, const std::string& tag) {
+  // Zero-padded to at least 3 digits, so that names sort in frame order.
+  std::size_t width = 3;
+  for (std::size_t n = 1000; n < count; n *= 10) ++width;
+  std::string digits = std::to_string(index);
+  if (digits.size() < width) digits.insert(0, width - digits.size(), '0');
+  return "frame" + tag + "_" + digits;
 }
 
 PipelineInputs read_pipeline_inputs(const PipelineParams& p) {
@@ -312,8 +373,7 @@ PipelineInputs read_pipeline_inputs(const PipelineParams& p) {
 }
 
 std::vector<std::string> write_pipeline_outputs(const PipelineParams& p, const PipelineResult& r,
-                                                const std::vector<std::pair<std::string, SurfaceMesh>>& extra_meshes,
-                                                const json& extra) {
+                                                const nlohmann::json& extra) {
   if (p.out.empty()) throw Error(ErrorKind::InvalidArgument, "run: no output folder (--out) given");
   std::error_code ec;
   if (fs::exists(p.out) && !fs::is_directory(p.out))
@@ -324,21 +384,23 @@ std::vector<std::string> write_pipeline_outputs(const PipelineParams& p, const P
   fs::remove_all(tmp, ec);
   if (!fs::create_directory(tmp, ec) || ec)
     throw Error(ErrorKind::IoError, tmp.string() + ": cannot create the temporary output folder");
-  std::vector<std::string> names;
+  std::vector<std::string> names = output_file_names(p, r);
   try {
-    auto put = [&](const std::string& name, const SurfaceMesh& mesh) {
-      write_mesh(tmp / name, mesh);
-      names.push_back(name);
-    };
-    for (std::size_t k = 0; k < r.targets.size(); ++k) {
-      const std::string stem = r.targets.size() > 1 ? "T1_" + std::to_string(k) : "T1";
-      put(stem + output_extension(k < p.t0.size() ? p.t0[k] : fs::path("x.obj"), r.targets[k].T1), r.targets[k].T1);
+    std::size_t i = 0;
+    auto put = [&](const SurfaceMesh& mesh) { write_mesh(tmp / names.at(i++), mesh); };
+    for (const TargetResult& t : r.targets) {
+      put(t.T1);
+      if (t.optimized) put(t.T_op);
+      SurfaceMesh frame = t.T1;
+      for (const Eigen::MatrixX3d& X : t.frames) {
+        frame.V = X;
+        put(frame);
+      }
     }
-    put("cage.obj", cage_mesh(r.cage.V, r.cage.F));
-    put("cage_deformed.obj", cage_mesh(r.deformed_cage_V, r.cage.F));
-    put("S0_aligned" + output_extension(p.s0, r.S0_aligned), r.S0_aligned);
-    put("S1_aligned" + output_extension(p.s1, r.S1_aligned), r.S1_aligned);
-    for (const auto& [name, mesh] : extra_meshes) put(name, mesh);
+    put(SurfaceMesh::from_triangles(r.cage.V, r.cage.F));
+    put(SurfaceMesh::from_triangles(r.deformed_cage_V, r.cage.F));
+    put(r.S0_aligned);
+    put(r.S1_aligned);
     json m = metrics_json(p, r);
     if (extra.is_object()) m.update(extra);
     m["outputs"] = names;

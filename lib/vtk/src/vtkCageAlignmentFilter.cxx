@@ -25,14 +25,6 @@ int vtkCageAlignmentFilter::FillInputPortInformation(int port, vtkInformation* i
   return 1;
 }
 
-void vtkCageAlignmentFilter::SetMatrix(const double m[16]) {
-  bool same = true;
-  for (int i = 0; i < 16; ++i) same = same && this->Matrix[i] == m[i];
-  if (same) return;
-  for (int i = 0; i < 16; ++i) this->Matrix[i] = m[i];
-  this->Modified();
-}
-
 int vtkCageAlignmentFilter::RequestData(vtkInformation*, vtkInformationVector** in, vtkInformationVector* out) {
   vtkPolyData* s0 = vtkPolyData::GetData(in[0]);
   vtkPolyData* s1 = vtkPolyData::GetData(in[1]);
@@ -49,13 +41,9 @@ int vtkCageAlignmentFilter::RequestData(vtkInformation*, vtkInformationVector** 
     if (S0.rows() != S1.rows())
       throw cagex::Error(cagex::ErrorKind::Mismatch, "S0 has " + std::to_string(S0.rows()) + " points, S1 has " +
                                                          std::to_string(S1.rows()));
-    cagex::AlignOptions o;
-    o.mode = static_cast<cagex::AlignMode>(this->Mode);
-    for (int k = 0; k < 3; ++k) o.flips[k] = this->Flips[k] != 0;
-    for (int i = 0; i < 16; ++i) o.matrix(i / 4, i % 4) = this->Matrix[i];
-    o.scale_to_target = this->ScaleToTarget != 0;
     cv::AlgorithmProgress progress(this);
-    const cagex::Alignment a = cagex::compute_alignment(S0, cv::points_of(t0), o, &progress);
+    this->Result = cagex::compute_alignment(S0, cv::points_of(t0), this->Options, &progress);
+    const cagex::Alignment& a = this->Result;
     cagex::vtk::shallow_copy_without_warnings(o0, s0);
     cagex::vtk::shallow_copy_without_warnings(o1, s1);
     cv::set_points(o0, cagex::apply_transform(a.transform, S0));
@@ -74,7 +62,8 @@ int vtkCageAlignmentFilter::RequestData(vtkInformation*, vtkInformationVector** 
 
 void vtkCageAlignmentFilter::PrintSelf(ostream& os, vtkIndent indent) {
   this->Superclass::PrintSelf(os, indent);
-  os << indent << "Mode: " << cagex::to_string(static_cast<cagex::AlignMode>(this->Mode)) << "\n"
-     << indent << "Flips: " << this->Flips[0] << " " << this->Flips[1] << " " << this->Flips[2] << "\n"
-     << indent << "ScaleToTarget: " << this->ScaleToTarget << "\n";
+  os << indent << "Mode: " << cagex::to_string(this->Options.mode) << "\n"
+     << indent << "Flips: " << this->Options.flips[0] << " " << this->Options.flips[1] << " "
+     << this->Options.flips[2] << "\n"
+     << indent << "ScaleToTarget: " << this->Options.scale_to_target << "\n";
 }

@@ -25,23 +25,23 @@ int vtkCageCoordinatesFilter::RequestData(vtkInformation*, vtkInformationVector*
   return cagex::vtk::run_stage(this, "coordinates", [&] {
     namespace cv = cagex::vtk;
     const cagex::Cage c = cv::cage_from_polydata(cage);
-    cagex::CoordinateOptions o;
-    o.threads = this->Threads;
-    o.harmonic_resolution = this->HarmonicResolution;
     cv::AlgorithmProgress progress(this);
-    const cagex::CageCoordinates coords = cagex::compute_coordinates(
-        static_cast<cagex::CoordinateKind>(this->CoordinateKind), cv::points_of(model), c, o, &progress);
+    const cagex::CageCoordinates coords =
+        cagex::compute_coordinates(this->Kind, cv::points_of(model), c, this->Options, &progress);
     cagex::vtk::shallow_copy_without_warnings(output, model);
     cv::attach_coordinates(output, coords);
-    if (!coords.outside.empty())
-      cv::add_warning(output, std::to_string(coords.outside.size()) + " of " +
-                                  std::to_string(model->GetNumberOfPoints()) + " points are outside the cage");
+    this->Outside = static_cast<int>(coords.outside.size());
+    this->Warnings.clear();
+    if (this->ReportOutside)
+      this->Warnings = cagex::outside_warnings(this->Kind, this->Outside,
+                                               static_cast<int>(model->GetNumberOfPoints()), "source");
+    for (const std::string& w : this->Warnings) cv::add_warning(output, w);
   });
 }
 
 void vtkCageCoordinatesFilter::PrintSelf(ostream& os, vtkIndent indent) {
   this->Superclass::PrintSelf(os, indent);
-  os << indent << "CoordinateKind: " << cagex::to_string(static_cast<cagex::CoordinateKind>(this->CoordinateKind))
-     << "\n" << indent << "HarmonicResolution: " << this->HarmonicResolution << "\n"
-     << indent << "Threads: " << this->Threads << "\n";
+  os << indent << "CoordinateKind: " << cagex::to_string(this->Kind) << "\n"
+     << indent << "HarmonicResolution: " << this->Options.harmonic_resolution << "\n"
+     << indent << "Threads: " << this->Options.threads << "\n";
 }

@@ -27,13 +27,9 @@ int vtkCageFitFilter::RequestData(vtkInformation*, vtkInformationVector** in, vt
     namespace cv = cagex::vtk;
     const cagex::Cage c = cv::cage_from_polydata(cage);
     const cagex::CageCoordinates coords = cv::coordinates_of(s0, "S0");
-    cagex::FitOptions o;
-    o.mode = static_cast<cagex::FitMode>(this->FitMode);
-    o.regularizer = static_cast<cagex::Regularizer>(this->Regularizer);
-    o.weight = this->Weight;
-    o.max_iterations = this->MaxIterations;
     cv::AlgorithmProgress progress(this);
-    const cagex::FitResult r = cagex::fit_cage(coords, c, cv::points_of(s0), cv::points_of(s1), o, &progress);
+    this->Result = cagex::fit_cage(coords, c, cv::points_of(s0), cv::points_of(s1), this->Options, &progress);
+    const cagex::FitResult& r = this->Result;
     cagex::vtk::shallow_copy_without_warnings(output, cage);
     cv::set_points(output, r.deformed_cage_V);
     cv::set_field_scalar(output, "fit_residual_relative", r.residual_relative);
@@ -45,8 +41,8 @@ int vtkCageFitFilter::RequestData(vtkInformation*, vtkInformationVector** in, vt
 
 void vtkCageFitFilter::PrintSelf(ostream& os, vtkIndent indent) {
   this->Superclass::PrintSelf(os, indent);
-  os << indent << "FitMode: " << cagex::to_string(static_cast<cagex::FitMode>(this->FitMode)) << "\n"
-     << indent << "Regularizer: " << cagex::to_string(static_cast<cagex::Regularizer>(this->Regularizer)) << "\n"
-     << indent << "Weight: " << this->Weight << "\n"
-     << indent << "MaxIterations: " << this->MaxIterations << "\n";
+  os << indent << "FitMode: " << cagex::to_string(this->Options.mode) << "\n"
+     << indent << "Regularizer: " << cagex::to_string(this->Options.regularizer) << "\n"
+     << indent << "Weight: " << this->Options.weight << "\n"
+     << indent << "MaxIterations: " << this->Options.max_iterations << "\n";
 }

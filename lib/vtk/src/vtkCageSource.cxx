@@ -16,7 +16,6 @@
 vtkStandardNewMacro(vtkCageSource);
 
 vtkCageSource::vtkCageSource() { this->SetNumberOfInputPorts(1); }
-vtkCageSource::~vtkCageSource() { this->SetFileName(nullptr); }
 
 int vtkCageSource::FillInputPortInformation(int, vtkInformation* info) {
   info->Set(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkPointSet");
@@ -32,18 +31,16 @@ int vtkCageSource::RequestData(vtkInformation*, vtkInformationVector** in, vtkIn
     std::vector<Eigen::MatrixX3d> models;
     for (int i = 0; i < in[0]->GetNumberOfInformationObjects(); ++i)
       models.push_back(cv::points_of(vtkPointSet::GetData(in[0], i)));
-    cagex::CageOptions o;
-    o.kind = static_cast<cagex::CageKind>(this->CageKind);
-    o.vertex_budget = this->VertexBudget;
-    o.margin = this->Margin;
-    if (this->FileName) o.file = this->FileName;
+    const cagex::CageOptions& o = this->Options;
     if (o.kind == cagex::CageKind::File && o.file.empty())
-      throw cagex::Error(cagex::ErrorKind::InvalidArgument, "cage kind 'file' needs a FileName");
+      throw cagex::Error(cagex::ErrorKind::InvalidArgument, "cage kind 'file' needs a cage file (cage.file)");
     if (models.empty() && o.kind != cagex::CageKind::File)
       throw cagex::Error(cagex::ErrorKind::InvalidArgument, "no models connected to build the cage around");
     cv::AlgorithmProgress progress(this);
-    cagex::CageReport report;
-    const cagex::Cage cage = cagex::build_cage(models, o, &report, &progress);
+    this->Report = cagex::CageReport{};
+    this->ResultCage = cagex::build_cage(models, o, &this->Report, &progress);
+    const cagex::Cage& cage = this->ResultCage;
+    const cagex::CageReport& report = this->Report;
     output->ShallowCopy(cv::to_polydata(cagex::SurfaceMesh::from_triangles(cage.V, cage.F)));
     auto outside = vtkSmartPointer<vtkIntArray>::New();
     outside->SetName("cage_outside_counts");
@@ -56,8 +53,8 @@ int vtkCageSource::RequestData(vtkInformation*, vtkInformationVector** in, vtkIn
 
 void vtkCageSource::PrintSelf(ostream& os, vtkIndent indent) {
   this->Superclass::PrintSelf(os, indent);
-  os << indent << "CageKind: " << cagex::to_string(static_cast<cagex::CageKind>(this->CageKind)) << "\n"
-     << indent << "VertexBudget: " << this->VertexBudget << "\n"
-     << indent << "Margin: " << this->Margin << "\n"
-     << indent << "FileName: " << (this->FileName ? this->FileName : "(none)") << "\n";
+  os << indent << "CageKind: " << cagex::to_string(this->Options.kind) << "\n"
+     << indent << "VertexBudget: " << this->Options.vertex_budget << "\n"
+     << indent << "Margin: " << this->Options.margin << "\n"
+     << indent << "File: " << this->Options.file.string() << "\n";
 }

@@ -9,7 +9,6 @@
 
 #include "cagex/detail_optimization.h"
 #include "cagex/quality.h"
-#include "cagex/transfer.h"
 #include "cagex/vtk/convert.h"
 #include "cagex/vtk/stage_data.h"
 #include "stage_common.h"
@@ -28,37 +27,36 @@ int vtkDetailOptimizationFilter::RequestData(vtkInformation*, vtkInformationVect
   }
   return cagex::vtk::run_stage(this, "detail optimisation", [&] {
     namespace cv = cagex::vtk;
-    const cagex::SurfaceMesh rest = cv::from_polydata(t0, "T0");
-    cagex::DetailOptions o;
-    o.omega = this->Omega;
-    o.max_iterations = this->MaxIterations;
-    o.relative_tolerance = this->RelativeTolerance;
-    cv::AlgorithmProgress progress(this);
-    const cagex::DetailResult r = cagex::optimize_detail(rest, cv::points_of(t1), o, &progress);
     cagex::vtk::shallow_copy_without_warnings(output, t1);
-    cv::set_points(output, r.X);
+    this->Result = cagex::DetailResult{};
+    this->InvertedFaces = 0;
+    this->Warnings.clear();
+    if (!this->Enabled) return;
+    const cagex::SurfaceMesh rest = cv::from_polydata(t0, "T0");
+    cv::AlgorithmProgress progress(this);
+    cagex::DetailStage st = cagex::optimize_target(rest, cv::from_polydata(t1, "T1"), this->Options, &progress);
+    cv::set_points(output, st.T_op.V);
     cv::attach_map(output, cagex::magnitude_map("detail_loss", "Detail loss | |Lx| - |L x0| |",
-                                                cagex::detail_loss(rest, r.X, o.laplacian)));
+                                                cagex::detail_loss(rest, st.T_op.V, this->Options.laplacian)));
     auto energy = vtkSmartPointer<vtkDoubleArray>::New();
     energy->SetName("detail_energy");
-    for (double e : r.energy) energy->InsertNextValue(e);
+    for (double e : st.detail.energy) energy->InsertNextValue(e);
     output->GetFieldData()->RemoveArray("detail_energy");
     output->GetFieldData()->AddArray(energy);
-    cv::set_field_scalar(output, "detail_iterations", r.iterations);
-    cv::set_field_scalar(output, "detail_converged", r.converged ? 1.0 : 0.0);
-    const std::size_t inverted = cagex::inverted_faces(rest, r.X).size();
-    cv::set_field_scalar(output, "inverted_face_count", static_cast<double>(inverted));
-    if (inverted > 0)
-      cv::add_warning(output, std::to_string(inverted) + " faces of T_op are inverted relative to T0");
-    if (!r.converged)
-      cv::add_warning(output, "detail optimisation stopped after " + std::to_string(r.iterations) +
-                                  " iterations without converging");
+    cv::set_field_scalar(output, "detail_iterations", st.detail.iterations);
+    cv::set_field_scalar(output, "detail_converged", st.detail.converged ? 1.0 : 0.0);
+    cv::set_field_scalar(output, "inverted_face_count", static_cast<double>(st.inverted_faces));
+    for (const std::string& w : st.warnings) cv::add_warning(output, w);
+    this->Result = std::move(st.detail);
+    this->InvertedFaces = st.inverted_faces;
+    this->Warnings = std::move(st.warnings);
   });
 }
 
 void vtkDetailOptimizationFilter::PrintSelf(ostream& os, vtkIndent indent) {
   this->Superclass::PrintSelf(os, indent);
-  os << indent << "Omega: " << this->Omega << "\n"
-     << indent << "MaxIterations: " << this->MaxIterations << "\n"
-     << indent << "RelativeTolerance: " << this->RelativeTolerance << "\n";
+  os << indent << "Enabled: " << this->Enabled << "\n"
+     << indent << "Omega: " << this->Options.omega << "\n"
+     << indent << "MaxIterations: " << this->Options.max_iterations << "\n"
+     << indent << "RelativeTolerance: " << this->Options.relative_tolerance << "\n";
 }

@@ -1,5 +1,7 @@
 #include "cagex/vtk/vtkShapeInterpolationFilter.h"
 
+#include "cagex/option_equality.h"
+
 #include <vtkInformation.h>
 #include <vtkInformationVector.h>
 #include <vtkObjectFactory.h>
@@ -19,25 +21,9 @@ vtkShapeInterpolationFilter::vtkShapeInterpolationFilter() {
   this->ParameterTime.Modified();
 }
 
-void vtkShapeInterpolationFilter::SetMethod(int method) {
-  method = std::clamp(method, 0, 2);
-  if (method == this->Method) return;
-  this->Method = method;
-  this->ParameterTime.Modified();
-  this->Modified();
-}
-
-void vtkShapeInterpolationFilter::SetNumberOfFrames(int frames) {
-  frames = std::clamp(frames, 0, 10000);
-  if (frames == this->NumberOfFrames) return;
-  this->NumberOfFrames = frames;
-  this->ParameterTime.Modified();
-  this->Modified();
-}
-
-void vtkShapeInterpolationFilter::SetBlendRigid(vtkTypeBool blend) {
-  if (blend == this->BlendRigid) return;
-  this->BlendRigid = blend;
+void vtkShapeInterpolationFilter::SetOptions(const cagex::InterpolationOptions& options) {
+  if (options == this->Options) return;
+  this->Options = options;
   this->ParameterTime.Modified();
   this->Modified();
 }
@@ -56,15 +42,15 @@ int vtkShapeInterpolationFilter::RequestData(vtkInformation*, vtkInformationVect
                        p0->GetMTime() > this->CacheTime || p1->GetMTime() > this->CacheTime;
     if (stale) {
       this->Cache.clear();
-      cagex::InterpolationOptions o;
-      o.method = static_cast<cagex::InterpolationMethod>(this->Method);
-      o.frames = this->NumberOfFrames;
-      o.blend_rigid = this->BlendRigid != 0;
       cv::AlgorithmProgress progress(this);
-      cagex::InterpolationResult r =
-          cagex::interpolate(cv::from_polydata(p0, "P0"), cv::points_of(p1), o, &progress);
-      this->Cache = std::move(r.frames);
-      this->CacheDeviation = r.edge_length_deviation_max;
+      if (this->Options.frames > 0) {
+        this->Result = cagex::interpolate(cv::from_polydata(p0, "P0"), cv::points_of(p1), this->Options, &progress);
+        this->Cache = std::move(this->Result.frames);
+        this->Result.frames.clear();
+      } else {
+        this->Result = cagex::InterpolationResult{};
+        this->Cache = {cv::points_of(p1)};
+      }
       this->CacheTime.Modified();
       ++this->PathComputations;
     }
@@ -73,14 +59,14 @@ int vtkShapeInterpolationFilter::RequestData(vtkInformation*, vtkInformationVect
     cagex::vtk::shallow_copy_without_warnings(output, p0);
     cv::set_points(output, this->Cache[i]);
     cv::set_field_scalar(output, "frame_time", n > 1 ? double(i) / (n - 1) : 0.0);
-    cv::set_field_scalar(output, "edge_length_deviation_max", this->CacheDeviation);
+    cv::set_field_scalar(output, "edge_length_deviation_max", this->Result.edge_length_deviation_max);
   });
 }
 
 void vtkShapeInterpolationFilter::PrintSelf(ostream& os, vtkIndent indent) {
   this->Superclass::PrintSelf(os, indent);
-  os << indent << "Method: " << cagex::to_string(static_cast<cagex::InterpolationMethod>(this->Method)) << "\n"
-     << indent << "NumberOfFrames: " << this->NumberOfFrames << "\n"
-     << indent << "BlendRigid: " << this->BlendRigid << "\n"
+  os << indent << "Method: " << cagex::to_string(this->Options.method) << "\n"
+     << indent << "Frames: " << this->Options.frames << "\n"
+     << indent << "BlendRigid: " << this->Options.blend_rigid << "\n"
      << indent << "FrameIndex: " << this->FrameIndex << "\n";
 }

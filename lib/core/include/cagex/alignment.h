@@ -8,6 +8,7 @@
 #include <array>
 #include <string>
 
+#include "cagex/enum_names.h"
 #include "cagex/progress.h"
 
 namespace cagex {
@@ -20,6 +21,11 @@ enum class AlignMode {
   Auto,      // the best of None and the sign variants of Pca, judged by the
              // symmetric mean closest-point distance between aligned S0 and T0
 };
+inline constexpr EnumNames<AlignMode, 5> kAlignModeNames{{{AlignMode::Auto, "auto"},
+                                                          {AlignMode::Pca, "pca"},
+                                                          {AlignMode::PcaFlips, "pca-flips"},
+                                                          {AlignMode::Matrix, "matrix"},
+                                                          {AlignMode::None, "none"}}};
 const char* to_string(AlignMode mode);                     // "none", "pca", "pca-flips", "matrix", "auto"
 AlignMode align_mode_from_string(const std::string& s);    // throws Error(InvalidArgument)
 

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "cagex/coordinates.h"
+#include "cagex/enum_names.h"
 #include "cagex/progress.h"
 
 namespace cagex {
@@ -24,6 +25,13 @@ enum class CageKind {
   Custom,       // convex hull of models[0], quadric edge collapse to the budget, re-hulled, enlarged
   Joint,        // the same on all models together (aligned S0 and T0, paper Fig. 7)
 };
+inline constexpr EnumNames<CageKind, 7> kCageKindNames{{{CageKind::Joint, "joint"},
+                                                       {CageKind::Custom, "custom"},
+                                                       {CageKind::Box, "box"},
+                                                       {CageKind::Icosahedron, "icosahedron"},
+                                                       {CageKind::Sphere42, "sphere42"},
+                                                       {CageKind::Sphere162, "sphere162"},
+                                                       {CageKind::File, "file"}}};
 const char* to_string(CageKind kind);  // "box", "icosahedron", "sphere42", "sphere162", "file", "custom", "joint"
 CageKind cage_kind_from_string(const std::string& s);  // throws Error(InvalidArgument)
 

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "cagex/coordinates.h"
+#include "cagex/enum_names.h"
 #include "cagex/progress.h"
 
 namespace cagex {
@@ -22,6 +23,8 @@ enum class FitMode {
                  // for every kind (for GC the face term is recomputed at transfer)
   Full,          // Gauss-Newton on the complete map f(V) (GC; equals Displacement for MVC / HC)
 };
+inline constexpr EnumNames<FitMode, 3> kFitModeNames{
+    {{FitMode::Full, "full"}, {FitMode::Displacement, "displacement"}, {FitMode::Paper, "paper"}}};
 const char* to_string(FitMode mode);                 // "paper", "displacement", "full"
 FitMode fit_mode_from_string(const std::string& s);  // throws Error(InvalidArgument)
 
@@ -42,6 +45,11 @@ enum class Regularizer {
   // affine pose change, translation included, is reproduced exactly.
   Affine,
 };
+inline constexpr EnumNames<Regularizer, 5> kRegularizerNames{{{Regularizer::Linear, "linear"},
+                                                             {Regularizer::Affine, "affine"},
+                                                             {Regularizer::Tikhonov, "tikhonov"},
+                                                             {Regularizer::Smoothness, "smoothness"},
+                                                             {Regularizer::None, "none"}}};
 const char* to_string(Regularizer r);  // "none", "tikhonov", "smoothness", "linear", "affine"
 Regularizer regularizer_from_string(const std::string& s);  // throws Error(InvalidArgument)
 

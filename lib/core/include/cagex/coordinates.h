@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "cagex/enum_names.h"
 #include "cagex/progress.h"
 
 namespace cagex {
@@ -27,6 +28,8 @@ struct Cage {
 void check_cage(const Cage& cage, const std::string& name = "cage");
 
 enum class CoordinateKind { MeanValue, Green, Harmonic };
+inline constexpr EnumNames<CoordinateKind, 3> kCoordinateKindNames{
+    {{CoordinateKind::MeanValue, "mvc"}, {CoordinateKind::Green, "gc"}, {CoordinateKind::Harmonic, "hc"}}};
 const char* to_string(CoordinateKind kind);          // "mvc", "gc", "hc"
 CoordinateKind coordinate_kind_from_string(const std::string& s);  // throws InvalidArgument
 

@@ -50,4 +50,16 @@ std::vector<int> folded_faces(const SurfaceMesh& rest, const SurfaceMesh& deform
 // differing counts and Error(InvalidArgument) on a reference of zero size.
 Eigen::VectorXd vertex_reference_error(const Eigen::MatrixX3d& V, const Eigen::MatrixX3d& reference);
 
+// The error of a result against a known answer as one set of numbers (the
+// metrics, the window's comparison and the report all use this): the RMS and
+// the maximum of vertex_reference_error, and the RMS after removing the mean
+// offset (for answers that are translated as a whole, e.g. a pinned vertex).
+struct ReferenceError {
+  double rms = 0.0;
+  double max = 0.0;
+  double rms_offset_removed = 0.0;
+};
+// Same errors as vertex_reference_error.
+ReferenceError reference_error(const Eigen::MatrixX3d& V, const Eigen::MatrixX3d& reference);
+
 }  // namespace cagex

@@ -26,12 +26,16 @@
 #include <string>
 #include <vector>
 
+#include "cagex/enum_names.h"
 #include "cagex/mesh.h"
 #include "cagex/progress.h"
 
 namespace cagex {
 
 enum class InterpolationMethod { Linear, Arap, Geodesic };
+inline constexpr EnumNames<InterpolationMethod, 3> kInterpolationMethodNames{{{InterpolationMethod::Geodesic, "geodesic"},
+                                                                             {InterpolationMethod::Arap, "arap"},
+                                                                             {InterpolationMethod::Linear, "linear"}}};
 const char* to_string(InterpolationMethod method);  // "linear", "arap", "geodesic"
 InterpolationMethod interpolation_method_from_string(const std::string& s);  // throws InvalidArgument
 
@@ -49,7 +53,8 @@ InterpolationMethod interpolation_method_from_string(const std::string& s);  // 
 enum class PathMetric { Midpoint, Endpoints };
 
 struct InterpolationOptions {
-  InterpolationMethod method = InterpolationMethod::Arap;
+  // The paper's Eq. 6 (Kilian et al. 2007); Arap is the fast starting path.
+  InterpolationMethod method = InterpolationMethod::Geodesic;
   int frames = 3;  // n intermediate frames (>= 0)
   // Take the best similarity (rotation, uniform scale, translation; Umeyama
   // 1991) from P0 to P1 out before interpolating, and blend it back along the

@@ -1,10 +1,12 @@
-// The transfer pipeline end to end (paper Sec. 3.1-3.2, Eq. 4): align the
-// source poses onto the target, build one cage around both, compute the
-// coordinates, fit the cage to the source pose change, transfer to every
-// target, check the result. Each stage is also a free function of its own
-// (alignment.h, cage_builder.h, coordinates.h, cage_fit.h, transfer.h);
-// run_transfer chains them on meshes in memory. File handling (read, write
-// atomically, metrics.json, project files) is in project.h.
+// The whole run (paper Sec. 3): align the source poses onto the target,
+// build one cage around both, compute the coordinates, fit the cage to the
+// source pose change (Eq. 4), transfer to every target, restore detail
+// (Eq. 5), interpolate in shape space (Eq. 6), measure. One function,
+// run_pipeline, does all of it for the command line, the window (whose VTK
+// filters call the same stage functions below with the same option
+// structs) and the tests. Every parameter is described once, in
+// parameters.h; file handling (read, write atomically, metrics.json,
+// project files) is in project.h.
 #pragma once
 
 #include <Eigen/Core>
@@ -18,15 +20,20 @@
 #include "cagex/cage_builder.h"
 #include "cagex/cage_fit.h"
 #include "cagex/coordinates.h"
+#include "cagex/detail_optimization.h"
+#include "cagex/distortion.h"
+#include "cagex/interpolation.h"
 #include "cagex/mesh.h"
 #include "cagex/progress.h"
 #include "cagex/transfer.h"
 
 namespace cagex {
 
-// Everything the command line and the project file set. Paths are absolute
-// (or relative to the working directory) here; project files store them
-// relative to the project file.
+// Everything the command line, the project file and the window set. The
+// defaults are those of the stage option structs (one place each); the
+// parameter table (parameters.h) names, documents and checks every field.
+// Paths are absolute (or relative to the working directory) here; project
+// files store them relative to the project file.
 struct PipelineParams {
   std::filesystem::path s0, s1;
   std::vector<std::filesystem::path> t0;         // one or more targets (paper Fig. 17)
@@ -38,29 +45,33 @@ struct PipelineParams {
   CoordinateKind coords = CoordinateKind::MeanValue;
   CoordinateOptions coord_options;
   FitOptions fit;
-
-  // Issue 5 stages (used by cagex run when lib/core provides them).
-  bool optimize = false;
-  double omega = -1.0;  // < 0: the optimiser's default
-  int frames = 0;
-  std::string interp = "geodesic";  // geodesic (paper Eq. 6) | arap | linear
+  bool optimize = true;  // detail optimisation (paper Eq. 5) of every target
+  DetailOptions detail;
+  // interpolation.frames intermediate frames T0 -> result for every target;
+  // 0: no path.
+  InterpolationOptions interpolation;
 };
 
-// Error of a result against a known answer (same vertex order), relative to
-// the answer's bounding-box diagonal.
-struct ReferenceError {
-  double rms = 0.0;                 // sqrt(mean |x_i - r_i|^2) / diag(R)
-  double max = 0.0;                 // max |x_i - r_i| / diag(R)
-  double rms_offset_removed = 0.0;  // the same after removing the mean offset
-};
-// X, R  N by 3. Throws Error(Mismatch) when the sizes differ.
-ReferenceError reference_error(const Eigen::MatrixX3d& X, const Eigen::MatrixX3d& R);
-
+// One target's results, in the target's own frame and vertex order.
 struct TargetResult {
-  SurfaceMesh T1;           // T0's faces (quads stay quads), transferred positions
+  SurfaceMesh T1;  // T0's faces (quads stay quads), transferred positions
   TransferCheck check;
-  std::optional<ReferenceError> error;            // T1 against the reference
-  std::optional<ReferenceError> do_nothing_error; // T0 against the reference
+  std::vector<std::string> transfer_warnings;
+  bool optimized = false;
+  SurfaceMesh T_op;     // optimized: the detail-restored T1
+  DetailResult detail;  // optimized: its report (X is moved into T_op)
+  int T_op_inverted_faces = 0;
+  std::vector<std::string> detail_warnings;
+  // Frames T0 -> result (T_op, else T1), both ends included, when
+  // interpolation.frames > 0; interpolation.frames is then empty.
+  std::vector<Eigen::MatrixX3d> frames;
+  InterpolationResult interpolation;
+  // Against the reference, when one is given.
+  std::optional<ReferenceError> error;            // T1
+  std::optional<ReferenceError> error_optimized;  // T_op
+  std::optional<ReferenceError> do_nothing_error; // T0
+
+  const SurfaceMesh& result() const { return optimized ? T_op : T1; }
 };
 
 struct PipelineResult {
@@ -68,12 +79,16 @@ struct PipelineResult {
   SurfaceMesh S0_aligned, S1_aligned;
   Cage cage;                         // the rest cage
   CageReport cage_report;            // outside counts: aligned S0, then each target
+  std::vector<std::string> coordinate_warnings;  // of the source's coordinates
   Eigen::MatrixX3d deformed_cage_V;  // Nc by 3
   FitResult fit;
   std::vector<TargetResult> targets;
-  std::vector<std::string> warnings;
   std::vector<std::pair<std::string, double>> stage_seconds;  // wall seconds per stage, in order
   int num_source_points = 0;
+
+  // Every warning of the run, in stage order, each prefixed by its stage
+  // (and target, with several).
+  std::vector<std::string> warnings() const;
 };
 
 // The meshes the pipeline works on. references: empty, or one per target
@@ -84,11 +99,43 @@ struct PipelineInputs {
   std::vector<SurfaceMesh> references;
 };
 
-// Runs align -> cage -> coordinates -> fit -> transfer -> checks.
-// The cage is built once (Joint: on aligned S0 and the target with the most
-// vertices) and every target is transferred through it. Throws cagex::Error
-// (Mismatch when S0 and S1 differ, InvalidCage, Cancelled, ...).
-PipelineResult run_transfer(const PipelineInputs& inputs, const PipelineParams& params,
+// Runs every stage for every target. The cage is built once (Joint: on
+// aligned S0 and the target with the most vertices) and every target is
+// transferred through it, optimised and interpolated. Throws cagex::Error
+// (Mismatch when S0 and S1 differ, InvalidCage, InvalidArgument for a bad
+// parameter, Cancelled, ...).
+PipelineResult run_pipeline(const PipelineInputs& inputs, const PipelineParams& params,
+                            Progress* progress = nullptr);
+
+// ---- Stage functions: run_pipeline and the VTK stage filters call these.
+
+// The target the cage is built on: the one with the most vertices.
+std::size_t main_target(const std::vector<SurfaceMesh>& targets);
+
+// Warnings about points outside the cage for a coordinate kind ("source" or
+// "target ..." in what); none when nothing is outside.
+std::vector<std::string> outside_warnings(CoordinateKind kind, int outside, int total, const std::string& what);
+
+// Transfer of one target (paper Eq. 4) with its checks (paper Fig. 18):
+// T1 = A_t V_C1 (+ the Green face term), inverted faces, points outside,
+// deformed-cage self-intersections (when check_cage; else cage_intersections
+// is used as the count).
+struct TransferStage {
+  SurfaceMesh T1;
+  TransferCheck check;
+  std::vector<std::string> warnings;
+};
+TransferStage transfer_target(const CageCoordinates& coords_t0, const Cage& cage, const Eigen::MatrixX3d& deformed_V,
+                              const SurfaceMesh& T0, bool check_cage, int cage_intersections = 0);
+
+// Detail optimisation of one target (paper Eq. 5) with its checks.
+struct DetailStage {
+  SurfaceMesh T_op;
+  DetailResult detail;  // X moved into T_op
+  int inverted_faces = 0;
+  std::vector<std::string> warnings;
+};
+DetailStage optimize_target(const SurfaceMesh& T0, const SurfaceMesh& T1, const DetailOptions& options,
                             Progress* progress = nullptr);
 
 }  // namespace cagex

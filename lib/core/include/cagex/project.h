@@ -13,33 +13,44 @@
 namespace cagex {
 
 // Project file <-> parameters. Paths are written relative to base_dir (the
-// project file's folder) and read back relative to it. Unknown keys are
-// rejected with Error(ParseError) naming the key; missing keys keep defaults.
+// project file's folder) and read back relative to it. The parameter keys
+// are those of the parameter table (parameters.h), nested by their dots
+// ({"fit": {"weight": 0.1}}); every value is checked there, and an error
+// names the file and the key. Unknown keys are rejected; missing keys keep
+// defaults; "view" (the window's settings) is ignored here. Version 1 keys
+// (coords, omega, frames, interp, optimize, align.flips, ...) are read too.
 nlohmann::json project_to_json(const PipelineParams& params, const std::filesystem::path& base_dir);
 PipelineParams project_from_json(const nlohmann::json& j, const std::filesystem::path& base_dir,
                                  const std::string& file_name = "project");
+// Refuses anything but a regular file (a FIFO would block).
 PipelineParams read_project(const std::filesystem::path& path);
 void write_project(const std::filesystem::path& path, const PipelineParams& params);  // atomic
 
 // metrics.json: every parameter, per-stage seconds, sizes (N, Nc, Fc), fit
 // residual, rank, points outside, self-intersections, inverted faces,
-// reference errors, warnings.
+// reference errors of T1 and T_op, per target its detail optimisation and
+// path, warnings. The one place metrics are made (cagex run and the
+// window's export both call it).
 nlohmann::json metrics_json(const PipelineParams& params, const PipelineResult& result);
 
 // Reads the files named in params (S0, S1, every T0 and reference), checks
 // S0/S1 are isomorphic. Errors name the file.
 PipelineInputs read_pipeline_inputs(const PipelineParams& params);
 
-// Writes T1 (one per target, in the target's format when it can be written,
-// else OBJ), cage, cage_deformed, S0_aligned, S1_aligned and metrics.json into
-// params.out. Everything is first written into a temporary folder beside
-// params.out and moved in only when all files exist, so a failure leaves
-// nothing half-written. extra_meshes (name with extension, mesh: e.g. T_op,
-// frames) are written alongside; extra_metrics is merged into metrics.json.
-// Returns the list of written file names.
-std::vector<std::string> write_pipeline_outputs(
-    const PipelineParams& params, const PipelineResult& result,
-    const std::vector<std::pair<std::string, SurfaceMesh>>& extra_meshes = {},
-    const nlohmann::json& extra_metrics = {});
+// "frame_007" (tag "": one target) or "frame_1_007": at least three digits,
+// more when count needs them, so that names sort in frame order.
+std::string frame_file_name(std::size_t index, std::size_t count, const std::string& tag = "");
+// The mesh files a run writes, in order: per target T1, T_op, frames (with
+// "_k" after the stem when there are several targets; in the target's format
+// when it can be written, else OBJ), then cage, cage_deformed, S0_aligned,
+// S1_aligned.
+std::vector<std::string> output_file_names(const PipelineParams& params, const PipelineResult& result);
+
+// Writes output_file_names and metrics.json into params.out. Everything is
+// first written into a temporary folder beside params.out and moved in only
+// when all files exist, so a failure leaves nothing half-written.
+// extra_metrics is merged into metrics.json. Returns the written names.
+std::vector<std::string> write_pipeline_outputs(const PipelineParams& params, const PipelineResult& result,
+                                                const nlohmann::json& extra_metrics = {});
 
 }  // namespace cagex

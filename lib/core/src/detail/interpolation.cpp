@@ -680,21 +680,9 @@ Similarity fit_similarity(const Eigen::MatrixX3d& P0, const Eigen::MatrixX3d& P1
 
 }  // namespace
 
-const char* to_string(InterpolationMethod method) {
-  switch (method) {
-    case InterpolationMethod::Linear: return "linear";
-    case InterpolationMethod::Arap: return "arap";
-    case InterpolationMethod::Geodesic: return "geodesic";
-  }
-  return "unknown";
-}
-
+const char* to_string(InterpolationMethod method) { return enum_name(kInterpolationMethodNames, method); }
 InterpolationMethod interpolation_method_from_string(const std::string& s) {
-  if (s == "linear") return InterpolationMethod::Linear;
-  if (s == "arap") return InterpolationMethod::Arap;
-  if (s == "geodesic") return InterpolationMethod::Geodesic;
-  throw Error(ErrorKind::InvalidArgument,
-              "interpolation method '" + s + "' unknown (expected linear, arap or geodesic)");
+  return enum_from_name(kInterpolationMethodNames, s, "interpolation method");
 }
 
 double path_energy(const SurfaceMesh& mesh, const std::vector<Eigen::MatrixX3d>& frames, double l2_weight,

@@ -165,4 +165,17 @@ Eigen::VectorXd vertex_reference_error(const Eigen::MatrixX3d& V, const Eigen::M
   return (V - reference).rowwise().norm() / diag;
 }
 
+ReferenceError reference_error(const Eigen::MatrixX3d& V, const Eigen::MatrixX3d& reference) {
+  const Eigen::VectorXd e = vertex_reference_error(V, reference);
+  ReferenceError r;
+  if (e.size() == 0) return r;
+  r.rms = std::sqrt(e.squaredNorm() / static_cast<double>(e.size()));
+  r.max = e.maxCoeff();
+  const Eigen::MatrixX3d D = V - reference;
+  const Eigen::MatrixX3d Dc = D.rowwise() - D.colwise().mean();
+  r.rms_offset_removed =
+      std::sqrt(Dc.rowwise().squaredNorm().mean()) / bounding_box_diagonal(reference);
+  return r;
+}
+
 }  // namespace cagex

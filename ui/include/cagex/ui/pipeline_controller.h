@@ -17,6 +17,8 @@
 
 #include <vtkSmartPointer.h>
 
+#include "cagex/pipeline.h"
+
 class vtkPolyData;
 class QThread;
 
@@ -51,22 +53,28 @@ enum class InputSlot { S0, S1, T0, Reference };
 constexpr int kInputCount = 4;
 const char* input_name(InputSlot slot);  // "S0", "S1", "T0", "reference"
 
-// One parameter of a stage, bound to the filter: get() reads the filter,
-// set() writes it (the filter's Set* marks it modified only on change).
+// One parameter of a stage, made from lib/core's parameter table
+// (cagex/parameters.h): key, label, range, choices and help are the core's.
+// get() reads the controller's parameters (branch A).
 struct ParameterSpec {
   enum Kind { Double, Int, Choice, Bool, Path };
-  QString key;    // project-file key, e.g. "omega"
+  QString key;    // the parameter table's key, e.g. "detail.omega"
   QString label;  // shown in the panel
   Kind kind = Double;
   double minimum = 0, maximum = 1;
+  double step = 0;      // spin boxes: one click
   QStringList choices;  // Choice: the values (strings)
-  QString tooltip;
+  QString tooltip;      // the core's help, with its default and range
   std::function<QVariant()> get;
-  std::function<void(const QVariant&)> set;
 };
 
 // Finished copies of one branch's outputs (all optional, null when not made).
 struct BranchResults {
+  // What `cagex run` computes from the same inputs and parameters (the
+  // filters' own results; stage times are not filled in): the metrics and
+  // the exported files are made from it by lib/core.
+  std::shared_ptr<const PipelineResult> result;
+  PipelineParams params;  // the parameters (and input paths) it was made with
   vtkSmartPointer<vtkPolyData> aligned_s0, aligned_s1, cage, deformed_cage, t1, t_op;
   std::vector<vtkSmartPointer<vtkPolyData>> frames;  // T0 -> T_op
   double seconds = 0;                                 // wall time of the branch's last run
@@ -88,9 +96,17 @@ class PipelineController : public QObject {
 
   const std::vector<ParameterSpec>& parameters(StageId stage) const;
   QVariant parameter(StageId stage, const QString& key) const;
-  // Writes through to the filter(s); marks downstream nodes out of date.
-  // Refused (false) while running.
+  // Checks the value (lib/core's set_parameter; a refusal is logged with the
+  // reason) and writes it to both branches' filters, except the settings the
+  // comparison owns; marks downstream nodes out of date. Refused (false)
+  // while running.
   bool set_parameter(StageId stage, const QString& key, const QVariant& value);
+  // Branch A's parameters with the loaded inputs' paths (what a project
+  // file saves), and B's.
+  PipelineParams params(int branch = 0) const;
+  // Every stage parameter at once (a project file): branch B keeps the
+  // comparison's settings. Paths are ignored (load the inputs).
+  void set_params(const PipelineParams& params);
 
   // Comparison mode: a second branch on the same inputs, with its own
   // coordinate kind and cage kind (MVC vs GC by default).
@@ -136,6 +152,7 @@ class PipelineController : public QObject {
   std::array<vtkSmartPointer<vtkPolyData>, kInputCount> inputs_;
   std::array<BranchResults, 2> results_;
   std::array<std::vector<ParameterSpec>, kStageCount> parameters_;
+  std::array<PipelineParams, 2> params_;  // A and B: the filters' parameters
   bool comparison_ = false;
   QThread* worker_ = nullptr;
   bool cancel_requested_ = false;

@@ -7,7 +7,9 @@
 
 #include <vtkPolyDataAlgorithm.h>
 
+#include "cagex/alignment.h"
 #include "cagex/vtk/cagex_vtk_export.h"
+#include "cagex/vtk/stage_options.h"
 
 class CAGEX_VTK_EXPORT vtkCageAlignmentFilter : public vtkPolyDataAlgorithm {
  public:
@@ -15,18 +17,9 @@ class CAGEX_VTK_EXPORT vtkCageAlignmentFilter : public vtkPolyDataAlgorithm {
   vtkTypeMacro(vtkCageAlignmentFilter, vtkPolyDataAlgorithm);
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
-  // cagex::AlignMode: 0 none, 1 pca, 2 pca-flips, 3 matrix, 4 auto.
-  vtkSetClampMacro(Mode, int, 0, 4);
-  vtkGetMacro(Mode, int);
-  // PcaFlips: flip about T0's principal axis 0, 1, 2 (non-zero = flip).
-  vtkSetVector3Macro(Flips, int);
-  vtkGetVector3Macro(Flips, int);
-  // Matrix mode: row-major 4x4 acting on [x y z 1]^T.
-  void SetMatrix(const double m[16]);
-  const double* GetMatrix() const { return this->Matrix; }
-  vtkSetMacro(ScaleToTarget, vtkTypeBool);
-  vtkGetMacro(ScaleToTarget, vtkTypeBool);
-  vtkBooleanMacro(ScaleToTarget, vtkTypeBool);
+  // lib/core's options (cagex::AlignOptions); the result of the last run.
+  cagexStageOptionsMacro(cagex::AlignOptions);
+  const cagex::Alignment& GetAlignment() const { return this->Result; }
 
   void SetSourceRestConnection(vtkAlgorithmOutput* o) { this->SetInputConnection(0, o); }
   void SetSourcePoseConnection(vtkAlgorithmOutput* o) { this->SetInputConnection(1, o); }
@@ -38,10 +31,8 @@ class CAGEX_VTK_EXPORT vtkCageAlignmentFilter : public vtkPolyDataAlgorithm {
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
   int FillInputPortInformation(int port, vtkInformation* info) override;
 
-  int Mode = 4;
-  int Flips[3] = {0, 0, 0};
-  double Matrix[16] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
-  vtkTypeBool ScaleToTarget = 0;
+  cagex::AlignOptions Options;
+  cagex::Alignment Result;
 
  private:
   vtkCageAlignmentFilter(const vtkCageAlignmentFilter&) = delete;

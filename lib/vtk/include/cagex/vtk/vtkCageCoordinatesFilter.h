@@ -7,7 +7,12 @@
 
 #include <vtkPolyDataAlgorithm.h>
 
+#include <string>
+#include <vector>
+
+#include "cagex/pipeline.h"
 #include "cagex/vtk/cagex_vtk_export.h"
+#include "cagex/vtk/stage_options.h"
 
 class CAGEX_VTK_EXPORT vtkCageCoordinatesFilter : public vtkPolyDataAlgorithm {
  public:
@@ -15,13 +20,22 @@ class CAGEX_VTK_EXPORT vtkCageCoordinatesFilter : public vtkPolyDataAlgorithm {
   vtkTypeMacro(vtkCageCoordinatesFilter, vtkPolyDataAlgorithm);
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
-  // cagex::CoordinateKind: 0 mean value, 1 Green, 2 harmonic.
-  vtkSetClampMacro(CoordinateKind, int, 0, 2);
-  vtkGetMacro(CoordinateKind, int);
-  vtkSetClampMacro(HarmonicResolution, double, 1e-4, 1.0);
-  vtkGetMacro(HarmonicResolution, double);
-  vtkSetClampMacro(Threads, int, 0, 1024);  // 0: all hardware threads
-  vtkGetMacro(Threads, int);
+  // lib/core's coordinate kind and options.
+  void SetCoordinateKind(cagex::CoordinateKind kind) {
+    if (kind != this->Kind) {
+      this->Kind = kind;
+      this->Modified();
+    }
+  }
+  cagex::CoordinateKind GetCoordinateKind() const { return this->Kind; }
+  cagexStageOptionsMacro(cagex::CoordinateOptions);
+  // The source's coordinates warn about points outside the cage; a target's
+  // are reported by the transfer (cagex::transfer_target).
+  vtkSetMacro(ReportOutside, bool);
+  vtkGetMacro(ReportOutside, bool);
+  // Points outside the cage in the last run.
+  int GetNumberOfOutsidePoints() const { return this->Outside; }
+  const std::vector<std::string>& GetWarnings() const { return this->Warnings; }
   void SetCageConnection(vtkAlgorithmOutput* o) { this->SetInputConnection(1, o); }
 
  protected:
@@ -29,9 +43,11 @@ class CAGEX_VTK_EXPORT vtkCageCoordinatesFilter : public vtkPolyDataAlgorithm {
   ~vtkCageCoordinatesFilter() override = default;
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
 
-  int CoordinateKind = 0;
-  double HarmonicResolution = 0.03;
-  int Threads = 0;
+  cagex::CoordinateKind Kind = cagex::PipelineParams{}.coords;
+  cagex::CoordinateOptions Options;
+  bool ReportOutside = true;
+  int Outside = 0;
+  std::vector<std::string> Warnings;
 
  private:
   vtkCageCoordinatesFilter(const vtkCageCoordinatesFilter&) = delete;

@@ -8,7 +8,9 @@
 
 #include <vtkPolyDataAlgorithm.h>
 
+#include "cagex/cage_fit.h"
 #include "cagex/vtk/cagex_vtk_export.h"
+#include "cagex/vtk/stage_options.h"
 
 class CAGEX_VTK_EXPORT vtkCageFitFilter : public vtkPolyDataAlgorithm {
  public:
@@ -17,15 +19,9 @@ class CAGEX_VTK_EXPORT vtkCageFitFilter : public vtkPolyDataAlgorithm {
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
   // cagex::FitMode: 0 paper, 1 displacement, 2 full.
-  vtkSetClampMacro(FitMode, int, 0, 2);
-  vtkGetMacro(FitMode, int);
-  // cagex::Regularizer: 0 none, 1 tikhonov, 2 smoothness, 3 linear (the default), 4 affine.
-  vtkSetClampMacro(Regularizer, int, 0, 4);
-  vtkGetMacro(Regularizer, int);
-  vtkSetClampMacro(Weight, double, 0.0, 1e6);
-  vtkGetMacro(Weight, double);
-  vtkSetClampMacro(MaxIterations, int, 1, 10000);
-  vtkGetMacro(MaxIterations, int);
+  // lib/core's options (cagex::FitOptions); the result of the last run.
+  cagexStageOptionsMacro(cagex::FitOptions);
+  const cagex::FitResult& GetResult() const { return this->Result; }
   void SetSourcePoseConnection(vtkAlgorithmOutput* o) { this->SetInputConnection(1, o); }
   void SetCageConnection(vtkAlgorithmOutput* o) { this->SetInputConnection(2, o); }
 
@@ -34,10 +30,8 @@ class CAGEX_VTK_EXPORT vtkCageFitFilter : public vtkPolyDataAlgorithm {
   ~vtkCageFitFilter() override = default;
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
 
-  int FitMode = 2;
-  int Regularizer = 3;
-  double Weight = 0.1;
-  int MaxIterations = 20;
+  cagex::FitOptions Options;
+  cagex::FitResult Result;
 
  private:
   vtkCageFitFilter(const vtkCageFitFilter&) = delete;

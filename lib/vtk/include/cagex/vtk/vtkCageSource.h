@@ -6,7 +6,9 @@
 
 #include <vtkPolyDataAlgorithm.h>
 
+#include "cagex/cage_builder.h"
 #include "cagex/vtk/cagex_vtk_export.h"
+#include "cagex/vtk/stage_options.h"
 
 class CAGEX_VTK_EXPORT vtkCageSource : public vtkPolyDataAlgorithm {
  public:
@@ -16,25 +18,20 @@ class CAGEX_VTK_EXPORT vtkCageSource : public vtkPolyDataAlgorithm {
 
   // cagex::CageKind: 0 box, 1 icosahedron, 2 sphere42, 3 sphere162, 4 file,
   // 5 custom, 6 joint.
-  vtkSetClampMacro(CageKind, int, 0, 6);
-  vtkGetMacro(CageKind, int);
-  vtkSetClampMacro(VertexBudget, int, 4, 100000);
-  vtkGetMacro(VertexBudget, int);
-  vtkSetClampMacro(Margin, double, 0.0, 10.0);
-  vtkGetMacro(Margin, double);
-  vtkSetStringMacro(FileName);  // CageKind file
-  vtkGetStringMacro(FileName);
+  // lib/core's options (cagex::CageOptions); the cage and report of the last run.
+  cagexStageOptionsMacro(cagex::CageOptions);
+  const cagex::Cage& GetCage() const { return this->ResultCage; }
+  const cagex::CageReport& GetReport() const { return this->Report; }
 
  protected:
   vtkCageSource();
-  ~vtkCageSource() override;
+  ~vtkCageSource() override = default;
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
 
   int FillInputPortInformation(int port, vtkInformation* info) override;
-  int CageKind = 6;
-  int VertexBudget = 40;
-  double Margin = 0.1;
-  char* FileName = nullptr;
+  cagex::CageOptions Options;
+  cagex::Cage ResultCage;
+  cagex::CageReport Report;
 
  private:
   vtkCageSource(const vtkCageSource&) = delete;

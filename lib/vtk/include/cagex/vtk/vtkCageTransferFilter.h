@@ -7,6 +7,10 @@
 
 #include <vtkPolyDataAlgorithm.h>
 
+#include <string>
+#include <vector>
+
+#include "cagex/pipeline.h"
 #include "cagex/vtk/cagex_vtk_export.h"
 
 class CAGEX_VTK_EXPORT vtkCageTransferFilter : public vtkPolyDataAlgorithm {
@@ -15,6 +19,9 @@ class CAGEX_VTK_EXPORT vtkCageTransferFilter : public vtkPolyDataAlgorithm {
   vtkTypeMacro(vtkCageTransferFilter, vtkPolyDataAlgorithm);
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
+  // The checks and warnings of the last run (cagex::transfer_target).
+  const cagex::TransferCheck& GetCheck() const { return this->Check; }
+  const std::vector<std::string>& GetWarnings() const { return this->Warnings; }
   void SetCageConnection(vtkAlgorithmOutput* o) { this->SetInputConnection(1, o); }
   void SetDeformedCageConnection(vtkAlgorithmOutput* o) { this->SetInputConnection(2, o); }
 
@@ -22,6 +29,9 @@ class CAGEX_VTK_EXPORT vtkCageTransferFilter : public vtkPolyDataAlgorithm {
   vtkCageTransferFilter();
   ~vtkCageTransferFilter() override = default;
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+
+  cagex::TransferCheck Check;
+  std::vector<std::string> Warnings;
 
  private:
   vtkCageTransferFilter(const vtkCageTransferFilter&) = delete;

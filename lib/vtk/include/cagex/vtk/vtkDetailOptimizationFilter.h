@@ -7,7 +7,12 @@
 
 #include <vtkPolyDataAlgorithm.h>
 
+#include <string>
+#include <vector>
+
+#include "cagex/pipeline.h"
 #include "cagex/vtk/cagex_vtk_export.h"
+#include "cagex/vtk/stage_options.h"
 
 class CAGEX_VTK_EXPORT vtkDetailOptimizationFilter : public vtkPolyDataAlgorithm {
  public:
@@ -15,12 +20,20 @@ class CAGEX_VTK_EXPORT vtkDetailOptimizationFilter : public vtkPolyDataAlgorithm
   vtkTypeMacro(vtkDetailOptimizationFilter, vtkPolyDataAlgorithm);
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
-  vtkSetClampMacro(Omega, double, 1e-8, 1e8);
-  vtkGetMacro(Omega, double);
-  vtkSetClampMacro(MaxIterations, int, 1, 100000);
-  vtkGetMacro(MaxIterations, int);
-  vtkSetClampMacro(RelativeTolerance, double, 0.0, 1.0);
-  vtkGetMacro(RelativeTolerance, double);
+  // lib/core's options (cagex::DetailOptions). Disabled (the pipeline's
+  // detail.enabled false), T1 passes through unchanged.
+  cagexStageOptionsMacro(cagex::DetailOptions);
+  void SetEnabled(bool enabled) {
+    if (enabled != this->Enabled) {
+      this->Enabled = enabled;
+      this->Modified();
+    }
+  }
+  bool GetEnabled() const { return this->Enabled; }
+  // The last run (valid when enabled; its T_op is the output's points).
+  const cagex::DetailResult& GetResult() const { return this->Result; }
+  int GetInvertedFaces() const { return this->InvertedFaces; }
+  const std::vector<std::string>& GetWarnings() const { return this->Warnings; }
   void SetTransferredConnection(vtkAlgorithmOutput* o) { this->SetInputConnection(1, o); }
 
  protected:
@@ -28,9 +41,11 @@ class CAGEX_VTK_EXPORT vtkDetailOptimizationFilter : public vtkPolyDataAlgorithm
   ~vtkDetailOptimizationFilter() override = default;
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
 
-  double Omega = 0.1;
-  int MaxIterations = 50;
-  double RelativeTolerance = 1e-4;
+  cagex::DetailOptions Options;
+  bool Enabled = cagex::PipelineParams{}.optimize;
+  cagex::DetailResult Result;
+  int InvertedFaces = 0;
+  std::vector<std::string> Warnings;
 
  private:
   vtkDetailOptimizationFilter(const vtkDetailOptimizationFilter&) = delete;

@@ -1,8 +1,8 @@
 // vtkShapeInterpolationFilter (paper Sec. 3.4, Eq. 6): frames between two
 // poses of one mesh (port 0 P0 = T0, port 1 P1 = T_op). Output: frame
-// FrameIndex (0 = P0, NumberOfFrames + 1 = P1; clamped). The path is
-// computed once per change of the inputs or of Method / NumberOfFrames /
-// BlendRigid; changing FrameIndex only picks another cached frame. Field
+// FrameIndex (0 = P0, frames + 1 = P1; clamped). The path is computed once
+// per change of the inputs or of the options; changing FrameIndex only picks
+// another cached frame. Field
 // data: "frame_time" (t in [0, 1]), "edge_length_deviation_max".
 #pragma once
 
@@ -11,6 +11,7 @@
 #include <Eigen/Core>
 #include <vector>
 
+#include "cagex/interpolation.h"
 #include "cagex/vtk/cagex_vtk_export.h"
 
 class CAGEX_VTK_EXPORT vtkShapeInterpolationFilter : public vtkPolyDataAlgorithm {
@@ -19,13 +20,13 @@ class CAGEX_VTK_EXPORT vtkShapeInterpolationFilter : public vtkPolyDataAlgorithm
   vtkTypeMacro(vtkShapeInterpolationFilter, vtkPolyDataAlgorithm);
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
-  // cagex::InterpolationMethod: 0 linear, 1 arap, 2 geodesic.
-  void SetMethod(int method);
-  vtkGetMacro(Method, int);
-  void SetNumberOfFrames(int frames);  // intermediate frames n >= 0
-  vtkGetMacro(NumberOfFrames, int);
-  void SetBlendRigid(vtkTypeBool blend);
-  vtkGetMacro(BlendRigid, vtkTypeBool);
+  // lib/core's options (cagex::InterpolationOptions; frames = intermediate
+  // frames n). With n = 0 there is no path: the output is P1.
+  void SetOptions(const cagex::InterpolationOptions& options);
+  const cagex::InterpolationOptions& GetOptions() const { return this->Options; }
+  // The last computed path's report (its frames are the cache).
+  const cagex::InterpolationResult& GetResult() const { return this->Result; }
+  const std::vector<Eigen::MatrixX3d>& GetFrames() const { return this->Cache; }
   vtkSetClampMacro(FrameIndex, int, 0, VTK_INT_MAX);
   vtkGetMacro(FrameIndex, int);
   // Number of frames of the last computed path (n + 2), 0 before.
@@ -39,14 +40,12 @@ class CAGEX_VTK_EXPORT vtkShapeInterpolationFilter : public vtkPolyDataAlgorithm
   ~vtkShapeInterpolationFilter() override = default;
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
 
-  int Method = 1;
-  int NumberOfFrames = 3;
-  vtkTypeBool BlendRigid = 0;
+  cagex::InterpolationOptions Options;
+  cagex::InterpolationResult Result;
   int FrameIndex = 0;
-  vtkTimeStamp ParameterTime;  // Method / NumberOfFrames / BlendRigid changed
+  vtkTimeStamp ParameterTime;  // Options changed
   vtkTimeStamp CacheTime;
   std::vector<Eigen::MatrixX3d> Cache;
-  double CacheDeviation = 0.0;
   int PathComputations = 0;
 
  private:
