@@ -145,13 +145,92 @@ Alignment pca_alignment(const PrincipalFrame& fs, const PrincipalFrame& ft, cons
   return make_alignment(R, s, ft.centroid - s * R * fs.centroid, mode);
 }
 
+double rotation_angle_degrees(const Eigen::Matrix3d& R) {
+  return std::acos(std::clamp((R.trace() - 1.0) / 2.0, -1.0, 1.0)) * 180.0 / M_PI;
+}
+
 std::string describe(const Alignment& a) {
   std::ostringstream os;
   os.precision(6);
-  os << to_string(a.mode_used) << ": scale " << a.scale << ", translation (" << a.translation.x() << ", "
-     << a.translation.y() << ", " << a.translation.z() << "), rotation angle "
-     << std::acos(std::clamp((a.rotation.trace() - 1.0) / 2.0, -1.0, 1.0)) * 180.0 / M_PI << " deg";
+  os << to_string(a.mode_used) << ": scale " << a.scale << ", translation (" << a.translation.x()
+     << ", " << a.translation.y() << ", " << a.translation.z() << "), rotation angle "
+     << rotation_angle_degrees(a.rotation) << " deg";
   return os.str();
+}
+
+// One candidate of the automatic choice: the transform, what to call it in a
+// message, and the command-line options that ask for it explicitly.
+struct Candidate {
+  Alignment alignment;
+  std::string label;
+  std::string options;
+};
+
+std::string matrix_options(const Eigen::Matrix4d& T) {
+  std::ostringstream os;
+  os.precision(9);
+  os << "--align-matrix";
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 4; ++j) os << ' ' << T(i, j);
+  return os.str();
+}
+
+std::string percent(double fraction) {
+  std::ostringstream os;
+  os.precision(3);
+  os << 100.0 * fraction << " %";
+  return os.str();
+}
+
+// Paper Sec. 3.1 leaves the choice between PCA sign variants open; Auto takes
+// the candidate whose aligned S0 lies closest to T0. Every candidate is judged
+// the same way: aligned S0 is scaled about its own centroid to T0's RMS radius
+// for the comparison (a source 1.5x larger than T0 is judged on its
+// orientation and placement, not its size), and the returned transform keeps
+// the user's scale choice. Earlier candidates are preferred: a later one wins
+// only when it is 5 % better. The chosen candidate is ambiguous when the best
+// candidate with a clearly other rotation (more than 45 degrees away) is not
+// 5 % worse.
+Alignment choose_alignment(std::vector<Candidate> candidates, const Eigen::MatrixX3d& S0,
+                           const Eigen::MatrixX3d& T0, const PrincipalFrame& fs,
+                           const PrincipalFrame& ft, Progress* progress) {
+  const Eigen::MatrixX3d S = subsample(S0, 1000), T = subsample(T0, 1000);
+  const double diag = std::max(1e-300, bounding_box_diagonal(T0));
+  const double rs = rms_radius(S0, fs.centroid), rt = rms_radius(T0, ft.centroid);
+  constexpr double kMargin = 0.95;
+  std::size_t chosen = 0;
+  for (std::size_t c = 0; c < candidates.size(); ++c) {
+    check_cancelled(progress, "align");
+    Alignment& a = candidates[c].alignment;
+    const double k = rs > 0.0 ? rt / (a.scale * rs) : 1.0;
+    const Eigen::RowVector3d centre =
+        (a.scale * a.rotation * fs.centroid + a.translation).transpose();
+    const Eigen::MatrixX3d SA =
+        ((apply_transform(a.transform, S).rowwise() - centre) * k).rowwise() + centre;
+    a.mismatch = 0.5 * (mean_closest(SA, T) + mean_closest(T, SA)) / diag;
+    if (a.mismatch < kMargin * candidates[chosen].alignment.mismatch) chosen = c;
+    report(progress, "align", static_cast<double>(c + 1) / candidates.size());
+  }
+  Alignment result = candidates[chosen].alignment;
+  std::size_t runner_up = candidates.size();
+  for (std::size_t c = 0; c < candidates.size(); ++c) {
+    const Alignment& a = candidates[c].alignment;
+    if (rotation_angle_degrees(a.rotation.transpose() * result.rotation) <= 45.0) continue;
+    if (runner_up == candidates.size() || a.mismatch < candidates[runner_up].alignment.mismatch)
+      runner_up = c;
+  }
+  if (runner_up == candidates.size()) return result;
+  const Candidate& other = candidates[runner_up];
+  result.runner_up_mismatch = other.alignment.mismatch;
+  result.ambiguous = !(result.mismatch < kMargin * result.runner_up_mismatch);
+  if (result.ambiguous)
+    result.warnings.push_back(
+        "alignment is ambiguous: auto took " + candidates[chosen].label + " (mismatch " +
+        percent(result.mismatch) + " of T0's diagonal), but " + other.label +
+        " fits about as well (mismatch " + percent(result.runner_up_mismatch) +
+        ", within 5 %); look at S0_aligned and choose with " + candidates[chosen].options + " or " +
+        other.options);
+  return result;
 }
 
 }  // namespace
@@ -195,35 +274,31 @@ Alignment compute_alignment(const Eigen::MatrixX3d& S0, const Eigen::MatrixX3d& 
     if (options.mode == AlignMode::Pca || options.mode == AlignMode::PcaFlips) {
       result = pca_alignment(fs, ft, flip, s, options.mode);
     } else {  // Auto
-      // Candidates: identity (with the same optional scale about the
-      // centroids) and the four proper sign choices of the PCA frame; the one
-      // whose aligned S0 lies closest to T0 wins. Ties keep the identity.
-      const Eigen::MatrixX3d S = subsample(S0, 1000), T = subsample(T0, 1000);
-      const double diag = std::max(1e-300, bounding_box_diagonal(T0));
-      std::vector<Alignment> candidates;
-      candidates.push_back(make_alignment(Eigen::Matrix3d::Identity(), s,
-                                          options.scale_to_target ? Eigen::Vector3d(ft.centroid - s * fs.centroid)
-                                                                  : Eigen::Vector3d::Zero(),
-                                          AlignMode::None));
+      const Eigen::Matrix3d I = Eigen::Matrix3d::Identity();
+      std::vector<Candidate> candidates;
+      // S0 where it is (inputs that already share a frame, e.g. the Sumner
+      // pairs), then the identity rotation centred on T0 like the PCA frames.
+      if (!options.scale_to_target)
+        candidates.push_back({make_alignment(I, 1.0, Eigen::Vector3d::Zero(), AlignMode::None),
+                              "S0 as given", "--align none"});
+      const Alignment centred =
+          make_alignment(I, s, ft.centroid - s * fs.centroid, AlignMode::None);
+      candidates.push_back(
+          {centred, "the identity rotation centred on T0", matrix_options(centred.transform)});
       const double signs[4][3] = {{1, 1, 1}, {1, -1, -1}, {-1, 1, -1}, {-1, -1, 1}};
-      for (const auto& f : signs)
-        candidates.push_back(pca_alignment(fs, ft, Eigen::Vector3d(f[0], f[1], f[2]), s, AlignMode::Pca));
-      double best = std::numeric_limits<double>::infinity();
-      for (std::size_t c = 0; c < candidates.size(); ++c) {
-        check_cancelled(progress, "align");
-        const Eigen::MatrixX3d SA = apply_transform(candidates[c].transform, S);
-        const double d = 0.5 * (mean_closest(SA, T) + mean_closest(T, SA)) / diag;
-        candidates[c].mismatch = d;
-        // The identity wins unless a rotation is clearly better (5% margin).
-        if (d < (c == 0 ? best : 0.95 * best)) {
-          best = d;
-          result = candidates[c];
-        }
-        report(progress, "align", static_cast<double>(c + 1) / candidates.size());
+      for (int k = 0; k < 4; ++k) {
+        const Eigen::Vector3d f(signs[k][0], signs[k][1], signs[k][2]);
+        const std::string axis = std::to_string(k - 1);
+        candidates.push_back(
+            {pca_alignment(fs, ft, f, s, AlignMode::Pca),
+             k == 0 ? "the PCA frame" : "the PCA frame turned about principal axis " + axis,
+             k == 0 ? "--align pca" : "--flip " + axis});
       }
+      result = choose_alignment(std::move(candidates), S0, T0, fs, ft, progress);
     }
   }
   result.description = describe(result);
+  if (result.ambiguous) result.description += " (ambiguous)";
   report(progress, "align", 1.0);
   return result;
 }

@@ -7,6 +7,7 @@
 #include <Eigen/Core>
 #include <array>
 #include <string>
+#include <vector>
 
 #include "cagex/progress.h"
 
@@ -17,8 +18,10 @@ enum class AlignMode {
   Pca,       // principal axes, signs fixed by the third moment, det = +1
   PcaFlips,  // Pca, then 180-degree flips about the chosen principal axes
   Matrix,    // an explicit 4x4 matrix given by the user
-  Auto,      // the best of None and the sign variants of Pca, judged by the
-             // symmetric mean closest-point distance between aligned S0 and T0
+  Auto,      // the best of the identity rotation (as given, and centred on T0)
+             // and the four sign variants of Pca, judged by the symmetric mean
+             // closest-point distance between aligned S0 and T0 with S0 scaled
+             // to T0's RMS radius for the comparison only
 };
 const char* to_string(AlignMode mode);                     // "none", "pca", "pca-flips", "matrix", "auto"
 AlignMode align_mode_from_string(const std::string& s);    // throws Error(InvalidArgument)
@@ -46,11 +49,23 @@ struct Alignment {
   Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();
   double scale = 1.0;
   Eigen::Vector3d translation = Eigen::Vector3d::Zero();
-  AlignMode mode_used = AlignMode::None;  // for Auto: the candidate that won (None or Pca)
-  // Symmetric mean closest-point distance between aligned S0 and T0, relative
-  // to T0's bounding-box diagonal (computed for Auto; -1 otherwise).
+  // For Auto: the kind of candidate that won: None (identity rotation, as
+  // given or centred on T0's centroid, see translation) or Pca.
+  AlignMode mode_used = AlignMode::None;
+  // Auto only (-1 otherwise): symmetric mean closest-point distance between
+  // aligned S0 and T0 relative to T0's bounding-box diagonal, with aligned S0
+  // scaled about its centroid to T0's RMS radius, so that a larger or smaller
+  // source is judged on its orientation and placement, not on its size.
   double mismatch = -1.0;
-  std::string description;  // one line for logs and metrics
+  // Auto only (-1 otherwise): the same measure for the best candidate whose
+  // rotation differs from the chosen one by more than 45 degrees.
+  double runner_up_mismatch = -1.0;
+  // Auto only: the chosen candidate is not clearly (5 %) better than the
+  // runner-up, e.g. for a shape with a symmetric PCA frame: check the aligned
+  // source and override with --align / --flip.
+  bool ambiguous = false;
+  std::vector<std::string> warnings;  // lines a user can act on (ambiguity)
+  std::string description;            // one line for logs and metrics
 };
 
 // S0  N by 3 source rest positions; T0  M by 3 target positions.
