@@ -1,4 +1,5 @@
-# cagex_mesh, part 2: file formats and validation (issue 2).
+# cagex_mesh, part 2: file formats and validation (issue 2), and the one
+# inverted-face measure (folds.cpp) shared by the pipeline and the quality maps.
 # OBJ, OFF, PLY and STL are read and written by our own strict parsers;
 # VTP is read through VTK's IOXML in mesh_io_vtp.cpp only (PRIVATE: nothing
 # of VTK reaches the headers or the users of cagex_mesh, and no rendering).
@@ -8,10 +9,11 @@ target_sources(cagex_mesh PRIVATE
   ${CMAKE_CURRENT_SOURCE_DIR}/src/mesh_io_off.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/mesh_io_ply.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/mesh_io_stl.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/src/mesh_io_vtp.cpp)
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/mesh_io_vtp.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/folds.cpp)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/validate.cpp)
   target_sources(cagex_mesh PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src/validate.cpp)
 endif()
 target_link_libraries(cagex_mesh
   PUBLIC nlohmann_json::nlohmann_json
-  PRIVATE VTK::IOXML VTK::CommonDataModel VTK::CommonCore)
+  PRIVATE VTK::IOXML VTK::CommonDataModel VTK::CommonCore TBB::tbb)

@@ -207,9 +207,12 @@ TEST(Transfer, InvertedFacesOfPolygonMeshes) {
   quad.add_face({1, 4, 5, 2});
   const Eigen::Matrix3d R = Eigen::AngleAxisd(1.0, Eigen::Vector3d(0.3, 1, 0.2).normalized()).toRotationMatrix();
   EXPECT_TRUE(cagex::inverted_faces(quad, quad.V * R.transpose()).empty());
+  // Mirroring a flat sheet moves its points exactly as turning it over (a half
+  // turn about the y axis) does: a rigid motion, no face is inverted. (A
+  // mirrored closed mesh is inside out and counts: quality_test.cpp.)
   Eigen::MatrixX3d mirrored = quad.V;
   mirrored.col(0) *= -1.0;
-  EXPECT_EQ(cagex::inverted_faces(quad, mirrored).size(), 2u);
+  EXPECT_TRUE(cagex::inverted_faces(quad, mirrored).empty());
   Eigen::MatrixX3d fold = quad.V;
   fold(4, 0) = 0.5;  // the second quad folds back over the first
   fold(5, 0) = 0.5;

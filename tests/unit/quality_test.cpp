@@ -1,21 +1,28 @@
 // Quality measures against analytic answers: sphere curvature (Meyer et al.
-// 2003), distortion of known linear maps, error to a translated reference.
+// 2003), distortion of known linear maps, inverted faces (folds, not swung
+// limbs), error to a translated reference.
+#include "cagex/quality.h"
+
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <map>
+#include <vector>
 
 #include "cagex/curvature.h"
 #include "cagex/distortion.h"
 #include "cagex/error.h"
-#include "cagex/quality.h"
+#include "cagex/folds.h"
 #include "test_meshes.h"
 
 namespace {
 
 using cagex::SurfaceMesh;
 
+using cagex::test::bent;
 using cagex::test::icosphere;
 using cagex::test::moved;
 using cagex::test::quad_grid;
@@ -133,9 +140,121 @@ TEST(Distortion, FoldedFaceIsFlaggedAndOnlyNearby) {
     for (int v : g.face(f)) touches |= v == centre;
     EXPECT_TRUE(touches) << "face " << f;
   }
-  // Mirroring the whole mesh is a reflection, not a fold of some faces over
-  // their neighbours; but flipping the orientation of all faces at once is
-  // not a deformation of the same faces, so nothing else to test there.
+  // Mirrors, swung limbs and closed meshes: the InvertedFaces tests below.
+}
+
+// A closed box of quads, [0, L] x [-w/2, w/2]^2, nx by n by n quads per side,
+// faces oriented outwards: an arm to swing about a joint.
+SurfaceMesh box_arm(int nx, int n, double L, double w) {
+  SurfaceMesh m;
+  std::map<std::array<int, 3>, int> index;
+  const std::array<int, 3> cells{nx, n, n};
+  auto vertex = [&](std::array<int, 3> c) {
+    const auto it = index.find(c);
+    if (it != index.end()) return it->second;
+    const int v = static_cast<int>(index.size());
+    m.V.conservativeResize(v + 1, 3);
+    m.V.row(v) << L * c[0] / nx, w * (double(c[1]) / n - 0.5), w * (double(c[2]) / n - 0.5);
+    return index[c] = v;
+  };
+  for (int a = 0; a < 3; ++a) {
+    const int u = (a + 1) % 3, v = (a + 2) % 3;  // e_u x e_v = e_a
+    for (int side : {0, cells[a]})
+      for (int i = 0; i < cells[u]; ++i)
+        for (int j = 0; j < cells[v]; ++j) {
+          std::array<int, 4> q;
+          for (int k = 0; k < 4; ++k) {
+            std::array<int, 3> c;
+            c[a] = side;
+            c[u] = i + (k == 1 || k == 2);
+            c[v] = j + (k >= 2);
+            q[k] = vertex(c);
+          }
+          if (side == 0)
+            m.add_face({q[0], q[3], q[2], q[1]});  // outward is -e_a
+          else
+            m.add_face({q[0], q[1], q[2], q[3]});
+        }
+  }
+  return m;
+}
+
+// The old measure, for contrast: faces whose normal turned by more than 90
+// degrees, dot(n0, n1) < 0.
+int normals_turned_past_90_degrees(const SurfaceMesh& rest, const Eigen::MatrixX3d& V1) {
+  int count = 0;
+  for (int f = 0; f < rest.num_faces(); ++f)
+    count += cagex::face_vector_area(rest.V, rest.face(f))
+                 .dot(cagex::face_vector_area(V1, rest.face(f))) < 0.0;
+  return count;
+}
+
+// The far half of the arm swung rigidly by 120 degrees about a hinge on its
+// top edge (the joint at x = L/2, axis z through y = w/2): every face of the
+// swung half turns by 120 degrees with it, and none is folded.
+TEST(InvertedFaces, LimbSwungAboutAJointIsNotInverted) {
+  const SurfaceMesh arm = box_arm(16, 4, 4.0, 0.5);
+  const Eigen::Vector3d pivot(2.0, 0.25, 0.0);
+  const Eigen::Matrix3d R =
+      Eigen::AngleAxisd(2.0 * M_PI / 3.0, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  Eigen::MatrixX3d V1 = arm.V;
+  for (int v = 0; v < arm.num_vertices(); ++v)
+    if (arm.V(v, 0) > pivot.x() + 1e-12)
+      V1.row(v) = (R * (arm.V.row(v).transpose() - pivot) + pivot).transpose();
+  EXPECT_GT(normals_turned_past_90_degrees(arm, V1), 50);  // what dot(n0, n1) < 0 flagged (76)
+  EXPECT_TRUE(cagex::inverted_faces(arm, V1).empty());
+  SurfaceMesh swung = arm;
+  swung.V = V1;
+  EXPECT_TRUE(cagex::folded_faces(arm, swung).empty());
+  // The same arm bent smoothly by 120 degrees, and the whole arm turned.
+  const SurfaceMesh arc = bent(arm, 4.0 / (2.0 * M_PI / 3.0));
+  EXPECT_TRUE(cagex::inverted_faces(arm, arc.V).empty());
+  EXPECT_TRUE(cagex::inverted_faces(arm, moved(arm, R, {1, 2, 3}).V).empty());
+}
+
+// One vertex of a closed sphere moved across its ring, to twice the distance
+// of one ring vertex a from the ring's centre: it crosses the far edges of
+// the two faces around it that hold a, which turn over onto their neighbours
+// and are the ones flagged. Pushed straight in instead (a dent: the tent
+// becomes a funnel), no face turns over.
+TEST(InvertedFaces, VertexPushedAcrossItsRingFoldsOnlyFacesAroundIt) {
+  const SurfaceMesh s = icosphere(2, 1.0);
+  const int v = 7;
+  std::vector<int> around, ring;
+  for (int f = 0; f < s.num_faces(); ++f)
+    for (int u : s.face(f))
+      if (u == v) around.push_back(f);
+  for (int f : around)
+    for (int u : s.face(f))
+      if (u != v) ring.push_back(u);
+  Eigen::RowVector3d centre = Eigen::RowVector3d::Zero();
+  for (int u : ring) centre += s.V.row(u) / static_cast<double>(ring.size());
+  Eigen::MatrixX3d V1 = s.V;
+  V1.row(v) = centre + 2.0 * (s.V.row(ring[0]) - centre);
+  std::vector<int> holding_a;
+  for (int f : around)
+    if (std::find(s.face(f).begin(), s.face(f).end(), ring[0]) != s.face(f).end())
+      holding_a.push_back(f);
+  ASSERT_EQ(holding_a.size(), 2u);
+  EXPECT_EQ(cagex::inverted_faces(s, V1), holding_a);
+  V1.row(v) = centre - 2.0 * (s.V.row(v) - centre);
+  EXPECT_TRUE(cagex::inverted_faces(s, V1).empty());
+}
+
+// A mirror is a reflection: on a closed mesh it turns the surface inside out
+// (the signed volume changes sign), so every face counts as inverted. On an
+// open flat sheet the same map of points is turning the sheet over, a
+// rotation, and nothing is flagged.
+TEST(InvertedFaces, MirroredClosedMeshIsInvertedEverywhere) {
+  Eigen::Matrix3d mirror = Eigen::Matrix3d::Identity();
+  mirror(0, 0) = -1.0;
+  for (const SurfaceMesh& m : {icosphere(2, 1.0), box_arm(8, 2, 4.0, 0.5)}) {
+    const std::vector<int> inv = cagex::inverted_faces(m, moved(m, mirror, {0.5, 0, 0}).V);
+    EXPECT_EQ(static_cast<int>(inv.size()), m.num_faces());
+  }
+  const SurfaceMesh g = quad_grid(4);
+  EXPECT_TRUE(cagex::inverted_faces(g, moved(g, mirror, Eigen::Vector3d::Zero()).V).empty());
+  EXPECT_THROW(cagex::inverted_faces(g, g.V.topRows(3)), cagex::Error);
 }
 
 TEST(Distortion, MismatchedMeshesThrow) {

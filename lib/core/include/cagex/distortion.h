@@ -36,13 +36,11 @@ struct EdgeLengthChange {
 };
 EdgeLengthChange edge_length_change(const SurfaceMesh& rest, const SurfaceMesh& deformed);
 
-// Faces whose orientation flipped: the deformed face normal points against
-// the rest normal carried along by the best rigid rotation (Kabsch) of the
-// face's vertex neighbourhood (every vertex of every face touching it). Rigid
-// motions and smooth bending flag nothing; a face folded over its neighbours
-// (paper Fig. 18) is flagged. Returns the sorted face indices. Unlike
-// transfer.h's inverted_faces (plain dot(n0, n1) < 0), a large global
-// rotation of the whole mesh flags nothing here.
+// Faces turned over from rest to deformed: the same measure as
+// inverted_faces(rest, deformed.V) in folds.h (folds against the rotated
+// vertex neighbourhood, and closed components turned inside out), for two
+// meshes that must share their faces. Rigid motions of the whole mesh or of
+// a limb and smooth bending flag nothing. Returns the sorted face indices.
 std::vector<int> folded_faces(const SurfaceMesh& rest, const SurfaceMesh& deformed);
 
 // Per vertex ||x_v - r_v|| / bbox_diagonal(reference), for two vertex sets in

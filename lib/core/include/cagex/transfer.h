@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "cagex/coordinates.h"
+#include "cagex/folds.h"  // inverted_faces(mesh, V1): folds and inside-out components
 #include "cagex/mesh.h"
 #include "cagex/progress.h"
 
@@ -17,14 +18,9 @@ namespace cagex {
 Eigen::MatrixX3d transfer(const CageCoordinates& coords_t0, const Cage& rest_cage,
                           const Eigen::MatrixX3d& deformed_V);
 
-// Faces of mesh whose normal (Newell's method, any polygon) turns by more than
-// 90 degrees from the positions of mesh.V to the positions V1 (#V by 3):
-// dot(n0, n1) < 0. Degenerate faces (zero normal in either) are not counted.
-std::vector<int> inverted_faces(const SurfaceMesh& mesh, const Eigen::MatrixX3d& V1);
-
 struct TransferCheck {
   int deformed_cage_self_intersections = 0;  // pairs of intersecting deformed cage triangles
-  int inverted_faces = 0;                    // faces of T1 inverted relative to T0
+  int inverted_faces = 0;                    // faces of T1 inverted relative to T0 (folds.h)
   int outside_points = 0;                    // target points outside the rest cage
   std::vector<int> inverted;                 // their indices
 };

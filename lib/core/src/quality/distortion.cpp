@@ -10,6 +10,7 @@
 #include <string>
 
 #include "cagex/error.h"
+#include "cagex/folds.h"
 
 namespace cagex {
 namespace {
@@ -23,17 +24,6 @@ void require_same(const SurfaceMesh& rest, const SurfaceMesh& deformed, const ch
                     std::to_string(deformed.num_faces()) + " faces) do not share their faces");
 }
 
-// Vector area of a polygon face (Newell): its norm is the area, its direction
-// the normal, also for non-planar quads.
-Eigen::Vector3d vector_area(const Eigen::MatrixX3d& V, FaceRef f) {
-  Eigen::Vector3d a = Eigen::Vector3d::Zero();
-  for (int k = 0; k < f.size; ++k) {
-    const Eigen::Vector3d p = V.row(f[k]), q = V.row(f[(k + 1) % f.size]);
-    a += p.cross(q);
-  }
-  return 0.5 * a;
-}
-
 }  // namespace
 
 Eigen::VectorXd face_area_log2_ratio(const SurfaceMesh& rest, const SurfaceMesh& deformed) {
@@ -42,8 +32,8 @@ Eigen::VectorXd face_area_log2_ratio(const SurfaceMesh& rest, const SurfaceMesh&
   const double tiny = 1e-14 * d * d;
   Eigen::VectorXd out(rest.num_faces());
   for (int f = 0; f < rest.num_faces(); ++f) {
-    const double a0 = vector_area(rest.V, rest.face(f)).norm();
-    const double a1 = vector_area(deformed.V, deformed.face(f)).norm();
+    const double a0 = face_vector_area(rest.V, rest.face(f)).norm();
+    const double a1 = face_vector_area(deformed.V, deformed.face(f)).norm();
     out[f] = a0 > tiny ? std::log2(std::max(a1, tiny) / a0) : 0.0;
   }
   return out;
@@ -119,40 +109,7 @@ EdgeLengthChange edge_length_change(const SurfaceMesh& rest, const SurfaceMesh& 
 
 std::vector<int> folded_faces(const SurfaceMesh& rest, const SurfaceMesh& deformed) {
   require_same(rest, deformed, "inverted faces");
-  const int n = rest.num_vertices();
-  std::vector<std::vector<int>> faces_of(n);
-  for (int f = 0; f < rest.num_faces(); ++f)
-    for (int v : rest.face(f)) faces_of[v].push_back(f);
-  const double d = bounding_box_diagonal(rest.V);
-  const double tiny = 1e-14 * d * d;
-
-  std::vector<int> out;
-  std::vector<int> ring;
-  for (int f = 0; f < rest.num_faces(); ++f) {
-    const Eigen::Vector3d n0 = vector_area(rest.V, rest.face(f));
-    const Eigen::Vector3d n1 = vector_area(deformed.V, deformed.face(f));
-    if (!(n0.norm() > tiny) || !(n1.norm() > tiny)) continue;  // degenerate: no orientation
-    ring.clear();
-    for (int v : rest.face(f))
-      for (int g : faces_of[v])
-        for (int u : rest.face(g)) ring.push_back(u);
-    std::sort(ring.begin(), ring.end());
-    ring.erase(std::unique(ring.begin(), ring.end()), ring.end());
-    // Kabsch: best rotation taking the rest neighbourhood onto the deformed one.
-    Eigen::Vector3d c0 = Eigen::Vector3d::Zero(), c1 = Eigen::Vector3d::Zero();
-    for (int u : ring) c0 += rest.V.row(u).transpose(), c1 += deformed.V.row(u).transpose();
-    c0 /= ring.size();
-    c1 /= ring.size();
-    Eigen::Matrix3d H = Eigen::Matrix3d::Zero();
-    for (int u : ring)
-      H += (rest.V.row(u).transpose() - c0) * (deformed.V.row(u).transpose() - c1).transpose();
-    Eigen::JacobiSVD<Eigen::Matrix3d> svd(H, Eigen::ComputeFullU | Eigen::ComputeFullV);
-    Eigen::Matrix3d Dg = Eigen::Matrix3d::Identity();
-    if ((svd.matrixV() * svd.matrixU().transpose()).determinant() < 0.0) Dg(2, 2) = -1.0;
-    const Eigen::Matrix3d Rot = svd.matrixV() * Dg * svd.matrixU().transpose();
-    if ((Rot * n0).dot(n1) < 0.0) out.push_back(f);
-  }
-  return out;
+  return inverted_faces(rest, deformed.V);
 }
 
 Eigen::VectorXd vertex_reference_error(const Eigen::MatrixX3d& V, const Eigen::MatrixX3d& reference) {
