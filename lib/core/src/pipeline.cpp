@@ -46,6 +46,7 @@ void append(std::vector<std::string>& out, const std::string& prefix, const std:
 
 std::vector<std::string> PipelineResult::warnings() const {
   std::vector<std::string> out;
+  append(out, "align: ", alignment.warnings);
   append(out, "cage: ", cage_report.warnings);
   append(out, "coordinates: ", coordinate_warnings);
   append(out, "fit: ", fit.warnings);

@@ -232,6 +232,8 @@ json metrics_json(const PipelineParams& params, const PipelineResult& r) {
                     {"transform", T},
                     {"scale", r.alignment.scale},
                     {"mismatch", r.alignment.mismatch},
+                    {"ambiguous", r.alignment.ambiguous},
+                    {"runner_up_mismatch", r.alignment.runner_up_mismatch},
                     {"description", r.alignment.description}};
   json outside = json::array();
   for (std::size_t k = 1; k < r.cage_report.outside.size(); ++k) outside.push_back(r.cage_report.outside[k]);

@@ -56,6 +56,8 @@ int vtkCageAlignmentFilter::RequestData(vtkInformation*, vtkInformationVector** 
       o->GetFieldData()->AddArray(m);
       cv::set_field_scalar(o, "alignment_mismatch", a.mismatch);
       cv::set_field_scalar(o, "alignment_scale", a.scale);
+      if (o == o0)
+        for (const std::string& w : a.warnings) cv::add_warning(o, w);
     }
   });
 }
