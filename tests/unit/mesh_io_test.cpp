@@ -192,6 +192,38 @@ TEST(Obj, NumbersInEveryNotation) {
   EXPECT_EQ(m.V(2, 0), 1e-320);  // subnormal, kept
 }
 
+// Decimals below the smallest double are finite: they read as (signed) zero
+// in every ASCII reader. Only overflow to infinity is refused.
+TEST(MeshIo, TinyDecimalsAreFiniteInEveryAsciiReader) {
+  cagex::test::TempDir dir;
+  const std::string tiny = "0." + std::string(400, '0') + "1";  // 1e-401 without an exponent
+  const std::string x = tiny, y = "1e-400", z = "-" + tiny;
+  const std::string vertex = x + " " + y + " " + z;
+  const std::map<std::string, std::string> files = {
+      {"tiny.obj", "v " + vertex + "\nv 1 0 0\nv 0 1 0\nf 1 2 3\n"},
+      {"tiny.off", "OFF\n3 1 0\n" + vertex + "\n1 0 0\n0 1 0\n3 0 1 2\n"},
+      {"tiny.ply",
+       "ply\nformat ascii 1.0\nelement vertex 3\nproperty double x\nproperty double y\n"
+       "property double z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n" +
+           vertex + "\n1 0 0\n0 1 0\n3 0 1 2\n"},
+      {"tiny.stl", "solid t\nfacet normal 0 0 " + tiny + "\nouter loop\nvertex " + vertex +
+                       "\nvertex 1 0 0\nvertex 0 1 0\nendloop\nendfacet\nendsolid t\n"},
+  };
+  for (const auto& [file, text] : files) {
+    SCOPED_TRACE(file);
+    write_bytes(dir / file, text);
+    SurfaceMesh m;
+    ASSERT_NO_THROW(m = cagex::read_mesh(dir / file));
+    ASSERT_EQ(m.num_vertices(), 3);
+    EXPECT_EQ(m.V(0, 0), 0.0);
+    EXPECT_EQ(m.V(0, 1), 0.0);
+    EXPECT_EQ(m.V(0, 2), 0.0);
+    if (file != "tiny.stl") {  // STL welding turns -0 into +0
+      EXPECT_TRUE(std::signbit(m.V(0, 2))) << "-1e-401 underflows to -0";
+    }
+  }
+}
+
 TEST(Off, HeaderVariantsCommentsAndColours) {
   cagex::test::TempDir dir;
   write_bytes(dir / "a.off",

@@ -40,18 +40,52 @@ void check_faces(const SurfaceMesh& mesh, const std::string& file);
 // Text scanning without allocation. A token is a run of non-space bytes.
 inline bool is_space(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f'; }
 
+// What a decimal number that std::from_chars found out of range stands for:
+// +-0 if its magnitude is below 1 (underflow: "1e-400", or "0." followed by
+// 400 zeros and a 1, which are finite), +-inf otherwise (overflow: "1e400",
+// or 400 digits then "e-10", which are not). [p, end) is the matched number
+// without a leading '+'. Told by the decimal exponent of the first non-zero
+// digit, not by the sign of the written exponent, which says neither.
+inline double out_of_range_value(const char* p, const char* end) {
+  const bool negative = p < end && *p == '-';
+  if (negative) ++p;
+  long long lead = 0;  // decimal exponent of the first non-zero digit, before the 'e'
+  bool nonzero = false, point = false;
+  for (; p < end && *p != 'e' && *p != 'E'; ++p) {
+    if (*p == '.') {
+      point = true;
+    } else if (!nonzero && *p != '0') {
+      nonzero = true;
+      lead = point ? lead - 1 : 0;
+    } else if (!nonzero && point) {
+      --lead;  // a zero between the point and the first non-zero digit
+    } else if (nonzero && !point) {
+      ++lead;  // another digit before the point
+    }
+  }
+  long long exponent = 0;  // saturated: its sign and size past 10^15 do not matter
+  if (p < end) {
+    ++p;
+    const bool negative_exponent = p < end && *p == '-';
+    if (p < end && (*p == '-' || *p == '+')) ++p;
+    for (; p < end && exponent < 1000000000000000LL; ++p) exponent = 10 * exponent + (*p - '0');
+    if (negative_exponent) exponent = -exponent;
+  }
+  const bool underflow = lead + exponent < 0;
+  const double magnitude = underflow ? 0.0 : HUGE_VAL;
+  return negative ? -magnitude : magnitude;
+}
+
 // Parses [p, end) completely as a double; false if it is not a number.
-// Leading '+' is accepted. Out-of-range values (1e400) parse as +-inf.
+// Leading '+' is accepted. Values too small for a double read as +-0
+// (finite); values too large (1e400) read as +-inf, for the caller to refuse.
 inline bool parse_double(const char* p, const char* end, double& value) {
   if (p < end && *p == '+') ++p;
   if (p == end) return false;
   auto r = std::from_chars(p, end, value, std::chars_format::general);
   if (r.ec == std::errc::result_out_of_range) {
-    // from_chars leaves value untouched; tell overflow from underflow by the exponent sign.
-    const char* e = p;
-    while (e < end && *e != 'e' && *e != 'E') ++e;
-    const bool underflow = e + 1 < end && e[1] == '-';
-    value = underflow ? 0.0 : (*p == '-' ? -HUGE_VAL : HUGE_VAL);
+    // from_chars leaves value untouched on overflow and on underflow alike.
+    value = out_of_range_value(p, r.ptr);
     return r.ptr == end;
   }
   return r.ec == std::errc() && r.ptr == end;
