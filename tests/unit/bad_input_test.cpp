@@ -188,6 +188,11 @@ std::vector<BadFile> corpus() {
        ErrorKind::NoFaces, "0 faces"},
       {"StlZeroFacets", "none.stl", "solid empty\nendsolid empty\n", ErrorKind::NoFaces, "0 faces"},
       {"ObjUnknownStatement", "stmt.obj", tri + "face 1 2 3\n", ErrorKind::ParseError, "line 4: unknown statement"},
+      {"ObjIntegerLineAfterTheVertices", "late.obj", tri + "3 1 0\nf 1 2 3\n",
+       ErrorKind::ParseError, "line 4: unknown statement '3'"},
+      {"ObjSignedIntegerHeader", "signed.obj", "3 -1 0\n" + tri + "f 1 2 3\n",
+       ErrorKind::ParseError, "line 1: unknown statement '3'"},
+      {"ObjCountHeaderOnly", "counts.obj", "3 1 0\n", ErrorKind::EmptyFile, "no vertices"},
       {"OffTooManyLines", "extra.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n3 0 1 2\n", ErrorKind::ParseError,
        "line 7"},
   };

@@ -178,6 +178,40 @@ TEST(Obj, FacesMayReferToVerticesDefinedLater) {
   EXPECT_EQ(m.face(0)[2], 2);
 }
 
+// Beast.obj of the QMVC package starts with a line "28388 56772 0": bare
+// counts, no keyword. Such a line before the first geometry is skipped.
+TEST(Obj, CountHeaderBeforeTheGeometryIsSkipped) {
+  cagex::test::TempDir dir;
+  write_bytes(dir / "counted.obj",
+              "# exported\r\n4 2 0\r\nmtllib m.mtl\r\n  28388\t56772  0 # counts\r\n"
+              "v 0 0 0\r\nv 1 0 0\r\nv 1 1 0\r\nv 0 1 0\r\nf 1 2 3\r\nf 1 3 4\r\n");
+  const SurfaceMesh m = cagex::read_mesh(dir / "counted.obj");
+  EXPECT_EQ(m.num_vertices(), 4);
+  EXPECT_EQ(m.num_faces(), 2);
+  EXPECT_EQ(m.face(1)[2], 3);
+}
+
+// Free-form geometry and renderer statements that tools write are skipped;
+// only the polygonal part (v, f) is read.
+TEST(Obj, FreeFormAndRendererStatementsAreSkipped) {
+  cagex::test::TempDir dir;
+  const std::string text =
+      "maplib a.map b.map\nusemap wood\nshadow_obj shadow.obj\ntrace_obj trace.obj\n"
+      "c_interp on\nd_interp off\nlod 1\nbevel on\n"
+      "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\n"
+      "vp 0.5\nvp 0.25 0.5\nvp 0 0 1\n"
+      "cstype rat bspline\ndeg 2\ncurv 0.0 1.0 1 2 3\nparm u 0 0 0 1 1 1\nend\n"
+      "cstype bezier\ndeg 1 1\nsurf 0 1 0 1 1 2 3 4\nparm u 0 1\nparm v 0 1\n"
+      "trim 0 1 1\nhole 0 1 1\nscrv 0 1 1\nsp 1\nend\n"
+      "curv2 1 2 3\ncon 1 0 1 1 2 0 1 1\nbmat u 1 0 0 1\nstep 1 1\nmg 1 0.5\n"
+      "ctech cparm 1\nstech cparma 1 1\n"
+      "f 1 2 3\nf 1 3 4\n";
+  write_bytes(dir / "freeform.obj", text);
+  const SurfaceMesh m = cagex::read_mesh(dir / "freeform.obj");
+  EXPECT_EQ(m.num_vertices(), 4);
+  EXPECT_EQ(m.num_faces(), 2);
+}
+
 TEST(Obj, NumbersInEveryNotation) {
   cagex::test::TempDir dir;
   write_bytes(dir / "n.obj", "v +1.5 -2e-3 3E+2\nv .5 1. -0\nv 1e-320 0x0 7\nf 1 2 3\n");

@@ -5,8 +5,11 @@
 // positive (1-based) and negative (relative) indices, polygons of any size,
 // '#' comments, CRLF line ends. Texture coordinates and normals are counted
 // only to check the indices that refer to them. Other known statements (g, o,
-// s, usemtl, mtllib, l, p, vp, free-form geometry) are skipped; anything else
-// is an error, so that a binary file named .obj is not taken for an empty mesh.
+// s, usemtl, mtllib, l, p, vp, free-form geometry, renderer statements) are
+// skipped, and so is a count header: a line of bare non-negative integers
+// before the first geometry statement, as some tools write ("28388 56772 0"
+// in the QMVC package's Beast.obj). Anything else is an error, so that a
+// binary file named .obj is not taken for an empty mesh.
 #include <algorithm>
 #include <array>
 #include <climits>
@@ -40,6 +43,15 @@ bool skipped_statement(std::string_view k) {
   return k == "trace_obj" || k == "ctech" || k == "stech" || k == "call" || k == "csh";
 }
 
+// True if [p, end) holds one or more tokens, each made only of decimal digits.
+bool only_unsigned_integers(const char* p, const char* end) {
+  bool any = false;
+  for (Token t = next_token(p, end); !t.empty(); t = next_token(p, end), any = true)
+    for (const char* c = t.b; c < t.e; ++c)
+      if (*c < '0' || *c > '9') return false;
+  return any;
+}
+
 // An index that refers to an element defined later in the file (legal in
 // practice); checked against the final count when the file is read.
 struct ForwardRef {
@@ -67,6 +79,7 @@ SurfaceMesh read_obj(const std::string& name, const std::string& data) {
   long long counts[3] = {0, 0, 0};  // v, vt, vn
   long line = 0;
   bool any_statement = false;
+  bool any_geometry = false;  // v, vt, vn or f seen: a count header is no longer possible
 
   // Resolves one OBJ index (1-based or negative) to a 0-based index.
   auto resolve = [&](long long idx, char what, int face, const Token& tok) -> long long {
@@ -100,6 +113,7 @@ SurfaceMesh read_obj(const std::string& name, const std::string& data) {
     const Token key = next_token(q, le);
     if (key.empty()) continue;
     const std::string_view k = key.view();
+    if (k == "v" || k == "vt" || k == "vn" || k == "f" || k == "fo") any_geometry = true;
 
     if (k == "v") {
       any_statement = true;
@@ -178,6 +192,8 @@ SurfaceMesh read_obj(const std::string& name, const std::string& data) {
       mesh.add_face(corners);
     } else if (skipped_statement(k)) {
       any_statement = true;
+    } else if (!any_geometry && only_unsigned_integers(key.b, le)) {
+      // A count header ("nv nf ne"): not checked, the statements are counted.
     } else {
       fail_line(ErrorKind::ParseError, name, line,
                 "unknown statement " + quote(k) + " (is this an OBJ file?)");
