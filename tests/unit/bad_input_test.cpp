@@ -62,6 +62,12 @@ const char* kPlyHeader =
     "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
     "element face 1\nproperty list uchar int vertex_indices\nend_header\n";
 
+// kPlyHeader with more header lines before its end_header (line 9 on).
+std::string ply_header_with(const std::string& more) {
+  std::string s = kPlyHeader;
+  return s.insert(s.rfind("end_header"), more);
+}
+
 std::string binary_ply_with_nan() {
   std::string s =
       "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty double x\nproperty double y\n"
@@ -181,6 +187,27 @@ std::vector<BadFile> corpus() {
        "solid s\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 1 1 0\nvertex 0 1 0\nendloop\n"
        "endfacet\nendsolid s\n",
        ErrorKind::ParseError, "facet 0 has more than 3"},
+      {"PlyTwoVertexElements", "twov.ply",
+       ply_header_with("element vertex 3\nproperty float x\nproperty float y\nproperty float z\n") +
+           "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n5 5 5\n6 5 5\n5 6 5\n",
+       ErrorKind::ParseError,
+       "line 9: a second 'vertex' element (the first is declared on line 3)"},
+      {"PlyTwoFaceElements", "twof.ply",
+       ply_header_with("element face 1\nproperty list uchar int vertex_indices\n") +
+           "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n3 2 1 0\n",
+       ErrorKind::ParseError, "line 9: a second 'face' element (the first is declared on line 7)"},
+      {"PlyRepeatedCoordinate", "twox.ply",
+       "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+       "property float z\nproperty float x\nelement face 1\n"
+       "property list uchar int vertex_indices\nend_header\n"
+       "0 0 0 9\n1 0 0 9\n0 1 0 9\n3 0 1 2\n",
+       ErrorKind::ParseError,
+       "line 7: element 'vertex': property 'x' repeats 'x' (declared on line 4)"},
+      {"PlyTwoIndexLists", "twoi.ply",
+       ply_header_with("property list uchar int vertex_index\n") +
+           "0 0 0\n1 0 0\n0 1 0\n3 0 1 2 3 2 1 0\n",
+       ErrorKind::ParseError,
+       "line 9: element 'face': property 'vertex_index' repeats 'vertex_indices'"},
       {"ObjZeroFaces", "points.obj", tri, ErrorKind::NoFaces, "0 faces"},
       {"PlyZeroFaces", "points.ply",
        "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"

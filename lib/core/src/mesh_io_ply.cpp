@@ -5,7 +5,9 @@
 // Read: element 'vertex' with scalar properties x, y, z of any numeric type;
 // element 'face' with a list property 'vertex_indices' (or 'vertex_index'),
 // any integer count and index types. Other properties and elements are read
-// and skipped. Before anything is allocated, the declared element counts are
+// and skipped; a second vertex or face element, a repeated x, y or z and a
+// second index list are refused (the reader would take one and drop the
+// other). Before anything is allocated, the declared element counts are
 // compared with the smallest number of bytes they need, so a header that
 // claims 10^12 faces fails at once (TooLarge).
 #include <climits>
@@ -44,6 +46,7 @@ bool parse_type(std::string_view s, Type& t) {
 
 struct Property {
   std::string name;
+  long line = 0;  // in the header
   bool is_list = false;
   Type count_type = Type::UInt8;
   Type type = Type::Float32;
@@ -51,9 +54,17 @@ struct Property {
 
 struct Element {
   std::string name;
+  long line = 0;  // in the header
   unsigned long long count = 0;
   std::vector<Property> props;
 };
+
+// The properties the reader takes the mesh from: x, y, z of 'vertex' and the
+// index list of 'face'. A second one would silently replace the first.
+bool is_mesh_property(const std::string& element, const std::string& property) {
+  if (element == "vertex") return property == "x" || property == "y" || property == "z";
+  return element == "face" && (property == "vertex_indices" || property == "vertex_index");
+}
 
 enum class Format { Ascii, BinaryLittle, BinaryBig };
 
@@ -176,6 +187,15 @@ SurfaceMesh read_ply(const std::string& name, const std::string& data) {
       if (n != 3) fail_line(ErrorKind::ParseError, name, line, "element line must be 'element NAME COUNT'");
       Element el;
       el.name = std::string(words[1]);
+      el.line = line;
+      // Only one element of each name is read; a second 'vertex' or 'face'
+      // would be silently dropped (or mixed with the first).
+      if (el.name == "vertex" || el.name == "face")
+        for (const Element& other : elements)
+          if (other.name == el.name)
+            fail_line(ErrorKind::ParseError, name, line,
+                      "a second '" + el.name + "' element (the first is declared on line " +
+                          std::to_string(other.line) + "); the file must have one");
       if (!parse_int(words[2].data(), words[2].data() + words[2].size(), el.count))
         fail_line(ErrorKind::ParseError, name, line,
                   "element " + quote(words[1]) + ": count " + quote(words[2]) + " is not a non-negative integer");
@@ -197,6 +217,15 @@ SurfaceMesh read_ply(const std::string& name, const std::string& data) {
           fail_line(ErrorKind::ParseError, name, line, "unknown property type " + quote(words[1]));
         prop.name = std::string(words[2]);
       }
+      prop.line = line;
+      const Element& owner = elements.back();
+      if (is_mesh_property(owner.name, prop.name))
+        for (const Property& other : owner.props)
+          if (is_mesh_property(owner.name, other.name) &&
+              (other.name == prop.name || owner.name == "face"))
+            fail_line(ErrorKind::ParseError, name, line,
+                      "element '" + owner.name + "': property '" + prop.name + "' repeats '" +
+                          other.name + "' (declared on line " + std::to_string(other.line) + ")");
       elements.back().props.push_back(std::move(prop));
     } else {
       fail_line(ErrorKind::ParseError, name, line, "unknown header line " + quote(k));
