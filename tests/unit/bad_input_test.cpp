@@ -1,11 +1,16 @@
 // The bad-input corpus (issue 2): each case is a file the test writes, the
 // exact ErrorKind read_mesh must throw, and the element the message must name
 // (besides the file). Nothing may crash or allocate by a lying header.
+#include <fcntl.h>
 #include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
+#include <chrono>
 #include <cstdint>
 #include <cstring>
 #include <fstream>
+#include <future>
 #include <random>
 #include <sstream>
 
@@ -251,6 +256,42 @@ INSTANTIATE_TEST_SUITE_P(Corpus, BadInput, ::testing::ValuesIn(corpus()),
                          [](const auto& info) { return info.param.label; });
 
 TEST(BadInput, CorpusHasAtLeastTwentyCases) { EXPECT_GE(corpus().size(), 20u); }
+
+// A FIFO or a device is refused before it is opened: opening a FIFO blocks
+// until a writer comes, and /dev/zero never ends. Should a reader open it
+// anyway, the test ends the wait by opening the FIFO for writing, so that it
+// fails instead of hanging.
+TEST(BadInput, FifoAndDevicesAreNotFiles) {
+  cagex::test::TempDir dir("cagex-fifo");
+  for (const char* ext : {".obj", ".off", ".ply", ".stl", ".vtp", ".xyz"}) {
+    const fs::path fifo = dir / (std::string("pipe") + ext);
+    ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0) << std::strerror(errno);
+    auto reading = std::async(std::launch::async, [&] { return cagex::read_mesh(fifo); });
+    if (reading.wait_for(std::chrono::seconds(3)) != std::future_status::ready) {
+      ADD_FAILURE() << fifo << ": read_mesh opened the FIFO and waits for a writer";
+      const int fd = open(fifo.c_str(), O_WRONLY | O_NONBLOCK);
+      if (fd >= 0) close(fd);
+    }
+    try {
+      reading.get();
+      ADD_FAILURE() << fifo << ": no error";
+    } catch (const cagex::Error& e) {
+      EXPECT_EQ(e.kind(), ErrorKind::NotAFile) << e.what();
+      EXPECT_EQ(std::string(e.what()), fifo.string() + ": is not a regular file");
+    }
+  }
+  // Devices, by name and through a link with a mesh extension.
+  fs::create_symlink("/dev/zero", dir / "zero.ply");
+  for (const fs::path& device : {fs::path("/dev/null"), fs::path("/dev/zero"), dir / "zero.ply"}) {
+    try {
+      cagex::read_mesh(device);
+      ADD_FAILURE() << device << ": no error";
+    } catch (const cagex::Error& e) {
+      EXPECT_EQ(e.kind(), ErrorKind::NotAFile) << e.what();
+      EXPECT_EQ(std::string(e.what()), device.string() + ": is not a regular file");
+    }
+  }
+}
 
 // The sources' pair check.
 TEST(BadInput, PosesWithDifferentVertexCounts) {

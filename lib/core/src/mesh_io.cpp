@@ -1,7 +1,12 @@
 // read_mesh / write_mesh: checks on the path, dispatch by extension, atomic
 // writes, and the checks shared by every format.
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <cctype>
+#include <cerrno>
 #include <cstdio>
 #include <random>
 #include <system_error>
@@ -47,18 +52,30 @@ void check_readable(const std::filesystem::path& path, const std::string& name) 
 
 std::string load_file(const std::filesystem::path& path, const std::string& name) {
   check_readable(path, name);
-  std::error_code ec;
-  std::FILE* f = std::fopen(path.c_str(), "rb");
-  if (!f) fail(ErrorKind::IoError, name, std::string("cannot open: ") + std::strerror(errno));
+  // Opened without blocking and checked again on the open file: should the
+  // path become a FIFO or a device after check_readable, open() does not
+  // wait for a writer and the read does not run forever.
+  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+  if (fd < 0) fail(ErrorKind::IoError, name, std::string("cannot open: ") + std::strerror(errno));
+  struct stat st;
+  if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+    ::close(fd);
+    fail(ErrorKind::NotAFile, name, "is not a regular file");
+  }
   std::string data;
-  const auto size = std::filesystem::file_size(path, ec);
-  if (!ec) data.reserve(static_cast<std::size_t>(size));
+  data.reserve(static_cast<std::size_t>(st.st_size));
   char buf[1 << 16];
-  std::size_t got;
-  while ((got = std::fread(buf, 1, sizeof buf, f)) > 0) data.append(buf, got);
-  const bool bad = std::ferror(f);
-  std::fclose(f);
-  if (bad) fail(ErrorKind::IoError, name, "read error");
+  ssize_t got;
+  while ((got = ::read(fd, buf, sizeof buf)) != 0) {
+    if (got < 0 && errno == EINTR) continue;
+    if (got < 0) {
+      const int err = errno;
+      ::close(fd);
+      fail(ErrorKind::IoError, name, std::string("read error: ") + std::strerror(err));
+    }
+    data.append(buf, static_cast<std::size_t>(got));
+  }
+  ::close(fd);
   if (data.empty()) fail(ErrorKind::EmptyFile, name, "file is empty (0 bytes)");
   return data;
 }
