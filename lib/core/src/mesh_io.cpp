@@ -137,15 +137,7 @@ std::string lower_extension(const std::filesystem::path& path) {
 SurfaceMesh read_mesh(const std::filesystem::path& path) {
   const std::string name = path.string();
   const std::string ext = io::lower_extension(path);
-  if (ext == ".vtp") {
-    // VTK opens the file itself; do the path checks here so that the errors
-    // are the same as for the other formats.
-    io::check_readable(path, name);
-    SurfaceMesh mesh = io::read_vtp(path, name);
-    io::check_faces(mesh, name);
-    return mesh;
-  }
-  const bool known = ext == ".obj" || ext == ".off" || ext == ".ply" || ext == ".stl";
+  const bool known = ext == ".obj" || ext == ".off" || ext == ".ply" || ext == ".stl" || ext == ".vtp";
   if (!known) {
     // A missing file or a folder is reported as such, whatever its extension.
     io::check_readable(path, name);
@@ -158,7 +150,8 @@ SurfaceMesh read_mesh(const std::filesystem::path& path) {
   if (ext == ".obj") mesh = io::read_obj(name, data);
   else if (ext == ".off") mesh = io::read_off(name, data);
   else if (ext == ".ply") mesh = io::read_ply(name, data);
-  else mesh = io::read_stl(name, data);
+  else if (ext == ".stl") mesh = io::read_stl(name, data);
+  else mesh = io::read_vtp(name, data);
   io::check_faces(mesh, name);
   return mesh;
 }
