@@ -99,6 +99,54 @@ std::string binary_ply_bad_index() {
   return s;
 }
 
+std::string base64(const std::string& bytes) {
+  static const char* digits = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  for (std::size_t i = 0; i < bytes.size(); i += 3) {
+    std::uint32_t v = 0;
+    const std::size_t n = std::min<std::size_t>(3, bytes.size() - i);
+    for (std::size_t k = 0; k < 3; ++k)
+      v = v << 8 | (k < n ? static_cast<unsigned char>(bytes[i + k]) : 0u);
+    for (std::size_t k = 0; k < 4; ++k) out += k <= n ? digits[(v >> (18 - 6 * k)) & 63] : '=';
+  }
+  return out;
+}
+
+template <class T>
+std::string bytes_of(std::initializer_list<T> values) {
+  std::string s;
+  for (T v : values) s.append(reinterpret_cast<const char*>(&v), sizeof v);
+  return s;
+}
+
+// The attributes of a VTP piece with these counts.
+std::string pieces(const std::string& points, const std::string& polys) {
+  return "NumberOfPoints=\"" + points + "\" NumberOfPolys=\"" + polys + "\"";
+}
+
+// A small VTP (4 points, 1 quad) around the given text of its binary points
+// array; the piece attributes, the offsets array ("": ascii "4"), attributes
+// of <VTKFile> and a <PointData> element may be given.
+std::string vtp(const std::string& points, const std::string& piece = pieces("4", "1"),
+                std::string offsets = "", const std::string& vtkfile = "",
+                const std::string& point_data = "") {
+  if (offsets.empty())
+    offsets = "<DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">4</DataArray>";
+  return "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"0.1\" "
+         "byte_order=\"LittleEndian\"" +
+         vtkfile + ">\n <PolyData>\n  <Piece " + piece + ">\n" + point_data +
+         "   <Points>\n    <DataArray type=\"Float64\" NumberOfComponents=\"3\" "
+         "format=\"binary\">\n" +
+         points + "\n    </DataArray>\n   </Points>\n   <Polys>\n    <DataArray type=\"Int64\" "
+         "Name=\"connectivity\" format=\"ascii\">0 1 2 3</DataArray>\n    " +
+         offsets + "\n   </Polys>\n  </Piece>\n </PolyData>\n</VTKFile>\n";
+}
+
+// The four points of a unit square as a VTK binary array: a UInt32 byte
+// count, then 12 doubles.
+std::string square_points() { return bytes_of<double>({0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0}); }
+std::string square_array() { return base64(bytes_of<std::uint32_t>({96}) + square_points()); }
+
 struct BadFile {
   std::string label;     // test name
   std::string filename;  // written in a fresh folder (empty contents + is_dir: a folder)
@@ -109,8 +157,25 @@ struct BadFile {
   bool create = true;
 };
 
+void PrintTo(const BadFile& file, std::ostream* os) { *os << file.label; }
+
 std::vector<BadFile> corpus() {
   const std::string tri = "v 0 0 0\nv 1 0 0\nv 0 1 0\n";
+  // VTP: what VTK would have read as garbage, or allocated terabytes for.
+  std::string foreign = square_array();
+  foreign.replace(24, 4, "@@@@");  // in the coordinates: VTK read garbage and reported nothing
+  const std::string half = base64(bytes_of<std::uint32_t>({96}) + square_points().substr(0, 48));
+  const std::string huge_offset =
+      "<DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">1000000000000</DataArray>";
+  // zlib: a header (1 block of 96 bytes, 40 compressed) and 40 bytes that are not zlib.
+  const std::string zlib = " compressor=\"vtkZLibDataCompressor\"";
+  const std::string not_zlib = base64(bytes_of<std::uint32_t>({1, 96, 96, 40})) +
+                               base64(std::string(2, '\x78') + std::string(38, '\x55'));
+  const std::string blocks =
+      base64(bytes_of<std::uint32_t>({0xffffffffu, 96, 96, 40})) + base64(std::string(40, 'x'));
+  const std::string wide_normals =
+      "   <PointData><DataArray type=\"Float32\" Name=\"Normals\" "
+      "NumberOfComponents=\"1000000000000\" format=\"ascii\">0</DataArray></PointData>\n";
   return {
       {"MissingFile", "missing.obj", "", ErrorKind::FileNotFound, "no such file", false, false},
       {"Directory", "folder.obj", "", ErrorKind::NotAFile, "directory", true},
@@ -225,6 +290,32 @@ std::vector<BadFile> corpus() {
       {"ObjSignedIntegerHeader", "signed.obj", "3 -1 0\n" + tri + "f 1 2 3\n",
        ErrorKind::ParseError, "line 1: unknown statement '3'"},
       {"ObjCountHeaderOnly", "counts.obj", "3 1 0\n", ErrorKind::EmptyFile, "no vertices"},
+      {"VtpInvalidBase64", "foreign.vtp", vtp(foreign), ErrorKind::ParseError,
+       "line 7: the DataArray of <Points>: invalid base64"},
+      {"VtpBase64ShorterThanItsHeader", "half.vtp", vtp(half), ErrorKind::Truncated,
+       "declares 96 bytes, but only 48 follow"},
+      {"VtpClaims1e9Points", "huge.vtp", vtp(square_array(), pieces("1000000000", "1")),
+       ErrorKind::TooLarge, "1000000000 points"},
+      {"VtpClaims1e12Points", "huge2.vtp", vtp(square_array(), pieces("1000000000000", "1")),
+       ErrorKind::TooLarge, "1000000000000 points"},
+      {"VtpClaims1e12Polygons", "huge3.vtp", vtp(square_array(), pieces("4", "1000000000000")),
+       ErrorKind::TooLarge, "1000000000000 polygons"},
+      {"VtpClaims1e12CompressedPoints", "huge4.vtp",
+       vtp(square_array(), pieces("1000000000000", "1"), "", zlib), ErrorKind::TooLarge,
+       "1000000000000 points"},
+      {"VtpOffsetsClaim1e12Corners", "corners.vtp",
+       vtp(square_array(), pieces("4", "1"), huge_offset), ErrorKind::TooLarge,
+       "Polys offsets end at 1000000000000"},
+      {"VtpPointArrayWith1e12Components", "wide.vtp",
+       vtp(square_array(), pieces("4", "1"), "", "", wide_normals), ErrorKind::TooLarge,
+       "DataArray 'Normals'"},
+      {"VtpCompressedHeaderClaims4e9Blocks", "blocks.vtp", vtp(blocks, pieces("4", "1"), "", zlib),
+       ErrorKind::Truncated, "4294967295 compressed blocks"},
+      {"VtpCorruptZlibBlock", "zlib.vtp", vtp(not_zlib, pieces("4", "1"), "", zlib),
+       ErrorKind::ParseError, "VTK: "},
+      {"VtpNotPolyData", "grid.vtp",
+       "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"0.1\"></VTKFile>\n",
+       ErrorKind::ParseError, "line 2: a VTK XML 'UnstructuredGrid' file, not PolyData"},
       {"OffTooManyLines", "extra.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n3 0 1 2\n", ErrorKind::ParseError,
        "line 7"},
   };
@@ -238,9 +329,11 @@ TEST_P(BadInput, ThrowsTheRightKindNamingFileAndElement) {
   const fs::path path = dir / c.filename;
   if (c.is_dir) fs::create_directory(path);
   else if (c.create) write_bytes(path, c.contents);
+  testing::internal::CaptureStderr();  // nothing may be printed (VTK's log)
   try {
     const SurfaceMesh m = cagex::read_mesh(path);
-    FAIL() << c.label << ": read " << m.num_vertices() << " vertices and " << m.num_faces() << " faces, no error";
+    ADD_FAILURE() << c.label << ": read " << m.num_vertices() << " vertices and " << m.num_faces()
+                  << " faces, no error";
   } catch (const cagex::Error& e) {
     const std::string what = e.what();
     EXPECT_EQ(e.kind(), c.kind) << "got '" << cagex::to_string(e.kind()) << "': " << what;
@@ -249,7 +342,10 @@ TEST_P(BadInput, ThrowsTheRightKindNamingFileAndElement) {
       EXPECT_NE(what.find(c.element), std::string::npos) << "missing '" << c.element << "' in: " << what;
     }
     EXPECT_EQ(what.find('\n'), std::string::npos) << "one line: " << what;
+  } catch (const std::exception& e) {
+    ADD_FAILURE() << "not a cagex::Error: " << e.what();
   }
+  EXPECT_EQ(testing::internal::GetCapturedStderr(), "") << "printed on stderr";
 }
 
 INSTANTIATE_TEST_SUITE_P(Corpus, BadInput, ::testing::ValuesIn(corpus()),

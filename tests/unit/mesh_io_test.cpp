@@ -1,6 +1,13 @@
 // Mesh file formats: round trips through every writable format, polygon
 // faces preserved, and the features of each format the readers must accept.
 #include <gtest/gtest.h>
+#include <vtkCellArray.h>
+#include <vtkDoubleArray.h>
+#include <vtkNew.h>
+#include <vtkPointData.h>
+#include <vtkPoints.h>
+#include <vtkPolyData.h>
+#include <vtkXMLPolyDataWriter.h>
 
 #include <cmath>
 #include <cstdint>
@@ -61,6 +68,8 @@ struct FormatCase {
   bool keeps_polygons;  // STL triangulates
   bool exact_doubles;   // binary STL stores float32
 };
+
+void PrintTo(const FormatCase& c, std::ostream* os) { *os << c.extension << (c.binary ? " binary" : ""); }
 
 class RoundTrip : public ::testing::TestWithParam<FormatCase> {};
 
@@ -444,6 +453,105 @@ TEST(Vtp, LinesAreRefusedNotDropped) {
     EXPECT_NE(std::string(e.what()).find("lines.vtp"), std::string::npos);
     EXPECT_NE(std::string(e.what()).find("line cells"), std::string::npos) << e.what();
   }
+}
+
+// VTP files as VTK writes them, in every data mode, compressor, header
+// type, id type and byte order, are read back exactly and silently.
+// A unit cube of 8 points and 6 quads, with point normals (a second array).
+vtkNew<vtkPolyData> cube() {
+  vtkNew<vtkPolyData> poly;
+  vtkNew<vtkPoints> points;
+  points->SetDataTypeToDouble();
+  for (int i = 0; i < 8; ++i)
+    points->InsertNextPoint(i & 1, (i >> 1) & 1, (i >> 2) & 1 ? 0.1234567890123456 : 0);
+  const vtkIdType quads[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4},
+                                 {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+  vtkNew<vtkCellArray> polys;
+  for (const auto& q : quads) polys->InsertNextCell(4, q);
+  vtkNew<vtkDoubleArray> normals;
+  normals->SetName("Normals");
+  normals->SetNumberOfComponents(3);
+  for (int i = 0; i < 8; ++i) normals->InsertNextTuple3(0, 0, 1);
+  poly->SetPoints(points);
+  poly->SetPolys(polys);
+  poly->GetPointData()->SetNormals(normals);
+  return poly;
+}
+
+struct WriterMode {
+  std::string label;
+  int data_mode;  // vtkXMLWriter::Ascii, Binary, Appended
+  int compressor;
+  bool encode_appended = false;
+  bool header64 = false;
+  bool id32 = false;
+  bool big_endian = false;
+};
+
+void PrintTo(const WriterMode& mode, std::ostream* os) { *os << mode.label; }
+
+std::string written_by_vtk(const WriterMode& mode) {
+  vtkNew<vtkXMLPolyDataWriter> writer;
+  vtkNew<vtkPolyData> poly = cube();
+  writer->SetInputData(poly);
+  writer->SetDataMode(mode.data_mode);
+  writer->SetCompressorType(mode.compressor);
+  writer->SetEncodeAppendedData(mode.encode_appended);
+  if (mode.header64) writer->SetHeaderTypeToUInt64();
+  if (mode.id32) writer->SetIdTypeToInt32();
+  if (mode.big_endian) writer->SetByteOrderToBigEndian();
+  writer->WriteToOutputStringOn();
+  writer->Write();
+  return writer->GetOutputString();
+}
+
+class VtkWritten : public ::testing::TestWithParam<WriterMode> {};
+
+TEST_P(VtkWritten, IsReadBackExactly) {
+  cagex::test::TempDir dir("cagex-vtp");
+  write_bytes(dir / "cube.vtp", written_by_vtk(GetParam()));
+  testing::internal::CaptureStderr();
+  SurfaceMesh m;
+  EXPECT_NO_THROW(m = cagex::read_mesh(dir / "cube.vtp"));
+  EXPECT_EQ(testing::internal::GetCapturedStderr(), "");
+  ASSERT_EQ(m.num_vertices(), 8);
+  ASSERT_EQ(m.num_faces(), 6);
+  EXPECT_EQ(m.face_size(5), 4);
+  EXPECT_EQ(m.face(5)[2], 7);
+  EXPECT_EQ(m.V(7, 2), 0.1234567890123456);
+  EXPECT_EQ(m.V(5, 0), 1.0);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Modes, VtkWritten,
+    ::testing::Values(
+        WriterMode{"ascii", vtkXMLWriter::Ascii, vtkXMLWriter::NONE},
+        WriterMode{"binary", vtkXMLWriter::Binary, vtkXMLWriter::NONE},
+        WriterMode{"binary_zlib", vtkXMLWriter::Binary, vtkXMLWriter::ZLIB},
+        WriterMode{"binary_lz4_header64", vtkXMLWriter::Binary, vtkXMLWriter::LZ4, false, true},
+        WriterMode{"binary_id32", vtkXMLWriter::Binary, vtkXMLWriter::NONE, false, false, true},
+        WriterMode{"appended_raw", vtkXMLWriter::Appended, vtkXMLWriter::NONE},
+        WriterMode{"appended_raw_big_endian_id32", vtkXMLWriter::Appended, vtkXMLWriter::NONE,
+                   false, false, true, true},
+        WriterMode{"binary_big_endian_header64", vtkXMLWriter::Binary, vtkXMLWriter::NONE, false,
+                   true, false, true},
+        WriterMode{"appended_raw_lzma", vtkXMLWriter::Appended, vtkXMLWriter::LZMA},
+        WriterMode{"appended_base64", vtkXMLWriter::Appended, vtkXMLWriter::NONE, true},
+        WriterMode{"appended_base64_zlib_header64", vtkXMLWriter::Appended, vtkXMLWriter::ZLIB,
+                   true, true}),
+    [](const auto& info) { return info.param.label; });
+
+// While VTK reads, its log is off and its messages are collected; after the
+// read they reach stderr again (here: a writer without input).
+TEST(Vtp, VtkMessagesReachStderrAgainAfterARead) {
+  cagex::test::TempDir dir;
+  write_bytes(dir / "m.vtp", kVtp);
+  EXPECT_EQ(cagex::read_mesh(dir / "m.vtp").num_faces(), 2);
+  testing::internal::CaptureStderr();
+  vtkNew<vtkXMLPolyDataWriter> writer;
+  writer->WriteToOutputStringOn();
+  writer->Write();
+  EXPECT_NE(testing::internal::GetCapturedStderr(), "");
 }
 
 }  // namespace

@@ -539,29 +539,20 @@ class CapturingOutputWindow : public vtkOutputWindow {
   CapturingOutputWindow(const CapturingOutputWindow&) = delete;
   CapturingOutputWindow& operator=(const CapturingOutputWindow&) = delete;
 
-  void DisplayText(const char* text) override {
-    if (!mine()) previous_.load()->DisplayText(text);
-  }
+  // Errors and warnings of the reading thread are collected; text and debug
+  // output of that thread is dropped; other threads' messages pass on.
+  void DisplayText(const char* text) override { route(text, &vtkOutputWindow::DisplayText, false); }
   void DisplayErrorText(const char* text) override {
-    if (mine())
-      collector_.load()->add(text ? text : "unknown VTK error");
-    else
-      previous_.load()->DisplayErrorText(text);
+    route(text, &vtkOutputWindow::DisplayErrorText, true);
   }
   void DisplayWarningText(const char* text) override {
-    if (mine())
-      collector_.load()->add(text ? text : "unknown VTK warning");
-    else
-      previous_.load()->DisplayWarningText(text);
+    route(text, &vtkOutputWindow::DisplayWarningText, true);
   }
   void DisplayGenericWarningText(const char* text) override {
-    if (mine())
-      collector_.load()->add(text ? text : "unknown VTK warning");
-    else
-      previous_.load()->DisplayGenericWarningText(text);
+    route(text, &vtkOutputWindow::DisplayGenericWarningText, true);
   }
   void DisplayDebugText(const char* text) override {
-    if (!mine()) previous_.load()->DisplayDebugText(text);
+    route(text, &vtkOutputWindow::DisplayDebugText, false);
   }
 
   // For the time of one read (serialised by the caller).
@@ -594,6 +585,12 @@ class CapturingOutputWindow : public vtkOutputWindow {
   // A message of the reading thread, during a read. previous_ stays set
   // after end(), for a thread that took this window just before.
   bool mine() const { return collector_.load() && reader_.load() == std::this_thread::get_id(); }
+  void route(const char* text, void (vtkOutputWindow::*display)(const char*), bool collect) {
+    if (!mine())
+      (previous_.load()->*display)(text);
+    else if (collect)
+      collector_.load()->add(text ? text : "unknown VTK message");
+  }
 
   std::atomic<vtkOutputWindow*> previous_{nullptr};
   std::atomic<MessageCollector*> collector_{nullptr};
