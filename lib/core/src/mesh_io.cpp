@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <random>
 #include <system_error>
+#include <utility>
 
 #include "mesh_io_internal.h"
 
@@ -145,13 +146,13 @@ SurfaceMesh read_mesh(const std::filesystem::path& path) {
              "unknown extension " + io::quote(ext.empty() ? std::string("(none)") : ext) +
                  " (readable: .obj .off .ply .stl .vtp)");
   }
-  const std::string data = io::load_file(path, name);
+  std::string data = io::load_file(path, name);
   SurfaceMesh mesh;
   if (ext == ".obj") mesh = io::read_obj(name, data);
   else if (ext == ".off") mesh = io::read_off(name, data);
   else if (ext == ".ply") mesh = io::read_ply(name, data);
   else if (ext == ".stl") mesh = io::read_stl(name, data);
-  else mesh = io::read_vtp(name, data);
+  else mesh = io::read_vtp(path, name, std::move(data));
   io::check_faces(mesh, name);
   return mesh;
 }

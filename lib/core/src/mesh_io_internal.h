@@ -121,8 +121,9 @@ SurfaceMesh read_off(const std::string& name, const std::string& data);
 SurfaceMesh read_ply(const std::string& name, const std::string& data);
 SurfaceMesh read_stl(const std::string& name, const std::string& data);
 // VTK's vtkXMLPolyDataReader (mesh_io_vtp.cpp, the only VTK use in lib/core),
-// on the file's bytes after checks of its own.
-SurfaceMesh read_vtp(const std::string& name, const std::string& data);
+// once data (the file's bytes, released before VTK reads the file) has
+// passed checks of its own.
+SurfaceMesh read_vtp(const std::filesystem::path& path, const std::string& name, std::string data);
 
 // Format writers: append the file's bytes to out.
 void write_obj(std::string& out, const SurfaceMesh& mesh);

@@ -9,8 +9,8 @@
 // array header claiming 2^32 compressed blocks makes it loop for minutes.
 // So before VTK sees the bytes, a scan of the XML (check_vtp) checks the
 // declared counts against the file size and every binary array's header
-// against the data that follows it. VTK then reads the same bytes from
-// memory (no second open of the path). Every error or warning VTK reports,
+// against the data that follows it. VTK then reads the file (and it must
+// still have the size that was checked). Every error or warning VTK reports,
 // through the reader's events or the output window, is an error, and what
 // was read is compared with what the file declares (points, polygons); cells
 // that are not polygons (vertices, lines, strips) are refused rather than
@@ -29,6 +29,7 @@
 #include <vtkXMLPolyDataReader.h>
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <climits>
 #include <map>
@@ -156,6 +157,19 @@ class ArrayBytes {
       return got;
     }
     while (got < n) {
+      // Counting only, far from the end of the read: whole groups of four
+      // base64 characters are checked and skipped (the common case, fast).
+      if (!out && pending_pos_ == pending_size_ && n - got > 16) {
+        const char* p = p_;
+        std::uint64_t skipped = 0;
+        const std::uint64_t groups = (n - got - 16) / 3;
+        while (skipped < groups && end_ - p >= 4 &&
+               (sextet(p[0]) | sextet(p[1]) | sextet(p[2]) | sextet(p[3])) >= 0)
+          p += 4, ++skipped;
+        p_ = p;
+        got += 3 * skipped;
+        if (skipped > 0) continue;
+      }
       if (pending_pos_ == pending_size_ && !decode_group()) break;
       const std::uint64_t take = std::min<std::uint64_t>(n - got, pending_size_ - pending_pos_);
       const char* b = pending_ + pending_pos_;
@@ -179,13 +193,17 @@ class ArrayBytes {
  private:
   ArrayBytes(const char* p, const char* end, bool base64) : p_(p), end_(end), base64_(base64) {}
 
+  // The value of a base64 digit, -1 for any other byte.
   static int sextet(char c) {
-    if (c >= 'A' && c <= 'Z') return c - 'A';
-    if (c >= 'a' && c <= 'z') return c - 'a' + 26;
-    if (c >= '0' && c <= '9') return c - '0' + 52;
-    if (c == '+') return 62;
-    if (c == '/') return 63;
-    return -1;
+    static const auto table = [] {
+      std::array<signed char, 256> t{};
+      t.fill(-1);
+      const char* digits = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+      for (int i = 0; i < 64; ++i)
+        t[static_cast<unsigned char>(digits[i])] = static_cast<signed char>(i);
+      return t;
+    }();
+    return table[static_cast<unsigned char>(c)];
   }
   // Decodes the next group of 4 characters (white space between them is
   // skipped); false at the end or at a bad character (then bad_ is set).
@@ -250,8 +268,10 @@ struct Layout {
 
 // The array in messages: "DataArray 'Normals'", or "the DataArray of <Points>".
 struct ArrayLabel {
-  const std::string& data;  // the file, to number the line of a bad byte
+  const std::string& data;  // the file, to number lines (only for a message)
+  std::size_t at;           // where its tag starts
   std::string text;
+  long line() const { return line_at(data, at); }
 };
 
 [[noreturn]] void bad_base64(const ArrayBytes& bytes, const std::string& name,
@@ -275,14 +295,15 @@ std::uint64_t header_word(const std::string& bytes, std::size_t i, const Layout&
 // byte count; compressed: block count, block sizes, compressed sizes) is
 // followed by as many bytes as it declares. Returns the data's size.
 std::uint64_t check_array_data(ArrayBytes& bytes, const Layout& layout, const std::string& name,
-                               long line, const ArrayLabel& array) {
+                               const ArrayLabel& array) {
   const auto where = [&] { return array.text + ": "; };
   const auto bad_base64 = [&] { io::bad_base64(bytes, name, array); };
   std::string header;
   const std::size_t h = static_cast<std::size_t>(layout.header_size);
   if (bytes.read(layout.compressed ? 3 * h : h, &header) < (layout.compressed ? 3 * h : h)) {
     if (bytes.bad()) bad_base64();
-    fail_line(ErrorKind::Truncated, name, line, where() + "the file ends inside the array header");
+    fail_line(ErrorKind::Truncated, name, array.line(),
+              where() + "the file ends inside the array header");
   }
   std::uint64_t need = header_word(header, 0, layout);
   if (layout.compressed) {
@@ -293,7 +314,7 @@ std::uint64_t check_array_data(ArrayBytes& bytes, const Layout& layout, const st
       size.clear();
       if (bytes.read(h, &size) < h) {
         if (bytes.bad()) bad_base64();
-        fail_line(ErrorKind::Truncated, name, line,
+        fail_line(ErrorKind::Truncated, name, array.line(),
                   where() + "the header declares " + std::to_string(blocks) +
                       " compressed blocks, but the file ends after " + std::to_string(b) +
                       " of their sizes");
@@ -304,7 +325,7 @@ std::uint64_t check_array_data(ArrayBytes& bytes, const Layout& layout, const st
   const std::uint64_t got = bytes.read(need, nullptr);
   if (bytes.bad()) bad_base64();
   if (got < need)
-    fail_line(ErrorKind::Truncated, name, line,
+    fail_line(ErrorKind::Truncated, name, array.line(),
               where() + "the header declares " + std::to_string(need) +
                   (layout.compressed ? " compressed" : "") + " bytes, but only " +
                   std::to_string(got) + " follow");
@@ -391,7 +412,7 @@ Counts check_vtp(const std::string& name, const std::string& data) {
   // compressed, at most 1024 per byte (zlib's best ratio is about 1032:1).
   const unsigned long long limit = layout.compressed ? 1024 * size : size;
   while (tags.next(tag)) {
-    const long line = line_at(data, tag.begin);
+    const auto line = [&] { return line_at(data, tag.begin); };  // for messages only
     if (tag.name == "Piece") {
       unsigned long long* into[5] = {&counts.points, &counts.other_cells, &counts.other_cells,
                                      &counts.other_cells, &counts.polys};
@@ -401,12 +422,12 @@ Counts check_vtp(const std::string& name, const std::string& data) {
         const std::string v = tag.attribute(keys[k], "0");
         unsigned long long n;
         if (!parse_int(v.data(), v.data() + v.size(), n))
-          fail_line(ErrorKind::ParseError, name, line,
+          fail_line(ErrorKind::ParseError, name, line(),
                     std::string(keys[k]) + "=" + quote(v) + " is not a non-negative integer");
         *into[k] = n > ULLONG_MAX - *into[k] ? ULLONG_MAX : *into[k] + n;
         piece[k] = n;
       }
-      check_totals(line);
+      check_totals(line());
     } else if (tag.name == "Verts" || tag.name == "Lines" || tag.name == "Strips" ||
                tag.name == "Polys") {
       section = parent = tag.name;
@@ -417,7 +438,8 @@ Counts check_vtp(const std::string& name, const std::string& data) {
     } else if (tag.name == "DataArray") {
       const std::string format = tag.attribute("format", "ascii"), array = tag.attribute("Name");
       const ArrayLabel label{
-          data, array.empty() ? "the DataArray of <" + parent + ">" : "DataArray " + quote(array)};
+          data, tag.begin,
+          array.empty() ? "the DataArray of <" + parent + ">" : "DataArray " + quote(array)};
       const bool offsets = !section.empty() && tag.attribute("Name") == "offsets";
       // VTK allocates NumberOfComponents values per tuple (point, cell, or
       // NumberOfTuples in FieldData): each takes a byte at least.
@@ -426,7 +448,7 @@ Counts check_vtp(const std::string& name, const std::string& data) {
       unsigned long long components, tuples = 0;
       if (!parse_int(nc.data(), nc.data() + nc.size(), components) ||
           (parent == "FieldData" && !parse_int(nt.data(), nt.data() + nt.size(), tuples)))
-        fail_line(ErrorKind::ParseError, name, line,
+        fail_line(ErrorKind::ParseError, name, line(),
                   label.text + ": NumberOfComponents=" + quote(nc) +
                       " or NumberOfTuples=" + quote(nt) + " is not a non-negative integer");
       if (parent == "Points" || parent == "PointData") {
@@ -437,7 +459,7 @@ Counts check_vtp(const std::string& name, const std::string& data) {
         tuples = piece[parent == "Verts" ? 1 : parent == "Lines" ? 2 : parent == "Strips" ? 3 : 4];
       }
       if (static_cast<unsigned __int128>(components) * tuples > limit)
-        fail_line(ErrorKind::TooLarge, name, line,
+        fail_line(ErrorKind::TooLarge, name, line(),
                   label.text + ": " + std::to_string(tuples) + " tuples of " +
                       std::to_string(components) + " components, but the " + std::to_string(size) +
                       "-byte file cannot hold them");
@@ -448,7 +470,7 @@ Counts check_vtp(const std::string& name, const std::string& data) {
         std::size_t close = data.find('<', tag.content);  // the end tag or a child (InformationKey)
         if (close == std::string::npos || close > xml_end) close = xml_end;
         ArrayBytes bytes = ArrayBytes::base64(data.data() + tag.content, data.data() + close);
-        const std::uint64_t n = check_array_data(bytes, layout, name, line, label);
+        const std::uint64_t n = check_array_data(bytes, layout, name, label);
         have_last =
             !layout.compressed && value_size > 0 && n >= static_cast<std::uint64_t>(value_size);
         if (have_last) last = bytes.tail(value_size);
@@ -458,15 +480,15 @@ Counts check_vtp(const std::string& name, const std::string& data) {
         const std::string o = tag.attribute("offset");
         unsigned long long offset;
         if (!parse_int(o.data(), o.data() + o.size(), offset))
-          fail_line(ErrorKind::ParseError, name, line,
+          fail_line(ErrorKind::ParseError, name, line(),
                     label.text + ": offset=" + quote(o) + " is not a non-negative integer");
         if (offset > app_end - std::min(app_begin, app_end))
-          fail_line(ErrorKind::Truncated, name, line,
+          fail_line(ErrorKind::Truncated, name, line(),
                     label.text + ": offset " + o + " is past the end of the appended data");
         const char* b = data.data() + app_begin + offset;
         ArrayBytes bytes = app_base64 ? ArrayBytes::base64(b, data.data() + app_end)
                                       : ArrayBytes::raw(b, data.data() + app_end);
-        const std::uint64_t n = check_array_data(bytes, layout, name, line, label);
+        const std::uint64_t n = check_array_data(bytes, layout, name, label);
         have_last =
             !layout.compressed && value_size > 0 && n >= static_cast<std::uint64_t>(value_size);
         if (have_last) last = bytes.tail(value_size);
@@ -490,7 +512,7 @@ Counts check_vtp(const std::string& name, const std::string& data) {
           last = swapped;
         }
         if (last > limit)
-          fail_line(ErrorKind::TooLarge, name, line,
+          fail_line(ErrorKind::TooLarge, name, line(),
                     section + " offsets end at " + std::to_string(last) +
                         " connectivity entries, but the " + std::to_string(size) +
                         "-byte file cannot hold them");
@@ -603,8 +625,10 @@ std::mutex vtp_read_mutex;
 
 }  // namespace
 
-SurfaceMesh read_vtp(const std::string& name, const std::string& data) {
+SurfaceMesh read_vtp(const std::filesystem::path& path, const std::string& name, std::string data) {
   const Counts declared = check_vtp(name, data);
+  const std::size_t checked_size = data.size();
+  std::string().swap(data);  // VTK reads the file itself
 
   vtkNew<vtkXMLPolyDataReader> reader;
   vtkNew<MessageCollector> messages;
@@ -614,8 +638,9 @@ SurfaceMesh read_vtp(const std::string& name, const std::string& data) {
   reader->SetParserErrorObserver(messages);
   // The pipeline reports a failed request on its own object: silence it too.
   reader->GetExecutive()->AddObserver(vtkCommand::ErrorEvent, messages);
-  reader->ReadFromInputStringOn();
-  reader->SetInputString(data);
+  // VTK reads the path itself: from a string (SetInputString) it copies the
+  // bytes several times over, which doubles the time for a large file.
+  reader->SetFileName(path.c_str());
   {
     // Never deleted: see CapturingOutputWindow.
     static CapturingOutputWindow* const window = CapturingOutputWindow::New();
@@ -631,6 +656,11 @@ SurfaceMesh read_vtp(const std::string& name, const std::string& data) {
     window->end();
   }
   if (messages->count > 0) fail(ErrorKind::ParseError, name, "VTK: " + messages->first);
+  // What VTK read must be what was checked: still a regular file of that size.
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec) ||
+      std::filesystem::file_size(path, ec) != checked_size || ec)
+    fail(ErrorKind::IoError, name, "the file changed while it was read");
   vtkPolyData* poly = reader->GetOutput();
   if (!poly) fail(ErrorKind::ParseError, name, "VTK read no data set");
 
