@@ -319,7 +319,7 @@ std::uint64_t check_array_data(ArrayBytes& bytes, const Layout& layout, const st
                       " compressed blocks, but the file ends after " + std::to_string(b) +
                       " of their sizes");
       }
-      need += header_word(size, 0, layout);
+      need += std::min<std::uint64_t>(header_word(size, 0, layout), UINT64_MAX - need);
     }
   }
   const std::uint64_t got = bytes.read(need, nullptr);
