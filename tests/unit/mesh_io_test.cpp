@@ -1,6 +1,13 @@
 // Mesh file formats: round trips through every writable format, polygon
 // faces preserved, and the features of each format the readers must accept.
 #include <gtest/gtest.h>
+#include <vtkCellArray.h>
+#include <vtkDoubleArray.h>
+#include <vtkNew.h>
+#include <vtkPointData.h>
+#include <vtkPoints.h>
+#include <vtkPolyData.h>
+#include <vtkXMLPolyDataWriter.h>
 
 #include <cmath>
 #include <cstdint>
@@ -61,6 +68,8 @@ struct FormatCase {
   bool keeps_polygons;  // STL triangulates
   bool exact_doubles;   // binary STL stores float32
 };
+
+void PrintTo(const FormatCase& c, std::ostream* os) { *os << c.extension << (c.binary ? " binary" : ""); }
 
 class RoundTrip : public ::testing::TestWithParam<FormatCase> {};
 
@@ -178,6 +187,40 @@ TEST(Obj, FacesMayReferToVerticesDefinedLater) {
   EXPECT_EQ(m.face(0)[2], 2);
 }
 
+// Beast.obj of the QMVC package starts with a line "28388 56772 0": bare
+// counts, no keyword. Such a line before the first geometry is skipped.
+TEST(Obj, CountHeaderBeforeTheGeometryIsSkipped) {
+  cagex::test::TempDir dir;
+  write_bytes(dir / "counted.obj",
+              "# exported\r\n4 2 0\r\nmtllib m.mtl\r\n  28388\t56772  0 # counts\r\n"
+              "v 0 0 0\r\nv 1 0 0\r\nv 1 1 0\r\nv 0 1 0\r\nf 1 2 3\r\nf 1 3 4\r\n");
+  const SurfaceMesh m = cagex::read_mesh(dir / "counted.obj");
+  EXPECT_EQ(m.num_vertices(), 4);
+  EXPECT_EQ(m.num_faces(), 2);
+  EXPECT_EQ(m.face(1)[2], 3);
+}
+
+// Free-form geometry and renderer statements that tools write are skipped;
+// only the polygonal part (v, f) is read.
+TEST(Obj, FreeFormAndRendererStatementsAreSkipped) {
+  cagex::test::TempDir dir;
+  const std::string text =
+      "maplib a.map b.map\nusemap wood\nshadow_obj shadow.obj\ntrace_obj trace.obj\n"
+      "c_interp on\nd_interp off\nlod 1\nbevel on\n"
+      "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\n"
+      "vp 0.5\nvp 0.25 0.5\nvp 0 0 1\n"
+      "cstype rat bspline\ndeg 2\ncurv 0.0 1.0 1 2 3\nparm u 0 0 0 1 1 1\nend\n"
+      "cstype bezier\ndeg 1 1\nsurf 0 1 0 1 1 2 3 4\nparm u 0 1\nparm v 0 1\n"
+      "trim 0 1 1\nhole 0 1 1\nscrv 0 1 1\nsp 1\nend\n"
+      "curv2 1 2 3\ncon 1 0 1 1 2 0 1 1\nbmat u 1 0 0 1\nstep 1 1\nmg 1 0.5\n"
+      "ctech cparm 1\nstech cparma 1 1\n"
+      "f 1 2 3\nf 1 3 4\n";
+  write_bytes(dir / "freeform.obj", text);
+  const SurfaceMesh m = cagex::read_mesh(dir / "freeform.obj");
+  EXPECT_EQ(m.num_vertices(), 4);
+  EXPECT_EQ(m.num_faces(), 2);
+}
+
 TEST(Obj, NumbersInEveryNotation) {
   cagex::test::TempDir dir;
   write_bytes(dir / "n.obj", "v +1.5 -2e-3 3E+2\nv .5 1. -0\nv 1e-320 0x0 7\nf 1 2 3\n");
@@ -190,6 +233,38 @@ TEST(Obj, NumbersInEveryNotation) {
   EXPECT_EQ(m.V(0, 2), 300.0);
   EXPECT_EQ(m.V(1, 0), 0.5);
   EXPECT_EQ(m.V(2, 0), 1e-320);  // subnormal, kept
+}
+
+// Decimals below the smallest double are finite: they read as (signed) zero
+// in every ASCII reader. Only overflow to infinity is refused.
+TEST(MeshIo, TinyDecimalsAreFiniteInEveryAsciiReader) {
+  cagex::test::TempDir dir;
+  const std::string tiny = "0." + std::string(400, '0') + "1";  // 1e-401 without an exponent
+  const std::string x = tiny, y = "1e-400", z = "-" + tiny;
+  const std::string vertex = x + " " + y + " " + z;
+  const std::map<std::string, std::string> files = {
+      {"tiny.obj", "v " + vertex + "\nv 1 0 0\nv 0 1 0\nf 1 2 3\n"},
+      {"tiny.off", "OFF\n3 1 0\n" + vertex + "\n1 0 0\n0 1 0\n3 0 1 2\n"},
+      {"tiny.ply",
+       "ply\nformat ascii 1.0\nelement vertex 3\nproperty double x\nproperty double y\n"
+       "property double z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n" +
+           vertex + "\n1 0 0\n0 1 0\n3 0 1 2\n"},
+      {"tiny.stl", "solid t\nfacet normal 0 0 " + tiny + "\nouter loop\nvertex " + vertex +
+                       "\nvertex 1 0 0\nvertex 0 1 0\nendloop\nendfacet\nendsolid t\n"},
+  };
+  for (const auto& [file, text] : files) {
+    SCOPED_TRACE(file);
+    write_bytes(dir / file, text);
+    SurfaceMesh m;
+    ASSERT_NO_THROW(m = cagex::read_mesh(dir / file));
+    ASSERT_EQ(m.num_vertices(), 3);
+    EXPECT_EQ(m.V(0, 0), 0.0);
+    EXPECT_EQ(m.V(0, 1), 0.0);
+    EXPECT_EQ(m.V(0, 2), 0.0);
+    if (file != "tiny.stl") {  // STL welding turns -0 into +0
+      EXPECT_TRUE(std::signbit(m.V(0, 2))) << "-1e-401 underflows to -0";
+    }
+  }
 }
 
 TEST(Off, HeaderVariantsCommentsAndColours) {
@@ -378,6 +453,105 @@ TEST(Vtp, LinesAreRefusedNotDropped) {
     EXPECT_NE(std::string(e.what()).find("lines.vtp"), std::string::npos);
     EXPECT_NE(std::string(e.what()).find("line cells"), std::string::npos) << e.what();
   }
+}
+
+// VTP files as VTK writes them, in every data mode, compressor, header
+// type, id type and byte order, are read back exactly and silently.
+// A unit cube of 8 points and 6 quads, with point normals (a second array).
+vtkNew<vtkPolyData> cube() {
+  vtkNew<vtkPolyData> poly;
+  vtkNew<vtkPoints> points;
+  points->SetDataTypeToDouble();
+  for (int i = 0; i < 8; ++i)
+    points->InsertNextPoint(i & 1, (i >> 1) & 1, (i >> 2) & 1 ? 0.1234567890123456 : 0);
+  const vtkIdType quads[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4},
+                                 {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+  vtkNew<vtkCellArray> polys;
+  for (const auto& q : quads) polys->InsertNextCell(4, q);
+  vtkNew<vtkDoubleArray> normals;
+  normals->SetName("Normals");
+  normals->SetNumberOfComponents(3);
+  for (int i = 0; i < 8; ++i) normals->InsertNextTuple3(0, 0, 1);
+  poly->SetPoints(points);
+  poly->SetPolys(polys);
+  poly->GetPointData()->SetNormals(normals);
+  return poly;
+}
+
+struct WriterMode {
+  std::string label;
+  int data_mode;  // vtkXMLWriter::Ascii, Binary, Appended
+  int compressor;
+  bool encode_appended = false;
+  bool header64 = false;
+  bool id32 = false;
+  bool big_endian = false;
+};
+
+void PrintTo(const WriterMode& mode, std::ostream* os) { *os << mode.label; }
+
+std::string written_by_vtk(const WriterMode& mode) {
+  vtkNew<vtkXMLPolyDataWriter> writer;
+  vtkNew<vtkPolyData> poly = cube();
+  writer->SetInputData(poly);
+  writer->SetDataMode(mode.data_mode);
+  writer->SetCompressorType(mode.compressor);
+  writer->SetEncodeAppendedData(mode.encode_appended);
+  if (mode.header64) writer->SetHeaderTypeToUInt64();
+  if (mode.id32) writer->SetIdTypeToInt32();
+  if (mode.big_endian) writer->SetByteOrderToBigEndian();
+  writer->WriteToOutputStringOn();
+  writer->Write();
+  return writer->GetOutputString();
+}
+
+class VtkWritten : public ::testing::TestWithParam<WriterMode> {};
+
+TEST_P(VtkWritten, IsReadBackExactly) {
+  cagex::test::TempDir dir("cagex-vtp");
+  write_bytes(dir / "cube.vtp", written_by_vtk(GetParam()));
+  testing::internal::CaptureStderr();
+  SurfaceMesh m;
+  EXPECT_NO_THROW(m = cagex::read_mesh(dir / "cube.vtp"));
+  EXPECT_EQ(testing::internal::GetCapturedStderr(), "");
+  ASSERT_EQ(m.num_vertices(), 8);
+  ASSERT_EQ(m.num_faces(), 6);
+  EXPECT_EQ(m.face_size(5), 4);
+  EXPECT_EQ(m.face(5)[2], 7);
+  EXPECT_EQ(m.V(7, 2), 0.1234567890123456);
+  EXPECT_EQ(m.V(5, 0), 1.0);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Modes, VtkWritten,
+    ::testing::Values(
+        WriterMode{"ascii", vtkXMLWriter::Ascii, vtkXMLWriter::NONE},
+        WriterMode{"binary", vtkXMLWriter::Binary, vtkXMLWriter::NONE},
+        WriterMode{"binary_zlib", vtkXMLWriter::Binary, vtkXMLWriter::ZLIB},
+        WriterMode{"binary_lz4_header64", vtkXMLWriter::Binary, vtkXMLWriter::LZ4, false, true},
+        WriterMode{"binary_id32", vtkXMLWriter::Binary, vtkXMLWriter::NONE, false, false, true},
+        WriterMode{"appended_raw", vtkXMLWriter::Appended, vtkXMLWriter::NONE},
+        WriterMode{"appended_raw_big_endian_id32", vtkXMLWriter::Appended, vtkXMLWriter::NONE,
+                   false, false, true, true},
+        WriterMode{"binary_big_endian_header64", vtkXMLWriter::Binary, vtkXMLWriter::NONE, false,
+                   true, false, true},
+        WriterMode{"appended_raw_lzma", vtkXMLWriter::Appended, vtkXMLWriter::LZMA},
+        WriterMode{"appended_base64", vtkXMLWriter::Appended, vtkXMLWriter::NONE, true},
+        WriterMode{"appended_base64_zlib_header64", vtkXMLWriter::Appended, vtkXMLWriter::ZLIB,
+                   true, true}),
+    [](const auto& info) { return info.param.label; });
+
+// While VTK reads, its log is off and its messages are collected; after the
+// read they reach stderr again (here: a writer without input).
+TEST(Vtp, VtkMessagesReachStderrAgainAfterARead) {
+  cagex::test::TempDir dir;
+  write_bytes(dir / "m.vtp", kVtp);
+  EXPECT_EQ(cagex::read_mesh(dir / "m.vtp").num_faces(), 2);
+  testing::internal::CaptureStderr();
+  vtkNew<vtkXMLPolyDataWriter> writer;
+  writer->WriteToOutputStringOn();
+  writer->Write();
+  EXPECT_NE(testing::internal::GetCapturedStderr(), "");
 }
 
 }  // namespace

@@ -1,10 +1,16 @@
 // read_mesh / write_mesh: checks on the path, dispatch by extension, atomic
 // writes, and the checks shared by every format.
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <cctype>
+#include <cerrno>
 #include <cstdio>
 #include <random>
 #include <system_error>
+#include <utility>
 
 #include "mesh_io_internal.h"
 
@@ -47,18 +53,30 @@ void check_readable(const std::filesystem::path& path, const std::string& name) 
 
 std::string load_file(const std::filesystem::path& path, const std::string& name) {
   check_readable(path, name);
-  std::error_code ec;
-  std::FILE* f = std::fopen(path.c_str(), "rb");
-  if (!f) fail(ErrorKind::IoError, name, std::string("cannot open: ") + std::strerror(errno));
+  // Opened without blocking and checked again on the open file: should the
+  // path become a FIFO or a device after check_readable, open() does not
+  // wait for a writer and the read does not run forever.
+  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+  if (fd < 0) fail(ErrorKind::IoError, name, std::string("cannot open: ") + std::strerror(errno));
+  struct stat st;
+  if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+    ::close(fd);
+    fail(ErrorKind::NotAFile, name, "is not a regular file");
+  }
   std::string data;
-  const auto size = std::filesystem::file_size(path, ec);
-  if (!ec) data.reserve(static_cast<std::size_t>(size));
+  data.reserve(static_cast<std::size_t>(st.st_size));
   char buf[1 << 16];
-  std::size_t got;
-  while ((got = std::fread(buf, 1, sizeof buf, f)) > 0) data.append(buf, got);
-  const bool bad = std::ferror(f);
-  std::fclose(f);
-  if (bad) fail(ErrorKind::IoError, name, "read error");
+  ssize_t got;
+  while ((got = ::read(fd, buf, sizeof buf)) != 0) {
+    if (got < 0 && errno == EINTR) continue;
+    if (got < 0) {
+      const int err = errno;
+      ::close(fd);
+      fail(ErrorKind::IoError, name, std::string("read error: ") + std::strerror(err));
+    }
+    data.append(buf, static_cast<std::size_t>(got));
+  }
+  ::close(fd);
   if (data.empty()) fail(ErrorKind::EmptyFile, name, "file is empty (0 bytes)");
   return data;
 }
@@ -120,15 +138,7 @@ std::string lower_extension(const std::filesystem::path& path) {
 SurfaceMesh read_mesh(const std::filesystem::path& path) {
   const std::string name = path.string();
   const std::string ext = io::lower_extension(path);
-  if (ext == ".vtp") {
-    // VTK opens the file itself; do the path checks here so that the errors
-    // are the same as for the other formats.
-    io::check_readable(path, name);
-    SurfaceMesh mesh = io::read_vtp(path, name);
-    io::check_faces(mesh, name);
-    return mesh;
-  }
-  const bool known = ext == ".obj" || ext == ".off" || ext == ".ply" || ext == ".stl";
+  const bool known = ext == ".obj" || ext == ".off" || ext == ".ply" || ext == ".stl" || ext == ".vtp";
   if (!known) {
     // A missing file or a folder is reported as such, whatever its extension.
     io::check_readable(path, name);
@@ -136,12 +146,13 @@ SurfaceMesh read_mesh(const std::filesystem::path& path) {
              "unknown extension " + io::quote(ext.empty() ? std::string("(none)") : ext) +
                  " (readable: .obj .off .ply .stl .vtp)");
   }
-  const std::string data = io::load_file(path, name);
+  std::string data = io::load_file(path, name);
   SurfaceMesh mesh;
   if (ext == ".obj") mesh = io::read_obj(name, data);
   else if (ext == ".off") mesh = io::read_off(name, data);
   else if (ext == ".ply") mesh = io::read_ply(name, data);
-  else mesh = io::read_stl(name, data);
+  else if (ext == ".stl") mesh = io::read_stl(name, data);
+  else mesh = io::read_vtp(path, name, std::move(data));
   io::check_faces(mesh, name);
   return mesh;
 }
