@@ -13,6 +13,7 @@
 #include <map>
 #include <memory>
 #include <sstream>
+#include <thread>
 
 #include "cagex/error.h"
 #include "cagex/parameters.h"
@@ -23,7 +24,42 @@
 namespace {
 
 std::atomic<bool> g_interrupted{false};
-extern "C" void on_sigint(int) { g_interrupted.store(true); }
+std::atomic<int> g_signals{0};
+extern "C" void on_sigint(int) {
+  g_interrupted.store(true);
+  // A second Ctrl-C ends the process at once.
+  if (g_signals.fetch_add(1) >= 1) ::_exit(130);
+}
+
+// The library polls the cancel flag; a stage that does not poll for a while
+// must not keep an interrupted process alive: one second after the signal
+// the process ends (exit 130). The output folder is only ever replaced as a
+// whole, so nothing half-written is left (the temporary folder is removed by
+// the next run).
+class InterruptWatchdog {
+ public:
+  InterruptWatchdog() : thread_([this] { watch(); }) {}
+  ~InterruptWatchdog() {
+    done_.store(true);
+    thread_.join();
+  }
+
+ private:
+  void watch() {
+    int ticks_interrupted = 0;
+    while (!done_.load()) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+      ticks_interrupted = g_interrupted.load() ? ticks_interrupted + 1 : 0;
+      if (ticks_interrupted >= 15) {
+        static const char msg[] = "cagex: error: interrupted\n";
+        (void)!::write(2, msg, sizeof msg - 1);
+        ::_exit(130);
+      }
+    }
+  }
+  std::atomic<bool> done_{false};
+  std::thread thread_;
+};
 
 // Stage progress on stderr: a line per stage on a terminal, JSON lines for
 // machines, nothing with --quiet. Ctrl-C sets the cancel flag the library polls.
@@ -113,14 +149,28 @@ cagex::PipelineParams make_params(const RunArgs& a, CLI::App* sub) {
     if (!given("--align")) p.align.mode = AlignMode::Matrix;
   }
   if (p.out.empty()) throw Error(ErrorKind::InvalidArgument, "run: --out DIR is required");
+  const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  if (p.coord_options.threads > cores) {
+    if (!a.quiet)
+      std::cerr << "cagex: note: --threads " << p.coord_options.threads << " is more than the " << cores
+                << " cores; using " << cores << "\n";
+    p.coord_options.threads = cores;
+  }
   return p;
 }
 
 void run(const RunArgs& a, CLI::App* sub) {
   using namespace cagex;
   PipelineParams params = make_params(a, sub);
+  // Everything that can be checked before computing is checked now.
+  validate_parameters(params, "run");
+  check_output_folder(params.out);
+  if (!a.save_project.empty() && std::filesystem::is_directory(a.save_project))
+    throw Error(ErrorKind::InvalidArgument, "--save-project " + a.save_project + ": is a folder, not a file");
   CliProgress progress(a.quiet, a.json_progress);
   g_interrupted.store(false);
+  g_signals.store(0);
+  InterruptWatchdog watchdog;
   struct sigaction sa {};
   sa.sa_handler = on_sigint;
   sigemptyset(&sa.sa_mask);
@@ -155,7 +205,13 @@ void run(const RunArgs& a, CLI::App* sub) {
     // so the pictures show exactly what was written. Needs an X display.
     vtk::ScreenshotOptions shots;
     shots.edges = a.edges;
-    const auto pngs = vtk::write_run_screenshots(params.out, shots);
+    std::vector<std::filesystem::path> pngs;
+    try {
+      pngs = vtk::write_run_screenshots(params.out, shots);
+    } catch (const Error& e) {
+      throw Error(e.kind(), std::string(e.what()) + " (the run's outputs in " + params.out.string() +
+                                " are complete)");
+    }
     if (!a.quiet)
       std::cout << "wrote " << pngs.size() << " screenshots to " << (params.out / "screenshots").string()
                 << "\n";

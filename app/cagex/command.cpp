@@ -12,6 +12,16 @@ std::vector<std::pair<int, SetupFunction>>& registry() {
 }
 }  // namespace
 
+int exit_code(ErrorKind kind) {
+  switch (kind) {
+    case ErrorKind::Cancelled: return 130;
+    case ErrorKind::IoError: return 4;
+    case ErrorKind::NumericalFailure:
+    case ErrorKind::Unavailable: return 3;
+    default: return 2;  // the input: files, options, project values
+  }
+}
+
 bool register_command(int order, SetupFunction setup) {
   registry().emplace_back(order, setup);
   return true;

@@ -8,9 +8,14 @@
 
 #include <CLI/CLI.hpp>
 
+#include "cagex/error.h"
+
 namespace cagex::cli {
 
 using SetupFunction = void (*)(CLI::App& app);
+
+// The exit code of an error of this kind (main.cpp documents the scheme).
+int exit_code(ErrorKind kind);
 
 // order sorts the subcommands in --help (smaller first).
 bool register_command(int order, SetupFunction setup);

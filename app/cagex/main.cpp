@@ -14,13 +14,27 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.set_version_flag("--version", "cagex 0.1.0");
   cagex::cli::setup_all_commands(app);
+  // Exit codes (README, "Exit codes"): 0 done; 2 bad input (a file, an
+  // option, a project value); 3 a stage failed (numerical failure, a cage
+  // that cannot be built, no display for rendering); 4 the outputs could
+  // not be written; 130 interrupted. Every error is one line on stderr.
   try {
     app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
+  } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "cagex: error: " << e.what() << " (see cagex --help)\n";
+    return 2;
   } catch (const cagex::Error& e) {
     std::cerr << "cagex: error: " << e.what() << "\n";
-    return e.kind() == cagex::ErrorKind::Cancelled ? 130 : 2;
+    return cagex::cli::exit_code(e.kind());
+  } catch (const std::bad_alloc&) {
+    std::cerr << "cagex: error: out of memory\n";
+    return 3;
   } catch (const std::exception& e) {
     std::cerr << "cagex: error: " << e.what() << "\n";
     return 3;

@@ -23,6 +23,7 @@ const char* to_string(ErrorKind kind) {
     case ErrorKind::NumericalFailure: return "numerical failure";
     case ErrorKind::Cancelled: return "cancelled";
     case ErrorKind::IoError: return "I/O error";
+    case ErrorKind::Unavailable: return "unavailable";
   }
   return "error";
 }

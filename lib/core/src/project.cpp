@@ -1,7 +1,10 @@
 // Project files, metrics.json and the atomic output folder of `cagex run`.
 #include "cagex/project.h"
 
+#include <signal.h>
 #include <unistd.h>
+
+#include <cerrno>
 
 #include <algorithm>
 #include <cctype>
@@ -374,15 +377,59 @@ PipelineInputs read_pipeline_inputs(const PipelineParams& p) {
   return in;
 }
 
+namespace {
+
+bool process_alive(long pid) { return pid > 0 && (::kill(static_cast<pid_t>(pid), 0) == 0 || errno == EPERM); }
+
+// ".NAME.tmp-PID" and ".NAME.old-PID" beside the output folder, left by a
+// run that was killed: removed when their process is gone.
+void remove_stale_temporaries(const fs::path& parent, const std::string& name) {
+  std::error_code ec;
+  for (const char* kind : {".tmp-", ".old-"}) {
+    const std::string prefix = "." + name + kind;
+    for (fs::directory_iterator it(parent, ec), end; !ec && it != end; it.increment(ec)) {
+      const std::string n = it->path().filename().string();
+      if (n.rfind(prefix, 0) != 0) continue;
+      const std::string digits = n.substr(prefix.size());
+      if (digits.empty() || digits.find_first_not_of("0123456789") != std::string::npos) continue;
+      if (!process_alive(std::stol(digits))) fs::remove_all(it->path(), ec);
+    }
+  }
+}
+
+}  // namespace
+
+void check_output_folder(const fs::path& out) {
+  if (out.empty()) throw Error(ErrorKind::InvalidArgument, "run: no output folder (--out) given");
+  std::error_code ec;
+  const fs::file_status st = fs::status(out, ec);
+  if (!fs::exists(st)) {
+    const fs::path parent = fs::absolute(out).parent_path();
+    if (fs::exists(parent) && !fs::is_directory(parent))
+      throw Error(ErrorKind::InvalidArgument, out.string() + ": its parent " + parent.string() + " is not a folder");
+    return;
+  }
+  if (!fs::is_directory(st)) throw Error(ErrorKind::InvalidArgument, out.string() + ": exists and is not a folder");
+  // A re-run replaces the folder as a whole, so it must be a run's folder
+  // (or empty): never someone's folder of other files.
+  if (fs::exists(out / "metrics.json") || fs::is_empty(out, ec)) return;
+  throw Error(ErrorKind::InvalidArgument, out.string() +
+                                              ": exists and is not an output folder of cagex run (no metrics.json); "
+                                              "give a new or empty folder");
+}
+
 std::vector<std::string> write_pipeline_outputs(const PipelineParams& p, const PipelineResult& r,
                                                 const nlohmann::json& extra) {
-  if (p.out.empty()) throw Error(ErrorKind::InvalidArgument, "run: no output folder (--out) given");
+  check_output_folder(p.out);
   std::error_code ec;
-  if (fs::exists(p.out) && !fs::is_directory(p.out))
-    throw Error(ErrorKind::IoError, p.out.string() + ": exists and is not a folder");
-  const fs::path parent = fs::absolute(p.out).parent_path();
+  const fs::path out = fs::absolute(p.out).lexically_normal();
+  const fs::path target = out.filename().empty() ? out.parent_path() : out;
+  const fs::path parent = target.parent_path();
+  const std::string name = target.filename().string();
   fs::create_directories(parent, ec);
-  const fs::path tmp = parent / ("." + fs::absolute(p.out).filename().string() + ".tmp-" + std::to_string(::getpid()));
+  remove_stale_temporaries(parent, name);
+  const std::string pid = std::to_string(::getpid());
+  const fs::path tmp = parent / ("." + name + ".tmp-" + pid), old = parent / ("." + name + ".old-" + pid);
   fs::remove_all(tmp, ec);
   if (!fs::create_directory(tmp, ec) || ec)
     throw Error(ErrorKind::IoError, tmp.string() + ": cannot create the temporary output folder");
@@ -406,24 +453,29 @@ std::vector<std::string> write_pipeline_outputs(const PipelineParams& p, const P
     json m = metrics_json(p, r);
     if (extra.is_object()) m.update(extra);
     m["outputs"] = names;
-    std::ofstream out(tmp / "metrics.json");
-    out << m.dump(2) << "\n";
-    out.flush();
-    if (!out) throw Error(ErrorKind::IoError, (tmp / "metrics.json").string() + ": write failed");
-    out.close();
+    std::ofstream mo(tmp / "metrics.json");
+    mo << m.dump(2) << "\n";
+    mo.flush();
+    if (!mo) throw Error(ErrorKind::IoError, (tmp / "metrics.json").string() + ": write failed");
+    mo.close();
     names.push_back("metrics.json");
-    // Everything exists: move it in. Renames within one file system are atomic.
-    fs::create_directories(p.out, ec);
-    if (ec) throw Error(ErrorKind::IoError, p.out.string() + ": cannot create the output folder: " + ec.message());
-    for (const auto& n : names) {
-      fs::rename(tmp / n, p.out / n, ec);
-      if (ec) throw Error(ErrorKind::IoError, (p.out / n).string() + ": cannot move into place: " + ec.message());
+    // Everything exists: the new folder replaces the old one as a whole (no
+    // file of an earlier run stays beside the new ones), by two renames.
+    if (fs::exists(target)) {
+      fs::rename(target, old, ec);
+      if (ec) throw Error(ErrorKind::IoError, target.string() + ": cannot move the previous run aside: " + ec.message());
+    }
+    fs::rename(tmp, target, ec);
+    if (ec) {
+      std::error_code ec2;
+      if (fs::exists(old)) fs::rename(old, target, ec2);
+      throw Error(ErrorKind::IoError, target.string() + ": cannot move the outputs into place: " + ec.message());
     }
   } catch (...) {
     fs::remove_all(tmp, ec);
     throw;
   }
-  fs::remove_all(tmp, ec);
+  fs::remove_all(old, ec);
   return names;
 }
 

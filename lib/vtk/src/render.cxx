@@ -78,6 +78,7 @@ void add_text(vtkRenderer* r, const std::string& text, int size, double x, doubl
 
 vtkSmartPointer<vtkImageData> render_panels(const std::vector<RenderPanel>& panels,
                                             const RenderOptions& options) {
+  require_display();
   if (panels.empty()) throw Error(ErrorKind::InvalidArgument, "render: no panels");
   // All points of all panels: one camera for the whole figure.
   std::vector<Eigen::MatrixX3d> all;

@@ -28,6 +28,7 @@ enum class ErrorKind {
   NumericalFailure,  // factorisation failed, rank deficiency that cannot be handled
   Cancelled,         // the user cancelled through the Progress callback
   IoError,           // could not write
+  Unavailable,       // something the work needs is not there (an X display for rendering)
 };
 
 const char* to_string(ErrorKind kind);

@@ -46,10 +46,17 @@ std::string frame_file_name(std::size_t index, std::size_t count, const std::str
 // S1_aligned.
 std::vector<std::string> output_file_names(const PipelineParams& params, const PipelineResult& result);
 
-// Writes output_file_names and metrics.json into params.out. Everything is
-// first written into a temporary folder beside params.out and moved in only
-// when all files exist, so a failure leaves nothing half-written.
-// extra_metrics is merged into metrics.json. Returns the written names.
+// Throws Error(InvalidArgument) unless out can take a run's outputs: it does
+// not exist, or is an empty folder or an earlier run's (has metrics.json).
+// cagex run calls it before computing anything.
+void check_output_folder(const std::filesystem::path& out);
+
+// Writes output_file_names and metrics.json into a new folder beside
+// params.out, then replaces params.out with it as a whole (an earlier run's
+// files are all gone, none is mixed with the new ones), so a failure or a
+// kill leaves either the old folder or the new one, never half of each;
+// temporaries of killed runs are removed by the next. extra_metrics is merged
+// into metrics.json. Returns the written names.
 std::vector<std::string> write_pipeline_outputs(const PipelineParams& params, const PipelineResult& result,
                                                 const nlohmann::json& extra_metrics = {});
 

@@ -63,9 +63,14 @@ struct ViewFrame {
 };
 ViewFrame principal_view(const Eigen::MatrixX3d& P);
 
+// VTK 9.1 on Debian renders through X only (no offscreen path): throws
+// Error(Unavailable), one line saying how to get a display, when no X display
+// can be opened (VTK itself would abort the process).
+void require_display();
+
 // Renders the panels side by side (width * panels by height pixels) and
 // returns the RGB image. Throws Error(InvalidArgument) for no panels or an
-// empty mesh.
+// empty mesh, Error(Unavailable) without an X display.
 vtkSmartPointer<vtkImageData> render_panels(const std::vector<RenderPanel>& panels,
                                             const RenderOptions& options = {});
 
