@@ -1,6 +1,7 @@
 // cagex deform: the plain cage deformation the transfer is built on (paper
 // Eq. 1-3; what a cage modifier in a modelling tool does): a model inside a
 // cage follows the cage's moved vertices.
+#include <algorithm>
 #include <iostream>
 #include <memory>
 
@@ -18,6 +19,26 @@ struct DeformArgs {
   bool allow_outside = false, quiet = false;
 };
 
+// The faces of a and b as sets of oriented loops: each face rotated to start
+// at its smallest index, then the list sorted. A deformed cage written by a
+// tool that lists the faces in another order is the same cage.
+bool same_face_set(const cagex::SurfaceMesh& a, const cagex::SurfaceMesh& b) {
+  if (a.num_faces() != b.num_faces() || a.num_corners() != b.num_corners()) return false;
+  auto loops = [](const cagex::SurfaceMesh& m) {
+    std::vector<std::vector<int>> out;
+    out.reserve(m.num_faces());
+    for (int f = 0; f < m.num_faces(); ++f) {
+      const cagex::FaceRef r = m.face(f);
+      std::vector<int> loop(r.begin(), r.end());
+      std::rotate(loop.begin(), std::min_element(loop.begin(), loop.end()), loop.end());
+      out.push_back(std::move(loop));
+    }
+    std::sort(out.begin(), out.end());
+    return out;
+  };
+  return loops(a) == loops(b);
+}
+
 void run(const DeformArgs& a) {
   using namespace cagex;
   const SurfaceMesh model = read_mesh(a.model);
@@ -27,11 +48,14 @@ void run(const DeformArgs& a) {
     throw Error(ErrorKind::Mismatch, a.deformed + ": has " + std::to_string(moved.num_vertices()) +
                                          " vertices but the cage " + a.cage + " has " +
                                          std::to_string(cage.num_vertices()));
-  // Both cage files must share their faces; the rest cage's triangulation
+  // Both cage files must share their faces (in any order: only the vertex
+  // positions of the moved cage are used); the rest cage's triangulation
   // (and orientation fix) then applies to the moved one too.
   const SurfaceMesh rest_faces = read_mesh(a.cage);
-  if (!moved.same_faces(rest_faces))
-    throw Error(ErrorKind::Mismatch, a.deformed + ": its faces differ from those of the cage " + a.cage);
+  if (!same_face_set(moved, rest_faces))
+    throw Error(ErrorKind::Mismatch, a.deformed + ": its faces differ from those of the cage " + a.cage +
+                                         " (the same vertices in the same order and the same faces, in any order,"
+                                         " are needed)");
   const CoordinateKind kind = coordinate_kind_from_string(a.coords);
   const std::vector<int> outside = points_outside(cage.V, cage.F, model.V);
   if (!outside.empty() && !a.allow_outside)

@@ -281,6 +281,22 @@ Alignment compute_alignment(const Eigen::MatrixX3d& S0, const Eigen::MatrixX3d& 
       result = choose_alignment(std::move(candidates), S0, T0, fs, ft, progress);
     }
   }
+  // Issue 12: a source several times larger or smaller than the target
+  // fits badly in one cage around both (the fit loses rank, T1 hardly
+  // moves); say so, with the option that fixes it.
+  if (!options.scale_to_target && options.mode != AlignMode::Matrix) {
+    const Eigen::Vector3d cs = S0.colwise().mean().transpose(), ct = T0.colwise().mean().transpose();
+    const double rs = result.scale * rms_radius(S0, cs), rt = rms_radius(T0, ct);
+    const double ratio = rt > 0 ? rs / rt : 0.0;
+    if (rt > 0 && rs > 0 && (ratio > 2.0 || ratio < 0.5)) {
+      std::ostringstream os;
+      os.precision(3);
+      os << "the source is " << (ratio > 1 ? ratio : 1.0 / ratio) << "x " << (ratio > 1 ? "larger" : "smaller")
+         << " than the target (RMS radius): one cage around both represents the source's motion poorly; use --scale"
+            " (align.scale_to_target) to bring the sources to the target's size";
+      result.warnings.push_back(os.str());
+    }
+  }
   result.description = describe(result);
   if (result.ambiguous) result.description += " (ambiguous)";
   report(progress, "align", 1.0);

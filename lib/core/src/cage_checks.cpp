@@ -51,16 +51,22 @@ std::vector<int> points_outside(const Eigen::MatrixX3d& V, const Eigen::MatrixX3
   return out;
 }
 
+std::vector<std::pair<int, int>> self_intersecting_faces(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F) {
+  CgalMesh m = to_cgal(V, F);  // faces keep their indices (to_cgal adds them in order)
+  std::vector<std::pair<CgalMesh::Face_index, CgalMesh::Face_index>> pairs;
+  CGAL::Polygon_mesh_processing::self_intersections(m, std::back_inserter(pairs));
+  std::vector<std::pair<int, int>> out;
+  out.reserve(pairs.size());
+  for (const auto& [a, b] : pairs) out.emplace_back(static_cast<int>(a.idx()), static_cast<int>(b.idx()));
+  return out;
+}
+
 int count_self_intersections(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F) {
-  CgalMesh m;
   try {
-    m = to_cgal(V, F);
+    return static_cast<int>(self_intersecting_faces(V, F).size());
   } catch (const Error&) {
     return -1;  // not a manifold surface: the test does not apply
   }
-  std::vector<std::pair<CgalMesh::Face_index, CgalMesh::Face_index>> pairs;
-  CGAL::Polygon_mesh_processing::self_intersections(m, std::back_inserter(pairs));
-  return static_cast<int>(pairs.size());
 }
 
 }  // namespace cagex

@@ -219,7 +219,7 @@ FitResult fit_cage(const CageCoordinates& coords, const Cage& rest, const Eigen:
           // change is reproduced exactly.
           if (options.regularizer == Regularizer::Affine) R.array() -= 1.0 / static_cast<double>(Nc);
         } catch (const Error&) {
-          res.warnings.push_back("fit: the source is flat, no linear map to regularise towards: "
+          res.warnings.push_back("the source is flat, no linear map to regularise towards: "
                                  "regularised towards the rest cage instead");
         }
       }
@@ -232,7 +232,7 @@ FitResult fit_cage(const CageCoordinates& coords, const Cage& rest, const Eigen:
     // Tikhonov term picks the smallest cage displacement among the minimisers.
     R.setIdentity();
     lambda2 = 1e-10 * fro2 / static_cast<double>(Nc);
-    res.warnings.push_back("fit: the normal matrix is rank deficient (rank " + std::to_string(res.rank) + " of " +
+    res.warnings.push_back("the normal matrix is rank deficient (rank " + std::to_string(res.rank) + " of " +
                            std::to_string(Nc) + "): the source does not constrain every cage vertex; "
                            "regularise (--regularize) for a stable answer");
   }
@@ -335,6 +335,18 @@ FitResult fit_cage(const CageCoordinates& coords, const Cage& rest, const Eigen:
   res.residual_rms = std::sqrt((fitted - P1).rowwise().squaredNorm().mean());
   res.residual_relative = res.residual_rms / diag;
   res.full_map_residual_relative = std::sqrt((full - P1).rowwise().squaredNorm().mean()) / diag;
+  if (phi_only && coords.kind == CoordinateKind::Green) {
+    // Issue 12: Eq. 4 as written fits phi alone, but the transfer applies the
+    // whole Green map, so even S1 = S0 moves the target; the residual of the
+    // fitted map is not what the target gets.
+    std::ostringstream os;
+    os.precision(3);
+    os << "mode 'paper' (Eq. 4 with phi only) with Green coordinates is not identity-preserving: the fitted map's "
+          "residual on S1 is "
+       << res.residual_relative << " of S1's diagonal, but the whole Green map that the target gets misses S1 by "
+       << res.full_map_residual_relative << "; use --fit full (the default) or displacement";
+    res.warnings.push_back(os.str());
+  }
 
   res.deformed_cage_V = V.rowwise() + c;
   const double cage_diag = std::max(1e-300, bounding_box_diagonal(rest.V));
@@ -343,7 +355,7 @@ FitResult fit_cage(const CageCoordinates& coords, const Cage& rest, const Eigen:
   if (res.displacement_norm > 1.0) {
     std::ostringstream os;
     os.precision(3);
-    os << "fit: cage vertex " << worst << " moved " << res.displacement_norm
+    os << "cage vertex " << worst << " moved " << res.displacement_norm
        << " cage diagonals: the fit is ill-posed there; increase --regularize";
     res.warnings.push_back(os.str());
   }

@@ -81,6 +81,38 @@ std::vector<std::string> outside_warnings(CoordinateKind kind, int outside, int 
   return {};
 }
 
+namespace {
+
+// Folded faces of T1 with a vertex that the intersecting deformed-cage faces
+// move (their vertices carry at least a fifth of its coordinate weight):
+// the paper's failure case (Fig. 18) where it shows on the target.
+int folds_where_the_cage_intersects(const CageCoordinates& coords, const Cage& cage,
+                                    const std::vector<std::pair<int, int>>& pairs, const SurfaceMesh& T0,
+                                    const std::vector<int>& folded) {
+  std::vector<int> region;
+  for (const auto& [a, b] : pairs)
+    for (int k = 0; k < 3; ++k) region.push_back(cage.F(a, k)), region.push_back(cage.F(b, k));
+  std::sort(region.begin(), region.end());
+  region.erase(std::unique(region.begin(), region.end()), region.end());
+  auto moved = [&](int v) {
+    double w = 0;
+    for (int j : region) w += std::abs(coords.phi(v, j));
+    return w >= 0.2;
+  };
+  int count = 0;
+  for (int f : folded) {
+    const FaceRef face = T0.face(f);
+    for (int i = 0; i < face.size; ++i)
+      if (moved(face[i])) {
+        ++count;
+        break;
+      }
+  }
+  return count;
+}
+
+}  // namespace
+
 TransferStage transfer_target(const CageCoordinates& coords_t0, const Cage& cage, const Eigen::MatrixX3d& deformed_V,
                               const SurfaceMesh& T0, bool check_cage, int cage_intersections) {
   if (deformed_V.rows() != cage.V.rows())
@@ -91,12 +123,26 @@ TransferStage transfer_target(const CageCoordinates& coords_t0, const Cage& cage
   st.check.inverted = inverted_faces(T0, st.T1.V);
   st.check.inverted_faces = static_cast<int>(st.check.inverted.size());
   st.check.outside_points = static_cast<int>(coords_t0.outside.size());
-  st.check.deformed_cage_self_intersections =
-      check_cage ? count_self_intersections(deformed_V, cage.F) : cage_intersections;
-  if (check_cage && st.check.deformed_cage_self_intersections > 0)
-    st.warnings.push_back("the deformed cage intersects itself (" +
-                          std::to_string(st.check.deformed_cage_self_intersections) +
-                          " triangle pairs, paper Fig. 18); regularise the fit more strongly");
+  std::vector<std::pair<int, int>> pairs;
+  if (check_cage) {
+    try {
+      pairs = self_intersecting_faces(deformed_V, cage.F);
+      st.check.deformed_cage_self_intersections = static_cast<int>(pairs.size());
+    } catch (const Error&) {
+      st.check.deformed_cage_self_intersections = -1;  // not a manifold: the test does not apply
+    }
+  } else {
+    st.check.deformed_cage_self_intersections = cage_intersections;
+  }
+  // Issue 12: a deformed cage that intersects itself is only worth a warning
+  // where it folds the target; the count is in the metrics either way.
+  const int folds = pairs.empty() || st.check.inverted.empty()
+                        ? 0
+                        : folds_where_the_cage_intersects(coords_t0, cage, pairs, T0, st.check.inverted);
+  if (folds > 0)
+    st.warnings.push_back("the deformed cage intersects itself (" + std::to_string(pairs.size()) +
+                          " triangle pairs, paper Fig. 18) where it moves " + std::to_string(folds) +
+                          " folded faces of T1: smooth the fit (--regularizer smoothness --regularize 3)");
   if (st.check.inverted_faces > 0)
     st.warnings.push_back(std::to_string(st.check.inverted_faces) + " of " + std::to_string(T0.num_faces()) +
                           " faces of T1 are inverted relative to T0");
@@ -174,8 +220,7 @@ PipelineResult run_pipeline(const PipelineInputs& in, const PipelineParams& para
     const CageCoordinates ct = compute_coordinates(params.coords, T0.V, res.cage, params.coord_options, progress);
     timer.stop("coordinates_target");
     timer.start();
-    TransferStage ts = transfer_target(ct, res.cage, res.deformed_cage_V, T0, k == 0,
-                                       k == 0 ? 0 : res.targets[0].check.deformed_cage_self_intersections);
+    TransferStage ts = transfer_target(ct, res.cage, res.deformed_cage_V, T0, true);
     TargetResult tr;
     tr.T1 = std::move(ts.T1);
     tr.check = std::move(ts.check);

@@ -7,6 +7,7 @@
 
 #include <Eigen/Core>
 #include <filesystem>
+#include <utility>
 #include <string>
 #include <vector>
 
@@ -78,6 +79,9 @@ std::vector<int> points_outside(const Eigen::MatrixX3d& V, const Eigen::MatrixX3
 // Number of pairs of triangles of (V, F) that intersect other than in shared
 // vertices or edges (CGAL Polygon_mesh_processing::self_intersections).
 int count_self_intersections(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F);
+// The intersecting pairs themselves (face indices of F). Throws
+// Error(InvalidCage) when (V, F) is not a manifold surface.
+std::vector<std::pair<int, int>> self_intersecting_faces(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F);
 
 // Signed volume enclosed by a closed triangle mesh (positive when outward).
 double signed_volume(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F);
