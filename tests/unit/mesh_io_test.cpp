@@ -124,8 +124,8 @@ INSTANTIATE_TEST_SUITE_P(Formats, RoundTrip,
                                            FormatCase{".ply", false, true, true}, FormatCase{".ply", true, true, true},
                                            FormatCase{".stl", false, false, true},
                                            FormatCase{".stl", true, false, false}),
-                         [](const auto& info) {
-                           return info.param.extension.substr(1) + (info.param.binary ? "_binary" : "_ascii");
+                         [](const auto& test) {
+                           return test.param.extension.substr(1) + (test.param.binary ? "_binary" : "_ascii");
                          });
 
 TEST(MeshIo, ExtensionIsCaseInsensitive) {
@@ -539,7 +539,7 @@ INSTANTIATE_TEST_SUITE_P(
         WriterMode{"appended_base64", vtkXMLWriter::Appended, vtkXMLWriter::NONE, true},
         WriterMode{"appended_base64_zlib_header64", vtkXMLWriter::Appended, vtkXMLWriter::ZLIB,
                    true, true}),
-    [](const auto& info) { return info.param.label; });
+    [](const auto& test) { return test.param.label; });
 
 // While VTK reads, its log is off and its messages are collected; after the
 // read they reach stderr again (here: a writer without input).
@@ -554,4 +554,38 @@ TEST(Vtp, VtkMessagesReachStderrAgainAfterARead) {
   EXPECT_NE(testing::internal::GetCapturedStderr(), "");
 }
 
+}  // namespace
+
+namespace {
+// OpenMesh's own format: read and written through OpenMesh, exact, polygon
+// faces kept; a face OpenMesh cannot hold is refused, not dropped.
+TEST(OpenMeshFormat, RoundTripKeepsPositionsAndPolygons) {
+  cagex::test::TempDir dir("om");
+  cagex::SurfaceMesh m;
+  m.V.resize(5, 3);
+  m.V << 0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0, 0.5, 0.5, 1.0 / 3.0;
+  m.add_face({0, 3, 2, 1});  // a quad base
+  m.add_face({0, 1, 4});
+  m.add_face({1, 2, 4});
+  m.add_face({2, 3, 4});
+  m.add_face({3, 0, 4});
+  cagex::write_mesh(dir / "pyramid.om", m);
+  const cagex::SurfaceMesh r = cagex::read_mesh(dir / "pyramid.om");
+  EXPECT_TRUE(r.V == m.V);
+  EXPECT_TRUE(r.same_faces(m));
+  cagex::SurfaceMesh bad = m;
+  bad.add_face({0, 1, 4});  // the same edge 0-1 a third time: non-manifold
+  try {
+    cagex::write_mesh(dir / "bad.om", bad);
+    ADD_FAILURE() << "a non-manifold face was written";
+  } catch (const cagex::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("face 5"), std::string::npos) << e.what();
+  }
+  // Garbage is one error naming the file.
+  {
+    std::ofstream out(dir / "garbage.om", std::ios::binary);
+    out << "this is not an OpenMesh file";
+  }
+  EXPECT_THROW(cagex::read_mesh(dir / "garbage.om"), cagex::Error);
+}
 }  // namespace

@@ -138,13 +138,13 @@ std::string lower_extension(const std::filesystem::path& path) {
 SurfaceMesh read_mesh(const std::filesystem::path& path) {
   const std::string name = path.string();
   const std::string ext = io::lower_extension(path);
-  const bool known = ext == ".obj" || ext == ".off" || ext == ".ply" || ext == ".stl" || ext == ".vtp";
+  const bool known = ext == ".obj" || ext == ".off" || ext == ".ply" || ext == ".stl" || ext == ".om" || ext == ".vtp";
   if (!known) {
     // A missing file or a folder is reported as such, whatever its extension.
     io::check_readable(path, name);
     io::fail(ErrorKind::UnknownFormat, name,
              "unknown extension " + io::quote(ext.empty() ? std::string("(none)") : ext) +
-                 " (readable: .obj .off .ply .stl .vtp)");
+                 " (readable: .obj .off .ply .stl .om .vtp)");
   }
   std::string data = io::load_file(path, name);
   SurfaceMesh mesh;
@@ -152,6 +152,7 @@ SurfaceMesh read_mesh(const std::filesystem::path& path) {
   else if (ext == ".off") mesh = io::read_off(name, data);
   else if (ext == ".ply") mesh = io::read_ply(name, data);
   else if (ext == ".stl") mesh = io::read_stl(name, data);
+  else if (ext == ".om") mesh = io::read_om(name, data);
   else mesh = io::read_vtp(path, name, std::move(data));
   io::check_faces(mesh, name);
   return mesh;
@@ -161,16 +162,17 @@ void write_mesh(const std::filesystem::path& path, const SurfaceMesh& mesh, cons
   const std::string name = path.string();
   const std::string ext = io::lower_extension(path);
   std::string out;
-  if (ext == ".obj" || ext == ".off" || ext == ".ply" || ext == ".stl") {
+  if (ext == ".obj" || ext == ".off" || ext == ".ply" || ext == ".stl" || ext == ".om") {
     io::check_writable(mesh, name);
     if (ext == ".obj") io::write_obj(out, mesh);
     else if (ext == ".off") io::write_off(out, mesh);
     else if (ext == ".ply") io::write_ply(out, mesh, options.binary);
+    else if (ext == ".om") io::write_om(out, mesh, name);
     else io::write_stl(out, mesh, options.binary);
   } else {
     io::fail(ErrorKind::UnknownFormat, name,
              "cannot write extension " + io::quote(ext.empty() ? std::string("(none)") : ext) +
-                 " (writable: .obj .off .ply .stl)");
+                 " (writable: .obj .off .ply .stl .om)");
   }
 
   // Atomic: a temporary file beside the target, then rename over it.

@@ -120,6 +120,7 @@ SurfaceMesh read_obj(const std::string& name, const std::string& data);
 SurfaceMesh read_off(const std::string& name, const std::string& data);
 SurfaceMesh read_ply(const std::string& name, const std::string& data);
 SurfaceMesh read_stl(const std::string& name, const std::string& data);
+SurfaceMesh read_om(const std::string& name, const std::string& data);
 // VTK's vtkXMLPolyDataReader (mesh_io_vtp.cpp, the only VTK use in lib/core),
 // once data (the file's bytes, released before VTK reads the file) has
 // passed checks of its own.
@@ -129,6 +130,7 @@ SurfaceMesh read_vtp(const std::filesystem::path& path, const std::string& name,
 void write_obj(std::string& out, const SurfaceMesh& mesh);
 void write_off(std::string& out, const SurfaceMesh& mesh);
 void write_ply(std::string& out, const SurfaceMesh& mesh, bool binary);
+void write_om(std::string& out, const SurfaceMesh& mesh, const std::string& name);
 void write_stl(std::string& out, const SurfaceMesh& mesh, bool binary);
 
 }  // namespace cagex::io
