@@ -173,9 +173,9 @@ std::array<double, 2> shared_range(RangePreset preset, const std::vector<const C
   if (all.empty()) return {0.0, 1.0};
   std::array<double, 2> r;
   if (preset == RangePreset::Percentile) {
-    std::sort(all.begin(), all.end());
-    auto at = [&](double q) { return all[size_t(q * double(all.size() - 1) + 0.5)]; };
-    r = {at(0.02), at(0.98)};
+    const cagex::ScalarRange p =
+        cagex::percentile_range(Eigen::Map<const Eigen::VectorXd>(all.data(), Eigen::Index(all.size())), 0.02, 0.98);
+    r = {p.min, p.max};
   } else {
     auto [lo, hi] = std::minmax_element(all.begin(), all.end());
     r = {*lo, *hi};
@@ -190,28 +190,9 @@ std::array<double, 2> shared_range(RangePreset preset, const std::vector<const C
 
 vtkSmartPointer<vtkLookupTable> make_lookup_table(bool diverging, std::array<double, 2> range,
                                                   const std::string& colormap) {
-  if (!colormap.empty()) return cagex::vtk::make_lookup_table(colormap, range[0], range[1]);
-  vtkNew<vtkColorTransferFunction> ctf;
-  ctf->SetColorSpaceToDiverging();
-  if (diverging) {  // Moreland's cool-warm
-    ctf->AddRGBPoint(0.0, 0.230, 0.299, 0.754);
-    ctf->AddRGBPoint(0.5, 0.865, 0.865, 0.865);
-    ctf->AddRGBPoint(1.0, 0.706, 0.016, 0.150);
-  } else {  // a sequential dark-blue to yellow ramp (viridis end points)
-    ctf->SetColorSpaceToRGB();
-    ctf->AddRGBPoint(0.0, 0.267, 0.005, 0.329);
-    ctf->AddRGBPoint(0.5, 0.128, 0.567, 0.551);
-    ctf->AddRGBPoint(1.0, 0.993, 0.906, 0.144);
-  }
-  auto lut = vtkSmartPointer<vtkLookupTable>::New();
-  lut->SetNumberOfTableValues(256);
-  for (int i = 0; i < 256; ++i) {
-    double rgb[3];
-    ctf->GetColor(i / 255.0, rgb);
-    lut->SetTableValue(i, rgb[0], rgb[1], rgb[2], 1.0);
-  }
-  lut->SetTableRange(range[0], range[1]);
-  return lut;
+  // lib/vtk's tables (the same colours as cagex render and the report).
+  return cagex::vtk::make_lookup_table(colormap.empty() ? (diverging ? "cool_warm" : "viridis") : colormap, range[0],
+                                       range[1]);
 }
 
 }  // namespace cagex::ui

@@ -266,11 +266,11 @@ void ViewArea::refresh() {
       for (double v : area.values) sum += std::abs(v);
       text += QString("   mean |log2 area ratio| %1").arg(sum / area.values.size(), 0, 'g', 3);
     }
-    Colouring err = colour_mesh(ColourMap::ErrorToReference, r.t_op, t0, reference);
-    if (err.unavailable.isEmpty() && !err.values.empty()) {
-      double sq = 0;
-      for (double v : err.values) sq += v * v;
-      text += QString("   RMS error / diag %1").arg(std::sqrt(sq / err.values.size()), 0, 'g', 3);
+    // The run's own number (cagex::reference_error, as in metrics.json).
+    if (r.result && !r.result->targets.empty()) {
+      const cagex::TargetResult& t = r.result->targets[0];
+      const auto& e = t.optimized ? t.error_optimized : t.error;
+      if (e) text += QString("   RMS error / diag %1").arg(e->rms, 0, 'g', 3);
     }
     return text;
   };

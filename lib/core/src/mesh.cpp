@@ -81,4 +81,23 @@ double bounding_box_diagonal(const Eigen::MatrixX3d& V) {
   return (V.colwise().maxCoeff() - V.colwise().minCoeff()).norm();
 }
 
+Eigen::MatrixX2i mesh_edges(const SurfaceMesh& mesh, bool with_polygon_diagonals) {
+  std::vector<std::pair<int, int>> edges;
+  edges.reserve(static_cast<std::size_t>(mesh.num_corners()) * (with_polygon_diagonals ? 2 : 1));
+  auto add = [&edges](int a, int b) {
+    if (a != b) edges.emplace_back(std::min(a, b), std::max(a, b));
+  };
+  for (int f = 0; f < mesh.num_faces(); ++f) {
+    const FaceRef face = mesh.face(f);
+    for (int i = 0; i < face.size; ++i) add(face[i], face[(i + 1) % face.size]);
+    if (with_polygon_diagonals)
+      for (int k = 2; k + 1 < face.size; ++k) add(face[0], face[k]);
+  }
+  std::sort(edges.begin(), edges.end());
+  edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+  Eigen::MatrixX2i E(static_cast<int>(edges.size()), 2);
+  for (std::size_t e = 0; e < edges.size(); ++e) E.row(static_cast<int>(e)) << edges[e].first, edges[e].second;
+  return E;
+}
+
 }  // namespace cagex

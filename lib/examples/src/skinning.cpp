@@ -10,20 +10,6 @@
 
 namespace cagex::examples {
 
-std::vector<std::pair<int, int>> unique_edges(const SurfaceMesh& mesh) {
-  std::vector<std::pair<int, int>> edges;
-  edges.reserve(mesh.num_corners());
-  for (int f = 0; f < mesh.num_faces(); ++f) {
-    const FaceRef face = mesh.face(f);
-    for (int c = 0; c < face.size; ++c) {
-      const int a = face[c], b = face[(c + 1) % face.size];
-      edges.emplace_back(std::min(a, b), std::max(a, b));
-    }
-  }
-  std::sort(edges.begin(), edges.end());
-  edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
-  return edges;
-}
 
 Eigen::MatrixXd skinning_weights(const CreatureSpec& spec, const SurfaceMesh& rest, int smoothing) {
   const int n = rest.num_vertices();
@@ -46,18 +32,18 @@ Eigen::MatrixXd skinning_weights(const CreatureSpec& spec, const SurfaceMesh& re
   }
   // Jacobi smoothing over the edges: W <- (W + mean of neighbours) / 2.
   if (smoothing > 0) {
-    const auto edges = unique_edges(rest);
+    const Eigen::MatrixX2i edges = mesh_edges(rest);
     std::vector<int> degree(n, 0);
-    for (const auto& e : edges) {
-      ++degree[e.first];
-      ++degree[e.second];
+    for (Eigen::Index e = 0; e < edges.rows(); ++e) {
+      ++degree[edges(e, 0)];
+      ++degree[edges(e, 1)];
     }
     Eigen::MatrixXd sum(n, nj);
     for (int it = 0; it < smoothing; ++it) {
       sum.setZero();
-      for (const auto& e : edges) {
-        sum.row(e.first) += W.row(e.second);
-        sum.row(e.second) += W.row(e.first);
+      for (Eigen::Index e = 0; e < edges.rows(); ++e) {
+        sum.row(edges(e, 0)) += W.row(edges(e, 1));
+        sum.row(edges(e, 1)) += W.row(edges(e, 0));
       }
       for (int i = 0; i < n; ++i)
         if (degree[i] > 0) W.row(i) = 0.5 * (W.row(i) + sum.row(i) / degree[i]);

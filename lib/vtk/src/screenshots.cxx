@@ -109,9 +109,11 @@ std::vector<fs::path> write_run_screenshots(const fs::path& run_dir, const Scree
   };
   const auto s0 = load("S0_aligned"), s1 = load("S1_aligned");
   const auto cage = load("cage"), cage1 = load("cage_deformed");
+  // With several targets (T1_0, T_op_0, frame_0_000, ...) the first one.
   auto t1 = load("T1");
-  if (!t1) t1 = load("T1_0");
-  const auto top = load("T_op");
+  const bool several = !t1;
+  if (several) t1 = load("T1_0");
+  const auto top = several ? load("T_op_0") : load("T_op");
   std::optional<SurfaceMesh> t0, reference;
   if (!o.rest.empty()) t0 = read_mesh(o.rest);
   else if (auto p = metrics_path(run_dir, "t0")) t0 = read_mesh(*p);
@@ -121,7 +123,8 @@ std::vector<fs::path> write_run_screenshots(const fs::path& run_dir, const Scree
   std::vector<fs::path> frame_files;
   if (fs::is_directory(run_dir))
     for (const auto& e : fs::directory_iterator(run_dir))
-      if (e.is_regular_file() && e.path().filename().string().rfind("frame_", 0) == 0) frame_files.push_back(e.path());
+      if (e.is_regular_file() && e.path().filename().string().rfind(several ? "frame_0_" : "frame_", 0) == 0)
+        frame_files.push_back(e.path());
   std::sort(frame_files.begin(), frame_files.end());
   if (!s0 && !t1 && !top && frame_files.empty())
     throw Error(ErrorKind::FileNotFound, run_dir.string() + ": no run output (T1, T_op, S0_aligned, frame_*) found");

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <exception>
 
+#include "cagex/distortion.h"
 #include "cagex/quality.h"
 #include "cagex/vtk/convert.h"
 
@@ -32,14 +33,14 @@ int vtkReferenceErrorFilter::RequestData(vtkInformation*, vtkInformationVector**
     return 0;
   }
   try {
-    const cagex::QualityMap m =
-        cagex::reference_error_map(cagex::vtk::points_of(input), cagex::vtk::points_of(reference));
+    const Eigen::MatrixX3d X = cagex::vtk::points_of(input), R = cagex::vtk::points_of(reference);
+    const cagex::QualityMap m = cagex::reference_error_map(X, R);
     cagex::vtk::shallow_copy_without_warnings(output, input);
     cagex::vtk::attach_map(output, m);
     output->GetPointData()->SetActiveScalars(m.name.c_str());
-    const double n = static_cast<double>(std::max<Eigen::Index>(1, m.values.size()));
-    cagex::vtk::set_field_scalar(output, "reference_error_rms", std::sqrt(m.values.squaredNorm() / n));
-    cagex::vtk::set_field_scalar(output, "reference_error_max", m.values.size() ? m.values.maxCoeff() : 0.0);
+    const cagex::ReferenceError e = cagex::reference_error(X, R);  // the metrics' numbers
+    cagex::vtk::set_field_scalar(output, "reference_error_rms", e.rms);
+    cagex::vtk::set_field_scalar(output, "reference_error_max", e.max);
   } catch (const std::exception& e) {
     vtkErrorMacro(<< e.what());
     return 0;

@@ -23,10 +23,6 @@ Eigen::VectorXd face_area_log2_ratio(const SurfaceMesh& rest, const SurfaceMesh&
 // triangles. Degenerate triangles are skipped (face value 1 if all are).
 Eigen::VectorXd conformal_distortion(const SurfaceMesh& rest, const SurfaceMesh& deformed);
 
-// The undirected edges of a polygon mesh (each once, from the face loops).
-// E  #E by 2 vertex indices, E(e,0) < E(e,1), sorted.
-Eigen::MatrixX2i mesh_edges(const SurfaceMesh& mesh);
-
 struct EdgeLengthChange {
   Eigen::MatrixX2i edges;   // #E by 2 (see mesh_edges)
   Eigen::VectorXd per_edge; // #E relative change l_deformed / l_rest - 1

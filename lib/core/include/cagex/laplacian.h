@@ -48,9 +48,4 @@ Eigen::SparseMatrix<double> row_normalized_laplacian(const SurfaceMesh& mesh,
 // of the (fan-triangle) area vectors of the faces around each vertex.
 Eigen::MatrixX3d vertex_normals(const SurfaceMesh& mesh, const Eigen::MatrixX3d& V);
 
-// Undirected edges of the polygon faces (each once, a < b), #E by 2.
-// with_polygon_diagonals: also one diagonal (corner 0 - corner 2) of each quad,
-// and the fan diagonals of larger polygons, so that the edge graph is rigid.
-Eigen::MatrixX2i mesh_edges(const SurfaceMesh& mesh, bool with_polygon_diagonals = false);
-
 }  // namespace cagex

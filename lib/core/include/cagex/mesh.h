@@ -66,6 +66,12 @@ class SurfaceMesh {
   std::vector<int> face_start_;
 };
 
+// The undirected edges of the polygon faces (each once, a < b, sorted; a
+// repeated index gives no edge), #E by 2. with_polygon_diagonals: also one
+// diagonal (corner 0 - corner 2) of each quad, and the fan diagonals of larger
+// polygons, so that the edge graph is rigid.
+Eigen::MatrixX2i mesh_edges(const SurfaceMesh& mesh, bool with_polygon_diagonals = false);
+
 // Fan triangulation of every polygon face (a triangle stays itself).
 // face_of_triangle (optional) receives, for each output triangle, the polygon
 // face it came from. Used by algorithms that need triangles internally; the

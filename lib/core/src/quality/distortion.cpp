@@ -71,23 +71,6 @@ Eigen::VectorXd conformal_distortion(const SurfaceMesh& rest, const SurfaceMesh&
   return out;
 }
 
-Eigen::MatrixX2i mesh_edges(const SurfaceMesh& mesh) {
-  std::vector<std::pair<int, int>> e;
-  e.reserve(mesh.num_corners());
-  for (int f = 0; f < mesh.num_faces(); ++f) {
-    const FaceRef r = mesh.face(f);
-    for (int k = 0; k < r.size; ++k) {
-      const int a = r[k], b = r[(k + 1) % r.size];
-      e.emplace_back(std::min(a, b), std::max(a, b));
-    }
-  }
-  std::sort(e.begin(), e.end());
-  e.erase(std::unique(e.begin(), e.end()), e.end());
-  Eigen::MatrixX2i E(static_cast<Eigen::Index>(e.size()), 2);
-  for (std::size_t i = 0; i < e.size(); ++i) E.row(static_cast<Eigen::Index>(i)) << e[i].first, e[i].second;
-  return E;
-}
-
 EdgeLengthChange edge_length_change(const SurfaceMesh& rest, const SurfaceMesh& deformed) {
   require_same(rest, deformed, "edge length change");
   EdgeLengthChange out;
