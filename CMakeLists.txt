@@ -22,6 +22,7 @@ find_package(CGAL REQUIRED)
 find_package(TBB REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(X11 REQUIRED)  # lib/vtk checks for a display before rendering
 find_package(VTK 9.1 REQUIRED COMPONENTS
   CommonCore CommonDataModel CommonExecutionModel CommonTransforms
   FiltersCore FiltersGeneral FiltersModeling FiltersSources FiltersGeometry FiltersHybrid
@@ -38,16 +39,18 @@ set(CAGEX_SHARED_DATA "${CMAKE_SOURCE_DIR}/../shared/data" CACHE PATH
 
 # Warnings for the project's own code only (library headers come in as SYSTEM
 # through their imported targets).
+option(CAGEX_WARNINGS_AS_ERRORS "Treat compiler warnings in the project's code as errors (CI)" OFF)
 function(cagex_target_defaults target)
-  target_compile_options(${target} PRIVATE -Wall -Wextra)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow)
+  if(CAGEX_WARNINGS_AS_ERRORS)
+    target_compile_options(${target} PRIVATE -Werror)
+  endif()
   target_compile_features(${target} PUBLIC cxx_std_17)
 endfunction()
 
 add_subdirectory(lib)
-if(EXISTS "${CMAKE_SOURCE_DIR}/app/CMakeLists.txt")
   add_subdirectory(app)
-endif()
-if(CAGEX_BUILD_GUI AND EXISTS "${CMAKE_SOURCE_DIR}/ui/CMakeLists.txt")
+if(CAGEX_BUILD_GUI)
   add_subdirectory(ui)
 endif()
 if(CAGEX_BUILD_TESTS)

@@ -1,6 +1,4 @@
 add_subdirectory(core)
 foreach(dir examples vtk)
-  if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt")
-    add_subdirectory(${dir})
-  endif()
+  add_subdirectory(${dir})
 endforeach()

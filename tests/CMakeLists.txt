@@ -22,7 +22,5 @@ target_link_libraries(cagex_test_support PUBLIC cagex_mesh GTest::gtest)
 cagex_target_defaults(cagex_test_support)
 
 foreach(dir unit cli filters render gui bench)
-  if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt")
-    add_subdirectory(${dir})
-  endif()
+  add_subdirectory(${dir})
 endforeach()

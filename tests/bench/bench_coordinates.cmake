@@ -1,7 +1,5 @@
 # Cage coordinates throughput (issue 3): MVC and GC against VTK's
 # vtkMeanValueCoordinatesInterpolator on the horse and the elephant.
-if(TARGET cagex_coords)
-  cagex_add_benchmark(bench_coordinates SOURCES bench_coordinates.cpp
-                      LIBS cagex_coords cagex_mesh VTK::CommonDataModel VTK::CommonCore)
-  target_include_directories(bench_coordinates PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../unit)
-endif()
+cagex_add_benchmark(bench_coordinates SOURCES bench_coordinates.cpp
+                    LIBS cagex_coords cagex_mesh VTK::CommonDataModel VTK::CommonCore)
+target_include_directories(bench_coordinates PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../unit)

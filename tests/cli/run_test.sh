@@ -88,6 +88,54 @@ check "[ ! -e '$TMP/bad' ]" "nothing written on failure"
 check "[ \$? -ne 0 ] && grep -q 'missing.obj' '$TMP/err.txt' && [ ! -e '$TMP/bad' ]" "missing file: $(cat "$TMP/err.txt")"
 check "[ -z \"\$(ls -A '$TMP' | grep tmp-)\" ]" "no temporary folder left"
 
+# 3b. Exit codes and the output folder (README "Exit codes").
+"$CAGEX" run --s0 "$EX/quadruped-rest.obj" --bogus 2> "$TMP/err.txt"
+check "[ \$? -eq 2 ] && [ \$(wc -l < '$TMP/err.txt') -eq 1 ]" "unknown option: exit 2, one line: $(cat "$TMP/err.txt")"
+mkdir -p "$TMP/notarun" && echo keep > "$TMP/notarun/mine.txt"
+"$CAGEX" run --s0 "$EX/quadruped-rest.obj" --s1 "$EX/quadruped-gallop.obj" --t0 "$EX/longneck-rest.obj" \
+  --out "$TMP/notarun" 2> "$TMP/err.txt"
+check "[ \$? -eq 2 ] && [ -f '$TMP/notarun/mine.txt' ] && [ \$(ls '$TMP/notarun' | wc -l) -eq 1 ]" \
+  "a folder of other files is refused before computing: $(cat "$TMP/err.txt")"
+: > "$TMP/afile"
+"$CAGEX" run --s0 "$EX/quadruped-rest.obj" --s1 "$EX/quadruped-gallop.obj" --t0 "$EX/longneck-rest.obj" \
+  --out "$TMP/afile" 2> "$TMP/err.txt"
+check "[ \$? -eq 2 ]" "--out that is a file: exit 2: $(cat "$TMP/err.txt")"
+# A re-run with fewer frames replaces the folder as a whole: no stale frames.
+"$CAGEX" run --s0 "$EX/quadruped-rest.obj" --s1 "$EX/quadruped-gallop.obj" --t0 "$EX/longneck-rest.obj" \
+  --frames 5 --interp linear --out "$TMP/rerun" --quiet
+"$CAGEX" run --s0 "$EX/quadruped-rest.obj" --s1 "$EX/quadruped-gallop.obj" --t0 "$EX/longneck-rest.obj" \
+  --frames 1 --interp linear --out "$TMP/rerun" --quiet
+check "[ -s '$TMP/rerun/frame_002.obj' ] && [ ! -e '$TMP/rerun/frame_003.obj' ]" "re-run leaves only its own frames"
+# A killed run's temporary folder is removed by the next run.
+mkdir -p "$TMP/.rerun.tmp-999999999" && echo x > "$TMP/.rerun.tmp-999999999/T1.obj"
+"$CAGEX" run --s0 "$EX/quadruped-rest.obj" --s1 "$EX/quadruped-gallop.obj" --t0 "$EX/longneck-rest.obj" \
+  --frames 0 --out "$TMP/rerun" --quiet
+check "[ ! -e '$TMP/.rerun.tmp-999999999' ]" "stale temporary of a dead run removed"
+# More threads than cores: a note, not a library warning; --quiet says nothing.
+"$CAGEX" run --s0 "$EX/quadruped-rest.obj" --s1 "$EX/quadruped-gallop.obj" --t0 "$EX/longneck-rest.obj" \
+  --frames 0 --threads 999 --out "$TMP/threads" --quiet 2> "$TMP/err.txt"
+check "[ \$? -eq 0 ] && [ ! -s '$TMP/err.txt' ]" "--threads 999 --quiet is quiet: $(cat "$TMP/err.txt")"
+# Without an X display, --screenshots fails with one line and keeps the outputs.
+env -u DISPLAY "$CAGEX" run --s0 "$EX/quadruped-rest.obj" --s1 "$EX/quadruped-gallop.obj" \
+  --t0 "$EX/longneck-rest.obj" --frames 0 --out "$TMP/nodisplay" --screenshots --quiet 2> "$TMP/err.txt"
+rc=$?
+check "[ $rc -eq 3 ] && [ \$(wc -l < '$TMP/err.txt') -eq 1 ] && [ -s '$TMP/nodisplay/T1.obj' ]" \
+  "no display: exit $rc, one line, outputs kept: $(cat "$TMP/err.txt")"
+env -u DISPLAY "$CAGEX" render "$TMP/nodisplay" 2> "$TMP/err.txt"
+rc=$?
+check "[ $rc -eq 3 ] && [ \$(wc -l < '$TMP/err.txt') -eq 1 ]" "render without a display: exit $rc: $(cat "$TMP/err.txt")"
+# SIGTERM ends a run within about a second, exit 130, nothing half-written.
+"$CAGEX" run --s0 "$EX/quadruped-rest.obj" --s1 "$EX/quadruped-gallop.obj" --t0 "$EX/longneck-rest.obj" \
+  --coords hc --frames 50 --out "$TMP/killed" --quiet 2> "$TMP/err.txt" &
+pid=$!
+sleep 0.5
+kill -TERM $pid
+t0=$(date +%s%N)
+wait $pid
+rc=$?
+ms=$(( ($(date +%s%N) - t0) / 1000000 ))
+check "[ $rc -eq 130 ] && [ $ms -lt 1500 ] && [ ! -e '$TMP/killed' ]" "SIGTERM: exit $rc after $ms ms, nothing written"
+
 # 4. cagex deform: moving the cage rigidly moves the model rigidly.
 awk '/^v /{printf "v %.9f %.9f %.9f\n", $2 + 1.0, $3 - 0.5, $4 + 2.0; next} {print}' "$TMP/out/cage.obj" > "$TMP/moved_cage.obj"
 "$CAGEX" deform --model "$EX/longneck-rest.obj" --cage "$TMP/out/cage.obj" --deformed-cage "$TMP/moved_cage.obj" \
@@ -103,4 +151,9 @@ err = max(abs(q[0] - p[0] - 1.0) + abs(q[1] - p[1] + 0.5) + abs(q[2] - p[2] - 2.
 assert err < 1e-6, err
 print("ok: deform reproduces a translation (max error %.2e)" % err)
 PY
+# A deformed cage whose faces are listed in another order is the same cage.
+{ grep '^v ' "$TMP/moved_cage.obj"; grep '^f ' "$TMP/moved_cage.obj" | tac; } > "$TMP/moved_cage_reordered.obj"
+"$CAGEX" deform --model "$EX/longneck-rest.obj" --cage "$TMP/out/cage.obj" \
+  --deformed-cage "$TMP/moved_cage_reordered.obj" --coords mvc --out "$TMP/deformed2.obj" --quiet
+check "[ \$? -eq 0 ] && cmp -s '$TMP/deformed.obj' '$TMP/deformed2.obj'" "deform accepts the cage's faces in another order"
 exit $fail

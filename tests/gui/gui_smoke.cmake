@@ -4,10 +4,10 @@ if(TARGET cagex_ui)
   cagex_add_test(NAME gui_main_window SOURCES ${CMAKE_CURRENT_LIST_DIR}/gui_main_window_test.cpp
                  LIBS cagex_ui Qt5::Test LABELS gui render TIMEOUT 120)
   vtk_module_autoinit(TARGETS gui_main_window MODULES ${VTK_LIBRARIES})
+  # The window's export equals `cagex run` of the same project (issue 11).
+  add_test(NAME gui_export_equals_cli
+           COMMAND sh ${CMAKE_CURRENT_LIST_DIR}/export_equals_cli.sh $<TARGET_FILE:cagex>
+                   $<TARGET_FILE:cage-explorer> ${CMAKE_SOURCE_DIR})
+  set_tests_properties(gui_export_equals_cli PROPERTIES LABELS "gui;cli" TIMEOUT 300
+                       ENVIRONMENT "QT_QPA_PLATFORM=xcb")
 endif()
-# The window's export equals `cagex run` of the same project (issue 11).
-add_test(NAME gui_export_equals_cli
-         COMMAND sh ${CMAKE_CURRENT_LIST_DIR}/export_equals_cli.sh $<TARGET_FILE:cagex>
-                 $<TARGET_FILE:cage-explorer> ${CMAKE_SOURCE_DIR})
-set_tests_properties(gui_export_equals_cli PROPERTIES LABELS "gui;cli" TIMEOUT 300
-                     ENVIRONMENT "QT_QPA_PLATFORM=xcb")

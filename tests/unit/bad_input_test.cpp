@@ -349,7 +349,7 @@ TEST_P(BadInput, ThrowsTheRightKindNamingFileAndElement) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Corpus, BadInput, ::testing::ValuesIn(corpus()),
-                         [](const auto& info) { return info.param.label; });
+                         [](const auto& test) { return test.param.label; });
 
 TEST(BadInput, CorpusHasAtLeastTwentyCases) { EXPECT_GE(corpus().size(), 20u); }
 

@@ -176,9 +176,9 @@ TEST_P(LinearPrecision, InteriorNearFaceOnFaceEdgeVertex) {
 INSTANTIATE_TEST_SUITE_P(Scales, LinearPrecision,
                          ::testing::Combine(::testing::Values(CoordinateKind::MeanValue, CoordinateKind::Green),
                                             ::testing::Values(1e-6, 1.0, 1e6)),
-                         [](const auto& info) {
-                           const double s = std::get<1>(info.param);
-                           return std::string(cagex::to_string(std::get<0>(info.param))) + "_scale" +
+                         [](const auto& test) {
+                           const double s = std::get<1>(test.param);
+                           return std::string(cagex::to_string(std::get<0>(test.param))) + "_scale" +
                                   (s < 1 ? "1em6" : s > 1 ? "1e6" : "1");
                          });
 

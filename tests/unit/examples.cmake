@@ -1,8 +1,6 @@
 # Tests of the example-creature generator (lib/examples) and of the bundled
 # files in resources/examples.
-if(TARGET cagex_examples)
-  cagex_add_test(NAME unit_examples
-    SOURCES examples_test.cpp examples_self_intersection.cpp
-    LIBS cagex_examples CGAL::CGAL
-    LABELS unit TIMEOUT 120)
-endif()
+cagex_add_test(NAME unit_examples
+  SOURCES examples_test.cpp examples_self_intersection.cpp
+  LIBS cagex_examples CGAL::CGAL
+  LABELS unit TIMEOUT 120)

@@ -1,5 +1,5 @@
-if(TARGET cagex_coords)
-  # Quality against known answers (issue 4's table): shared data when present.
-  cagex_add_test(NAME unit_pipeline_quality SOURCES pipeline_quality_test.cpp LIBS cagex_pipeline
-                 LABELS unit data TIMEOUT 300)
-endif()
+# Quality against known answers (issue 4's table): shared data when present.
+cagex_add_test(NAME unit_pipeline_quality SOURCES pipeline_quality_test.cpp LIBS cagex_pipeline
+               LABELS unit data TIMEOUT 300)
+# The parameter table and the project file (issue 11).
+cagex_add_test(NAME unit_parameters SOURCES parameters_test.cpp LIBS cagex_pipeline LABELS unit)

@@ -15,6 +15,10 @@
 
 #include "mesh_io_internal.h"
 
+// 128-bit products for size checks that cannot overflow (a GCC/Clang
+// extension: __extension__ keeps -Wpedantic quiet about it).
+__extension__ typedef unsigned __int128 uint128;
+
 namespace cagex::io {
 namespace {
 
@@ -268,7 +272,7 @@ SurfaceMesh read_ply(const std::string& name, const std::string& data) {
   // ---- fail fast on counts the file cannot hold
   const bool binary = format != Format::Ascii;
   const unsigned long long body_size = static_cast<unsigned long long>(end - body);
-  unsigned __int128 need = 0;
+  uint128 need = 0;
   for (int e = 0; e < static_cast<int>(elements.size()); ++e) {
     const Element& el = elements[e];
     unsigned long long min_bytes = 0;
@@ -282,17 +286,17 @@ SurfaceMesh read_ply(const std::string& name, const std::string& data) {
         if (e == face_el && i == index_prop) min_bytes += 6;
       }
     }
-    need += static_cast<unsigned __int128>(el.count) * min_bytes;
+    need += static_cast<uint128>(el.count) * min_bytes;
   }
   // A file a little short of the need is read until it ends (Truncated, with
   // the element); a header that claims far more is refused here, so that
   // what is allocated stays within a few times the file size.
-  if (need > 2 * static_cast<unsigned __int128>(body_size) + 4096) {
+  if (need > 2 * static_cast<uint128>(body_size) + 4096) {
     std::string counts;
     for (const Element& el : elements) counts += (counts.empty() ? "" : ", ") + std::to_string(el.count) + " " + el.name;
     fail(ErrorKind::TooLarge, name,
          "the header declares " + counts + ", which needs at least " +
-             (need > static_cast<unsigned __int128>(ULLONG_MAX) ? std::string("2^64")
+             (need > static_cast<uint128>(ULLONG_MAX) ? std::string("2^64")
                                                                : std::to_string(static_cast<unsigned long long>(need))) +
              " bytes, but the file has " + std::to_string(body_size) + " bytes after the header");
   }

@@ -39,6 +39,10 @@
 
 #include "mesh_io_internal.h"
 
+// 128-bit products for size checks that cannot overflow (a GCC/Clang
+// extension: __extension__ keeps -Wpedantic quiet about it).
+__extension__ typedef unsigned __int128 uint128;
+
 namespace cagex::io {
 namespace {
 
@@ -390,9 +394,9 @@ Counts check_vtp(const std::string& name, const std::string& data) {
   // offset and three indices for a polygon, an offset and an index for any
   // other cell. Compressed data may hold more, but not 8 per byte of file.
   const auto check_totals = [&](long line) {
-    const unsigned __int128 need = static_cast<unsigned __int128>(counts.points) * 3 +
-                                   static_cast<unsigned __int128>(counts.polys) * 4 +
-                                   static_cast<unsigned __int128>(counts.other_cells) * 2;
+    const uint128 need = static_cast<uint128>(counts.points) * 3 +
+                                   static_cast<uint128>(counts.polys) * 4 +
+                                   static_cast<uint128>(counts.other_cells) * 2;
     const bool too_many = layout.compressed ? counts.points > 8 * size || counts.polys > 8 * size ||
                                                   counts.other_cells > 8 * size
                                             : need > size;
@@ -458,7 +462,7 @@ Counts check_vtp(const std::string& name, const std::string& data) {
       } else if (offsets) {
         tuples = piece[parent == "Verts" ? 1 : parent == "Lines" ? 2 : parent == "Strips" ? 3 : 4];
       }
-      if (static_cast<unsigned __int128>(components) * tuples > limit)
+      if (static_cast<uint128>(components) * tuples > limit)
         fail_line(ErrorKind::TooLarge, name, line(),
                   label.text + ": " + std::to_string(tuples) + " tuples of " +
                       std::to_string(components) + " components, but the " + std::to_string(size) +
@@ -557,7 +561,7 @@ class MessageCollector : public vtkCommand {
 class CapturingOutputWindow : public vtkOutputWindow {
  public:
   static CapturingOutputWindow* New() { return new CapturingOutputWindow; }
-  vtkTypeMacro(CapturingOutputWindow, vtkOutputWindow);
+  vtkTypeMacro(CapturingOutputWindow, vtkOutputWindow)
   CapturingOutputWindow(const CapturingOutputWindow&) = delete;
   CapturingOutputWindow& operator=(const CapturingOutputWindow&) = delete;
 

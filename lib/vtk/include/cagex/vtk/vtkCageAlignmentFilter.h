@@ -14,7 +14,7 @@
 class CAGEX_VTK_EXPORT vtkCageAlignmentFilter : public vtkPolyDataAlgorithm {
  public:
   static vtkCageAlignmentFilter* New();
-  vtkTypeMacro(vtkCageAlignmentFilter, vtkPolyDataAlgorithm);
+  vtkTypeMacro(vtkCageAlignmentFilter, vtkPolyDataAlgorithm)
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
   // lib/core's options (cagex::AlignOptions); the result of the last run.

@@ -17,7 +17,7 @@
 class CAGEX_VTK_EXPORT vtkCageCoordinatesFilter : public vtkPolyDataAlgorithm {
  public:
   static vtkCageCoordinatesFilter* New();
-  vtkTypeMacro(vtkCageCoordinatesFilter, vtkPolyDataAlgorithm);
+  vtkTypeMacro(vtkCageCoordinatesFilter, vtkPolyDataAlgorithm)
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
   // lib/core's coordinate kind and options.

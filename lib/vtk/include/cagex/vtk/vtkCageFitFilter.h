@@ -15,7 +15,7 @@
 class CAGEX_VTK_EXPORT vtkCageFitFilter : public vtkPolyDataAlgorithm {
  public:
   static vtkCageFitFilter* New();
-  vtkTypeMacro(vtkCageFitFilter, vtkPolyDataAlgorithm);
+  vtkTypeMacro(vtkCageFitFilter, vtkPolyDataAlgorithm)
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
   // cagex::FitMode: 0 paper, 1 displacement, 2 full.

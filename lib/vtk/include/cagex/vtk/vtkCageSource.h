@@ -13,7 +13,7 @@
 class CAGEX_VTK_EXPORT vtkCageSource : public vtkPolyDataAlgorithm {
  public:
   static vtkCageSource* New();
-  vtkTypeMacro(vtkCageSource, vtkPolyDataAlgorithm);
+  vtkTypeMacro(vtkCageSource, vtkPolyDataAlgorithm)
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
   // cagex::CageKind: 0 box, 1 icosahedron, 2 sphere42, 3 sphere162, 4 file,

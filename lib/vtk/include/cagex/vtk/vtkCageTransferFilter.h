@@ -16,7 +16,7 @@
 class CAGEX_VTK_EXPORT vtkCageTransferFilter : public vtkPolyDataAlgorithm {
  public:
   static vtkCageTransferFilter* New();
-  vtkTypeMacro(vtkCageTransferFilter, vtkPolyDataAlgorithm);
+  vtkTypeMacro(vtkCageTransferFilter, vtkPolyDataAlgorithm)
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
   // The checks and warnings of the last run (cagex::transfer_target).

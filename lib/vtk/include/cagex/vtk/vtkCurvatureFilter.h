@@ -12,7 +12,7 @@
 class CAGEX_VTK_EXPORT vtkCurvatureFilter : public vtkPolyDataAlgorithm {
  public:
   static vtkCurvatureFilter* New();
-  vtkTypeMacro(vtkCurvatureFilter, vtkPolyDataAlgorithm);
+  vtkTypeMacro(vtkCurvatureFilter, vtkPolyDataAlgorithm)
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
   enum CurvatureTypes { MEAN = 0, GAUSSIAN = 1 };

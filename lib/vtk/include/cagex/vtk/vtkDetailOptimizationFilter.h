@@ -17,7 +17,7 @@
 class CAGEX_VTK_EXPORT vtkDetailOptimizationFilter : public vtkPolyDataAlgorithm {
  public:
   static vtkDetailOptimizationFilter* New();
-  vtkTypeMacro(vtkDetailOptimizationFilter, vtkPolyDataAlgorithm);
+  vtkTypeMacro(vtkDetailOptimizationFilter, vtkPolyDataAlgorithm)
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
   // lib/core's options (cagex::DetailOptions). Disabled (the pipeline's

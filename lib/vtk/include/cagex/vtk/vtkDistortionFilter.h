@@ -15,7 +15,7 @@
 class CAGEX_VTK_EXPORT vtkDistortionFilter : public vtkPolyDataAlgorithm {
  public:
   static vtkDistortionFilter* New();
-  vtkTypeMacro(vtkDistortionFilter, vtkPolyDataAlgorithm);
+  vtkTypeMacro(vtkDistortionFilter, vtkPolyDataAlgorithm)
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
   // The rest surface on port 1.

@@ -12,7 +12,7 @@
 class CAGEX_VTK_EXPORT vtkReferenceErrorFilter : public vtkPolyDataAlgorithm {
  public:
   static vtkReferenceErrorFilter* New();
-  vtkTypeMacro(vtkReferenceErrorFilter, vtkPolyDataAlgorithm);
+  vtkTypeMacro(vtkReferenceErrorFilter, vtkPolyDataAlgorithm)
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
   void SetReferenceConnection(vtkAlgorithmOutput* output) { this->SetInputConnection(1, output); }

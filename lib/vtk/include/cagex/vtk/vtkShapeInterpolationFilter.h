@@ -17,7 +17,7 @@
 class CAGEX_VTK_EXPORT vtkShapeInterpolationFilter : public vtkPolyDataAlgorithm {
  public:
   static vtkShapeInterpolationFilter* New();
-  vtkTypeMacro(vtkShapeInterpolationFilter, vtkPolyDataAlgorithm);
+  vtkTypeMacro(vtkShapeInterpolationFilter, vtkPolyDataAlgorithm)
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
   // lib/core's options (cagex::InterpolationOptions; frames = intermediate
