@@ -1,6 +1,8 @@
 // The parameter table (cagex/parameters.h): one description of every stage
 // parameter, whose checks the command line, project files, the filters and
 // the window all go through.
+#include "cagex/parameters.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -8,7 +10,6 @@
 #include <set>
 
 #include "cagex/error.h"
-#include "cagex/parameters.h"
 #include "cagex/project.h"
 
 namespace {
@@ -43,12 +44,18 @@ TEST(Parameters, EveryKeyOnceEveryDefaultValidWithHelp) {
 // What the issue found getting through silently: each is refused with a
 // message naming the origin and the key.
 TEST(Parameters, BadValuesAreRefusedNamingTheKey) {
-  const std::vector<std::pair<std::string, json>> bad = {
-      {"interpolation.frames", 2.7},   {"interpolation.frames", -5},        {"interpolation.frames", 1e10},
-      {"cage.vertices", 4294967296.0}, {"detail.omega", -1.0},              {"detail.omega", 0.0},
-      {"fit.weight", -0.1},            {"fit.mode", "fast"},                {"coordinates.kind", 3},
-      {"align.scale_to_target", 1},    {"coordinates.harmonic_resolution", 1e-6},
-      {"align.matrix", json::array({1, 2, 3})}};
+  const std::vector<std::pair<std::string, json>> bad = {{"interpolation.frames", 2.7},
+                                                         {"interpolation.frames", -5},
+                                                         {"interpolation.frames", 1e10},
+                                                         {"cage.vertices", 4294967296.0},
+                                                         {"detail.omega", -1.0},
+                                                         {"detail.omega", 0.0},
+                                                         {"fit.weight", -0.1},
+                                                         {"fit.mode", "fast"},
+                                                         {"coordinates.kind", 3},
+                                                         {"align.scale_to_target", 1},
+                                                         {"coordinates.harmonic_resolution", 1e-6},
+                                                         {"align.matrix", json::array({1, 2, 3})}};
   for (const auto& [key, value] : bad) {
     PipelineParams p;
     try {
@@ -93,11 +100,23 @@ TEST(Parameters, ProjectRoundTripOfEveryParameter) {
     const json d = cagex::parameter_default(info);
     json v = d;
     switch (info.type) {
-      case ParameterType::Bool: v = !d.get<bool>(); break;
-      case ParameterType::Int: v = d.get<int>() < info.maximum ? d.get<int>() + 1 : d.get<int>() - 1; break;
-      case ParameterType::Double: v = d.get<double>() < info.maximum * 0.5 ? d.get<double>() * 1.5 + 1e-3 : d.get<double>() * 0.5; break;
-      case ParameterType::Choice: v = info.choices.back() == d.get<std::string>() ? info.choices.front() : info.choices.back(); break;
-      case ParameterType::Path: v = "/tmp/cage.obj"; break;
+      case ParameterType::Bool:
+        v = !d.get<bool>();
+        break;
+      case ParameterType::Int:
+        v = d.get<int>() < info.maximum ? d.get<int>() + 1 : d.get<int>() - 1;
+        break;
+      case ParameterType::Double:
+        v = d.get<double>() < info.maximum * 0.5 ? d.get<double>() * 1.5 + 1e-3
+                                                 : d.get<double>() * 0.5;
+        break;
+      case ParameterType::Choice:
+        v = info.choices.back() == d.get<std::string>() ? info.choices.front()
+                                                        : info.choices.back();
+        break;
+      case ParameterType::Path:
+        v = "/tmp/cage.obj";
+        break;
       case ParameterType::Matrix: {
         auto m = d.get<std::vector<double>>();
         m[3] = 1.5;
@@ -107,13 +126,15 @@ TEST(Parameters, ProjectRoundTripOfEveryParameter) {
     }
     cagex::set_parameter(p, info.key, v, "test");
   }
-  const PipelineParams q = cagex::project_from_json(cagex::project_to_json(p, "/tmp"), "/tmp", "round trip");
+  const PipelineParams q =
+      cagex::project_from_json(cagex::project_to_json(p, "/tmp"), "/tmp", "round trip");
   for (const ParameterInfo& info : cagex::parameter_table())
     EXPECT_EQ(info.get(q), info.get(p)) << info.key;
 }
 
 TEST(Parameters, VersionOneProjectKeysStillRead) {
-  const json v1 = json::parse(R"({"coords": "gc", "omega": -1, "frames": 4, "interp": "arap", "optimize": false,
+  const json v1 =
+      json::parse(R"({"coords": "gc", "omega": -1, "frames": 4, "interp": "arap", "optimize": false,
       "harmonic_resolution": 0.05, "threads": 1, "align": {"mode": "pca-flips", "flips": [false, true, false]},
       "version": 1})");
   const PipelineParams p = cagex::project_from_json(v1, "/tmp", "v1.json");
@@ -125,7 +146,9 @@ TEST(Parameters, VersionOneProjectKeysStillRead) {
   EXPECT_EQ(p.coord_options.harmonic_resolution, 0.05);
   EXPECT_EQ(p.align.mode, cagex::AlignMode::PcaFlips);
   EXPECT_TRUE(p.align.flips[1]);
-  EXPECT_THROW(cagex::project_from_json(json::parse(R"({"fit": {"weigth": 1}})"), "/tmp", "typo.json"), cagex::Error);
+  EXPECT_THROW(
+      cagex::project_from_json(json::parse(R"({"fit": {"weigth": 1}})"), "/tmp", "typo.json"),
+      cagex::Error);
 }
 
 }  // namespace

@@ -14,33 +14,48 @@ std::unique_ptr<StagePipeline> make_stage_pipeline() {
   auto p = std::make_unique<StagePipeline>();
   for (auto& producer : p->producers) producer = vtkSmartPointer<vtkTrivialProducer>::New();
   for (auto& branch : p->branches)
-    branch = cagex::vtk::make_stage_branch(p->producers[0]->GetOutputPort(), p->producers[1]->GetOutputPort(),
+    branch = cagex::vtk::make_stage_branch(p->producers[0]->GetOutputPort(),
+                                           p->producers[1]->GetOutputPort(),
                                            p->producers[2]->GetOutputPort());
   return p;
 }
 
 std::vector<vtkAlgorithm*> stage_algorithms(const cagex::vtk::StageBranch& b, StageId stage) {
   switch (stage) {
-    case StageId::Inputs: return {};
-    case StageId::Align: return {b.align};
-    case StageId::Cage: return {b.cage};
-    case StageId::Coordinates: return {b.coords_source, b.coords_target};
-    case StageId::Fit: return {b.fit};
-    case StageId::Transfer: return {b.transfer};
-    case StageId::Optimise: return {b.detail};
-    case StageId::Interpolate: return {b.interpolate};
+    case StageId::Inputs:
+      return {};
+    case StageId::Align:
+      return {b.align};
+    case StageId::Cage:
+      return {b.cage};
+    case StageId::Coordinates:
+      return {b.coords_source, b.coords_target};
+    case StageId::Fit:
+      return {b.fit};
+    case StageId::Transfer:
+      return {b.transfer};
+    case StageId::Optimise:
+      return {b.detail};
+    case StageId::Interpolate:
+      return {b.interpolate};
   }
   return {};
 }
 
 StageId node_of(ParameterStage stage) {
   switch (stage) {
-    case ParameterStage::Align: return StageId::Align;
-    case ParameterStage::Cage: return StageId::Cage;
-    case ParameterStage::Coordinates: return StageId::Coordinates;
-    case ParameterStage::Fit: return StageId::Fit;
-    case ParameterStage::Detail: return StageId::Optimise;
-    case ParameterStage::Interpolation: return StageId::Interpolate;
+    case ParameterStage::Align:
+      return StageId::Align;
+    case ParameterStage::Cage:
+      return StageId::Cage;
+    case ParameterStage::Coordinates:
+      return StageId::Coordinates;
+    case ParameterStage::Fit:
+      return StageId::Fit;
+    case ParameterStage::Detail:
+      return StageId::Optimise;
+    case ParameterStage::Interpolation:
+      return StageId::Interpolate;
   }
   return StageId::Inputs;
 }
@@ -57,23 +72,37 @@ std::array<std::vector<ParameterSpec>, kStageCount> parameter_specs() {
     s.maximum = info.maximum;
     for (const auto& c : info.choices) s.choices << QString::fromStdString(c);
     switch (info.type) {
-      case ParameterType::Bool: s.kind = ParameterSpec::Bool; break;
-      case ParameterType::Int: s.kind = ParameterSpec::Int; break;
-      case ParameterType::Double: s.kind = ParameterSpec::Double; break;
-      case ParameterType::Choice: s.kind = ParameterSpec::Choice; break;
+      case ParameterType::Bool:
+        s.kind = ParameterSpec::Bool;
+        break;
+      case ParameterType::Int:
+        s.kind = ParameterSpec::Int;
+        break;
+      case ParameterType::Double:
+        s.kind = ParameterSpec::Double;
+        break;
+      case ParameterType::Choice:
+        s.kind = ParameterSpec::Choice;
+        break;
       case ParameterType::Path:
-      case ParameterType::Matrix: s.kind = ParameterSpec::Path; break;
+      case ParameterType::Matrix:
+        s.kind = ParameterSpec::Path;
+        break;
     }
     // A step of a tenth of the default's order of magnitude (omega 0.1 moves
     // by 0.01 a click), at least the range's thousandth.
-    const double d = parameter_default(info).is_number() ? std::abs(parameter_default(info).get<double>()) : 0.0;
-    s.step = d > 0 ? std::pow(10.0, std::floor(std::log10(d)) - 1.0) : (info.maximum - info.minimum) / 1000.0;
+    const double d =
+        parameter_default(info).is_number() ? std::abs(parameter_default(info).get<double>()) : 0.0;
+    s.step = d > 0 ? std::pow(10.0, std::floor(std::log10(d)) - 1.0)
+                   : (info.maximum - info.minimum) / 1000.0;
     if (info.type == ParameterType::Int) s.step = 1;
     out[int(node_of(info.stage))].push_back(s);
   }
   return out;
 }
 
-bool comparison_owned(const std::string& key) { return key == "coordinates.kind" || key == "cage.kind"; }
+bool comparison_owned(const std::string& key) {
+  return key == "coordinates.kind" || key == "cage.kind";
+}
 
 }  // namespace cagex::ui

@@ -5,7 +5,6 @@
 // being dropped, and positions are doubles both ways (exact round trip).
 #include <OpenMesh/Core/IO/MeshIO.hh>
 #include <OpenMesh/Core/Mesh/PolyMesh_ArrayKernelT.hh>
-
 #include <mutex>
 #include <sstream>
 
@@ -85,12 +84,14 @@ void write_om(std::string& out, const SurfaceMesh& mesh, const std::string& name
     for (int i = 0; i < r.size; ++i) face[i] = vs[r[i]];
     if (!om.add_face(face).is_valid())
       fail(ErrorKind::InvalidArgument, name,
-           "face " + std::to_string(f) + " is non-manifold or repeats a vertex: OpenMesh's .om cannot hold it "
-           "(write .obj, .off or .ply instead)");
+           "face " + std::to_string(f) +
+               " is non-manifold or repeats a vertex: OpenMesh's .om cannot hold it "
+               "(write .obj, .off or .ply instead)");
   }
   std::ostringstream os;
   OpenMesh::IO::Options opt = OpenMesh::IO::Options::Binary;
-  if (!OpenMesh::IO::write_mesh(om, os, ".om", opt)) fail(ErrorKind::IoError, name, "OpenMesh could not write it");
+  if (!OpenMesh::IO::write_mesh(om, os, ".om", opt))
+    fail(ErrorKind::IoError, name, "OpenMesh could not write it");
   out = os.str();
 }
 

@@ -16,12 +16,18 @@ using nlohmann::json;
 
 const char* to_string(ParameterStage stage) {
   switch (stage) {
-    case ParameterStage::Align: return "align";
-    case ParameterStage::Cage: return "cage";
-    case ParameterStage::Coordinates: return "coordinates";
-    case ParameterStage::Fit: return "fit";
-    case ParameterStage::Detail: return "detail";
-    case ParameterStage::Interpolation: return "interpolation";
+    case ParameterStage::Align:
+      return "align";
+    case ParameterStage::Cage:
+      return "cage";
+    case ParameterStage::Coordinates:
+      return "coordinates";
+    case ParameterStage::Fit:
+      return "fit";
+    case ParameterStage::Detail:
+      return "detail";
+    case ParameterStage::Interpolation:
+      return "interpolation";
   }
   return "unknown";
 }
@@ -31,7 +37,8 @@ namespace {
 using Stage = ParameterStage;
 using Type = ParameterType;
 
-ParameterInfo info(Stage stage, const char* key, const char* cli, const char* label, Type type, const char* help) {
+ParameterInfo info(Stage stage, const char* key, const char* cli, const char* label, Type type,
+                   const char* help) {
   ParameterInfo p;
   p.stage = stage;
   p.key = key;
@@ -61,7 +68,9 @@ template <class E, std::size_t N, class Ref>
 ParameterInfo choice(ParameterInfo p, const EnumNames<E, N>& names, Ref ref) {
   p.choices = enum_choices(names);
   const std::string what = p.key;
-  p.get = [ref, &names](const PipelineParams& params) { return json(enum_name(names, ref(params))); };
+  p.get = [ref, &names](const PipelineParams& params) {
+    return json(enum_name(names, ref(params)));
+  };
   p.put = [ref, &names, what](PipelineParams& params, const json& v) {
     ref(params) = enum_from_name(names, v.get<std::string>(), what.c_str());
   };
@@ -75,27 +84,39 @@ ParameterInfo path(ParameterInfo p, Ref ref) {
   return p;
 }
 
+// A parameter of the command line and the project file that the window's
+// panels do not show (machine settings, solver tolerances).
+ParameterInfo not_in_panel(ParameterInfo p) {
+  p.in_panel = false;
+  return p;
+}
+
 std::vector<ParameterInfo> make_table() {
   std::vector<ParameterInfo> t;
   // Alignment (paper Sec. 3.1).
-  t.push_back(choice(info(Stage::Align, "align.mode", "--align", "Alignment", Type::Choice,
-                          "How the sources are moved onto the target (paper Sec. 3.1): auto takes the closest of the"
-                          " identity and the PCA sign variants"),
-                     kAlignModeNames, [](auto& p) -> auto& { return p.align.mode; }));
-  const char* flip_labels[3] = {"Flip about axis 1 (largest spread)", "Flip about axis 2 (middle spread)",
+  t.push_back(choice(
+      info(Stage::Align, "align.mode", "--align", "Alignment", Type::Choice,
+           "How the sources are moved onto the target (paper Sec. 3.1): auto takes the closest of "
+           "the"
+           " identity and the PCA sign variants"),
+      kAlignModeNames, [](auto& p) -> auto& { return p.align.mode; }));
+  const char* flip_labels[3] = {"Flip about axis 1 (largest spread)",
+                                "Flip about axis 2 (middle spread)",
                                 "Flip about axis 3 (smallest spread)"};
   for (int k = 0; k < 3; ++k) {
     const std::string key = "align.flip_axis_" + std::to_string(k + 1);
-    ParameterInfo p = info(Stage::Align, "", "", flip_labels[k], Type::Bool,
-                           "pca-flips: turn the sources 180 degrees about this principal axis of T0 (--flip N)");
+    ParameterInfo p =
+        info(Stage::Align, "", "", flip_labels[k], Type::Bool,
+             "pca-flips: turn the sources 180 degrees about this principal axis of T0 (--flip N)");
     p.key = key;
     p.get = [k](const PipelineParams& params) { return json(params.align.flips[k]); };
     p.put = [k](PipelineParams& params, const json& v) { params.align.flips[k] = v.get<bool>(); };
     t.push_back(std::move(p));
   }
   {
-    ParameterInfo p = info(Stage::Align, "align.matrix", "", "Matrix", Type::Matrix,
-                           "matrix: the 4x4 (or 3x4) row-major transform applied to S0 and S1 (--align-matrix)");
+    ParameterInfo p =
+        info(Stage::Align, "align.matrix", "", "Matrix", Type::Matrix,
+             "matrix: the 4x4 (or 3x4) row-major transform applied to S0 and S1 (--align-matrix)");
     p.in_panel = false;
     p.get = [](const PipelineParams& params) {
       std::vector<double> m(16);
@@ -109,92 +130,100 @@ std::vector<ParameterInfo> make_table() {
     };
     t.push_back(std::move(p));
   }
-  t.push_back(value<bool>(info(Stage::Align, "align.scale_to_target", "--scale", "Scale to target", Type::Bool,
-                               "Scale the sources uniformly so that S0's RMS radius equals T0's"),
-                          [](auto& p) -> auto& { return p.align.scale_to_target; }));
+  t.push_back(value<bool>(
+      info(Stage::Align, "align.scale_to_target", "--scale", "Scale to target", Type::Bool,
+           "Scale the sources uniformly so that S0's RMS radius equals T0's"),
+      [](auto& p) -> auto& { return p.align.scale_to_target; }));
   // Cage (paper Sec. 3.2).
-  t.push_back(choice(info(Stage::Cage, "cage.kind", "", "Cage", Type::Choice,
-                          "The cage around the models (paper Sec. 3.2, Fig. 4-7): joint = simplified convex hull of"
-                          " aligned S0 and T0 together"),
-                     kCageKindNames, [](auto& p) -> auto& { return p.cage.kind; }));
-  t.push_back(number<int>(info(Stage::Cage, "cage.vertices", "--cage-vertices", "Vertex budget", Type::Int,
-                               "Target number of vertices of custom and joint cages"),
-                          4, 100000, [](auto& p) -> auto& { return p.cage.vertex_budget; }));
-  t.push_back(number<double>(info(Stage::Cage, "cage.margin", "--cage-margin", "Margin", Type::Double,
-                                  "Relative enlargement of the cage about its centre"),
-                             0.0, 10.0, [](auto& p) -> auto& { return p.cage.margin; }));
-  t.push_back(path(info(Stage::Cage, "cage.file", "", "Cage file", Type::Path,
-                        "Kind 'file': a closed cage mesh (polygons are triangulated)"),
-                   [](auto& p) -> auto& { return p.cage.file; }));
+  t.push_back(choice(
+      info(
+          Stage::Cage, "cage.kind", "", "Cage", Type::Choice,
+          "The cage around the models (paper Sec. 3.2, Fig. 4-7): joint = simplified convex hull of"
+          " aligned S0 and T0 together"),
+      kCageKindNames, [](auto& p) -> auto& { return p.cage.kind; }));
+  t.push_back(number<int>(
+      info(Stage::Cage, "cage.vertices", "--cage-vertices", "Vertex budget", Type::Int,
+           "Target number of vertices of custom and joint cages"),
+      4, 100000, [](auto& p) -> auto& { return p.cage.vertex_budget; }));
+  t.push_back(number<double>(
+      info(Stage::Cage, "cage.margin", "--cage-margin", "Margin", Type::Double,
+           "Relative enlargement of the cage about its centre"),
+      0.0, 10.0, [](auto& p) -> auto& { return p.cage.margin; }));
+  t.push_back(path(
+      info(Stage::Cage, "cage.file", "", "Cage file", Type::Path,
+           "Kind 'file': a closed cage mesh (polygons are triangulated)"),
+      [](auto& p) -> auto& { return p.cage.file; }));
   // Cage coordinates.
-  t.push_back(choice(info(Stage::Coordinates, "coordinates.kind", "--coords", "Coordinates", Type::Choice,
-                          "Mean Value (Ju et al. 2005), Green (Lipman et al. 2008) or Harmonic (Joshi et al. 2007)"
-                          " coordinates"),
-                     kCoordinateKindNames, [](auto& p) -> auto& { return p.coords; }));
-  t.push_back(number<double>(info(Stage::Coordinates, "coordinates.harmonic_resolution", "--harmonic-resolution",
-                                  "Harmonic resolution", Type::Double,
-                                  "Harmonic coordinates: tetrahedron edge length relative to the cage's diagonal"),
-                             0.005, 0.5, [](auto& p) -> auto& { return p.coord_options.harmonic_resolution; }));
-  {
-    ParameterInfo p = number<int>(info(Stage::Coordinates, "coordinates.threads", "--threads", "Threads", Type::Int,
-                                       "Threads for the coordinates (0: all cores)"),
-                                  0, 1024, [](auto& q) -> auto& { return q.coord_options.threads; });
-    p.in_panel = false;
-    t.push_back(std::move(p));
-  }
+  t.push_back(choice(
+      info(Stage::Coordinates, "coordinates.kind", "--coords", "Coordinates", Type::Choice,
+           "Mean Value (Ju et al. 2005), Green (Lipman et al. 2008) or Harmonic (Joshi et al. 2007)"
+           " coordinates"),
+      kCoordinateKindNames, [](auto& p) -> auto& { return p.coords; }));
+  t.push_back(number<double>(
+      info(Stage::Coordinates, "coordinates.harmonic_resolution", "--harmonic-resolution",
+           "Harmonic resolution", Type::Double,
+           "Harmonic coordinates: tetrahedron edge length relative to the cage's diagonal"),
+      0.005, 0.5, [](auto& p) -> auto& { return p.coord_options.harmonic_resolution; }));
+  t.push_back(not_in_panel(number<int>(
+      info(Stage::Coordinates, "coordinates.threads", "--threads", "Threads", Type::Int,
+           "Threads for the coordinates (0: all cores)"),
+      0, 1024, [](auto& p) -> auto& { return p.coord_options.threads; })));
   // Cage fit (paper Eq. 4).
-  t.push_back(choice(info(Stage::Fit, "fit.mode", "--fit", "Fit", Type::Choice,
-                          "Cage fit (paper Eq. 4): full = Gauss-Newton on the whole map, displacement = fit the"
-                          " pose change, paper = Eq. 4 with phi only (for GC not identity-preserving)"),
-                     kFitModeNames, [](auto& p) -> auto& { return p.fit.mode; }));
-  t.push_back(choice(info(Stage::Fit, "fit.regularizer", "--regularizer", "Regulariser", Type::Choice,
-                          "Towards the rest cage under the source's best linear map (linear), the same without"
-                          " translation (affine), the rest cage (tikhonov), cage-edge smoothness, or none"),
-                     kRegularizerNames, [](auto& p) -> auto& { return p.fit.regularizer; }));
-  t.push_back(number<double>(info(Stage::Fit, "fit.weight", "--regularize", "Weight", Type::Double,
-                                  "Scale-free regularisation weight mu of the fit; 0 turns it off"),
-                             0.0, 1e6, [](auto& p) -> auto& { return p.fit.weight; }));
-  t.push_back(number<int>(info(Stage::Fit, "fit.max_iterations", "--fit-iterations", "Fit iterations", Type::Int,
-                               "Gauss-Newton steps of the full fit at most"),
-                          1, 10000, [](auto& p) -> auto& { return p.fit.max_iterations; }));
-  {
-    ParameterInfo p = number<double>(info(Stage::Fit, "fit.tolerance", "--fit-tolerance", "Fit tolerance",
-                                          Type::Double, "Full fit: stop when the energy falls by less than this fraction"),
-                                     0.0, 1.0, [](auto& q) -> auto& { return q.fit.tolerance; });
-    p.in_panel = false;
-    t.push_back(std::move(p));
-  }
+  t.push_back(choice(
+      info(Stage::Fit, "fit.mode", "--fit", "Fit", Type::Choice,
+           "Cage fit (paper Eq. 4): full = Gauss-Newton on the whole map, displacement = fit the"
+           " pose change, paper = Eq. 4 with phi only (for GC not identity-preserving)"),
+      kFitModeNames, [](auto& p) -> auto& { return p.fit.mode; }));
+  t.push_back(choice(
+      info(Stage::Fit, "fit.regularizer", "--regularizer", "Regulariser", Type::Choice,
+           "Towards the rest cage under the source's best linear map (linear), the same without"
+           " translation (affine), the rest cage (tikhonov), cage-edge smoothness, or none"),
+      kRegularizerNames, [](auto& p) -> auto& { return p.fit.regularizer; }));
+  t.push_back(number<double>(
+      info(Stage::Fit, "fit.weight", "--regularize", "Weight", Type::Double,
+           "Scale-free regularisation weight mu of the fit; 0 turns it off"),
+      0.0, 1e6, [](auto& p) -> auto& { return p.fit.weight; }));
+  t.push_back(number<int>(
+      info(Stage::Fit, "fit.max_iterations", "--fit-iterations", "Fit iterations", Type::Int,
+           "Gauss-Newton steps of the full fit at most"),
+      1, 10000, [](auto& p) -> auto& { return p.fit.max_iterations; }));
+  t.push_back(not_in_panel(number<double>(
+      info(Stage::Fit, "fit.tolerance", "--fit-tolerance", "Fit tolerance", Type::Double,
+           "Full fit: stop when the energy falls by less than this fraction"),
+      0.0, 1.0, [](auto& p) -> auto& { return p.fit.tolerance; })));
   // Detail optimisation (paper Eq. 5).
-  t.push_back(value<bool>(info(Stage::Detail, "detail.enabled", "--optimize", "Optimise", Type::Bool,
-                               "Detail-preserving optimisation of the transferred target (paper Eq. 5): writes T_op"),
-                          [](auto& p) -> auto& { return p.optimize; }));
-  t.push_back(number<double>(info(Stage::Detail, "detail.omega", "--omega", "Omega", Type::Double,
-                                  "Weight omega of |x - x1|^2 in paper Eq. 5 (dimensionless): smaller restores more"
-                                  " detail and lets the shape drift more"),
-                             1e-6, 1e6, [](auto& p) -> auto& { return p.detail.omega; }));
-  t.push_back(number<int>(info(Stage::Detail, "detail.max_iterations", "--detail-iterations", "Iterations",
-                               Type::Int, "Alternation steps of the detail optimisation at most"),
-                          1, 100000, [](auto& p) -> auto& { return p.detail.max_iterations; }));
-  {
-    ParameterInfo p = number<double>(info(Stage::Detail, "detail.relative_tolerance", "--detail-tolerance",
-                                          "Tolerance", Type::Double,
-                                          "Stop when the energy of Eq. 5 falls by less than this fraction"),
-                                     0.0, 1.0, [](auto& q) -> auto& { return q.detail.relative_tolerance; });
-    p.in_panel = false;
-    t.push_back(std::move(p));
-  }
+  t.push_back(value<bool>(
+      info(Stage::Detail, "detail.enabled", "--optimize", "Optimise", Type::Bool,
+           "Detail-preserving optimisation of the transferred target (paper Eq. 5): writes T_op"),
+      [](auto& p) -> auto& { return p.optimize; }));
+  t.push_back(number<double>(
+      info(Stage::Detail, "detail.omega", "--omega", "Omega", Type::Double,
+           "Weight omega of |x - x1|^2 in paper Eq. 5 (dimensionless): smaller restores more"
+           " detail and lets the shape drift more"),
+      1e-6, 1e6, [](auto& p) -> auto& { return p.detail.omega; }));
+  t.push_back(number<int>(
+      info(Stage::Detail, "detail.max_iterations", "--detail-iterations", "Iterations", Type::Int,
+           "Alternation steps of the detail optimisation at most"),
+      1, 100000, [](auto& p) -> auto& { return p.detail.max_iterations; }));
+  t.push_back(not_in_panel(number<double>(
+      info(Stage::Detail, "detail.relative_tolerance", "--detail-tolerance", "Tolerance",
+           Type::Double, "Stop when the energy of Eq. 5 falls by less than this fraction"),
+      0.0, 1.0, [](auto& p) -> auto& { return p.detail.relative_tolerance; })));
   // Interpolation (paper Sec. 3.4, Eq. 6).
-  t.push_back(number<int>(info(Stage::Interpolation, "interpolation.frames", "--frames", "Frames", Type::Int,
-                               "Intermediate frames of the path T0 -> result (both ends are written too); 0: no path"),
-                          0, 1000, [](auto& p) -> auto& { return p.interpolation.frames; }));
-  t.push_back(choice(info(Stage::Interpolation, "interpolation.method", "--interp", "Method", Type::Choice,
-                          "Shape-space path: geodesic (paper Eq. 6, Kilian et al. 2007), as-rigid-as-possible, or"
-                          " linear"),
-                     kInterpolationMethodNames, [](auto& p) -> auto& { return p.interpolation.method; }));
-  t.push_back(value<bool>(info(Stage::Interpolation, "interpolation.blend_rigid", "--blend-rigid", "Blend rigid",
-                               Type::Bool,
-                               "Take the best similarity T0 -> result out first and blend it back along the path"),
-                          [](auto& p) -> auto& { return p.interpolation.blend_rigid; }));
+  t.push_back(number<int>(
+      info(Stage::Interpolation, "interpolation.frames", "--frames", "Frames", Type::Int,
+           "Intermediate frames of the path T0 -> result (both ends are written too); 0: no path"),
+      0, 1000, [](auto& p) -> auto& { return p.interpolation.frames; }));
+  t.push_back(choice(
+      info(Stage::Interpolation, "interpolation.method", "--interp", "Method", Type::Choice,
+           "Shape-space path: geodesic (paper Eq. 6, Kilian et al. 2007), as-rigid-as-possible, or"
+           " linear"),
+      kInterpolationMethodNames, [](auto& p) -> auto& { return p.interpolation.method; }));
+  t.push_back(value<bool>(
+      info(Stage::Interpolation, "interpolation.blend_rigid", "--blend-rigid", "Blend rigid",
+           Type::Bool,
+           "Take the best similarity T0 -> result out first and blend it back along the path"),
+      [](auto& p) -> auto& { return p.interpolation.blend_rigid; }));
   return t;
 }
 
@@ -222,15 +251,18 @@ json checked(const ParameterInfo& p, const json& v, const std::string& origin) {
     case Type::Int: {
       if (!v.is_number()) fail(origin, p, describe(v) + " is not a number");
       const double d = v.get<double>();
-      if (!std::isfinite(d) || d != std::floor(d)) fail(origin, p, describe(v) + " is not a whole number");
-      if (d < p.minimum || d > p.maximum) fail(origin, p, describe(v) + " is outside " + range_text(p));
+      if (!std::isfinite(d) || d != std::floor(d))
+        fail(origin, p, describe(v) + " is not a whole number");
+      if (d < p.minimum || d > p.maximum)
+        fail(origin, p, describe(v) + " is outside " + range_text(p));
       return json(static_cast<int>(d));
     }
     case Type::Double: {
       if (!v.is_number()) fail(origin, p, describe(v) + " is not a number");
       const double d = v.get<double>();
       if (!std::isfinite(d)) fail(origin, p, describe(v) + " is not a finite number");
-      if (d < p.minimum || d > p.maximum) fail(origin, p, describe(v) + " is outside " + range_text(p));
+      if (d < p.minimum || d > p.maximum)
+        fail(origin, p, describe(v) + " is outside " + range_text(p));
       return json(d);
     }
     case Type::Choice: {
@@ -273,9 +305,12 @@ const ParameterInfo& parameter_info(const std::string& key) {
 
 json parameter_default(const ParameterInfo& info) { return info.get(PipelineParams{}); }
 
-json get_parameter(const PipelineParams& params, const std::string& key) { return parameter_info(key).get(params); }
+json get_parameter(const PipelineParams& params, const std::string& key) {
+  return parameter_info(key).get(params);
+}
 
-void set_parameter(PipelineParams& params, const std::string& key, const json& value, const std::string& origin) {
+void set_parameter(PipelineParams& params, const std::string& key, const json& value,
+                   const std::string& origin) {
   const ParameterInfo& p = parameter_info(key);
   p.put(params, checked(p, value, origin));
 }
@@ -294,14 +329,21 @@ void set_parameter_text(PipelineParams& params, const std::string& key, const st
   json v;
   switch (p.type) {
     case Type::Bool:
-      if (text == "true" || text == "1" || text == "yes" || text == "on") v = true;
-      else if (text == "false" || text == "0" || text == "no" || text == "off") v = false;
-      else fail(origin, p, "'" + text + "' is not true or false");
+      if (text == "true" || text == "1" || text == "yes" || text == "on")
+        v = true;
+      else if (text == "false" || text == "0" || text == "no" || text == "off")
+        v = false;
+      else
+        fail(origin, p, "'" + text + "' is not true or false");
       break;
     case Type::Int:
-    case Type::Double: v = number(text); break;
+    case Type::Double:
+      v = number(text);
+      break;
     case Type::Choice:
-    case Type::Path: v = text; break;
+    case Type::Path:
+      v = text;
+      break;
     case Type::Matrix: {
       v = json::array();
       std::string s = text;

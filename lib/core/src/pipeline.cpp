@@ -38,7 +38,8 @@ SurfaceMesh with_positions(const SurfaceMesh& mesh, const Eigen::MatrixX3d& V) {
   return m;
 }
 
-void append(std::vector<std::string>& out, const std::string& prefix, const std::vector<std::string>& in) {
+void append(std::vector<std::string>& out, const std::string& prefix,
+            const std::vector<std::string>& in) {
   for (const auto& w : in) out.push_back(prefix + w);
 }
 
@@ -51,7 +52,8 @@ std::vector<std::string> PipelineResult::warnings() const {
   append(out, "coordinates: ", coordinate_warnings);
   append(out, "fit: ", fit.warnings);
   for (std::size_t k = 0; k < targets.size(); ++k) {
-    const std::string tag = targets.size() > 1 ? "target " + std::to_string(k) + ": " : std::string();
+    const std::string tag =
+        targets.size() > 1 ? "target " + std::to_string(k) + ": " : std::string();
     append(out, tag + "transfer: ", targets[k].transfer_warnings);
     append(out, tag + "optimise: ", targets[k].detail_warnings);
   }
@@ -65,16 +67,23 @@ std::size_t main_target(const std::vector<SurfaceMesh>& targets) {
   return best;
 }
 
-std::vector<std::string> outside_warnings(CoordinateKind kind, int outside, int total, const std::string& what) {
+std::vector<std::string> outside_warnings(CoordinateKind kind, int outside, int total,
+                                          const std::string& what) {
   if (outside <= 0) return {};
-  const std::string count = std::to_string(outside) + " of " + std::to_string(total) + " " + what + " points";
+  const std::string count =
+      std::to_string(outside) + " of " + std::to_string(total) + " " + what + " points";
   switch (kind) {
     case CoordinateKind::MeanValue:
-      return {count + " are outside the cage, where mean value coordinates extrapolate (the result there is not a"
-                      " cage deformation); enlarge the cage (--cage-margin) or use a cage that encloses them"};
+      return {
+          count +
+          " are outside the cage, where mean value coordinates extrapolate (the result there is "
+          "not a"
+          " cage deformation); enlarge the cage (--cage-margin) or use a cage that encloses them"};
     case CoordinateKind::Green:
-      return {count + " are outside the cage, where Green coordinates are not valid (mean value coordinates are"
-                      " used there)"};
+      return {
+          count +
+          " are outside the cage, where Green coordinates are not valid (mean value coordinates are"
+          " used there)"};
     case CoordinateKind::Harmonic:
       return {count + " are outside the cage, where harmonic coordinates are not defined"};
   }
@@ -87,8 +96,8 @@ namespace {
 // move (their vertices carry at least a fifth of its coordinate weight):
 // the paper's failure case (Fig. 18) where it shows on the target.
 int folds_where_the_cage_intersects(const CageCoordinates& coords, const Cage& cage,
-                                    const std::vector<std::pair<int, int>>& pairs, const SurfaceMesh& T0,
-                                    const std::vector<int>& folded) {
+                                    const std::vector<std::pair<int, int>>& pairs,
+                                    const SurfaceMesh& T0, const std::vector<int>& folded) {
   std::vector<int> region;
   for (const auto& [a, b] : pairs)
     for (int k = 0; k < 3; ++k) region.push_back(cage.F(a, k)), region.push_back(cage.F(b, k));
@@ -113,11 +122,13 @@ int folds_where_the_cage_intersects(const CageCoordinates& coords, const Cage& c
 
 }  // namespace
 
-TransferStage transfer_target(const CageCoordinates& coords_t0, const Cage& cage, const Eigen::MatrixX3d& deformed_V,
-                              const SurfaceMesh& T0, bool check_cage, int cage_intersections) {
+TransferStage transfer_target(const CageCoordinates& coords_t0, const Cage& cage,
+                              const Eigen::MatrixX3d& deformed_V, const SurfaceMesh& T0,
+                              bool check_cage, int cage_intersections) {
   if (deformed_V.rows() != cage.V.rows())
-    throw Error(ErrorKind::Mismatch, "transfer: the deformed cage has " + std::to_string(deformed_V.rows()) +
-                                         " vertices, the rest cage " + std::to_string(cage.V.rows()));
+    throw Error(ErrorKind::Mismatch,
+                "transfer: the deformed cage has " + std::to_string(deformed_V.rows()) +
+                    " vertices, the rest cage " + std::to_string(cage.V.rows()));
   TransferStage st;
   st.T1 = with_positions(T0, transfer(coords_t0, cage, deformed_V));
   st.check.inverted = inverted_faces(T0, st.T1.V);
@@ -136,49 +147,59 @@ TransferStage transfer_target(const CageCoordinates& coords_t0, const Cage& cage
   }
   // Issue 12: a deformed cage that intersects itself is only worth a warning
   // where it folds the target; the count is in the metrics either way.
-  const int folds = pairs.empty() || st.check.inverted.empty()
-                        ? 0
-                        : folds_where_the_cage_intersects(coords_t0, cage, pairs, T0, st.check.inverted);
+  const int folds =
+      pairs.empty() || st.check.inverted.empty()
+          ? 0
+          : folds_where_the_cage_intersects(coords_t0, cage, pairs, T0, st.check.inverted);
   if (folds > 0)
-    st.warnings.push_back("the deformed cage intersects itself (" + std::to_string(pairs.size()) +
-                          " triangle pairs, paper Fig. 18) where it moves " + std::to_string(folds) +
-                          " folded faces of T1: smooth the fit (--regularizer smoothness --regularize 3)");
+    st.warnings.push_back(
+        "the deformed cage intersects itself (" + std::to_string(pairs.size()) +
+        " triangle pairs, paper Fig. 18) where it moves " + std::to_string(folds) +
+        " folded faces of T1: smooth the fit (--regularizer smoothness --regularize 3)");
   if (st.check.inverted_faces > 0)
-    st.warnings.push_back(std::to_string(st.check.inverted_faces) + " of " + std::to_string(T0.num_faces()) +
+    st.warnings.push_back(std::to_string(st.check.inverted_faces) + " of " +
+                          std::to_string(T0.num_faces()) +
                           " faces of T1 are inverted relative to T0");
-  append(st.warnings, "", outside_warnings(coords_t0.kind, st.check.outside_points, T0.num_vertices(), "target"));
+  append(st.warnings, "",
+         outside_warnings(coords_t0.kind, st.check.outside_points, T0.num_vertices(), "target"));
   return st;
 }
 
-DetailStage optimize_target(const SurfaceMesh& T0, const SurfaceMesh& T1, const DetailOptions& options,
-                            Progress* progress) {
+DetailStage optimize_target(const SurfaceMesh& T0, const SurfaceMesh& T1,
+                            const DetailOptions& options, Progress* progress) {
   DetailStage st;
   st.detail = optimize_detail(T0, T1.V, options, progress);
   st.T_op = with_positions(T1, st.detail.X);
   st.detail.X.resize(0, 3);
   st.inverted_faces = static_cast<int>(inverted_faces(T0, st.T_op.V).size());
   if (st.inverted_faces > 0)
-    st.warnings.push_back(std::to_string(st.inverted_faces) + " of " + std::to_string(T0.num_faces()) +
+    st.warnings.push_back(std::to_string(st.inverted_faces) + " of " +
+                          std::to_string(T0.num_faces()) +
                           " faces of T_op are inverted relative to T0");
   if (!st.detail.converged)
-    st.warnings.push_back("detail optimisation stopped after " + std::to_string(st.detail.iterations) +
+    st.warnings.push_back("detail optimisation stopped after " +
+                          std::to_string(st.detail.iterations) +
                           " iterations without converging (detail.max_iterations)");
   return st;
 }
 
-PipelineResult run_pipeline(const PipelineInputs& in, const PipelineParams& params, Progress* progress) {
+PipelineResult run_pipeline(const PipelineInputs& in, const PipelineParams& params,
+                            Progress* progress) {
   validate_parameters(params, "run");
   if (in.t0.empty()) throw Error(ErrorKind::InvalidArgument, "run: no target (T0) given");
   if (in.s0.num_vertices() == 0) throw Error(ErrorKind::InvalidArgument, "run: S0 has no vertices");
   if (in.s1.num_vertices() != in.s0.num_vertices())
-    throw Error(ErrorKind::Mismatch, "run: S0 has " + std::to_string(in.s0.num_vertices()) + " vertices but S1 has " +
-                                         std::to_string(in.s1.num_vertices()) + ": the poses must be isomorphic");
+    throw Error(ErrorKind::Mismatch,
+                "run: S0 has " + std::to_string(in.s0.num_vertices()) + " vertices but S1 has " +
+                    std::to_string(in.s1.num_vertices()) + ": the poses must be isomorphic");
   if (!in.references.empty() && in.references.size() != in.t0.size())
-    throw Error(ErrorKind::InvalidArgument, "run: " + std::to_string(in.references.size()) + " references for " +
-                                                std::to_string(in.t0.size()) + " targets");
+    throw Error(ErrorKind::InvalidArgument, "run: " + std::to_string(in.references.size()) +
+                                                " references for " + std::to_string(in.t0.size()) +
+                                                " targets");
   for (std::size_t k = 0; k < in.t0.size(); ++k)
     if (in.t0[k].num_vertices() == 0)
-      throw Error(ErrorKind::InvalidArgument, "run: target " + std::to_string(k) + " has no vertices");
+      throw Error(ErrorKind::InvalidArgument,
+                  "run: target " + std::to_string(k) + " has no vertices");
 
   PipelineResult res;
   StageTimer timer(res.stage_seconds);
@@ -200,9 +221,10 @@ PipelineResult run_pipeline(const PipelineInputs& in, const PipelineParams& para
 
   // 3. Coordinates of the source.
   timer.start();
-  const CageCoordinates cs = compute_coordinates(params.coords, res.S0_aligned.V, res.cage, params.coord_options, progress);
-  res.coordinate_warnings =
-      outside_warnings(params.coords, static_cast<int>(cs.outside.size()), in.s0.num_vertices(), "source");
+  const CageCoordinates cs = compute_coordinates(params.coords, res.S0_aligned.V, res.cage,
+                                                 params.coord_options, progress);
+  res.coordinate_warnings = outside_warnings(params.coords, static_cast<int>(cs.outside.size()),
+                                             in.s0.num_vertices(), "source");
   timer.stop("coordinates_source");
 
   // 4. Fit (paper Eq. 4).
@@ -217,7 +239,8 @@ PipelineResult run_pipeline(const PipelineInputs& in, const PipelineParams& para
   for (std::size_t k = 0; k < in.t0.size(); ++k) {
     const SurfaceMesh& T0 = in.t0[k];
     timer.start();
-    const CageCoordinates ct = compute_coordinates(params.coords, T0.V, res.cage, params.coord_options, progress);
+    const CageCoordinates ct =
+        compute_coordinates(params.coords, T0.V, res.cage, params.coord_options, progress);
     timer.stop("coordinates_target");
     timer.start();
     TransferStage ts = transfer_target(ct, res.cage, res.deformed_cage_V, T0, true);

@@ -7,7 +7,8 @@
 
 namespace cagex::vtk {
 
-StageBranch make_stage_branch(vtkAlgorithmOutput* s0, vtkAlgorithmOutput* s1, vtkAlgorithmOutput* t0) {
+StageBranch make_stage_branch(vtkAlgorithmOutput* s0, vtkAlgorithmOutput* s1,
+                              vtkAlgorithmOutput* t0) {
   StageBranch b;
   b.align = vtkSmartPointer<vtkCageAlignmentFilter>::New();
   b.align->SetSourceRestConnection(s0);
@@ -90,7 +91,8 @@ PipelineResult collect_result(const StageBranch& b, const SurfaceMesh* reference
   r.S1_aligned = output_mesh(b.align, 1, "aligned S1");
   r.cage = b.cage->GetCage();
   r.cage_report = b.cage->GetReport();
-  r.cage_report.outside = {b.coords_source->GetNumberOfOutsidePoints(), b.coords_target->GetNumberOfOutsidePoints()};
+  r.cage_report.outside = {b.coords_source->GetNumberOfOutsidePoints(),
+                           b.coords_target->GetNumberOfOutsidePoints()};
   r.coordinate_warnings = b.coords_source->GetWarnings();
   r.fit = b.fit->GetResult();
   r.deformed_cage_V = r.fit.deformed_cage_V;
@@ -114,7 +116,8 @@ PipelineResult collect_result(const StageBranch& b, const SurfaceMesh* reference
     t.error = reference_error(t.T1.V, reference->V);
     if (t.optimized) t.error_optimized = reference_error(t.T_op.V, reference->V);
     t.do_nothing_error = reference_error(
-        from_polydata(vtkPolyData::SafeDownCast(b.detail->GetInputDataObject(0, 0)), "T0").V, reference->V);
+        from_polydata(vtkPolyData::SafeDownCast(b.detail->GetInputDataObject(0, 0)), "T0").V,
+        reference->V);
   }
   r.targets.push_back(std::move(t));
   return r;

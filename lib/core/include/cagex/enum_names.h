@@ -46,7 +46,8 @@ template <class E, std::size_t N>
 E enum_from_name(const EnumNames<E, N>& names, const std::string& s, const char* what) {
   for (const auto& [v, name] : names)
     if (s == name) return v;
-  throw Error(ErrorKind::InvalidArgument, std::string(what) + " '" + s + "': expected " + enum_name_list(names));
+  throw Error(ErrorKind::InvalidArgument,
+              std::string(what) + " '" + s + "': expected " + enum_name_list(names));
 }
 
 }  // namespace cagex

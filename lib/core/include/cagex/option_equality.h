@@ -14,10 +14,12 @@
 namespace cagex {
 
 inline bool operator==(const AlignOptions& a, const AlignOptions& b) {
-  return a.mode == b.mode && a.flips == b.flips && a.matrix == b.matrix && a.scale_to_target == b.scale_to_target;
+  return a.mode == b.mode && a.flips == b.flips && a.matrix == b.matrix &&
+         a.scale_to_target == b.scale_to_target;
 }
 inline bool operator==(const CageOptions& a, const CageOptions& b) {
-  return a.kind == b.kind && a.vertex_budget == b.vertex_budget && a.margin == b.margin && a.file == b.file;
+  return a.kind == b.kind && a.vertex_budget == b.vertex_budget && a.margin == b.margin &&
+         a.file == b.file;
 }
 inline bool operator==(const CoordinateOptions& a, const CoordinateOptions& b) {
   return a.threads == b.threads && a.harmonic_resolution == b.harmonic_resolution;
@@ -27,15 +29,17 @@ inline bool operator==(const FitOptions& a, const FitOptions& b) {
          a.max_iterations == b.max_iterations && a.tolerance == b.tolerance;
 }
 inline bool operator==(const DetailOptions& a, const DetailOptions& b) {
-  return a.omega == b.omega && a.max_iterations == b.max_iterations && a.relative_tolerance == b.relative_tolerance &&
-         a.tiny_fraction == b.tiny_fraction && a.flip_fallback == b.flip_fallback &&
-         a.extrapolation == b.extrapolation && a.laplacian.clamp_fraction == b.laplacian.clamp_fraction;
+  return a.omega == b.omega && a.max_iterations == b.max_iterations &&
+         a.relative_tolerance == b.relative_tolerance && a.tiny_fraction == b.tiny_fraction &&
+         a.flip_fallback == b.flip_fallback && a.extrapolation == b.extrapolation &&
+         a.laplacian.clamp_fraction == b.laplacian.clamp_fraction;
 }
 inline bool operator==(const InterpolationOptions& a, const InterpolationOptions& b) {
   return a.method == b.method && a.frames == b.frames && a.blend_rigid == b.blend_rigid &&
-         a.l2_weight == b.l2_weight && a.metric_at == b.metric_at && a.max_iterations == b.max_iterations &&
-         a.relative_tolerance == b.relative_tolerance && a.cg_tolerance == b.cg_tolerance &&
-         a.cg_max_iterations == b.cg_max_iterations && a.preconditioner_damping == b.preconditioner_damping;
+         a.l2_weight == b.l2_weight && a.metric_at == b.metric_at &&
+         a.max_iterations == b.max_iterations && a.relative_tolerance == b.relative_tolerance &&
+         a.cg_tolerance == b.cg_tolerance && a.cg_max_iterations == b.cg_max_iterations &&
+         a.preconditioner_damping == b.preconditioner_damping;
 }
 template <class T>
 bool operator!=(const T& a, const T& b) {

@@ -67,9 +67,9 @@ struct TargetResult {
   std::vector<Eigen::MatrixX3d> frames;
   InterpolationResult interpolation;
   // Against the reference, when one is given.
-  std::optional<ReferenceError> error;            // T1
-  std::optional<ReferenceError> error_optimized;  // T_op
-  std::optional<ReferenceError> do_nothing_error; // T0
+  std::optional<ReferenceError> error;             // T1
+  std::optional<ReferenceError> error_optimized;   // T_op
+  std::optional<ReferenceError> do_nothing_error;  // T0
 
   const SurfaceMesh& result() const { return optimized ? T_op : T1; }
 };
@@ -77,10 +77,10 @@ struct TargetResult {
 struct PipelineResult {
   Alignment alignment;
   SurfaceMesh S0_aligned, S1_aligned;
-  Cage cage;                         // the rest cage
-  CageReport cage_report;            // outside counts: aligned S0, then each target
+  Cage cage;                                     // the rest cage
+  CageReport cage_report;                        // outside counts: aligned S0, then each target
   std::vector<std::string> coordinate_warnings;  // of the source's coordinates
-  Eigen::MatrixX3d deformed_cage_V;  // Nc by 3
+  Eigen::MatrixX3d deformed_cage_V;              // Nc by 3
   FitResult fit;
   std::vector<TargetResult> targets;
   std::vector<std::pair<std::string, double>> stage_seconds;  // wall seconds per stage, in order
@@ -114,7 +114,8 @@ std::size_t main_target(const std::vector<SurfaceMesh>& targets);
 
 // Warnings about points outside the cage for a coordinate kind ("source" or
 // "target ..." in what); none when nothing is outside.
-std::vector<std::string> outside_warnings(CoordinateKind kind, int outside, int total, const std::string& what);
+std::vector<std::string> outside_warnings(CoordinateKind kind, int outside, int total,
+                                          const std::string& what);
 
 // Transfer of one target (paper Eq. 4) with its checks (paper Fig. 18):
 // T1 = A_t V_C1 (+ the Green face term), inverted faces, points outside,
@@ -125,8 +126,9 @@ struct TransferStage {
   TransferCheck check;
   std::vector<std::string> warnings;
 };
-TransferStage transfer_target(const CageCoordinates& coords_t0, const Cage& cage, const Eigen::MatrixX3d& deformed_V,
-                              const SurfaceMesh& T0, bool check_cage, int cage_intersections = 0);
+TransferStage transfer_target(const CageCoordinates& coords_t0, const Cage& cage,
+                              const Eigen::MatrixX3d& deformed_V, const SurfaceMesh& T0,
+                              bool check_cage, int cage_intersections = 0);
 
 // Detail optimisation of one target (paper Eq. 5) with its checks.
 struct DetailStage {
@@ -135,7 +137,7 @@ struct DetailStage {
   int inverted_faces = 0;
   std::vector<std::string> warnings;
 };
-DetailStage optimize_target(const SurfaceMesh& T0, const SurfaceMesh& T1, const DetailOptions& options,
-                            Progress* progress = nullptr);
+DetailStage optimize_target(const SurfaceMesh& T0, const SurfaceMesh& T1,
+                            const DetailOptions& options, Progress* progress = nullptr);
 
 }  // namespace cagex

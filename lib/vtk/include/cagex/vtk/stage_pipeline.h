@@ -32,7 +32,8 @@ struct StageBranch {
 
 // One branch on the output ports of S0, S1 and T0, with the core's default
 // parameters.
-StageBranch make_stage_branch(vtkAlgorithmOutput* s0, vtkAlgorithmOutput* s1, vtkAlgorithmOutput* t0);
+StageBranch make_stage_branch(vtkAlgorithmOutput* s0, vtkAlgorithmOutput* s1,
+                              vtkAlgorithmOutput* t0);
 
 // Every filter gets its stage's option struct from params (paths are not
 // used: the inputs are the connected ports); a filter whose options did not
