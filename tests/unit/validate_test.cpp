@@ -2,7 +2,9 @@
 // answers are known (Euler: V - E + F = 2C - 2g for closed surfaces).
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <nlohmann/json.hpp>
 
 #include "cagex/error.h"
@@ -275,6 +277,41 @@ TEST(CheckIsomorphic, FaceOfOtherSizeNamesTheFace) {
     EXPECT_NE(std::string(e.what()).find("face 4: S0.obj has (0 4 6 2), S1.obj has (0 4 6)"), std::string::npos)
         << e.what();
   }
+}
+
+// Every per-face check is linear in the face size (issue 19: the repeated
+// index test compared all pairs, 5 to 12 s for one 100k-gon). One disc-shaped
+// polygon with 200000 corners, then the same with its last corner repeating
+// the first one's neighbour.
+TEST(Validate, AHugePolygonValidatesInLinearTime) {
+  constexpr int k = 200000;
+  SurfaceMesh m;
+  m.V.resize(k, 3);
+  std::vector<int> face(k);
+  for (int i = 0; i < k; ++i) {
+    const double a = 2.0 * M_PI * i / k;
+    m.V.row(i) << std::cos(a), std::sin(a), 0.0;
+    face[i] = i;
+  }
+  m.add_face(face);
+  const auto start = std::chrono::steady_clock::now();
+  const MeshReport r = cagex::validate(m);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  std::printf("validate: one %d-gon in %.3f s\n", k, seconds);
+  EXPECT_LT(seconds, 1.0);
+  EXPECT_EQ(r.num_degenerate_faces, 0);
+  EXPECT_EQ(r.num_boundary_edges, k);
+  EXPECT_EQ(r.num_boundary_loops, 1);
+  EXPECT_EQ(r.num_non_manifold_vertices, 0);
+
+  face.back() = 1;  // vertex 1 twice, far apart in the face
+  SurfaceMesh repeated;
+  repeated.V = m.V;
+  repeated.add_face(face);
+  const auto again = std::chrono::steady_clock::now();
+  const MeshReport rr = cagex::validate(repeated);
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - again).count(), 1.0);
+  EXPECT_EQ(rr.degenerate_faces, std::vector<int>{0});
 }
 
 }  // namespace

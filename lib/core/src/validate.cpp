@@ -39,11 +39,16 @@ void note(std::vector<int>& list, int& count, int index) {
   ++count;
 }
 
-bool has_repeated_index(const FaceRef& r) {
-  for (int i = 0; i < r.size; ++i)
-    for (int j = i + 1; j < r.size; ++j)
-      if (r[i] == r[j]) return true;
-  return false;
+// Does face f use a vertex twice? O(k) with one stamp per vertex, shared by
+// all faces (last_face[v] is the last face that used v), so a single polygon
+// with 10^5 corners costs 10^5 steps, not 10^10.
+bool has_repeated_index(const FaceRef& r, int f, std::vector<int>& last_face) {
+  bool repeated = false;
+  for (int v : r) {
+    repeated = repeated || last_face[v] == f;
+    last_face[v] = f;
+  }
+  return repeated;
 }
 
 // Zero area relative to the face's own size (see validate.h).
@@ -125,10 +130,13 @@ MeshReport validate(const SurfaceMesh& mesh) {
   std::vector<char> referenced(nv, 0);
   std::vector<HalfEdge> half_edges;
   half_edges.reserve(mesh.num_corners());
+  std::vector<char> repeated_index(nf, 0);
+  std::vector<int> last_face(nv, -1);
   for (int f = 0; f < nf; ++f) {
     const FaceRef face = mesh.face(f);
     ++r.face_sizes[face.size];
-    const bool repeated = has_repeated_index(face);
+    const bool repeated = has_repeated_index(face, f, last_face);
+    repeated_index[f] = repeated;
     if (repeated || face.size < 3 || has_zero_area(mesh, face)) note(r.degenerate_faces, r.num_degenerate_faces, f);
     for (int k = 0; k < face.size; ++k) {
       const int a = face[k], b = face[(k + 1) % face.size];
@@ -182,16 +190,16 @@ MeshReport validate(const SurfaceMesh& mesh) {
   // degenerate).
   std::vector<int> start(nv + 1, 0);
   for (int f = 0; f < nf; ++f) {
+    if (repeated_index[f]) continue;
     const FaceRef face = mesh.face(f);
-    if (has_repeated_index(face)) continue;
     for (int v : face) ++start[v + 1];
   }
   std::partial_sum(start.begin(), start.end(), start.begin());
   std::vector<std::pair<int, int>> link_of(start[nv]);
   std::vector<int> fill(start.begin(), start.end() - 1);
   for (int f = 0; f < nf; ++f) {
+    if (repeated_index[f]) continue;
     const FaceRef face = mesh.face(f);
-    if (has_repeated_index(face)) continue;
     for (int k = 0; k < face.size; ++k)
       link_of[fill[face[k]]++] = {face[(k + face.size - 1) % face.size], face[(k + 1) % face.size]};
   }
