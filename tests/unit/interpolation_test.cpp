@@ -7,6 +7,8 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <chrono>
+#include <cstdio>
 
 #include "cagex/error.h"
 #include "cagex/mesh_io.h"
@@ -255,6 +257,163 @@ TEST(InterpolationData, HorseGallopPathOrdering) {
   EXPECT_LT(geo.energy.back(), 0.99 * geo.energy.front());  // measured: 328.2 -> 318.3
   EXPECT_LT(geo.energy.back(), lin.energy.front());
   EXPECT_TRUE(geo.frames.back() == P1.V);
+}
+
+// ---- bounded work (issue 19) -------------------------------------------------
+
+double seconds_since(std::chrono::steady_clock::time_point t) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+}
+
+// 100000 frames of a 54-vertex tube are 130 MB of output alone; the geodesic
+// used to allocate a frames x frames matrix on top (80 GB). Refused at once,
+// naming the parameter and the sizes, before anything is allocated.
+TEST(Interpolation, HugeFrameCountsAreRefusedByTheMemoryLimit) {
+  const SurfaceMesh tube = test::quad_tube(8, 6);
+  const Eigen::MatrixX3d bent = test::bend_along_x(tube.V, 4.0, 2.0);
+  for (InterpolationMethod m : kMethods) {
+    InterpolationOptions o;
+    o.method = m;
+    o.frames = 100000;
+    o.memory_limit = std::size_t(64) << 20;
+    EXPECT_GT(interpolation_memory_estimate(54, 96, o), o.memory_limit) << to_string(m);
+    const auto start = std::chrono::steady_clock::now();
+    try {
+      interpolate(tube, bent, o);
+      ADD_FAILURE() << to_string(m) << ": 100000 frames not refused";
+    } catch (const Error& e) {
+      EXPECT_EQ(e.kind(), ErrorKind::InvalidArgument);
+      const std::string what = e.what();
+      EXPECT_NE(what.find("interpolation.frames"), std::string::npos) << what;
+      EXPECT_NE(what.find("64 MiB"), std::string::npos) << what;
+    }
+    EXPECT_LT(seconds_since(start), 1.0) << to_string(m);
+  }
+  // memory_limit 0: what the machine has available; a billion frames (1.3 TB
+  // of output) are more than that anywhere.
+  InterpolationOptions o;
+  o.frames = 1000000000;
+  try {
+    interpolate(tube, bent, o);
+    ADD_FAILURE() << "10^9 frames not refused";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::InvalidArgument);
+    EXPECT_NE(std::string(e.what()).find("MemAvailable"), std::string::npos) << e.what();
+  }
+}
+
+// The estimate counts the frames (the output) and grows linearly in frames
+// (no n^2 term is left); Geodesic needs the most, Linear the least.
+TEST(Interpolation, MemoryEstimateCountsTheFramesAndIsLinearInThem) {
+  InterpolationOptions o;
+  const int V = 10000, T = 20000;
+  for (InterpolationMethod m : kMethods) {
+    o.method = m;
+    o.frames = 1000;
+    const double e1 = static_cast<double>(interpolation_memory_estimate(V, T, o));
+    o.frames = 100000;
+    const double e2 = static_cast<double>(interpolation_memory_estimate(V, T, o));
+    EXPECT_GE(e2, 100002.0 * V * 3 * sizeof(double)) << to_string(m);
+    EXPECT_LT(e2, 110.0 * e1) << to_string(m);  // linear, not quadratic
+  }
+  auto estimate = [&](InterpolationMethod m) {
+    o.method = m;
+    return interpolation_memory_estimate(V, T, o);
+  };
+  EXPECT_LT(estimate(InterpolationMethod::Linear), estimate(InterpolationMethod::Arap));
+  EXPECT_LT(estimate(InterpolationMethod::Arap), estimate(InterpolationMethod::Geodesic));
+}
+
+// 200 frames under a 64 MiB limit still work and give the path of the code
+// before the change (the dense frames x frames sine transform and one Arap
+// solve of all frames): numbers recorded from it.
+TEST(Interpolation, ManyFramesGiveTheSamePathAsBefore) {
+  const SurfaceMesh tube = test::quad_tube(8, 6);
+  const Eigen::MatrixX3d bent = test::bend_along_x(tube.V, 4.0, 2.0);
+  struct Sample {
+    int frame, vertex;
+    double x, y, z;
+  };
+  struct Recorded {
+    InterpolationMethod method;
+    std::vector<double> energy;
+    std::vector<Sample> samples;
+  };
+  const Recorded recorded[] = {
+      {InterpolationMethod::Arap,
+       {0.017944399702524625},
+       {{1, 0, -0.0031651884741281666, 0.49857340494856728, 1.3225893045582383e-05},
+        {57, 13, 0.83823491481079082, 0.24456349877447603, 0.43311618498918664},
+        {100, 25, 1.6563753053702615, 0.60308593955255496, 0.43307426694745249},
+        {163, 40, 2.4698501107236597, 1.4496143699329593, -0.43313601549097602},
+        {200, 47, 1.7322111751303424, 2.3060722478841384, -0.43302158837016747}}},
+      {InterpolationMethod::Geodesic,
+       {0.017944399702524625, 0.017866202388980651, 0.01786366786491099, 0.017863419533359626},
+       {{1, 0, -0.0034888202417970807, 0.49779128322742267, 0.00010100028320873186},
+        {57, 13, 0.83645452967324485, 0.24395511999472463, 0.43906885176019511},
+        {100, 25, 1.6553711031016911, 0.60564656610487977, 0.43619283802523579},
+        {163, 40, 2.4713472519458031, 1.4508716146074163, -0.42980048523862852},
+        {200, 47, 1.7322910278488926, 2.3061531493563163, -0.43326969968054718}}},
+  };
+  for (const Recorded& rec : recorded) {
+    InterpolationOptions o;
+    o.method = rec.method;
+    o.frames = 200;
+    o.memory_limit = std::size_t(64) << 20;
+    const InterpolationResult r = interpolate(tube, bent, o);
+    ASSERT_EQ(r.frames.size(), 202u);
+    ASSERT_EQ(r.energy.size(), rec.energy.size()) << to_string(rec.method);
+    for (std::size_t i = 0; i < rec.energy.size(); ++i)
+      EXPECT_NEAR(r.energy[i], rec.energy[i], 1e-12 * rec.energy[i]) << to_string(rec.method) << " energy " << i;
+    for (const Sample& s : rec.samples)
+      EXPECT_LT((r.frames[s.frame].row(s.vertex) - Eigen::RowVector3d(s.x, s.y, s.z)).norm(), 1e-12)
+          << to_string(rec.method) << " frame " << s.frame << " vertex " << s.vertex;
+  }
+}
+
+// Counts the polls; from poll `cancel_at` on (0: never) it says cancelled and
+// notes when it first did.
+struct CancelAtPoll : Progress {
+  explicit CancelAtPoll(long at) : cancel_at(at) {}
+  long cancel_at;
+  mutable long polls = 0;
+  mutable std::chrono::steady_clock::time_point cancelled_at;
+  bool cancelled() const override {
+    ++polls;
+    if (cancel_at == 0 || polls < cancel_at) return false;
+    if (polls == cancel_at) cancelled_at = std::chrono::steady_clock::now();
+    return true;
+  }
+};
+
+// Every long loop polls: the Arap frames (right-hand sides and solves in
+// batches), the geodesic's products, preconditioner, line search and energy
+// evaluations, batch by batch. The code before polled twice in Arap and once
+// per conjugate-gradient iteration. Cancelling at any poll throws Cancelled
+// promptly.
+TEST(Interpolation, CancellationIsPolledInEveryLongLoop) {
+  const SurfaceMesh tube = test::quad_tube(8, 6);
+  const Eigen::MatrixX3d bent = test::bend_along_x(tube.V, 4.0, 2.0);
+  for (InterpolationMethod m : {InterpolationMethod::Arap, InterpolationMethod::Geodesic}) {
+    InterpolationOptions o;
+    o.method = m;
+    o.frames = 300;
+    CancelAtPoll count(0);
+    interpolate(tube, bent, o, &count);
+    const long polls = count.polls;
+    std::printf("%s, %d frames: %ld polls\n", to_string(m), o.frames, polls);
+    EXPECT_GE(polls, m == InterpolationMethod::Arap ? 10 : 100) << to_string(m);
+    for (long at : {1L, polls / 5, polls / 2, polls - 1, polls}) {
+      CancelAtPoll cancel(std::max(at, 1L));
+      try {
+        interpolate(tube, bent, o, &cancel);
+        ADD_FAILURE() << to_string(m) << ": not cancelled at poll " << at;
+      } catch (const Error& e) {
+        EXPECT_EQ(e.kind(), ErrorKind::Cancelled) << to_string(m);
+        EXPECT_LT(seconds_since(cancel.cancelled_at), 0.25) << to_string(m) << " poll " << at;
+      }
+    }
+  }
 }
 
 }  // namespace

@@ -23,6 +23,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -85,6 +86,11 @@ struct InterpolationOptions {
   // the tiny l2 term and the Gauss-Newton model is poor, as a
   // Levenberg-Marquardt term would (0.1 to 1 descend fastest on the horse).
   double preconditioner_damping = 0.3;
+  // Bytes interpolate() may use (interpolation_memory_estimate()); more is
+  // refused with Error(InvalidArgument) before anything is allocated. 0: the
+  // memory available now (MemAvailable of /proc/meminfo; no limit where
+  // that cannot be read).
+  std::size_t memory_limit = 0;
 };
 
 struct InterpolationResult {
@@ -107,9 +113,20 @@ struct InterpolationResult {
   double seconds_refine = 0;
 };
 
+// Peak bytes interpolate() needs for a mesh of `vertices` vertices and
+// `triangles` triangles (of the fan triangulation: a k-gon counts k - 2), an
+// estimate from the sizes of its buffers. The frames themselves, (n + 2) V
+// by 3 doubles, are part of it; Arap adds a bounded work space, Geodesic
+// about 16 more copies of the frames (its Gauss-Newton vectors, per-vertex
+// rotations and the preconditioner's buffers) and two sparse factors.
+std::size_t interpolation_memory_estimate(int vertices, int triangles, const InterpolationOptions& options);
+
 // P0  the first pose (faces and positions); P1  #V by 3 positions of the last.
 // Throws Error(Mismatch) if the vertex counts differ, Error(InvalidArgument)
-// for frames < 0, Error(Cancelled) through progress.
+// for frames < 0 or when interpolation_memory_estimate() exceeds
+// options.memory_limit (the message names interpolation.frames and both
+// sizes in MiB), Error(Cancelled) through progress (polled between batches of
+// frames in every loop over frames and in every iteration).
 InterpolationResult interpolate(const SurfaceMesh& P0, const Eigen::MatrixX3d& P1,
                                 const InterpolationOptions& options = {},
                                 Progress* progress = nullptr);

@@ -8,14 +8,18 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <fstream>
+#include <limits>
 #include <memory>
 #include <numeric>
+#include <sstream>
 
 #include "cagex/error.h"
 #include "cagex/laplacian.h"
 #include "sparse_cholesky.h"
 
 #include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
 #include <tbb/task_group.h>
 
 namespace cagex {
@@ -25,11 +29,29 @@ using Clock = std::chrono::steady_clock;
 
 double frame_time(int i, int n) { return static_cast<double>(i) / static_cast<double>(n + 1); }
 
-std::vector<Eigen::MatrixX3d> linear_path(const Eigen::MatrixX3d& P0, const Eigen::MatrixX3d& P1, int n) {
+// Frames per batch of the loops over frames: cancellation is polled between
+// batches, on the calling thread (Progress need not be thread-safe), and the
+// Arap solve's right-hand sides are built and solved one batch at a time.
+constexpr int kFrameBatch = 64;
+
+// body(i) for every frame i in [begin, end), in parallel within each batch of
+// kFrameBatch frames; Error(Cancelled) between batches. The bodies write
+// disjoint per-frame results, so the batching does not change them.
+template <class Body>
+void for_frames(int begin, int end, const Progress* progress, const char* stage, const Body& body) {
+  for (int first = begin; first < end; first += kFrameBatch) {
+    check_cancelled(progress, stage);
+    tbb::parallel_for(first, std::min(end, first + kFrameBatch), body);
+  }
+}
+
+std::vector<Eigen::MatrixX3d> linear_path(const Eigen::MatrixX3d& P0, const Eigen::MatrixX3d& P1, int n,
+                                          const Progress* progress) {
   std::vector<Eigen::MatrixX3d> frames(n + 2);
   frames.front() = P0;
   frames.back() = P1;
   for (int i = 1; i <= n; ++i) {
+    if (i % kFrameBatch == 0) check_cancelled(progress, "interpolation");
     const double t = frame_time(i, n);
     frames[i] = (1.0 - t) * P0 + t * P1;
   }
@@ -52,7 +74,8 @@ int find_root(std::vector<int>& parent, int v) {
 std::vector<Eigen::MatrixX3d> arap_path(const SurfaceMesh& mesh, const Eigen::MatrixX3d& P0,
                                         const Eigen::MatrixX3d& P1, int n, Progress* progress) {
   const int nv = static_cast<int>(P0.rows());
-  std::vector<Eigen::MatrixX3d> frames = linear_path(P0, P1, n);
+  const char* const stage = "interpolation (arap)";
+  std::vector<Eigen::MatrixX3d> frames = linear_path(P0, P1, n, progress);
   if (n == 0) return frames;
   const Eigen::MatrixX3i F = triangulate(mesh);
   const int nf = static_cast<int>(F.rows());
@@ -176,52 +199,62 @@ std::vector<Eigen::MatrixX3d> arap_path(const SurfaceMesh& mesh, const Eigen::Ma
     c1.row(c) /= count(c);
   }
 
-  // Right-hand sides of all frames (in parallel, frame by frame), then one
-  // solve with 3 n columns.
-  check_cancelled(progress, "interpolation (arap)");
-  Eigen::MatrixXd br(nr, 3 * n);
-  tbb::parallel_for(1, n + 1, [&](int i) {
-    const double t = frame_time(i, n);
-    Eigen::MatrixX3d b = Eigen::MatrixX3d::Zero(nv, 3);
-    for (int f = 0; f < nf; ++f) {
-      const TriangleData& td = tri[f];
-      if (!td.valid) continue;
-      const Eigen::Matrix3d Jt = Eigen::Quaterniond::Identity().slerp(t, td.q).toRotationMatrix() *
-                                 ((1.0 - t) * Eigen::Matrix3d::Identity() + t * td.S);
-      const int idx[3] = {F(f, 0), F(f, 1), F(f, 2)};
-      for (int k = 0; k < 3; ++k) {
-        const int p = idx[(k + 1) % 3], q = idx[(k + 2) % 3];
-        const Eigen::RowVector3d g =
-            0.5 * td.cot[k] * (Jt * (Eigen::Vector3d(P0.row(p)) - Eigen::Vector3d(P0.row(q)))).transpose();
-        b.row(p) += g;
-        b.row(q) -= g;
+  // Per batch of frames: the right-hand sides (in parallel, frame by frame),
+  // then one solve with 3 columns per frame (each column is solved on its
+  // own, so batching gives the same frames as one solve of all; it bounds
+  // the work space to a batch instead of two more copies of every frame).
+  Eigen::MatrixXd br, xr;
+  for (int first = 1; first <= n; first += kFrameBatch) {
+    const int batch = std::min(kFrameBatch, n + 1 - first);
+    check_cancelled(progress, stage);
+    br.resize(nr, 3 * batch);
+    tbb::parallel_for(first, first + batch, [&](int i) {
+      const double t = frame_time(i, n);
+      Eigen::MatrixX3d b = Eigen::MatrixX3d::Zero(nv, 3);
+      for (int f = 0; f < nf; ++f) {
+        const TriangleData& td = tri[f];
+        if (!td.valid) continue;
+        const Eigen::Matrix3d Jt = Eigen::Quaterniond::Identity().slerp(t, td.q).toRotationMatrix() *
+                                   ((1.0 - t) * Eigen::Matrix3d::Identity() + t * td.S);
+        const int idx[3] = {F(f, 0), F(f, 1), F(f, 2)};
+        for (int k = 0; k < 3; ++k) {
+          const int p = idx[(k + 1) % 3], q = idx[(k + 2) % 3];
+          const Eigen::RowVector3d g =
+              0.5 * td.cot[k] * (Jt * (Eigen::Vector3d(P0.row(p)) - Eigen::Vector3d(P0.row(q)))).transpose();
+          b.row(p) += g;
+          b.row(q) -= g;
+        }
       }
+      for (int v = 0; v < nv; ++v)
+        if (reduced[v] >= 0) br.block<1, 3>(reduced[v], 3 * (i - first)) = b.row(v);
+    });
+    check_cancelled(progress, stage);
+    if (nr > 0) xr = cholesky.solve(br);
+    else xr = br;
+    for (int i = first; i < first + batch; ++i) {
+      const double t = frame_time(i, n);
+      Eigen::MatrixX3d& X = frames[i];  // unused vertices keep the linear position
+      Eigen::MatrixX3d mean = Eigen::MatrixX3d::Zero(nc, 3);
+      for (int v = 0; v < nv; ++v) {
+        if (comp_of[v] < 0) continue;
+        X.row(v) = reduced[v] >= 0 ? Eigen::RowVector3d(xr.block<1, 3>(reduced[v], 3 * (i - first)))
+                                   : Eigen::RowVector3d::Zero();
+        mean.row(comp_of[v]) += X.row(v);
+      }
+      for (int v = 0; v < nv; ++v) {
+        if (comp_of[v] < 0) continue;
+        const int c = comp_of[v];
+        X.row(v) += (1.0 - t) * c0.row(c) + t * c1.row(c) - mean.row(c) / count(c);
+      }
+      report(progress, stage, double(i) / n);
     }
-    for (int v = 0; v < nv; ++v)
-      if (reduced[v] >= 0) br.block<1, 3>(reduced[v], 3 * (i - 1)) = b.row(v);
-  });
-  check_cancelled(progress, "interpolation (arap)");
-  const Eigen::MatrixXd xr = nr > 0 ? cholesky.solve(br) : br;
-  for (int i = 1; i <= n; ++i) {
-    const double t = frame_time(i, n);
-    Eigen::MatrixX3d& X = frames[i];  // unused vertices keep the linear position
-    Eigen::MatrixX3d mean = Eigen::MatrixX3d::Zero(nc, 3);
-    for (int v = 0; v < nv; ++v) {
-      if (comp_of[v] < 0) continue;
-      X.row(v) = reduced[v] >= 0 ? Eigen::RowVector3d(xr.block<1, 3>(reduced[v], 3 * (i - 1))) : Eigen::RowVector3d::Zero();
-      mean.row(comp_of[v]) += X.row(v);
-    }
-    for (int v = 0; v < nv; ++v) {
-      if (comp_of[v] < 0) continue;
-      const int c = comp_of[v];
-      X.row(v) += (1.0 - t) * c0.row(c) + t * c1.row(c) - mean.row(c) / count(c);
-    }
-    report(progress, "interpolation (arap)", double(i) / n);
   }
   return frames;
 }
 
 // ---- shape-space geodesic ----------------------------------------------------
+
+constexpr const char* kStage = "interpolation (geodesic)";
 
 // Per step i (frames i -> i+1) and edge (a, b), with ea = p^i_a - p^i_b and
 // eb = p^i+1_a - p^i+1_b, the residuals of the path energy, weighted by
@@ -257,13 +290,14 @@ inline EdgeResiduals edge_residuals(const Eigen::Vector3d& ea, const Eigen::Vect
 }
 
 double path_energy_impl(const Eigen::MatrixX2i& E, const Eigen::VectorXd& weight,
-                        const std::vector<Eigen::MatrixX3d>& frames, double lambda, bool midpoint) {
+                        const std::vector<Eigen::MatrixX3d>& frames, double lambda, bool midpoint,
+                        const Progress* progress = nullptr) {
   const int steps = static_cast<int>(frames.size()) - 1;
   if (steps <= 0) return 0.0;
   // Per-step sums, added in a fixed order (the result does not depend on the
   // thread schedule, so the monotonicity tests compare like with like).
   std::vector<double> per_step(steps, 0.0);
-  tbb::parallel_for(0, steps, [&](int i) {
+  for_frames(0, steps, progress, "interpolation", [&](int i) {
     const Eigen::MatrixX3d& A = frames[i];
     const Eigen::MatrixX3d& B = frames[i + 1];
     double energy = 0;
@@ -309,22 +343,28 @@ double mean_edge_length(const Eigen::MatrixX2i& E, const Eigen::MatrixX3d& V) {
 class GeodesicProblem {
  public:
   GeodesicProblem(const Eigen::MatrixX2i& E, const Eigen::VectorXd& weight, int nv, int n, double lambda,
-                  bool midpoint)
-      : E_(E), sqrt_weight_(weight.cwiseSqrt()), nv_(nv), n_(n), lambda_(lambda), midpoint_(midpoint) {}
+                  bool midpoint, const Progress* progress)
+      : E_(E),
+        sqrt_weight_(weight.cwiseSqrt()),
+        nv_(nv),
+        n_(n),
+        lambda_(lambda),
+        midpoint_(midpoint),
+        progress_(progress) {}
 
   long size() const { return 3L * nv_ * n_; }
 
   // g = J^T r at frames (the energy's gradient is 2 g).
   void gradient(const std::vector<Eigen::MatrixX3d>& frames, Eigen::VectorXd& g) const {
     g.setZero(size());
-    tbb::parallel_for(1, n_ + 1, [&](int j) { accumulate_frame(j, frames, nullptr, g); });
+    for_frames(1, n_ + 1, progress_, kStage, [&](int j) { accumulate_frame(j, frames, nullptr, g); });
   }
 
   // y = J^T J x at frames.
   void gauss_newton_product(const std::vector<Eigen::MatrixX3d>& frames, const Eigen::VectorXd& x,
                             Eigen::VectorXd& y) const {
     y.setZero(size());
-    tbb::parallel_for(1, n_ + 1, [&](int j) { accumulate_frame(j, frames, &x, y); });
+    for_frames(1, n_ + 1, progress_, kStage, [&](int j) { accumulate_frame(j, frames, &x, y); });
   }
 
  private:
@@ -384,6 +424,7 @@ class GeodesicProblem {
   int nv_, n_;
   double lambda_;
   bool midpoint_;
+  const Progress* progress_;
 };
 
 // Rotation factor of the polar decomposition of S (det +1): scaled Newton
@@ -413,12 +454,13 @@ Eigen::Matrix3d polar_rotation(const Eigen::Matrix3d& S) {
 // sum over the edges (v, u) of w_e e_j e_0^T (the local step of
 // as-rigid-as-possible fitting), frame-major (n V).
 std::vector<Eigen::Matrix3d> fit_vertex_rotations(const Eigen::MatrixX2i& E, const Eigen::VectorXd& weight,
-                                                  const std::vector<Eigen::MatrixX3d>& frames) {
+                                                  const std::vector<Eigen::MatrixX3d>& frames,
+                                                  const Progress* progress) {
   const int n = static_cast<int>(frames.size()) - 2;
   const int nv = static_cast<int>(frames[0].rows());
   std::vector<Eigen::Matrix3d> rotations(static_cast<std::size_t>(std::max(n, 0)) * nv);
   const Eigen::MatrixX3d& P0 = frames[0];
-  tbb::parallel_for(1, n + 1, [&](int j) {
+  for_frames(1, n + 1, progress, kStage, [&](int j) {
     std::vector<Eigen::Matrix3d> S(nv, Eigen::Matrix3d::Zero());
     for (int e = 0; e < E.rows(); ++e) {
       const int a = E(e, 0), b = E(e, 1);
@@ -448,6 +490,9 @@ std::vector<Eigen::Matrix3d> fit_vertex_rotations(const Eigen::MatrixX2i& E, con
 // sparse Cholesky factorisation of K0 (3 V by 3 V), and is inverted through
 // T's eigenvectors (the discrete sine transform Q): P^-1 = R (Q (x) I)
 // (Lambda^-1 (x) K0^-1) (Q (x) I) R^T, i.e. one solve with n right-hand sides.
+// Q is known in closed form, Q_jk = sqrt(2 / (n + 1)) sin(pi (j + 1) (k + 1) /
+// (n + 1)), and is applied kSineBlock columns at a time, each block generated
+// when needed: n kSineBlock numbers instead of n^2 (80 GB for 100000 frames).
 // R_jv: the rotation of the polar decomposition of sum over the edges (v, u)
 // of w_e e_j e_0^T (the local step of as-rigid-as-possible fitting).
 class RotatedTimeKroneckerPreconditioner {
@@ -464,13 +509,8 @@ class RotatedTimeKroneckerPreconditioner {
     if (!cholesky_.factorize(K0))
       throw Error(ErrorKind::NumericalFailure,
                   "interpolate (geodesic): preconditioner (metric stiffness at P0) not positive definite");
-    Q_.resize(n_, n_);
     mu_.resize(n_);
-    for (int k = 0; k < n_; ++k) {
-      mu_(k) = 2.0 - 2.0 * std::cos(M_PI * (k + 1) / (n_ + 1));
-      for (int j = 0; j < n_; ++j)
-        Q_(j, k) = std::sqrt(2.0 / (n_ + 1)) * std::sin(M_PI * (j + 1) * (k + 1) / (n_ + 1));
-    }
+    for (int k = 0; k < n_; ++k) mu_(k) = 2.0 - 2.0 * std::cos(M_PI * (k + 1) / (n_ + 1));
   }
 
   // R_jv, frame-major (n V), from fit_vertex_rotations().
@@ -478,32 +518,55 @@ class RotatedTimeKroneckerPreconditioner {
   const char* backend() const { return cholesky_.backend(); }
 
   // z = P^-1 r (buffers kept between calls; one caller at a time).
-  void apply(const Eigen::VectorXd& r, Eigen::VectorXd& z) const {
+  void apply(const Eigen::VectorXd& r, Eigen::VectorXd& z, const Progress* progress) const {
     const long m = 3L * nv_;
     R_.resize(m, n_);  // column j - 1 = frame j, rotated back to P0
-    tbb::parallel_for(0, n_, [&](int j) {
+    for_frames(0, n_, progress, kStage, [&](int j) {
       for (int v = 0; v < nv_; ++v)
         R_.col(j).segment<3>(3L * v) = rotation(j, v).transpose() * r.segment<3>(j * m + 3L * v);
     });
-    Y_.noalias() = R_ * Q_;
+    Y_.resize(m, n_);
+    times_sine_transform(R_, Y_, progress);
     for (int k = 0; k < n_; ++k) Y_.col(k) /= mu_(k);
+    check_cancelled(progress, kStage);
     cholesky_.solve_into(Y_, S_);
-    R_.noalias() = S_ * Q_;
+    times_sine_transform(S_, R_, progress);
     z.resize(r.size());
-    tbb::parallel_for(0, n_, [&](int j) {
+    for_frames(0, n_, progress, kStage, [&](int j) {
       for (int v = 0; v < nv_; ++v) z.segment<3>(j * m + 3L * v) = rotation(j, v) * R_.col(j).segment<3>(3L * v);
     });
   }
 
+  // Bytes of the work space apply() keeps besides its three 3 V by n buffers.
+  static double sine_block_bytes(int n) { return 8.0 * n * std::min(n, kSineBlock); }
+
  private:
+  static constexpr int kSineBlock = 64;
+
   const Eigen::Matrix3d& rotation(int j, int v) const { return rotations_[static_cast<std::size_t>(j) * nv_ + v]; }
+
+  // out = in Q (in, out 3 V by n), Q's columns generated kSineBlock at a time
+  // (Q is symmetric, so its column block is the rows' block too).
+  void times_sine_transform(const Eigen::MatrixXd& in, Eigen::MatrixXd& out, const Progress* progress) const {
+    const double scale = std::sqrt(2.0 / (n_ + 1));
+    for (int k0 = 0; k0 < n_; k0 += kSineBlock) {
+      check_cancelled(progress, kStage);
+      const int cols = std::min(kSineBlock, n_ - k0);
+      Q_block_.resize(n_, cols);
+      for (int c = 0; c < cols; ++c) {
+        const int k = k0 + c;
+        for (int j = 0; j < n_; ++j) Q_block_(j, c) = scale * std::sin(M_PI * (j + 1) * (k + 1) / (n_ + 1));
+      }
+      out.middleCols(k0, cols).noalias() = in * Q_block_;
+    }
+  }
 
   int n_, nv_;
   detail::SparseCholesky cholesky_;
-  Eigen::MatrixXd Q_;   // n by n, symmetric orthogonal
   Eigen::VectorXd mu_;  // eigenvalues of T
   std::vector<Eigen::Matrix3d> rotations_;  // frame-major, n V
   mutable Eigen::MatrixXd R_, Y_, S_;        // 3 V by n work space of apply()
+  mutable Eigen::MatrixXd Q_block_;          // n by kSineBlock columns of Q
 };
 
 // Inexact (truncated) Gauss-Newton: each step solves J^T J d = -J^T r by
@@ -576,21 +639,20 @@ void geodesic_refine(const Eigen::MatrixX2i& E, const Eigen::VectorXd& weight, d
   const int n = static_cast<int>(frames.size()) - 2;
   const int nv = static_cast<int>(frames[0].rows());
   const bool midpoint = options.metric_at == PathMetric::Midpoint;
-  double energy = path_energy_impl(E, weight, frames, lambda, midpoint);
+  double energy = path_energy_impl(E, weight, frames, lambda, midpoint, progress);
   result.energy.push_back(energy);
   if (n == 0 || options.max_iterations == 0 || !preconditioner_ptr) return;
-  const std::string stage = "interpolation (geodesic)";
-  const GeodesicProblem problem(E, weight, nv, n, lambda, midpoint);
+  const GeodesicProblem problem(E, weight, nv, n, lambda, midpoint, progress);
   preconditioner_ptr->set_rotations(std::move(rotations));
   const RotatedTimeKroneckerPreconditioner& preconditioner = *preconditioner_ptr;
 
   auto t0 = Clock::now();
-  Eigen::VectorXd g, b, x, r, z, p, Hp;
+  Eigen::VectorXd g, x, r, z, p, Hp;
   std::vector<Eigen::MatrixX3d> trial(frames);
   double eta = options.cg_tolerance;
   double g_norm_prev = 0;
   for (int it = 0; it < options.max_iterations; ++it) {
-    check_cancelled(progress, stage);
+    check_cancelled(progress, kStage);
     problem.gradient(frames, g);
     const double g_norm = g.norm();
     if (!(g_norm > 0)) break;
@@ -600,14 +662,13 @@ void geodesic_refine(const Eigen::MatrixX2i& E, const Eigen::VectorXd& weight, d
     }
     g_norm_prev = g_norm;
     // PCG on J^T J x = -g from x = 0.
-    b = -g;
-    x.setZero(b.size());
-    r = b;
-    preconditioner.apply(r, z);
+    x.setZero(g.size());
+    r = -g;
+    preconditioner.apply(r, z, progress);
     p = z;
     double rz = r.dot(z);
     for (int k = 0; k < options.cg_max_iterations; ++k) {
-      check_cancelled(progress, stage);
+      check_cancelled(progress, kStage);
       problem.gauss_newton_product(frames, p, Hp);
       const double pHp = p.dot(Hp);
       if (!(pHp > 0)) break;
@@ -616,7 +677,7 @@ void geodesic_refine(const Eigen::MatrixX2i& E, const Eigen::VectorXd& weight, d
       r -= alpha * Hp;
       ++result.cg_iterations;
       if (r.norm() <= eta * g_norm) break;
-      preconditioner.apply(r, z);
+      preconditioner.apply(r, z, progress);
       const double rz_new = r.dot(z);
       p = z + (rz_new / rz) * p;
       rz = rz_new;
@@ -627,10 +688,12 @@ void geodesic_refine(const Eigen::MatrixX2i& E, const Eigen::VectorXd& weight, d
     double trial_energy = energy;
     bool accepted = false;
     for (int halvings = 0; halvings < 30 && slope < 0; ++halvings) {
-      for (int i = 1; i <= n; ++i)
+      for (int i = 1; i <= n; ++i) {
+        if (i % kFrameBatch == 0) check_cancelled(progress, kStage);
         trial[i] = frames[i] + step * Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>>(
                                           x.data() + 3L * (i - 1) * nv, nv, 3);
-      trial_energy = path_energy_impl(E, weight, trial, lambda, midpoint);
+      }
+      trial_energy = path_energy_impl(E, weight, trial, lambda, midpoint, progress);
       if (trial_energy <= energy + 1e-4 * step * slope) {
         accepted = true;
         break;
@@ -643,7 +706,7 @@ void geodesic_refine(const Eigen::MatrixX2i& E, const Eigen::VectorXd& weight, d
     energy = trial_energy;
     result.energy.push_back(energy);
     ++result.iterations;
-    report(progress, stage, double(it + 1) / options.max_iterations);
+    report(progress, kStage, double(it + 1) / options.max_iterations);
     if (change < options.relative_tolerance) break;
   }
   result.seconds_refine = std::chrono::duration<double>(Clock::now() - t0).count();
@@ -678,6 +741,72 @@ Similarity fit_similarity(const Eigen::MatrixX3d& P0, const Eigen::MatrixX3d& P1
   return sim;
 }
 
+// edge_length_deviation(), polling cancellation every batch of frames.
+EdgeLengthDeviation length_deviation(const SurfaceMesh& mesh, const std::vector<Eigen::MatrixX3d>& frames,
+                                     const Progress* progress) {
+  EdgeLengthDeviation dev;
+  if (frames.size() < 2) return dev;
+  const Eigen::MatrixX2i E = mesh_edges(mesh);
+  const int n = static_cast<int>(frames.size()) - 2;
+  auto lengths = [&E](const Eigen::MatrixX3d& X) {
+    Eigen::VectorXd l(E.rows());
+    for (int e = 0; e < E.rows(); ++e) l(e) = (X.row(E(e, 0)) - X.row(E(e, 1))).norm();
+    return l;
+  };
+  const Eigen::VectorXd l0 = lengths(frames.front()), l1 = lengths(frames.back());
+  double sum = 0;
+  long count = 0;
+  for (int i = 0; i <= n + 1; ++i) {
+    if (i % kFrameBatch == 0) check_cancelled(progress, "interpolation");
+    const double t = frame_time(i, n);
+    const Eigen::VectorXd li = lengths(frames[i]);
+    for (int e = 0; e < E.rows(); ++e) {
+      const double target = (1.0 - t) * l0(e) + t * l1(e);
+      if (!(target > 0)) continue;
+      const double d = std::abs(li(e) - target) / target;
+      dev.max = std::max(dev.max, d);
+      sum += d;
+      ++count;
+    }
+  }
+  dev.mean = count ? sum / static_cast<double>(count) : 0.0;
+  return dev;
+}
+
+// MemAvailable of /proc/meminfo in bytes; 0 when it cannot be read.
+std::size_t available_memory() {
+  std::ifstream meminfo("/proc/meminfo");
+  std::string key;
+  unsigned long long kib = 0;
+  while (meminfo >> key >> kib) {
+    if (key == "MemAvailable:") return static_cast<std::size_t>(kib) * 1024;
+    meminfo.ignore(std::numeric_limits<std::streamsize>::max(), '\n');
+  }
+  return 0;
+}
+
+std::string mebibytes(std::size_t bytes) {
+  std::ostringstream s;
+  s << (bytes + (std::size_t(1) << 19)) / (std::size_t(1) << 20) << " MiB";
+  return s.str();
+}
+
+// Refuses a call whose estimated memory exceeds options.memory_limit (or,
+// for 0, what the machine has available), before anything is allocated.
+void check_memory(const SurfaceMesh& P0, const InterpolationOptions& options) {
+  const int triangles = std::max(0, P0.num_corners() - 2 * P0.num_faces());
+  const std::size_t need = interpolation_memory_estimate(P0.num_vertices(), triangles, options);
+  const std::size_t limit = options.memory_limit ? options.memory_limit : available_memory();
+  if (limit == 0 || need <= limit) return;
+  throw Error(ErrorKind::InvalidArgument,
+              "interpolate: interpolation.frames = " + std::to_string(options.frames) + " needs about " +
+                  mebibytes(need) + " (estimate for " + to_string(options.method) + " on " +
+                  std::to_string(P0.num_vertices()) + " vertices), more than " +
+                  (options.memory_limit ? "the memory limit of " + mebibytes(limit)
+                                        : "the " + mebibytes(limit) + " of memory available (MemAvailable)") +
+                  "; use fewer frames");
+}
+
 }  // namespace
 
 const char* to_string(InterpolationMethod method) { return enum_name(kInterpolationMethodNames, method); }
@@ -695,32 +824,40 @@ double path_energy(const SurfaceMesh& mesh, const std::vector<Eigen::MatrixX3d>&
 }
 
 EdgeLengthDeviation edge_length_deviation(const SurfaceMesh& mesh, const std::vector<Eigen::MatrixX3d>& frames) {
-  EdgeLengthDeviation dev;
-  if (frames.size() < 2) return dev;
-  const Eigen::MatrixX2i E = mesh_edges(mesh);
-  const int n = static_cast<int>(frames.size()) - 2;
-  auto lengths = [&E](const Eigen::MatrixX3d& X) {
-    Eigen::VectorXd l(E.rows());
-    for (int e = 0; e < E.rows(); ++e) l(e) = (X.row(E(e, 0)) - X.row(E(e, 1))).norm();
-    return l;
-  };
-  const Eigen::VectorXd l0 = lengths(frames.front()), l1 = lengths(frames.back());
-  double sum = 0;
-  long count = 0;
-  for (int i = 0; i <= n + 1; ++i) {
-    const double t = frame_time(i, n);
-    const Eigen::VectorXd li = lengths(frames[i]);
-    for (int e = 0; e < E.rows(); ++e) {
-      const double target = (1.0 - t) * l0(e) + t * l1(e);
-      if (!(target > 0)) continue;
-      const double d = std::abs(li(e) - target) / target;
-      dev.max = std::max(dev.max, d);
-      sum += d;
-      ++count;
-    }
+  return length_deviation(mesh, frames, nullptr);
+}
+
+std::size_t interpolation_memory_estimate(int vertices, int triangles, const InterpolationOptions& options) {
+  const double V = std::max(vertices, 0), T = std::max(triangles, 0), n = std::max(options.frames, 0);
+  const double E = 1.5 * T + V;          // edges with the quads' diagonals; open meshes have fewer than T + V
+  const double frame = 24.0 * V;         // one V by 3 frame
+  const double path = (n + 2) * frame;   // the result
+  const double unknowns = n * frame;     // one vector of the geodesic's 3 V n unknowns
+  // Sparse Cholesky factors, assumed 10 times the lower triangle's entries
+  // (8-byte value, 4-byte index).
+  auto factor = [](double entries) { return 10.0 * 12.0 * entries; };
+  const double threads = tbb::this_task_arena::max_concurrency();
+  double common = path + 64.0 * E + 48.0 * V;  // edges, weights, lengths
+  double work = 0;
+  if (options.method != InterpolationMethod::Linear && n > 0) {
+    // Arap: per-triangle data and triplets, the cotangent factor, one batch of
+    // right-hand sides and solutions, one frame per thread.
+    const double batch = std::min(n, double(kFrameBatch));
+    work = 136.0 * T + 2.0 * 12 * 16.0 * T + factor(V + E) + 2.0 * batch * frame + threads * frame;
   }
-  dev.mean = count ? sum / static_cast<double>(count) : 0.0;
-  return dev;
+  if (options.method == InterpolationMethod::Geodesic && n > 0 && options.max_iterations > 0) {
+    // The preconditioner's factor (3 V by 3 V, 3 x 3 blocks) is built while
+    // the Arap path is, then the Gauss-Newton steps need a trial path, six
+    // vectors (g, x, r, z, p, J^T J p), 9 V n rotation entries, the
+    // preconditioner's three buffers and the solver's two, and a block of the
+    // sine transform.
+    const double k0 = factor(6.0 * V + 9.0 * E);
+    const double refine = path + (6.0 + 3.0 + 3.0 + 2.0) * unknowns + 8.0 * n * std::min(n, 64.0);
+    work = std::max(work, refine) + k0;
+  }
+  const double bytes = common + work;
+  return bytes >= double(std::numeric_limits<std::size_t>::max()) ? std::numeric_limits<std::size_t>::max()
+                                                                   : static_cast<std::size_t>(bytes);
 }
 
 InterpolationResult interpolate(const SurfaceMesh& P0, const Eigen::MatrixX3d& P1,
@@ -739,6 +876,7 @@ InterpolationResult interpolate(const SurfaceMesh& P0, const Eigen::MatrixX3d& P
   if (!(options.preconditioner_damping >= 0) || !std::isfinite(options.preconditioner_damping))
     throw Error(ErrorKind::InvalidArgument, "interpolate: preconditioner_damping must be >= 0, got " +
                                                 std::to_string(options.preconditioner_damping));
+  check_memory(P0, options);
   const int n = options.frames;
   report(progress, "interpolation", 0.0);
 
@@ -771,7 +909,7 @@ InterpolationResult interpolate(const SurfaceMesh& P0, const Eigen::MatrixX3d& P
   const auto start_path = Clock::now();
   try {
     if (options.method == InterpolationMethod::Linear) {
-      result.frames = linear_path(P0.V, target, n);
+      result.frames = linear_path(P0.V, target, n, progress);
     } else {
       result.frames = arap_path(P0, P0.V, target, n, progress);
     }
@@ -790,7 +928,7 @@ InterpolationResult interpolate(const SurfaceMesh& P0, const Eigen::MatrixX3d& P
   if (options.method == InterpolationMethod::Geodesic && n > 0 && options.max_iterations > 0) {
     const auto t = Clock::now();
     try {
-      rotations = fit_vertex_rotations(E, weight, result.frames);
+      rotations = fit_vertex_rotations(E, weight, result.frames, progress);
     } catch (...) {
       try {
         tasks.wait();
@@ -807,13 +945,17 @@ InterpolationResult interpolate(const SurfaceMesh& P0, const Eigen::MatrixX3d& P
                     progress);
   }
   if (options.blend_rigid)
-    for (int i = 1; i <= n; ++i) result.frames[i] = sim.apply(result.frames[i], frame_time(i, n));
+    for (int i = 1; i <= n; ++i) {
+      if (i % kFrameBatch == 0) check_cancelled(progress, "interpolation");
+      result.frames[i] = sim.apply(result.frames[i], frame_time(i, n));
+    }
   result.frames.front() = P0.V;
   result.frames.back() = P1;  // endpoints exact
   if (options.method != InterpolationMethod::Geodesic) {
-    result.energy.push_back(path_energy_impl(E, weight, result.frames, lambda, options.metric_at == PathMetric::Midpoint));
+    result.energy.push_back(
+        path_energy_impl(E, weight, result.frames, lambda, options.metric_at == PathMetric::Midpoint, progress));
   }
-  const EdgeLengthDeviation dev = edge_length_deviation(P0, result.frames);
+  const EdgeLengthDeviation dev = length_deviation(P0, result.frames, progress);
   result.edge_length_deviation_max = dev.max;
   result.edge_length_deviation_mean = dev.mean;
   result.seconds = std::chrono::duration<double>(Clock::now() - start).count();
