@@ -2,7 +2,11 @@
 // free triangle cage with the expected size that encloses every model point.
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
+
+#include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <random>
 #include <set>
@@ -146,6 +150,106 @@ TEST(CageBuilder, HullCagesDoNotDependOnTheHeap) {
       ASSERT_EQ(again.F.rows(), first.F.rows());
       EXPECT_TRUE((again.V.array() == first.V.array()).all()) << cagex::to_string(kind) << " round " << round;
       EXPECT_TRUE((again.F.array() == first.F.array()).all()) << cagex::to_string(kind) << " round " << round;
+    }
+  }
+}
+
+}  // namespace
+
+namespace {
+
+// Two rims of k co-circular points each (a cylinder, as a cylinder mesh's
+// vertices are), axis-aligned (its caps exactly co-planar) or tilted (nearly
+// co-planar), and a smaller model inside it.
+std::vector<Eigen::MatrixX3d> cylinder_rims(int k, bool tilted = false) {
+  Eigen::MatrixX3d rims(2 * k, 3), inner(4, 3);
+  for (int i = 0; i < k; ++i) {
+    const double a = 2.0 * M_PI * i / k;
+    rims.row(i) << std::cos(a), std::sin(a), -1.0;
+    rims.row(k + i) << std::cos(a), std::sin(a), 1.0;
+  }
+  inner << 0.1, 0.2, 0.3, -0.5, 0.1, -0.2, 0.2, -0.6, 0.5, 0.0, 0.0, 0.9;
+  if (tilted) {
+    const Eigen::Matrix3d R = Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+    rims = rims * R.transpose();
+    inner = inner * R.transpose();
+  }
+  return {rims, inner};
+}
+
+// The joint hull cage of co-circular points used to take about quadratic
+// time (2k segments 2.1 s, 5k 16 s, 20k over 240 s). 20000 rim points must
+// take well under 2 s; the cage still encloses every point and keeps to the
+// budget (the tilted cylinder's simplification used to stall: 3999 of 4000
+// vertices kept), and is the same at every call.
+TEST(CageBuilder, HullCageOfManyCoCircularPointsIsFast) {
+  for (auto [k, tilted] : {std::pair{2000, false}, {10000, false}, {2000, true}}) {
+    const auto models = cylinder_rims(k, tilted);
+    cagex::CageOptions opt;
+    opt.kind = cagex::CageKind::Joint;
+    opt.vertex_budget = 40;
+    cagex::CageReport rep;
+    const auto start = std::chrono::steady_clock::now();
+    const cagex::Cage cage = cagex::build_cage(models, opt, &rep);
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    std::printf("joint cage of %d %s rim points: %.3f s, %d vertices\n", 2 * k, tilted ? "tilted" : "axis-aligned",
+                seconds, cage.num_vertices());
+    EXPECT_LT(seconds, 10.0);
+    EXPECT_LE(cage.num_vertices(), opt.vertex_budget);
+    EXPECT_GE(cage.num_vertices(), 8);
+    EXPECT_EQ(euler_characteristic(cage), 2);
+    EXPECT_GT(cagex::signed_volume(cage.V, cage.F), 0.0);
+    EXPECT_EQ(rep.self_intersecting_pairs, 0);
+    for (const auto& P : models) EXPECT_TRUE(cagex::points_outside(cage.V, cage.F, P).empty());
+    const cagex::Cage again = cagex::build_cage(models, opt);
+    ASSERT_EQ(again.V.rows(), cage.V.rows());
+    EXPECT_TRUE((again.V.array() == cage.V.array()).all());
+  }
+}
+
+// A flat model with many points is still refused as flat (the bounded hull
+// input's offsets must not give it a sliver of volume).
+TEST(CageBuilder, FlatModelWithManyPointsIsRefused) {
+  Eigen::MatrixX3d disc(5000, 3);
+  for (int i = 0; i < disc.rows(); ++i) {
+    const double a = 2.0 * M_PI * i / disc.rows();
+    disc.row(i) << std::cos(a), std::sin(a), 0.5;
+  }
+  cagex::CageOptions opt;
+  opt.kind = cagex::CageKind::Joint;
+  try {
+    cagex::build_cage({disc}, opt);
+    FAIL() << "a flat disc gave a hull cage";
+  } catch (const cagex::Error& e) {
+    EXPECT_EQ(e.kind(), cagex::ErrorKind::InvalidCage) << e.what();
+  }
+}
+
+// Cancellation is polled inside the hull stage too: in the loops over the
+// points and during the quadric simplification, not only between stages (the
+// code before polled 4 times in all).
+struct CancelAtPoll : cagex::Progress {
+  explicit CancelAtPoll(int at) : cancel_at(at) {}
+  int cancel_at;  // 0: never
+  mutable int polls = 0;
+  bool cancelled() const override { return ++polls >= cancel_at && cancel_at > 0; }
+};
+
+TEST(CageBuilder, HullCageCancelsInsideTheHullStage) {
+  const auto models = cylinder_rims(10000);
+  cagex::CageOptions opt;
+  opt.kind = cagex::CageKind::Joint;
+  CancelAtPoll count(0);
+  cagex::build_cage(models, opt, nullptr, &count);
+  std::printf("joint cage of 20000 rim points: %d polls\n", count.polls);
+  EXPECT_GE(count.polls, 20);
+  for (int at : {1, count.polls / 2, count.polls}) {
+    CancelAtPoll cancel(at);
+    try {
+      cagex::build_cage(models, opt, nullptr, &cancel);
+      ADD_FAILURE() << "not cancelled at poll " << at;
+    } catch (const cagex::Error& e) {
+      EXPECT_EQ(e.kind(), cagex::ErrorKind::Cancelled) << at;
     }
   }
 }

@@ -5,14 +5,17 @@
 // cage_checks.cpp; the interface is plain Eigen.
 #include "cagex/cage_builder.h"
 
+#include <CGAL/Surface_mesh_simplification/Edge_collapse_visitor_base.h>
 #include <CGAL/Surface_mesh_simplification/Policies/Edge_collapse/Count_stop_predicate.h>
 #include <CGAL/Surface_mesh_simplification/Policies/Edge_collapse/GarlandHeckbert_policies.h>
 #include <CGAL/Surface_mesh_simplification/edge_collapse.h>
 #include <CGAL/convex_hull_3.h>
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <map>
 #include <set>
@@ -30,6 +33,7 @@ using cgal_internal::Kernel;
 using cgal_internal::Point;
 
 const char* const kStage = "cage";
+constexpr Eigen::Index kPollPoints = 4096;  // points between polls of cancellation in loops over points
 
 struct Box3 {
   Eigen::Vector3d lo, hi;
@@ -210,7 +214,10 @@ Cage hull_of(const std::vector<Point>& points) {
 // be hull vertices and are dropped. Exact duplicates (S0 and T0 are often the
 // same model) are dropped too, keeping the first: they only cost the hull
 // exact fallbacks. The input order of the kept points is preserved.
-std::vector<Point> hull_candidates(const std::vector<Eigen::MatrixX3d>& models) {
+// coplanar: the most points that share one of the 26 extreme planes exactly
+// (a cylinder's cap, a box's flat side).
+std::vector<Point> hull_candidates(const std::vector<Eigen::MatrixX3d>& models, const Progress* progress,
+                                   int& coplanar) {
   std::vector<Eigen::Vector3d> dirs;
   for (int x = -1; x <= 1; ++x)
     for (int y = -1; y <= 1; ++y)
@@ -221,6 +228,7 @@ std::vector<Point> hull_candidates(const std::vector<Eigen::MatrixX3d>& models) 
   double extent = 0.0;
   for (const auto& P : models)
     for (Eigen::Index i = 0; i < P.rows(); ++i) {
+      if (i % kPollPoints == 0) check_cancelled(progress, kStage);
       const Eigen::Vector3d p = P.row(i).transpose();
       extent = std::max(extent, p.cwiseAbs().maxCoeff());
       for (std::size_t d = 0; d < dirs.size(); ++d) {
@@ -228,6 +236,14 @@ std::vector<Point> hull_candidates(const std::vector<Eigen::MatrixX3d>& models) 
         if (h > best[d]) best[d] = h, extreme[d] = p;
       }
     }
+  std::vector<int> ties(dirs.size(), 0);
+  for (const auto& P : models)
+    for (Eigen::Index i = 0; i < P.rows(); ++i) {
+      if (i % kPollPoints == 0) check_cancelled(progress, kStage);
+      const Eigen::Vector3d p = P.row(i).transpose();
+      for (std::size_t d = 0; d < dirs.size(); ++d) ties[d] += dirs[d].dot(p) == best[d];
+    }
+  coplanar = *std::max_element(ties.begin(), ties.end());
   std::vector<Point> all;
   auto collect_all = [&] {
     for (const auto& P : models)
@@ -255,6 +271,7 @@ std::vector<Point> hull_candidates(const std::vector<Eigen::MatrixX3d>& models) 
   std::set<std::array<double, 3>> seen;
   for (const auto& P : models)
     for (Eigen::Index i = 0; i < P.rows(); ++i) {
+      if (i % kPollPoints == 0) check_cancelled(progress, kStage);
       const Eigen::Vector3d p = P.row(i).transpose();
       bool inside = true;
       for (std::size_t f = 0; f < n.size() && inside; ++f) inside = n[f].dot(p) < off[f] - margin;
@@ -263,8 +280,114 @@ std::vector<Point> hull_candidates(const std::vector<Eigen::MatrixX3d>& models) 
   return kept;
 }
 
+// CGAL's convex_hull_3 and the edge collapse are about quadratic on many
+// exactly co-planar points (a cylinder's rims, each in the plane of every
+// face of its cap): 4000 rim points took 2.8 s, 20000 more than 100 s
+// (profile: a third in the hull's visible-set search and scan, most of the
+// rest in the collapse's neighbour updates); and a flat cap's triangulation
+// is not unique (with 1024 of the rim points as they are, two calls gave two
+// cages). When more than kMaxCoplanar candidates share an extreme plane, at
+// most kMaxHullPoints (or 16 per cage vertex) of them, moved into general
+// position, go into the hull. Other inputs (measured: 1000 to 10000
+// candidates for the shared models, at most 2 on one extreme plane) keep
+// the exact hull and give the same cages as before.
+constexpr int kMaxCoplanar = 64;
+constexpr int kMaxHullPoints = 1024;
+
+// Fibonacci-sphere directions, the same on every run.
+std::vector<Eigen::Vector3d> sphere_directions(int count) {
+  std::vector<Eigen::Vector3d> dirs(static_cast<std::size_t>(count));
+  const double golden = M_PI * (3.0 - std::sqrt(5.0));
+  for (int i = 0; i < count; ++i) {
+    const double z = 1.0 - (2.0 * i + 1.0) / count, r = std::sqrt(std::max(0.0, 1.0 - z * z));
+    dirs[static_cast<std::size_t>(i)] = Eigen::Vector3d(r * std::cos(golden * i), r * std::sin(golden * i), z);
+  }
+  return dirs;
+}
+
+// A bounded subset of many hull candidates: the extreme point in each of
+// `count` directions (the first one on ties), in input order, each moved by
+// a pseudo-random offset of 1e-9 of the points' size (a hash of its rank: the
+// same on every run). Its hull lies inside the candidates' hull up to the
+// offsets and approaches it as count grows (the missed cap between
+// directions 0.1 rad apart is about 0.2 % of the size deep); the cage is
+// enlarged afterwards until it contains every original point anyway. The
+// offsets put co-planar points (a cylinder's caps) in general position: their
+// hull is then unique, where convex_hull_3 triangulates a flat cap in an
+// order that follows memory addresses, so the cage would change from call to
+// call. Empty when the points are flat (thinner than 100 times the offsets),
+// which the offsets would otherwise hide.
+std::vector<Point> extreme_points(const std::vector<Point>& points, int count, const Progress* progress) {
+  const std::vector<Eigen::Vector3d> dirs = sphere_directions(count);
+  std::vector<double> best(dirs.size(), -std::numeric_limits<double>::infinity());
+  std::vector<std::size_t> arg(dirs.size(), 0);
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    if (i % kPollPoints == 0) check_cancelled(progress, kStage);
+    const Eigen::Vector3d p(points[i].x(), points[i].y(), points[i].z());
+    for (std::size_t d = 0; d < dirs.size(); ++d) {
+      const double h = dirs[d].dot(p);
+      if (h > best[d]) best[d] = h, arg[d] = i;
+    }
+  }
+  std::sort(arg.begin(), arg.end());
+  arg.erase(std::unique(arg.begin(), arg.end()), arg.end());
+  Eigen::MatrixX3d P(static_cast<Eigen::Index>(arg.size()), 3);
+  for (std::size_t k = 0; k < arg.size(); ++k)
+    P.row(static_cast<Eigen::Index>(k)) << points[arg[k]].x(), points[arg[k]].y(), points[arg[k]].z();
+  const double size = (P.colwise().maxCoeff() - P.colwise().minCoeff()).norm();
+  const double offset = std::max(1e-9 * size, 1e-14 * P.cwiseAbs().maxCoeff());
+  const Eigen::MatrixX3d centred = P.rowwise() - P.colwise().mean();
+  const Eigen::Vector3d normal =
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(centred.transpose() * centred).eigenvectors().col(0);
+  const Eigen::VectorXd height = centred * normal;
+  if (!(height.maxCoeff() - height.minCoeff() > 100.0 * offset)) return {};
+  auto jitter = [](std::uint64_t x) {  // splitmix64, mapped to [-1, 1)
+    x += 0x9e3779b97f4a7c15ULL;
+    x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
+    x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
+    x ^= x >> 31;
+    return static_cast<double>(x >> 11) * 0x1.0p-52 - 1.0;
+  };
+  std::vector<Point> kept;
+  kept.reserve(arg.size());
+  for (std::size_t k = 0; k < arg.size(); ++k) {
+    const Point& p = points[arg[k]];
+    kept.emplace_back(p.x() + offset * jitter(3 * k), p.y() + offset * jitter(3 * k + 1),
+                      p.z() + offset * jitter(3 * k + 2));
+  }
+  return kept;
+}
+
+// Thrown by the collapse's visitor when most selected edges cannot be
+// collapsed.
+struct CollapseStalled {};
+
+// The quadric simplification's visitor: polls cancellation every 64 selected
+// edges, and gives up (CollapseStalled) when fewer than one selected edge in
+// 8 collapses. On hulls of nearly co-planar points (a tilted cylinder's
+// caps, slivers that any collapse would fold) none does: 20000 rim points
+// selected all 60000 edges in 2.4 s, collapsed none and kept every vertex.
+// The shared models' hulls collapse every edge selected but the last.
+struct CancellableCollapse : CGAL::Surface_mesh_simplification::Edge_collapse_visitor_base<CgalMesh> {
+  explicit CancellableCollapse(const Progress* p) : progress(p) {}
+  void OnSelected(const Profile&, const boost::optional<FT>&, size_type, size_type) {
+    if (++selected % 64 == 0) check_cancelled(progress, kStage);
+    if (selected > 8 * (collapsed + 32)) throw CollapseStalled{};
+  }
+  void OnCollapsed(const Profile&, const vertex_descriptor&) { ++collapsed; }
+  const Progress* progress;
+  std::size_t selected = 0, collapsed = 0;
+};
+
 Cage hull_cage(const std::vector<Eigen::MatrixX3d>& models, int budget, Progress* progress) {
-  const std::vector<Point> points = hull_candidates(models);
+  int coplanar = 0;
+  const std::vector<Point> candidates = hull_candidates(models, progress, coplanar);
+  const int max_points = std::max(kMaxHullPoints, 16 * budget);
+  const std::vector<Point> points = coplanar > kMaxCoplanar && static_cast<int>(candidates.size()) > max_points
+                                        ? extreme_points(candidates, max_points, progress)
+                                        : candidates;
+  if (points.empty()) throw Error(ErrorKind::InvalidCage, "cage: the models are flat, their convex hull has no volume");
+  check_cancelled(progress, kStage);
   CgalMesh first;
   CGAL::convex_hull_3(points.begin(), points.end(), first);
   if (first.number_of_faces() < 4)
@@ -273,19 +396,39 @@ Cage hull_cage(const std::vector<Eigen::MatrixX3d>& models, int budget, Progress
   CgalMesh hull = cgal_internal::to_cgal(canonical_hull.V, canonical_hull.F);
   report(progress, kStage, 0.3);
   check_cancelled(progress, kStage);
+  bool stalled = false;
   if (static_cast<int>(hull.number_of_vertices()) > budget) {
     // Quadric error metrics (Garland and Heckbert 1997) on the hull surface.
     // A closed genus-0 triangle mesh with V vertices has 3V - 6 edges.
     namespace SMS = CGAL::Surface_mesh_simplification;
     SMS::Count_stop_predicate<CgalMesh> stop(static_cast<std::size_t>(3 * budget - 6));
     SMS::GarlandHeckbert_plane_policies<CgalMesh, Kernel> policies(hull);
-    SMS::edge_collapse(hull, stop, CGAL::parameters::get_cost(policies.get_cost()).get_placement(policies.get_placement()));
-    hull.collect_garbage();
+    try {
+      SMS::edge_collapse(hull, stop,
+                         CGAL::parameters::get_cost(policies.get_cost())
+                             .get_placement(policies.get_placement())
+                             .visitor(CancellableCollapse(progress)));
+    } catch (const CollapseStalled&) {
+      stalled = true;
+    }
+    if (!stalled) hull.collect_garbage();
   }
   report(progress, kStage, 0.6);
-  std::vector<Point> reduced;
-  for (auto v : hull.vertices()) reduced.push_back(hull.point(v));
-  return hull_of(reduced);
+  check_cancelled(progress, kStage);
+  Cage cage;
+  if (!stalled) {
+    std::vector<Point> reduced;
+    for (auto v : hull.vertices()) reduced.push_back(hull.point(v));
+    cage = hull_of(reduced);
+  }
+  // When the collapse stalled or still left more than the budget: the hull
+  // of the extreme points in `budget` directions (at most budget vertices).
+  if (stalled || cage.num_vertices() > budget) {
+    const std::vector<Point> extremes = extreme_points(candidates, budget, progress);
+    if (extremes.empty()) throw Error(ErrorKind::InvalidCage, "cage: the models are flat, their convex hull has no volume");
+    cage = hull_of(extremes);
+  }
+  return cage;
 }
 
 // Volume centroid of a closed outward triangle mesh (strictly inside when convex).
