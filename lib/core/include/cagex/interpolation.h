@@ -117,8 +117,10 @@ struct InterpolationResult {
 // `triangles` triangles (of the fan triangulation: a k-gon counts k - 2), an
 // estimate from the sizes of its buffers. The frames themselves, (n + 2) V
 // by 3 doubles, are part of it; Arap adds a bounded work space, Geodesic
-// about 16 more copies of the frames (its Gauss-Newton vectors, per-vertex
-// rotations and the preconditioner's buffers) and two sparse factors.
+// about 15 more copies of the frames (a trial path, its Gauss-Newton
+// vectors, per-vertex rotations, the preconditioner's and the solver's
+// buffers) and two sparse factors. Measured peak resident size: within 10 %
+// (54 vertices, 5000 geodesic frames: 101.6 MiB estimated, 108.6 MiB used).
 std::size_t interpolation_memory_estimate(int vertices, int triangles, const InterpolationOptions& options);
 
 // P0  the first pose (faces and positions); P1  #V by 3 positions of the last.

@@ -4,6 +4,7 @@
 
 #include <Eigen/Dense>
 #include <Eigen/Geometry>
+#include <unsupported/Eigen/FFT>
 #include <algorithm>
 #include <array>
 #include <chrono>
@@ -18,6 +19,7 @@
 #include "cagex/laplacian.h"
 #include "sparse_cholesky.h"
 
+#include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 #include <tbb/task_group.h>
@@ -493,6 +495,9 @@ std::vector<Eigen::Matrix3d> fit_vertex_rotations(const Eigen::MatrixX2i& E, con
 // Q is known in closed form, Q_jk = sqrt(2 / (n + 1)) sin(pi (j + 1) (k + 1) /
 // (n + 1)), and is applied kSineBlock columns at a time, each block generated
 // when needed: n kSineBlock numbers instead of n^2 (80 GB for 100000 frames).
+// From kFastSineFrames frames on, each row is transformed by an FFT of its
+// odd extension instead (O(n log n) per row, not O(n^2): 100000 frames would
+// take hours the dense way); below, the products are those of the dense Q.
 // R_jv: the rotation of the polar decomposition of sum over the edges (v, u)
 // of w_e e_j e_0^T (the local step of as-rigid-as-possible fitting).
 class RotatedTimeKroneckerPreconditioner {
@@ -537,17 +542,17 @@ class RotatedTimeKroneckerPreconditioner {
     });
   }
 
-  // Bytes of the work space apply() keeps besides its three 3 V by n buffers.
-  static double sine_block_bytes(int n) { return 8.0 * n * std::min(n, kSineBlock); }
 
  private:
   static constexpr int kSineBlock = 64;
+  static constexpr int kFastSineFrames = 256;
 
   const Eigen::Matrix3d& rotation(int j, int v) const { return rotations_[static_cast<std::size_t>(j) * nv_ + v]; }
 
   // out = in Q (in, out 3 V by n), Q's columns generated kSineBlock at a time
   // (Q is symmetric, so its column block is the rows' block too).
   void times_sine_transform(const Eigen::MatrixXd& in, Eigen::MatrixXd& out, const Progress* progress) const {
+    if (n_ >= kFastSineFrames) return fast_sine_transform(in, out, progress);
     const double scale = std::sqrt(2.0 / (n_ + 1));
     for (int k0 = 0; k0 < n_; k0 += kSineBlock) {
       check_cancelled(progress, kStage);
@@ -558,6 +563,34 @@ class RotatedTimeKroneckerPreconditioner {
         for (int j = 0; j < n_; ++j) Q_block_(j, c) = scale * std::sin(M_PI * (j + 1) * (k + 1) / (n_ + 1));
       }
       out.middleCols(k0, cols).noalias() = in * Q_block_;
+    }
+  }
+
+  // The same by the FFT, row by row: with y = (0, x_0 .. x_n-1, 0, -x_n-1 ..
+  // -x_0) of length N = 2 (n + 1), Y = FFT(y) has Y_k+1 = -2i sum_j x_j
+  // sin(pi (j + 1) (k + 1) / (n + 1)), so (x Q)_k = -sqrt(2 / (n + 1)) Im(Y_k+1) / 2.
+  void fast_sine_transform(const Eigen::MatrixXd& in, Eigen::MatrixXd& out, const Progress* progress) const {
+    const Eigen::Index rows = in.rows();
+    const int N = 2 * (n_ + 1);
+    const double scale = -0.5 * std::sqrt(2.0 / (n_ + 1));
+    constexpr Eigen::Index kRowBatch = 256;  // rows between polls of cancellation
+    for (Eigen::Index r0 = 0; r0 < rows; r0 += kRowBatch) {
+      check_cancelled(progress, kStage);
+      tbb::parallel_for(tbb::blocked_range<Eigen::Index>(r0, std::min(rows, r0 + kRowBatch), 16),
+                        [&](const tbb::blocked_range<Eigen::Index>& range) {
+                          Eigen::FFT<double> fft;  // plans are not shared between threads
+                          fft.SetFlag(Eigen::FFT<double>::HalfSpectrum);
+                          std::vector<double> y(static_cast<std::size_t>(N), 0.0);
+                          std::vector<std::complex<double>> Y(static_cast<std::size_t>(N / 2 + 1));
+                          for (Eigen::Index r = range.begin(); r != range.end(); ++r) {
+                            for (int j = 0; j < n_; ++j) {
+                              y[static_cast<std::size_t>(j + 1)] = in(r, j);
+                              y[static_cast<std::size_t>(N - 1 - j)] = -in(r, j);
+                            }
+                            fft.fwd(Y.data(), y.data(), N);
+                            for (int k = 0; k < n_; ++k) out(r, k) = scale * Y[static_cast<std::size_t>(k + 1)].imag();
+                          }
+                        });
     }
   }
 
