@@ -140,21 +140,32 @@ TEST(Interpolation, GeodesicEnergyIsMonotoneForAnyInnerSolve) {
 // (here tiny) damping shift: the inner solve converges to 1e-6 in a few
 // iterations (without the rotations, as first tried, CG stalled on the
 // horse: residual 0.96 of the start after 20 iterations).
-TEST(Interpolation, GeodesicPreconditionerFollowsRotations) {
-  const SurfaceMesh sphere = test::icosphere(3);
+// One Gauss-Newton step with a tight inner solve on a rigid rotation of an
+// icosphere.
+InterpolationResult rigid_inner_solve(int levels, int frames) {
+  const SurfaceMesh sphere = test::icosphere(levels);
   const Eigen::MatrixX3d P1 = rotated(sphere.V, 0.6 * M_PI, Eigen::Vector3d(1, 0.5, 0.2), Eigen::RowVector3d(1, 2, 3));
   InterpolationOptions o;
   o.method = InterpolationMethod::Geodesic;
-  o.frames = 6;
+  o.frames = frames;
   o.max_iterations = 1;
   o.cg_max_iterations = 100;
   o.cg_tolerance = 1e-6;
   o.preconditioner_damping = 1e-6;
-  const InterpolationResult r = interpolate(sphere, P1, o);
-  // 11.5k unknowns, relative residual 1e-6: measured 4 iterations.
-  EXPECT_LE(r.cg_iterations, 6);
-  EXPECT_EQ(r.iterations, 1);
-  EXPECT_LT(r.edge_length_deviation_max, 1e-4);
+  return interpolate(sphere, P1, o);
+}
+
+TEST(Interpolation, GeodesicPreconditionerFollowsRotations) {
+  // 11.5k unknowns, relative residual 1e-6: measured 4 iterations. From 256
+  // frames on the preconditioner's sine transform runs by FFT (the dense
+  // products would be O(n^2) per vertex coordinate): it is still the exact
+  // inverse (it agreed with the dense one to 9e-15 at 300 and 1500 frames).
+  for (const auto& [levels, frames] : {std::pair{3, 6}, {2, 300}}) {
+    const InterpolationResult r = rigid_inner_solve(levels, frames);
+    EXPECT_LE(r.cg_iterations, 6) << frames;
+    EXPECT_EQ(r.iterations, 1) << frames;
+    EXPECT_LT(r.edge_length_deviation_max, 1e-4) << frames;
+  }
 }
 
 TEST(Interpolation, EdgeLengthDeviationOfAUniformScaleIsZero) {
@@ -369,26 +380,6 @@ TEST(Interpolation, ManyFramesGiveTheSamePathAsBefore) {
       EXPECT_LT((r.frames[s.frame].row(s.vertex) - Eigen::RowVector3d(s.x, s.y, s.z)).norm(), 1e-12)
           << to_string(rec.method) << " frame " << s.frame << " vertex " << s.vertex;
   }
-}
-
-// From 256 frames on, the preconditioner's sine transform runs by FFT (the
-// dense products would be O(n^2) per vertex coordinate). It is still the exact
-// inverse for a rigid motion: CG converges as fast as with 6 frames (this
-// path agreed with the dense one to 9e-15 at 300 and 1500 frames).
-TEST(Interpolation, GeodesicPreconditionerWithManyFramesUsesTheFastSineTransform) {
-  const SurfaceMesh sphere = test::icosphere(2);
-  const Eigen::MatrixX3d P1 = rotated(sphere.V, 0.6 * M_PI, Eigen::Vector3d(1, 0.5, 0.2), Eigen::RowVector3d(1, 2, 3));
-  InterpolationOptions o;
-  o.method = InterpolationMethod::Geodesic;
-  o.frames = 300;
-  o.max_iterations = 1;
-  o.cg_max_iterations = 100;
-  o.cg_tolerance = 1e-6;
-  o.preconditioner_damping = 1e-6;
-  const InterpolationResult r = interpolate(sphere, P1, o);
-  EXPECT_LE(r.cg_iterations, 6);
-  EXPECT_EQ(r.iterations, 1);
-  EXPECT_LT(r.edge_length_deviation_max, 1e-4);
 }
 
 // Counts the polls; from poll `cancel_at` on (0: never) it says cancelled and
