@@ -41,14 +41,21 @@ struct CageCoordinates {
   // points on the cage surface count as inside). MVC is smooth there and still
   // valid; Green coordinates are only defined inside, so outside rows hold mean
   // value coordinates instead (psi row zero); Harmonic coordinates are undefined
-  // outside (the row is left at the nearest tetrahedron's barycentric extension).
+  // outside (the row holds the values at the closest point of the mesh boundary).
   std::vector<int> outside;
   Eigen::MatrixX3d rest_face_normals;  // Fc by 3, unit outward normals of the rest cage
   // Harmonic coordinates only: size of the tetrahedral mesh of the cage
   // interior and the seconds spent meshing and solving.
   int harmonic_tetrahedra = 0;
   int harmonic_mesh_vertices = 0;
-  double harmonic_seconds = 0;
+  double harmonic_seconds = 0;  // this call, all of it
+  // The mesh and its harmonic functions are built once per cage and
+  // resolution and kept for the next calls (see clear_harmonic_cache):
+  // cache_hit says this call reused them; the mesh and solve seconds are
+  // those of the build (in this call or an earlier one).
+  bool harmonic_cache_hit = false;
+  double harmonic_mesh_seconds = 0;   // CGAL Mesh_3
+  double harmonic_solve_seconds = 0;  // assembly, factorisation, Nc solves
 };
 
 struct CoordinateOptions {
@@ -60,10 +67,16 @@ struct CoordinateOptions {
 
 // Coordinates of P (N by 3) with respect to cage (checked with check_cage).
 // Throws Error(InvalidCage) for a bad cage, NonFinite for a non-finite point,
-// Cancelled when progress asks, NumericalFailure when harmonic meshing fails.
+// Cancelled when progress asks, NumericalFailure when harmonic meshing fails,
+// InvalidArgument when the harmonic mesh would be too large (more than about
+// two million tetrahedra: coordinates.harmonic_resolution too small).
 CageCoordinates compute_coordinates(CoordinateKind kind, const Eigen::MatrixX3d& P,
                                     const Cage& cage, const CoordinateOptions& options = {},
                                     Progress* progress = nullptr);
+
+// Forgets the harmonic meshes kept between compute_coordinates calls (the
+// last two cages); the next call for any cage meshes it afresh. Thread-safe.
+void clear_harmonic_cache();
 
 // New positions of the points for the moved cage vertices deformed_V (Nc by 3,
 // same faces as the rest cage): phi * deformed_V, plus for Green coordinates
