@@ -1,10 +1,15 @@
 // Harmonic coordinates (Joshi et al. 2007) on CGAL Mesh_3 tetrahedralisations:
 // partition of unity, linear precision, affine reproduction at cage scales
-// 1e-6, 1 and 1e6 (coarse meshes to stay fast), and convergence of the
-// coordinates themselves under refinement.
+// 1e-6, 1 and 1e6 (coarse meshes to stay fast), convergence of the
+// coordinates themselves under refinement, the per-cage cache (issue 12:
+// bitwise the same as a fresh build, thread-safe) and the mesh-size bound
+// (issue 19).
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstring>
 #include <string>
+#include <thread>
 
 #include "cagex/coordinates.h"
 #include "cagex/error.h"
@@ -24,6 +29,16 @@ cagex::CoordinateOptions coarse(double resolution = 0.15) {
   o.harmonic_resolution = resolution;
   return o;
 }
+
+bool bitwise_equal(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
+  return a.rows() == b.rows() && a.cols() == b.cols() &&
+         std::memcmp(a.data(), b.data(), sizeof(double) * a.size()) == 0;
+}
+
+class CancelAtOnce : public cagex::Progress {
+ public:
+  bool cancelled() const override { return true; }
+};
 
 }  // namespace
 
@@ -103,4 +118,88 @@ TEST(Harmonic, OutsidePointsAreReportedAndBadResolutionRejected) {
   cagex::CoordinateOptions bad;
   bad.harmonic_resolution = 0;
   EXPECT_THROW(cagex::compute_coordinates(CoordinateKind::Harmonic, P, cage, bad), cagex::Error);
+}
+
+TEST(Harmonic, CachedCoordinatesAreBitwiseThoseOfAFreshBuild) {
+  const Cage cage = l_shape_cage();
+  const Eigen::MatrixX3d S = to_matrix(random_inside_points(cage, 200, 11));
+  const Eigen::MatrixX3d T = to_matrix(random_inside_points(cage, 150, 12));
+  const cagex::CoordinateOptions o = coarse(0.1);
+  cagex::clear_harmonic_cache();
+  const CageCoordinates s1 = cagex::compute_coordinates(CoordinateKind::Harmonic, S, cage, o);
+  EXPECT_FALSE(s1.harmonic_cache_hit);
+  EXPECT_GT(s1.harmonic_tetrahedra, 0);
+  EXPECT_GT(s1.harmonic_mesh_vertices, 0);
+  EXPECT_GT(s1.harmonic_mesh_seconds, 0);
+  EXPECT_GE(s1.harmonic_seconds, s1.harmonic_mesh_seconds);
+  // The second point set for the same cage (T0 after S0) reuses the mesh.
+  const CageCoordinates t1 = cagex::compute_coordinates(CoordinateKind::Harmonic, T, cage, o);
+  EXPECT_TRUE(t1.harmonic_cache_hit);
+  EXPECT_EQ(t1.harmonic_tetrahedra, s1.harmonic_tetrahedra);
+  EXPECT_EQ(t1.harmonic_mesh_seconds, s1.harmonic_mesh_seconds);
+  const CageCoordinates s2 = cagex::compute_coordinates(CoordinateKind::Harmonic, S, cage, o);
+  EXPECT_TRUE(s2.harmonic_cache_hit);
+  EXPECT_TRUE(bitwise_equal(s1.phi, s2.phi));
+  // Fresh builds (cleared cache), on one thread and on two.
+  for (int threads : {1, 2}) {
+    cagex::clear_harmonic_cache();
+    cagex::CoordinateOptions ot = o;
+    ot.threads = threads;
+    const CageCoordinates t2 = cagex::compute_coordinates(CoordinateKind::Harmonic, T, cage, ot);
+    EXPECT_FALSE(t2.harmonic_cache_hit);
+    EXPECT_TRUE(bitwise_equal(t1.phi, t2.phi)) << threads << " threads";
+    const CageCoordinates s3 = cagex::compute_coordinates(CoordinateKind::Harmonic, S, cage, ot);
+    EXPECT_TRUE(s3.harmonic_cache_hit);
+    EXPECT_TRUE(bitwise_equal(s1.phi, s3.phi)) << threads << " threads";
+  }
+  // Another resolution or a moved cage vertex is another cage.
+  EXPECT_FALSE(cagex::compute_coordinates(CoordinateKind::Harmonic, S, cage, coarse(0.12)).harmonic_cache_hit);
+  Cage moved = cage;
+  moved.V(0, 0) = std::nextafter(moved.V(0, 0), -1.0);
+  EXPECT_FALSE(cagex::compute_coordinates(CoordinateKind::Harmonic, S, moved, o).harmonic_cache_hit);
+}
+
+TEST(Harmonic, TwoThreadsForOneCageMeshItOnce) {
+  const Cage cage = icosphere_cage(0);
+  const Eigen::MatrixX3d P = to_matrix(random_inside_points(cage, 100, 5));
+  cagex::clear_harmonic_cache();
+  CageCoordinates a, b;
+  std::thread ta([&] { a = cagex::compute_coordinates(CoordinateKind::Harmonic, P, cage, coarse(0.1)); });
+  std::thread tb([&] { b = cagex::compute_coordinates(CoordinateKind::Harmonic, P, cage, coarse(0.1)); });
+  ta.join();
+  tb.join();
+  EXPECT_NE(a.harmonic_cache_hit, b.harmonic_cache_hit);
+  EXPECT_TRUE(bitwise_equal(a.phi, b.phi));
+}
+
+TEST(Harmonic, TooFineResolutionIsRefusedBeforeMeshing) {
+  const Cage cage = icosphere_cage(0);
+  Eigen::MatrixX3d P(1, 3);
+  P << 0.1, 0.0, 0.0;
+  for (double res : {1e-6, 1e-3}) {
+    try {
+      cagex::compute_coordinates(CoordinateKind::Harmonic, P, cage, coarse(res));
+      ADD_FAILURE() << "resolution " << res << " accepted";
+    } catch (const cagex::Error& e) {
+      EXPECT_EQ(e.kind(), cagex::ErrorKind::InvalidArgument);
+      EXPECT_NE(std::string(e.what()).find("coordinates.harmonic_resolution"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("tetrahedra"), std::string::npos) << e.what();
+    }
+  }
+}
+
+TEST(Harmonic, CancelledBuildLeavesNothingBehind) {
+  const Cage cage = box_cage(Eigen::RowVector3d(0, 0, 0), Eigen::RowVector3d(1, 2, 1));
+  const Eigen::MatrixX3d P = to_matrix(random_inside_points(cage, 20, 2));
+  cagex::clear_harmonic_cache();
+  CancelAtOnce cancel;
+  try {
+    cagex::compute_coordinates(CoordinateKind::Harmonic, P, cage, coarse(0.2), &cancel);
+    ADD_FAILURE() << "not cancelled";
+  } catch (const cagex::Error& e) {
+    EXPECT_EQ(e.kind(), cagex::ErrorKind::Cancelled);
+  }
+  const CageCoordinates cc = cagex::compute_coordinates(CoordinateKind::Harmonic, P, cage, coarse(0.2));
+  EXPECT_FALSE(cc.harmonic_cache_hit);
+  EXPECT_LE((cagex::deform(cc, cage, cage.V) - P).cwiseAbs().maxCoeff(), 1e-10);
 }
