@@ -2,7 +2,8 @@
 // second, for mean value and Green coordinates with 8-, 12-, 42- and 162-vertex
 // cages around the horse (8431 points) and the elephant (42321 points), on 1 and
 // 2 threads, and VTK's vtkMeanValueCoordinatesInterpolator (static
-// ComputeInterpolationWeights, one thread) on the same input in the same run.
+// ComputeInterpolationWeights, one thread) on the same input in the same run;
+// harmonic coordinates (BM_Harmonic) with and without the per-cage cache.
 //
 //   bench_coordinates                      all benchmarks
 //   bench_coordinates --peak-rss           peak resident memory of the elephant
@@ -99,6 +100,32 @@ void run_ours(benchmark::State& state, cagex::CoordinateKind kind) {
   set_counters(state, P, cage);
 }
 
+// Harmonic coordinates (issue 12), default resolution 0.03. args: model,
+// cage vertices, cached (0: the cache is cleared before every call, so each
+// call meshes, factorises and solves; 1: the mesh of the cage is reused, as
+// for T0 after S0). Wall-clock: the meshing is single-threaded.
+void BM_Harmonic(benchmark::State& state) {
+  const Eigen::MatrixX3d& P = model_points(state.range(0) == 0 ? "horse" : "elephant");
+  if (P.rows() == 0) {
+    state.SkipWithError("shared mesh not found (set CAGEX_SHARED_DATA)");
+    return;
+  }
+  const cagex::Cage cage = enclosing_cage(P, static_cast<int>(state.range(1)));
+  const bool cached = state.range(2) != 0;
+  cagex::clear_harmonic_cache();
+  if (cached) cagex::compute_coordinates(cagex::CoordinateKind::Harmonic, P, cage);
+  cagex::CageCoordinates cc;
+  for (auto _ : state) {
+    if (!cached) cagex::clear_harmonic_cache();
+    cc = cagex::compute_coordinates(cagex::CoordinateKind::Harmonic, P, cage);
+    benchmark::DoNotOptimize(cc.phi.data());
+  }
+  state.counters["points"] = static_cast<double>(P.rows());
+  state.counters["tets"] = cc.harmonic_tetrahedra;
+  state.counters["mesh_s"] = cc.harmonic_mesh_seconds;
+  state.counters["solve_s"] = cc.harmonic_solve_seconds;
+}
+
 void BM_MeanValue(benchmark::State& state) { run_ours(state, cagex::CoordinateKind::MeanValue); }
 void BM_Green(benchmark::State& state) { run_ours(state, cagex::CoordinateKind::Green); }
 
@@ -148,6 +175,9 @@ void vtk_args(benchmark::internal::Benchmark* b) {
 BENCHMARK(BM_MeanValue)->Apply(ours_args);
 BENCHMARK(BM_Green)->Apply(ours_args);
 BENCHMARK(BM_VtkMeanValue)->Apply(vtk_args);
+BENCHMARK(BM_Harmonic)
+    ->Args({0, 8, 0})->Args({0, 42, 0})->Args({0, 42, 1})->Args({1, 42, 0})->Args({1, 42, 1})
+    ->ArgNames({"model", "cage", "cached"})->Unit(benchmark::kMillisecond)->UseRealTime();
 
 long peak_rss_kib() {
   rusage usage{};
