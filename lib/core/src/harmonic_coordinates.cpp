@@ -3,8 +3,9 @@
 // the cage interior whose boundary values are the hat function of cage vertex
 // i (linear on every cage face). Discretised with linear finite elements on a
 // tetrahedral mesh of the cage interior made by CGAL Mesh_3 (the cage as a
-// polyhedral domain, every bent cage edge protected as a feature so that the
-// cage vertices and edges are mesh vertices and edges). The interior block of
+// polyhedral domain, cage edges protected as features so that the cage
+// vertices and the bent edges are mesh vertices and edges; see
+// feature_polylines). The interior block of
 // the P1 stiffness matrix is factorised once (sparse LDL^T) and solved for all
 // Nc right-hand sides; points are located in the tetrahedra and interpolated
 // barycentrically. P1 elements reproduce linear functions exactly, so
@@ -38,6 +39,7 @@
 #include <deque>
 #include <exception>
 #include <limits>
+#include <map>
 #include <mutex>
 #include <sstream>
 #include <thread>
@@ -237,6 +239,81 @@ C3t3 make_mesh(const MeshDomain& domain, const MeshCriteria& criteria, bool exud
   return c3t3;
 }
 
+// The cage edges protected as features (one polyline each), so that every
+// cage vertex is a mesh vertex (a polyline end) and the bent edges are mesh
+// edges. Not all of them: Mesh_3 refines the protection of two features
+// meeting at a small angle down to the gap between them, whatever the
+// resolution, and cages made from convex hulls have triangles with 1-3
+// degree corners (issue 12: 420,000 tetrahedra at every resolution for the
+// default joint cage of the examples). So edges are taken greedily, most bent
+// first, skipping one that would make less than kMinFeatureAngle with an
+// edge already taken at either end; then every vertex still without one gets
+// its incident edge that is farthest (in angle) from those taken. Edges left
+// out are only approximated by the surface mesh (within the facet distance);
+// boundary vertices still lie on the cage faces, so partition of unity and
+// linear precision stay exact.
+std::vector<std::vector<K::Point_3>> feature_polylines(const Cage& cage, const std::vector<K::Point_3>& points,
+                                                       double feature_angle) {
+  constexpr double kMinFeatureAngle = 15;  // degrees
+  const int nv = cage.num_vertices();
+  auto dir = [&](int a, int b) {
+    return Eigen::Vector3d(points[b].x() - points[a].x(), points[b].y() - points[a].y(),
+                           points[b].z() - points[a].z()).normalized();
+  };
+  std::map<std::pair<int, int>, std::vector<int>> edge_faces;
+  for (int f = 0; f < cage.num_faces(); ++f) {
+    for (int k = 0; k < 3; ++k) {
+      const int a = cage.F(f, k), b = cage.F(f, (k + 1) % 3);
+      edge_faces[{std::min(a, b), std::max(a, b)}].push_back(f);
+    }
+  }
+  auto normal = [&](int f) {
+    return dir(cage.F(f, 0), cage.F(f, 1)).cross(dir(cage.F(f, 0), cage.F(f, 2))).normalized();
+  };
+  struct Edge {
+    int a, b;
+    double bend;  // degrees between the two face normals
+  };
+  std::vector<Edge> edges;
+  for (const auto& [ab, faces] : edge_faces) {
+    const double c = std::clamp(normal(faces[0]).dot(normal(faces[1])), -1.0, 1.0);
+    edges.push_back({ab.first, ab.second, std::acos(c) * 180 / M_PI});
+  }
+  std::stable_sort(edges.begin(), edges.end(), [](const Edge& x, const Edge& y) { return x.bend > y.bend; });
+  std::vector<std::vector<int>> taken_at(nv);  // other ends of the taken edges at each vertex
+  // Smallest angle (degrees) of edge a-b to the edges taken at a and at b.
+  auto clearance = [&](int a, int b) {
+    double m = 180;
+    for (const auto& [v, w] : {std::pair<int, int>{a, b}, std::pair<int, int>{b, a}}) {
+      for (int u : taken_at[v]) {
+        m = std::min(m, std::acos(std::clamp(dir(v, w).dot(dir(v, u)), -1.0, 1.0)) * 180 / M_PI);
+      }
+    }
+    return m;
+  };
+  std::vector<std::vector<K::Point_3>> polylines;
+  auto take = [&](int a, int b) {
+    taken_at[a].push_back(b);
+    taken_at[b].push_back(a);
+    polylines.push_back({points[a], points[b]});
+  };
+  for (const Edge& e : edges) {
+    if (e.bend > feature_angle && clearance(e.a, e.b) >= kMinFeatureAngle) take(e.a, e.b);
+  }
+  for (int v = 0; v < nv; ++v) {
+    if (!taken_at[v].empty()) continue;
+    int best = -1;
+    double best_clearance = -1;
+    for (std::size_t i = 0; i < edges.size(); ++i) {
+      if (edges[i].a != v && edges[i].b != v) continue;
+      const double c = clearance(edges[i].a, edges[i].b);
+      if (c > best_clearance) best_clearance = c, best = static_cast<int>(i);
+    }
+    if (best >= 0) take(edges[best].a, edges[best].b);
+  }
+  return polylines;
+}
+
 // The cage as a Mesh_3 domain in normalised coordinates, meshed.
 C3t3 mesh_cage_interior(const Cage& cage, const HarmonicSolution& s, double resolution,
                         const HarmonicMeshSizes& sizes, Progress* progress) {
@@ -256,7 +333,8 @@ C3t3 mesh_cage_interior(const Cage& cage, const HarmonicSolution& s, double reso
   Polyhedron poly;
   CGAL::Polygon_mesh_processing::polygon_soup_to_polygon_mesh(soup_points, soup_faces, poly);
   MeshDomain domain(poly);
-  domain.detect_features(sizes.feature_angle);
+  const std::vector<std::vector<K::Point_3>> features = feature_polylines(cage, soup_points, sizes.feature_angle);
+  domain.add_features(features.begin(), features.end());
   namespace params = CGAL::parameters;
   const auto max_vertices = static_cast<std::size_t>(kMaxHarmonicTetrahedra / 2);
   // Mesh_3 occasionally trips an internal assertion on a nearly flat facet;

@@ -23,15 +23,9 @@ struct HarmonicMeshSizes {
   double facet = 1.0;
   double cell = 1.0;
   double facet_angle = 25;    // degrees, lower bound on surface triangle angles
-  // Cage edges bent by more than this (degrees) are protected features, so
-  // that their vertices and edges are mesh vertices and edges. Not every
-  // edge: cages made from convex hulls have triangles with 1-3 degree
-  // corners, and Mesh_3 refines the protection of such a corner down to its
-  // width whatever the resolution (issue 12: 420,000 tetrahedra at every
-  // resolution for the default joint cage of the examples, 8,500 with 30).
-  // Boundary vertices lie on the cage surface in any case, so partition of
-  // unity and linear precision stay exact.
-  double feature_angle = 30;
+  // Cage edges bent by more than this (degrees) are candidate features
+  // (harmonic_coordinates.cpp, feature_polylines, says which are taken).
+  double feature_angle = 1;
   // Mesh_3 sliver exudation: left off; with it the boundary of the complex
   // left the cage faces of an icosahedron (linear precision lost by 0.16 of
   // the diagonal). Flat cells are handled by the walk and the interpolation.
