@@ -82,13 +82,17 @@ void set_counters(benchmark::State& state, const Eigen::MatrixX3d& P, const cage
   state.counters["faces"] = cage.F.rows();
 }
 
+// Skips the benchmark when the shared mesh P (range 0) was not found.
+bool skip_without(benchmark::State& state, const Eigen::MatrixX3d& P) {
+  if (P.rows() > 0) return false;
+  state.SkipWithError("shared mesh not found (set CAGEX_SHARED_DATA)");
+  return true;
+}
+
 // args: model (0 horse, 1 elephant), cage vertices, threads
 void run_ours(benchmark::State& state, cagex::CoordinateKind kind) {
   const Eigen::MatrixX3d& P = model_points(state.range(0) == 0 ? "horse" : "elephant");
-  if (P.rows() == 0) {
-    state.SkipWithError("shared mesh not found (set CAGEX_SHARED_DATA)");
-    return;
-  }
+  if (skip_without(state, P)) return;
   const cagex::Cage cage = enclosing_cage(P, static_cast<int>(state.range(1)));
   cagex::CoordinateOptions options;
   options.threads = static_cast<int>(state.range(2));
@@ -106,10 +110,7 @@ void run_ours(benchmark::State& state, cagex::CoordinateKind kind) {
 // for T0 after S0). Wall-clock: the meshing is single-threaded.
 void BM_Harmonic(benchmark::State& state) {
   const Eigen::MatrixX3d& P = model_points(state.range(0) == 0 ? "horse" : "elephant");
-  if (P.rows() == 0) {
-    state.SkipWithError("shared mesh not found (set CAGEX_SHARED_DATA)");
-    return;
-  }
+  if (skip_without(state, P)) return;
   const cagex::Cage cage = enclosing_cage(P, static_cast<int>(state.range(1)));
   const bool cached = state.range(2) != 0;
   cagex::clear_harmonic_cache();
@@ -131,10 +132,7 @@ void BM_Green(benchmark::State& state) { run_ours(state, cagex::CoordinateKind::
 
 void BM_VtkMeanValue(benchmark::State& state) {
   const Eigen::MatrixX3d& P = model_points(state.range(0) == 0 ? "horse" : "elephant");
-  if (P.rows() == 0) {
-    state.SkipWithError("shared mesh not found (set CAGEX_SHARED_DATA)");
-    return;
-  }
+  if (skip_without(state, P)) return;
   const cagex::Cage cage = enclosing_cage(P, static_cast<int>(state.range(1)));
   vtkNew<vtkPoints> pts;
   pts->SetDataTypeToDouble();
