@@ -194,7 +194,7 @@ int nearest_boundary_point(const HarmonicSolution& s, const Eigen::Vector3d& x, 
 // make_mesh_3, with cancellation: Mesh_3 polls an atomic flag, which the
 // calling thread (the only one that talks to progress) sets when asked.
 // max_vertices bounds the mesh should the a priori estimate be far off.
-C3t3 make_mesh(const MeshDomain& domain, const MeshCriteria& criteria, bool exude, double resolution,
+C3t3 make_mesh(const MeshDomain& domain, const MeshCriteria& criteria, double resolution,
                std::size_t max_vertices, Progress* progress) {
   namespace params = CGAL::parameters;
   std::atomic<bool> stop{false};
@@ -203,7 +203,9 @@ C3t3 make_mesh(const MeshDomain& domain, const MeshCriteria& criteria, bool exud
     const auto options = params::mesh_3_options(params::pointer_to_stop_atomic_boolean = &stop,
                                                 params::maximal_number_of_vertices = max_vertices,
                                                 params::pointer_to_error_code = &code);
-    if (exude) return CGAL::make_mesh_3<C3t3>(domain, criteria, params::no_perturb(), params::exude(), options);
+    // No sliver exudation: tried (issue 12), it moved the boundary of the
+    // complex off the faces of an icosahedron cage (linear precision lost by
+    // 0.16 of the diagonal); the walk and the interpolation cope with slivers.
     return CGAL::make_mesh_3<C3t3>(domain, criteria, params::no_perturb(), params::no_exude(), options);
   };
   C3t3 c3t3;
@@ -345,7 +347,7 @@ C3t3 mesh_cage_interior(const Cage& cage, const HarmonicSolution& s, double reso
                           params::facet_size = sizes.facet * h, params::facet_distance = sizes.facet * h,
                           params::cell_radius_edge_ratio = 3, params::cell_size = sizes.cell * h);
     try {
-      return make_mesh(domain, criteria, sizes.exude, resolution, max_vertices, progress);
+      return make_mesh(domain, criteria, resolution, max_vertices, progress);
     } catch (const CGAL::Failure_exception& e) {
       if (attempt == 3) {
         throw Error(ErrorKind::NumericalFailure,
@@ -567,9 +569,11 @@ double estimated_harmonic_tetrahedra(const Cage& cage, double resolution) {
     const Eigen::Vector3d c = (cage.V.row(cage.F(f, 2)) - cage.V.row(0)).transpose() / diag;
     volume += a.dot(b.cross(c)) / 6.0;
   }
-  // A regular tetrahedron with edge h has volume h^3 / (6 sqrt 2).
+  // A regular tetrahedron with edge h has volume h^3 / (6 sqrt 2); Mesh_3
+  // grades finer near the protected edges: 1.9 times that count for the
+  // joint cage of the examples (20,747 against 10,966), hence the 2.
   const double h = resolution;
-  return std::abs(volume) / (h * h * h / (6.0 * std::sqrt(2.0)));
+  return 2.0 * std::abs(volume) / (h * h * h / (6.0 * std::sqrt(2.0)));
 }
 
 void check_harmonic_resolution(const Cage& cage, double resolution) {

@@ -26,10 +26,6 @@ struct HarmonicMeshSizes {
   // Cage edges bent by more than this (degrees) are candidate features
   // (harmonic_coordinates.cpp, feature_polylines, says which are taken).
   double feature_angle = 1;
-  // Mesh_3 sliver exudation: left off; with it the boundary of the complex
-  // left the cage faces of an icosahedron (linear precision lost by 0.16 of
-  // the diagonal). Flat cells are handled by the walk and the interpolation.
-  bool exude = false;
 };
 HarmonicMeshSizes default_harmonic_mesh_sizes();
 
@@ -38,7 +34,7 @@ HarmonicMeshSizes default_harmonic_mesh_sizes();
 constexpr double kMaxHarmonicTetrahedra = 2e6;
 
 // A priori number of tetrahedra of the interior mesh at this resolution:
-// the cage volume over the volume of a tetrahedron of the expected size.
+// twice the cage volume over that of a regular tetrahedron of edge h.
 double estimated_harmonic_tetrahedra(const Cage& cage, double resolution);
 
 // The meshed and solved cage. Positions are normalised, (x - centre) / diagonal.
