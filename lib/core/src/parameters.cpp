@@ -224,6 +224,23 @@ std::vector<ParameterInfo> make_table() {
            Type::Bool,
            "Take the best similarity T0 -> result out first and blend it back along the path"),
       [](auto& p) -> auto& { return p.interpolation.blend_rigid; }));
+  {
+    // MiB in the table, bytes in the options.
+    ParameterInfo p = info(Stage::Interpolation, "interpolation.memory_limit", "--memory-limit", "Memory limit",
+                           Type::Int,
+                           "Memory the path may take, in MiB; a path estimated to need more is refused before it "
+                           "allocates (0: the memory available)");
+    p.minimum = 0;
+    p.maximum = 1 << 24;
+    p.in_panel = false;
+    p.get = [](const PipelineParams& params) {
+      return json(static_cast<int>(params.interpolation.memory_limit >> 20));
+    };
+    p.put = [](PipelineParams& params, const json& v) {
+      params.interpolation.memory_limit = static_cast<std::size_t>(v.get<int>()) << 20;
+    };
+    t.push_back(std::move(p));
+  }
   return t;
 }
 
