@@ -5,7 +5,7 @@
 # the test fails, so a new baseline is always looked at before it is committed.
 add_executable(render_driver render_driver.cpp)
 target_include_directories(render_driver PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../support)
-target_link_libraries(render_driver PRIVATE cagex_vtk)
+target_link_libraries(render_driver PRIVATE cagex_vtk VTK::TestingRendering)
 vtk_module_autoinit(TARGETS render_driver MODULES ${VTK_LIBRARIES})
 cagex_target_defaults(render_driver)
 
