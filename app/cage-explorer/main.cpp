@@ -8,6 +8,8 @@
 #include <cstdio>
 #include <cstdlib>
 
+#include "cagex/parameters.h"
+#include "cagex/ui/colour_maps.h"
 #include "cagex/ui/log_panel.h"
 #include "cagex/ui/main_window.h"
 #include "cagex/ui/pipeline_controller.h"
@@ -54,6 +56,22 @@ int main(int argc, char** argv) {
                   &screenshot, &window_shot, &export_dir, &magnification, &transparent, &active_only, &quit, &verbose, &size})
     parser.addOption(*o);
   parser.process(app);
+  // A name the window does not know is an error that lists the names, like
+  // the command line's (not ignored).
+  auto check_name = [&](const QCommandLineOption& option, const QStringList& names) {
+    if (!parser.isSet(option) || names.contains(parser.value(option))) return true;
+    std::fprintf(stderr, "cage-explorer: error: --%s %s: expected one of %s\n",
+                 option.names().first().toLocal8Bit().constData(), parser.value(option).toLocal8Bit().constData(),
+                 names.join(", ").toLocal8Bit().constData());
+    return false;
+  };
+  QStringList colour_names, layout_names, coord_names;
+  for (int i = 0; i < kColourMapCount; ++i) colour_names << colour_map_key(ColourMap(i));
+  for (int i = 0; i < 3; ++i) layout_names << view_layout_key(ViewLayout(i));
+  for (const auto& c : cagex::parameter_info("coordinates.kind").choices) coord_names << QString::fromStdString(c);
+  if (!check_name(colour, colour_names) || !check_name(layout, layout_names) ||
+      !check_name(compare_coords, coord_names))
+    return 2;
 
   MainWindow::Options options;
   const bool scripted = parser.isSet(example) || parser.isSet(project) || parser.isSet(t0) || parser.isSet(quit);

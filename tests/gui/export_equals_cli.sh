@@ -46,6 +46,11 @@ assert a == b, "metrics differ:\n%s\n%s" % (json.dumps(a, sort_keys=True)[:3000]
 print("ok: %s equals %s (%d files)" % (gui, cli, len(names)))
 PY
 }
+# A colour map (or layout) the window does not know: exit 2, the names listed.
+"$GUI" --example --colour-map bogus --quit-after-run > "$TMP/bogus.log" 2>&1
+rc=$?
+if [ $rc -eq 2 ] && grep -q "mean-curvature" "$TMP/bogus.log"; then echo "ok: unknown colour map refused";
+else echo "FAIL: unknown colour map: exit $rc"; cat "$TMP/bogus.log"; fail=1; fi
 compare "$TMP/cli" "$TMP/gui"
 compare "$TMP/cli-gc" "$TMP/gui/B"
 [ $fail -eq 0 ] && echo "1 passed, 0 failed" || echo "0 passed, 1 failed"

@@ -357,6 +357,23 @@ TEST(GuiMainWindow, PanelDefaultsAreTheCoreDefaults) {
     }
 }
 
+// An S1 with another vertex count than S0 is refused when it is loaded,
+// naming both counts, and the message carries no source path or pointer.
+TEST(GuiMainWindow, MismatchedS1IsRefusedWhenLoaded) {
+  REQUIRE_EXAMPLE();
+  auto w = make_window();
+  ASSERT_TRUE(w->open_example(false));
+  ASSERT_TRUE(w->controller()->wait_for_run(kRunTimeoutMs));
+  vtkPolyData* before = w->controller()->input_mesh(InputSlot::S1);
+  const QString other = QString::fromStdString(
+      (cagex::test::source_dir() / "resources/examples/longneck-rest.obj").string());
+  EXPECT_FALSE(w->load_input(InputSlot::S1, other));
+  EXPECT_EQ(w->controller()->input_mesh(InputSlot::S1), before);
+  const QString last = w->log_panel()->entries().last();
+  EXPECT_TRUE(last.contains("2401") && last.contains("3001")) << last.toStdString();
+  EXPECT_FALSE(last.contains("0x")) << last.toStdString();
+}
+
 int main(int argc, char** argv) {
   ::testing::InitGoogleTest(&argc, argv);
   QStandardPaths::setTestModeEnabled(true);  // QSettings away from the user's

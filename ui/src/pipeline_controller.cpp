@@ -72,6 +72,11 @@ class StageObserver : public vtkCommand {
       value = data ? *static_cast<double*>(data) : 0.0;
     } else if (event == vtkCommand::ErrorEvent || event == vtkCommand::WarningEvent) {
       text = QString::fromLocal8Bit(data ? static_cast<const char*>(data) : "").trimmed();
+      // VTK's "In /source/file.cxx, line 23 / vtkFilter (0x55...): message":
+      // the user gets the message, not our source paths and pointers.
+      const int at = text.lastIndexOf("): ");
+      if (text.startsWith("ERROR: In ") || text.startsWith("Warning: In ") || text.contains("\n"))
+        if (at >= 0) text = text.mid(at + 3).trimmed();
       if (event == vtkCommand::ErrorEvent) failed = true;
     }
     auto handler = on_event;
@@ -232,7 +237,30 @@ bool PipelineController::load_input(InputSlot slot, const QString& path) {
                .arg(path, input_name(slot), QString::fromLocal8Bit(e.what())));
     return false;
   }
+  // The two poses must be isomorphic: an S1 that cannot be S0's pose is
+  // refused when it is loaded (naming both), not at the next run.
+  const vtkPolyData* s0 = inputs_[int(InputSlot::S0)];
+  const vtkPolyData* s1 = inputs_[int(InputSlot::S1)];
+  if (slot == InputSlot::S1 && s0 && mesh->GetNumberOfPoints() != inputs_[int(InputSlot::S0)]->GetNumberOfPoints()) {
+    log(2, QString("could not load %1 as S1: it has %2 vertices but S0 (%3) has %4; the poses must have the same "
+                   "vertices and faces (the previous S1 is kept)")
+               .arg(path)
+               .arg(mesh->GetNumberOfPoints())
+               .arg(QFileInfo(input_paths_[int(InputSlot::S0)]).fileName())
+               .arg(inputs_[int(InputSlot::S0)]->GetNumberOfPoints()));
+    return false;
+  }
   const int i = int(slot);
+  if (slot == InputSlot::S0 && s1 && mesh->GetNumberOfPoints() != inputs_[int(InputSlot::S1)]->GetNumberOfPoints()) {
+    // A new source model: its old pose cannot stay.
+    log(1, QString("S1 (%1) unloaded: it has %2 vertices, the new S0 %3; load S0's deformed pose")
+               .arg(QFileInfo(input_paths_[int(InputSlot::S1)]).fileName())
+               .arg(inputs_[int(InputSlot::S1)]->GetNumberOfPoints())
+               .arg(mesh->GetNumberOfPoints()));
+    inputs_[int(InputSlot::S1)] = nullptr;
+    input_paths_[int(InputSlot::S1)].clear();
+    pipeline_->producers[int(InputSlot::S1)]->SetOutput(vtkSmartPointer<vtkPolyData>::New());
+  }
   inputs_[i] = mesh;
   input_paths_[i] = QFileInfo(path).absoluteFilePath();
   auto pipeline_copy = vtkSmartPointer<vtkPolyData>::New();
