@@ -162,8 +162,8 @@ cagex::PipelineParams make_params(const RunArgs& a, CLI::App* sub) {
 void run(const RunArgs& a, CLI::App* sub) {
   using namespace cagex;
   PipelineParams params = make_params(a, sub);
-  // Everything that can be checked before computing is checked now.
-  validate_parameters(params, "run");
+  // Everything that can be checked before computing is checked now (the
+  // parameters were, as they were set: make_params).
   check_output_folder(params.out);
   if (!a.save_project.empty() && std::filesystem::is_directory(a.save_project))
     throw Error(ErrorKind::InvalidArgument, "--save-project " + a.save_project + ": is a folder, not a file");

@@ -71,28 +71,15 @@ std::array<std::vector<ParameterSpec>, kStageCount> parameter_specs() {
     s.minimum = info.minimum;
     s.maximum = info.maximum;
     for (const auto& c : info.choices) s.choices << QString::fromStdString(c);
-    switch (info.type) {
-      case ParameterType::Bool:
-        s.kind = ParameterSpec::Bool;
-        break;
-      case ParameterType::Int:
-        s.kind = ParameterSpec::Int;
-        break;
-      case ParameterType::Double:
-        s.kind = ParameterSpec::Double;
-        break;
-      case ParameterType::Choice:
-        s.kind = ParameterSpec::Choice;
-        break;
-      case ParameterType::Path:
-      case ParameterType::Matrix:
-        s.kind = ParameterSpec::Path;
-        break;
-    }
+    // ParameterType order: Bool, Int, Double, Choice, Path, Matrix (edited as text).
+    static const ParameterSpec::Kind kinds[] = {ParameterSpec::Bool,   ParameterSpec::Int,
+                                                ParameterSpec::Double, ParameterSpec::Choice,
+                                                ParameterSpec::Path,   ParameterSpec::Path};
+    s.kind = kinds[int(info.type)];
     // A step of a tenth of the default's order of magnitude (omega 0.1 moves
     // by 0.01 a click), at least the range's thousandth.
-    const double d =
-        parameter_default(info).is_number() ? std::abs(parameter_default(info).get<double>()) : 0.0;
+    const nlohmann::json def = parameter_default(info);
+    const double d = def.is_number() ? std::abs(def.get<double>()) : 0.0;
     s.step = d > 0 ? std::pow(10.0, std::floor(std::log10(d)) - 1.0)
                    : (info.maximum - info.minimum) / 1000.0;
     if (info.type == ParameterType::Int) s.step = 1;

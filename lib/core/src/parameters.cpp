@@ -255,6 +255,7 @@ std::string describe(const json& v) {
 
 std::string range_text(const ParameterInfo& p) {
   std::ostringstream os;
+  os.precision(12);
   os << "[" << p.minimum << ", " << p.maximum << "]";
   return os.str();
 }

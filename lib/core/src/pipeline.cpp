@@ -77,8 +77,8 @@ std::vector<std::string> outside_warnings(CoordinateKind kind, int outside, int 
       return {
           count +
           " are outside the cage, where mean value coordinates extrapolate (the result there is "
-          "not a"
-          " cage deformation); enlarge the cage (--cage-margin) or use a cage that encloses them"};
+          "not a cage deformation); enlarge the cage (--cage-margin) or use a cage that encloses "
+          "them"};
     case CoordinateKind::Green:
       return {
           count +
@@ -123,27 +123,18 @@ int folds_where_the_cage_intersects(const CageCoordinates& coords, const Cage& c
 }  // namespace
 
 TransferStage transfer_target(const CageCoordinates& coords_t0, const Cage& cage,
-                              const Eigen::MatrixX3d& deformed_V, const SurfaceMesh& T0,
-                              bool check_cage, int cage_intersections) {
-  if (deformed_V.rows() != cage.V.rows())
-    throw Error(ErrorKind::Mismatch,
-                "transfer: the deformed cage has " + std::to_string(deformed_V.rows()) +
-                    " vertices, the rest cage " + std::to_string(cage.V.rows()));
+                              const Eigen::MatrixX3d& deformed_V, const SurfaceMesh& T0) {
   TransferStage st;
   st.T1 = with_positions(T0, transfer(coords_t0, cage, deformed_V));
   st.check.inverted = inverted_faces(T0, st.T1.V);
   st.check.inverted_faces = static_cast<int>(st.check.inverted.size());
   st.check.outside_points = static_cast<int>(coords_t0.outside.size());
   std::vector<std::pair<int, int>> pairs;
-  if (check_cage) {
-    try {
-      pairs = self_intersecting_faces(deformed_V, cage.F);
-      st.check.deformed_cage_self_intersections = static_cast<int>(pairs.size());
-    } catch (const Error&) {
-      st.check.deformed_cage_self_intersections = -1;  // not a manifold: the test does not apply
-    }
-  } else {
-    st.check.deformed_cage_self_intersections = cage_intersections;
+  try {
+    pairs = self_intersecting_faces(deformed_V, cage.F);
+    st.check.deformed_cage_self_intersections = static_cast<int>(pairs.size());
+  } catch (const Error&) {
+    st.check.deformed_cage_self_intersections = -1;  // not a manifold: the test does not apply
   }
   // Issue 12: a deformed cage that intersects itself is only worth a warning
   // where it folds the target; the count is in the metrics either way.
@@ -243,7 +234,7 @@ PipelineResult run_pipeline(const PipelineInputs& in, const PipelineParams& para
         compute_coordinates(params.coords, T0.V, res.cage, params.coord_options, progress);
     timer.stop("coordinates_target");
     timer.start();
-    TransferStage ts = transfer_target(ct, res.cage, res.deformed_cage_V, T0, true);
+    TransferStage ts = transfer_target(ct, res.cage, res.deformed_cage_V, T0);
     TargetResult tr;
     tr.T1 = std::move(ts.T1);
     tr.check = std::move(ts.check);

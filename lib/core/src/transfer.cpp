@@ -13,14 +13,4 @@ Eigen::MatrixX3d transfer(const CageCoordinates& coords_t0, const Cage& rest_cag
   return deform(coords_t0, rest_cage, deformed_V);
 }
 
-TransferCheck check_transfer(const Cage& rest_cage, const Eigen::MatrixX3d& deformed_V, const SurfaceMesh& T0,
-                             const Eigen::MatrixX3d& T1) {
-  TransferCheck c;
-  c.deformed_cage_self_intersections = count_self_intersections(deformed_V, rest_cage.F);
-  c.inverted = inverted_faces(T0, T1);
-  c.inverted_faces = static_cast<int>(c.inverted.size());
-  c.outside_points = static_cast<int>(points_outside(rest_cage.V, rest_cage.F, T0.V).size());
-  return c;
-}
-
 }  // namespace cagex

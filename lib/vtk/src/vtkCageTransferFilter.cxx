@@ -30,7 +30,7 @@ int vtkCageTransferFilter::RequestData(vtkInformation*, vtkInformationVector** i
     const cagex::CageCoordinates coords = cv::coordinates_of(t0, "T0");
     this->UpdateProgress(0.1);
     cagex::TransferStage st =
-        cagex::transfer_target(coords, c, cv::points_of(deformed), cv::from_polydata(t0, "T0"), true);
+        cagex::transfer_target(coords, c, cv::points_of(deformed), cv::from_polydata(t0, "T0"));
     this->Check = st.check;
     this->Warnings = st.warnings;
     cagex::vtk::shallow_copy_without_warnings(output, t0);

@@ -119,16 +119,14 @@ std::vector<std::string> outside_warnings(CoordinateKind kind, int outside, int 
 
 // Transfer of one target (paper Eq. 4) with its checks (paper Fig. 18):
 // T1 = A_t V_C1 (+ the Green face term), inverted faces, points outside,
-// deformed-cage self-intersections (when check_cage; else cage_intersections
-// is used as the count).
+// deformed-cage self-intersections (warned about only where they fold T1).
 struct TransferStage {
   SurfaceMesh T1;
   TransferCheck check;
   std::vector<std::string> warnings;
 };
 TransferStage transfer_target(const CageCoordinates& coords_t0, const Cage& cage,
-                              const Eigen::MatrixX3d& deformed_V, const SurfaceMesh& T0,
-                              bool check_cage, int cage_intersections = 0);
+                              const Eigen::MatrixX3d& deformed_V, const SurfaceMesh& T0);
 
 // Detail optimisation of one target (paper Eq. 5) with its checks.
 struct DetailStage {

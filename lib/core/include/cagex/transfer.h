@@ -25,8 +25,7 @@ struct TransferCheck {
   std::vector<int> inverted;                 // their indices
 };
 
-// Both checks at once: rest_cage with deformed_V, T0 with T1.
-TransferCheck check_transfer(const Cage& rest_cage, const Eigen::MatrixX3d& deformed_V,
-                             const SurfaceMesh& T0, const Eigen::MatrixX3d& T1);
+// The checks are made by pipeline.h's transfer_target (the one transfer
+// stage of the command line and the filters).
 
 }  // namespace cagex
