@@ -123,7 +123,6 @@ json project_to_json(const PipelineParams& p, const fs::path& base) {
 PipelineParams project_from_json(const json& j, const fs::path& base, const std::string& file) {
   if (!j.is_object()) throw Error(ErrorKind::ParseError, file + ": a project file is a JSON object");
   PipelineParams p;
-  std::string s;
   auto text = [&](const char* key) {
     if (!j.at(key).is_string()) throw Error(ErrorKind::ParseError, file + ": " + key + ": a path (string) expected");
     return j.at(key).get<std::string>();
@@ -146,30 +145,32 @@ PipelineParams project_from_json(const json& j, const fs::path& base, const std:
     if (it.value().is_object()) flatten(it.value(), it.key(), leaves);
     else leaves.emplace_back(it.key(), &it.value());
   }
-  for (auto [key, value] : leaves) {
-    // Version 1 wrote "omega": -1 for "the optimiser's default".
-    if (key == "omega" && value->is_number() && value->get<double>() == -1.0) continue;
-    for (const auto& [old_key, new_key] : legacy_keys())
-      if (key == old_key) key = new_key;
-    if (key == "align.flips") {  // version 1: [bool, bool, bool]
-      if (!value->is_array() || value->size() != 3)
-        throw Error(ErrorKind::ParseError, file + ": align.flips must have 3 entries");
-      for (int k = 0; k < 3; ++k)
-        set_parameter(p, "align.flip_axis_" + std::to_string(k + 1), (*value)[k], file);
-      continue;
-    }
-    const ParameterInfo* info = nullptr;
-    for (const ParameterInfo& candidate : parameter_table())
-      if (candidate.key == key) info = &candidate;
-    if (!info) throw Error(ErrorKind::ParseError, file + ": unknown key '" + key + "'");
-    try {
+  // Every value goes through the parameter table's checks; a project's bad
+  // value is a ParseError of the file.
+  try {
+    for (auto [key, value] : leaves) {
+      // Version 1 wrote "omega": -1 for "the optimiser's default".
+      if (key == "omega" && value->is_number() && value->get<double>() == -1.0) continue;
+      for (const auto& [old_key, new_key] : legacy_keys())
+        if (key == old_key) key = new_key;
+      if (key == "align.flips") {  // version 1: [bool, bool, bool]
+        if (!value->is_array() || value->size() != 3)
+          throw Error(ErrorKind::ParseError, file + ": align.flips must have 3 entries");
+        for (int k = 0; k < 3; ++k)
+          set_parameter(p, "align.flip_axis_" + std::to_string(k + 1), (*value)[k], file);
+        continue;
+      }
+      const auto& table = parameter_table();
+      const auto info = std::find_if(table.begin(), table.end(), [&](const ParameterInfo& i) { return i.key == key; });
+      if (info == table.end()) throw Error(ErrorKind::ParseError, file + ": unknown key '" + key + "'");
       if (info->type == ParameterType::Path && value->is_string())
         set_parameter(p, key, unrel(value->get<std::string>(), base).string(), file);
       else
         set_parameter(p, key, *value, file);
-    } catch (const Error& e) {
-      throw Error(ErrorKind::ParseError, e.what());
     }
+  } catch (const Error& e) {
+    if (e.kind() == ErrorKind::ParseError) throw;
+    throw Error(ErrorKind::ParseError, e.what());
   }
   return p;
 }
