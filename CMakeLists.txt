@@ -48,6 +48,7 @@ function(cagex_target_defaults target)
   target_compile_features(${target} PUBLIC cxx_std_17)
 endfunction()
 
+include(GNUInstallDirs)
 add_subdirectory(lib)
   add_subdirectory(app)
 if(CAGEX_BUILD_GUI)

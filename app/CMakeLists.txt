@@ -5,6 +5,9 @@ add_executable(cagex cagex/main.cpp cagex/command.cpp ${CAGEX_COMMAND_SOURCES})
 target_link_libraries(cagex PRIVATE cagex_core cagex_vtk cagex_examples CLI11::CLI11 nlohmann_json::nlohmann_json)
 vtk_module_autoinit(TARGETS cagex MODULES ${VTK_LIBRARIES})
 cagex_target_defaults(cagex)
+install(TARGETS cagex RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# The bundled example, where the window looks beside its executable.
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/resources/examples DESTINATION ${CMAKE_INSTALL_DATADIR}/cage-explorer)
 
 if(CAGEX_BUILD_GUI)
   add_subdirectory(cage-explorer)

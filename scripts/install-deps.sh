@@ -1,5 +1,7 @@
 #!/usr/bin/env bash
 # Installs every Debian 12 package Cage Explorer needs to build, test and run.
+# With --test-tools, also the real clients the tests check the outputs with
+# (the test command, scripts/test.sh, asks for them; the main command does not).
 # Idempotent: quiet and fast when everything is already present.
 set -euo pipefail
 
@@ -12,6 +14,14 @@ PACKAGES=(
   libgtest-dev libgmock-dev googletest libbenchmark-dev
   xvfb xauth x11-utils mesa-utils libgl1-mesa-dri
 )
+# The clients of the product's outputs, for the tests only: add a tool here
+# when a test starts using it (tests skip with a message where one is absent).
+TEST_TOOLS=(
+  blender ffmpeg poppler-utils chromium python3-pytest
+)
+if [ "${1:-}" = "--test-tools" ]; then
+  PACKAGES+=("${TEST_TOOLS[@]}")
+fi
 
 missing=()
 for p in "${PACKAGES[@]}"; do

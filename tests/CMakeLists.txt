@@ -24,3 +24,8 @@ cagex_target_defaults(cagex_test_support)
 foreach(dir unit cli filters render gui bench)
   add_subdirectory(${dir})
 endforeach()
+
+# The installed CMake package, used by a separate project (tests/consumer).
+add_test(NAME consumer_find_package
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR})
+set_tests_properties(consumer_find_package PROPERTIES LABELS "install" TIMEOUT 900)

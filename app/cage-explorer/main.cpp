@@ -8,12 +8,14 @@
 #include <cstdio>
 #include <cstdlib>
 
-#include "cagex/parameters.h"
+#include "cagex/pipeline/parameters.h"
 #include "cagex/ui/colour_maps.h"
 #include "cagex/ui/log_panel.h"
 #include "cagex/ui/main_window.h"
 #include "cagex/ui/pipeline_controller.h"
+#include "cagex/ui/reactions.h"
 #include "cagex/ui/surface_format.h"
+#include "cagex/vtk/formats.h"
 
 using namespace cagex::ui;
 
@@ -25,6 +27,7 @@ int main(int argc, char** argv) {
                  "line: build/app/cagex run --help\n");
     return 2;
   }
+  cagex::vtk::register_formats();  // .vtp
   set_default_surface_format();  // before QApplication
   QApplication app(argc, argv);
   QApplication::setOrganizationName("cage-explorer");
@@ -95,7 +98,7 @@ int main(int argc, char** argv) {
                                 parser.value(magnification).toInt(), parser.isSet(transparent)))
       ok = false;
     if (parser.isSet(window_shot) && !window.save_window_screenshot(parser.value(window_shot))) ok = false;
-    if (parser.isSet(export_dir) && !window.export_results(parser.value(export_dir))) ok = false;
+    if (parser.isSet(export_dir) && !ExportMeshesReaction::export_to(window, parser.value(export_dir))) ok = false;
     if (parser.isSet(quit)) {
       exit_code = ok ? 0 : 1;
       QTimer::singleShot(0, &app, [&] { app.exit(exit_code); });
@@ -108,7 +111,7 @@ int main(int argc, char** argv) {
     if (parser.isSet(colour)) window.set_colour_map(colour_map_from_key(parser.value(colour)));
     bool started = false;
     if (parser.isSet(example)) started = window.open_example(false);
-    else if (parser.isSet(project)) started = window.open_project(parser.value(project));
+    else if (parser.isSet(project)) started = OpenProjectReaction::open(window, parser.value(project));
     if (parser.isSet(s0)) window.load_input(InputSlot::S0, parser.value(s0));
     if (parser.isSet(s1)) window.load_input(InputSlot::S1, parser.value(s1));
     if (parser.isSet(t0)) window.load_input(InputSlot::T0, parser.value(t0));

@@ -5,11 +5,11 @@
 #include <iostream>
 #include <memory>
 
-#include "cagex/cage_builder.h"
-#include "cagex/coordinates.h"
-#include "cagex/error.h"
-#include "cagex/mesh_io.h"
-#include "cagex/transfer.h"
+#include "cagex/cage/cage_builder.h"
+#include "cagex/coordinates/coordinates.h"
+#include "cagex/mesh/error.h"
+#include "cagex/mesh/mesh_io.h"
+#include "cagex/fit/transfer.h"
 #include "command.h"
 
 namespace {

@@ -1,5 +1,5 @@
 // cagex info FILE... [--json]: reads each mesh and prints its validation
-// report (cagex/validate.h). Any file that cannot be read stops the command
+// report (cagex/mesh/validate.h). Any file that cannot be read stops the command
 // with one line on stderr naming the file, the element and the reason.
 #include <iostream>
 #include <memory>
@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "cagex/mesh_io.h"
-#include "cagex/validate.h"
+#include "cagex/mesh/mesh_io.h"
+#include "cagex/mesh/validate.h"
 #include "command.h"
 
 namespace {

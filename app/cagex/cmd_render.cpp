@@ -8,7 +8,7 @@
 #include <memory>
 #include <string>
 
-#include "cagex/error.h"
+#include "cagex/mesh/error.h"
 #include "cagex/vtk/screenshots.h"
 #include "command.h"
 

@@ -15,9 +15,9 @@
 #include <sstream>
 #include <thread>
 
-#include "cagex/error.h"
-#include "cagex/parameters.h"
-#include "cagex/project.h"
+#include "cagex/mesh/error.h"
+#include "cagex/pipeline/parameters.h"
+#include "cagex/pipeline/project.h"
 #include "cagex/vtk/screenshots.h"
 #include "command.h"
 

@@ -8,7 +8,7 @@
 
 #include <CLI/CLI.hpp>
 
-#include "cagex/error.h"
+#include "cagex/mesh/error.h"
 
 namespace cagex::cli {
 

@@ -3,13 +3,15 @@
 #include <exception>
 #include <iostream>
 
-#include "cagex/error.h"
-#include "cagex/memory.h"
+#include "cagex/mesh/error.h"
+#include "cagex/mesh/memory.h"
+#include "cagex/vtk/formats.h"
 #include "command.h"
 
 int main(int argc, char** argv) {
-  // Large meshes: fewer, cheaper first-touch page faults (cagex/memory.h).
+  // Large meshes: fewer, cheaper first-touch page faults (cagex/mesh/memory.h).
   cagex::prefer_huge_pages();
+  cagex::vtk::register_formats();  // .vtp
   CLI::App app{"cagex: shape exploration of heterogeneous 3D models with cages"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "cagex 0.1.0");

@@ -1,21 +1,19 @@
 # lib/core: namespace cagex, geometry on Eigen matrices. No VTK, no Qt.
-# It is split into a few static libraries, one per topic, so that each can be
-# built and tested on its own; cagex_core links them all.
+# One static library per stage, one folder each (src/<stage>/ with its
+# CMakeLists.txt, public headers under include/cagex/<stage>/), each built and
+# tested on its own; cagex_core links them all. Dependencies point down:
 #
-#   cagex_mesh      mesh type, errors, file formats, validation       (mesh.cmake)
-#   cagex_coords    Mean Value, Green, Harmonic cage coordinates       (coords.cmake)
-#   cagex_detail    Laplacians, detail optimisation, interpolation     (detail.cmake)
-#   cagex_quality   curvature, distortion, error measures              (quality.cmake)
-#   cagex_pipeline  alignment, cages, cage fit, transfer, the run      (pipeline.cmake)
-
-add_library(cagex_mesh STATIC src/mesh.cpp src/error.cpp src/memory.cpp)
-target_include_directories(cagex_mesh PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(cagex_mesh PUBLIC Eigen3::Eigen)
-cagex_target_defaults(cagex_mesh)
-
-foreach(fragment mesh coords detail quality pipeline)
-  include(${CMAKE_CURRENT_SOURCE_DIR}/${fragment}.cmake)
+#   cagex_mesh         mesh type, errors, progress, file formats, validation, shapes
+#   cagex_quality      curvature, distortion, folds, error measures        -> mesh
+#   cagex_coordinates  Mean Value, Green, Harmonic cage coordinates        -> mesh
+#   cagex_cage         cage builder, CGAL checks, cage files               -> coordinates
+#   cagex_fit          alignment, cage fit, transfer (paper 3.1-3.2)       -> cage, quality
+#   cagex_shape        Laplacians, detail optimisation, interpolation      -> mesh
+#   cagex_pipeline     the parameter table, the whole run, project files   -> all
+foreach(stage mesh quality coordinates cage fit shape pipeline)
+  add_subdirectory(src/${stage})
 endforeach()
 
 add_library(cagex_core INTERFACE)
-target_link_libraries(cagex_core INTERFACE cagex_mesh cagex_coords cagex_detail cagex_quality cagex_pipeline)
+target_link_libraries(cagex_core INTERFACE
+  cagex_mesh cagex_quality cagex_coordinates cagex_cage cagex_fit cagex_shape cagex_pipeline)

@@ -7,7 +7,8 @@ add_library(cagex_examples STATIC
   src/skinning.cpp
   src/quads.cpp
   src/example_set.cpp)
-target_include_directories(cagex_examples PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(cagex_examples PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                                                 $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(cagex_examples
   PUBLIC cagex_mesh
   PRIVATE VTK::CommonCore VTK::CommonDataModel VTK::FiltersCore VTK::FiltersModeling TBB::tbb)

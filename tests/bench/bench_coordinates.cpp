@@ -26,8 +26,8 @@
 #include <string>
 #include <vector>
 
-#include "cagex/coordinates.h"
-#include "cagex/mesh_io.h"
+#include "cagex/coordinates/coordinates.h"
+#include "cagex/mesh/mesh_io.h"
 #include "coordinates_cages.h"
 
 namespace {

@@ -1,1 +1,1 @@
-cagex_add_benchmark(bench_detail SOURCES bench_detail.cpp LIBS cagex_detail)
+cagex_add_benchmark(bench_detail SOURCES bench_detail.cpp LIBS cagex_shape)

@@ -10,9 +10,9 @@
 #include <filesystem>
 #include <map>
 
-#include "cagex/detail_optimization.h"
-#include "cagex/interpolation.h"
-#include "cagex/mesh_io.h"
+#include "cagex/shape/detail_optimization.h"
+#include "cagex/shape/interpolation.h"
+#include "cagex/mesh/mesh_io.h"
 
 namespace {
 

@@ -8,8 +8,8 @@
 #include <filesystem>
 #include <iostream>
 
-#include "cagex/mesh_io.h"
-#include "cagex/validate.h"
+#include "cagex/mesh/mesh_io.h"
+#include "cagex/mesh/validate.h"
 #include "test_support.h"
 
 namespace {

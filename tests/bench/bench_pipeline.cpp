@@ -8,14 +8,14 @@
 #include <chrono>
 #include <map>
 
-#include "cagex/cage_builder.h"
-#include "cagex/cage_fit.h"
-#include "cagex/mesh_io.h"
+#include "cagex/cage/cage_builder.h"
+#include "cagex/fit/cage_fit.h"
+#include "cagex/mesh/mesh_io.h"
 #ifdef CAGEX_BENCH_WHOLE_RUN
-#include "cagex/detail_optimization.h"
-#include "cagex/interpolation.h"
+#include "cagex/shape/detail_optimization.h"
+#include "cagex/shape/interpolation.h"
 #endif
-#include "cagex/pipeline.h"
+#include "cagex/pipeline/pipeline.h"
 
 namespace {
 

@@ -17,12 +17,12 @@
 #include <string>
 #include <vector>
 
-#include "cagex/alignment.h"
-#include "cagex/cage_builder.h"
-#include "cagex/cage_fit.h"
-#include "cagex/mesh_io.h"
-#include "cagex/pipeline.h"
-#include "cagex/transfer.h"
+#include "cagex/fit/alignment.h"
+#include "cagex/cage/cage_builder.h"
+#include "cagex/fit/cage_fit.h"
+#include "cagex/mesh/mesh_io.h"
+#include "cagex/pipeline/pipeline.h"
+#include "cagex/fit/transfer.h"
 
 namespace {
 

@@ -8,7 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "cagex/mesh_io.h"
+#include "cagex/mesh/mesh_io.h"
 #include "test_support.h"
 
 namespace {

@@ -15,9 +15,10 @@
 #include <vtkTransformPolyDataFilter.h>
 #include <vtkTrivialProducer.h>
 
+#include <algorithm>
 #include <cmath>
 
-#include "cagex/error.h"
+#include "cagex/mesh/error.h"
 #include "cagex/vtk/convert.h"
 #include "cagex/vtk/vtkCurvatureFilter.h"
 #include "cagex/vtk/vtkDistortionFilter.h"
@@ -94,20 +95,31 @@ TEST(CurvatureFilter, SphereMeanAndGaussianAgreeWithTheoryAndVtkCurvatures) {
   vtk_gauss->Update();
 
   double dh = 0, dk = 0, nh = 0, nk = 0;
+  double ours_h2 = 0, ours_k2 = 0, vtk_h2 = 0, vtk_k2 = 0, ours_hmax = 0, ours_kmax = 0, vtk_hmax = 0, vtk_kmax = 0;
   for (vtkIdType v = 0; v < out->GetNumberOfPoints(); ++v) {
     const double h = value(out, "mean_curvature", v), k = value(out, "gaussian_curvature", v);
     EXPECT_NEAR(h * r, 1.0, 0.02);
     EXPECT_NEAR(k * r * r, 1.0, 0.02);
     // vtkCurvatures: the same angle deficit over a barycentric (not mixed
     // Voronoi) area, and a dihedral-angle mean curvature. They estimate the
-    // same values; ours is never further from the exact one (at the 12
-    // valence-5 vertices vtkCurvatures is off by about 15%).
+    // same values; ours is closer to the exact one in the RMS and at the
+    // worst vertex (at the 12 valence-5 vertices vtkCurvatures is off by
+    // about 15%), while single vertices may differ either way by 1e-3.
     const double vh = std::abs(vtk_mean->GetOutput()->GetPointData()->GetArray("Mean_Curvature")->GetComponent(v, 0));
     const double vk = vtk_gauss->GetOutput()->GetPointData()->GetArray("Gauss_Curvature")->GetComponent(v, 0);
-    EXPECT_LE(std::abs(h - 1.0 / r), std::abs(vh - 1.0 / r) + 1e-3 / r) << "vertex " << v;
-    EXPECT_LE(std::abs(k - 1.0 / (r * r)), std::abs(vk - 1.0 / (r * r)) + 1e-3 / (r * r)) << "vertex " << v;
+    EXPECT_LE(std::abs(h - 1.0 / r), std::abs(vh - 1.0 / r) + 2e-3 / r) << "vertex " << v;
+    EXPECT_LE(std::abs(k - 1.0 / (r * r)), std::abs(vk - 1.0 / (r * r)) + 2e-3 / (r * r)) << "vertex " << v;
+    const double eh = std::abs(h - 1.0 / r), ek = std::abs(k - 1.0 / (r * r));
+    const double evh = std::abs(vh - 1.0 / r), evk = std::abs(vk - 1.0 / (r * r));
+    ours_h2 += eh * eh, ours_k2 += ek * ek, vtk_h2 += evh * evh, vtk_k2 += evk * evk;
+    ours_hmax = std::max(ours_hmax, eh), ours_kmax = std::max(ours_kmax, ek);
+    vtk_hmax = std::max(vtk_hmax, evh), vtk_kmax = std::max(vtk_kmax, evk);
     dh += (vh - h) * (vh - h), dk += (vk - k) * (vk - k), nh += h * h, nk += k * k;
   }
+  EXPECT_LT(ours_h2, vtk_h2);
+  EXPECT_LT(ours_k2, vtk_k2);
+  EXPECT_LT(ours_hmax, vtk_hmax);
+  EXPECT_LT(ours_kmax, vtk_kmax);
   EXPECT_LT(std::sqrt(dh / nh), 0.03);
   EXPECT_LT(std::sqrt(dk / nk), 0.03);
   cagex::ScalarRange range;

@@ -14,9 +14,9 @@
 #include <map>
 #include <string>
 
-#include "cagex/mesh_io.h"
-#include "cagex/parameters.h"
-#include "cagex/project.h"
+#include "cagex/mesh/mesh_io.h"
+#include "cagex/pipeline/parameters.h"
+#include "cagex/pipeline/project.h"
 #include "cagex/vtk/convert.h"
 #include "cagex/vtk/stage_pipeline.h"
 #include "cagex/vtk/vtkCageAlignmentFilter.h"

@@ -18,11 +18,12 @@
 
 #include <vtkPolyData.h>
 
-#include "cagex/parameters.h"
-#include "cagex/project.h"
+#include "cagex/pipeline/parameters.h"
+#include "cagex/pipeline/project.h"
 #include "cagex/ui/log_panel.h"
 #include "cagex/ui/main_window.h"
 #include "cagex/ui/pipeline_graph.h"
+#include "cagex/ui/reactions.h"
 #include "cagex/ui/render_view.h"
 #include "cagex/ui/stage_panel.h"
 #include "cagex/ui/surface_format.h"
@@ -221,7 +222,7 @@ TEST(GuiMainWindow, ProjectSavesAndReloadsTheParameters) {
     EXPECT_TRUE(w->log_panel()->entries().last().contains("detail.omega"));
     w->set_colour_map(ColourMap::GaussianCurvature);
     w->set_layout_mode(ViewLayout::SideBySide);
-    ASSERT_TRUE(w->save_project(path));
+    ASSERT_TRUE(SaveProjectReaction::save(*w, path));
     // The file is the command line's project format (`cagex run project.json`).
     const cagex::PipelineParams cli = cagex::read_project(dir / "project.json");
     EXPECT_EQ(cli.cage.kind, cagex::CageKind::Box);
@@ -236,7 +237,7 @@ TEST(GuiMainWindow, ProjectSavesAndReloadsTheParameters) {
     EXPECT_TRUE(w->recent_projects().contains(w->project_path()));
   }
   auto w = make_window();
-  ASSERT_TRUE(w->open_project(path)) << w->log_panel()->entries().join("\n").toStdString();
+  ASSERT_TRUE(OpenProjectReaction::open(*w, path)) << w->log_panel()->entries().join("\n").toStdString();
   for (const auto& [key, value] : saved)
     EXPECT_EQ(w->controller()->parameter(stage_at(key.first), key.second), value)
         << stage_name(stage_at(key.first)) << "." << key.second.toStdString();

@@ -10,8 +10,8 @@
 #include <iostream>
 #include <string>
 
-#include "cagex/distortion.h"
-#include "cagex/quality.h"
+#include "cagex/quality/distortion.h"
+#include "cagex/quality/quality.h"
 #include "cagex/vtk/convert.h"
 #include "cagex/vtk/render.h"
 #include "test_meshes.h"

@@ -7,44 +7,15 @@
 #include <map>
 #include <vector>
 
-#include "cagex/mesh.h"
+#include "cagex/mesh/mesh.h"
+#include "cagex/mesh/shapes.h"
 
 namespace cagex::test {
 
-// Icosphere of radius r: icosahedron subdivided `levels` times, projected.
-inline SurfaceMesh icosphere(int levels, double r) {
-  const double t = (1.0 + std::sqrt(5.0)) / 2.0;
-  std::vector<Eigen::Vector3d> P = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0},
-                                    {0, -1, t}, {0, 1, t}, {0, -1, -t}, {0, 1, -t},
-                                    {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
-  std::vector<Eigen::Vector3i> F = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11},
-                                    {1, 5, 9},  {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
-                                    {3, 9, 4},  {3, 4, 2},  {3, 2, 6},   {3, 6, 8},  {3, 8, 9},
-                                    {4, 9, 5},  {2, 4, 11}, {6, 2, 10},  {8, 6, 7},  {9, 8, 1}};
-  for (int l = 0; l < levels; ++l) {
-    std::map<std::pair<int, int>, int> mid;
-    auto midpoint = [&](int a, int b) {
-      const auto key = std::minmax(a, b);
-      const auto it = mid.find(key);
-      if (it != mid.end()) return it->second;
-      P.push_back((P[a] + P[b]) / 2.0);
-      return mid[key] = static_cast<int>(P.size()) - 1;
-    };
-    std::vector<Eigen::Vector3i> G;
-    for (const auto& f : F) {
-      const int a = midpoint(f[0], f[1]), b = midpoint(f[1], f[2]), c = midpoint(f[2], f[0]);
-      G.push_back({f[0], a, c});
-      G.push_back({f[1], b, a});
-      G.push_back({f[2], c, b});
-      G.push_back({a, b, c});
-    }
-    F = G;
-  }
-  Eigen::MatrixX3d V(P.size(), 3);
-  for (std::size_t i = 0; i < P.size(); ++i) V.row(i) = r * P[i].normalized().transpose();
-  Eigen::MatrixX3i T(F.size(), 3);
-  for (std::size_t i = 0; i < F.size(); ++i) T.row(i) = F[i].transpose();
-  return SurfaceMesh::from_triangles(V, T);
+// Icosphere of radius r (cagex/mesh/shapes.h): 10 * 4^levels + 2 vertices.
+inline SurfaceMesh icosphere(int levels, double r = 1.0) {
+  const TriangleMesh sphere = cagex::icosphere(levels);
+  return SurfaceMesh::from_triangles(r * sphere.V, sphere.F);
 }
 
 // An ellipsoid (semi-axes 2, 1, 0.7) with a few smooth bumps: curvature of
@@ -74,7 +45,7 @@ inline SurfaceMesh quad_grid(int n) {
 }
 
 // A closed torus of quads (major radius R along x-y, minor radius r).
-inline SurfaceMesh quad_torus(int nu, int nv, double R, double r) {
+inline SurfaceMesh quad_torus(int nu, int nv, double R = 1.0, double r = 0.35) {
   SurfaceMesh m;
   m.V.resize(nu * nv, 3);
   for (int i = 0; i < nu; ++i)

@@ -2,7 +2,7 @@
 // under a rigid motion and scale back onto itself; aligned inputs stay put;
 // Auto judges its candidates alike (centred, at T0's size) and says when the
 // choice is ambiguous.
-#include "cagex/alignment.h"
+#include "cagex/fit/alignment.h"
 
 #include <gtest/gtest.h>
 
@@ -13,9 +13,9 @@
 #include <string>
 #include <vector>
 
-#include "cagex/error.h"
-#include "cagex/mesh.h"
-#include "cagex/mesh_io.h"
+#include "cagex/mesh/error.h"
+#include "cagex/mesh/mesh.h"
+#include "cagex/mesh/mesh_io.h"
 #include "test_support.h"
 
 namespace {

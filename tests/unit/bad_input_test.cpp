@@ -14,12 +14,16 @@
 #include <random>
 #include <sstream>
 
-#include "cagex/error.h"
-#include "cagex/mesh_io.h"
-#include "cagex/validate.h"
+#include "cagex/mesh/error.h"
+#include "cagex/mesh/mesh_io.h"
+#include "cagex/mesh/validate.h"
+#include "cagex/vtk/formats.h"
 #include "test_support.h"
 
 namespace {
+
+// .vtp is read by lib/vtk, registered with the core's format table.
+const bool kVtpRegistered = (cagex::vtk::register_formats(), true);
 
 using cagex::ErrorKind;
 using cagex::SurfaceMesh;

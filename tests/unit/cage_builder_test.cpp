@@ -12,9 +12,9 @@
 #include <set>
 #include <utility>
 
-#include "cagex/cage_builder.h"
-#include "cagex/error.h"
-#include "cagex/mesh.h"
+#include "cagex/cage/cage_builder.h"
+#include "cagex/mesh/error.h"
+#include "cagex/mesh/mesh.h"
 
 namespace {
 

@@ -11,10 +11,10 @@
 #include <random>
 #include <string>
 
-#include "cagex/cage_builder.h"
-#include "cagex/cage_fit.h"
-#include "cagex/error.h"
-#include "cagex/transfer.h"
+#include "cagex/cage/cage_builder.h"
+#include "cagex/fit/cage_fit.h"
+#include "cagex/mesh/error.h"
+#include "cagex/fit/transfer.h"
 
 namespace {
 

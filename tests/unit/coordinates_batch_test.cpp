@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "cage_geometry.h"
-#include "cagex/coordinates.h"
+#include "cagex/coordinates/coordinates.h"
 #include "coordinates_cages.h"
 #include "coords_batch.h"
 

@@ -11,7 +11,8 @@
 #include <utility>
 #include <vector>
 
-#include "cagex/coordinates.h"
+#include "cagex/coordinates/coordinates.h"
+#include "cagex/mesh/shapes.h"
 
 namespace cagex::test {
 
@@ -53,39 +54,10 @@ inline Cage box_cage(const Eigen::RowVector3d& lo, const Eigen::RowVector3d& hi)
 // vertices) of the given radius and centre.
 inline Cage icosphere_cage(int subdivisions, double radius = 1.0,
                            const Eigen::RowVector3d& centre = Eigen::RowVector3d::Zero()) {
-  const double t = (1.0 + std::sqrt(5.0)) / 2.0;
-  std::vector<Eigen::RowVector3d> V = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0},
-                                       {0, -1, t}, {0, 1, t}, {0, -1, -t}, {0, 1, -t},
-                                       {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
-  for (auto& v : V) v.normalize();
-  std::vector<std::array<int, 3>> F = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11},
-                                       {1, 5, 9},  {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
-                                       {3, 9, 4},  {3, 4, 2},  {3, 2, 6},   {3, 6, 8},  {3, 8, 9},
-                                       {4, 9, 5},  {2, 4, 11}, {6, 2, 10},  {8, 6, 7},  {9, 8, 1}};
-  for (int s = 0; s < subdivisions; ++s) {
-    std::map<std::pair<int, int>, int> mid;
-    auto midpoint = [&](int a, int b) {
-      const auto key = std::make_pair(std::min(a, b), std::max(a, b));
-      auto it = mid.find(key);
-      if (it != mid.end()) return it->second;
-      V.push_back((V[a] + V[b]).normalized());
-      const int id = static_cast<int>(V.size()) - 1;
-      mid.emplace(key, id);
-      return id;
-    };
-    std::vector<std::array<int, 3>> G;
-    for (const auto& f : F) {
-      const int ab = midpoint(f[0], f[1]), bc = midpoint(f[1], f[2]), ca = midpoint(f[2], f[0]);
-      G.push_back({f[0], ab, ca});
-      G.push_back({f[1], bc, ab});
-      G.push_back({f[2], ca, bc});
-      G.push_back({ab, bc, ca});
-    }
-    F = G;
-  }
-  Cage c = make_cage(V, F);
-  orient_outward_convex(c);
-  c.V = (c.V * radius).rowwise() + centre;
+  const TriangleMesh sphere = cagex::icosphere(subdivisions);  // cagex/mesh/shapes.h
+  Cage c;
+  c.V = (sphere.V * radius).rowwise() + centre;
+  c.F = sphere.F;
   return c;
 }
 

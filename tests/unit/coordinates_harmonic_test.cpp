@@ -11,8 +11,8 @@
 #include <string>
 #include <thread>
 
-#include "cagex/coordinates.h"
-#include "cagex/error.h"
+#include "cagex/coordinates/coordinates.h"
+#include "cagex/mesh/error.h"
 #include "coordinates_cages.h"
 
 using cagex::Cage;

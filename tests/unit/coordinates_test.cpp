@@ -8,8 +8,8 @@
 #include <random>
 #include <string>
 
-#include "cagex/coordinates.h"
-#include "cagex/error.h"
+#include "cagex/coordinates/coordinates.h"
+#include "cagex/mesh/error.h"
 #include "coordinates_cages.h"
 
 using cagex::Cage;

@@ -10,7 +10,7 @@
 #include <iostream>
 #include <vector>
 
-#include "cagex/coordinates.h"
+#include "cagex/coordinates/coordinates.h"
 #include "coordinates_cages.h"
 
 using namespace cagex::test;

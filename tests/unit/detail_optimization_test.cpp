@@ -1,14 +1,14 @@
 // Detail-preserving optimisation (Meng et al. Eq. 5): fixed point, monotone
 // energy, curvature magnitudes restored on a noisy sphere, detail loss falls,
 // open / quad / multi-component meshes, scale invariance, bad inputs.
-#include "cagex/detail_optimization.h"
+#include "cagex/shape/detail_optimization.h"
 
 #include <gtest/gtest.h>
 
 #include <random>
 
-#include "cagex/error.h"
-#include "cagex/mesh_io.h"
+#include "cagex/mesh/error.h"
+#include "cagex/mesh/mesh_io.h"
 #include "detail_test_meshes.h"
 #include "test_support.h"
 

@@ -9,64 +9,12 @@
 #include <utility>
 #include <vector>
 
-#include "cagex/mesh.h"
+#include "cagex/mesh/mesh.h"
+#include "test_meshes.h"
 
 namespace cagex::test {
 
-// Unit icosphere: the icosahedron subdivided `levels` times (10 * 4^l + 2 vertices).
-inline SurfaceMesh icosphere(int levels) {
-  const double t = (1.0 + std::sqrt(5.0)) / 2.0;
-  std::vector<Eigen::Vector3d> V = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0}, {0, -1, t}, {0, 1, t},
-                                    {0, -1, -t}, {0, 1, -t}, {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
-  std::vector<Eigen::Vector3i> F = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11},
-                                    {1, 5, 9},  {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
-                                    {3, 9, 4},  {3, 4, 2},  {3, 2, 6},   {3, 6, 8},  {3, 8, 9},
-                                    {4, 9, 5},  {2, 4, 11}, {6, 2, 10},  {8, 6, 7},  {9, 8, 1}};
-  for (auto& v : V) v.normalize();
-  for (int l = 0; l < levels; ++l) {
-    std::map<std::pair<int, int>, int> mid;
-    auto midpoint = [&](int a, int b) {
-      const auto key = std::minmax(a, b);
-      auto it = mid.find(key);
-      if (it != mid.end()) return it->second;
-      V.push_back((V[a] + V[b]).normalized());
-      return mid[key] = static_cast<int>(V.size()) - 1;
-    };
-    std::vector<Eigen::Vector3i> G;
-    for (const auto& f : F) {
-      const int a = midpoint(f[0], f[1]), b = midpoint(f[1], f[2]), c = midpoint(f[2], f[0]);
-      G.push_back({f[0], a, c});
-      G.push_back({f[1], b, a});
-      G.push_back({f[2], c, b});
-      G.push_back({a, b, c});
-    }
-    F = G;
-  }
-  SurfaceMesh mesh;
-  mesh.V.resize(static_cast<int>(V.size()), 3);
-  for (std::size_t i = 0; i < V.size(); ++i) mesh.V.row(static_cast<int>(i)) = V[i].transpose();
-  for (const auto& f : F) mesh.add_face({f[0], f[1], f[2]});
-  return mesh;
-}
-
-// Closed quad torus, nu by nv quads, radii R and r.
-inline SurfaceMesh quad_torus(int nu, int nv, double R = 1.0, double r = 0.35) {
-  SurfaceMesh mesh;
-  mesh.V.resize(nu * nv, 3);
-  for (int i = 0; i < nu; ++i)
-    for (int j = 0; j < nv; ++j) {
-      const double u = 2 * M_PI * i / nu, v = 2 * M_PI * j / nv;
-      mesh.V.row(i * nv + j) << (R + r * std::cos(v)) * std::cos(u), (R + r * std::cos(v)) * std::sin(u),
-          r * std::sin(v);
-    }
-  for (int i = 0; i < nu; ++i)
-    for (int j = 0; j < nv; ++j) {
-      const int a = i * nv + j, b = ((i + 1) % nu) * nv + j, c = ((i + 1) % nu) * nv + (j + 1) % nv,
-                d = i * nv + (j + 1) % nv;
-      mesh.add_face({a, b, c, d});
-    }
-  return mesh;
-}
+// icosphere(levels) and quad_torus(nu, nv): from test_meshes.h.
 
 // Open planar quad grid in z = 0 on [0, nx] x [0, ny] (unit cells), interior
 // vertices jittered in the plane by up to `jitter` cell sizes.

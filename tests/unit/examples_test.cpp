@@ -12,9 +12,9 @@
 #include <set>
 #include <sstream>
 
-#include "cagex/error.h"
-#include "cagex/mesh_io.h"
-#include "cagex/validate.h"
+#include "cagex/mesh/error.h"
+#include "cagex/mesh/mesh_io.h"
+#include "cagex/mesh/validate.h"
 #include "examples_test_support.h"
 #include "test_support.h"
 

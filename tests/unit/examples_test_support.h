@@ -3,7 +3,7 @@
 #pragma once
 
 #include "cagex/examples.h"
-#include "cagex/mesh.h"
+#include "cagex/mesh/mesh.h"
 
 namespace cagex::examples::test {
 

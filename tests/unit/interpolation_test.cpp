@@ -2,7 +2,7 @@
 // edge length with Arap and Geodesic while Linear shrinks; edge-length
 // deviation geodesic <= arap <= linear on bent tubes and the horse; the
 // geodesic path energy decreases; rigid blending; bad inputs.
-#include "cagex/interpolation.h"
+#include "cagex/shape/interpolation.h"
 
 #include <gtest/gtest.h>
 
@@ -10,8 +10,8 @@
 #include <chrono>
 #include <cstdio>
 
-#include "cagex/error.h"
-#include "cagex/mesh_io.h"
+#include "cagex/mesh/error.h"
+#include "cagex/mesh/mesh_io.h"
 #include "detail_test_meshes.h"
 #include "test_support.h"
 

@@ -1,6 +1,6 @@
 // Laplacians of cagex_detail: null space, symmetry, row normalisation, linear
 // precision on planar meshes, normal direction on the sphere, scale invariance.
-#include "cagex/laplacian.h"
+#include "cagex/shape/laplacian.h"
 
 #include <gtest/gtest.h>
 

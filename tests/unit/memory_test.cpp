@@ -1,4 +1,4 @@
-// prefer_huge_pages (cagex/memory.h): after it, a large block that is written
+// prefer_huge_pages (cagex/mesh/memory.h): after it, a large block that is written
 // is backed by transparent huge pages (AnonHugePages in /proc/self/smaps), and
 // allocation still works as usual. Skips where the kernel offers no THP.
 #include <gtest/gtest.h>
@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "cagex/memory.h"
+#include "cagex/mesh/memory.h"
 
 namespace {
 

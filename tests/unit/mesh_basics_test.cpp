@@ -1,7 +1,7 @@
 #include <gtest/gtest.h>
 
-#include "cagex/error.h"
-#include "cagex/mesh.h"
+#include "cagex/mesh/error.h"
+#include "cagex/mesh/mesh.h"
 
 using cagex::SurfaceMesh;
 

@@ -5,9 +5,9 @@
 
 #include <map>
 
-#include "cagex/mesh_io.h"
-#include "cagex/validate.h"
-#include "cagex/error.h"
+#include "cagex/mesh/mesh_io.h"
+#include "cagex/mesh/validate.h"
+#include "cagex/mesh/error.h"
 #include "test_support.h"
 
 namespace {

@@ -1,7 +1,7 @@
-// The parameter table (cagex/parameters.h): one description of every stage
+// The parameter table (cagex/pipeline/parameters.h): one description of every stage
 // parameter, whose checks the command line, project files, the filters and
 // the window all go through.
-#include "cagex/parameters.h"
+#include "cagex/pipeline/parameters.h"
 
 #include <gtest/gtest.h>
 
@@ -9,8 +9,8 @@
 #include <limits>
 #include <set>
 
-#include "cagex/error.h"
-#include "cagex/project.h"
+#include "cagex/mesh/error.h"
+#include "cagex/pipeline/project.h"
 
 namespace {
 

@@ -8,9 +8,9 @@
 #include <string>
 #include <vector>
 
-#include "cagex/alignment.h"
-#include "cagex/mesh_io.h"
-#include "cagex/pipeline.h"
+#include "cagex/fit/alignment.h"
+#include "cagex/mesh/mesh_io.h"
+#include "cagex/pipeline/pipeline.h"
 #include "test_support.h"
 
 namespace {

@@ -1,7 +1,7 @@
 // Quality measures against analytic answers: sphere curvature (Meyer et al.
 // 2003), distortion of known linear maps, inverted faces (folds, not swung
 // limbs), error to a translated reference.
-#include "cagex/quality.h"
+#include "cagex/quality/quality.h"
 
 #include <gtest/gtest.h>
 
@@ -12,10 +12,10 @@
 #include <map>
 #include <vector>
 
-#include "cagex/curvature.h"
-#include "cagex/distortion.h"
-#include "cagex/error.h"
-#include "cagex/folds.h"
+#include "cagex/quality/curvature.h"
+#include "cagex/quality/distortion.h"
+#include "cagex/mesh/error.h"
+#include "cagex/quality/folds.h"
 #include "test_meshes.h"
 
 namespace {

@@ -7,8 +7,8 @@
 #include <cstdio>
 #include <nlohmann/json.hpp>
 
-#include "cagex/error.h"
-#include "cagex/validate.h"
+#include "cagex/mesh/error.h"
+#include "cagex/mesh/validate.h"
 
 namespace {
 

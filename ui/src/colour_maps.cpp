@@ -13,8 +13,8 @@
 #include <vtkPointData.h>
 #include <vtkPolyData.h>
 
-#include "cagex/detail_optimization.h"
-#include "cagex/quality.h"
+#include "cagex/shape/detail_optimization.h"
+#include "cagex/quality/quality.h"
 #include "cagex/vtk/colormap.h"
 #include "cagex/vtk/convert.h"
 #include "cagex/vtk/vtkCurvatureFilter.h"

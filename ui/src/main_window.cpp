@@ -30,7 +30,7 @@
 
 #include <vtkPolyData.h>
 
-#include "cagex/project.h"
+#include "cagex/pipeline/project.h"
 #include "cagex/ui/log_panel.h"
 #include "cagex/ui/pipeline_graph.h"
 #include "cagex/ui/reactions.h"
@@ -156,7 +156,7 @@ void MainWindow::build_menus() {
   connect(recent_menu_, &QMenu::aboutToShow, this, [this] {
     recent_menu_->clear();
     for (const QString& path : recent_projects())
-      recent_menu_->addAction(path, this, [this, path] { open_project(path); });
+      recent_menu_->addAction(path, this, [this, path] { OpenProjectReaction::open(*this, path); });
     if (recent_menu_->isEmpty()) recent_menu_->addAction("(none)")->setEnabled(false);
   });
   QAction* save = add(file, "&Save project", QKeySequence::Save);
@@ -320,109 +320,6 @@ void MainWindow::on_results() {
 }
 
 
-// The project file is the command line's (lib/core project.h: `cagex run
-// PROJECT.json` runs a project saved here): the controller's parameters are
-// lib/core's PipelineParams; what only the window has (view settings, the
-// comparison's branch B) goes under "view", which the command line ignores.
-bool MainWindow::save_project(const QString& path) {
-  const QDir base = QFileInfo(path).absoluteDir();
-  nlohmann::json j;
-  try {
-    j = project_to_json(controller_->params(), base.absolutePath().toStdString());
-  } catch (const std::exception& e) {
-    log_->append(2, QString("%1: could not save the project: %2").arg(path, e.what()));
-    return false;
-  }
-  nlohmann::json& v = j["view"];
-  v["layout"] = view_layout_key(views_->layout_mode());
-  v["colour_map"] = colour_map_key(views_->colour_map());
-  v["range_preset"] = range_preset_key(views_->range_preset());
-  v["linked_cameras"] = views_->linked_cameras();
-  v["show_cage"] = views_->show_cage();
-  v["wireframe"] = views_->wireframe();
-  v["edges"] = views_->edges();
-  v["scalar_bar"] = views_->scalar_bar();
-  v["comparison"] = controller_->comparison();
-  v["comparison_coords"] = controller_->comparison_setting("coords").toString().toStdString();
-  v["comparison_cage"] = controller_->comparison_setting("cage").toString().toStdString();
-  QSaveFile out(path);  // temporary file + rename: never half-written
-  const std::string text = j.dump(2) + "\n";
-  if (!out.open(QIODevice::WriteOnly) || out.write(text.data(), qint64(text.size())) != qint64(text.size()) ||
-      !out.commit()) {
-    log_->append(2, QString("%1: could not write the project: %2").arg(path, out.errorString()));
-    return false;
-  }
-  project_path_ = QFileInfo(path).absoluteFilePath();
-  add_recent(project_path_);
-  update_title();
-  log_->append(0, QString("saved project %1").arg(path));
-  return true;
-}
-
-bool MainWindow::open_project(const QString& path) {
-  if (controller_->is_running()) {
-    log_->append(1, QString("%1: not opened, a run is going").arg(path));
-    return false;
-  }
-  QFile file(path);
-  if (!file.open(QIODevice::ReadOnly)) {
-    log_->append(2, QString("%1: could not open the project: %2").arg(path, file.errorString()));
-    return false;
-  }
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(file.readAll().toStdString());
-    if (!j.is_object()) throw std::runtime_error("not a JSON object");
-  } catch (const std::exception& e) {
-    log_->append(2, QString("%1: not a project file: %2").arg(path, e.what()));
-    return false;
-  }
-  const QDir base = QFileInfo(path).absoluteDir();
-  PipelineParams params;
-  try {
-    params = project_from_json(j, base.absolutePath().toStdString(), path.toStdString());
-  } catch (const std::exception& e) {
-    log_->append(2, QString("%1: not a project file: %2").arg(path, e.what()));
-    return false;
-  }
-  bool ok = true;
-  auto load = [&](InputSlot slot, const std::filesystem::path& p) {
-    if (!p.empty()) ok &= load_input(slot, QString::fromStdString(p.string()));
-  };
-  load(InputSlot::S0, params.s0);
-  load(InputSlot::S1, params.s1);
-  if (!params.t0.empty()) load(InputSlot::T0, params.t0.front());
-  if (params.t0.size() > 1)
-    log_->append(1, QString("%1: %2 targets; the window shows the first").arg(path).arg(params.t0.size()));
-  if (!params.reference.empty()) load(InputSlot::Reference, params.reference.front());
-  controller_->set_params(params);
-  if (j.contains("view") && j["view"].is_object()) {
-    const nlohmann::json& v = j["view"];
-    auto flag = [&](const char* k, bool fallback) { return v.contains(k) ? v[k].get<bool>() : fallback; };
-    auto text = [&](const char* k) { return v.contains(k) ? QString::fromStdString(v[k].get<std::string>()) : QString(); };
-    if (v.contains("comparison_coords")) controller_->set_comparison_setting("coords", text("comparison_coords"));
-    if (v.contains("comparison_cage")) controller_->set_comparison_setting("cage", text("comparison_cage"));
-    compare_coords_box_->setCurrentText(controller_->comparison_setting("coords").toString());
-    compare_cage_box_->setCurrentText(controller_->comparison_setting("cage").toString());
-    views_->set_linked_cameras(flag("linked_cameras", true));
-    views_->set_show_cage(flag("show_cage", true));
-    views_->set_wireframe(flag("wireframe", false));
-    views_->set_edges(flag("edges", false));
-    views_->set_scalar_bar(flag("scalar_bar", true));
-    set_comparison(flag("comparison", false));
-    if (v.contains("layout")) set_layout_mode(view_layout_from_key(text("layout")));
-    if (v.contains("range_preset")) set_range_preset(range_preset_from_key(text("range_preset")));
-    if (v.contains("colour_map")) set_colour_map(colour_map_from_key(text("colour_map")));
-  }
-  for (StagePanel* p : panels_) p->update_widget_from_filter();
-  project_path_ = QFileInfo(path).absoluteFilePath();
-  add_recent(project_path_);
-  update_title();
-  log_->append(ok ? 0 : 1, QString("opened project %1").arg(path));
-  if (options_.auto_run && controller_->inputs_complete()) run();
-  return ok;
-}
-
 QStringList MainWindow::recent_projects() const {
   return QSettings().value("recent_projects").toStringList();
 }
@@ -435,30 +332,16 @@ void MainWindow::add_recent(const QString& path) {
   QSettings().setValue("recent_projects", list);
 }
 
-// The files `cagex run` writes for the same project (lib/core's
-// write_pipeline_outputs: the same names, meshes and metrics.json, written
-// atomically); in comparison mode branch B's go into folder/B.
-bool MainWindow::export_results(const QString& folder) {
-  const int branches = controller_->comparison() ? 2 : 1;
-  for (int b = 0; b < branches; ++b)
-    if (!controller_->results(b).result) {
-      log_->append(1, "export: run the pipeline first");
-      return false;
-    }
-  for (int b = 0; b < branches; ++b) {
-    const BranchResults& r = controller_->results(b);
-    PipelineParams params = r.params;
-    params.out = std::filesystem::path(folder.toStdString()) / (b == 0 ? "" : "B");
-    if (b == 0) params.out = std::filesystem::path(folder.toStdString());
-    try {
-      const std::vector<std::string> names = write_pipeline_outputs(params, *r.result);
-      log_->append(0, QString("exported %1 files into %2").arg(names.size()).arg(QString::fromStdString(params.out.string())));
-    } catch (const std::exception& e) {
-      log_->append(2, QString("export: %1").arg(QString::fromLocal8Bit(e.what())));
-      return false;
-    }
-  }
-  return true;
+void MainWindow::set_project_path(const QString& path) {
+  project_path_ = QFileInfo(path).absoluteFilePath();
+  add_recent(project_path_);
+  update_title();
+}
+
+void MainWindow::sync_widgets() {
+  compare_coords_box_->setCurrentText(controller_->comparison_setting("coords").toString());
+  compare_cage_box_->setCurrentText(controller_->comparison_setting("cage").toString());
+  for (StagePanel* p : panels_) p->update_widget_from_filter();
 }
 
 QImage MainWindow::screenshot(bool whole_area, int magnification, bool transparent) {
@@ -533,7 +416,7 @@ void MainWindow::dropEvent(QDropEvent* event) {
   for (const QUrl& url : event->mimeData()->urls())
     if (url.isLocalFile()) paths << url.toLocalFile();
   std::sort(paths.begin(), paths.end());
-  if (paths.size() == 1 && paths[0].endsWith(".json", Qt::CaseInsensitive)) open_project(paths[0]);
+  if (paths.size() == 1 && paths[0].endsWith(".json", Qt::CaseInsensitive)) OpenProjectReaction::open(*this, paths[0]);
   else load_files(paths);
   event->acceptProposedAction();
 }

@@ -2,7 +2,7 @@
 
 #include <vtkPolyData.h>
 
-#include "cagex/mesh_io.h"
+#include "cagex/mesh/mesh_io.h"
 #include "cagex/vtk/convert.h"
 
 namespace cagex::ui {

@@ -6,7 +6,7 @@
 
 #include <cmath>
 
-#include "cagex/parameters.h"
+#include "cagex/pipeline/parameters.h"
 
 namespace cagex::ui {
 

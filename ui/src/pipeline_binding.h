@@ -1,7 +1,7 @@
 // The window's pipeline: the input producers and two branches of lib/vtk's
 // stage pipeline (cagex/vtk/stage_pipeline.h; [1] runs in comparison mode
 // only), and the parameter specs of the property panels, made from lib/core's
-// parameter table (cagex/parameters.h).
+// parameter table (cagex/pipeline/parameters.h).
 #pragma once
 
 #include <array>
@@ -13,7 +13,7 @@
 #include <vtkTrivialProducer.h>
 
 #include "cagex/vtk/stage_pipeline.h"
-#include "cagex/parameters.h"
+#include "cagex/pipeline/parameters.h"
 #include "cagex/ui/pipeline_controller.h"
 
 namespace cagex::ui {

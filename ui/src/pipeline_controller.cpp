@@ -21,8 +21,8 @@
 #include <vtkStreamingDemandDrivenPipeline.h>
 #include <vtkStringArray.h>
 
-#include "cagex/error.h"
-#include "cagex/parameters.h"
+#include "cagex/mesh/error.h"
+#include "cagex/pipeline/parameters.h"
 #include "cagex/vtk/convert.h"
 #include "mesh_conversion.h"
 #include "pipeline_binding.h"

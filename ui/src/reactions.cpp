@@ -1,6 +1,10 @@
 #include "cagex/ui/reactions.h"
 
 #include <QAction>
+#include <QDir>
+#include <QFile>
+#include <QFileInfo>
+#include <QSaveFile>
 #include <QCheckBox>
 #include <QDialog>
 #include <QDialogButtonBox>
@@ -9,9 +13,15 @@
 #include <QSpinBox>
 #include <QTimer>
 
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
 #include <vtkPolyData.h>
 
+#include "cagex/pipeline/project.h"
+#include "cagex/ui/log_panel.h"
 #include "cagex/ui/main_window.h"
+#include "cagex/ui/stage_panel.h"
 
 namespace cagex::ui {
 
@@ -31,6 +41,137 @@ void Reaction::update_enable_state() { action_->setEnabled(!window_->controller(
 
 static const char* kMeshFilter = "Meshes (*.obj *.off *.ply *.stl *.vtp);;All files (*)";
 
+// The project file is the command line's (lib/core project.h: `cagex run
+// PROJECT.json` runs a project saved here): the controller's parameters are
+// lib/core's PipelineParams; what only the window has (view settings, the
+// comparison's branch B) goes under "view", which the command line ignores.
+bool SaveProjectReaction::save(MainWindow& window, const QString& path) {
+  PipelineController* controller = window.controller();
+  ViewArea* views = window.views();
+  LogPanel* log = window.log_panel();
+  const QDir base = QFileInfo(path).absoluteDir();
+  nlohmann::json j;
+  try {
+    j = project_to_json(controller->params(), base.absolutePath().toStdString());
+  } catch (const std::exception& e) {
+    log->append(2, QString("%1: could not save the project: %2").arg(path, e.what()));
+    return false;
+  }
+  nlohmann::json& v = j["view"];
+  v["layout"] = view_layout_key(views->layout_mode());
+  v["colour_map"] = colour_map_key(views->colour_map());
+  v["range_preset"] = range_preset_key(views->range_preset());
+  v["linked_cameras"] = views->linked_cameras();
+  v["show_cage"] = views->show_cage();
+  v["wireframe"] = views->wireframe();
+  v["edges"] = views->edges();
+  v["scalar_bar"] = views->scalar_bar();
+  v["comparison"] = controller->comparison();
+  v["comparison_coords"] = controller->comparison_setting("coords").toString().toStdString();
+  v["comparison_cage"] = controller->comparison_setting("cage").toString().toStdString();
+  QSaveFile out(path);  // temporary file + rename: never half-written
+  const std::string text = j.dump(2) + "\n";
+  if (!out.open(QIODevice::WriteOnly) || out.write(text.data(), qint64(text.size())) != qint64(text.size()) ||
+      !out.commit()) {
+    log->append(2, QString("%1: could not write the project: %2").arg(path, out.errorString()));
+    return false;
+  }
+  window.set_project_path(path);
+  log->append(0, QString("saved project %1").arg(path));
+  return true;
+}
+
+bool OpenProjectReaction::open(MainWindow& window, const QString& path) {
+  PipelineController* controller = window.controller();
+  ViewArea* views = window.views();
+  LogPanel* log = window.log_panel();
+  if (controller->is_running()) {
+    log->append(1, QString("%1: not opened, a run is going").arg(path));
+    return false;
+  }
+  QFile file(path);
+  if (!file.open(QIODevice::ReadOnly)) {
+    log->append(2, QString("%1: could not open the project: %2").arg(path, file.errorString()));
+    return false;
+  }
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(file.readAll().toStdString());
+    if (!j.is_object()) throw std::runtime_error("not a JSON object");
+  } catch (const std::exception& e) {
+    log->append(2, QString("%1: not a project file: %2").arg(path, e.what()));
+    return false;
+  }
+  const QDir base = QFileInfo(path).absoluteDir();
+  PipelineParams params;
+  try {
+    params = project_from_json(j, base.absolutePath().toStdString(), path.toStdString());
+  } catch (const std::exception& e) {
+    log->append(2, QString("%1: not a project file: %2").arg(path, e.what()));
+    return false;
+  }
+  bool ok = true;
+  auto load = [&](InputSlot slot, const std::filesystem::path& p) {
+    if (!p.empty()) ok &= window.load_input(slot, QString::fromStdString(p.string()));
+  };
+  load(InputSlot::S0, params.s0);
+  load(InputSlot::S1, params.s1);
+  if (!params.t0.empty()) load(InputSlot::T0, params.t0.front());
+  if (params.t0.size() > 1)
+    log->append(1, QString("%1: %2 targets; the window shows the first").arg(path).arg(params.t0.size()));
+  if (!params.reference.empty()) load(InputSlot::Reference, params.reference.front());
+  controller->set_params(params);
+  if (j.contains("view") && j["view"].is_object()) {
+    const nlohmann::json& v = j["view"];
+    auto flag = [&](const char* k, bool fallback) { return v.contains(k) ? v[k].get<bool>() : fallback; };
+    auto text = [&](const char* k) { return v.contains(k) ? QString::fromStdString(v[k].get<std::string>()) : QString(); };
+    if (v.contains("comparison_coords")) controller->set_comparison_setting("coords", text("comparison_coords"));
+    if (v.contains("comparison_cage")) controller->set_comparison_setting("cage", text("comparison_cage"));
+    views->set_linked_cameras(flag("linked_cameras", true));
+    views->set_show_cage(flag("show_cage", true));
+    views->set_wireframe(flag("wireframe", false));
+    views->set_edges(flag("edges", false));
+    views->set_scalar_bar(flag("scalar_bar", true));
+    window.set_comparison(flag("comparison", false));
+    if (v.contains("layout")) window.set_layout_mode(view_layout_from_key(text("layout")));
+    if (v.contains("range_preset")) window.set_range_preset(range_preset_from_key(text("range_preset")));
+    if (v.contains("colour_map")) window.set_colour_map(colour_map_from_key(text("colour_map")));
+  }
+  window.sync_widgets();
+  window.set_project_path(path);
+  log->append(ok ? 0 : 1, QString("opened project %1").arg(path));
+  if (window.options().auto_run && controller->inputs_complete()) window.run();
+  return ok;
+}
+
+// The files `cagex run` writes for the same project (lib/core's
+// write_pipeline_outputs: the same names, meshes and metrics.json, written
+// atomically); in comparison mode branch B's go into folder/B.
+bool ExportMeshesReaction::export_to(MainWindow& window, const QString& folder) {
+  PipelineController* controller = window.controller();
+  LogPanel* log = window.log_panel();
+  const int branches = controller->comparison() ? 2 : 1;
+  for (int b = 0; b < branches; ++b)
+    if (!controller->results(b).result) {
+      log->append(1, "export: run the pipeline first");
+      return false;
+    }
+  for (int b = 0; b < branches; ++b) {
+    const BranchResults& r = controller->results(b);
+    PipelineParams params = r.params;
+    params.out = std::filesystem::path(folder.toStdString()) / (b == 0 ? "" : "B");
+    if (b == 0) params.out = std::filesystem::path(folder.toStdString());
+    try {
+      const std::vector<std::string> names = write_pipeline_outputs(params, *r.result);
+      log->append(0, QString("exported %1 files into %2").arg(names.size()).arg(QString::fromStdString(params.out.string())));
+    } catch (const std::exception& e) {
+      log->append(2, QString("export: %1").arg(QString::fromLocal8Bit(e.what())));
+      return false;
+    }
+  }
+  return true;
+}
+
 void OpenInputReaction::on_triggered() {
   const QString path = QFileDialog::getOpenFileName(
       window_, QString("Open %1").arg(input_name(slot_)), QString(), kMeshFilter);
@@ -40,21 +181,21 @@ void OpenInputReaction::on_triggered() {
 void OpenProjectReaction::on_triggered() {
   const QString path =
       QFileDialog::getOpenFileName(window_, "Open project", QString(), "Projects (*.json)");
-  if (!path.isEmpty()) window_->open_project(path);
+  if (!path.isEmpty()) open(*window_, path);
 }
 
 void SaveProjectReaction::on_triggered() {
   QString path = save_as_ ? QString() : window_->project_path();
   if (path.isEmpty())
     path = QFileDialog::getSaveFileName(window_, "Save project", QString(), "Projects (*.json)");
-  if (!path.isEmpty()) window_->save_project(path);
+  if (!path.isEmpty()) save(*window_, path);
 }
 
 void OpenExampleReaction::on_triggered() { window_->open_example(true); }
 
 void ExportMeshesReaction::on_triggered() {
   const QString dir = QFileDialog::getExistingDirectory(window_, "Export result meshes into");
-  if (!dir.isEmpty()) window_->export_results(dir);
+  if (!dir.isEmpty()) export_to(*window_, dir);
 }
 void ExportMeshesReaction::update_enable_state() {
   action_->setEnabled(!window_->controller()->is_running() && window_->controller()->results(0).t_op);

@@ -7,7 +7,7 @@
 #include <limits>
 #include <random>
 
-#include "cagex/error.h"
+#include "cagex/mesh/error.h"
 #include "cagex/examples.h"
 #include "internal.h"
 

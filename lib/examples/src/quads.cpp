@@ -5,7 +5,7 @@
 #include <functional>
 #include <map>
 
-#include "cagex/error.h"
+#include "cagex/mesh/error.h"
 #include "cagex/examples.h"
 #include "internal.h"
 

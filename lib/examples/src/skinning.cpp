@@ -4,7 +4,7 @@
 #include <cmath>
 #include <limits>
 
-#include "cagex/error.h"
+#include "cagex/mesh/error.h"
 #include "cagex/examples.h"
 #include "internal.h"
 

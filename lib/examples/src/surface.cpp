@@ -24,7 +24,7 @@
 #include <vtkTriangleFilter.h>
 #include <vtkWindowedSincPolyDataFilter.h>
 
-#include "cagex/error.h"
+#include "cagex/mesh/error.h"
 #include "cagex/examples.h"
 #include "internal.h"
 

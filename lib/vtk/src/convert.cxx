@@ -12,7 +12,7 @@
 
 #include <cmath>
 
-#include "cagex/error.h"
+#include "cagex/mesh/error.h"
 
 namespace cagex::vtk {
 

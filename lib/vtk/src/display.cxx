@@ -4,7 +4,7 @@
 #include <mutex>
 #include <string>
 
-#include "cagex/error.h"
+#include "cagex/mesh/error.h"
 #include "cagex/vtk/render.h"
 
 // Xlib.h last, after everything that could meet its macros (None, Success).

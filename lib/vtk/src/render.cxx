@@ -24,7 +24,7 @@
 #include <cmath>
 #include <system_error>
 
-#include "cagex/error.h"
+#include "cagex/mesh/error.h"
 #include "cagex/vtk/colormap.h"
 #include "cagex/vtk/convert.h"
 

@@ -7,10 +7,10 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 
-#include "cagex/detail_optimization.h"
-#include "cagex/error.h"
-#include "cagex/mesh_io.h"
-#include "cagex/quality.h"
+#include "cagex/shape/detail_optimization.h"
+#include "cagex/mesh/error.h"
+#include "cagex/mesh/mesh_io.h"
+#include "cagex/quality/quality.h"
 #include "cagex/vtk/convert.h"
 #include "cagex/vtk/render.h"
 

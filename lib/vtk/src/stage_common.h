@@ -7,7 +7,7 @@
 
 #include <exception>
 
-#include "cagex/error.h"
+#include "cagex/mesh/error.h"
 
 namespace cagex::vtk {
 

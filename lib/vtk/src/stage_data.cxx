@@ -9,7 +9,7 @@
 #include <vtkPolyData.h>
 #include <vtkStringArray.h>
 
-#include "cagex/error.h"
+#include "cagex/mesh/error.h"
 #include "cagex/vtk/convert.h"
 
 namespace cagex::vtk {

@@ -7,7 +7,7 @@
 #include <vtkObjectFactory.h>
 #include <vtkPolyData.h>
 
-#include "cagex/alignment.h"
+#include "cagex/fit/alignment.h"
 #include "cagex/vtk/convert.h"
 #include "cagex/vtk/stage_data.h"
 #include "stage_common.h"

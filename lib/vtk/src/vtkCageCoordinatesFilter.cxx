@@ -5,7 +5,7 @@
 #include <vtkObjectFactory.h>
 #include <vtkPolyData.h>
 
-#include "cagex/coordinates.h"
+#include "cagex/coordinates/coordinates.h"
 #include "cagex/vtk/convert.h"
 #include "cagex/vtk/stage_data.h"
 #include "stage_common.h"

@@ -5,7 +5,7 @@
 #include <vtkObjectFactory.h>
 #include <vtkPolyData.h>
 
-#include "cagex/cage_fit.h"
+#include "cagex/fit/cage_fit.h"
 #include "cagex/vtk/convert.h"
 #include "cagex/vtk/stage_data.h"
 #include "stage_common.h"

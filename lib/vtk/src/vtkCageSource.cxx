@@ -8,7 +8,7 @@
 #include <vtkObjectFactory.h>
 #include <vtkPolyData.h>
 
-#include "cagex/cage_builder.h"
+#include "cagex/cage/cage_builder.h"
 #include "cagex/vtk/convert.h"
 #include "cagex/vtk/stage_data.h"
 #include "stage_common.h"

@@ -6,7 +6,7 @@
 #include <vtkObjectFactory.h>
 #include <vtkPolyData.h>
 
-#include "cagex/pipeline.h"
+#include "cagex/pipeline/pipeline.h"
 #include "cagex/vtk/convert.h"
 #include "cagex/vtk/stage_data.h"
 #include "stage_common.h"

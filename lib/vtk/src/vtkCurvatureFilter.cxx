@@ -8,7 +8,7 @@
 
 #include <exception>
 
-#include "cagex/quality.h"
+#include "cagex/quality/quality.h"
 #include "cagex/vtk/convert.h"
 
 vtkStandardNewMacro(vtkCurvatureFilter);

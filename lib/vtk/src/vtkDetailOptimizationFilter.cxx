@@ -7,8 +7,8 @@
 #include <vtkObjectFactory.h>
 #include <vtkPolyData.h>
 
-#include "cagex/detail_optimization.h"
-#include "cagex/quality.h"
+#include "cagex/shape/detail_optimization.h"
+#include "cagex/quality/quality.h"
 #include "cagex/vtk/convert.h"
 #include "cagex/vtk/stage_data.h"
 #include "stage_common.h"

@@ -9,7 +9,7 @@
 
 #include <exception>
 
-#include "cagex/quality.h"
+#include "cagex/quality/quality.h"
 #include "cagex/vtk/convert.h"
 
 vtkStandardNewMacro(vtkDistortionFilter);

@@ -9,8 +9,8 @@
 #include <cmath>
 #include <exception>
 
-#include "cagex/distortion.h"
-#include "cagex/quality.h"
+#include "cagex/quality/distortion.h"
+#include "cagex/quality/quality.h"
 #include "cagex/vtk/convert.h"
 
 vtkStandardNewMacro(vtkReferenceErrorFilter);

@@ -1,6 +1,6 @@
 #include "cagex/vtk/vtkShapeInterpolationFilter.h"
 
-#include "cagex/option_equality.h"
+#include "cagex/pipeline/option_equality.h"
 
 #include <vtkInformation.h>
 #include <vtkInformationVector.h>
@@ -9,7 +9,7 @@
 
 #include <algorithm>
 
-#include "cagex/interpolation.h"
+#include "cagex/shape/interpolation.h"
 #include "cagex/vtk/convert.h"
 #include "cagex/vtk/stage_data.h"
 #include "stage_common.h"

@@ -1,7 +1,7 @@
 // Meyer, Desbrun, Schroeder, Barr 2003: cotangent mean-curvature normal
 // (Eq. 8), angle-deficit Gaussian curvature (Eq. 9) and the mixed Voronoi
 // area (Fig. 4) that both divide by.
-#include "cagex/curvature.h"
+#include "cagex/quality/curvature.h"
 
 #include <Eigen/Geometry>
 #include <algorithm>

@@ -1,6 +1,6 @@
 // Per-face and per-edge distortion between a rest and a deformed mesh, and the
 // per-vertex error to a reference (architecture: "Quality measures").
-#include "cagex/distortion.h"
+#include "cagex/quality/distortion.h"
 
 #include <Eigen/Geometry>
 #include <Eigen/SVD>
@@ -9,8 +9,8 @@
 #include <limits>
 #include <string>
 
-#include "cagex/error.h"
-#include "cagex/folds.h"
+#include "cagex/mesh/error.h"
+#include "cagex/quality/folds.h"
 
 namespace cagex {
 namespace {

@@ -1,11 +1,11 @@
 // Quality measures packaged as colour maps (values + range + colour-map name).
-#include "cagex/quality.h"
+#include "cagex/quality/quality.h"
 
 #include <algorithm>
 #include <cmath>
 
-#include "cagex/curvature.h"
-#include "cagex/distortion.h"
+#include "cagex/quality/curvature.h"
+#include "cagex/quality/distortion.h"
 
 namespace cagex {
 namespace {

@@ -18,7 +18,7 @@
 #include <string>
 #include <vector>
 
-#include "cagex/mesh.h"
+#include "cagex/mesh/mesh.h"
 
 namespace cagex::examples {
 

@@ -55,15 +55,15 @@ class MainWindow : public QMainWindow {
   void load_files(const QStringList& paths);
   bool run();
 
-  // Project file: the command line's JSON project (paths relative to it),
-  // plus a "view" object; written atomically.
-  bool save_project(const QString& path);
-  bool open_project(const QString& path);
+  // Project files are opened, saved and exported by their reactions
+  // (OpenProjectReaction::open, SaveProjectReaction::save,
+  // ExportMeshesReaction::export_to); the window keeps the current path.
   QString project_path() const { return project_path_; }
+  void set_project_path(const QString& path);  // and Recent projects, and the title
   QStringList recent_projects() const;
-
-  // Writes T1, T_op, the cages and the frames (OBJ) into folder.
-  bool export_results(const QString& folder);
+  const Options& options() const { return options_; }
+  // The comparison boxes and the property panels from the controller's parameters.
+  void sync_widgets();
   // The active view or the whole view area, magnified, to PNG.
   QImage screenshot(bool whole_area, int magnification, bool transparent);
   bool save_screenshot(const QString& path, bool whole_area = true, int magnification = 1,

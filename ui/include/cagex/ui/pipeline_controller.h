@@ -17,7 +17,7 @@
 
 #include <vtkSmartPointer.h>
 
-#include "cagex/pipeline.h"
+#include "cagex/pipeline/pipeline.h"
 
 class vtkPolyData;
 class QThread;
@@ -54,7 +54,7 @@ constexpr int kInputCount = 4;
 const char* input_name(InputSlot slot);  // "S0", "S1", "T0", "reference"
 
 // One parameter of a stage, made from lib/core's parameter table
-// (cagex/parameters.h): key, label, range, choices and help are the core's.
+// (cagex/pipeline/parameters.h): key, label, range, choices and help are the core's.
 // get() reads the controller's parameters (branch A).
 struct ParameterSpec {
   enum Kind { Double, Int, Choice, Bool, Path };

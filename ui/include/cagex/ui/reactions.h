@@ -4,6 +4,7 @@
 #pragma once
 
 #include <QObject>
+#include <QString>
 
 #include <functional>
 
@@ -41,6 +42,10 @@ class OpenInputReaction : public Reaction {
 class OpenProjectReaction : public Reaction {
  public:
   using Reaction::Reaction;
+  // Opens a project file (lib/core project.h, the command line's; plus the
+  // "view" object only the window reads): loads its inputs, sets the
+  // parameters and the view, runs if the window auto-runs. Errors go to the log.
+  static bool open(MainWindow& window, const QString& path);
  protected:
   void on_triggered() override;
 };
@@ -48,6 +53,8 @@ class OpenProjectReaction : public Reaction {
 class SaveProjectReaction : public Reaction {
  public:
   SaveProjectReaction(QAction* a, MainWindow* w, bool save_as) : Reaction(a, w), save_as_(save_as) {}
+  // Writes the project atomically: the parameters (paths relative to it) and the view.
+  static bool save(MainWindow& window, const QString& path);
  protected:
   void on_triggered() override;
  private:
@@ -64,6 +71,9 @@ class OpenExampleReaction : public Reaction {
 class ExportMeshesReaction : public Reaction {
  public:
   using Reaction::Reaction;
+  // The files `cagex run` writes for the same project (write_pipeline_outputs);
+  // in comparison mode branch B's go into folder/B.
+  static bool export_to(MainWindow& window, const QString& folder);
  protected:
   void on_triggered() override;
   void update_enable_state() override;

@@ -1,4 +1,4 @@
-// Lookup tables for the colour-map names of cagex/quality.h.
+// Lookup tables for the colour-map names of cagex/quality/quality.h.
 #pragma once
 
 #include <vtkSmartPointer.h>

@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
-#include "cagex/mesh.h"
-#include "cagex/quality.h"
+#include "cagex/mesh/mesh.h"
+#include "cagex/quality/quality.h"
 
 class vtkDataObject;
 class vtkPointSet;

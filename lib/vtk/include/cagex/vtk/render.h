@@ -13,7 +13,7 @@
 #include <utility>
 #include <vector>
 
-#include "cagex/quality.h"
+#include "cagex/quality/quality.h"
 #include <vtkPolyData.h>
 
 class vtkImageData;

@@ -11,8 +11,8 @@
 
 #include <string>
 
-#include "cagex/coordinates.h"
-#include "cagex/progress.h"
+#include "cagex/coordinates/coordinates.h"
+#include "cagex/mesh/progress.h"
 
 class vtkAlgorithm;
 class vtkDataObject;

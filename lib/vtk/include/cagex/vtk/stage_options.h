@@ -3,7 +3,7 @@
 // marked modified only when its options change (option_equality.h).
 #pragma once
 
-#include "cagex/option_equality.h"
+#include "cagex/pipeline/option_equality.h"
 
 // In a stage filter's class: SetOptions / GetOptions over the member Options.
 #define cagexStageOptionsMacro(Type)                  \

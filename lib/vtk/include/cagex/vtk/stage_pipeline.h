@@ -9,7 +9,7 @@
 #include <vtkAlgorithmOutput.h>
 #include <vtkSmartPointer.h>
 
-#include "cagex/pipeline.h"
+#include "cagex/pipeline/pipeline.h"
 #include "cagex/vtk/vtkCageAlignmentFilter.h"
 #include "cagex/vtk/vtkCageCoordinatesFilter.h"
 #include "cagex/vtk/vtkCageFitFilter.h"

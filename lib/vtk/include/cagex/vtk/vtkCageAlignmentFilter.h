@@ -7,7 +7,7 @@
 
 #include <vtkPolyDataAlgorithm.h>
 
-#include "cagex/alignment.h"
+#include "cagex/fit/alignment.h"
 #include "cagex/vtk/cagex_vtk_export.h"
 #include "cagex/vtk/stage_options.h"
 

@@ -8,7 +8,7 @@
 
 #include <vtkPolyDataAlgorithm.h>
 
-#include "cagex/cage_fit.h"
+#include "cagex/fit/cage_fit.h"
 #include "cagex/vtk/cagex_vtk_export.h"
 #include "cagex/vtk/stage_options.h"
 

@@ -6,7 +6,7 @@
 
 #include <vtkPolyDataAlgorithm.h>
 
-#include "cagex/cage_builder.h"
+#include "cagex/cage/cage_builder.h"
 #include "cagex/vtk/cagex_vtk_export.h"
 #include "cagex/vtk/stage_options.h"
 

@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "cagex/pipeline.h"
+#include "cagex/pipeline/pipeline.h"
 #include "cagex/vtk/cagex_vtk_export.h"
 #include "cagex/vtk/stage_options.h"
 

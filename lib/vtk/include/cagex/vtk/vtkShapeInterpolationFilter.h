@@ -11,7 +11,7 @@
 #include <Eigen/Core>
 #include <vector>
 
-#include "cagex/interpolation.h"
+#include "cagex/shape/interpolation.h"
 #include "cagex/vtk/cagex_vtk_export.h"
 
 class CAGEX_VTK_EXPORT vtkShapeInterpolationFilter : public vtkPolyDataAlgorithm {

@@ -1,0 +1,31 @@
+// Transfer (paper Eq. 4): T1 = A_t V_C1 (+ B_t S(V_C1) N(V_C1) for GC), and the
+// checks of the paper's failure case (Fig. 18): does the deformed cage
+// intersect itself, and how many faces of T1 are inverted relative to T0.
+#pragma once
+
+#include <Eigen/Core>
+#include <vector>
+
+#include "cagex/coordinates/coordinates.h"
+#include "cagex/quality/folds.h"  // inverted_faces(mesh, V1): folds and inside-out components
+#include "cagex/mesh/mesh.h"
+#include "cagex/mesh/progress.h"
+
+namespace cagex {
+
+// coords_t0  coordinates of the target rest points T0 (M by Nc / M by Fc)
+// deformed_V Nc by 3 fitted cage. Returns T1, M by 3, in T0's vertex order.
+Eigen::MatrixX3d transfer(const CageCoordinates& coords_t0, const Cage& rest_cage,
+                          const Eigen::MatrixX3d& deformed_V);
+
+struct TransferCheck {
+  int deformed_cage_self_intersections = 0;  // pairs of intersecting deformed cage triangles
+  int inverted_faces = 0;                    // faces of T1 inverted relative to T0 (folds.h)
+  int outside_points = 0;                    // target points outside the rest cage
+  std::vector<int> inverted;                 // their indices
+};
+
+// The checks are made by pipeline.h's transfer_target (the one transfer
+// stage of the command line and the filters).
+
+}  // namespace cagex

@@ -1,0 +1,141 @@
+// The whole run (paper Sec. 3): align the source poses onto the target,
+// build one cage around both, compute the coordinates, fit the cage to the
+// source pose change (Eq. 4), transfer to every target, restore detail
+// (Eq. 5), interpolate in shape space (Eq. 6), measure. One function,
+// run_pipeline, does all of it for the command line, the window (whose VTK
+// filters call the same stage functions below with the same option
+// structs) and the tests. Every parameter is described once, in
+// parameters.h; file handling (read, write atomically, metrics.json,
+// project files) is in project.h.
+#pragma once
+
+#include <Eigen/Core>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "cagex/fit/alignment.h"
+#include "cagex/cage/cage_builder.h"
+#include "cagex/fit/cage_fit.h"
+#include "cagex/coordinates/coordinates.h"
+#include "cagex/shape/detail_optimization.h"
+#include "cagex/quality/distortion.h"
+#include "cagex/shape/interpolation.h"
+#include "cagex/mesh/mesh.h"
+#include "cagex/mesh/progress.h"
+#include "cagex/fit/transfer.h"
+
+namespace cagex {
+
+// Everything the command line, the project file and the window set. The
+// defaults are those of the stage option structs (one place each); the
+// parameter table (parameters.h) names, documents and checks every field.
+// Paths are absolute (or relative to the working directory) here; project
+// files store them relative to the project file.
+struct PipelineParams {
+  std::filesystem::path s0, s1;
+  std::vector<std::filesystem::path> t0;         // one or more targets (paper Fig. 17)
+  std::vector<std::filesystem::path> reference;  // optional answers, one per target (or empty)
+  std::filesystem::path out;                     // output folder
+
+  AlignOptions align;
+  CageOptions cage;
+  CoordinateKind coords = CoordinateKind::MeanValue;
+  CoordinateOptions coord_options;
+  FitOptions fit;
+  bool optimize = true;  // detail optimisation (paper Eq. 5) of every target
+  DetailOptions detail;
+  // interpolation.frames intermediate frames T0 -> result for every target;
+  // 0: no path.
+  InterpolationOptions interpolation;
+};
+
+// One target's results, in the target's own frame and vertex order.
+struct TargetResult {
+  SurfaceMesh T1;  // T0's faces (quads stay quads), transferred positions
+  TransferCheck check;
+  std::vector<std::string> transfer_warnings;
+  bool optimized = false;
+  SurfaceMesh T_op;     // optimized: the detail-restored T1
+  DetailResult detail;  // optimized: its report (X is moved into T_op)
+  int T_op_inverted_faces = 0;
+  std::vector<std::string> detail_warnings;
+  // Frames T0 -> result (T_op, else T1), both ends included, when
+  // interpolation.frames > 0; interpolation.frames is then empty.
+  std::vector<Eigen::MatrixX3d> frames;
+  InterpolationResult interpolation;
+  // Against the reference, when one is given.
+  std::optional<ReferenceError> error;             // T1
+  std::optional<ReferenceError> error_optimized;   // T_op
+  std::optional<ReferenceError> do_nothing_error;  // T0
+
+  const SurfaceMesh& result() const { return optimized ? T_op : T1; }
+};
+
+struct PipelineResult {
+  Alignment alignment;
+  SurfaceMesh S0_aligned, S1_aligned;
+  Cage cage;                                     // the rest cage
+  CageReport cage_report;                        // outside counts: aligned S0, then each target
+  std::vector<std::string> coordinate_warnings;  // of the source's coordinates
+  Eigen::MatrixX3d deformed_cage_V;              // Nc by 3
+  FitResult fit;
+  std::vector<TargetResult> targets;
+  std::vector<std::pair<std::string, double>> stage_seconds;  // wall seconds per stage, in order
+  int num_source_points = 0;
+
+  // Every warning of the run, in stage order, each prefixed by its stage
+  // (and target, with several).
+  std::vector<std::string> warnings() const;
+};
+
+// The meshes the pipeline works on. references: empty, or one per target
+// (a default-constructed mesh where a target has none).
+struct PipelineInputs {
+  SurfaceMesh s0, s1;
+  std::vector<SurfaceMesh> t0;
+  std::vector<SurfaceMesh> references;
+};
+
+// Runs every stage for every target. The cage is built once (Joint: on
+// aligned S0 and the target with the most vertices) and every target is
+// transferred through it, optimised and interpolated. Throws cagex::Error
+// (Mismatch when S0 and S1 differ, InvalidCage, InvalidArgument for a bad
+// parameter, Cancelled, ...).
+PipelineResult run_pipeline(const PipelineInputs& inputs, const PipelineParams& params,
+                            Progress* progress = nullptr);
+
+// ---- Stage functions: run_pipeline and the VTK stage filters call these.
+
+// The target the cage is built on: the one with the most vertices.
+std::size_t main_target(const std::vector<SurfaceMesh>& targets);
+
+// Warnings about points outside the cage for a coordinate kind ("source" or
+// "target ..." in what); none when nothing is outside.
+std::vector<std::string> outside_warnings(CoordinateKind kind, int outside, int total,
+                                          const std::string& what);
+
+// Transfer of one target (paper Eq. 4) with its checks (paper Fig. 18):
+// T1 = A_t V_C1 (+ the Green face term), inverted faces, points outside,
+// deformed-cage self-intersections (warned about only where they fold T1).
+struct TransferStage {
+  SurfaceMesh T1;
+  TransferCheck check;
+  std::vector<std::string> warnings;
+};
+TransferStage transfer_target(const CageCoordinates& coords_t0, const Cage& cage,
+                              const Eigen::MatrixX3d& deformed_V, const SurfaceMesh& T0);
+
+// Detail optimisation of one target (paper Eq. 5) with its checks.
+struct DetailStage {
+  SurfaceMesh T_op;
+  DetailResult detail;  // X moved into T_op
+  int inverted_faces = 0;
+  std::vector<std::string> warnings;
+};
+DetailStage optimize_target(const SurfaceMesh& T0, const SurfaceMesh& T1,
+                            const DetailOptions& options, Progress* progress = nullptr);
+
+}  // namespace cagex

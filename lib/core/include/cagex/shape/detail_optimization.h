@@ -1,0 +1,72 @@
+// Detail-preserving optimisation (Meng et al., "Shape Exploration of 3D
+// Heterogeneous Models based on Cages", section 3.3, Eq. 5):
+//
+//   min_x  sum_v ( ||(L x)_v|| - ||delta_v(x0)|| )^2  +  omega^2 ||x - x1||^2
+//
+// x0 = T0 (rest target, gives L and the detail magnitudes r_v = ||delta_v(x0)||
+// = ||(L x0)_v||), x1 = T1 (the cage transfer), L the row-normalised Laplacian
+// of T0 (laplacian.h). Solved exactly by alternation (a block coordinate
+// descent on ||L x - d||^2 + omega^2 ||x - x1||^2 with ||d_v|| = r_v):
+//   d_v = r_v (L x)_v / ||(L x)_v||, then (L^T L + omega^2 I) x = L^T d + omega^2 x1,
+// one Cholesky factorisation reused by every iteration; the energy never
+// increases.
+#pragma once
+
+#include <Eigen/Core>
+#include <vector>
+
+#include "cagex/shape/laplacian.h"
+#include "cagex/mesh/mesh.h"
+#include "cagex/mesh/progress.h"
+
+namespace cagex {
+
+struct DetailOptions {
+  // Weight of the data term. L is scale invariant, so omega is dimensionless:
+  // small omega restores more detail and lets the shape drift more.
+  double omega = 0.1;
+  // The alternation converges linearly: the first iteration removes most of
+  // the energy (about 90 % on horse and elephant), later ones a few per cent
+  // each, so the default stops after at most 20.
+  int max_iterations = 20;
+  // Stop when (E_k-1 - E_k) / E_k-1 falls below this.
+  double relative_tolerance = 1e-3;
+  // Where (L x)_v is tiny (below this fraction of r_v) or points to the other
+  // side of the surface than on T0 (flip_fallback), use d_v = r_v s_v n_v(x)
+  // (s_v the convex/concave sign of delta_v(x0) along T0's normal). An
+  // iteration where the fallback would raise the energy is redone without it,
+  // so the energy stays monotone.
+  double tiny_fraction = 1e-6;
+  bool flip_fallback = true;
+  // After each alternation step, try x + beta (x - x_prev) (beta adapted
+  // between 0.25 and 8) and keep it only if the energy is lower.
+  bool extrapolation = true;
+  LaplacianOptions laplacian;
+};
+
+struct DetailResult {
+  Eigen::MatrixX3d X;           // #V by 3 optimised positions T_op
+  std::vector<double> energy;   // energy[0] at x1, then after each iteration (non-increasing)
+  int iterations = 0;
+  bool converged = false;
+  // | ||(L x)_v|| - r_v |, in model units, against T1 (before) and T_op (after).
+  double detail_loss_mean_before = 0, detail_loss_max_before = 0;
+  double detail_loss_mean_after = 0, detail_loss_max_after = 0;
+  double seconds_factorize = 0;  // building L and factorising L^T L + omega^2 I
+  double seconds_solve = 0;      // all iterations
+};
+
+// T0  rest target (its faces and positions define L and r).
+// T1  #V by 3 positions of the transferred target (same vertex order as T0).
+// Throws Error(Mismatch) if the vertex counts differ, Error(InvalidArgument)
+// for omega <= 0, Error(NumericalFailure) if the factorisation fails,
+// Error(Cancelled) through progress.
+DetailResult optimize_detail(const SurfaceMesh& T0, const Eigen::MatrixX3d& T1,
+                             const DetailOptions& options = {}, Progress* progress = nullptr);
+
+// Per-vertex detail loss | ||(L X)_v|| - ||(L T0.V)_v|| |, #V, with L the
+// row-normalised Laplacian of T0. The "v:detail_loss" colour map.
+Eigen::VectorXd detail_loss(const SurfaceMesh& T0, const Eigen::MatrixX3d& X,
+                            const LaplacianOptions& options = {});
+
+}  // namespace cagex

@@ -1,0 +1,276 @@
+// run_pipeline: the stages of paper Sec. 3 chained on meshes in memory, for
+// every target, with per-stage timing, checks and warnings.
+#include "cagex/pipeline/pipeline.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "cagex/mesh/error.h"
+#include "cagex/pipeline/parameters.h"
+
+namespace cagex {
+
+namespace {
+
+class StageTimer {
+ public:
+  explicit StageTimer(std::vector<std::pair<std::string, double>>& out) : out_(out) {}
+  void start() { t0_ = std::chrono::steady_clock::now(); }
+  void stop(const std::string& name) {
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
+    for (auto& [n, v] : out_)
+      if (n == name) {
+        v += s;
+        return;
+      }
+    out_.emplace_back(name, s);
+  }
+
+ private:
+  std::vector<std::pair<std::string, double>>& out_;
+  std::chrono::steady_clock::time_point t0_;
+};
+
+SurfaceMesh with_positions(const SurfaceMesh& mesh, const Eigen::MatrixX3d& V) {
+  SurfaceMesh m = mesh;
+  m.V = V;
+  return m;
+}
+
+void append(std::vector<std::string>& out, const std::string& prefix,
+            const std::vector<std::string>& in) {
+  for (const auto& w : in) out.push_back(prefix + w);
+}
+
+}  // namespace
+
+std::vector<std::string> PipelineResult::warnings() const {
+  std::vector<std::string> out;
+  append(out, "align: ", alignment.warnings);
+  append(out, "cage: ", cage_report.warnings);
+  append(out, "coordinates: ", coordinate_warnings);
+  append(out, "fit: ", fit.warnings);
+  for (std::size_t k = 0; k < targets.size(); ++k) {
+    const std::string tag =
+        targets.size() > 1 ? "target " + std::to_string(k) + ": " : std::string();
+    append(out, tag + "transfer: ", targets[k].transfer_warnings);
+    append(out, tag + "optimise: ", targets[k].detail_warnings);
+  }
+  return out;
+}
+
+std::size_t main_target(const std::vector<SurfaceMesh>& targets) {
+  std::size_t best = 0;
+  for (std::size_t k = 1; k < targets.size(); ++k)
+    if (targets[k].num_vertices() > targets[best].num_vertices()) best = k;
+  return best;
+}
+
+std::vector<std::string> outside_warnings(CoordinateKind kind, int outside, int total,
+                                          const std::string& what) {
+  if (outside <= 0) return {};
+  const std::string count =
+      std::to_string(outside) + " of " + std::to_string(total) + " " + what + " points";
+  switch (kind) {
+    case CoordinateKind::MeanValue:
+      return {
+          count +
+          " are outside the cage, where mean value coordinates extrapolate (the result there is "
+          "not a cage deformation); enlarge the cage (--cage-margin) or use a cage that encloses "
+          "them"};
+    case CoordinateKind::Green:
+      return {
+          count +
+          " are outside the cage, where Green coordinates are not valid (mean value coordinates are"
+          " used there)"};
+    case CoordinateKind::Harmonic:
+      return {count + " are outside the cage, where harmonic coordinates are not defined"};
+  }
+  return {};
+}
+
+namespace {
+
+// Folded faces of T1 with a vertex that the intersecting deformed-cage faces
+// move (their vertices carry at least a fifth of its coordinate weight):
+// the paper's failure case (Fig. 18) where it shows on the target.
+int folds_where_the_cage_intersects(const CageCoordinates& coords, const Cage& cage,
+                                    const std::vector<std::pair<int, int>>& pairs,
+                                    const SurfaceMesh& T0, const std::vector<int>& folded) {
+  std::vector<int> region;
+  for (const auto& [a, b] : pairs)
+    for (int k = 0; k < 3; ++k) region.push_back(cage.F(a, k)), region.push_back(cage.F(b, k));
+  std::sort(region.begin(), region.end());
+  region.erase(std::unique(region.begin(), region.end()), region.end());
+  auto moved = [&](int v) {
+    double w = 0;
+    for (int j : region) w += std::abs(coords.phi(v, j));
+    return w >= 0.2;
+  };
+  int count = 0;
+  for (int f : folded) {
+    const FaceRef face = T0.face(f);
+    for (int i = 0; i < face.size; ++i)
+      if (moved(face[i])) {
+        ++count;
+        break;
+      }
+  }
+  return count;
+}
+
+}  // namespace
+
+TransferStage transfer_target(const CageCoordinates& coords_t0, const Cage& cage,
+                              const Eigen::MatrixX3d& deformed_V, const SurfaceMesh& T0) {
+  TransferStage st;
+  st.T1 = with_positions(T0, transfer(coords_t0, cage, deformed_V));
+  st.check.inverted = inverted_faces(T0, st.T1.V);
+  st.check.inverted_faces = static_cast<int>(st.check.inverted.size());
+  st.check.outside_points = static_cast<int>(coords_t0.outside.size());
+  std::vector<std::pair<int, int>> pairs;
+  try {
+    pairs = self_intersecting_faces(deformed_V, cage.F);
+    st.check.deformed_cage_self_intersections = static_cast<int>(pairs.size());
+  } catch (const Error&) {
+    st.check.deformed_cage_self_intersections = -1;  // not a manifold: the test does not apply
+  }
+  // Issue 12: a deformed cage that intersects itself is only worth a warning
+  // where it folds the target; the count is in the metrics either way.
+  const int folds =
+      pairs.empty() || st.check.inverted.empty()
+          ? 0
+          : folds_where_the_cage_intersects(coords_t0, cage, pairs, T0, st.check.inverted);
+  if (folds > 0)
+    st.warnings.push_back(
+        "the deformed cage intersects itself (" + std::to_string(pairs.size()) +
+        " triangle pairs, paper Fig. 18) where it moves " + std::to_string(folds) +
+        " folded faces of T1: smooth the fit (--regularizer smoothness --regularize 3)");
+  if (st.check.inverted_faces > 0)
+    st.warnings.push_back(std::to_string(st.check.inverted_faces) + " of " +
+                          std::to_string(T0.num_faces()) +
+                          " faces of T1 are inverted relative to T0");
+  append(st.warnings, "",
+         outside_warnings(coords_t0.kind, st.check.outside_points, T0.num_vertices(), "target"));
+  return st;
+}
+
+DetailStage optimize_target(const SurfaceMesh& T0, const SurfaceMesh& T1,
+                            const DetailOptions& options, Progress* progress) {
+  DetailStage st;
+  st.detail = optimize_detail(T0, T1.V, options, progress);
+  st.T_op = with_positions(T1, st.detail.X);
+  st.detail.X.resize(0, 3);
+  st.inverted_faces = static_cast<int>(inverted_faces(T0, st.T_op.V).size());
+  if (st.inverted_faces > 0)
+    st.warnings.push_back(std::to_string(st.inverted_faces) + " of " +
+                          std::to_string(T0.num_faces()) +
+                          " faces of T_op are inverted relative to T0");
+  if (!st.detail.converged)
+    st.warnings.push_back("detail optimisation stopped after " +
+                          std::to_string(st.detail.iterations) +
+                          " iterations without converging (detail.max_iterations)");
+  return st;
+}
+
+PipelineResult run_pipeline(const PipelineInputs& in, const PipelineParams& params,
+                            Progress* progress) {
+  validate_parameters(params, "run");
+  if (in.t0.empty()) throw Error(ErrorKind::InvalidArgument, "run: no target (T0) given");
+  if (in.s0.num_vertices() == 0) throw Error(ErrorKind::InvalidArgument, "run: S0 has no vertices");
+  if (in.s1.num_vertices() != in.s0.num_vertices())
+    throw Error(ErrorKind::Mismatch,
+                "run: S0 has " + std::to_string(in.s0.num_vertices()) + " vertices but S1 has " +
+                    std::to_string(in.s1.num_vertices()) + ": the poses must be isomorphic");
+  if (!in.references.empty() && in.references.size() != in.t0.size())
+    throw Error(ErrorKind::InvalidArgument, "run: " + std::to_string(in.references.size()) +
+                                                " references for " + std::to_string(in.t0.size()) +
+                                                " targets");
+  for (std::size_t k = 0; k < in.t0.size(); ++k)
+    if (in.t0[k].num_vertices() == 0)
+      throw Error(ErrorKind::InvalidArgument,
+                  "run: target " + std::to_string(k) + " has no vertices");
+
+  PipelineResult res;
+  StageTimer timer(res.stage_seconds);
+  res.num_source_points = in.s0.num_vertices();
+  const std::size_t main = main_target(in.t0);
+
+  // 1. Alignment (paper Sec. 3.1): the sources move onto the target.
+  timer.start();
+  res.alignment = compute_alignment(in.s0.V, in.t0[main].V, params.align, progress);
+  res.S0_aligned = with_positions(in.s0, apply_transform(res.alignment.transform, in.s0.V));
+  res.S1_aligned = with_positions(in.s1, apply_transform(res.alignment.transform, in.s1.V));
+  timer.stop("align");
+  check_cancelled(progress, "align");
+
+  // 2. Cage (paper Sec. 3.2), enclosing aligned S0 and the main target.
+  timer.start();
+  res.cage = build_cage({res.S0_aligned.V, in.t0[main].V}, params.cage, &res.cage_report, progress);
+  timer.stop("cage");
+
+  // 3. Coordinates of the source.
+  timer.start();
+  const CageCoordinates cs = compute_coordinates(params.coords, res.S0_aligned.V, res.cage,
+                                                 params.coord_options, progress);
+  res.coordinate_warnings = outside_warnings(params.coords, static_cast<int>(cs.outside.size()),
+                                             in.s0.num_vertices(), "source");
+  timer.stop("coordinates_source");
+
+  // 4. Fit (paper Eq. 4).
+  timer.start();
+  res.fit = fit_cage(cs, res.cage, res.S0_aligned.V, res.S1_aligned.V, params.fit, progress);
+  res.deformed_cage_V = res.fit.deformed_cage_V;
+  timer.stop("fit");
+
+  // 5. Every target: transfer and checks (paper Fig. 18), detail (Eq. 5),
+  // path (Eq. 6), errors against the reference.
+  std::vector<int> outside{static_cast<int>(cs.outside.size())};
+  for (std::size_t k = 0; k < in.t0.size(); ++k) {
+    const SurfaceMesh& T0 = in.t0[k];
+    timer.start();
+    const CageCoordinates ct =
+        compute_coordinates(params.coords, T0.V, res.cage, params.coord_options, progress);
+    timer.stop("coordinates_target");
+    timer.start();
+    TransferStage ts = transfer_target(ct, res.cage, res.deformed_cage_V, T0);
+    TargetResult tr;
+    tr.T1 = std::move(ts.T1);
+    tr.check = std::move(ts.check);
+    tr.transfer_warnings = std::move(ts.warnings);
+    outside.push_back(tr.check.outside_points);
+    timer.stop("transfer");
+    check_cancelled(progress, "transfer");
+    if (params.optimize) {
+      timer.start();
+      DetailStage ds = optimize_target(T0, tr.T1, params.detail, progress);
+      tr.optimized = true;
+      tr.T_op = std::move(ds.T_op);
+      tr.detail = std::move(ds.detail);
+      tr.T_op_inverted_faces = ds.inverted_faces;
+      tr.detail_warnings = std::move(ds.warnings);
+      timer.stop("optimize");
+    }
+    if (params.interpolation.frames > 0) {
+      timer.start();
+      tr.interpolation = interpolate(T0, tr.result().V, params.interpolation, progress);
+      tr.frames = std::move(tr.interpolation.frames);
+      tr.interpolation.frames.clear();
+      timer.stop("interpolate");
+    }
+    if (!in.references.empty() && in.references[k].num_vertices() > 0) {
+      tr.error = reference_error(tr.T1.V, in.references[k].V);
+      if (tr.optimized) tr.error_optimized = reference_error(tr.T_op.V, in.references[k].V);
+      tr.do_nothing_error = reference_error(T0.V, in.references[k].V);
+    }
+    res.targets.push_back(std::move(tr));
+  }
+  // The cage report counts outside points of the source and of every target,
+  // in input order (the builder saw only the main target).
+  res.cage_report.outside = outside;
+  report(progress, "done", 1.0);
+  return res;
+}
+
+}  // namespace cagex

@@ -1,0 +1,483 @@
+// Project files, metrics.json and the atomic output folder of `cagex run`.
+#include "cagex/pipeline/project.h"
+
+#include <signal.h>
+#include <unistd.h>
+
+#include <cerrno>
+
+#include <algorithm>
+#include <cctype>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <system_error>
+
+#include "cagex/mesh/error.h"
+#include "cagex/mesh/mesh_io.h"
+#include "cagex/pipeline/parameters.h"
+
+namespace cagex {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+std::string rel(const fs::path& p, const fs::path& base) {
+  if (p.empty()) return "";
+  if (base.empty()) return p.generic_string();
+  std::error_code ec;
+  const fs::path abs = fs::absolute(p, ec);
+  const fs::path b = fs::absolute(base, ec);
+  const fs::path r = abs.lexically_normal().lexically_relative(b.lexically_normal());
+  return r.empty() ? abs.generic_string() : r.generic_string();
+}
+
+fs::path unrel(const std::string& s, const fs::path& base) {
+  if (s.empty()) return {};
+  const fs::path p(s);
+  return p.is_absolute() || base.empty() ? p : (base / p).lexically_normal();
+}
+
+template <class T>
+void get_if(const json& j, const char* key, T& out, const std::string& file) {
+  if (!j.contains(key)) return;
+  try {
+    out = j.at(key).get<T>();
+  } catch (const json::exception& e) {
+    throw Error(ErrorKind::ParseError, file + ": key '" + key + "': " + e.what());
+  }
+}
+
+std::string lower_ext(const fs::path& p) {
+  std::string e = p.extension().string();
+  std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return e;
+}
+
+// The target's format when it can be written (and keeps the faces), else OBJ.
+std::string output_extension(const fs::path& input, const SurfaceMesh& mesh) {
+  const std::string e = lower_ext(input);
+  if (e == ".obj" || e == ".off" || e == ".ply") return e;
+  if (e == ".stl" && mesh.is_triangle_mesh()) return e;
+  return ".obj";
+}
+
+json reference_json(const ReferenceError& e) {
+  return {{"rms", e.rms}, {"max", e.max}, {"rms_offset_removed", e.rms_offset_removed}};
+}
+
+// Sets j[a][b]... = v for the key path "a.b".
+void put_path(json& j, const std::string& key, const json& v) {
+  json* node = &j;
+  std::size_t begin = 0;
+  for (std::size_t dot; (dot = key.find('.', begin)) != std::string::npos; begin = dot + 1)
+    node = &(*node)[key.substr(begin, dot - begin)];
+  (*node)[key.substr(begin)] = v;
+}
+
+// The leaves of a project's parameter objects as key paths ("fit.weight").
+void flatten(const json& j, const std::string& prefix, std::vector<std::pair<std::string, const json*>>& out) {
+  for (auto it = j.begin(); it != j.end(); ++it) {
+    const std::string key = prefix.empty() ? it.key() : prefix + "." + it.key();
+    if (it.value().is_object()) flatten(it.value(), key, out);
+    else out.emplace_back(key, &it.value());
+  }
+}
+
+// Version 1 project keys (before the parameter table) and their keys now.
+const std::vector<std::pair<std::string, std::string>>& legacy_keys() {
+  static const std::vector<std::pair<std::string, std::string>> keys = {
+      {"coords", "coordinates.kind"},          {"harmonic_resolution", "coordinates.harmonic_resolution"},
+      {"threads", "coordinates.threads"},      {"optimize", "detail.enabled"},
+      {"omega", "detail.omega"},               {"frames", "interpolation.frames"},
+      {"interp", "interpolation.method"}};
+  return keys;
+}
+
+const std::set<std::string>& path_keys() {
+  static const std::set<std::string> keys = {"s0", "s1", "t0", "reference", "out"};
+  return keys;
+}
+
+}  // namespace
+
+json project_to_json(const PipelineParams& p, const fs::path& base) {
+  json j;
+  j["s0"] = rel(p.s0, base);
+  j["s1"] = rel(p.s1, base);
+  j["t0"] = json::array();
+  for (const auto& t : p.t0) j["t0"].push_back(rel(t, base));
+  j["reference"] = json::array();
+  for (const auto& r : p.reference) j["reference"].push_back(rel(r, base));
+  j["out"] = rel(p.out, base);
+  for (const ParameterInfo& info : parameter_table()) {
+    json v = info.get(p);
+    if (info.type == ParameterType::Path) v = rel(fs::path(v.get<std::string>()), base);
+    put_path(j, info.key, v);
+  }
+  return j;
+}
+
+PipelineParams project_from_json(const json& j, const fs::path& base, const std::string& file) {
+  if (!j.is_object()) throw Error(ErrorKind::ParseError, file + ": a project file is a JSON object");
+  PipelineParams p;
+  auto text = [&](const char* key) {
+    if (!j.at(key).is_string()) throw Error(ErrorKind::ParseError, file + ": " + key + ": a path (string) expected");
+    return j.at(key).get<std::string>();
+  };
+  if (j.contains("s0")) p.s0 = unrel(text("s0"), base);
+  if (j.contains("s1")) p.s1 = unrel(text("s1"), base);
+  if (j.contains("out")) p.out = unrel(text("out"), base);
+  auto path_list = [&](const char* key, std::vector<fs::path>& out) {
+    if (!j.contains(key)) return;
+    std::vector<std::string> v;
+    if (j.at(key).is_string()) v.push_back(j.at(key).get<std::string>());
+    else get_if(j, key, v, file);
+    for (const auto& x : v) out.push_back(unrel(x, base));
+  };
+  path_list("t0", p.t0);
+  path_list("reference", p.reference);
+  std::vector<std::pair<std::string, const json*>> leaves;
+  for (auto it = j.begin(); it != j.end(); ++it) {
+    if (path_keys().count(it.key()) || it.key() == "view" || it.key() == "version") continue;
+    if (it.value().is_object()) flatten(it.value(), it.key(), leaves);
+    else leaves.emplace_back(it.key(), &it.value());
+  }
+  // Every value goes through the parameter table's checks; a project's bad
+  // value is a ParseError of the file.
+  try {
+    for (auto [key, value] : leaves) {
+      // Version 1 wrote "omega": -1 for "the optimiser's default".
+      if (key == "omega" && value->is_number() && value->get<double>() == -1.0) continue;
+      for (const auto& [old_key, new_key] : legacy_keys())
+        if (key == old_key) key = new_key;
+      if (key == "align.flips") {  // version 1: [bool, bool, bool]
+        if (!value->is_array() || value->size() != 3)
+          throw Error(ErrorKind::ParseError, file + ": align.flips must have 3 entries");
+        for (int k = 0; k < 3; ++k)
+          set_parameter(p, "align.flip_axis_" + std::to_string(k + 1), (*value)[k], file);
+        continue;
+      }
+      const auto& table = parameter_table();
+      const auto info = std::find_if(table.begin(), table.end(), [&](const ParameterInfo& i) { return i.key == key; });
+      if (info == table.end()) throw Error(ErrorKind::ParseError, file + ": unknown key '" + key + "'");
+      if (info->type == ParameterType::Path && value->is_string())
+        set_parameter(p, key, unrel(value->get<std::string>(), base).string(), file);
+      else
+        set_parameter(p, key, *value, file);
+    }
+  } catch (const Error& e) {
+    if (e.kind() == ErrorKind::ParseError) throw;
+    throw Error(ErrorKind::ParseError, e.what());
+  }
+  return p;
+}
+
+PipelineParams read_project(const fs::path& path) {
+  std::error_code ec;
+  const fs::file_status st = fs::status(path, ec);
+  if (ec || !fs::exists(st)) throw Error(ErrorKind::FileNotFound, path.string() + ": no such project file");
+  // A FIFO or device would block or never end: only regular files.
+  if (!fs::is_regular_file(st)) throw Error(ErrorKind::NotAFile, path.string() + ": not a regular file");
+  std::ifstream in(path);
+  if (!in) throw Error(ErrorKind::IoError, path.string() + ": cannot open");
+  json j;
+  try {
+    j = json::parse(in);
+  } catch (const json::parse_error& e) {
+    throw Error(ErrorKind::ParseError, path.string() + ": " + e.what());
+  }
+  return project_from_json(j, fs::absolute(path).parent_path(), path.string());
+}
+
+namespace {
+void write_text_atomic(const fs::path& path, const std::string& text) {
+  const fs::path tmp = path.string() + ".tmp-" + std::to_string(::getpid());
+  {
+    std::ofstream out(tmp, std::ios::binary);
+    if (!out) throw Error(ErrorKind::IoError, tmp.string() + ": cannot write");
+    out << text;
+    out.flush();
+    if (!out) {
+      std::error_code ec;
+      fs::remove(tmp, ec);
+      throw Error(ErrorKind::IoError, tmp.string() + ": write failed");
+    }
+  }
+  std::error_code ec;
+  fs::rename(tmp, path, ec);
+  if (ec) {
+    fs::remove(tmp, ec);
+    throw Error(ErrorKind::IoError, path.string() + ": cannot rename the temporary file into place");
+  }
+}
+}  // namespace
+
+void write_project(const fs::path& path, const PipelineParams& params) {
+  const fs::path base = fs::absolute(path).parent_path();
+  json j = project_to_json(params, base);
+  j["version"] = 2;  // 2: the parameter table's keys (parameters.h)
+  write_text_atomic(path, j.dump(2) + "\n");
+}
+
+json metrics_json(const PipelineParams& params, const PipelineResult& r) {
+  json m;
+  m["params"] = project_to_json(params, {});
+  json sizes = {{"N_source", r.num_source_points}, {"Nc", r.cage.num_vertices()}, {"Fc", r.cage.num_faces()}};
+  sizes["targets"] = json::array();
+  for (const auto& t : r.targets) sizes["targets"].push_back({{"vertices", t.T1.num_vertices()}, {"faces", t.T1.num_faces()}});
+  m["sizes"] = sizes;
+  std::vector<double> T(16);
+  for (int i = 0; i < 4; ++i)
+    for (int c = 0; c < 4; ++c) T[4 * i + c] = r.alignment.transform(i, c);
+  m["alignment"] = {{"mode_used", to_string(r.alignment.mode_used)},
+                    {"transform", T},
+                    {"scale", r.alignment.scale},
+                    {"mismatch", r.alignment.mismatch},
+                    {"ambiguous", r.alignment.ambiguous},
+                    {"runner_up_mismatch", r.alignment.runner_up_mismatch},
+                    {"description", r.alignment.description}};
+  json outside = json::array();
+  for (std::size_t k = 1; k < r.cage_report.outside.size(); ++k) outside.push_back(r.cage_report.outside[k]);
+  m["cage"] = {{"kind", to_string(params.cage.kind)},
+               {"vertices", r.cage_report.num_vertices},
+               {"faces", r.cage_report.num_faces},
+               {"scale", r.cage_report.scale},
+               {"self_intersections", r.cage_report.self_intersecting_pairs},
+               {"flipped_orientation", r.cage_report.flipped_orientation},
+               {"outside_source", r.cage_report.outside.empty() ? 0 : r.cage_report.outside[0]},
+               {"outside_targets", outside}};
+  const FitResult& f = r.fit;
+  m["fit"] = {{"mode", to_string(params.fit.mode)},
+              {"regularizer", to_string(params.fit.regularizer)},
+              {"weight", params.fit.weight},
+              {"lambda2", f.lambda2},
+              {"residual_rms", f.residual_rms},
+              {"residual_relative", f.residual_relative},
+              {"full_map_residual_relative", f.full_map_residual_relative},
+              {"max_cage_displacement_relative", f.displacement_norm},
+              {"rank", f.rank},
+              {"rank_deficient", f.rank_deficient},
+              {"rcond", f.rcond},
+              {"iterations", f.iterations},
+              {"energy", f.energy}};
+  m["targets"] = json::array();
+  for (std::size_t k = 0; k < r.targets.size(); ++k) {
+    const TargetResult& t = r.targets[k];
+    json tj = {{"input", k < params.t0.size() ? params.t0[k].generic_string() : std::string()},
+               {"vertices", t.T1.num_vertices()},
+               {"faces", t.T1.num_faces()},
+               {"inverted_faces", t.check.inverted_faces},
+               {"outside_points", t.check.outside_points},
+               {"deformed_cage_self_intersections", t.check.deformed_cage_self_intersections}};
+    if (t.error) tj["reference"] = reference_json(*t.error);
+    if (t.error_optimized) tj["reference_optimized"] = reference_json(*t.error_optimized);
+    if (t.do_nothing_error) tj["do_nothing"] = reference_json(*t.do_nothing_error);
+    if (t.optimized) {
+      const DetailResult& d = t.detail;
+      tj["optimize"] = {{"omega", params.detail.omega},
+                        {"iterations", d.iterations},
+                        {"converged", d.converged},
+                        {"energy", d.energy},
+                        {"inverted_faces", t.T_op_inverted_faces},
+                        {"detail_loss_mean_before", d.detail_loss_mean_before},
+                        {"detail_loss_max_before", d.detail_loss_max_before},
+                        {"detail_loss_mean_after", d.detail_loss_mean_after},
+                        {"detail_loss_max_after", d.detail_loss_max_after},
+                        {"seconds_factorize", d.seconds_factorize},
+                        {"seconds_solve", d.seconds_solve}};
+    }
+    if (!t.frames.empty()) {
+      const InterpolationResult& ir = t.interpolation;
+      tj["interpolation"] = {{"method", to_string(params.interpolation.method)},
+                             {"frames", params.interpolation.frames},
+                             {"iterations", ir.iterations},
+                             {"energy", ir.energy},
+                             {"edge_length_deviation_max", ir.edge_length_deviation_max},
+                             {"edge_length_deviation_mean", ir.edge_length_deviation_mean},
+                             {"cg_iterations", ir.cg_iterations},
+                             {"seconds_start", ir.seconds_start},
+                             {"seconds_preconditioner", ir.seconds_preconditioner},
+                             {"seconds_refine", ir.seconds_refine},
+                             {"seconds", ir.seconds}};
+    }
+    m["targets"].push_back(tj);
+  }
+  // The first target's stages at the top level as well (the single-target
+  // layout that scripts read).
+  if (!m["targets"].empty()) {
+    for (const char* key : {"optimize", "interpolation"})
+      if (m["targets"][0].contains(key)) m[key] = m["targets"][0][key];
+  }
+  json st = json::object();
+  double total = 0.0;
+  for (const auto& [name, s] : r.stage_seconds) {
+    st[name] = s;
+    total += s;
+  }
+  m["stage_seconds"] = st;
+  m["total_seconds"] = total;
+  m["warnings"] = r.warnings();
+  return m;
+}
+
+std::vector<std::string> output_file_names(const PipelineParams& p, const PipelineResult& r) {
+  std::vector<std::string> names;
+  const bool several = r.targets.size() > 1;
+  for (std::size_t k = 0; k < r.targets.size(); ++k) {
+    const TargetResult& t = r.targets[k];
+    const std::string tag = several ? "_" + std::to_string(k) : std::string();
+    const std::string ext = output_extension(k < p.t0.size() ? p.t0[k] : fs::path("x.obj"), t.T1);
+    names.push_back("T1" + tag + ext);
+    if (t.optimized) names.push_back("T_op" + tag + ext);
+    for (std::size_t f = 0; f < t.frames.size(); ++f) names.push_back(frame_file_name(f, t.frames.size(), tag) + ext);
+  }
+  names.push_back("cage.obj");
+  names.push_back("cage_deformed.obj");
+  names.push_back("S0_aligned" + output_extension(p.s0, r.S0_aligned));
+  names.push_back("S1_aligned" + output_extension(p.s1, r.S1_aligned));
+  return names;
+}
+
+std::string frame_file_name(std::size_t index, std::size_t count, const std::string& tag) {
+  // Zero-padded to at least 3 digits, so that names sort in frame order.
+  std::size_t width = 3;
+  for (std::size_t n = 1000; n < count; n *= 10) ++width;
+  std::string digits = std::to_string(index);
+  if (digits.size() < width) digits.insert(0, width - digits.size(), '0');
+  return "frame" + tag + "_" + digits;
+}
+
+PipelineInputs read_pipeline_inputs(const PipelineParams& p) {
+  if (p.s0.empty() || p.s1.empty() || p.t0.empty())
+    throw Error(ErrorKind::InvalidArgument, "run: --s0, --s1 and at least one --t0 are required");
+  if (!p.reference.empty() && p.reference.size() != p.t0.size())
+    throw Error(ErrorKind::InvalidArgument, "run: " + std::to_string(p.reference.size()) + " --reference files for " +
+                                                std::to_string(p.t0.size()) + " --t0 files (give one per target)");
+  PipelineInputs in;
+  in.s0 = read_mesh(p.s0);
+  in.s1 = read_mesh(p.s1);
+  if (in.s1.num_vertices() != in.s0.num_vertices())
+    throw Error(ErrorKind::Mismatch, p.s1.string() + ": has " + std::to_string(in.s1.num_vertices()) +
+                                         " vertices but S0 " + p.s0.string() + " has " +
+                                         std::to_string(in.s0.num_vertices()) + ": the poses must be isomorphic");
+  if (!in.s1.same_faces(in.s0))
+    throw Error(ErrorKind::Mismatch, p.s1.string() + ": its faces differ from those of S0 " + p.s0.string() +
+                                         ": the poses must be isomorphic");
+  for (const auto& t : p.t0) in.t0.push_back(read_mesh(t));
+  for (std::size_t k = 0; k < p.reference.size(); ++k) {
+    in.references.push_back(read_mesh(p.reference[k]));
+    if (in.references.back().num_vertices() != in.t0[k].num_vertices())
+      throw Error(ErrorKind::Mismatch, p.reference[k].string() + ": has " +
+                                           std::to_string(in.references.back().num_vertices()) +
+                                           " vertices but its target " + p.t0[k].string() + " has " +
+                                           std::to_string(in.t0[k].num_vertices()));
+  }
+  return in;
+}
+
+namespace {
+
+bool process_alive(long pid) { return pid > 0 && (::kill(static_cast<pid_t>(pid), 0) == 0 || errno == EPERM); }
+
+// ".NAME.tmp-PID" and ".NAME.old-PID" beside the output folder, left by a
+// run that was killed: removed when their process is gone.
+void remove_stale_temporaries(const fs::path& parent, const std::string& name) {
+  std::error_code ec;
+  for (const char* kind : {".tmp-", ".old-"}) {
+    const std::string prefix = "." + name + kind;
+    for (fs::directory_iterator it(parent, ec), end; !ec && it != end; it.increment(ec)) {
+      const std::string n = it->path().filename().string();
+      if (n.rfind(prefix, 0) != 0) continue;
+      const std::string digits = n.substr(prefix.size());
+      if (digits.empty() || digits.find_first_not_of("0123456789") != std::string::npos) continue;
+      if (!process_alive(std::stol(digits))) fs::remove_all(it->path(), ec);
+    }
+  }
+}
+
+}  // namespace
+
+void check_output_folder(const fs::path& out) {
+  if (out.empty()) throw Error(ErrorKind::InvalidArgument, "run: no output folder (--out) given");
+  std::error_code ec;
+  const fs::file_status st = fs::status(out, ec);
+  if (!fs::exists(st)) {
+    const fs::path parent = fs::absolute(out).parent_path();
+    if (fs::exists(parent) && !fs::is_directory(parent))
+      throw Error(ErrorKind::InvalidArgument, out.string() + ": its parent " + parent.string() + " is not a folder");
+    return;
+  }
+  if (!fs::is_directory(st)) throw Error(ErrorKind::InvalidArgument, out.string() + ": exists and is not a folder");
+  // A re-run replaces the folder as a whole, so it must be a run's folder
+  // (or empty): never someone's folder of other files.
+  if (fs::exists(out / "metrics.json") || fs::is_empty(out, ec)) return;
+  throw Error(ErrorKind::InvalidArgument, out.string() +
+                                              ": exists and is not an output folder of cagex run (no metrics.json); "
+                                              "give a new or empty folder");
+}
+
+std::vector<std::string> write_pipeline_outputs(const PipelineParams& p, const PipelineResult& r,
+                                                const nlohmann::json& extra) {
+  check_output_folder(p.out);
+  std::error_code ec;
+  const fs::path out = fs::absolute(p.out).lexically_normal();
+  const fs::path target = out.filename().empty() ? out.parent_path() : out;
+  const fs::path parent = target.parent_path();
+  const std::string name = target.filename().string();
+  fs::create_directories(parent, ec);
+  remove_stale_temporaries(parent, name);
+  const std::string pid = std::to_string(::getpid());
+  const fs::path tmp = parent / ("." + name + ".tmp-" + pid), old = parent / ("." + name + ".old-" + pid);
+  fs::remove_all(tmp, ec);
+  if (!fs::create_directory(tmp, ec) || ec)
+    throw Error(ErrorKind::IoError, tmp.string() + ": cannot create the temporary output folder");
+  std::vector<std::string> names = output_file_names(p, r);
+  try {
+    std::size_t i = 0;
+    auto put = [&](const SurfaceMesh& mesh) { write_mesh(tmp / names.at(i++), mesh); };
+    for (const TargetResult& t : r.targets) {
+      put(t.T1);
+      if (t.optimized) put(t.T_op);
+      SurfaceMesh frame = t.T1;
+      for (const Eigen::MatrixX3d& X : t.frames) {
+        frame.V = X;
+        put(frame);
+      }
+    }
+    put(SurfaceMesh::from_triangles(r.cage.V, r.cage.F));
+    put(SurfaceMesh::from_triangles(r.deformed_cage_V, r.cage.F));
+    put(r.S0_aligned);
+    put(r.S1_aligned);
+    json m = metrics_json(p, r);
+    if (extra.is_object()) m.update(extra);
+    m["outputs"] = names;
+    std::ofstream mo(tmp / "metrics.json");
+    mo << m.dump(2) << "\n";
+    mo.flush();
+    if (!mo) throw Error(ErrorKind::IoError, (tmp / "metrics.json").string() + ": write failed");
+    mo.close();
+    names.push_back("metrics.json");
+    // Everything exists: the new folder replaces the old one as a whole (no
+    // file of an earlier run stays beside the new ones), by two renames.
+    if (fs::exists(target)) {
+      fs::rename(target, old, ec);
+      if (ec) throw Error(ErrorKind::IoError, target.string() + ": cannot move the previous run aside: " + ec.message());
+    }
+    fs::rename(tmp, target, ec);
+    if (ec) {
+      std::error_code ec2;
+      if (fs::exists(old)) fs::rename(old, target, ec2);
+      throw Error(ErrorKind::IoError, target.string() + ": cannot move the outputs into place: " + ec.message());
+    }
+  } catch (...) {
+    fs::remove_all(tmp, ec);
+    throw;
+  }
+  fs::remove_all(old, ec);
+  return names;
+}
+
+}  // namespace cagex
