@@ -160,7 +160,9 @@ TEST(Interpolation, GeodesicPreconditionerFollowsRotations) {
   // frames on the preconditioner's sine transform runs by FFT (the dense
   // products would be O(n^2) per vertex coordinate): it is still the exact
   // inverse (it agreed with the dense one to 9e-15 at 300 and 1500 frames).
-  for (const auto& [levels, frames] : {std::pair{3, 6}, {2, 300}}) {
+  // 300 frames (FFT length 602 = 2 x 7 x 43) and 1020 (2042 = 2 x 1021) run
+  // through Bluestein's chirp-z, 1023 (2048) through the plain FFT.
+  for (const auto& [levels, frames] : {std::pair{3, 6}, {2, 300}, {1, 1020}, {1, 1023}}) {
     const InterpolationResult r = rigid_inner_solve(levels, frames);
     EXPECT_LE(r.cg_iterations, 6) << frames;
     EXPECT_EQ(r.iterations, 1) << frames;

@@ -95,7 +95,7 @@ CAGEX_ALWAYS_INLINE double atan2_one_division(double y, double x) {
   const double r = base + (Ns * q + Ns * N2 * p) / (Ds * q);  // atan(ay / ax)
   const double theta = x >= 0 ? r : M_PI - r;
   const double signed_theta = y < 0 ? -theta : theta;
-  return (ax == 0) & (ay == 0) ? 0.0 : signed_theta;
+  return ((ax == 0) & (ay == 0)) ? 0.0 : signed_theta;
 }
 
 }  // namespace cagex::coords_internal

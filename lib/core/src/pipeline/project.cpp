@@ -161,7 +161,8 @@ PipelineParams project_from_json(const json& j, const fs::path& base, const std:
         continue;
       }
       const auto& table = parameter_table();
-      const auto info = std::find_if(table.begin(), table.end(), [&](const ParameterInfo& i) { return i.key == key; });
+      const std::string& name = key;  // C++17 lambdas cannot capture a structured binding
+      const auto info = std::find_if(table.begin(), table.end(), [&](const ParameterInfo& i) { return i.key == name; });
       if (info == table.end()) throw Error(ErrorKind::ParseError, file + ": unknown key '" + key + "'");
       if (info->type == ParameterType::Path && value->is_string())
         set_parameter(p, key, unrel(value->get<std::string>(), base).string(), file);

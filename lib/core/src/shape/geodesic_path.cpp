@@ -10,11 +10,13 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <complex>
 #include <fstream>
 #include <limits>
 #include <memory>
 #include <numeric>
 #include <sstream>
+#include <vector>
 
 #include "cagex/mesh/error.h"
 #include "cagex/mesh/rotation.h"
@@ -22,6 +24,7 @@
 #include "sparse_cholesky.h"
 
 #include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 #include <tbb/task_group.h>
@@ -267,6 +270,7 @@ class RotatedTimeKroneckerPreconditioner {
                   "interpolate (geodesic): preconditioner (metric stiffness at P0) not positive definite");
     mu_.resize(n_);
     for (int k = 0; k < n_; ++k) mu_(k) = 2.0 - 2.0 * std::cos(M_PI * (k + 1) / (n_ + 1));
+    if (n_ >= kFastSineFrames && largest_prime_factor(2 * (n_ + 1)) > 5) make_chirp(2 * (n_ + 1));
   }
 
   // R_jv, frame-major (n V), from fit_vertex_rotations().
@@ -300,6 +304,36 @@ class RotatedTimeKroneckerPreconditioner {
 
   const Eigen::Matrix3d& rotation(int j, int v) const { return rotations_[static_cast<std::size_t>(j) * nv_ + v]; }
 
+  static int largest_prime_factor(int N) {
+    int largest = 1;
+    for (int p = 2; static_cast<long>(p) * p <= N; ++p)
+      while (N % p == 0) largest = p, N /= p;
+    return N > 1 ? std::max(largest, N) : largest;
+  }
+
+  // Bluestein's chirp-z: a DFT of any length N as a circular convolution of
+  // power-of-two length M >= 2 N - 1, for the lengths whose large prime
+  // factors make Eigen's FFT (kissfft) O(N p): 100000 frames, N = 200002 =
+  // 2 x 100001 = 2 x 11 x 9091, took minutes per transform. With
+  // c_m = exp(-i pi m^2 / N): X_k = c_k sum_j (y_j c_j) conj(c_(k-j)).
+  void make_chirp(int N) {
+    int M = 1;
+    while (M < 2 * N - 1) M *= 2;
+    chirp_M_ = M;
+    chirp_.resize(static_cast<std::size_t>(N));
+    for (int m = 0; m < N; ++m) {
+      // m^2 mod 2N keeps the angle exact for large m.
+      const long long q = (static_cast<long long>(m) * m) % (2LL * N);
+      chirp_[static_cast<std::size_t>(m)] = std::polar(1.0, -M_PI * static_cast<double>(q) / N);
+    }
+    std::vector<std::complex<double>> b(static_cast<std::size_t>(M), 0.0);
+    b[0] = std::conj(chirp_[0]);
+    for (int m = 1; m < N; ++m)
+      b[static_cast<std::size_t>(m)] = b[static_cast<std::size_t>(M - m)] = std::conj(chirp_[static_cast<std::size_t>(m)]);
+    Eigen::FFT<double> fft;
+    fft.fwd(chirp_filter_, b);
+  }
+
   // out = in Q (in, out 3 V by n), Q's columns generated kSineBlock at a time
   // (Q is symmetric, so its column block is the rows' block too).
   void times_sine_transform(const Eigen::MatrixXd& in, Eigen::MatrixXd& out, const Progress* progress) const {
@@ -329,17 +363,39 @@ class RotatedTimeKroneckerPreconditioner {
       check_cancelled(progress, kStage);
       tbb::parallel_for(tbb::blocked_range<Eigen::Index>(r0, std::min(rows, r0 + kRowBatch), 16),
                         [&](const tbb::blocked_range<Eigen::Index>& range) {
-                          Eigen::FFT<double> fft;  // plans are not shared between threads
-                          fft.SetFlag(Eigen::FFT<double>::HalfSpectrum);
-                          std::vector<double> y(static_cast<std::size_t>(N), 0.0);
-                          std::vector<std::complex<double>> Y(static_cast<std::size_t>(N / 2 + 1));
-                          for (Eigen::Index r = range.begin(); r != range.end(); ++r) {
-                            for (int j = 0; j < n_; ++j) {
-                              y[static_cast<std::size_t>(j + 1)] = in(r, j);
-                              y[static_cast<std::size_t>(N - 1 - j)] = -in(r, j);
+                          // One FFT object (and so one plan) per thread, kept between calls.
+                          Eigen::FFT<double>& fft = chirp_M_ ? complex_ffts_.local() : real_ffts_.local();
+                          if (!chirp_M_) {
+                            fft.SetFlag(Eigen::FFT<double>::HalfSpectrum);
+                            std::vector<double> y(static_cast<std::size_t>(N), 0.0);
+                            std::vector<std::complex<double>> Y(static_cast<std::size_t>(N / 2 + 1));
+                            for (Eigen::Index r = range.begin(); r != range.end(); ++r) {
+                              for (int j = 0; j < n_; ++j) {
+                                y[static_cast<std::size_t>(j + 1)] = in(r, j);
+                                y[static_cast<std::size_t>(N - 1 - j)] = -in(r, j);
+                              }
+                              fft.fwd(Y.data(), y.data(), N);
+                              for (int k = 0; k < n_; ++k)
+                                out(r, k) = scale * Y[static_cast<std::size_t>(k + 1)].imag();
                             }
-                            fft.fwd(Y.data(), y.data(), N);
-                            for (int k = 0; k < n_; ++k) out(r, k) = scale * Y[static_cast<std::size_t>(k + 1)].imag();
+                            return;
+                          }
+                          const auto M = static_cast<std::size_t>(chirp_M_);
+                          std::vector<std::complex<double>> a(M), A(M);
+                          for (Eigen::Index r = range.begin(); r != range.end(); ++r) {
+                            std::fill(a.begin(), a.end(), std::complex<double>(0.0));
+                            for (int j = 0; j < n_; ++j) {  // y_j c_j of the odd extension
+                              const auto lo = static_cast<std::size_t>(j + 1), hi = static_cast<std::size_t>(N - 1 - j);
+                              a[lo] = in(r, j) * chirp_[lo];
+                              a[hi] = -in(r, j) * chirp_[hi];
+                            }
+                            fft.fwd(A, a);
+                            for (std::size_t m = 0; m < M; ++m) A[m] *= chirp_filter_[m];
+                            fft.inv(a, A);  // scaled by 1 / M
+                            for (int k = 0; k < n_; ++k) {
+                              const auto i = static_cast<std::size_t>(k + 1);
+                              out(r, k) = scale * (chirp_[i] * a[i]).imag();
+                            }
                           }
                         });
     }
@@ -351,6 +407,10 @@ class RotatedTimeKroneckerPreconditioner {
   std::vector<Eigen::Matrix3d> rotations_;  // frame-major, n V
   mutable Eigen::MatrixXd R_, Y_, S_;        // 3 V by n work space of apply()
   mutable Eigen::MatrixXd Q_block_;          // n by kSineBlock columns of Q
+  mutable tbb::enumerable_thread_specific<Eigen::FFT<double>> real_ffts_, complex_ffts_;  // plans are per thread
+  int chirp_M_ = 0;                          // Bluestein's convolution length, 0: plain FFT
+  std::vector<std::complex<double>> chirp_;  // c_m, m < N
+  std::vector<std::complex<double>> chirp_filter_;  // FFT of conj(c), circular, length M
 };
 
 // Inexact (truncated) Gauss-Newton: each step solves J^T J d = -J^T r by
