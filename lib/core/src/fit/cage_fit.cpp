@@ -159,32 +159,55 @@ Eigen::MatrixXd gram(const Eigen::MatrixXd& X, const Eigen::MatrixXd& Y, bool sa
 
 }  // namespace
 
-FitResult fit_cage(const CageCoordinates& coords, const Cage& rest, const Eigen::MatrixX3d& S0,
-                   const Eigen::MatrixX3d& S1, const FitOptions& options, Progress* progress) {
+struct CageFitter::Impl {
+  const CageCoordinates& coords;
+  const Cage& rest;
+  FitOptions options;
+  Eigen::Index N = 0, Nc = 0, Fc = 0;
+  bool green = false;
+  Eigen::RowVector3d c;
+  Eigen::MatrixX3d P0, V0;
+  Eigen::MatrixXd AtA, R;
+  double lambda2 = 0.0;
+  bool linear_prior = false;
+  int rank = 0;
+  bool rank_deficient = false;
+  std::vector<std::string> warnings;  // of every fit (rank deficiency)
+  Factorised M;
+  Eigen::MatrixXd AtB, BtB;  // Full with Green coordinates
+
+  Impl(const CageCoordinates& coords_, const Cage& rest_) : coords(coords_), rest(rest_) {}
+};
+
+CageFitter::~CageFitter() = default;
+
+CageFitter::CageFitter(const CageCoordinates& coords, const Cage& rest, const Eigen::MatrixX3d& S0,
+                       const FitOptions& options, Progress* progress)
+    : impl_(std::make_unique<Impl>(coords, rest)) {
+  Impl& m = *impl_;
   const Eigen::Index N = S0.rows(), Nc = rest.V.rows(), Fc = rest.F.rows();
-  if (S1.rows() != N)
-    throw Error(ErrorKind::Mismatch, "fit: S0 has " + std::to_string(N) + " vertices but S1 has " +
-                                         std::to_string(S1.rows()));
+  m.N = N, m.Nc = Nc, m.Fc = Fc;
+  m.options = options;
   if (coords.phi.rows() != N || coords.phi.cols() != Nc)
     throw Error(ErrorKind::Mismatch, "fit: the coordinates are " + std::to_string(coords.phi.rows()) + " by " +
                                          std::to_string(coords.phi.cols()) + ", expected " + std::to_string(N) +
                                          " points by " + std::to_string(Nc) + " cage vertices");
-  const bool green = coords.psi.cols() > 0;
-  if (green && (coords.psi.cols() != Fc || coords.psi.rows() != N))
+  m.green = coords.psi.cols() > 0;
+  if (m.green && (coords.psi.cols() != Fc || coords.psi.rows() != N))
     throw Error(ErrorKind::Mismatch, "fit: the Green face coordinates do not match the cage faces");
   if (!(options.weight >= 0.0) || !std::isfinite(options.weight))
     throw Error(ErrorKind::InvalidArgument, "fit: regularisation weight must be >= 0");
   report(progress, kStage, 0.0);
 
-  FitResult res;
-  res.num_cage_vertices = static_cast<int>(Nc);
   // Work relative to S0's centroid: every coordinate kind reproduces
   // translations, and smaller magnitudes keep the quadratic forms accurate.
-  const Eigen::RowVector3d c = S0.colwise().mean();
-  const Eigen::MatrixX3d P0 = S0.rowwise() - c, P1 = S1.rowwise() - c, V0 = rest.V.rowwise() - c;
+  m.c = S0.colwise().mean();
+  m.P0 = S0.rowwise() - m.c;
+  m.V0 = rest.V.rowwise() - m.c;
   const Eigen::MatrixXd& A = coords.phi;
 
-  const Eigen::MatrixXd AtA = gram(A, A, true);
+  m.AtA = gram(A, A, true);
+  const Eigen::MatrixXd& AtA = m.AtA;
   const double fro2 = AtA.trace();  // ||A||_F^2
   check_cancelled(progress, kStage);
 
@@ -193,53 +216,95 @@ FitResult fit_cage(const CageCoordinates& coords, const Cage& rest, const Eigen:
     Eigen::LDLT<Eigen::MatrixXd> plain(AtA);
     const Eigen::VectorXd D = plain.vectorD().cwiseAbs();
     const double dmax = D.maxCoeff();
-    res.rank = static_cast<int>((D.array() > 1e-12 * dmax).count());
-    res.rank_deficient = res.rank < Nc;
+    m.rank = static_cast<int>((D.array() > 1e-12 * dmax).count());
+    m.rank_deficient = m.rank < Nc;
   }
 
   // Regulariser: lambda^2 R with a scale-free weight (cagex FitOptions::weight).
-  Eigen::MatrixXd R = Eigen::MatrixXd::Zero(Nc, Nc);
-  double lambda2 = 0.0;
-  // The regulariser's centre: the rest cage, or (Linear, Affine) the rest cage
-  // under the source's best-fit linear map about its centroid (V0 is centred
-  // there).
-  Eigen::MatrixX3d Vprior = V0;
+  Eigen::MatrixXd& R = m.R;
+  R = Eigen::MatrixXd::Zero(Nc, Nc);
+  double& lambda2 = m.lambda2;
   if (options.regularizer != Regularizer::None && options.weight > 0) {
-    const bool linear_prior =
-        options.regularizer == Regularizer::Linear || options.regularizer == Regularizer::Affine;
-    if (options.regularizer == Regularizer::Tikhonov || linear_prior) {
+    m.linear_prior = options.regularizer == Regularizer::Linear || options.regularizer == Regularizer::Affine;
+    if (options.regularizer == Regularizer::Tikhonov || m.linear_prior) {
       R.setIdentity();
       lambda2 = options.weight * fro2 / static_cast<double>(Nc);
-      if (linear_prior) {
-        try {
-          const Eigen::Matrix3d M = best_fit_affine(P0, P1).topLeftCorner<3, 3>();
-          Vprior = V0 * M.transpose();
-          // Affine: translations are left to the data term (R = I - 1 1^T /
-          // Nc; A 1 = 1 keeps the normal matrix definite), so any affine pose
-          // change is reproduced exactly.
-          if (options.regularizer == Regularizer::Affine) R.array() -= 1.0 / static_cast<double>(Nc);
-        } catch (const Error&) {
-          res.warnings.push_back("the source is flat, no linear map to regularise towards: "
-                                 "regularised towards the rest cage instead");
-        }
-      }
+      // Affine: translations are left to the data term (R = I - 1 1^T /
+      // Nc; A 1 = 1 keeps the normal matrix definite), so any affine pose
+      // change is reproduced exactly.
+      if (options.regularizer == Regularizer::Affine) R.array() -= 1.0 / static_cast<double>(Nc);
     } else {
       R = cage_smoothness_matrix(rest);
       lambda2 = options.weight * fro2 / std::max(1e-300, R.trace());
     }
-  } else if (res.rank_deficient) {
+  } else if (m.rank_deficient) {
     // Without regularisation the fit has no unique answer; a vanishing
     // Tikhonov term picks the smallest cage displacement among the minimisers.
     R.setIdentity();
     lambda2 = 1e-10 * fro2 / static_cast<double>(Nc);
-    res.warnings.push_back("the normal matrix is rank deficient (rank " + std::to_string(res.rank) + " of " +
-                           std::to_string(Nc) + "): the source does not constrain every cage vertex; "
-                           "regularise (--regularize) for a stable answer");
+    m.warnings.push_back("the normal matrix is rank deficient (rank " + std::to_string(m.rank) + " of " +
+                         std::to_string(Nc) + "): the source does not constrain every cage vertex; "
+                         "regularise (--regularize) for a stable answer");
   }
-  res.lambda2 = lambda2;
-  const Factorised M = factorise(AtA + lambda2 * R, "normal matrix");
-  res.rcond = M.rcond;
+  m.M = factorise(AtA + lambda2 * R, "normal matrix");
+  if (m.green && options.mode == FitMode::Full) {
+    m.AtB = gram(A, coords.psi);
+    m.BtB = gram(coords.psi, coords.psi, true);
+  }
   report(progress, kStage, 0.2);
+}
+
+FitResult fit_cage(const CageCoordinates& coords, const Cage& rest, const Eigen::MatrixX3d& S0,
+                   const Eigen::MatrixX3d& S1, const FitOptions& options, Progress* progress) {
+  if (S1.rows() != S0.rows())
+    throw Error(ErrorKind::Mismatch, "fit: S0 has " + std::to_string(S0.rows()) + " vertices but S1 has " +
+                                         std::to_string(S1.rows()));
+  return CageFitter(coords, rest, S0, options, progress).fit(S1, {}, progress);
+}
+
+FitResult CageFitter::fit(const Eigen::MatrixX3d& S1, const Eigen::MatrixX3d& warm_start, Progress* progress) const {
+  const Impl& m = *impl_;
+  const Eigen::Index N = m.N, Nc = m.Nc;
+  if (S1.rows() != N)
+    throw Error(ErrorKind::Mismatch, "fit: S0 has " + std::to_string(N) + " vertices but S1 has " +
+                                         std::to_string(S1.rows()));
+  if (warm_start.size() != 0 && warm_start.rows() != Nc)
+    throw Error(ErrorKind::Mismatch, "fit: the warm start has " + std::to_string(warm_start.rows()) +
+                                         " rows, the cage " + std::to_string(Nc) + " vertices");
+  const CageCoordinates& coords = m.coords;
+  const Cage& rest = m.rest;
+  const FitOptions& options = m.options;
+  const bool green = m.green;
+  const Eigen::RowVector3d& c = m.c;
+  const Eigen::MatrixX3d& P0 = m.P0;
+  const Eigen::MatrixX3d& V0 = m.V0;
+  const Eigen::MatrixX3d P1 = S1.rowwise() - c;
+  const Eigen::MatrixXd& A = coords.phi;
+  const Eigen::MatrixXd& AtA = m.AtA;
+  const Eigen::MatrixXd& R = m.R;
+  const double lambda2 = m.lambda2;
+  const Factorised& M = m.M;
+
+  FitResult res;
+  res.num_cage_vertices = static_cast<int>(Nc);
+  res.rank = m.rank;
+  res.rank_deficient = m.rank_deficient;
+  res.warnings = m.warnings;
+  res.lambda2 = lambda2;
+  res.rcond = M.rcond;
+  // The regulariser's centre: the rest cage, or (Linear, Affine) the rest cage
+  // under the source's best-fit linear map about its centroid (V0 is centred
+  // there).
+  Eigen::MatrixX3d Vprior = V0;
+  if (m.linear_prior) {
+    try {
+      const Eigen::Matrix3d L = best_fit_affine(P0, P1).topLeftCorner<3, 3>();
+      Vprior = V0 * L.transpose();
+    } catch (const Error&) {
+      res.warnings.push_back("the source is flat, no linear map to regularise towards: "
+                             "regularised towards the rest cage instead");
+    }
+  }
 
   // Linear fit: paper mode fits positions with phi only (Eq. 4); the
   // displacement mode fits the pose change, so S1 = S0 gives the rest cage.
@@ -257,8 +322,8 @@ FitResult fit_cage(const CageCoordinates& coords, const Cage& rest, const Eigen:
     // Gauss-Newton on E(V) = ||A V + B g(V) - P1||^2 + lambda^2 tr(D^T R D), D = V - Vprior.
     // Every product with the N rows is precomputed once, so an iteration costs
     // O(Nc^2 Fc) whatever the model size.
-    const Eigen::MatrixXd AtB = gram(A, B);
-    const Eigen::MatrixXd BtB = gram(B, B, true);
+    const Eigen::MatrixXd& AtB = m.AtB;
+    const Eigen::MatrixXd& BtB = m.BtB;
     const Eigen::MatrixX3d AtP1 = gram(A, P1), BtP1 = gram(B, P1);
     const double p1sq = P1.squaredNorm();
     auto energy = [&](const Eigen::MatrixX3d& X, const Eigen::MatrixX3d& g) {
@@ -278,6 +343,14 @@ FitResult fit_cage(const CageCoordinates& coords, const Cage& rest, const Eigen:
     };
     Eigen::MatrixX3d g = gfun(V);
     double E = energy(V, g);
+    if (warm_start.size() != 0) {
+      // The previous frame's cage, when it explains this pose better than
+      // the linear fit does (consecutive frames differ little).
+      const Eigen::MatrixX3d Vw = warm_start.rowwise() - c;
+      const Eigen::MatrixX3d gw = gfun(Vw);
+      const double Ew = energy(Vw, gw);
+      if (Ew < E) V = Vw, g = gw, E = Ew;
+    }
     res.energy.push_back(E);
     const Eigen::Index n3 = 3 * Nc;
     for (int it = 0; it < options.max_iterations; ++it) {

@@ -59,56 +59,113 @@ Eigen::VectorXd detail_loss(const SurfaceMesh& T0, const Eigen::MatrixX3d& X,
   return (row_norms(LX) - row_norms(L0)).cwiseAbs();
 }
 
-DetailResult optimize_detail(const SurfaceMesh& T0, const Eigen::MatrixX3d& T1,
-                             const DetailOptions& options, Progress* progress) {
+struct DetailOptimizer::Impl {
+  const SurfaceMesh& T0;
+  DetailOptions options;
+  double w2 = 0.0;
+  RowSparse L_rows, Lt_rows;
+  detail::SparseCholesky cholesky;
+  Eigen::VectorXd r, sign;
+  Eigen::MatrixX3d N0;
+  double seconds_factorize = 0.0;
+  // solve_into's workspace, reused by every iteration and call.
+  mutable Eigen::MatrixXd rhs, solution;
+
+  Impl(const SurfaceMesh& T0_, const DetailOptions& options_) : T0(T0_), options(options_) {}
+};
+
+DetailOptimizer::~DetailOptimizer() = default;
+
+DetailOptimizer::DetailOptimizer(const SurfaceMesh& T0, const DetailOptions& options, Progress* progress)
+    : impl_(std::make_unique<Impl>(T0, options)) {
   const int nv = T0.num_vertices();
-  if (T1.rows() != nv)
-    throw Error(ErrorKind::Mismatch, "optimize_detail: T1 has " + std::to_string(T1.rows()) +
-                                         " vertices, T0 has " + std::to_string(nv));
   if (!(options.omega > 0) || !std::isfinite(options.omega))
     throw Error(ErrorKind::InvalidArgument,
                 "optimize_detail: omega must be positive, got " + std::to_string(options.omega));
   if (options.max_iterations < 0)
     throw Error(ErrorKind::InvalidArgument, "optimize_detail: max_iterations must be >= 0");
-  const std::string stage = "detail optimisation";
-  report(progress, stage, 0.0);
-  DetailResult result;
-  const double w2 = options.omega * options.omega;
-
-  auto t0 = Clock::now();
+  report(progress, "detail optimisation", 0.0);
+  Impl& m = *impl_;
+  m.w2 = options.omega * options.omega;
+  const auto t0 = Clock::now();
   const Eigen::SparseMatrix<double> L = row_normalized_laplacian(T0, options.laplacian);
   const Eigen::SparseMatrix<double> Lt = L.transpose();
-  const RowSparse L_rows = L, Lt_rows = Lt;  // for the parallel products of the iterations
+  m.L_rows = L;  // for the parallel products of the iterations
+  m.Lt_rows = Lt;
   // L^T L + omega^2 I, factorised from L^T without forming the product.
-  detail::SparseCholesky cholesky;
-  if (!cholesky.factorize_normal(Lt, w2))
+  if (!m.cholesky.factorize_normal(Lt, m.w2))
     throw Error(ErrorKind::NumericalFailure,
                 "optimize_detail: factorisation of L^T L + omega^2 I failed (" +
                     std::to_string(nv) + " vertices)");
-  result.seconds_factorize = seconds_since(t0);
+  m.seconds_factorize = seconds_since(t0);
 
-  t0 = Clock::now();
   // Detail magnitudes r_v and the convex/concave sign s_v on T0.
   const Eigen::MatrixX3d L0 = L * T0.V;
-  const Eigen::VectorXd r = row_norms(L0);
-  const Eigen::MatrixX3d N0 = vertex_normals(T0, T0.V);
-  Eigen::VectorXd sign(nv);
+  m.r = row_norms(L0);
+  m.N0 = vertex_normals(T0, T0.V);
+  m.sign.resize(nv);
   for (int v = 0; v < nv; ++v) {
-    const double along = L0.row(v).dot(N0.row(v));
+    const double along = L0.row(v).dot(m.N0.row(v));
     // Only a clear sign counts (|cos| > 0.5); otherwise no flip test.
-    sign(v) = along > 0.5 * r(v) ? 1.0 : (along < -0.5 * r(v) ? -1.0 : 0.0);
+    m.sign(v) = along > 0.5 * m.r(v) ? 1.0 : (along < -0.5 * m.r(v) ? -1.0 : 0.0);
   }
+}
+
+DetailResult optimize_detail(const SurfaceMesh& T0, const Eigen::MatrixX3d& T1,
+                             const DetailOptions& options, Progress* progress) {
+  if (T1.rows() != T0.num_vertices())
+    throw Error(ErrorKind::Mismatch, "optimize_detail: T1 has " + std::to_string(T1.rows()) +
+                                         " vertices, T0 has " + std::to_string(T0.num_vertices()));
+  return DetailOptimizer(T0, options, progress).optimize(T1, {}, progress);
+}
+
+DetailResult DetailOptimizer::optimize(const Eigen::MatrixX3d& T1, const Eigen::MatrixX3d& warm_start,
+                                       Progress* progress) const {
+  const Impl& m = *impl_;
+  const SurfaceMesh& T0 = m.T0;
+  const DetailOptions& options = m.options;
+  const int nv = T0.num_vertices();
+  if (T1.rows() != nv)
+    throw Error(ErrorKind::Mismatch, "optimize_detail: T1 has " + std::to_string(T1.rows()) +
+                                         " vertices, T0 has " + std::to_string(nv));
+  if (warm_start.size() != 0 && warm_start.rows() != nv)
+    throw Error(ErrorKind::Mismatch, "optimize_detail: the warm start has " + std::to_string(warm_start.rows()) +
+                                         " vertices, T0 has " + std::to_string(nv));
+  const std::string stage = "detail optimisation";
+  report(progress, stage, 0.0);
+  DetailResult result;
+  result.seconds_factorize = m.seconds_factorize;
+  const double w2 = m.w2;
+  const RowSparse& L_rows = m.L_rows;
+  const RowSparse& Lt_rows = m.Lt_rows;
+  const detail::SparseCholesky& cholesky = m.cholesky;
+  const Eigen::VectorXd& r = m.r;
+  const Eigen::VectorXd& sign = m.sign;
+  const Eigen::MatrixX3d& N0 = m.N0;
+  Eigen::MatrixXd& rhs = m.rhs;
+  Eigen::MatrixXd& solution = m.solution;
+  const auto t0 = Clock::now();
   const Eigen::MatrixX3d w2X1 = w2 * T1;
 
   Eigen::MatrixX3d X = T1;
-  Eigen::MatrixX3d LX = L * X;
+  Eigen::MatrixX3d LX;
+  multiply(L_rows, X, LX);
   double energy = detail_energy(LX, r, X, T1, options.omega);
   result.energy.push_back(energy);
   Eigen::VectorXd before = (row_norms(LX) - r).cwiseAbs();
   summarize(before, result.detail_loss_mean_before, result.detail_loss_max_before);
+  if (warm_start.size() != 0) {
+    Eigen::MatrixX3d LW;
+    multiply(L_rows, warm_start, LW);
+    const double energy_warm = detail_energy(LW, r, warm_start, T1, options.omega);
+    if (energy_warm < energy) {
+      X = warm_start;
+      LX = std::move(LW);
+      energy = energy_warm;
+    }
+  }
 
   Eigen::MatrixX3d D(nv, 3);
-  Eigen::MatrixXd rhs, solution;  // kept between iterations (solve_into reuses the workspace)
   Eigen::MatrixX3d LtD;
   double extrapolation = 1.0;
   for (int it = 0; it < options.max_iterations; ++it) {

@@ -7,6 +7,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -90,6 +91,30 @@ struct FitResult {
 FitResult fit_cage(const CageCoordinates& coords_s0, const Cage& rest_cage,
                    const Eigen::MatrixX3d& S0, const Eigen::MatrixX3d& S1,
                    const FitOptions& options = {}, Progress* progress = nullptr);
+
+// The same fit for many poses S1 of one source (a whole sequence): what
+// depends on S0 alone (A_s^T A_s, its rank, the regulariser, the LDLT
+// factorisation, the Green products A^T B and B^T B) is computed once by
+// the constructor; fit() then costs one product A_s^T P_s1 (N by Nc by 3)
+// and a solve (plus, for Full with Green coordinates, Gauss-Newton
+// iterations of O(Nc^2 Fc) started from warm_start when given: the previous
+// frame's cage). fit_cage is CageFitter(...).fit(S1). coords_s0, rest_cage
+// and S0 must outlive the fitter.
+class CageFitter {
+ public:
+  CageFitter(const CageCoordinates& coords_s0, const Cage& rest_cage, const Eigen::MatrixX3d& S0,
+             const FitOptions& options = {}, Progress* progress = nullptr);
+  ~CageFitter();
+  CageFitter(const CageFitter&) = delete;
+  CageFitter& operator=(const CageFitter&) = delete;
+  // warm_start: Nc by 3 (an earlier fit's deformed_cage_V), or empty.
+  FitResult fit(const Eigen::MatrixX3d& S1, const Eigen::MatrixX3d& warm_start = {},
+                Progress* progress = nullptr) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
 
 // Nc by Nc weighted graph Laplacian of the cage edges (clipped cotangent
 // weights w_ij = max(eps, (cot a + cot b) / 2), eps = 1e-3), so that

@@ -13,6 +13,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <memory>
 #include <vector>
 
 #include "cagex/shape/laplacian.h"
@@ -63,6 +64,28 @@ struct DetailResult {
 // Error(Cancelled) through progress.
 DetailResult optimize_detail(const SurfaceMesh& T0, const Eigen::MatrixX3d& T1,
                              const DetailOptions& options = {}, Progress* progress = nullptr);
+
+// The same for many transfers T1 of one target (a sequence): the Laplacian,
+// the detail magnitudes and the factorisation of L^T L + omega^2 I are made
+// once by the constructor (seconds_factorize of every result reports that
+// one), each optimize() runs the alternation alone. warm_start (#V by 3,
+// e.g. the previous frame's T_op moved by this frame's change of T1) is the
+// starting point when its energy is lower than T1's; the energy is reported
+// from T1 either way. optimize_detail is DetailOptimizer(T0, options).optimize(T1).
+// T0 must outlive the optimiser; optimize() is not thread-safe.
+class DetailOptimizer {
+ public:
+  DetailOptimizer(const SurfaceMesh& T0, const DetailOptions& options = {}, Progress* progress = nullptr);
+  ~DetailOptimizer();
+  DetailOptimizer(const DetailOptimizer&) = delete;
+  DetailOptimizer& operator=(const DetailOptimizer&) = delete;
+  DetailResult optimize(const Eigen::MatrixX3d& T1, const Eigen::MatrixX3d& warm_start = {},
+                        Progress* progress = nullptr) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
 
 // Per-vertex detail loss | ||(L X)_v|| - ||(L T0.V)_v|| |, #V, with L the
 // row-normalised Laplacian of T0. The "v:detail_loss" colour map.
