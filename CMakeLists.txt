@@ -27,7 +27,7 @@ find_package(VTK 9.1 REQUIRED COMPONENTS
   CommonCore CommonDataModel CommonExecutionModel CommonTransforms
   FiltersCore FiltersGeneral FiltersModeling FiltersSources FiltersGeometry FiltersHybrid
   ImagingCore ImagingHybrid
-  IOCore IOXML IOImage IOGeometry IOPLY IOLegacy
+  IOCore IOXML IOImage IOGeometry IOPLY IOLegacy IOMovie IOOggTheora
   RenderingCore RenderingOpenGL2 RenderingFreeType RenderingAnnotation
   InteractionStyle TestingRendering GUISupportQt)
 if(CAGEX_BUILD_GUI)

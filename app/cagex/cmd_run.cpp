@@ -18,7 +18,9 @@
 #include "cagex/mesh/error.h"
 #include "cagex/pipeline/parameters.h"
 #include "cagex/pipeline/project.h"
+#include "cagex/pipeline/sequence.h"
 #include "cagex/vtk/screenshots.h"
+#include "animation_options.h"
 #include "command.h"
 
 namespace {
@@ -102,7 +104,8 @@ class CliProgress : public cagex::Progress {
 // parameter table (parameters.h).
 struct RunArgs {
   std::string project, save_project;
-  std::string s0, s1, out, cage;
+  std::string s0, out, cage;
+  std::vector<std::string> s1;  // one pose, or a sequence (files, folders, patterns)
   std::vector<std::string> t0, reference;
   std::vector<int> flips;
   std::vector<double> matrix;
@@ -110,6 +113,7 @@ struct RunArgs {
   std::map<std::string, std::string> text;  // parameter key -> option text
   std::map<std::string, bool> flags;        // Bool parameter key -> flag value
   std::map<std::string, CLI::Option*> options;
+  cagex::cli::AnimationExportArgs animation;
 };
 
 cagex::PipelineParams make_params(const RunArgs& a, CLI::App* sub) {
@@ -118,7 +122,11 @@ cagex::PipelineParams make_params(const RunArgs& a, CLI::App* sub) {
   if (!a.project.empty()) p = read_project(a.project);
   auto given = [&](const char* name) { return sub->count(name) > 0; };
   if (given("--s0")) p.s0 = a.s0;
-  if (given("--s1")) p.s1 = a.s1;
+  if (given("--s1")) {
+    const std::vector<std::filesystem::path> frames = expand_sequence(a.s1);
+    p.s1 = frames.front();
+    p.s1_frames = frames.size() > 1 ? frames : std::vector<std::filesystem::path>{};
+  }
   if (given("--t0")) p.t0.assign(a.t0.begin(), a.t0.end());
   if (given("--reference")) p.reference.assign(a.reference.begin(), a.reference.end());
   if (given("--out")) p.out = a.out;
@@ -165,6 +173,7 @@ void run(const RunArgs& a, CLI::App* sub) {
   // Everything that can be checked before computing is checked now (the
   // parameters were, as they were set: make_params).
   check_output_folder(params.out);
+  cli::check_animation_export_args(a.animation);
   if (!a.save_project.empty() && std::filesystem::is_directory(a.save_project))
     throw Error(ErrorKind::InvalidArgument, "--save-project " + a.save_project + ": is a folder, not a file");
   CliProgress progress(a.quiet, a.json_progress);
@@ -217,6 +226,12 @@ void run(const RunArgs& a, CLI::App* sub) {
                 << "\n";
   }
 
+  try {
+    cli::export_run_animation(params.out, a.animation, a.quiet);
+  } catch (const Error& e) {
+    throw Error(e.kind(), std::string(e.what()) + " (the run's outputs in " + params.out.string() + " are complete)");
+  }
+
   if (!a.quiet) {
     for (const auto& w : result.warnings()) std::cerr << "cagex: warning: " << w << "\n";
     std::ostringstream os;
@@ -230,6 +245,10 @@ void run(const RunArgs& a, CLI::App* sub) {
       if (t.error_optimized) os << ", T_op " << t.error_optimized->rms;
       os << " (T0: " << t.do_nothing_error->rms << ")";
     }
+    if (result.sequence.frames > 0)
+      os << "; sequence of " << result.sequence.frames << " frames, " << 1.0 / result.sequence.seconds_per_frame
+         << " frames/s, temporal coherence (output / source acceleration) "
+         << result.sequence.targets[0].coherence.ratio;
     std::cout << os.str() << "\n";
   }
 }
@@ -243,7 +262,9 @@ void setup(CLI::App& app) {
   sub->add_option("project", args->project, "Project file (JSON); command-line options override it")
       ->check(CLI::ExistingFile);
   sub->add_option("--s0", args->s0, "Source model, rest pose");
-  sub->add_option("--s1", args->s1, "Source model, deformed pose (same vertices and faces as S0)");
+  sub->add_option("--s1", args->s1,
+                  "Source model, deformed pose (same vertices and faces as S0); several files, a folder, a printf "
+                  "pattern (gallop/%02d.obj) or a glob: a whole sequence, transferred frame by frame");
   sub->add_option("--t0", args->t0, "Target model (repeat for several targets: one cage for all)");
   sub->add_option("--reference", args->reference,
                   "Known answer for each target (same vertex order): RMS/max error in metrics.json");
@@ -271,6 +292,7 @@ void setup(CLI::App& app) {
   sub->add_flag("--screenshots", args->screenshots,
                 "Render one PNG per stage output and colour map into DIR/screenshots (needs an X display)");
   sub->add_flag("--edges", args->edges, "With --screenshots: draw polygon edges (e.g. of quad meshes)");
+  cagex::cli::add_animation_export_options(sub, args->animation, "--export-");
   sub->add_flag("--quiet", args->quiet, "No progress or summary");
   sub->add_flag("--json-progress", args->json_progress, "Progress as JSON lines on stderr");
   sub->callback([args, sub] { run(*args, sub); });

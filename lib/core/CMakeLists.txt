@@ -9,11 +9,13 @@
 #   cagex_cage         cage builder, CGAL checks, cage files               -> coordinates
 #   cagex_fit          alignment, cage fit, transfer (paper 3.1-3.2)       -> cage, quality
 #   cagex_shape        Laplacians, detail optimisation, interpolation      -> mesh
-#   cagex_pipeline     the parameter table, the whole run, project files   -> all
-foreach(stage mesh quality coordinates cage fit shape pipeline)
+#   cagex_pipeline     the parameter table, the whole run, sequences, project files -> all
+#   cagex_export       glTF and mesh-sequence export of animations         -> mesh, shape
+foreach(stage mesh quality coordinates cage fit shape pipeline export)
   add_subdirectory(src/${stage})
 endforeach()
 
 add_library(cagex_core INTERFACE)
 target_link_libraries(cagex_core INTERFACE
-  cagex_mesh cagex_quality cagex_coordinates cagex_cage cagex_fit cagex_shape cagex_pipeline)
+  cagex_mesh cagex_quality cagex_coordinates cagex_cage cagex_fit cagex_shape cagex_pipeline
+  cagex_export)

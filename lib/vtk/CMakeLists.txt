@@ -7,10 +7,11 @@ target_include_directories(cagex_vtk PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SO
                                             $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 # The VTK modules it uses, not ${VTK_LIBRARIES} (which would bring Qt's
 # widgets into a library without any): pipeline and data, normals, PNG, the
-# .vtp reader (IOXML), and
+# .vtp reader (IOXML), Ogg Theora video (IOMovie, IOOggTheora), and
 # off-screen-to-image rendering with text and scalar bars.
 set(CAGEX_VTK_MODULES
   VTK::CommonCore VTK::CommonDataModel VTK::CommonExecutionModel VTK::FiltersCore VTK::IOImage VTK::IOXML
+  VTK::IOMovie VTK::IOOggTheora
   VTK::RenderingCore VTK::RenderingAnnotation VTK::RenderingOpenGL2 VTK::RenderingFreeType VTK::InteractionStyle)
 target_link_libraries(cagex_vtk PUBLIC cagex_core ${CAGEX_VTK_MODULES} PRIVATE nlohmann_json::nlohmann_json X11::X11)
 vtk_module_autoinit(TARGETS cagex_vtk MODULES ${CAGEX_VTK_MODULES})

@@ -5,9 +5,11 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <memory>
 
 #include "cagex/mesh/error.h"
 #include "cagex/pipeline/parameters.h"
+#include "sequence_stage.h"
 
 namespace cagex {
 
@@ -57,6 +59,7 @@ std::vector<std::string> PipelineResult::warnings() const {
     append(out, tag + "transfer: ", targets[k].transfer_warnings);
     append(out, tag + "optimise: ", targets[k].detail_warnings);
   }
+  append(out, "sequence: ", sequence.warnings);
   return out;
 }
 
@@ -158,8 +161,13 @@ TransferStage transfer_target(const CageCoordinates& coords_t0, const Cage& cage
 
 DetailStage optimize_target(const SurfaceMesh& T0, const SurfaceMesh& T1,
                             const DetailOptions& options, Progress* progress) {
+  return optimize_target(T0, T1, DetailOptimizer(T0, options, progress), {}, progress);
+}
+
+DetailStage optimize_target(const SurfaceMesh& T0, const SurfaceMesh& T1, const DetailOptimizer& optimizer,
+                            const Eigen::MatrixX3d& warm_start, Progress* progress) {
   DetailStage st;
-  st.detail = optimize_detail(T0, T1.V, options, progress);
+  st.detail = optimizer.optimize(T1.V, warm_start, progress);
   st.T_op = with_positions(T1, st.detail.X);
   st.detail.X.resize(0, 3);
   st.inverted_faces = static_cast<int>(inverted_faces(T0, st.T_op.V).size());
@@ -179,6 +187,12 @@ PipelineResult run_pipeline(const PipelineInputs& in, const PipelineParams& para
   validate_parameters(params, "run");
   if (in.t0.empty()) throw Error(ErrorKind::InvalidArgument, "run: no target (T0) given");
   if (in.s0.num_vertices() == 0) throw Error(ErrorKind::InvalidArgument, "run: S0 has no vertices");
+  for (std::size_t k = 0; k < in.s1_frames.size(); ++k)
+    if (in.s1_frames[k].rows() != in.s0.num_vertices())
+      throw Error(ErrorKind::Mismatch, "run: S0 has " + std::to_string(in.s0.num_vertices()) +
+                                           " vertices but frame " + std::to_string(k) + " of S1 has " +
+                                           std::to_string(in.s1_frames[k].rows()) +
+                                           ": the poses must be isomorphic");
   if (in.s1.num_vertices() != in.s0.num_vertices())
     throw Error(ErrorKind::Mismatch,
                 "run: S0 has " + std::to_string(in.s0.num_vertices()) + " vertices but S1 has " +
@@ -220,17 +234,23 @@ PipelineResult run_pipeline(const PipelineInputs& in, const PipelineParams& para
 
   // 4. Fit (paper Eq. 4).
   timer.start();
-  res.fit = fit_cage(cs, res.cage, res.S0_aligned.V, res.S1_aligned.V, params.fit, progress);
+  // The factorisation is kept for the frames of a sequence.
+  const CageFitter fitter(cs, res.cage, res.S0_aligned.V, params.fit, progress);
+  res.fit = fitter.fit(res.S1_aligned.V, {}, progress);
   res.deformed_cage_V = res.fit.deformed_cage_V;
   timer.stop("fit");
 
   // 5. Every target: transfer and checks (paper Fig. 18), detail (Eq. 5),
   // path (Eq. 6), errors against the reference.
   std::vector<int> outside{static_cast<int>(cs.outside.size())};
+  const bool sequence = in.s1_frames.size() > 1;
+  // A sequence keeps every target's coordinates and factorisation.
+  std::vector<CageCoordinates> target_coords;
+  std::vector<std::unique_ptr<DetailOptimizer>> optimizers;
   for (std::size_t k = 0; k < in.t0.size(); ++k) {
     const SurfaceMesh& T0 = in.t0[k];
     timer.start();
-    const CageCoordinates ct =
+    CageCoordinates ct =
         compute_coordinates(params.coords, T0.V, res.cage, params.coord_options, progress);
     timer.stop("coordinates_target");
     timer.start();
@@ -244,7 +264,9 @@ PipelineResult run_pipeline(const PipelineInputs& in, const PipelineParams& para
     check_cancelled(progress, "transfer");
     if (params.optimize) {
       timer.start();
-      DetailStage ds = optimize_target(T0, tr.T1, params.detail, progress);
+      auto optimizer = std::make_unique<DetailOptimizer>(T0, params.detail, progress);
+      DetailStage ds = optimize_target(T0, tr.T1, *optimizer, {}, progress);
+      if (sequence) optimizers.push_back(std::move(optimizer));
       tr.optimized = true;
       tr.T_op = std::move(ds.T_op);
       tr.detail = std::move(ds.detail);
@@ -265,6 +287,12 @@ PipelineResult run_pipeline(const PipelineInputs& in, const PipelineParams& para
       tr.do_nothing_error = reference_error(T0.V, in.references[k].V);
     }
     res.targets.push_back(std::move(tr));
+    if (sequence) target_coords.push_back(std::move(ct));
+  }
+  if (sequence) {
+    timer.start();
+    transfer_sequence(in, params, fitter, target_coords, optimizers, res, progress);
+    timer.stop("sequence");
   }
   // The cage report counts outside points of the source and of every target,
   // in input order (the builder saw only the main target).

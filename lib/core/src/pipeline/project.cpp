@@ -106,7 +106,12 @@ const std::set<std::string>& path_keys() {
 json project_to_json(const PipelineParams& p, const fs::path& base) {
   json j;
   j["s0"] = rel(p.s0, base);
-  j["s1"] = rel(p.s1, base);
+  if (p.s1_frames.empty()) {
+    j["s1"] = rel(p.s1, base);
+  } else {  // a sequence: every frame's file, in order
+    j["s1"] = json::array();
+    for (const auto& f : p.s1_frames) j["s1"].push_back(rel(f, base));
+  }
   j["t0"] = json::array();
   for (const auto& t : p.t0) j["t0"].push_back(rel(t, base));
   j["reference"] = json::array();
@@ -128,7 +133,17 @@ PipelineParams project_from_json(const json& j, const fs::path& base, const std:
     return j.at(key).get<std::string>();
   };
   if (j.contains("s0")) p.s0 = unrel(text("s0"), base);
-  if (j.contains("s1")) p.s1 = unrel(text("s1"), base);
+  if (j.contains("s1") && j.at("s1").is_array()) {  // a sequence
+    for (const auto& f : j.at("s1")) {
+      if (!f.is_string()) throw Error(ErrorKind::ParseError, file + ": s1: a path (string) or a list of paths expected");
+      p.s1_frames.push_back(unrel(f.get<std::string>(), base));
+    }
+    if (p.s1_frames.empty()) throw Error(ErrorKind::ParseError, file + ": s1: the list of frames is empty");
+    p.s1 = p.s1_frames.front();
+    if (p.s1_frames.size() == 1) p.s1_frames.clear();
+  } else if (j.contains("s1")) {
+    p.s1 = unrel(text("s1"), base);
+  }
   if (j.contains("out")) p.out = unrel(text("out"), base);
   auto path_list = [&](const char* key, std::vector<fs::path>& out) {
     if (!j.contains(key)) return;
@@ -311,6 +326,43 @@ json metrics_json(const PipelineParams& params, const PipelineResult& r) {
     for (const char* key : {"optimize", "interpolation"})
       if (m["targets"][0].contains(key)) m[key] = m["targets"][0][key];
   }
+  if (r.sequence.frames > 0) {
+    const SequenceResult& sq = r.sequence;
+    auto coherence = [](const TemporalCoherence& c) {
+      return json{{"source_acceleration_rms", c.source_acceleration_rms},
+                  {"output_acceleration_rms", c.output_acceleration_rms},
+                  {"ratio", c.ratio},
+                  {"max_frame_ratio", c.max_frame_ratio},
+                  {"worst_frame", c.worst_frame}};
+    };
+    json sj = {{"frames", sq.frames},
+               {"files", sq.files},
+               {"seconds", sq.seconds},
+               {"seconds_per_frame", sq.seconds_per_frame},
+               {"frames_per_second", sq.seconds_per_frame > 0 ? 1.0 / sq.seconds_per_frame : 0.0},
+               {"fit_residual_relative", sq.fit_residual_relative},
+               {"fit_residual_relative_max",
+                sq.fit_residual_relative.empty()
+                    ? 0.0
+                    : *std::max_element(sq.fit_residual_relative.begin(), sq.fit_residual_relative.end())},
+               {"fit_iterations", sq.fit_iterations},
+               {"warnings", sq.warnings}};
+    sj["targets"] = json::array();
+    for (const SequenceTarget& t : sq.targets) {
+      json tj = {{"inverted_faces", t.inverted_faces},
+                 {"inverted_faces_max",
+                  t.inverted_faces.empty() ? 0 : *std::max_element(t.inverted_faces.begin(), t.inverted_faces.end())},
+                 {"temporal_coherence", coherence(t.coherence)}};
+      if (!t.detail_iterations.empty()) {
+        tj["detail_iterations"] = t.detail_iterations;
+        tj["temporal_coherence_transfer"] = coherence(t.coherence_transfer);
+      }
+      sj["targets"].push_back(tj);
+    }
+    // The first target's figure at the top of the object, as for the stages.
+    if (!sq.targets.empty()) sj["temporal_coherence"] = coherence(sq.targets[0].coherence);
+    m["sequence"] = sj;
+  }
   json st = json::object();
   double total = 0.0;
   for (const auto& [name, s] : r.stage_seconds) {
@@ -334,6 +386,15 @@ std::vector<std::string> output_file_names(const PipelineParams& p, const Pipeli
     if (t.optimized) names.push_back("T_op" + tag + ext);
     for (std::size_t f = 0; f < t.frames.size(); ++f) names.push_back(frame_file_name(f, t.frames.size(), tag) + ext);
   }
+  // A sequence: the rest targets (the animation's base, for cagex export)
+  // and every target's frames.
+  for (std::size_t k = 0; k < r.sequence.targets.size(); ++k) {
+    const std::string tag = several ? "_" + std::to_string(k) : std::string();
+    const std::string ext = output_extension(k < p.t0.size() ? p.t0[k] : fs::path("x.obj"), r.targets[k].T1);
+    names.push_back("T0" + tag + ext);
+    const std::size_t n = r.sequence.targets[k].frames.size();
+    for (std::size_t f = 0; f < n; ++f) names.push_back(sequence_file_name(f, n, tag) + ext);
+  }
   names.push_back("cage.obj");
   names.push_back("cage_deformed.obj");
   names.push_back("S0_aligned" + output_extension(p.s0, r.S0_aligned));
@@ -341,13 +402,24 @@ std::vector<std::string> output_file_names(const PipelineParams& p, const Pipeli
   return names;
 }
 
-std::string frame_file_name(std::size_t index, std::size_t count, const std::string& tag) {
-  // Zero-padded to at least 3 digits, so that names sort in frame order.
+namespace {
+// Zero-padded to at least 3 digits, more when count needs them, so that
+// names sort in frame order.
+std::string padded(std::size_t index, std::size_t count) {
   std::size_t width = 3;
   for (std::size_t n = 1000; n < count; n *= 10) ++width;
   std::string digits = std::to_string(index);
   if (digits.size() < width) digits.insert(0, width - digits.size(), '0');
-  return "frame" + tag + "_" + digits;
+  return digits;
+}
+}  // namespace
+
+std::string frame_file_name(std::size_t index, std::size_t count, const std::string& tag) {
+  return "frame" + tag + "_" + padded(index, count);
+}
+
+std::string sequence_file_name(std::size_t index, std::size_t count, const std::string& tag) {
+  return "sequence" + tag + "_" + padded(index, count);
 }
 
 PipelineInputs read_pipeline_inputs(const PipelineParams& p) {
@@ -359,6 +431,21 @@ PipelineInputs read_pipeline_inputs(const PipelineParams& p) {
   PipelineInputs in;
   in.s0 = read_mesh(p.s0);
   in.s1 = read_mesh(p.s1);
+  for (std::size_t f = 0; f < p.s1_frames.size(); ++f) {
+    // Frame 0 is s1 (the same file, read once).
+    if (f == 0 && p.s1_frames[0] == p.s1) {
+      in.s1_frames.push_back(in.s1.V);
+      continue;
+    }
+    const SurfaceMesh frame = read_mesh(p.s1_frames[f]);
+    if (frame.num_vertices() != in.s0.num_vertices() || !frame.same_faces(in.s0))
+      throw Error(ErrorKind::Mismatch, p.s1_frames[f].string() + " (frame " + std::to_string(f) + " of S1): has " +
+                                           std::to_string(frame.num_vertices()) + " vertices and " +
+                                           std::to_string(frame.num_faces()) + " faces but S0 " + p.s0.string() +
+                                           " has " + std::to_string(in.s0.num_vertices()) + " and " +
+                                           std::to_string(in.s0.num_faces()) + ": the poses must be isomorphic");
+    in.s1_frames.push_back(frame.V);
+  }
   if (in.s1.num_vertices() != in.s0.num_vertices())
     throw Error(ErrorKind::Mismatch, p.s1.string() + ": has " + std::to_string(in.s1.num_vertices()) +
                                          " vertices but S0 " + p.s0.string() + " has " +
@@ -443,6 +530,16 @@ std::vector<std::string> write_pipeline_outputs(const PipelineParams& p, const P
       if (t.optimized) put(t.T_op);
       SurfaceMesh frame = t.T1;
       for (const Eigen::MatrixX3d& X : t.frames) {
+        frame.V = X;
+        put(frame);
+      }
+    }
+    for (std::size_t k = 0; k < r.sequence.targets.size(); ++k) {
+      const SequenceTarget& st = r.sequence.targets[k];
+      SurfaceMesh frame = r.targets[k].T1;
+      frame.V = st.rest;
+      put(frame);
+      for (const Eigen::MatrixX3d& X : st.frames) {
         frame.V = X;
         put(frame);
       }

@@ -25,6 +25,7 @@
 #include "cagex/shape/interpolation.h"
 #include "cagex/mesh/mesh.h"
 #include "cagex/mesh/progress.h"
+#include "cagex/pipeline/sequence.h"
 #include "cagex/fit/transfer.h"
 
 namespace cagex {
@@ -36,6 +37,10 @@ namespace cagex {
 // files store them relative to the project file.
 struct PipelineParams {
   std::filesystem::path s0, s1;
+  // A whole source sequence, in order (sequence.h: --s1 with several files,
+  // a folder or a pattern); s1 is then its first frame. Empty: the single
+  // pose s1.
+  std::vector<std::filesystem::path> s1_frames;
   std::vector<std::filesystem::path> t0;         // one or more targets (paper Fig. 17)
   std::vector<std::filesystem::path> reference;  // optional answers, one per target (or empty)
   std::filesystem::path out;                     // output folder
@@ -83,6 +88,7 @@ struct PipelineResult {
   Eigen::MatrixX3d deformed_cage_V;              // Nc by 3
   FitResult fit;
   std::vector<TargetResult> targets;
+  SequenceResult sequence;  // the whole source sequence, when one was given
   std::vector<std::pair<std::string, double>> stage_seconds;  // wall seconds per stage, in order
   int num_source_points = 0;
 
@@ -95,11 +101,16 @@ struct PipelineResult {
 // (a default-constructed mesh where a target has none).
 struct PipelineInputs {
   SurfaceMesh s0, s1;
+  // A whole source sequence: every frame's positions (S0's faces), frame 0
+  // equal to s1.V; empty (or one frame) for the single pose s1.
+  std::vector<Eigen::MatrixX3d> s1_frames;
   std::vector<SurfaceMesh> t0;
   std::vector<SurfaceMesh> references;
 };
 
-// Runs every stage for every target. The cage is built once (Joint: on
+// Runs every stage for every target. With a sequence (s1_frames, more than
+// one frame) every frame after the first is then transferred to every
+// target as well (sequence.h), into PipelineResult::sequence. The cage is built once (Joint: on
 // aligned S0 and the target with the most vertices) and every target is
 // transferred through it, optimised and interpolated. Throws cagex::Error
 // (Mismatch when S0 and S1 differ, InvalidCage, InvalidArgument for a bad
@@ -137,5 +148,9 @@ struct DetailStage {
 };
 DetailStage optimize_target(const SurfaceMesh& T0, const SurfaceMesh& T1,
                             const DetailOptions& options, Progress* progress = nullptr);
+// The same with a factorisation made once (sequences), from warm_start when
+// it is the better start (detail_optimization.h).
+DetailStage optimize_target(const SurfaceMesh& T0, const SurfaceMesh& T1, const DetailOptimizer& optimizer,
+                            const Eigen::MatrixX3d& warm_start = {}, Progress* progress = nullptr);
 
 }  // namespace cagex

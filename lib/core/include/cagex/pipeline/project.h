@@ -40,10 +40,13 @@ PipelineInputs read_pipeline_inputs(const PipelineParams& params);
 // "frame_007" (tag "": one target) or "frame_1_007": at least three digits,
 // more when count needs them, so that names sort in frame order.
 std::string frame_file_name(std::size_t index, std::size_t count, const std::string& tag = "");
+// The same for the frames of a source sequence: "sequence_007", "sequence_1_007".
+std::string sequence_file_name(std::size_t index, std::size_t count, const std::string& tag = "");
 // The mesh files a run writes, in order: per target T1, T_op, frames (with
 // "_k" after the stem when there are several targets; in the target's format
-// when it can be written, else OBJ), then cage, cage_deformed, S0_aligned,
-// S1_aligned.
+// when it can be written, else OBJ), with a sequence then T0 and the
+// sequence's frames (sequence_file_name), then cage, cage_deformed,
+// S0_aligned, S1_aligned.
 std::vector<std::string> output_file_names(const PipelineParams& params, const PipelineResult& result);
 
 // Throws Error(InvalidArgument) unless out can take a run's outputs: it does

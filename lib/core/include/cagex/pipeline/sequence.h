@@ -1,0 +1,81 @@
+// Whole source sequences (issue 14, beyond the paper, which transfers one
+// pose): S0 -> S1_0, S1_1, ... transferred frame by frame through one cage.
+// The coordinates of S0 and of every target are computed once; each frame
+// costs one small cage fit (CageFitter, cage_fit.h: the normal matrix is
+// factorised once) and one product A_t V_C1 per target, plus, with detail
+// optimisation, the alternation of Eq. 5 reusing one factorisation per
+// target (DetailOptimizer) and warm-started from the previous frame.
+// run_pipeline (pipeline.h) runs it when PipelineInputs::s1_frames holds
+// more than one frame.
+#pragma once
+
+#include <Eigen/Core>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace cagex {
+
+// The files of a sequence, in order. Each spec is
+//   a file                          taken as it is;
+//   a folder                        every mesh file in it (.obj .off .ply .stl
+//                                   .vtp .om), in natural order;
+//   a printf pattern (%d, %04d)     every existing file the pattern matches,
+//                                   by frame number ("gallop/%02d.obj");
+//   a glob (* ? [...])              every match, in natural order
+//                                   ("frame-2" before "frame-10").
+// Specs are concatenated in the order given. Throws Error(FileNotFound)
+// naming the spec when a pattern, glob or folder matches nothing, and
+// Error(InvalidArgument) for a malformed pattern.
+std::vector<std::filesystem::path> expand_sequence(const std::vector<std::string>& specs);
+
+// "frame-2" < "frame-10": digit runs compare as numbers, the rest as text.
+bool natural_less(const std::string& a, const std::string& b);
+
+// How much the output jitters compared with the source (per-vertex
+// acceleration, the second difference x_{k+1} - 2 x_k + x_{k-1} over the
+// inner frames). The source is taken after the alignment onto the target
+// (in T0's frame, the frame the cage map works in), each measured relative
+// to its own bounding-box diagonal (aligned S0, T0), so that the ratio
+// compares like with like: 1 means the output accelerates as much as the
+// source does, more means the transfer (or the detail optimisation) adds
+// jitter. All zero with fewer than three frames.
+struct TemporalCoherence {
+  double source_acceleration_rms = 0;  // RMS over vertices and inner frames, / aligned S0's diagonal
+  double output_acceleration_rms = 0;  // the same for the output, / T0's diagonal
+  double ratio = 0;                    // output / source (0 when the source does not accelerate)
+  double max_frame_ratio = 0;          // the largest ratio of one inner frame's RMS values
+  int worst_frame = -1;                // that frame (index into the sequence)
+};
+
+// source  the aligned source frames (N by 3 each), output  the output frames
+// (M by 3 each), the same count; the diagonals as above.
+TemporalCoherence temporal_coherence(const std::vector<Eigen::MatrixX3d>& source, double source_diagonal,
+                                     const std::vector<Eigen::MatrixX3d>& output, double output_diagonal);
+
+// One target's sequence.
+struct SequenceTarget {
+  Eigen::MatrixX3d rest;  // T0's positions: the animation's base
+  // Per source frame: T_op when optimised, else T1 (T0's faces, vertex order).
+  std::vector<Eigen::MatrixX3d> frames;
+  std::vector<int> inverted_faces;        // per frame, of the frame's output relative to T0
+  std::vector<int> detail_iterations;     // per frame, when optimised
+  TemporalCoherence coherence;            // of frames
+  TemporalCoherence coherence_transfer;   // of the transfers T1 (before detail optimisation), when optimised
+};
+
+struct SequenceResult {
+  int frames = 0;  // source frames (0: no sequence, the single pose S1)
+  std::vector<std::string> files;              // the source frames' files, when read from files
+  std::vector<double> fit_residual_relative;   // per frame
+  std::vector<int> fit_iterations;             // per frame (Gauss-Newton, Green coordinates)
+  std::vector<SequenceTarget> targets;         // one per target
+  // Wall seconds of the per-frame work (fits, transfers, checks, detail
+  // optimisation) over all frames, and per frame; the coordinates and the
+  // factorisations made once are in the pipeline's stage seconds.
+  double seconds = 0;
+  double seconds_per_frame = 0;
+  std::vector<std::string> warnings;  // per-frame warnings, "frame k: ..."
+};
+
+}  // namespace cagex

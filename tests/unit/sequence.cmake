@@ -1,0 +1,4 @@
+# Whole source sequences and their exports (issue 14).
+cagex_add_test(NAME unit_sequence SOURCES sequence_test.cpp LIBS cagex_pipeline LABELS unit)
+cagex_add_test(NAME unit_animation_export SOURCES animation_export_test.cpp LIBS cagex_export cagex_pipeline
+               LABELS unit)
