@@ -10,7 +10,7 @@ PACKAGES=(
   libeigen3-dev libcgal-dev libgmp-dev libmpfr-dev libboost-dev
   libopenmesh-dev libtbb-dev libsuitesparse-dev
   libvtk9-dev libvtk9-qt-dev qtbase5-dev libqt5opengl5-dev
-  libcli11-dev nlohmann-json3-dev libopenblas0-serial
+  libcli11-dev nlohmann-json3-dev libtinygltf-dev libopenblas0-serial
   libgtest-dev libgmock-dev googletest libbenchmark-dev
   xvfb xauth x11-utils mesa-utils libgl1-mesa-dri
 )

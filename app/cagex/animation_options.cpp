@@ -35,8 +35,7 @@ void add_animation_export_options(CLI::App* sub, AnimationExportArgs& a, const s
   sub->add_option("--key-interpolation", a.interpolation,
                   "glTF keys: linear (consecutive frames blend) or step (default: linear)")
       ->check(CLI::IsMember({"linear", "step"}));
-  sub->add_option("--video-size", a.width, "Video width in pixels (default: 640); the height is 3/4 of it")
-      ->each([&a](const std::string&) { a.height = (a.width * 3 / 4) / 2 * 2; });
+  sub->add_option("--video-size", a.width, "Video width in pixels, even (default: 640); the height is 3/4 of it");
   sub->add_option("--animation-target", a.target, "With several targets: the one to export (default: 0)");
 }
 
@@ -71,10 +70,10 @@ void export_run_animation(const fs::path& run_dir, const AnimationExportArgs& a,
     vtk::VideoOptions v;
     v.fps = a.fps;
     v.width = a.width;
-    v.height = a.height;
+    v.height = (a.width * 3 / 4) / 2 * 2;
     vtk::write_animation_video(a.video, anim, v);
     if (!quiet)
-      std::cout << "wrote " << a.video << " (" << anim.frames.size() << " frames, " << a.width << "x" << a.height
+      std::cout << "wrote " << a.video << " (" << anim.frames.size() << " frames, " << v.width << "x" << v.height
                 << ")\n";
   }
 }

@@ -15,7 +15,7 @@ struct AnimationExportArgs {
   std::string mesh_format = "obj";
   double fps = 24.0;
   std::string interpolation = "linear";
-  int width = 640, height = 480;
+  int width = 640;  // the height is 3/4 of it (even)
   int target = 0;
   bool any() const { return !gltf.empty() || !video.empty() || !meshes.empty(); }
 };
