@@ -12,7 +12,7 @@ include(CMakePackageConfigHelpers)
 set(CAGEX_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/CageExplorer)
 set(CAGEX_EXPORTED_LIBRARIES
   cagex_mesh mesh cagex_quality quality cagex_coordinates coordinates cagex_cage cage cagex_fit fit
-  cagex_shape shape cagex_pipeline pipeline cagex_core core cagex_vtk vtk cagex_examples examples)
+  cagex_shape shape cagex_pipeline pipeline cagex_export export cagex_core core cagex_vtk vtk cagex_examples examples)
 set(targets)
 while(CAGEX_EXPORTED_LIBRARIES)
   list(POP_FRONT CAGEX_EXPORTED_LIBRARIES target name)

@@ -16,9 +16,9 @@
 #include <map>
 #include <memory>
 
-#include "cagex/mesh_io.h"
-#include "cagex/pipeline.h"
-#include "cagex/sequence.h"
+#include "cagex/mesh/mesh_io.h"
+#include "cagex/pipeline/pipeline.h"
+#include "cagex/pipeline/sequence.h"
 
 namespace {
 
