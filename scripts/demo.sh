@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The main job on the bundled example: installs what is missing, builds, runs
 # the whole pipeline (align, joint cage, coordinates, fit, transfer, detail
-# optimisation, 3 geodesic frames, screenshots) on the project's own example
+# optimisation, 3 geodesic frames, screenshots, the animation as .glb and .ogv)
+# on the project's own example
 # creatures, the quad-dominant and the open target too, and then opens the
 # desktop application on the same example. Results go to the folder named
 # (default: out/demo). Without a usable display (or with CI set) the window is
@@ -25,11 +26,16 @@ run() {  # run NAME TARGET REFERENCE [extra options]
     --t0 "$ex/$target" --reference "$ex/$reference" \
     --optimize --frames 3 --interp geodesic --screenshots --out "$out/$name" "$@"
 }
-run longneck longneck-rest.obj longneck-gallop-reference.obj
+# The first run's animation (T0, the geodesic frames, T_op) leaves the tool
+# as glTF (Blender imports it: README, "Opening the animation in Blender")
+# and as an Ogg Theora video.
+run longneck longneck-rest.obj longneck-gallop-reference.obj \
+  --export-gltf "$out/longneck.glb" --export-video "$out/longneck.ogv" --fps 4
 run longneck-quad longneck-quad-rest.obj longneck-quad-gallop-reference.obj --edges
 run longneck-open longneck-open-rest.obj longneck-open-gallop-reference.obj
 
 echo "== results: $out/{longneck,longneck-quad,longneck-open}/ (meshes, metrics.json, screenshots/)"
+echo "   animation: $out/longneck.glb (glTF 2.0, shape keys), $out/longneck.ogv (video)"
 if [ -z "${CI:-}" ] && [ -n "${DISPLAY:-}" ] && xdpyinfo >/dev/null 2>&1 && [ -t 0 ]; then
   echo "== opening cage-explorer on the bundled example"
   exec "$gui" --example

@@ -29,7 +29,7 @@ void add_animation_export_options(CLI::App* sub, AnimationExportArgs& a, const s
                   "Render the animation to a video from a fixed camera: FILE.ogv (Ogg Theora, VTK) or FILE.mp4 "
                   "(through ffmpeg, when installed); needs an X display");
   sub->add_option(prefix + "meshes", a.meshes, "Write one mesh per frame into FOLDER (frame_0000.obj, ...)");
-  sub->add_option("--mesh-format", a.mesh_format, "Format of the mesh sequence: obj, ply or off")
+  sub->add_option("--mesh-format", a.mesh_format, "Format of the mesh sequence: obj, ply or off (default: obj)")
       ->check(CLI::IsMember({"obj", "ply", "off"}));
   sub->add_option("--fps", a.fps, "Frame rate of the glTF animation and the video (default: 24)");
   sub->add_option("--key-interpolation", a.interpolation,

@@ -64,14 +64,15 @@ const Case& load(const std::string& which) {
   return c;
 }
 
-cagex::PipelineParams params(bool optimize) {
+cagex::PipelineParams params(bool optimize, bool check = true) {
   cagex::PipelineParams p;  // the defaults of cagex run: joint 40-vertex cage, MVC, linear regulariser
   p.optimize = optimize;
+  p.sequence.check_frames = check;
   p.interpolation.frames = 0;
   return p;
 }
 
-void whole(benchmark::State& state, const char* which, bool optimize) {
+void whole(benchmark::State& state, const char* which, bool optimize, bool check) {
   const Case& c = load(which);
   if (!c.ok) {
     state.SkipWithError("shared data not found (elephant/, horse-gallop/, sumner/camel/)");
@@ -79,7 +80,7 @@ void whole(benchmark::State& state, const char* which, bool optimize) {
   }
   double per_frame = 0, ratio = 0, ratio_transfer = 0, residual = 0;
   for (auto _ : state) {
-    const cagex::PipelineResult r = cagex::run_pipeline(c.in, params(optimize));
+    const cagex::PipelineResult r = cagex::run_pipeline(c.in, params(optimize, check));
     per_frame += r.sequence.seconds_per_frame;
     ratio = r.sequence.targets[0].coherence.ratio;
     ratio_transfer = optimize ? r.sequence.targets[0].coherence_transfer.ratio : ratio;
@@ -97,8 +98,9 @@ void whole(benchmark::State& state, const char* which, bool optimize) {
   state.counters["vertices_target"] = c.in.t0[0].num_vertices();
 }
 
-// One frame alone, from the stage functions the sequence uses.
-void frame(benchmark::State& state, const char* which) {
+// One frame alone, from the stage functions the sequence uses: the fit and
+// the product (check false) or the fit and transfer_target with its checks.
+void frame(benchmark::State& state, const char* which, bool check) {
   const Case& c = load(which);
   if (!c.ok) {
     state.SkipWithError("shared data not found (elephant/, horse-gallop/, sumner/camel/)");
@@ -118,27 +120,40 @@ void frame(benchmark::State& state, const char* which) {
   std::size_t k = 0;
   for (auto _ : state) {
     const cagex::FitResult fit = fitter.fit(aligned[k], previous);
-    const cagex::TransferStage ts = cagex::transfer_target(ct, r.cage, fit.deformed_cage_V, c.in.t0[0]);
+    if (check) {
+      const cagex::TransferStage ts = cagex::transfer_target(ct, r.cage, fit.deformed_cage_V, c.in.t0[0]);
+      benchmark::DoNotOptimize(ts.T1.V.data());
+    } else {
+      const Eigen::MatrixX3d T1 = cagex::transfer(ct, r.cage, fit.deformed_cage_V);
+      benchmark::DoNotOptimize(T1.data());
+    }
     previous = fit.deformed_cage_V;
-    benchmark::DoNotOptimize(ts.T1.V.data());
     k = (k + 1) % aligned.size();
   }
   state.counters["frames_per_second"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 
-void BM_Sequence_ElephantSelf(benchmark::State& s) { whole(s, "elephant", false); }
-void BM_Sequence_ElephantSelf_Detail(benchmark::State& s) { whole(s, "elephant", true); }
-void BM_Sequence_HorseGallopToCamel(benchmark::State& s) { whole(s, "horse", false); }
-void BM_Sequence_HorseGallopToCamel_Detail(benchmark::State& s) { whole(s, "horse", true); }
-void BM_Frame_ElephantSelf(benchmark::State& s) { frame(s, "elephant"); }
-void BM_Frame_HorseGallopToCamel(benchmark::State& s) { frame(s, "horse"); }
+void BM_Sequence_ElephantSelf(benchmark::State& s) { whole(s, "elephant", false, true); }
+void BM_Sequence_ElephantSelf_NoChecks(benchmark::State& s) { whole(s, "elephant", false, false); }
+void BM_Sequence_ElephantSelf_Detail(benchmark::State& s) { whole(s, "elephant", true, false); }
+void BM_Sequence_HorseGallopToCamel(benchmark::State& s) { whole(s, "horse", false, true); }
+void BM_Sequence_HorseGallopToCamel_NoChecks(benchmark::State& s) { whole(s, "horse", false, false); }
+void BM_Sequence_HorseGallopToCamel_Detail(benchmark::State& s) { whole(s, "horse", true, false); }
+void BM_Frame_ElephantSelf(benchmark::State& s) { frame(s, "elephant", false); }
+void BM_Frame_ElephantSelf_Checked(benchmark::State& s) { frame(s, "elephant", true); }
+void BM_Frame_HorseGallopToCamel(benchmark::State& s) { frame(s, "horse", false); }
+void BM_Frame_HorseGallopToCamel_Checked(benchmark::State& s) { frame(s, "horse", true); }
 
-BENCHMARK(BM_Sequence_ElephantSelf)->Unit(benchmark::kMillisecond)->Iterations(1)->Repetitions(5)->UseRealTime();
+BENCHMARK(BM_Sequence_ElephantSelf)->Unit(benchmark::kMillisecond)->Iterations(1)->Repetitions(3)->UseRealTime();
+BENCHMARK(BM_Sequence_ElephantSelf_NoChecks)->Unit(benchmark::kMillisecond)->Iterations(1)->Repetitions(3)->UseRealTime();
 BENCHMARK(BM_Sequence_ElephantSelf_Detail)->Unit(benchmark::kMillisecond)->Iterations(1)->Repetitions(3)->UseRealTime();
-BENCHMARK(BM_Sequence_HorseGallopToCamel)->Unit(benchmark::kMillisecond)->Iterations(1)->Repetitions(5)->UseRealTime();
+BENCHMARK(BM_Sequence_HorseGallopToCamel)->Unit(benchmark::kMillisecond)->Iterations(1)->Repetitions(3)->UseRealTime();
+BENCHMARK(BM_Sequence_HorseGallopToCamel_NoChecks)->Unit(benchmark::kMillisecond)->Iterations(1)->Repetitions(3)->UseRealTime();
 BENCHMARK(BM_Sequence_HorseGallopToCamel_Detail)->Unit(benchmark::kMillisecond)->Iterations(1)->Repetitions(3)->UseRealTime();
-BENCHMARK(BM_Frame_ElephantSelf)->Unit(benchmark::kMillisecond)->MinTime(2.0)->Repetitions(5)->UseRealTime();
-BENCHMARK(BM_Frame_HorseGallopToCamel)->Unit(benchmark::kMillisecond)->MinTime(2.0)->Repetitions(5)->UseRealTime();
+BENCHMARK(BM_Frame_ElephantSelf)->Unit(benchmark::kMillisecond)->MinTime(1.0)->Repetitions(5)->UseRealTime();
+BENCHMARK(BM_Frame_ElephantSelf_Checked)->Unit(benchmark::kMillisecond)->MinTime(1.0)->Repetitions(5)->UseRealTime();
+BENCHMARK(BM_Frame_HorseGallopToCamel)->Unit(benchmark::kMillisecond)->MinTime(1.0)->Repetitions(5)->UseRealTime();
+BENCHMARK(BM_Frame_HorseGallopToCamel_Checked)->Unit(benchmark::kMillisecond)->MinTime(1.0)->Repetitions(5)->UseRealTime();
 
 }  // namespace
 

@@ -157,6 +157,22 @@ Eigen::MatrixXd gram(const Eigen::MatrixXd& X, const Eigen::MatrixXd& Y, bool sa
   return G;
 }
 
+// X Y for tall X (N by a) and small Y (a by 3), over fixed row blocks in
+// parallel: each block's product packs only its own rows (in cache), where
+// one product of the whole X would copy all of it first. Per frame of a
+// sequence this and gram(A, dP) are the products with the N source rows.
+Eigen::MatrixX3d tall_times_small(const Eigen::MatrixXd& X, const Eigen::MatrixX3d& Y) {
+  const Eigen::Index N = X.rows();
+  constexpr Eigen::Index kBlock = 1024;
+  const Eigen::Index blocks = std::max<Eigen::Index>(1, (N + kBlock - 1) / kBlock);
+  Eigen::MatrixX3d out(N, 3);
+  tbb::parallel_for(Eigen::Index(0), blocks, [&](Eigen::Index k) {
+    const Eigen::Index begin = k * kBlock, rows = std::min(N, begin + kBlock) - begin;
+    if (rows > 0) out.middleRows(begin, rows).noalias() = X.middleRows(begin, rows) * Y;
+  });
+  return out;
+}
+
 }  // namespace
 
 struct CageFitter::Impl {
@@ -310,10 +326,11 @@ FitResult CageFitter::fit(const Eigen::MatrixX3d& S1, const Eigen::MatrixX3d& wa
   // displacement mode fits the pose change, so S1 = S0 gives the rest cage.
   Eigen::MatrixX3d V;
   if (options.mode == FitMode::Paper) {
-    const Eigen::MatrixX3d rhs = A.transpose() * P1 + lambda2 * R * Vprior;
+    const Eigen::MatrixX3d rhs = gram(A, P1) + lambda2 * R * Vprior;
     V = M.ldlt.solve(rhs);
   } else {
-    const Eigen::MatrixX3d rhs = A.transpose() * (P1 - P0) + lambda2 * R * (Vprior - V0);
+    const Eigen::MatrixX3d dP = P1 - P0;
+    const Eigen::MatrixX3d rhs = gram(A, dP) + lambda2 * R * (Vprior - V0);
     V = V0 + M.ldlt.solve(rhs);
   }
 
@@ -400,7 +417,7 @@ FitResult CageFitter::fit(const Eigen::MatrixX3d& S1, const Eigen::MatrixX3d& wa
 
   // Residuals: of the map that was fitted, and of the full map the transfer applies.
   const double diag = std::max(1e-300, bounding_box_diagonal(S1));
-  const Eigen::MatrixX3d fitted_phi = A * V;
+  const Eigen::MatrixX3d fitted_phi = tall_times_small(A, V);
   Eigen::MatrixX3d full = fitted_phi;
   if (green) full += B * green_scaled_normals(rest, V.rowwise() + c);
   const bool phi_only = !green || options.mode == FitMode::Paper;

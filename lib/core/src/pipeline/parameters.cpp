@@ -191,6 +191,11 @@ std::vector<ParameterInfo> make_table() {
       info(Stage::Fit, "fit.tolerance", "--fit-tolerance", "Fit tolerance", Type::Double,
            "Full fit: stop when the energy falls by less than this fraction"),
       0.0, 1.0, [](auto& p) -> auto& { return p.fit.tolerance; })));
+  t.push_back(not_in_panel(value<bool>(
+      info(Stage::Fit, "sequence.check_frames", "--check-frames", "Check every frame", Type::Bool,
+           "Source sequences: check every frame's output for inverted faces and the deformed cage for "
+           "self-intersections (paper Fig. 18), which costs more than the frame's transfer; off: the first frame only"),
+      [](auto& p) -> auto& { return p.sequence.check_frames; })));
   // Detail optimisation (paper Eq. 5).
   t.push_back(value<bool>(
       info(Stage::Detail, "detail.enabled", "--optimize", "Optimise", Type::Bool,

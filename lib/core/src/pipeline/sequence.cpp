@@ -220,6 +220,7 @@ void transfer_sequence(const PipelineInputs& in, const PipelineParams& params, c
   SequenceResult& sq = res.sequence;
   const std::size_t n = in.s1_frames.size(), targets = in.t0.size();
   const bool optimize = !optimizers.empty();
+  const bool check = params.sequence.check_frames;
   sq.frames = static_cast<int>(n);
   for (const auto& f : params.s1_frames) sq.files.push_back(f.generic_string());
   sq.targets.resize(targets);
@@ -262,8 +263,14 @@ void transfer_sequence(const PipelineInputs& in, const PipelineParams& params, c
     for (std::size_t k = 0; k < targets; ++k) {
       const std::string tag = targets > 1 ? "target " + std::to_string(k) + ": " : std::string();
       SequenceTarget& st = sq.targets[k];
-      TransferStage ts = transfer_target(target_coords[k], res.cage, fit.deformed_cage_V, in.t0[k]);
-      warn(f, tag + "transfer: ", ts.warnings);
+      TransferStage ts;
+      if (check) {
+        ts = transfer_target(target_coords[k], res.cage, fit.deformed_cage_V, in.t0[k]);
+        warn(f, tag + "transfer: ", ts.warnings);
+      } else {  // the product alone (positions only: the faces are T0's)
+        ts.T1.V = transfer(target_coords[k], res.cage, fit.deformed_cage_V);
+        ts.check.inverted_faces = -1;
+      }
       if (!optimize) {
         st.inverted_faces.push_back(ts.check.inverted_faces);
         st.frames.push_back(std::move(ts.T1.V));
@@ -271,8 +278,15 @@ void transfer_sequence(const PipelineInputs& in, const PipelineParams& params, c
       }
       // Warm start: the previous frame's detail, moved with this frame's transfer.
       const Eigen::MatrixX3d warm = ts.T1.V + (st.frames.back() - transfers[k].back());
-      DetailStage ds = optimize_target(in.t0[k], ts.T1, *optimizers[k], warm);
-      warn(f, tag + "optimise: ", ds.warnings);
+      DetailStage ds;
+      if (check) {
+        ds = optimize_target(in.t0[k], ts.T1, *optimizers[k], warm);  // ts.T1 has T0's faces here
+        warn(f, tag + "optimise: ", ds.warnings);
+      } else {
+        ds.detail = optimizers[k]->optimize(ts.T1.V, warm);
+        ds.T_op.V = std::move(ds.detail.X);
+        ds.inverted_faces = -1;
+      }
       st.inverted_faces.push_back(ds.inverted_faces);
       st.detail_iterations.push_back(ds.detail.iterations);
       transfers[k].push_back(std::move(ts.T1.V));

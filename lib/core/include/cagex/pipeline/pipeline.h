@@ -55,6 +55,7 @@ struct PipelineParams {
   // interpolation.frames intermediate frames T0 -> result for every target;
   // 0: no path.
   InterpolationOptions interpolation;
+  SequenceOptions sequence;  // a source sequence's per-frame work (sequence.h)
 };
 
 // One target's results, in the target's own frame and vertex order.

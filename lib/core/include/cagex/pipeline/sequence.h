@@ -53,12 +53,21 @@ struct TemporalCoherence {
 TemporalCoherence temporal_coherence(const std::vector<Eigen::MatrixX3d>& source, double source_diagonal,
                                      const std::vector<Eigen::MatrixX3d>& output, double output_diagonal);
 
+struct SequenceOptions {
+  // Check every frame as the single pose is checked (paper Fig. 18: inverted
+  // faces of the output, self-intersections of the deformed cage). The
+  // inverted-face test (a best rotation per face neighbourhood) costs more
+  // than the frame's transfer itself (about 50 ms on 84k faces); false checks
+  // the first frame only and reports -1 for the others.
+  bool check_frames = true;
+};
+
 // One target's sequence.
 struct SequenceTarget {
   Eigen::MatrixX3d rest;  // T0's positions: the animation's base
   // Per source frame: T_op when optimised, else T1 (T0's faces, vertex order).
   std::vector<Eigen::MatrixX3d> frames;
-  std::vector<int> inverted_faces;        // per frame, of the frame's output relative to T0
+  std::vector<int> inverted_faces;        // per frame, of the frame's output relative to T0 (-1: not checked)
   std::vector<int> detail_iterations;     // per frame, when optimised
   TemporalCoherence coherence;            // of frames
   TemporalCoherence coherence_transfer;   // of the transfers T1 (before detail optimisation), when optimised
