@@ -136,6 +136,33 @@ TEST(Sequence, EveryFrameEqualsARunOfThatPoseAlone) {
   }
 }
 
+TEST(Sequence, WithoutPerFrameChecksTheFramesAreTheSameAndMarkedUnchecked) {
+  const cagex::SurfaceMesh S0 = cagex::test::bumpy_ellipsoid(3);
+  const cagex::SurfaceMesh T0 = cagex::test::quad_torus(24, 12, 0.8, 0.25);
+  const auto frames = bending(S0, 4);
+  cagex::PipelineInputs in;
+  in.s0 = S0;
+  in.s1 = S0;
+  in.s1.V = frames[0];
+  in.s1_frames = frames;
+  in.t0 = {T0, S0};  // two targets: each gets its frames
+  for (bool optimize : {false, true}) {
+    cagex::PipelineParams checked = small_params(cagex::CoordinateKind::MeanValue, optimize);
+    cagex::PipelineParams fast = checked;
+    fast.sequence.check_frames = false;
+    const cagex::PipelineResult a = cagex::run_pipeline(in, checked), b = cagex::run_pipeline(in, fast);
+    ASSERT_EQ(b.sequence.targets.size(), 2u);
+    for (std::size_t k = 0; k < 2; ++k) {
+      const auto &ta = a.sequence.targets[k], &tb = b.sequence.targets[k];
+      ASSERT_EQ(tb.frames.size(), 4u);
+      for (int f = 0; f < 4; ++f) EXPECT_EQ((ta.frames[f] - tb.frames[f]).cwiseAbs().maxCoeff(), 0.0);
+      EXPECT_GE(ta.inverted_faces[3], 0);
+      EXPECT_GE(tb.inverted_faces[0], 0);  // the first frame is the checked single pose
+      EXPECT_EQ(tb.inverted_faces[3], -1);
+    }
+  }
+}
+
 TEST(Sequence, DetailOptimisationPerFrameReusesOneFactorisationAndStartsWarm) {
   const cagex::SurfaceMesh S0 = cagex::test::bumpy_ellipsoid(3);
   const cagex::SurfaceMesh T0 = cagex::test::bumpy_ellipsoid(3);
