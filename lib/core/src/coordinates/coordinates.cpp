@@ -239,10 +239,19 @@ Eigen::MatrixX3d deform(const CageCoordinates& coords, const Cage& rest_cage,
                                          " vertices, the coordinates have " +
                                          std::to_string(coords.phi.cols()) + " columns");
   }
-  Eigen::MatrixX3d out = coords.phi * deformed_V;
-  if (coords.kind == CoordinateKind::Green && coords.psi.cols() > 0) {
-    out.noalias() += coords.psi * green_scaled_normals(rest_cage, deformed_V);
-  }
+  // Row blocks in parallel: each block's product packs only its own rows of
+  // phi (in cache), where one product of the whole matrix would copy all of
+  // it first; a sequence (pipeline/sequence.h) pays this once per frame.
+  const bool green = coords.kind == CoordinateKind::Green && coords.psi.cols() > 0;
+  const Eigen::MatrixX3d face_term = green ? green_scaled_normals(rest_cage, deformed_V) : Eigen::MatrixX3d();
+  const Eigen::Index n = coords.phi.rows();
+  constexpr Eigen::Index kBlock = 1024;
+  Eigen::MatrixX3d out(n, 3);
+  tbb::parallel_for(Eigen::Index(0), (n + kBlock - 1) / kBlock, [&](Eigen::Index k) {
+    const Eigen::Index begin = k * kBlock, rows = std::min(n, begin + kBlock) - begin;
+    out.middleRows(begin, rows).noalias() = coords.phi.middleRows(begin, rows) * deformed_V;
+    if (green) out.middleRows(begin, rows).noalias() += coords.psi.middleRows(begin, rows) * face_term;
+  });
   return out;
 }
 
