@@ -8,6 +8,7 @@
 #include "cagex/export/animation_export.h"
 #include "cagex/mesh/error.h"
 #include "cagex/vtk/animation_video.h"
+#include "cagex/vtk/render.h"
 
 namespace cagex::cli {
 
@@ -44,7 +45,10 @@ void check_animation_export_args(const AnimationExportArgs& a) {
     throw Error(ErrorKind::InvalidArgument, "--fps " + std::to_string(a.fps) + ": must be in (0, 1000]");
   if (!a.gltf.empty() && lower_extension(a.gltf) != ".glb" && lower_extension(a.gltf) != ".gltf")
     throw Error(ErrorKind::InvalidArgument, a.gltf + ": a glTF file ends in .glb or .gltf");
-  if (!a.video.empty()) vtk::check_video_path(a.video);
+  if (!a.video.empty()) {
+    vtk::check_video_path(a.video);
+    vtk::require_display();  // before a run computes anything, not after
+  }
   if (a.width < 16 || a.width > 7680 || a.width % 2)
     throw Error(ErrorKind::InvalidArgument, "--video-size " + std::to_string(a.width) + ": an even width from 16 to 7680");
   if (a.target < 0) throw Error(ErrorKind::InvalidArgument, "--animation-target: must be >= 0");
