@@ -16,6 +16,7 @@
 #include <map>
 #include <memory>
 
+#include "cagex/mesh/memory.h"
 #include "cagex/mesh/mesh_io.h"
 #include "cagex/pipeline/pipeline.h"
 #include "cagex/pipeline/sequence.h"
@@ -157,4 +158,14 @@ BENCHMARK(BM_Frame_HorseGallopToCamel_Checked)->Unit(benchmark::kMillisecond)->M
 
 }  // namespace
 
-BENCHMARK_MAIN();
+// As cagex's main: the heap on huge pages (cagex/mesh/memory.h), so that the
+// frames kept by a sequence cost no more first-touch page faults than in
+// `cagex run`.
+int main(int argc, char** argv) {
+  cagex::prefer_huge_pages();
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
