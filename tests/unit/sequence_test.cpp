@@ -163,6 +163,40 @@ TEST(Sequence, WithoutPerFrameChecksTheFramesAreTheSameAndMarkedUnchecked) {
   }
 }
 
+TEST(Sequence, InBetweensFillTheGapsBetweenConsecutiveFrames) {
+  TempDir dir("cagex-seq");
+  const cagex::SurfaceMesh S0 = cagex::test::bumpy_ellipsoid(2);
+  const cagex::SurfaceMesh T0 = cagex::test::quad_torus(16, 8, 0.8, 0.25);
+  const auto frames = bending(S0, 3);
+  cagex::PipelineInputs in;
+  in.s0 = S0;
+  in.s1 = S0;
+  in.s1.V = frames[0];
+  in.s1_frames = frames;
+  in.t0 = {T0};
+  cagex::PipelineParams p = small_params(cagex::CoordinateKind::MeanValue, false);
+  p.interpolation.method = cagex::InterpolationMethod::Linear;
+  p.sequence.inbetweens = 2;
+  const cagex::PipelineResult r = cagex::run_pipeline(in, p);
+  const auto& st = r.sequence.targets[0];
+  ASSERT_EQ(st.frames.size(), 3u);
+  ASSERT_EQ(st.output_frames.size(), 7u);  // 3 frames, 2 in-betweens in each of the 2 gaps
+  for (int k = 0; k < 3; ++k) EXPECT_EQ((st.output_frames[3 * k] - st.frames[k]).cwiseAbs().maxCoeff(), 0.0);
+  for (int k = 0; k < 2; ++k)
+    for (int i = 1; i <= 2; ++i) {
+      const Eigen::MatrixX3d expected = st.frames[k] + (i / 3.0) * (st.frames[k + 1] - st.frames[k]);
+      EXPECT_LT((st.output_frames[3 * k + i] - expected).cwiseAbs().maxCoeff(), 1e-12) << k << " " << i;
+    }
+  // Written as the sequence's files, so the exports animate them too.
+  p.out = dir / "run";
+  const auto names = cagex::write_pipeline_outputs(p, r);
+  EXPECT_TRUE(fs::exists(p.out / "sequence_006.obj"));
+  EXPECT_FALSE(fs::exists(p.out / "sequence_007.obj"));
+  const nlohmann::json m = nlohmann::json::parse(std::ifstream(p.out / "metrics.json"));
+  EXPECT_EQ(m["sequence"]["frames"], 3);
+  EXPECT_EQ(m["sequence"]["output_frames"], 7);
+}
+
 TEST(Sequence, DetailOptimisationPerFrameReusesOneFactorisationAndStartsWarm) {
   const cagex::SurfaceMesh S0 = cagex::test::bumpy_ellipsoid(3);
   const cagex::SurfaceMesh T0 = cagex::test::bumpy_ellipsoid(3);

@@ -196,6 +196,10 @@ std::vector<ParameterInfo> make_table() {
            "Source sequences: check every frame's output for inverted faces and the deformed cage for "
            "self-intersections (paper Fig. 18), which costs more than the frame's transfer; off: the first frame only"),
       [](auto& p) -> auto& { return p.sequence.check_frames; })));
+  t.push_back(not_in_panel(number<int>(
+      info(Stage::Interpolation, "sequence.inbetweens", "--inbetweens", "In-betweens", Type::Int,
+           "Source sequences: frames interpolated between consecutive output frames with --interp (0: none)"),
+      0, 1000, [](auto& p) -> auto& { return p.sequence.inbetweens; })));
   // Detail optimisation (paper Eq. 5).
   t.push_back(value<bool>(
       info(Stage::Detail, "detail.enabled", "--optimize", "Optimise", Type::Bool,

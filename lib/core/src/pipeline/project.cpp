@@ -346,6 +346,11 @@ json metrics_json(const PipelineParams& params, const PipelineResult& r) {
                     ? 0.0
                     : *std::max_element(sq.fit_residual_relative.begin(), sq.fit_residual_relative.end())},
                {"fit_iterations", sq.fit_iterations},
+               {"inbetweens", params.sequence.inbetweens},
+               {"output_frames", sq.targets.empty() ? 0
+                                 : static_cast<int>(sq.targets[0].output_frames.empty()
+                                                        ? sq.targets[0].frames.size()
+                                                        : sq.targets[0].output_frames.size())},
                {"warnings", sq.warnings}};
     sj["targets"] = json::array();
     for (const SequenceTarget& t : sq.targets) {
@@ -392,7 +397,8 @@ std::vector<std::string> output_file_names(const PipelineParams& p, const Pipeli
     const std::string tag = several ? "_" + std::to_string(k) : std::string();
     const std::string ext = output_extension(k < p.t0.size() ? p.t0[k] : fs::path("x.obj"), r.targets[k].T1);
     names.push_back("T0" + tag + ext);
-    const std::size_t n = r.sequence.targets[k].frames.size();
+    const SequenceTarget& st = r.sequence.targets[k];
+    const std::size_t n = st.output_frames.empty() ? st.frames.size() : st.output_frames.size();
     for (std::size_t f = 0; f < n; ++f) names.push_back(sequence_file_name(f, n, tag) + ext);
   }
   names.push_back("cage.obj");
@@ -539,7 +545,7 @@ std::vector<std::string> write_pipeline_outputs(const PipelineParams& p, const P
       SurfaceMesh frame = r.targets[k].T1;
       frame.V = st.rest;
       put(frame);
-      for (const Eigen::MatrixX3d& X : st.frames) {
+      for (const Eigen::MatrixX3d& X : st.output_frames.empty() ? st.frames : st.output_frames) {
         frame.V = X;
         put(frame);
       }

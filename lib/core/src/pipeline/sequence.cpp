@@ -304,6 +304,23 @@ void transfer_sequence(const PipelineInputs& in, const PipelineParams& params, c
     st.coherence = temporal_coherence(aligned, source_diagonal, st.frames, target_diagonal);
     if (optimize) st.coherence_transfer = temporal_coherence(aligned, source_diagonal, transfers[k], target_diagonal);
   }
+  // In-betweens, after the timing (they are not the transfer's work).
+  const int between = params.sequence.inbetweens;
+  if (between <= 0) return;
+  InterpolationOptions io = params.interpolation;
+  io.frames = between;
+  for (std::size_t k = 0; k < targets; ++k) {
+    SequenceTarget& st = sq.targets[k];
+    SurfaceMesh from = in.t0[k];
+    for (std::size_t f = 0; f + 1 < st.frames.size(); ++f) {
+      check_cancelled(progress, "in-betweens");
+      from.V = st.frames[f];
+      InterpolationResult ir = interpolate(from, st.frames[f + 1], io, progress);
+      // Both ends are in the path: all but the last (the next pair's first).
+      for (std::size_t i = 0; i + 1 < ir.frames.size(); ++i) st.output_frames.push_back(std::move(ir.frames[i]));
+    }
+    st.output_frames.push_back(st.frames.back());
+  }
 }
 
 }  // namespace cagex

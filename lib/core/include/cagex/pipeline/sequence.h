@@ -60,6 +60,10 @@ struct SequenceOptions {
   // than the frame's transfer itself (about 50 ms on 84k faces); false checks
   // the first frame only and reports -1 for the others.
   bool check_frames = true;
+  // In-betweens: frames interpolated between consecutive output frames
+  // (with the run's interpolation method, interpolation.h), written and
+  // exported with them; 0: the source's frames only.
+  int inbetweens = 0;
 };
 
 // One target's sequence.
@@ -71,6 +75,9 @@ struct SequenceTarget {
   std::vector<int> detail_iterations;     // per frame, when optimised
   TemporalCoherence coherence;            // of frames
   TemporalCoherence coherence_transfer;   // of the transfers T1 (before detail optimisation), when optimised
+  // With in-betweens: every output frame, frames[k] at k * (inbetweens + 1)
+  // and the in-betweens between; empty without.
+  std::vector<Eigen::MatrixX3d> output_frames;
 };
 
 struct SequenceResult {
