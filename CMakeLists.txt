@@ -46,7 +46,29 @@ function(cagex_target_defaults target)
     target_compile_options(${target} PRIVATE -Werror)
   endif()
   target_compile_features(${target} PUBLIC cxx_std_17)
+  if(CAGEX_SANITIZE)
+    target_compile_options(${target} PRIVATE -fsanitize=${CAGEX_SANITIZE} -fno-omit-frame-pointer
+                                             -fno-sanitize-recover=all)
+    target_link_options(${target} PUBLIC -fsanitize=${CAGEX_SANITIZE})
+  endif()
 endfunction()
+
+# Sanitizer builds (RELIABILITY.md): e.g. -DCAGEX_SANITIZE=address,undefined
+# instruments the project's own code (every target made through
+# cagex_target_defaults); any report aborts the test that triggered it.
+set(CAGEX_SANITIZE "" CACHE STRING "Sanitizers for the project's code, e.g. address,undefined (empty: none)")
+# The CGAL translation units are left uninstrumented in sanitizer builds:
+# instrumented, each takes many minutes to compile on 2 cores (RELIABILITY.md
+# says how to sanitize them too: -DCAGEX_SANITIZE_CGAL=ON).
+option(CAGEX_SANITIZE_CGAL "With CAGEX_SANITIZE: instrument the CGAL translation units too (slow to build)" OFF)
+function(cagex_cgal_sources)
+  if(CAGEX_SANITIZE AND NOT CAGEX_SANITIZE_CGAL)
+    set_property(SOURCE ${ARGN} APPEND PROPERTY COMPILE_OPTIONS -fno-sanitize=all)
+  endif()
+endfunction()
+# libFuzzer harnesses of the readers (tests/fuzz): needs clang
+# (-DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang).
+option(CAGEX_FUZZ "Build the libFuzzer harnesses of the file readers (clang)" OFF)
 
 include(GNUInstallDirs)
 add_subdirectory(lib)
@@ -57,4 +79,7 @@ endif()
 if(CAGEX_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(CAGEX_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()

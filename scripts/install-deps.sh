@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Installs every Debian 12 package Cage Explorer needs to build, test and run.
 # With --test-tools, also the real clients the tests check the outputs with
-# (the test command, scripts/test.sh, asks for them; the main command does not).
+# (the test command, scripts/test.sh, asks for them; the main command does not);
+# with --fuzz-tools, clang and valgrind for scripts/fuzz.sh and scripts/sanitize.sh.
 # Idempotent: quiet and fast when everything is already present.
 set -euo pipefail
 
@@ -19,9 +20,15 @@ PACKAGES=(
 TEST_TOOLS=(
   blender ffmpeg poppler-utils chromium python3-pytest
 )
-if [ "${1:-}" = "--test-tools" ]; then
-  PACKAGES+=("${TEST_TOOLS[@]}")
-fi
+# scripts/fuzz.sh and scripts/sanitize.sh: clang with libFuzzer, valgrind.
+FUZZ_TOOLS=(clang libclang-rt-14-dev valgrind)
+for arg in "$@"; do
+  case "$arg" in
+    --test-tools) PACKAGES+=("${TEST_TOOLS[@]}") ;;
+    --fuzz-tools) PACKAGES+=("${FUZZ_TOOLS[@]}") ;;
+    *) echo "install-deps: unknown option $arg (--test-tools, --fuzz-tools)" >&2; exit 2 ;;
+  esac
+done
 
 missing=()
 for p in "${PACKAGES[@]}"; do

@@ -21,6 +21,8 @@ target_include_directories(cagex_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
 target_link_libraries(cagex_test_support PUBLIC cagex_mesh GTest::gtest)
 cagex_target_defaults(cagex_test_support)
 
+include(${CMAKE_CURRENT_SOURCE_DIR}/fuzz/seeds.cmake)
+
 foreach(dir unit cli filters render gui bench)
   add_subdirectory(${dir})
 endforeach()

@@ -125,10 +125,17 @@ env -u DISPLAY "$CAGEX" render "$TMP/nodisplay" 2> "$TMP/err.txt"
 rc=$?
 check "[ $rc -eq 3 ] && [ \$(wc -l < '$TMP/err.txt') -eq 1 ]" "render without a display: exit $rc: $(cat "$TMP/err.txt")"
 # SIGTERM ends a run within about a second, exit 130, nothing half-written.
+# The signal is sent once the run reports its first stage (its handlers are
+# installed by then), not after a fixed sleep that a loaded machine outlasts
+# in start-up.
 "$CAGEX" run --s0 "$EX/quadruped-rest.obj" --s1 "$EX/quadruped-gallop.obj" --t0 "$EX/longneck-rest.obj" \
-  --coords hc --frames 50 --out "$TMP/killed" --quiet 2> "$TMP/err.txt" &
+  --coords hc --frames 50 --out "$TMP/killed" --json-progress 2> "$TMP/err.txt" &
 pid=$!
-sleep 0.5
+for _ in $(seq 1 300); do
+  grep -q '"stage"' "$TMP/err.txt" 2>/dev/null && break
+  sleep 0.05
+done
+sleep 0.2
 kill -TERM $pid
 t0=$(date +%s%N)
 wait $pid

@@ -9,3 +9,4 @@ cagex_target_defaults(cagex_cage)
 # 4x4 matrix, which trips GCC 12's -Wmaybe-uninitialized inside the library
 # headers (a false positive, not the project's code).
 set_source_files_properties(cage_builder.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
+cagex_cgal_sources(cage_builder.cpp cgal_checks.cpp)

@@ -15,3 +15,4 @@ set_source_files_properties(harmonic_coordinates.cpp PROPERTIES COMPILE_OPTIONS 
 # contraction, so that every ISA variant rounds as the scalar kernels do.
 set_source_files_properties(coords_batch.cpp
   PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-fno-rounding-math;-fno-trapping-math;-ffp-contract=off")
+cagex_cgal_sources(harmonic_coordinates.cpp)
