@@ -1,5 +1,5 @@
 add_subdirectory(core)
-foreach(dir examples vtk)
+foreach(dir examples vtk report)
   add_subdirectory(${dir})
 endforeach()
 

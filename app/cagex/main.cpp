@@ -6,6 +6,7 @@
 #include "cagex/mesh/error.h"
 #include "cagex/mesh/memory.h"
 #include "cagex/vtk/formats.h"
+#include "cagex/pipeline/run_info.h"
 #include "command.h"
 
 int main(int argc, char** argv) {
@@ -14,7 +15,7 @@ int main(int argc, char** argv) {
   cagex::vtk::register_formats();  // .vtp
   CLI::App app{"cagex: shape exploration of heterogeneous 3D models with cages"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "cagex 0.1.0");
+  app.set_version_flag("--version", std::string("cagex ") + cagex::program_version());
   cagex::cli::setup_all_commands(app);
   // Exit codes (README, "Exit codes"): 0 done; 2 bad input (a file, an
   // option, a project value); 3 a stage failed (numerical failure, a cage

@@ -99,7 +99,7 @@ vtkSmartPointer<vtkImageData> render_panels(const std::vector<RenderPanel>& pane
     }
   // The principal frame of the first item of the first panel (the model the
   // figure is about); the bounds cover everything.
-  const ViewFrame frame = principal_view(all.front());
+  const ViewFrame frame = options.view ? *options.view : principal_view(all.front());
   (void)total;
 
   auto window = vtkSmartPointer<vtkRenderWindow>::New();
@@ -116,6 +116,7 @@ vtkSmartPointer<vtkImageData> render_panels(const std::vector<RenderPanel>& pane
   camera->OrthogonalizeViewUp();
   camera->SetViewAngle(30.0);
 
+  auto font = [&](int size) { return static_cast<int>(std::lround(size * options.font_scale)); };
   bool bar_done = false;
   const double n = static_cast<double>(panels.size());
   std::vector<vtkSmartPointer<vtkRenderer>> renderers;
@@ -170,7 +171,7 @@ vtkSmartPointer<vtkImageData> render_panels(const std::vector<RenderPanel>& pane
           bar->SetOrientationToHorizontal();
           bar->SetPosition(0.15, 0.02);
           bar->SetWidth(0.7);
-          bar->SetHeight(0.14);
+          bar->SetHeight(0.14 * std::max(1.0, 0.6 * options.font_scale));
           bar->UnconstrainedFontSizeOn();
           for (vtkTextProperty* tp : {bar->GetTitleTextProperty(), bar->GetLabelTextProperty()}) {
             tp->SetColor(0.1, 0.1, 0.1);
@@ -178,8 +179,8 @@ vtkSmartPointer<vtkImageData> render_panels(const std::vector<RenderPanel>& pane
             tp->BoldOff();
             tp->ItalicOff();
           }
-          bar->GetTitleTextProperty()->SetFontSize(16);
-          bar->GetLabelTextProperty()->SetFontSize(13);
+          bar->GetTitleTextProperty()->SetFontSize(font(16));
+          bar->GetLabelTextProperty()->SetFontSize(font(13));
           r->AddViewProp(bar);
           bar_done = true;
         }
@@ -199,15 +200,18 @@ vtkSmartPointer<vtkImageData> render_panels(const std::vector<RenderPanel>& pane
       }
       r->AddActor(actor);
     }
-    add_text(r, panels[i].title, 18, 0.5, 0.97, VTK_TEXT_CENTERED);
-    if (i == 0) add_text(r, options.title, 20, 0.02, 0.97, VTK_TEXT_LEFT);
+    // Below the figure's title on the first panel, so that the two never overlap.
+    const double below = i == 0 && !options.title.empty() ? (font(20) + 10.0) / options.height : 0.0;
+    add_text(r, panels[i].title, font(18), 0.5, 0.97 - below, VTK_TEXT_CENTERED);
+    if (i == 0) add_text(r, options.title, font(20), 0.02, 0.97, VTK_TEXT_LEFT);
     window->AddRenderer(r);
     renderers.push_back(r);
   }
   // Fit the shared camera to the union of all bounds, leaving room for the
   // title and the scalar bar.
   renderers.front()->ResetCamera(bounds);
-  camera->Zoom(0.9);
+  camera->Zoom(options.zoom);
+  if (options.shift_up != 0.0) camera->SetWindowCenter(0.0, -2.0 * options.shift_up);
   for (auto& r : renderers) r->ResetCameraClippingRange(bounds);
   window->Render();
 

@@ -49,6 +49,8 @@ RenderOptions render_options(const ScreenshotOptions& o, const std::string& titl
   r.width = o.width;
   r.height = o.height;
   r.title = title;
+  r.view = o.view;
+  r.font_scale = o.font_scale;
   return r;
 }
 
@@ -164,7 +166,7 @@ std::vector<fs::path> write_run_screenshots(const fs::path& run_dir, const Scree
     written.push_back(path);
   }
   const std::optional<SurfaceMesh>& final_mesh = top ? top : t1;
-  if (final_mesh) {
+  if (final_mesh && o.colour_maps) {
     const std::string label = top ? "T_op" : "T1";
     write_maps(*final_mesh, curvature_maps(*final_mesh), label, out, "", o, &written);
     if (t0) write_maps(*final_mesh, maps_against(*t0, *final_mesh, reference), label, out, "", o, &written);

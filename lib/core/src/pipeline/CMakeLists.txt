@@ -2,9 +2,11 @@
 # run for every target (pipeline.cpp), whole source sequences (sequence.cpp)
 # and project files, metrics and outputs
 # (project.cpp).
-add_library(cagex_pipeline STATIC parameters.cpp pipeline.cpp project.cpp sequence.cpp)
+add_library(cagex_pipeline STATIC parameters.cpp pipeline.cpp project.cpp sequence.cpp run_info.cpp)
 target_link_libraries(cagex_pipeline
   PUBLIC cagex_fit cagex_cage cagex_coordinates cagex_shape cagex_quality cagex_mesh Eigen3::Eigen
          nlohmann_json::nlohmann_json
   PRIVATE TBB::tbb)
 cagex_target_defaults(cagex_pipeline)
+# The program's version (metrics.json "run", cagex --version) is the CMake project's.
+set_source_files_properties(run_info.cpp PROPERTIES COMPILE_DEFINITIONS CAGEX_VERSION="${PROJECT_VERSION}")

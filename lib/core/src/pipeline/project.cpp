@@ -16,6 +16,7 @@
 #include "cagex/mesh/error.h"
 #include "cagex/mesh/mesh_io.h"
 #include "cagex/pipeline/parameters.h"
+#include "cagex/pipeline/run_info.h"
 
 namespace cagex {
 
@@ -241,6 +242,16 @@ void write_project(const fs::path& path, const PipelineParams& params) {
 json metrics_json(const PipelineParams& params, const PipelineResult& r) {
   json m;
   m["params"] = project_to_json(params, {});
+  m["run"] = run_info_json(params.coord_options.threads);
+  // The inputs' validation reports (topology: the aligned sources and T1 keep
+  // the inputs' faces).
+  json inputs = {{"s0", mesh_summary_json(params.s0.generic_string(), r.S0_aligned)},
+                 {"s1", mesh_summary_json(params.s1.generic_string(), r.S1_aligned)},
+                 {"targets", json::array()}};
+  for (std::size_t k = 0; k < r.targets.size(); ++k)
+    inputs["targets"].push_back(
+        mesh_summary_json(k < params.t0.size() ? params.t0[k].generic_string() : std::string(), r.targets[k].T1));
+  m["inputs"] = inputs;
   json sizes = {{"N_source", r.num_source_points}, {"Nc", r.cage.num_vertices()}, {"Fc", r.cage.num_faces()}};
   sizes["targets"] = json::array();
   for (const auto& t : r.targets) sizes["targets"].push_back({{"vertices", t.T1.num_vertices()}, {"faces", t.T1.num_faces()}});

@@ -9,11 +9,13 @@
 #include <Eigen/Core>
 #include <array>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "cagex/quality/quality.h"
+#include "cagex/vtk/view_frame.h"
 #include <vtkPolyData.h>
 
 class vtkImageData;
@@ -50,17 +52,20 @@ struct RenderOptions {
   // up axis, elevation towards it, so the view is not flat-on.
   double azimuth = 30.0;
   double elevation = 15.0;
+  // The camera's frame; empty: principal_view of the figure's first item.
+  // One frame for several figures (the report) shows them all from one
+  // direction.
+  std::optional<ViewFrame> view;
+  // Multiplies every font size (titles, scalar bar); for images shown
+  // smaller than their pixel size (the report's 2x images).
+  double font_scale = 1.0;
+  // Camera zoom after fitting everything in (1: all of the bounding sphere).
+  double zoom = 0.9;
+  // Moves the scene up by this fraction of the picture's height (e.g. to
+  // keep a mesh clear of the scalar bar at the bottom).
+  double shift_up = 0.0;
 };
 
-// Camera frame from the principal axes of P (N by 3), each snapped to the
-// nearest world axis: the model's longest axis runs across the image (to the
-// right along +), its second axis up (+), and the view looks along the third
-// (the thinnest) one, (right, up, towards viewer) right-handed.
-struct ViewFrame {
-  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
-  Eigen::Vector3d up = Eigen::Vector3d::UnitY();
-  Eigen::Vector3d towards_viewer = Eigen::Vector3d::UnitZ();  // unit, from centre to camera
-};
 ViewFrame principal_view(const Eigen::MatrixX3d& P);
 
 // VTK 9.1 on Debian renders through X only (no offscreen path): throws

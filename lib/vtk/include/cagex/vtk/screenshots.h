@@ -5,8 +5,11 @@
 #pragma once
 
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
+
+#include "cagex/vtk/view_frame.h"
 
 namespace cagex::vtk {
 
@@ -22,6 +25,11 @@ struct ScreenshotOptions {
   // (otherwise metrics.json "params" / "reference").
   std::filesystem::path rest;
   std::filesystem::path reference;
+  // One camera frame for every figure (else each figure's own principal view).
+  std::optional<ViewFrame> view;
+  double font_scale = 1.0;  // see RenderOptions
+  // write_run_screenshots: also the colour maps (false: the stage figures only).
+  bool colour_maps = true;
 };
 
 // Reads a run output folder (S0_aligned.*, S1_aligned.*, cage.obj,
