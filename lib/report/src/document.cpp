@@ -406,18 +406,18 @@ Section maps_section(const std::vector<RunData>& runs, const Figures& fig) {
       if (!p.file.empty()) b.pictures.push_back(p);
     // One run: the histogram beside the map; several: under the maps (one
     // series per run), as large as a map.
-    Block h;
-    h.kind = Block::Kind::Pictures;
+    Block hist;
+    hist.kind = Block::Kind::Pictures;
     for (const auto& [hname, hp] : fig.histograms)
-      if (hname == name) (runs.size() > 1 ? h : b).pictures.push_back(hp);
+      if (hname == name) (runs.size() > 1 ? hist : b).pictures.push_back(hp);
     b.text = map_descriptions().at(name);
     if (range_it != fig.ranges.end())
       b.text += " Range shown: [" + format_number(range_it->second.min) + ", " + format_number(range_it->second.max) +
                 "].";
-    if (!h.pictures.empty()) {
-      h.text = "Histogram of " + title + ", the runs on one range.";
+    if (!hist.pictures.empty()) {
+      hist.text = "Histogram of " + title + ", the runs on one range.";
       s.blocks.push_back(b);
-      s.blocks.push_back(h);
+      s.blocks.push_back(hist);
     } else {
       s.blocks.push_back(b);
     }
@@ -427,9 +427,9 @@ Section maps_section(const std::vector<RunData>& runs, const Figures& fig) {
       const std::string ptr = of == "T_op" ? "/targets/0/optimize/inverted_faces" : "/targets/0/inverted_faces";
       t.rows.push_back(metric_row(runs, "inverted faces of " + of, ptr, true, true));
     } else {
-      Row h{header("")};
-      for (const char* c : {"count", "mean", "median", "95th percentile", "max"}) h.push_back(header(c));
-      t.rows.push_back(h);
+      Row head{header("")};
+      for (const char* c : {"count", "mean", "median", "95th percentile", "max"}) head.push_back(header(c));
+      t.rows.push_back(head);
       for (const RunData& r : runs)
         for (const MapData& m : r.maps) {
           if (m.map.name != name) continue;
