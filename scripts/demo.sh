@@ -3,7 +3,8 @@
 # the whole pipeline (align, joint cage, coordinates, fit, transfer, detail
 # optimisation, 3 geodesic frames, screenshots, the animation as .glb and .ogv)
 # on the project's own example
-# creatures, the quad-dominant and the open target too, and then opens the
+# creatures, the quad-dominant and the open target too, writes the example's
+# report (HTML and PDF) and a comparison of MVC and GC, and then opens the
 # desktop application on the same example. Results go to the folder named
 # (default: out/demo). Without a usable display (or with CI set) the window is
 # run once under Xvfb to a screenshot instead, and the way to open it is printed.
@@ -34,8 +35,17 @@ run longneck longneck-rest.obj longneck-gallop-reference.obj \
 run longneck-quad longneck-quad-rest.obj longneck-quad-gallop-reference.obj --edges
 run longneck-open longneck-open-rest.obj longneck-open-gallop-reference.obj
 
+echo "== cagex report: the example's report (HTML and PDF), and MVC against GC"
+"$display" "$cagex" report "$out/longneck" --out "$out/longneck/report.html" --pdf "$out/longneck/report.pdf"
+"$display" "$cagex" run --s0 "$ex/quadruped-rest.obj" --s1 "$ex/quadruped-gallop.obj" \
+  --t0 "$ex/longneck-rest.obj" --reference "$ex/longneck-gallop-reference.obj" \
+  --optimize --frames 3 --interp geodesic --coords gc --out "$out/longneck-gc" --quiet
+"$display" "$cagex" report "$out/longneck" "$out/longneck-gc" --title "MVC (longneck) against GC (longneck-gc)" \
+  --out "$out/mvc-vs-gc.html" --pdf "$out/mvc-vs-gc.pdf"
+
 echo "== results: $out/{longneck,longneck-quad,longneck-open}/ (meshes, metrics.json, screenshots/)"
 echo "   animation: $out/longneck.glb (glTF 2.0, shape keys), $out/longneck.ogv (video)"
+echo "   report: $out/longneck/report.{html,pdf}; MVC against GC: $out/mvc-vs-gc.{html,pdf}"
 if [ -z "${CI:-}" ] && [ -n "${DISPLAY:-}" ] && xdpyinfo >/dev/null 2>&1 && [ -t 0 ]; then
   echo "== opening cage-explorer on the bundled example"
   exec "$gui" --example

@@ -36,7 +36,7 @@ for n in names:
 def strip(m):
     if isinstance(m, dict):
         return {k: strip(v) for k, v in m.items()
-                if not (k.startswith("seconds") or k in ("stage_seconds", "total_seconds", "read_seconds", "out"))}
+                if not (k.startswith("seconds") or k in ("stage_seconds", "total_seconds", "read_seconds", "out", "date"))}
     if isinstance(m, list):
         return [strip(v) for v in m]
     return m

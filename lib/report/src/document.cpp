@@ -382,7 +382,9 @@ const std::map<std::string, std::string>& map_descriptions() {
       {"edge_length_change", "Edge-length change per vertex: l/l0 - 1 of the incident edge that changed most."},
       {"inverted", "Inverted (folded) faces, red."},
       {"detail_loss", "Detail loss per vertex: | |L x| - |L x0| | against T0."},
-      {"reference_error", "Error to the reference per vertex: distance over the reference's bounding-box diagonal."}};
+      {"reference_error", "Error to the reference per vertex: distance over the reference's bounding-box diagonal."},
+      {"branch_difference", "Difference between the runs per vertex: distance of each run's result to the first "
+                            "run's, over the first result's bounding-box diagonal."}};
   return d;
 }
 

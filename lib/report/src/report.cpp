@@ -43,6 +43,26 @@ void write_text_atomic(const fs::path& path, const std::string& text) {
   if (ec) throw Error(ErrorKind::IoError, path.string() + ": " + ec.message());
 }
 
+// A comparison's difference maps: each run's result against the first run's
+// (the same target: same vertex count), distance over the first result's
+// bounding-box diagonal, per vertex.
+void add_difference_maps(std::vector<RunData>& runs) {
+  if (runs.size() < 2 || !runs[0].result) return;
+  const SurfaceMesh& base = *runs[0].result;
+  const double diag = (base.V.colwise().maxCoeff() - base.V.colwise().minCoeff()).norm();
+  if (!(diag > 0)) return;
+  for (std::size_t k = 1; k < runs.size(); ++k) {
+    RunData& r = runs[k];
+    if (!r.result || r.result->num_vertices() != base.num_vertices()) {
+      r.notes.push_back(r.label + ": its result has other vertices than " + runs[0].label + "'s: no difference map");
+      continue;
+    }
+    const Eigen::VectorXd d = (r.result->V - base.V).rowwise().norm() / diag;
+    QualityMap m = magnitude_map("branch_difference", "Distance to " + runs[0].label + " / diagonal", d);
+    r.maps.push_back({m, statistics(m.values)});
+  }
+}
+
 }  // namespace
 
 ReportFiles write_report(const std::vector<fs::path>& run_dirs, const ReportOptions& options, Progress* progress) {
@@ -64,6 +84,8 @@ ReportFiles write_report(const std::vector<fs::path>& run_dirs, const ReportOpti
     report(progress, "report: read", double(k + 1) / run_dirs.size());
     check_cancelled(progress, "report");
   }
+
+  add_difference_maps(runs);
 
   const fs::path html = fs::absolute(options.html).lexically_normal();
   std::error_code ec;

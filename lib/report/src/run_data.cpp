@@ -15,7 +15,7 @@ namespace cagex::reporting {
 
 const std::vector<std::string> kMapOrder = {"mean_curvature",   "gaussian_curvature",  "area_log2_ratio",
                                             "conformal_distortion", "edge_length_change", "inverted",
-                                            "detail_loss",      "reference_error"};
+                                            "detail_loss",      "reference_error",     "branch_difference"};
 
 Stats statistics(const Eigen::VectorXd& values) {
   std::vector<double> v;
