@@ -37,6 +37,17 @@ std::string escape(const std::string& s) {
   return out;
 }
 
+bool is_number(const std::string& text) {
+  if (text.empty()) return false;
+  try {
+    std::size_t used = 0;
+    (void)std::stod(text, &used);
+    return used == text.size();
+  } catch (...) {
+    return false;
+  }
+}
+
 // Text width of the page body in QTextDocument's units (1/96 inch), for the
 // margins below: A4 180 mm, Letter 185.9 mm.
 constexpr double kMarginMm = 15.0;
@@ -78,7 +89,8 @@ std::string qt_html(const Document& doc, int width) {
               if (c.changed) style += "background-color: #fff6d6;";
               if (c.best) style += "background-color: #dff3e4; font-weight: bold;";
               if (c.warning) style += "background-color: #fde2e1; color: #9b1c1c; font-weight: bold;";
-              os << "<td" << (style.empty() ? "" : " style=\"" + style + "\"") << ">" << escape(c.text)
+              os << "<td" << (style.empty() ? "" : " style=\"" + style + "\"") << (is_number(c.text) ? " align=\"right\"" : "")
+                 << ">" << escape(c.text)
                  << (c.best ? " &#10003;" : "") << "</td>";
             }
             os << "</tr>";
