@@ -6,7 +6,8 @@
 # rendered by headless Chromium to a non-blank page; PDF pages rendered by
 # pdftoppm neither blank nor cut off, with the pictures in them.
 # Needs an X display (the pictures are rendered by VTK), poppler-utils and
-# chromium (scripts/install-deps.sh installs them).
+# chromium (scripts/install-deps.sh --test-tools installs them; the test skips
+# with a message without them).
 # usage: report_test.sh CAGEX_BINARY SOURCE_DIR
 set -u
 CAGEX=$1
@@ -15,7 +16,7 @@ EX=$SRC/resources/examples
 CHECK="python3 $SRC/tests/cli/report_check.py"
 if [ ! -f "$EX/quadruped-rest.obj" ]; then echo "skip: no examples in $EX"; exit 0; fi
 for tool in pdftoppm pdfimages pdfinfo chromium; do
-  command -v $tool >/dev/null || { echo "FAIL: $tool is not installed (scripts/install-deps.sh installs it)"; exit 1; }
+  command -v $tool >/dev/null || { echo "skip: $tool is not installed (scripts/install-deps.sh --test-tools installs it)"; exit 0; }
 done
 TMP=$(mktemp -d)
 trap 'rm -rf "$TMP"' EXIT
