@@ -52,11 +52,13 @@ int main(int argc, char** argv) {
   QCommandLineOption active_only("active-view", "Screenshot of the active view only.");
   QCommandLineOption export_dir("export", "After the run, write into this folder the files `cagex run --out` writes "
                                 "(comparison: branch B in its B/ folder).", "folder");
+  QCommandLineOption report_file("report", "After the run, write the report (as File > Report...: this HTML file "
+                                  "and the PDF beside it).", "file.html");
   QCommandLineOption quit("quit-after-run", "Quit when the run (and the screenshot) is done.");
   QCommandLineOption verbose("verbose", "Echo the log panel on stderr.");
   QCommandLineOption size("size", "Window size WxH.", "WxH", "1240x820");
   for (auto* o : {&example, &project, &s0, &s1, &t0, &reference, &compare, &compare_coords, &colour, &layout,
-                  &screenshot, &window_shot, &export_dir, &magnification, &transparent, &active_only, &quit, &verbose, &size})
+                  &screenshot, &window_shot, &export_dir, &report_file, &magnification, &transparent, &active_only, &quit, &verbose, &size})
     parser.addOption(*o);
   parser.process(app);
   // A name the window does not know is an error that lists the names, like
@@ -99,6 +101,16 @@ int main(int argc, char** argv) {
       ok = false;
     if (parser.isSet(window_shot) && !window.save_window_screenshot(parser.value(window_shot))) ok = false;
     if (parser.isSet(export_dir) && !ExportMeshesReaction::export_to(window, parser.value(export_dir))) ok = false;
+    if (parser.isSet(report_file)) {
+      // In the background, as from the menu; quitting waits for it.
+      ReportReaction::start(window, parser.value(report_file), [&, ok](bool written) {
+        if (parser.isSet(quit)) {
+          exit_code = ok && written ? 0 : 1;
+          QTimer::singleShot(0, &app, [&] { app.exit(exit_code); });
+        }
+      });
+      return;
+    }
     if (parser.isSet(quit)) {
       exit_code = ok ? 0 : 1;
       QTimer::singleShot(0, &app, [&] { app.exit(exit_code); });

@@ -15,25 +15,31 @@ namespace {
 struct ReportArgs {
   std::vector<std::string> runs;
   std::string out, pdf, paper = "a4", title;
-  bool self_contained = false, edges = false, quiet = false;
+  bool self_contained = false, edges = false, quiet = false, json_progress = false;
   int frames = 5;
 };
 
-// One line per stage on a terminal.
+// One line per stage on a terminal; JSON lines for machines (the window's
+// File > Report reads them).
 class LineProgress : public cagex::Progress {
  public:
-  explicit LineProgress(bool quiet) : show_(!quiet && ::isatty(2) != 0) {}
+  LineProgress(bool quiet, bool json) : show_(!quiet && ::isatty(2) != 0), json_(json) {}
   ~LineProgress() override {
     if (open_) std::fprintf(stderr, "\n");
   }
   void report(const std::string& stage, double fraction) override {
+    if (json_) {
+      std::fprintf(stderr, "{\"stage\": \"%s\", \"fraction\": %.3f}\n", stage.c_str(), fraction);
+      std::fflush(stderr);
+      return;
+    }
     if (!show_) return;
     std::fprintf(stderr, "\r%-24s %3d%%", stage.c_str(), static_cast<int>(100 * fraction + 0.5));
     open_ = true;
   }
 
  private:
-  bool show_, open_ = false;
+  bool show_, json_, open_ = false;
 };
 
 void run(const ReportArgs& a) {
@@ -49,7 +55,7 @@ void run(const ReportArgs& a) {
   o.max_frames = a.frames;
   o.title = a.title;
   std::vector<std::filesystem::path> dirs(a.runs.begin(), a.runs.end());
-  LineProgress progress(a.quiet);
+  LineProgress progress(a.quiet, a.json_progress);
   const reporting::ReportFiles f = reporting::write_report(dirs, o, &progress);
   if (a.quiet) return;
   for (const std::string& n : f.notes) std::cerr << "cagex: note: " << n << "\n";
@@ -81,6 +87,7 @@ void setup(CLI::App& app) {
       ->capture_default_str();
   sub->add_option("--title", args->title, "Title (default: 'Cage Explorer report: <run folders>')");
   sub->add_flag("--quiet", args->quiet, "No progress or summary");
+  sub->add_flag("--json-progress", args->json_progress, "Progress as JSON lines on stderr");
   sub->callback([args] { run(*args); });
 }
 

@@ -10,4 +10,8 @@ if(TARGET cagex_ui)
                    $<TARGET_FILE:cage-explorer> ${CMAKE_SOURCE_DIR})
   set_tests_properties(gui_export_equals_cli PROPERTIES LABELS "gui;cli" TIMEOUT 300
                        ENVIRONMENT "QT_QPA_PLATFORM=xcb")
+  # File > Report... (issue 13): the same document as `cagex report`, written in the background.
+  add_test(NAME gui_report
+           COMMAND sh ${CMAKE_CURRENT_LIST_DIR}/report_from_window.sh $<TARGET_FILE:cage-explorer> ${CMAKE_SOURCE_DIR})
+  set_tests_properties(gui_report PROPERTIES LABELS "gui;render" TIMEOUT 300 ENVIRONMENT "QT_QPA_PLATFORM=xcb")
 endif()

@@ -166,6 +166,7 @@ void MainWindow::build_menus() {
   QAction* example = add(file, "Open the bundled &example", QKeySequence(Qt::CTRL | Qt::Key_E));
   new OpenExampleReaction(example, this);
   new ExportMeshesReaction(add(file, "E&xport result meshes...", QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_E)), this);
+  new ReportReaction(add(file, "&Report...", QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_R)), this);
   QAction* shot = add(file, "Screens&hot...", QKeySequence(Qt::Key_F12));
   new ScreenshotReaction(shot, this);
   file->addSeparator();

@@ -12,6 +12,14 @@
 #include <QFormLayout>
 #include <QSpinBox>
 #include <QTimer>
+#include <QCoreApplication>
+#include <QJsonDocument>
+#include <QJsonObject>
+#include <QProcess>
+#include <QProgressBar>
+#include <QStandardPaths>
+#include <QStatusBar>
+#include <memory>
 
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -199,6 +207,87 @@ void ExportMeshesReaction::on_triggered() {
 }
 void ExportMeshesReaction::update_enable_state() {
   action_->setEnabled(!window_->controller()->is_running() && window_->controller()->results(0).t_op);
+}
+
+namespace {
+
+QProcess* g_report = nullptr;  // the report being written (one at a time)
+
+// cagex beside the window's program (build: app/cagex next to
+// app/cage-explorer/; installed: bin/), else on PATH.
+QString cagex_program() {
+  const QString dir = QCoreApplication::applicationDirPath();
+  for (const QString& p : {dir + "/cagex", dir + "/../cagex"})
+    if (QFileInfo(p).isExecutable() && !QFileInfo(p).isDir()) return QFileInfo(p).canonicalFilePath();
+  return QStandardPaths::findExecutable("cagex");
+}
+
+}  // namespace
+
+bool ReportReaction::running() { return g_report != nullptr; }
+
+bool ReportReaction::start(MainWindow& window, const QString& html, std::function<void(bool)> done) {
+  LogPanel* log = window.log_panel();
+  auto fail = [&](const QString& why) {
+    log->append(2, "report: " + why);
+    if (done) done(false);
+    return false;
+  };
+  if (g_report) return fail("a report is being written already");
+  const QString program = cagex_program();
+  if (program.isEmpty()) return fail("the command line program cagex was not found beside " +
+                                     QCoreApplication::applicationDirPath() + " or on PATH");
+  const QFileInfo info(html);
+  const QString base = info.absolutePath() + "/" + info.completeBaseName();
+  const QString run_dir = base + "_run";
+  if (!ExportMeshesReaction::export_to(window, run_dir)) return fail("the results could not be exported");
+  QStringList args{"report", run_dir};
+  if (window.controller()->comparison()) args << run_dir + "/B";
+  args << "--out" << info.absoluteFilePath() << "--pdf" << base + ".pdf" << "--json-progress" << "--quiet";
+  auto* process = new QProcess(&window);
+  g_report = process;
+  process->setProcessChannelMode(QProcess::SeparateChannels);
+  QProgressBar* bar = window.progress_bar();
+  bar->setValue(0);
+  bar->show();
+  auto last_error = std::make_shared<QString>();
+  QObject::connect(process, &QProcess::readyReadStandardError, &window, [process, bar, last_error, &window] {
+    while (process->canReadLine()) {
+      const QByteArray line = process->readLine().trimmed();
+      const QJsonDocument j = QJsonDocument::fromJson(line);
+      if (j.isObject()) {
+        bar->setValue(int(100 * j.object().value("fraction").toDouble()));
+        window.statusBar()->showMessage(j.object().value("stage").toString());
+      } else if (!line.isEmpty()) {
+        *last_error = QString::fromLocal8Bit(line);
+      }
+    }
+  });
+  process->setReadChannel(QProcess::StandardError);
+  QObject::connect(process, qOverload<int, QProcess::ExitStatus>(&QProcess::finished), &window,
+                   [process, bar, last_error, log, done, html = info.absoluteFilePath(), pdf = base + ".pdf"](
+                       int code, QProcess::ExitStatus status) {
+                     bar->hide();
+                     const bool ok = status == QProcess::NormalExit && code == 0;
+                     if (ok) log->append(0, QString("report: wrote %1 and %2").arg(html, pdf));
+                     else log->append(2, "report: " + (last_error->isEmpty() ? QString("cagex report failed") : *last_error));
+                     g_report = nullptr;
+                     process->deleteLater();
+                     if (done) done(ok);
+                   });
+  log->append(0, "report: writing " + info.absoluteFilePath() + " (" + program + " " + args.join(' ') + ")");
+  process->start(program, args);
+  return true;
+}
+
+void ReportReaction::on_triggered() {
+  const QString path = QFileDialog::getSaveFileName(window_, "Write report", "report.html", "HTML (*.html)");
+  if (path.isEmpty()) return;
+  action_->setEnabled(false);
+  start(*window_, path, [this](bool) { update_enable_state(); });
+}
+void ReportReaction::update_enable_state() {
+  action_->setEnabled(!running() && !window_->controller()->is_running() && window_->controller()->results(0).t_op);
 }
 
 void ScreenshotReaction::on_triggered() {

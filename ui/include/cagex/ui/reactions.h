@@ -79,6 +79,22 @@ class ExportMeshesReaction : public Reaction {
   void update_enable_state() override;
 };
 
+// File > Report...: the document `cagex report` writes (HTML and PDF), of the
+// current results: they are exported (ExportMeshesReaction::export_to) into
+// "<stem>_run/" beside the HTML (branch B into its B/), and `cagex report`
+// runs on them in the background (a child process: the same report code as
+// the command line, its pictures rendered away from the window's views),
+// its progress in the status bar. done(ok) is called when it has ended.
+class ReportReaction : public Reaction {
+ public:
+  using Reaction::Reaction;
+  static bool start(MainWindow& window, const QString& html, std::function<void(bool)> done = {});
+  static bool running();
+ protected:
+  void on_triggered() override;
+  void update_enable_state() override;
+};
+
 class ScreenshotReaction : public Reaction {
  public:
   using Reaction::Reaction;
