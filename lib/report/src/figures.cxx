@@ -230,6 +230,8 @@ Figures render_figures(std::vector<RunData>& runs, const fs::path& images_dir, c
     o.width = kStageWidth;
     o.height = kStageHeight;
     o.font_scale = kStageFont;
+    o.zoom = 1.1;        // the models larger than in `cagex render`'s figures,
+    o.shift_up = -0.05;  // clear of the titles
     o.edges = options.edges;
     o.max_frames = options.max_frames;
     o.view = view;

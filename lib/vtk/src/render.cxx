@@ -200,8 +200,9 @@ vtkSmartPointer<vtkImageData> render_panels(const std::vector<RenderPanel>& pane
       }
       r->AddActor(actor);
     }
-    // Below the figure's title on the first panel, so that the two never overlap.
-    const double below = i == 0 && !options.title.empty() ? (font(20) + 10.0) / options.height : 0.0;
+    // Below the figure's title (on the first panel), so that the two never
+    // overlap; on every panel, so that the panel titles stay in one line.
+    const double below = !options.title.empty() ? (font(20) + 10.0) / options.height : 0.0;
     add_text(r, panels[i].title, font(18), 0.5, 0.97 - below, VTK_TEXT_CENTERED);
     if (i == 0) add_text(r, options.title, font(20), 0.02, 0.97, VTK_TEXT_LEFT);
     window->AddRenderer(r);

@@ -51,6 +51,8 @@ RenderOptions render_options(const ScreenshotOptions& o, const std::string& titl
   r.title = title;
   r.view = o.view;
   r.font_scale = o.font_scale;
+  r.zoom = o.zoom;
+  r.shift_up = o.shift_up;
   return r;
 }
 

@@ -28,6 +28,8 @@ struct ScreenshotOptions {
   // One camera frame for every figure (else each figure's own principal view).
   std::optional<ViewFrame> view;
   double font_scale = 1.0;  // see RenderOptions
+  double zoom = 0.9;        // see RenderOptions
+  double shift_up = 0.0;    // see RenderOptions
   // write_run_screenshots: also the colour maps (false: the stage figures only).
   bool colour_maps = true;
 };
