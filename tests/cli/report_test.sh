@@ -74,7 +74,19 @@ chromium --headless --no-sandbox --disable-gpu --hide-scrollbars --screenshot="$
   --window-size=1100,2400 "file://$TMP/c/compare.html" >/dev/null 2>&1
 [ -s "$TMP/chromium2.png" ] && { $CHECK png "$TMP/chromium2.png" || fail=1; } || { echo "FAIL: chromium (comparison)"; fail=1; }
 
-# 3. Bad input: one line naming the folder, exit 2, nothing written.
+# 3. T0 moved away: the report is still written, says what it leaves out and why.
+cp -r "$TMP/mvc" "$TMP/moved"
+python3 - "$TMP/moved/metrics.json" <<'PY'
+import json, sys
+m = json.load(open(sys.argv[1]))
+m["params"]["t0"] = ["/nonexistent/longneck-rest.obj"]
+json.dump(m, open(sys.argv[1], "w"))
+PY
+"$CAGEX" report "$TMP/moved" --out "$TMP/m/report.html" 2> "$TMP/err.txt" > /dev/null
+check "[ \$? -eq 0 ] && grep -q 'Not shown: moved: T0' '$TMP/m/report.html' && grep -q 'T0.*not found' '$TMP/err.txt' && ! grep -q 'map_area_log2_ratio' '$TMP/m/report.html'" \
+  "T0 not found: report written without the maps against T0, saying why ($(head -1 "$TMP/err.txt"))"
+
+# 4. Bad input: one line naming the folder, exit 2, nothing written.
 mkdir "$TMP/notarun"
 "$CAGEX" report "$TMP/notarun" --out "$TMP/bad/r.html" 2> "$TMP/err.txt"
 rc=$?
