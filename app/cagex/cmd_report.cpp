@@ -45,9 +45,13 @@ class LineProgress : public cagex::Progress {
 void run(const ReportArgs& a) {
   using namespace cagex;
   reporting::ReportOptions o;
-  if (!a.out.empty()) o.html = a.out;
-  else if (a.runs.size() == 1) o.html = std::filesystem::path(a.runs.front()) / "report.html";
-  else throw Error(ErrorKind::InvalidArgument, "report: --out FILE.html is required with several run folders");
+  if (!a.out.empty())
+    o.html = a.out;
+  else if (a.runs.size() == 1)
+    o.html = std::filesystem::path(a.runs.front()) / "report.html";
+  else
+    throw Error(ErrorKind::InvalidArgument,
+                "report: --out FILE.html is required with several run folders");
   o.pdf = a.pdf;
   o.self_contained = a.self_contained;
   o.paper = reporting::paper_from_string(a.paper);
@@ -60,27 +64,32 @@ void run(const ReportArgs& a) {
   if (a.quiet) return;
   for (const std::string& n : f.notes) std::cerr << "cagex: note: " << n << "\n";
   std::cout << "wrote " << f.html.string();
-  if (!f.images_dir.empty()) std::cout << " (" << f.images << " pictures in " << f.images_dir.string() << ")";
-  else std::cout << " (" << f.images << " pictures embedded)";
+  if (!f.images_dir.empty())
+    std::cout << " (" << f.images << " pictures in " << f.images_dir.string() << ")";
+  else
+    std::cout << " (" << f.images << " pictures embedded)";
   if (!f.pdf.empty()) std::cout << " and " << f.pdf.string();
   std::cout << "\n";
 }
 
 void setup(CLI::App& app) {
   auto args = std::make_shared<ReportArgs>();
-  CLI::App* sub = app.add_subcommand(
-      "report",
-      "Write the report of cagex run folders (HTML, optionally PDF): inputs, parameters, times, checks, "
-      "pictures of every stage, colour maps with histograms, metrics; several folders side by side (needs an X "
-      "display)");
+  CLI::App* sub = app.add_subcommand("report",
+                                     "Write the report of cagex run folders (HTML, optionally "
+                                     "PDF): inputs, parameters, times, checks, "
+                                     "pictures of every stage, colour maps with histograms, "
+                                     "metrics; several folders side by side (needs an X "
+                                     "display)");
   sub->add_option("RUN_DIR", args->runs, "cagex run --out folders (several: compared side by side)")
       ->required()
       ->check(CLI::ExistingDirectory);
-  sub->add_option("--out", args->out, "HTML file (default: RUN_DIR/report.html with one run); pictures go to "
-                                      "<stem>_files/ beside it");
+  sub->add_option("--out", args->out,
+                  "HTML file (default: RUN_DIR/report.html with one run); pictures go to "
+                  "<stem>_files/ beside it");
   sub->add_option("--pdf", args->pdf, "Also write the report as PDF (Qt's PDF writer)");
   sub->add_option("--paper", args->paper, "PDF paper size: a4 or letter")->capture_default_str();
-  sub->add_flag("--self-contained", args->self_contained, "Embed the pictures in the HTML (base64), no folder");
+  sub->add_flag("--self-contained", args->self_contained,
+                "Embed the pictures in the HTML (base64), no folder");
   sub->add_flag("--edges", args->edges, "Draw polygon edges on the pictures (quad meshes)");
   sub->add_option("--frames", args->frames, "Frames in the filmstrip at most")
       ->check(CLI::Range(2, 50))

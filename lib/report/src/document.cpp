@@ -20,8 +20,10 @@ namespace cagex::reporting {
 std::string format_number(double v) {
   char buf[64];
   if (!std::isfinite(v)) return v != v ? "nan" : (v > 0 ? "inf" : "-inf");
-  if (std::abs(v) < 1e15 && v == std::floor(v)) std::snprintf(buf, sizeof buf, "%.0f", v);
-  else std::snprintf(buf, sizeof buf, "%.4g", v);
+  if (std::abs(v) < 1e15 && v == std::floor(v))
+    std::snprintf(buf, sizeof buf, "%.0f", v);
+  else
+    std::snprintf(buf, sizeof buf, "%.4g", v);
   return buf;
 }
 
@@ -60,9 +62,12 @@ Cell metric_cell(const std::vector<RunData>& runs, std::size_t k, const std::str
   const json& v = m[ptr];
   c.metric = pointer;
   c.run = static_cast<int>(k);
-  if (v.is_boolean()) c.text = v.get<bool>() ? "yes" : "no";
-  else if (v.is_number()) c.text = format_number(v.get<double>());
-  else if (v.is_string()) c.text = v.get<std::string>();
+  if (v.is_boolean())
+    c.text = v.get<bool>() ? "yes" : "no";
+  else if (v.is_number())
+    c.text = format_number(v.get<double>());
+  else if (v.is_string())
+    c.text = v.get<std::string>();
   else {
     c.text = v.dump();
     c.metric.clear();
@@ -98,8 +103,8 @@ void mark_lowest(Row& row, std::size_t first) {
 
 // A row "label | value per run" of metrics at pointer; counts that are a
 // problem when non-zero get the warning mark.
-Row metric_row(const std::vector<RunData>& runs, const std::string& label, const std::string& pointer,
-               bool lower_better = true, bool problem_count = false) {
+Row metric_row(const std::vector<RunData>& runs, const std::string& label,
+               const std::string& pointer, bool lower_better = true, bool problem_count = false) {
   Row row{text_cell(label)};
   for (std::size_t k = 0; k < runs.size(); ++k) {
     Cell c = metric_cell(runs, k, pointer);
@@ -148,13 +153,16 @@ Section summary_section(const std::vector<RunData>& runs) {
   bool any = false;
   for (const RunData& r : runs)
     for (const auto& w : r.metrics["warnings"]) {
-      s.blocks.push_back(paragraph((runs.size() > 1 ? r.label + ": " : std::string()) + "Warning: " +
-                                       (w.is_string() ? w.get<std::string>() : w.dump()),
-                                   Block::Kind::Warning));
+      s.blocks.push_back(
+          paragraph((runs.size() > 1 ? r.label + ": " : std::string()) +
+                        "Warning: " + (w.is_string() ? w.get<std::string>() : w.dump()),
+                    Block::Kind::Warning));
       any = true;
     }
-  if (!any) s.blocks.push_back(paragraph("The run reported no warnings: no points outside the cage, no "
-                                         "self-intersecting deformed cage, no inverted faces."));
+  if (!any)
+    s.blocks.push_back(
+        paragraph("The run reported no warnings: no points outside the cage, no "
+                  "self-intersecting deformed cage, no inverted faces."));
   for (const RunData& r : runs)
     for (const std::string& n : r.notes) s.blocks.push_back(paragraph("Not shown: " + n));
   return s;
@@ -164,11 +172,13 @@ Section inputs_section(const std::vector<RunData>& runs) {
   Section s{"inputs", "Inputs", {}, false};
   Table t;
   t.full_width = true;
-  t.caption = "The validation report of each input (cagex info): counts, face types, components and boundary.";
+  t.caption =
+      "The validation report of each input (cagex info): counts, face types, components and "
+      "boundary.";
   Row h;
   if (runs.size() > 1) h.push_back(header("Run"));
-  for (const char* c : {"Input", "File", "Vertices", "Faces", "Triangles", "Quads", "Polygons (5+ corners)",
-                        "Components", "Boundary loops", "Closed", "Genus"})
+  for (const char* c : {"Input", "File", "Vertices", "Faces", "Triangles", "Quads",
+                        "Polygons (5+ corners)", "Components", "Boundary loops", "Closed", "Genus"})
     h.push_back(header(c));
   t.rows.push_back(h);
   for (std::size_t k = 0; k < runs.size(); ++k) {
@@ -180,18 +190,20 @@ Section inputs_section(const std::vector<RunData>& runs) {
       t.rows.push_back(row);
       continue;
     }
-    std::vector<std::pair<std::string, std::string>> roles = {{"S0", "/inputs/s0"}, {"S1", "/inputs/s1"}};
+    std::vector<std::pair<std::string, std::string>> roles = {{"S0", "/inputs/s0"},
+                                                              {"S1", "/inputs/s1"}};
     for (std::size_t i = 0; i < m["inputs"]["targets"].size(); ++i)
-      roles.push_back({m["inputs"]["targets"].size() > 1 ? "T0 (target " + std::to_string(i) + ")" : "T0",
-                       "/inputs/targets/" + std::to_string(i)});
+      roles.push_back(
+          {m["inputs"]["targets"].size() > 1 ? "T0 (target " + std::to_string(i) + ")" : "T0",
+           "/inputs/targets/" + std::to_string(i)});
     for (const auto& [role, ptr] : roles) {
       Row row;
       if (runs.size() > 1) row.push_back(text_cell(runs[k].label));
       row.push_back(text_cell(role));
       Cell f = text_cell(file_name(m[json::json_pointer(ptr + "/file")].get<std::string>()));
       row.push_back(f);
-      for (const char* key : {"vertices", "faces", "triangles", "quads", "polygons", "components", "boundary_loops",
-                              "closed", "genus"})
+      for (const char* key : {"vertices", "faces", "triangles", "quads", "polygons", "components",
+                              "boundary_loops", "closed", "genus"})
         row.push_back(metric_cell(runs, k, ptr + "/" + key));
       t.rows.push_back(row);
     }
@@ -215,10 +227,13 @@ std::string parameter_text(const json& v) {
 Section parameters_section(const std::vector<RunData>& runs) {
   Section s{"parameters", "Parameters", {}, false};
   Table t;
-  t.caption = "Every parameter of the run, from the parameter table (cagex run --help); values that differ from "
-              "the default are marked.";
+  t.caption =
+      "Every parameter of the run, from the parameter table (cagex run --help); values that differ "
+      "from "
+      "the default are marked.";
   Row h{header("Parameter"), header("Key"), header("Default")};
-  for (const RunData& r : runs) h.push_back(header(runs.size() > 1 ? r.label : std::string("Value")));
+  for (const RunData& r : runs)
+    h.push_back(header(runs.size() > 1 ? r.label : std::string("Value")));
   t.rows.push_back(h);
   for (const ParameterInfo& info : parameter_table()) {
     const json def = parameter_default(info);
@@ -255,15 +270,17 @@ Section times_section(const std::vector<RunData>& runs) {
     for (const auto& [name, v] : r.metrics["stage_seconds"].items())
       if (std::find(stages.begin(), stages.end(), name) == stages.end()) stages.push_back(name);
   // In the pipeline's order.
-  const std::vector<std::string> order = {"align",     "cage",     "coordinates_source", "fit", "coordinates_target",
-                                          "transfer", "optimize", "interpolate"};
+  const std::vector<std::string> order = {
+      "align",    "cage",     "coordinates_source", "fit", "coordinates_target",
+      "transfer", "optimize", "interpolate"};
   std::stable_sort(stages.begin(), stages.end(), [&](const std::string& a, const std::string& b) {
     auto ia = std::find(order.begin(), order.end(), a) - order.begin();
     auto ib = std::find(order.begin(), order.end(), b) - order.begin();
     return ia < ib;
   });
   t.rows.push_back(metric_row(runs, "read inputs", "/read_seconds"));
-  for (const std::string& st : stages) t.rows.push_back(metric_row(runs, st, "/stage_seconds/" + st));
+  for (const std::string& st : stages)
+    t.rows.push_back(metric_row(runs, st, "/stage_seconds/" + st));
   t.rows.push_back(metric_row(runs, "total (stages)", "/total_seconds"));
   s.blocks.push_back(table_block(t));
   return s;
@@ -272,8 +289,10 @@ Section times_section(const std::vector<RunData>& runs) {
 Section cage_section(const std::vector<RunData>& runs) {
   Section s{"cage", "Cage, fit and checks", {}, false};
   Table t;
-  t.caption = "The rest cage and its checks, the fit (Eq. 4) and, per target, the checks of paper Fig. 18; a "
-              "non-zero problem count is highlighted.";
+  t.caption =
+      "The rest cage and its checks, the fit (Eq. 4) and, per target, the checks of paper Fig. 18; "
+      "a "
+      "non-zero problem count is highlighted.";
   t.rows.push_back(run_header(runs, ""));
   auto add = [&](Row r) {
     if (any_value(r)) t.rows.push_back(std::move(r));
@@ -282,7 +301,8 @@ Section cage_section(const std::vector<RunData>& runs) {
   add(metric_row(runs, "cage vertices", "/cage/vertices", false));
   add(metric_row(runs, "cage faces", "/cage/faces", false));
   add(metric_row(runs, "cage scale (enlargement)", "/cage/scale", false));
-  add(metric_row(runs, "rest cage self-intersecting face pairs", "/cage/self_intersections", true, true));
+  add(metric_row(runs, "rest cage self-intersecting face pairs", "/cage/self_intersections", true,
+                 true));
   add(metric_row(runs, "points of S0 outside the cage", "/cage/outside_source", true, true));
   add(metric_row(runs, "fit mode", "/fit/mode", false));
   add(metric_row(runs, "fit regulariser", "/fit/regularizer", false));
@@ -291,16 +311,19 @@ Section cage_section(const std::vector<RunData>& runs) {
   add(metric_row(runs, "fit rank deficient", "/fit/rank_deficient", false));
   add(metric_row(runs, "fit rcond", "/fit/rcond", false));
   add(metric_row(runs, "fit Gauss-Newton iterations", "/fit/iterations", false));
-  add(metric_row(runs, "largest cage displacement / diagonal", "/fit/max_cage_displacement_relative", false));
+  add(metric_row(runs, "largest cage displacement / diagonal",
+                 "/fit/max_cage_displacement_relative", false));
   const std::size_t nt = max_targets(runs);
   for (std::size_t i = 0; i < nt; ++i) {
-    const std::string p = "/targets/" + std::to_string(i), pre = nt > 1 ? "target " + std::to_string(i) + ": " : "";
-    add(metric_row(runs, pre + "points of T0 outside the cage", "/cage/outside_targets/" + std::to_string(i), true,
-                   true));
-    add(metric_row(runs, pre + "deformed-cage self-intersections", p + "/deformed_cage_self_intersections", true,
-                   true));
+    const std::string p = "/targets/" + std::to_string(i),
+                      pre = nt > 1 ? "target " + std::to_string(i) + ": " : "";
+    add(metric_row(runs, pre + "points of T0 outside the cage",
+                   "/cage/outside_targets/" + std::to_string(i), true, true));
+    add(metric_row(runs, pre + "deformed-cage self-intersections",
+                   p + "/deformed_cage_self_intersections", true, true));
     add(metric_row(runs, pre + "inverted faces of T1", p + "/inverted_faces", true, true));
-    add(metric_row(runs, pre + "inverted faces of T_op", p + "/optimize/inverted_faces", true, true));
+    add(metric_row(runs, pre + "inverted faces of T_op", p + "/optimize/inverted_faces", true,
+                   true));
   }
   s.blocks.push_back(table_block(t));
   return s;
@@ -309,37 +332,49 @@ Section cage_section(const std::vector<RunData>& runs) {
 Section metrics_section(const std::vector<RunData>& runs) {
   Section s{"metrics", "Metrics", {}, false};
   Table t;
-  t.caption = "Errors are distances to the reference answer divided by its bounding-box diagonal (RMS, max, and "
-              "RMS with the mean offset removed); lower is better" +
-              std::string(runs.size() > 1 ? "; the better run is marked." : ".");
+  t.caption =
+      "Errors are distances to the reference answer divided by its bounding-box diagonal (RMS, "
+      "max, and "
+      "RMS with the mean offset removed); lower is better" +
+      std::string(runs.size() > 1 ? "; the better run is marked." : ".");
   t.rows.push_back(run_header(runs, "Measure"));
   auto add = [&](Row r) {
     if (any_value(r)) t.rows.push_back(std::move(r));
   };
   const std::size_t nt = max_targets(runs);
   for (std::size_t i = 0; i < nt; ++i) {
-    const std::string p = "/targets/" + std::to_string(i), pre = nt > 1 ? "target " + std::to_string(i) + ": " : "";
-    for (const auto& [key, what] : std::vector<std::pair<std::string, std::string>>{
-             {"reference", "T1"}, {"reference_optimized", "T_op"}, {"do_nothing", "T0 (do nothing)"}}) {
+    const std::string p = "/targets/" + std::to_string(i),
+                      pre = nt > 1 ? "target " + std::to_string(i) + ": " : "";
+    for (const auto& [key, what] :
+         std::vector<std::pair<std::string, std::string>>{{"reference", "T1"},
+                                                          {"reference_optimized", "T_op"},
+                                                          {"do_nothing", "T0 (do nothing)"}}) {
       add(metric_row(runs, pre + "error of " + what + ", RMS", p + "/" + key + "/rms"));
       add(metric_row(runs, pre + "error of " + what + ", max", p + "/" + key + "/max"));
       add(metric_row(runs, pre + "error of " + what + ", RMS without the mean offset",
                      p + "/" + key + "/rms_offset_removed"));
     }
-    add(metric_row(runs, pre + "detail loss before (T1), mean", p + "/optimize/detail_loss_mean_before"));
-    add(metric_row(runs, pre + "detail loss before (T1), max", p + "/optimize/detail_loss_max_before"));
-    add(metric_row(runs, pre + "detail loss after (T_op), mean", p + "/optimize/detail_loss_mean_after"));
-    add(metric_row(runs, pre + "detail loss after (T_op), max", p + "/optimize/detail_loss_max_after"));
-    add(metric_row(runs, pre + "detail optimisation iterations", p + "/optimize/iterations", false));
+    add(metric_row(runs, pre + "detail loss before (T1), mean",
+                   p + "/optimize/detail_loss_mean_before"));
+    add(metric_row(runs, pre + "detail loss before (T1), max",
+                   p + "/optimize/detail_loss_max_before"));
+    add(metric_row(runs, pre + "detail loss after (T_op), mean",
+                   p + "/optimize/detail_loss_mean_after"));
+    add(metric_row(runs, pre + "detail loss after (T_op), max",
+                   p + "/optimize/detail_loss_max_after"));
+    add(metric_row(runs, pre + "detail optimisation iterations", p + "/optimize/iterations",
+                   false));
     add(metric_row(runs, pre + "edge-length deviation along the path, mean",
                    p + "/interpolation/edge_length_deviation_mean"));
     add(metric_row(runs, pre + "edge-length deviation along the path, max",
                    p + "/interpolation/edge_length_deviation_max"));
     add(metric_row(runs, pre + "inverted faces of T1", p + "/inverted_faces", true, true));
-    add(metric_row(runs, pre + "inverted faces of T_op", p + "/optimize/inverted_faces", true, true));
+    add(metric_row(runs, pre + "inverted faces of T_op", p + "/optimize/inverted_faces", true,
+                   true));
   }
   add(metric_row(runs, "fit residual RMS / S1 diagonal", "/fit/residual_relative"));
-  add(metric_row(runs, "fit residual of the full map / S1 diagonal", "/fit/full_map_residual_relative"));
+  add(metric_row(runs, "fit residual of the full map / S1 diagonal",
+                 "/fit/full_map_residual_relative"));
   add(metric_row(runs, "total seconds (stages)", "/total_seconds"));
   s.blocks.push_back(table_block(t));
   return s;
@@ -347,8 +382,10 @@ Section metrics_section(const std::vector<RunData>& runs) {
 
 const std::map<std::string, std::string>& stage_captions() {
   static const std::map<std::string, std::string> c = {
-      {"sources", "Sources: S0 with the rest cage (blue) and S1 with the fitted, deformed cage (red), both aligned "
-                  "onto T0."},
+      {"sources",
+       "Sources: S0 with the rest cage (blue) and S1 with the fitted, deformed cage (red), both "
+       "aligned "
+       "onto T0."},
       {"target_cage", "The target T0 inside the rest cage."},
       {"transfer", "Transfer: T0, and T1 inside the deformed cage (paper Eq. 4)."},
       {"optimized", "Detail optimisation (paper Eq. 5): T1 and T_op."},
@@ -358,8 +395,9 @@ const std::map<std::string, std::string>& stage_captions() {
 
 Section stages_section(const std::vector<RunData>& runs, const Figures& fig) {
   Section s{"stages", "Stages", {}, true};
-  s.blocks.push_back(paragraph("Every picture is seen from one fixed camera (the principal view of T0)" +
-                               std::string(runs.size() > 1 ? ", the same for every run." : ".")));
+  s.blocks.push_back(
+      paragraph("Every picture is seen from one fixed camera (the principal view of T0)" +
+                std::string(runs.size() > 1 ? ", the same for every run." : ".")));
   for (const char* name : {"sources", "target_cage", "transfer", "optimized", "frames"})
     for (std::size_t k = 0; k < fig.stages.size(); ++k)
       for (const auto& [stage, pic] : fig.stages[k])
@@ -367,7 +405,8 @@ Section stages_section(const std::vector<RunData>& runs, const Figures& fig) {
           Block b;
           b.kind = Block::Kind::Pictures;
           b.pictures = {pic};
-          b.text = (runs.size() > 1 ? runs[k].label + ": " : std::string()) + stage_captions().at(stage);
+          b.text =
+              (runs.size() > 1 ? runs[k].label + ": " : std::string()) + stage_captions().at(stage);
           s.blocks.push_back(b);
         }
   return s;
@@ -375,16 +414,22 @@ Section stages_section(const std::vector<RunData>& runs, const Figures& fig) {
 
 const std::map<std::string, std::string>& map_descriptions() {
   static const std::map<std::string, std::string> d = {
-      {"mean_curvature", "Mean curvature H per vertex (cotangent Laplacian, Meyer et al. 2003), signed."},
-      {"gaussian_curvature", "Gaussian curvature K per vertex (angle deficit over the mixed area)."},
+      {"mean_curvature",
+       "Mean curvature H per vertex (cotangent Laplacian, Meyer et al. 2003), signed."},
+      {"gaussian_curvature",
+       "Gaussian curvature K per vertex (angle deficit over the mixed area)."},
       {"area_log2_ratio", "Area distortion per face: log2 of the area ratio to T0 (0: unchanged)."},
-      {"conformal_distortion", "Conformal (angle) distortion per face: s1/s2 of the deformation gradient (1: none)."},
-      {"edge_length_change", "Edge-length change per vertex: l/l0 - 1 of the incident edge that changed most."},
+      {"conformal_distortion",
+       "Conformal (angle) distortion per face: s1/s2 of the deformation gradient (1: none)."},
+      {"edge_length_change",
+       "Edge-length change per vertex: l/l0 - 1 of the incident edge that changed most."},
       {"inverted", "Inverted (folded) faces, red."},
       {"detail_loss", "Detail loss per vertex: | |L x| - |L x0| | against T0."},
-      {"reference_error", "Error to the reference per vertex: distance over the reference's bounding-box diagonal."},
-      {"branch_difference", "Difference between the runs per vertex: distance of each run's result to the first "
-                            "run's, over the first result's bounding-box diagonal."}};
+      {"reference_error",
+       "Error to the reference per vertex: distance over the reference's bounding-box diagonal."},
+      {"branch_difference",
+       "Difference between the runs per vertex: distance of each run's result to the first "
+       "run's, over the first result's bounding-box diagonal."}};
   return d;
 }
 
@@ -394,10 +439,13 @@ Section maps_section(const std::vector<RunData>& runs, const Figures& fig) {
   s.blocks.push_back(paragraph(
       "The colour maps of " + of + " (T_op after the detail optimisation, else T1) against T0" +
       (runs.size() > 1 ? ", every run on one shared range" : std::string()) +
-      ". Each histogram counts the values over the range shown (values beyond it in the end bins); the mean, "
-      "median, 95th percentile and max are of all values, computed by the report from the run's meshes."));
+      ". Each histogram counts the values over the range shown (values beyond it in the end bins); "
+      "the mean, "
+      "median, 95th percentile and max are of all values, computed by the report from the run's "
+      "meshes."));
   for (const auto& [name, pictures] : fig.maps) {
-    const auto range_it = std::find_if(fig.ranges.begin(), fig.ranges.end(), [&](auto& r) { return r.first == name; });
+    const auto range_it = std::find_if(fig.ranges.begin(), fig.ranges.end(),
+                                       [&](auto& r) { return r.first == name; });
     std::string title = name;
     for (const RunData& r : runs)
       for (const MapData& m : r.maps)
@@ -414,8 +462,8 @@ Section maps_section(const std::vector<RunData>& runs, const Figures& fig) {
       if (hname == name) (runs.size() > 1 ? hist : b).pictures.push_back(hp);
     b.text = map_descriptions().at(name);
     if (range_it != fig.ranges.end())
-      b.text += " Range shown: [" + format_number(range_it->second.min) + ", " + format_number(range_it->second.max) +
-                "].";
+      b.text += " Range shown: [" + format_number(range_it->second.min) + ", " +
+                format_number(range_it->second.max) + "].";
     if (!hist.pictures.empty()) {
       hist.text = "Histogram of " + title + ", the runs on one range.";
       s.blocks.push_back(b);
@@ -426,11 +474,13 @@ Section maps_section(const std::vector<RunData>& runs, const Figures& fig) {
     Table t;
     if (name == "inverted") {
       t.rows.push_back(run_header(runs, ""));
-      const std::string ptr = of == "T_op" ? "/targets/0/optimize/inverted_faces" : "/targets/0/inverted_faces";
+      const std::string ptr =
+          of == "T_op" ? "/targets/0/optimize/inverted_faces" : "/targets/0/inverted_faces";
       t.rows.push_back(metric_row(runs, "inverted faces of " + of, ptr, true, true));
     } else {
       Row head{header("")};
-      for (const char* c : {"count", "mean", "median", "95th percentile", "max"}) head.push_back(header(c));
+      for (const char* c : {"count", "mean", "median", "95th percentile", "max"})
+        head.push_back(header(c));
       t.rows.push_back(head);
       for (const RunData& r : runs)
         for (const MapData& m : r.maps) {
@@ -458,10 +508,11 @@ Section maps_section(const std::vector<RunData>& runs, const Figures& fig) {
 std::string run_line(const RunData& r, bool several) {
   std::string line = several ? r.label + ": " : std::string("Run: ");
   const json& m = r.metrics;
-  if (!m.contains("run")) return line + "made by a cagex without run information (date, machine not recorded)";
+  if (!m.contains("run"))
+    return line + "made by a cagex without run information (date, machine not recorded)";
   const json& ri = m["run"];
-  line += ri.value("date", std::string("?")) + ", " + ri.value("program", std::string("cagex")) + " " +
-          ri.value("version", std::string("?"));
+  line += ri.value("date", std::string("?")) + ", " + ri.value("program", std::string("cagex")) +
+          " " + ri.value("version", std::string("?"));
   if (ri.contains("machine")) {
     const json& mc = ri["machine"];
     const std::string cpu = mc.value("cpu", std::string());
@@ -475,7 +526,8 @@ std::string run_line(const RunData& r, bool several) {
 
 }  // namespace
 
-Document build_document(const std::vector<RunData>& runs, const Figures& figures, const ReportOptions& options) {
+Document build_document(const std::vector<RunData>& runs, const Figures& figures,
+                        const ReportOptions& options) {
   Document doc;
   std::string names;
   for (const RunData& r : runs) names += (names.empty() ? "" : " vs ") + r.label;

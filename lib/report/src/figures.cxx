@@ -77,8 +77,8 @@ void style_text(vtkTextProperty* t, int size) {
 // median, 95th percentile and max as vertical lines (a line beyond the range
 // stands at its end, its legend says the value).
 void write_histogram(const std::string& title, const std::string& unit, const ScalarRange& range,
-                     const std::vector<const MapData*>& maps, const std::vector<std::string>& labels,
-                     const fs::path& path) {
+                     const std::vector<const MapData*>& maps,
+                     const std::vector<std::string>& labels, const fs::path& path) {
   vtk::require_display();
   const double lo = range.min, hi = range.max, width = (hi - lo) / kBins;
   auto table = vtkSmartPointer<vtkTable>::New();
@@ -174,7 +174,7 @@ void write_histogram(const std::string& title, const std::string& unit, const Sc
   ay->SetBehavior(vtkAxis::FIXED);
   ay->SetRange(0.0, top * 1.55);  // room for the legend above the bars
   ax->SetNotation(std::max(std::abs(lo), std::abs(hi)) < 0.01 ? vtkAxis::SCIENTIFIC_NOTATION
-                                                                : vtkAxis::STANDARD_NOTATION);
+                                                              : vtkAxis::STANDARD_NOTATION);
   ax->SetPrecision(2);
   window->Render();
   auto grab = vtkSmartPointer<vtkWindowToImageFilter>::New();
@@ -202,16 +202,18 @@ ScalarRange shared_range(const std::vector<const MapData*>& maps) {
 
 }  // namespace
 
-Figures render_figures(std::vector<RunData>& runs, const fs::path& images_dir, const ReportOptions& options,
-                       Progress* progress) {
+Figures render_figures(std::vector<RunData>& runs, const fs::path& images_dir,
+                       const ReportOptions& options, Progress* progress) {
   vtk::require_display();
   Figures fig;
   // One camera for every picture of every run: the principal view of the
   // first run's T0 (everything is in T0's frame), else of its result.
   std::optional<vtk::ViewFrame> view;
   for (const RunData& r : runs) {
-    if (r.t0) view = vtk::principal_view(r.t0->V);
-    else if (r.result) view = vtk::principal_view(r.result->V);
+    if (r.t0)
+      view = vtk::principal_view(r.t0->V);
+    else if (r.result)
+      view = vtk::principal_view(r.result->V);
     if (view) break;
   }
   std::size_t steps = runs.size();
@@ -241,7 +243,8 @@ Figures render_figures(std::vector<RunData>& runs, const fs::path& images_dir, c
     std::vector<std::pair<std::string, Picture>> stages;
     for (const char* name : stage_names)
       for (const fs::path& p : written)
-        if (p.stem() == name) stages.emplace_back(name, picture(images_dir, p, runs[k].label + ": " + name));
+        if (p.stem() == name)
+          stages.emplace_back(name, picture(images_dir, p, runs[k].label + ": " + name));
     fig.count += static_cast<int>(stages.size());
     fig.stages.push_back(std::move(stages));
     tick();
@@ -291,9 +294,10 @@ Figures render_figures(std::vector<RunData>& runs, const fs::path& images_dir, c
     fig.maps.emplace_back(name, pictures);
     if (name != "inverted") {
       const fs::path path = images_dir / ("histogram_" + name + ".png");
-      write_histogram(present.front()->map.title, present.front()->map.title, range, present, present_labels,
-                      path);
-      fig.histograms.emplace_back(name, picture(images_dir, path, "histogram of " + present.front()->map.title));
+      write_histogram(present.front()->map.title, present.front()->map.title, range, present,
+                      present_labels, path);
+      fig.histograms.emplace_back(
+          name, picture(images_dir, path, "histogram of " + present.front()->map.title));
       ++fig.count;
     }
     tick();

@@ -16,11 +16,20 @@ std::string escape(const std::string& s) {
   out.reserve(s.size());
   for (char c : s) {
     switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
@@ -32,7 +41,8 @@ std::string base64(const std::string& bytes) {
   out.reserve((bytes.size() + 2) / 3 * 4);
   std::size_t i = 0;
   for (; i + 2 < bytes.size(); i += 3) {
-    const unsigned v = (static_cast<unsigned char>(bytes[i]) << 16) | (static_cast<unsigned char>(bytes[i + 1]) << 8) |
+    const unsigned v = (static_cast<unsigned char>(bytes[i]) << 16) |
+                       (static_cast<unsigned char>(bytes[i + 1]) << 8) |
                        static_cast<unsigned char>(bytes[i + 2]);
     out += k[v >> 18];
     out += k[(v >> 12) & 63];
@@ -101,7 +111,8 @@ void write_cell(std::ostringstream& os, const Cell& c) {
   if (c.changed) cls += " changed";
   os << "<" << tag;
   if (!cls.empty()) os << " class=\"" << cls.substr(1) << "\"";
-  if (!c.metric.empty()) os << " data-run=\"" << c.run << "\" data-metric=\"" << escape(c.metric) << "\"";
+  if (!c.metric.empty())
+    os << " data-run=\"" << c.run << "\" data-metric=\"" << escape(c.metric) << "\"";
   if (!c.stat.empty()) os << " data-run=\"" << c.run << "\" data-stat=\"" << escape(c.stat) << "\"";
   if (!c.default_of.empty()) os << " data-default=\"" << escape(c.default_of) << "\"";
   os << ">" << escape(c.text) << "</" << tag << ">";
@@ -112,22 +123,28 @@ void write_cell(std::ostringstream& os, const Cell& c) {
 std::string to_html(const Document& doc, const fs::path& images_dir, bool self_contained,
                     const std::string& images_href) {
   std::ostringstream os;
-  os << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>" << escape(doc.title)
-     << "</title>\n<style>" << kStyle << "</style>\n</head>\n<body>\n";
+  os << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>"
+     << escape(doc.title) << "</title>\n<style>" << kStyle << "</style>\n</head>\n<body>\n";
   os << "<h1>" << escape(doc.title) << "</h1>\n";
   for (const std::string& l : doc.lines) os << "<p class=\"meta\">" << escape(l) << "</p>\n";
   os << "<nav>";
-  for (const Section& s : doc.sections) os << "<a href=\"#" << s.id << "\">" << escape(s.title) << "</a>";
+  for (const Section& s : doc.sections)
+    os << "<a href=\"#" << s.id << "\">" << escape(s.title) << "</a>";
   os << "</nav>\n";
   for (const Section& s : doc.sections) {
     os << "<section id=\"" << s.id << "\">\n<h2>" << escape(s.title) << "</h2>\n";
     for (const Block& b : s.blocks) {
       switch (b.kind) {
-        case Block::Kind::Paragraph: os << "<p>" << escape(b.text) << "</p>\n"; break;
-        case Block::Kind::Warning: os << "<div class=\"warning\">" << escape(b.text) << "</div>\n"; break;
+        case Block::Kind::Paragraph:
+          os << "<p>" << escape(b.text) << "</p>\n";
+          break;
+        case Block::Kind::Warning:
+          os << "<div class=\"warning\">" << escape(b.text) << "</div>\n";
+          break;
         case Block::Kind::Table: {
           // The caption as a paragraph: as wide as the text, not the table.
-          if (!b.table.caption.empty()) os << "<p class=\"caption\">" << escape(b.table.caption) << "</p>\n";
+          if (!b.table.caption.empty())
+            os << "<p class=\"caption\">" << escape(b.table.caption) << "</p>\n";
           os << (b.table.full_width ? "<table class=\"wide\">\n" : "<table>\n");
           for (std::size_t r = 0; r < b.table.rows.size(); ++r) {
             if (r == 0) os << "<thead>\n";
@@ -146,9 +163,9 @@ std::string to_html(const Document& doc, const fs::path& images_dir, bool self_c
           // Shown at half their pixel size (they are drawn at twice it),
           // never wider than the page.
           for (const Picture& p : b.pictures) {
-            const std::string src = self_contained
-                                        ? "data:image/png;base64," + base64(read_bytes(images_dir / p.file))
-                                        : images_href + "/" + p.file;
+            const std::string src =
+                self_contained ? "data:image/png;base64," + base64(read_bytes(images_dir / p.file))
+                               : images_href + "/" + p.file;
             int total = 0;
             for (const Picture& q : b.pictures) total += q.width / 2;
             const int w = static_cast<int>(p.width / 2 * std::min(1.0, 960.0 / total));

@@ -28,11 +28,16 @@ namespace {
 std::string escape(const std::string& s) {
   std::string out;
   for (char c : s) {
-    if (c == '&') out += "&amp;";
-    else if (c == '<') out += "&lt;";
-    else if (c == '>') out += "&gt;";
-    else if (c == '"') out += "&quot;";
-    else out += c;
+    if (c == '&')
+      out += "&amp;";
+    else if (c == '<')
+      out += "&lt;";
+    else if (c == '>')
+      out += "&gt;";
+    else if (c == '"')
+      out += "&quot;";
+    else
+      out += c;
   }
   return out;
 }
@@ -60,23 +65,30 @@ std::string qt_html(const Document& doc, int width) {
   std::ostringstream os;
   os << "<html><body>";
   os << "<h1 style=\"font-size: 17pt\">" << escape(doc.title) << "</h1>";
-  for (const std::string& l : doc.lines) os << "<p style=\"color: #444444; margin: 0\">" << escape(l) << "</p>";
+  for (const std::string& l : doc.lines)
+    os << "<p style=\"color: #444444; margin: 0\">" << escape(l) << "</p>";
   for (const Section& s : doc.sections) {
-    os << "<h2 style=\"font-size: 13pt;" << (s.new_page ? " page-break-before: always;" : "") << "\">"
-       << escape(s.title) << "</h2>";
+    os << "<h2 style=\"font-size: 13pt;" << (s.new_page ? " page-break-before: always;" : "")
+       << "\">" << escape(s.title) << "</h2>";
     for (const Block& b : s.blocks) {
       switch (b.kind) {
-        case Block::Kind::Paragraph: os << "<p>" << escape(b.text) << "</p>"; break;
+        case Block::Kind::Paragraph:
+          os << "<p>" << escape(b.text) << "</p>";
+          break;
         case Block::Kind::Warning:
-          os << "<table width=\"100%\" cellpadding=\"5\" cellspacing=\"0\" style=\"margin-top: 3px\"><tr><td "
-                "style=\"background-color: #fde2e1; color: #7a1010; font-weight: bold; border-left: 5px solid "
+          os << "<table width=\"100%\" cellpadding=\"5\" cellspacing=\"0\" style=\"margin-top: "
+                "3px\"><tr><td "
+                "style=\"background-color: #fde2e1; color: #7a1010; font-weight: bold; "
+                "border-left: 5px solid "
                 "#c62828\">"
              << escape(b.text) << "</td></tr></table>";
           break;
         case Block::Kind::Table: {
           if (!b.table.caption.empty())
-            os << "<p style=\"color: #444444; margin-bottom: 2px\">" << escape(b.table.caption) << "</p>";
-          os << "<table border=\"1\" cellspacing=\"0\" cellpadding=\"2\"" << (b.table.full_width ? " width=\"100%\"" : "")
+            os << "<p style=\"color: #444444; margin-bottom: 2px\">" << escape(b.table.caption)
+               << "</p>";
+          os << "<table border=\"1\" cellspacing=\"0\" cellpadding=\"2\""
+             << (b.table.full_width ? " width=\"100%\"" : "")
              << " style=\"border-collapse: collapse; border-color: #bbbbbb; font-size: 7.5pt\">";
           for (std::size_t r = 0; r < b.table.rows.size(); ++r) {
             const Row& row = b.table.rows[r];
@@ -88,9 +100,10 @@ std::string qt_html(const Document& doc, int width) {
               if (c.header) style += "background-color: #eef1f5; font-weight: bold;";
               if (c.changed) style += "background-color: #fff6d6;";
               if (c.best) style += "background-color: #dff3e4; font-weight: bold;";
-              if (c.warning) style += "background-color: #fde2e1; color: #9b1c1c; font-weight: bold;";
-              os << "<td" << (style.empty() ? "" : " style=\"" + style + "\"") << (is_number(c.text) ? " align=\"right\"" : "")
-                 << ">" << escape(c.text)
+              if (c.warning)
+                style += "background-color: #fde2e1; color: #9b1c1c; font-weight: bold;";
+              os << "<td" << (style.empty() ? "" : " style=\"" + style + "\"")
+                 << (is_number(c.text) ? " align=\"right\"" : "") << ">" << escape(c.text)
                  << (c.best ? " &#10003;" : "") << "</td>";
             }
             os << "</tr>";
@@ -111,7 +124,8 @@ std::string qt_html(const Document& doc, int width) {
             os << "<img src=\"" << escape(p.file) << "\" width=\"" << w << "\" height=\""
                << static_cast<int>(static_cast<double>(w) * p.height / p.width) << "\"> ";
           }
-          os << "</p><p style=\"color: #333333; margin-top: 0; font-size: 8pt\">" << escape(b.text) << "</p>";
+          os << "</p><p style=\"color: #333333; margin-top: 0; font-size: 8pt\">" << escape(b.text)
+             << "</p>";
           break;
         }
       }
@@ -134,23 +148,29 @@ void write_pdf(const Document& doc, const fs::path& images_dir, const fs::path& 
     // Qt's note that XDG_RUNTIME_DIR is unset (it then uses /tmp) is no
     // news for a command-line tool; every other message passes.
     static QtMessageHandler previous = nullptr;
-    previous = qInstallMessageHandler([](QtMsgType type, const QMessageLogContext& context, const QString& text) {
-      if (text.contains("XDG_RUNTIME_DIR")) return;
-      if (previous) previous(type, context, text);
-      else std::fprintf(stderr, "%s\n", qPrintable(text));
-    });
+    previous = qInstallMessageHandler(
+        [](QtMsgType type, const QMessageLogContext& context, const QString& text) {
+          if (text.contains("XDG_RUNTIME_DIR")) return;
+          if (previous)
+            previous(type, context, text);
+          else
+            std::fprintf(stderr, "%s\n", qPrintable(text));
+        });
     static int argc = 1;
     static char name[] = "cagex";
     static char* argv[] = {name, nullptr};
     app = std::make_unique<QGuiApplication>(argc, argv);
-    if (platform.isEmpty()) qunsetenv("QT_QPA_PLATFORM");
-    else qputenv("QT_QPA_PLATFORM", platform);
+    if (platform.isEmpty())
+      qunsetenv("QT_QPA_PLATFORM");
+    else
+      qputenv("QT_QPA_PLATFORM", platform);
   }
   const fs::path tmp = pdf.string() + ".tmp.pdf";
   {
     QPdfWriter writer(QString::fromStdString(tmp.string()));
     writer.setPageSize(QPageSize(paper == Paper::A4 ? QPageSize::A4 : QPageSize::Letter));
-    writer.setPageMargins(QMarginsF(kMarginMm, kMarginMm, kMarginMm, kMarginMm), QPageLayout::Millimeter);
+    writer.setPageMargins(QMarginsF(kMarginMm, kMarginMm, kMarginMm, kMarginMm),
+                          QPageLayout::Millimeter);
     writer.setResolution(300);
     writer.setTitle(QString::fromStdString(doc.title));
     writer.setCreator("cagex report");
@@ -162,8 +182,11 @@ void write_pdf(const Document& doc, const fs::path& images_dir, const fs::path& 
       for (const Block& b : s.blocks)
         for (const Picture& p : b.pictures) {
           QImage image(QString::fromStdString((images_dir / p.file).string()));
-          if (image.isNull()) throw Error(ErrorKind::IoError, (images_dir / p.file).string() + ": cannot read the picture");
-          text.addResource(QTextDocument::ImageResource, QUrl(QString::fromStdString(p.file)), image);
+          if (image.isNull())
+            throw Error(ErrorKind::IoError,
+                        (images_dir / p.file).string() + ": cannot read the picture");
+          text.addResource(QTextDocument::ImageResource, QUrl(QString::fromStdString(p.file)),
+                           image);
         }
     text.setHtml(QString::fromStdString(qt_html(doc, body_width(paper))));
     // Paginated by hand (QTextDocument::print would add 2 cm margins of its
@@ -171,7 +194,8 @@ void write_pdf(const Document& doc, const fs::path& images_dir, const fs::path& 
     // the title and the page number below it.
     const double scale = writer.resolution() / 96.0;
     const QRectF paint = writer.pageLayout().paintRectPixels(writer.resolution());
-    const double page_w = paint.width() / scale, footer = 22.0, page_h = paint.height() / scale - footer;
+    const double page_w = paint.width() / scale, footer = 22.0,
+                 page_h = paint.height() / scale - footer;
     text.setDocumentMargin(0);
     text.setTextWidth(page_w);
     text.setPageSize(QSizeF(page_w, page_h));
@@ -191,7 +215,8 @@ void write_pdf(const Document& doc, const fs::path& images_dir, const fs::path& 
       painter.setPen(QColor(90, 90, 90));
       const QRectF foot(0, page_h + 6, page_w, footer - 6);
       painter.drawText(foot, Qt::AlignLeft | Qt::AlignVCenter, QString::fromStdString(doc.title));
-      painter.drawText(foot, Qt::AlignRight | Qt::AlignVCenter, QString("page %1 of %2").arg(i + 1).arg(pages));
+      painter.drawText(foot, Qt::AlignRight | Qt::AlignVCenter,
+                       QString("page %1 of %2").arg(i + 1).arg(pages));
       painter.restore();
     }
     painter.end();

@@ -18,10 +18,12 @@ namespace cagex::reporting {
 
 Paper paper_from_string(const std::string& name) {
   std::string n = name;
-  std::transform(n.begin(), n.end(), n.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  std::transform(n.begin(), n.end(), n.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   if (n == "a4") return Paper::A4;
   if (n == "letter") return Paper::Letter;
-  throw Error(ErrorKind::InvalidArgument, "--paper: '" + name + "' is not a paper size (a4 or letter)");
+  throw Error(ErrorKind::InvalidArgument,
+              "--paper: '" + name + "' is not a paper size (a4 or letter)");
 }
 
 namespace {
@@ -54,31 +56,38 @@ void add_difference_maps(std::vector<RunData>& runs) {
   for (std::size_t k = 1; k < runs.size(); ++k) {
     RunData& r = runs[k];
     if (!r.result || r.result->num_vertices() != base.num_vertices()) {
-      r.notes.push_back(r.label + ": its result has other vertices than " + runs[0].label + "'s: no difference map");
+      r.notes.push_back(r.label + ": its result has other vertices than " + runs[0].label +
+                        "'s: no difference map");
       continue;
     }
     const Eigen::VectorXd d = (r.result->V - base.V).rowwise().norm() / diag;
-    QualityMap m = magnitude_map("branch_difference", "Distance to " + runs[0].label + " / diagonal", d);
+    QualityMap m =
+        magnitude_map("branch_difference", "Distance to " + runs[0].label + " / diagonal", d);
     r.maps.push_back({m, statistics(m.values)});
   }
 }
 
 }  // namespace
 
-ReportFiles write_report(const std::vector<fs::path>& run_dirs, const ReportOptions& options, Progress* progress) {
+ReportFiles write_report(const std::vector<fs::path>& run_dirs, const ReportOptions& options,
+                         Progress* progress) {
   if (run_dirs.empty()) throw Error(ErrorKind::InvalidArgument, "report: no run folder given");
-  if (options.html.empty()) throw Error(ErrorKind::InvalidArgument, "report: no HTML file (--out) given");
+  if (options.html.empty())
+    throw Error(ErrorKind::InvalidArgument, "report: no HTML file (--out) given");
   if (fs::is_directory(options.html))
-    throw Error(ErrorKind::InvalidArgument, options.html.string() + ": is a folder; give the HTML file's name");
+    throw Error(ErrorKind::InvalidArgument,
+                options.html.string() + ": is a folder; give the HTML file's name");
   if (!options.pdf.empty() && fs::is_directory(options.pdf))
-    throw Error(ErrorKind::InvalidArgument, options.pdf.string() + ": is a folder; give the PDF file's name");
+    throw Error(ErrorKind::InvalidArgument,
+                options.pdf.string() + ": is a folder; give the PDF file's name");
   report(progress, "report: read", 0.0);
   std::vector<RunData> runs;
   std::set<std::string> labels;
   for (std::size_t k = 0; k < run_dirs.size(); ++k) {
     runs.push_back(load_run(run_dirs[k]));
     std::string label = runs.back().label;
-    for (int i = 2; labels.count(label); ++i) label = runs.back().label + " (" + std::to_string(i) + ")";
+    for (int i = 2; labels.count(label); ++i)
+      label = runs.back().label + " (" + std::to_string(i) + ")";
     runs.back().label = label;
     labels.insert(label);
     report(progress, "report: read", double(k + 1) / run_dirs.size());
@@ -92,7 +101,8 @@ ReportFiles write_report(const std::vector<fs::path>& run_dirs, const ReportOpti
   fs::create_directories(html.parent_path(), ec);
   const std::string href = html.stem().string() + "_files";
   const fs::path images = html.parent_path() / href;
-  const fs::path tmp_images = html.parent_path() / ("." + href + ".tmp-" + std::to_string(::getpid()));
+  const fs::path tmp_images =
+      html.parent_path() / ("." + href + ".tmp-" + std::to_string(::getpid()));
   fs::remove_all(tmp_images, ec);
   ReportFiles files;
   try {
@@ -123,7 +133,8 @@ ReportFiles write_report(const std::vector<fs::path>& run_dirs, const ReportOpti
     throw;
   }
   fs::remove_all(tmp_images, ec);
-  for (const RunData& r : runs) files.notes.insert(files.notes.end(), r.notes.begin(), r.notes.end());
+  for (const RunData& r : runs)
+    files.notes.insert(files.notes.end(), r.notes.begin(), r.notes.end());
   report(progress, "report: write", 1.0);
   return files;
 }

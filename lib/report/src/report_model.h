@@ -34,7 +34,7 @@ struct RunData {
   std::filesystem::path dir;
   std::string label;  // the folder's name (made unique among the runs)
   nlohmann::json metrics;
-  PipelineParams params;  // read back from metrics.json "params"
+  PipelineParams params;    // read back from metrics.json "params"
   std::string result_name;  // "T_op" or "T1": the mesh the maps are of
   std::optional<SurfaceMesh> t0, result, reference;
   std::vector<MapData> maps;  // in a fixed order; see kMapOrder
@@ -59,8 +59,9 @@ struct Cell {
   bool best = false;     // the better value of a row of several runs
   bool warning = false;  // a count that is a problem (non-zero)
   bool changed = false;  // a parameter not at its default
-  std::string stat;      // a map statistic computed by the report ("mean", ...): not in metrics.json
-  std::string default_of;  // the default of this parameter key (from the parameter table, not metrics.json)
+  std::string stat;  // a map statistic computed by the report ("mean", ...): not in metrics.json
+  std::string
+      default_of;  // the default of this parameter key (from the parameter table, not metrics.json)
 };
 using Row = std::vector<Cell>;
 
@@ -110,7 +111,8 @@ struct Figures {
 Figures render_figures(std::vector<RunData>& runs, const std::filesystem::path& images_dir,
                        const ReportOptions& options, Progress* progress);
 
-Document build_document(const std::vector<RunData>& runs, const Figures& figures, const ReportOptions& options);
+Document build_document(const std::vector<RunData>& runs, const Figures& figures,
+                        const ReportOptions& options);
 
 // Number formatting shared by every cell: 4 significant digits ("0.03238",
 // "1.2e-05"), whole numbers as they are.
@@ -118,9 +120,9 @@ std::string format_number(double value);
 
 // Writers. images_ref: how an <img> names a picture (a relative path, or a
 // data: URI when self-contained).
-std::string to_html(const Document& doc, const std::filesystem::path& images_dir, bool self_contained,
-                    const std::string& images_href);
-void write_pdf(const Document& doc, const std::filesystem::path& images_dir, const std::filesystem::path& pdf,
-               Paper paper);
+std::string to_html(const Document& doc, const std::filesystem::path& images_dir,
+                    bool self_contained, const std::string& images_href);
+void write_pdf(const Document& doc, const std::filesystem::path& images_dir,
+               const std::filesystem::path& pdf, Paper paper);
 
 }  // namespace cagex::reporting

@@ -3,19 +3,20 @@
 #include <cmath>
 #include <fstream>
 
-#include "cagex/shape/detail_optimization.h"
 #include "cagex/mesh/error.h"
 #include "cagex/mesh/mesh_io.h"
 #include "cagex/pipeline/project.h"
+#include "cagex/shape/detail_optimization.h"
 #include "report_model.h"
 
 namespace fs = std::filesystem;
 
 namespace cagex::reporting {
 
-const std::vector<std::string> kMapOrder = {"mean_curvature",   "gaussian_curvature",  "area_log2_ratio",
-                                            "conformal_distortion", "edge_length_change", "inverted",
-                                            "detail_loss",      "reference_error",     "branch_difference"};
+const std::vector<std::string> kMapOrder = {
+    "mean_curvature",       "gaussian_curvature", "area_log2_ratio",
+    "conformal_distortion", "edge_length_change", "inverted",
+    "detail_loss",          "reference_error",    "branch_difference"};
 
 Stats statistics(const Eigen::VectorXd& values) {
   std::vector<double> v;
@@ -79,12 +80,15 @@ RunData load_run(const fs::path& dir) {
   RunData run;
   run.dir = dir;
   run.label = fs::absolute(dir).lexically_normal().filename().string();
-  if (run.label.empty()) run.label = fs::absolute(dir).lexically_normal().parent_path().filename().string();
+  if (run.label.empty())
+    run.label = fs::absolute(dir).lexically_normal().parent_path().filename().string();
   const fs::path metrics = dir / "metrics.json";
   if (!fs::is_directory(dir))
-    throw Error(ErrorKind::InvalidArgument, dir.string() + ": is not a folder (give a `cagex run --out` folder)");
+    throw Error(ErrorKind::InvalidArgument,
+                dir.string() + ": is not a folder (give a `cagex run --out` folder)");
   if (!fs::is_regular_file(metrics))
-    throw Error(ErrorKind::InvalidArgument, dir.string() + ": has no metrics.json: not an output folder of cagex run");
+    throw Error(ErrorKind::InvalidArgument,
+                dir.string() + ": has no metrics.json: not an output folder of cagex run");
   {
     std::ifstream in(metrics);
     run.metrics = nlohmann::json::parse(in, nullptr, false);
@@ -93,7 +97,8 @@ RunData load_run(const fs::path& dir) {
     throw Error(ErrorKind::ParseError, metrics.string() + ": is not a JSON object");
   for (const char* key : {"params", "stage_seconds", "cage", "fit", "targets", "warnings"})
     if (!run.metrics.contains(key))
-      throw Error(ErrorKind::ParseError, metrics.string() + ": has no '" + key + "' (not written by cagex run?)");
+      throw Error(ErrorKind::ParseError,
+                  metrics.string() + ": has no '" + key + "' (not written by cagex run?)");
   // The parameters, checked by the parameter table as a project file is
   // (paths stay as written: base "" keeps them).
   run.params = project_from_json(run.metrics["params"], {}, metrics.string());
@@ -111,14 +116,18 @@ RunData load_run(const fs::path& dir) {
     run.notes.push_back(run.label + ": no T1 or T_op mesh in the folder: no colour maps");
   }
   const std::string t0_text = first_path(run.metrics["params"], "t0");
-  if (auto p = resolve(dir, t0_text)) run.t0 = read_mesh(*p);
+  if (auto p = resolve(dir, t0_text))
+    run.t0 = read_mesh(*p);
   else
-    run.notes.push_back(run.label + ": T0 '" + t0_text +
-                        "' not found: no T0 picture and no maps against T0 (distortion, detail loss)");
+    run.notes.push_back(
+        run.label + ": T0 '" + t0_text +
+        "' not found: no T0 picture and no maps against T0 (distortion, detail loss)");
   const std::string ref_text = first_path(run.metrics["params"], "reference");
   if (!ref_text.empty()) {
-    if (auto p = resolve(dir, ref_text)) run.reference = read_mesh(*p);
-    else run.notes.push_back(run.label + ": reference '" + ref_text + "' not found: no error map");
+    if (auto p = resolve(dir, ref_text))
+      run.reference = read_mesh(*p);
+    else
+      run.notes.push_back(run.label + ": reference '" + ref_text + "' not found: no error map");
   }
 
   if (run.result) {
@@ -126,7 +135,8 @@ RunData load_run(const fs::path& dir) {
     std::vector<QualityMap> maps = curvature_maps(X);
     if (run.t0 && run.t0->num_vertices() == X.num_vertices() && run.t0->same_faces(X)) {
       for (QualityMap& m : distortion_maps(*run.t0, X)) maps.push_back(std::move(m));
-      maps.push_back(magnitude_map("detail_loss", "Detail loss | |Lx| - |L x0| |", detail_loss(*run.t0, X.V)));
+      maps.push_back(
+          magnitude_map("detail_loss", "Detail loss | |Lx| - |L x0| |", detail_loss(*run.t0, X.V)));
     } else if (run.t0) {
       run.notes.push_back(run.label + ": T0 does not have " + run.result_name +
                           "'s faces: no maps against T0");

@@ -32,9 +32,9 @@ struct ReportOptions {
   bool self_contained = false;
   std::filesystem::path pdf;  // empty: no PDF
   Paper paper = Paper::A4;
-  bool edges = false;   // draw polygon edges on the stage pictures (quad meshes)
-  int max_frames = 5;   // frames in the filmstrip at most
-  std::string title;    // empty: "Cage Explorer report: <run folder names>"
+  bool edges = false;  // draw polygon edges on the stage pictures (quad meshes)
+  int max_frames = 5;  // frames in the filmstrip at most
+  std::string title;   // empty: "Cage Explorer report: <run folder names>"
 };
 
 struct ReportFiles {
@@ -49,8 +49,8 @@ struct ReportFiles {
 // Error(ParseError) for a metrics.json that is not one, Error(Unavailable)
 // without an X display, Error(IoError) when a file cannot be written,
 // Error(Cancelled) when progress asks for it.
-ReportFiles write_report(const std::vector<std::filesystem::path>& run_dirs, const ReportOptions& options,
-                         Progress* progress = nullptr);
+ReportFiles write_report(const std::vector<std::filesystem::path>& run_dirs,
+                         const ReportOptions& options, Progress* progress = nullptr);
 
 // "a4" / "letter" (case-insensitive); throws Error(InvalidArgument).
 Paper paper_from_string(const std::string& name);
