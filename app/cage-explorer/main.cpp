@@ -58,7 +58,8 @@ int main(int argc, char** argv) {
   QCommandLineOption verbose("verbose", "Echo the log panel on stderr.");
   QCommandLineOption size("size", "Window size WxH.", "WxH", "1240x820");
   for (auto* o : {&example, &project, &s0, &s1, &t0, &reference, &compare, &compare_coords, &colour, &layout,
-                  &screenshot, &window_shot, &export_dir, &report_file, &magnification, &transparent, &active_only, &quit, &verbose, &size})
+                  &screenshot, &window_shot, &export_dir, &report_file, &magnification, &transparent, &active_only,
+                  &quit, &verbose, &size})
     parser.addOption(*o);
   parser.process(app);
   // A name the window does not know is an error that lists the names, like

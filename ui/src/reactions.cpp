@@ -270,7 +270,9 @@ bool ReportReaction::start(MainWindow& window, const QString& html, std::functio
                      bar->hide();
                      const bool ok = status == QProcess::NormalExit && code == 0;
                      if (ok) log->append(0, QString("report: wrote %1 and %2").arg(html, pdf));
-                     else log->append(2, "report: " + (last_error->isEmpty() ? QString("cagex report failed") : *last_error));
+                     else
+                       log->append(2, "report: " + (last_error->isEmpty() ? QString("cagex report failed")
+                                                                         : *last_error));
                      g_report = nullptr;
                      process->deleteLater();
                      if (done) done(ok);
