@@ -8,7 +8,8 @@
 #   cagex_coordinates  Mean Value, Green, Harmonic cage coordinates        -> mesh
 #   cagex_cage         cage builder, CGAL checks, cage files               -> coordinates
 #   cagex_fit          alignment, cage fit, transfer (paper 3.1-3.2)       -> cage, quality
-#   cagex_shape        Laplacians, detail optimisation, interpolation      -> mesh
+#   cagex_shape        Laplacians, detail optimisation, interpolation,
+#                      shape-preserving refinement                         -> mesh, quality
 #   cagex_pipeline     the parameter table, the whole run, sequences, project files -> all
 #   cagex_export       glTF and mesh-sequence export of animations         -> mesh, shape
 foreach(stage mesh quality coordinates cage fit shape pipeline export)

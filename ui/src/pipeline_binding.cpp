@@ -34,6 +34,8 @@ std::vector<vtkAlgorithm*> stage_algorithms(const cagex::vtk::StageBranch& b, St
       return {b.fit};
     case StageId::Transfer:
       return {b.transfer};
+    case StageId::Refine:
+      return {b.refine};
     case StageId::Optimise:
       return {b.detail};
     case StageId::Interpolate:
@@ -52,6 +54,8 @@ StageId node_of(ParameterStage stage) {
       return StageId::Coordinates;
     case ParameterStage::Fit:
       return StageId::Fit;
+    case ParameterStage::Refine:
+      return StageId::Refine;
     case ParameterStage::Detail:
       return StageId::Optimise;
     case ParameterStage::Interpolation:

@@ -31,12 +31,12 @@ namespace cagex::ui {
 
 const char* stage_name(StageId stage) {
   static const char* names[] = {"Inputs", "Align", "Cage", "Coordinates",
-                                "Fit", "Transfer", "Optimise", "Interpolate"};
+                                "Fit", "Transfer", "Refine", "Optimise", "Interpolate"};
   return names[int(stage)];
 }
 const char* stage_key(StageId stage) {
   static const char* keys[] = {"inputs", "align", "cage", "coordinates",
-                               "fit", "transfer", "optimise", "interpolate"};
+                               "fit", "transfer", "refine", "optimise", "interpolate"};
   return keys[int(stage)];
 }
 const char* to_string(NodeState state) {

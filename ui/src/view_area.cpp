@@ -269,7 +269,7 @@ void ViewArea::refresh() {
     // The run's own number (cagex::reference_error, as in metrics.json).
     if (r.result && !r.result->targets.empty()) {
       const cagex::TargetResult& t = r.result->targets[0];
-      const auto& e = t.optimized ? t.error_optimized : t.error;
+      const auto& e = t.optimized ? t.error_optimized : t.refined ? t.error_refined : t.error;
       if (e) text += QString("   RMS error / diag %1").arg(e->rms, 0, 'g', 3);
     }
     return text;

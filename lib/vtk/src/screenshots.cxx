@@ -118,6 +118,7 @@ std::vector<fs::path> write_run_screenshots(const fs::path& run_dir, const Scree
   const bool several = !t1;
   if (several) t1 = load("T1_0");
   const auto top = several ? load("T_op_0") : load("T_op");
+  const auto tref = several ? load("T_ref_0") : load("T_ref");
   std::optional<SurfaceMesh> t0, reference;
   if (!o.rest.empty()) t0 = read_mesh(o.rest);
   else if (auto p = metrics_path(run_dir, "t0")) t0 = read_mesh(*p);
@@ -152,6 +153,7 @@ std::vector<fs::path> write_run_screenshots(const fs::path& run_dir, const Scree
     if (t0) put({{{surface(*t0, o)}, "T0"}, b}, "Transfer", "transfer.png");
     else put({b}, "Transfer", "transfer.png");
   }
+  if (t1 && tref) put({{{surface(*t1, o)}, "T1"}, {{surface(*tref, o)}, "T_ref"}}, "Refinement", "refined.png");
   if (t1 && top) put({{{surface(*t1, o)}, "T1"}, {{surface(*top, o)}, "T_op"}}, "Detail optimisation", "optimized.png");
   if (!frame_files.empty()) {
     const int n = static_cast<int>(frame_files.size());
@@ -167,9 +169,9 @@ std::vector<fs::path> write_run_screenshots(const fs::path& run_dir, const Scree
     render_to_png(strip, render_options(narrow, "Interpolation"), path);
     written.push_back(path);
   }
-  const std::optional<SurfaceMesh>& final_mesh = top ? top : t1;
+  const std::optional<SurfaceMesh>& final_mesh = top ? top : tref ? tref : t1;
   if (final_mesh && o.colour_maps) {
-    const std::string label = top ? "T_op" : "T1";
+    const std::string label = top ? "T_op" : tref ? "T_ref" : "T1";
     write_maps(*final_mesh, curvature_maps(*final_mesh), label, out, "", o, &written);
     if (t0) write_maps(*final_mesh, maps_against(*t0, *final_mesh, reference), label, out, "", o, &written);
   }

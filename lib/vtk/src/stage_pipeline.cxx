@@ -32,9 +32,12 @@ StageBranch make_stage_branch(vtkAlgorithmOutput* s0, vtkAlgorithmOutput* s1,
   b.transfer->SetInputConnection(0, b.coords_target->GetOutputPort());
   b.transfer->SetCageConnection(b.cage->GetOutputPort());
   b.transfer->SetDeformedCageConnection(b.fit->GetOutputPort());
+  b.refine = vtkSmartPointer<vtkShapeRefinementFilter>::New();
+  b.refine->SetInputConnection(0, t0);
+  b.refine->SetTransferredConnection(b.transfer->GetOutputPort());
   b.detail = vtkSmartPointer<vtkDetailOptimizationFilter>::New();
   b.detail->SetInputConnection(0, t0);
-  b.detail->SetTransferredConnection(b.transfer->GetOutputPort());
+  b.detail->SetTransferredConnection(b.refine->GetOutputPort());
   b.interpolate = vtkSmartPointer<vtkShapeInterpolationFilter>::New();
   b.interpolate->SetInputConnection(0, t0);
   b.interpolate->SetTargetConnection(b.detail->GetOutputPort());
@@ -50,6 +53,8 @@ void apply_parameters(StageBranch& b, const PipelineParams& p) {
     c->SetOptions(p.coord_options);
   }
   b.fit->SetOptions(p.fit);
+  b.refine->SetEnabled(p.refine);
+  b.refine->SetOptions(p.refinement);
   b.detail->SetEnabled(p.optimize);
   b.detail->SetOptions(p.detail);
   b.interpolate->SetOptions(p.interpolation);
@@ -62,6 +67,8 @@ PipelineParams branch_parameters(const StageBranch& b) {
   p.coords = b.coords_source->GetCoordinateKind();
   p.coord_options = b.coords_source->GetOptions();
   p.fit = b.fit->GetOptions();
+  p.refine = b.refine->GetEnabled();
+  p.refinement = b.refine->GetOptions();
   p.optimize = b.detail->GetEnabled();
   p.detail = b.detail->GetOptions();
   p.interpolation = b.interpolate->GetOptions();
@@ -101,6 +108,12 @@ PipelineResult collect_result(const StageBranch& b, const SurfaceMesh* reference
   t.T1 = output_mesh(b.transfer, 0, "T1");
   t.check = b.transfer->GetCheck();
   t.transfer_warnings = b.transfer->GetWarnings();
+  t.refined = b.refine->GetEnabled();
+  if (t.refined) {
+    t.T_ref = output_mesh(b.refine, 0, "T_ref");
+    t.refine = b.refine->GetResult();
+    t.refine_warnings = b.refine->GetWarnings();
+  }
   t.optimized = b.detail->GetEnabled();
   if (t.optimized) {
     t.T_op = output_mesh(b.detail, 0, "T_op");
@@ -114,6 +127,7 @@ PipelineResult collect_result(const StageBranch& b, const SurfaceMesh* reference
   }
   if (reference && reference->num_vertices() > 0) {
     t.error = reference_error(t.T1.V, reference->V);
+    if (t.refined) t.error_refined = reference_error(t.T_ref.V, reference->V);
     if (t.optimized) t.error_optimized = reference_error(t.T_op.V, reference->V);
     t.do_nothing_error = reference_error(
         from_polydata(vtkPolyData::SafeDownCast(b.detail->GetInputDataObject(0, 0)), "T0").V,

@@ -24,6 +24,8 @@ const char* to_string(ParameterStage stage) {
       return "coordinates";
     case ParameterStage::Fit:
       return "fit";
+    case ParameterStage::Refine:
+      return "refine";
     case ParameterStage::Detail:
       return "detail";
     case ParameterStage::Interpolation:
@@ -200,6 +202,33 @@ std::vector<ParameterInfo> make_table() {
       info(Stage::Interpolation, "sequence.inbetweens", "--inbetweens", "In-betweens", Type::Int,
            "Source sequences: frames interpolated between consecutive output frames with --interp (0: none)"),
       0, 1000, [](auto& p) -> auto& { return p.sequence.inbetweens; })));
+  // Shape-preserving refinement (refinement.h; beyond the paper).
+  t.push_back(value<bool>(
+      info(Stage::Refine, "refine.enabled", "--refine", "Refine", Type::Bool,
+           "As-rigid-as-possible refinement of the transferred target towards T0's local shape with a"
+           " weak pull to T1 (Sorkine and Alexa 2007), then local repair of inverted faces: writes T_ref"),
+      [](auto& p) -> auto& { return p.refine; }));
+  t.push_back(number<double>(
+      info(Stage::Refine, "refine.weight", "--refine-weight", "Pull weight", Type::Double,
+           "Dimensionless weight of the area-weighted mean of |x - x_T1|^2: smaller keeps T0's local shape"
+           " more and follows the cage less"),
+      1e-8, 1e6, [](auto& p) -> auto& { return p.refinement.weight; }));
+  t.push_back(number<int>(
+      info(Stage::Refine, "refine.iterations", "--refine-iterations", "Iterations", Type::Int,
+           "Local/global ARAP steps at most"),
+      0, 100000, [](auto& p) -> auto& { return p.refinement.max_iterations; }));
+  t.push_back(not_in_panel(number<double>(
+      info(Stage::Refine, "refine.tolerance", "--refine-tolerance", "Tolerance", Type::Double,
+           "Stop when one ARAP step lowers the energy by less than this fraction"),
+      0.0, 1.0, [](auto& p) -> auto& { return p.refinement.relative_tolerance; })));
+  t.push_back(value<bool>(
+      info(Stage::Refine, "refine.repair", "--repair-folds", "Repair folds", Type::Bool,
+           "Re-place the neighbourhood of each face still inverted by T0's and relax it locally"),
+      [](auto& p) -> auto& { return p.refinement.repair_folds; }));
+  t.push_back(number<int>(
+      info(Stage::Refine, "refine.repair_rings", "--repair-rings", "Repair rings", Type::Int,
+           "Fold repair: the neighbourhood grows up to this many vertex rings"),
+      1, 100, [](auto& p) -> auto& { return p.refinement.repair_max_rings; }));
   // Detail optimisation (paper Eq. 5).
   t.push_back(value<bool>(
       info(Stage::Detail, "detail.enabled", "--optimize", "Optimise", Type::Bool,

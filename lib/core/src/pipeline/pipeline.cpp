@@ -57,6 +57,7 @@ std::vector<std::string> PipelineResult::warnings() const {
     const std::string tag =
         targets.size() > 1 ? "target " + std::to_string(k) + ": " : std::string();
     append(out, tag + "transfer: ", targets[k].transfer_warnings);
+    append(out, tag + "refine: ", targets[k].refine_warnings);
     append(out, tag + "optimise: ", targets[k].detail_warnings);
   }
   append(out, "sequence: ", sequence.warnings);
@@ -156,6 +157,19 @@ TransferStage transfer_target(const CageCoordinates& coords_t0, const Cage& cage
                           " faces of T1 are inverted relative to T0");
   append(st.warnings, "",
          outside_warnings(coords_t0.kind, st.check.outside_points, T0.num_vertices(), "target"));
+  return st;
+}
+
+RefineStage refine_target(const SurfaceMesh& T0, const SurfaceMesh& T1, const RefineOptions& options,
+                          Progress* progress) {
+  RefineStage st;
+  st.refine = refine_shape(T0, T1.V, options, progress);
+  st.T_ref = with_positions(T1, st.refine.X);
+  st.refine.X.resize(0, 3);
+  if (!st.refine.repair_note.empty()) st.warnings.push_back(st.refine.repair_note);
+  if (!st.refine.converged)
+    st.warnings.push_back("refinement stopped after " + std::to_string(st.refine.iterations) +
+                          " iterations without converging (refine.iterations)");
   return st;
 }
 
@@ -262,10 +276,19 @@ PipelineResult run_pipeline(const PipelineInputs& in, const PipelineParams& para
     outside.push_back(tr.check.outside_points);
     timer.stop("transfer");
     check_cancelled(progress, "transfer");
+    if (params.refine) {
+      timer.start();
+      RefineStage rs = refine_target(T0, tr.T1, params.refinement, progress);
+      tr.refined = true;
+      tr.T_ref = std::move(rs.T_ref);
+      tr.refine = std::move(rs.refine);
+      tr.refine_warnings = std::move(rs.warnings);
+      timer.stop("refine");
+    }
     if (params.optimize) {
       timer.start();
       auto optimizer = std::make_unique<DetailOptimizer>(T0, params.detail, progress);
-      DetailStage ds = optimize_target(T0, tr.T1, *optimizer, {}, progress);
+      DetailStage ds = optimize_target(T0, tr.transferred(), *optimizer, {}, progress);
       if (sequence) optimizers.push_back(std::move(optimizer));
       tr.optimized = true;
       tr.T_op = std::move(ds.T_op);
@@ -283,6 +306,7 @@ PipelineResult run_pipeline(const PipelineInputs& in, const PipelineParams& para
     }
     if (!in.references.empty() && in.references[k].num_vertices() > 0) {
       tr.error = reference_error(tr.T1.V, in.references[k].V);
+      if (tr.refined) tr.error_refined = reference_error(tr.T_ref.V, in.references[k].V);
       if (tr.optimized) tr.error_optimized = reference_error(tr.T_op.V, in.references[k].V);
       tr.do_nothing_error = reference_error(T0.V, in.references[k].V);
     }

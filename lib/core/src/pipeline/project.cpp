@@ -300,8 +300,20 @@ json metrics_json(const PipelineParams& params, const PipelineResult& r) {
                {"outside_points", t.check.outside_points},
                {"deformed_cage_self_intersections", t.check.deformed_cage_self_intersections}};
     if (t.error) tj["reference"] = reference_json(*t.error);
+    if (t.error_refined) tj["reference_refined"] = reference_json(*t.error_refined);
     if (t.error_optimized) tj["reference_optimized"] = reference_json(*t.error_optimized);
     if (t.do_nothing_error) tj["do_nothing"] = reference_json(*t.do_nothing_error);
+    if (t.refined) {
+      const RefineResult& rf = t.refine;
+      tj["refine"] = {{"weight", params.refinement.weight},
+                      {"iterations", rf.iterations},         {"converged", rf.converged},
+                      {"energy", rf.energy},                 {"inverted_faces_before", rf.inverted_before},
+                      {"inverted_faces_after_arap", rf.inverted_after_arap},
+                      {"inverted_faces_after", rf.inverted_after},
+                      {"repaired_regions", rf.repaired_regions}, {"repair_note", rf.repair_note},
+                      {"seconds_factorize", rf.seconds_factorize}, {"seconds_solve", rf.seconds_solve},
+                      {"seconds_repair", rf.seconds_repair}};
+    }
     if (t.optimized) {
       const DetailResult& d = t.detail;
       tj["optimize"] = {{"omega", params.detail.omega},
@@ -335,7 +347,7 @@ json metrics_json(const PipelineParams& params, const PipelineResult& r) {
   // The first target's stages at the top level as well (the single-target
   // layout that scripts read).
   if (!m["targets"].empty()) {
-    for (const char* key : {"optimize", "interpolation"})
+    for (const char* key : {"refine", "optimize", "interpolation"})
       if (m["targets"][0].contains(key)) m[key] = m["targets"][0][key];
   }
   if (r.sequence.frames > 0) {
@@ -400,6 +412,7 @@ std::vector<std::string> output_file_names(const PipelineParams& p, const Pipeli
     const std::string tag = several ? "_" + std::to_string(k) : std::string();
     const std::string ext = output_extension(k < p.t0.size() ? p.t0[k] : fs::path("x.obj"), t.T1);
     names.push_back("T1" + tag + ext);
+    if (t.refined) names.push_back("T_ref" + tag + ext);
     if (t.optimized) names.push_back("T_op" + tag + ext);
     for (std::size_t f = 0; f < t.frames.size(); ++f) names.push_back(frame_file_name(f, t.frames.size(), tag) + ext);
   }
@@ -545,6 +558,7 @@ std::vector<std::string> write_pipeline_outputs(const PipelineParams& p, const P
     auto put = [&](const SurfaceMesh& mesh) { write_mesh(tmp / names.at(i++), mesh); };
     for (const TargetResult& t : r.targets) {
       put(t.T1);
+      if (t.refined) put(t.T_ref);
       if (t.optimized) put(t.T_op);
       SurfaceMesh frame = t.T1;
       for (const Eigen::MatrixX3d& X : t.frames) {

@@ -29,9 +29,10 @@ struct RunBook;        // per-filter bookkeeping (src/pipeline_controller.cpp)
 struct RunState;       // what a worker run hands back
 
 // The pipeline's nodes (paper Sec. 3: alignment 3.1, cage 3.2, coordinates,
-// cage fit Eq. 4, transfer, detail optimisation Eq. 5, interpolation Eq. 6).
-enum class StageId { Inputs, Align, Cage, Coordinates, Fit, Transfer, Optimise, Interpolate };
-constexpr int kStageCount = 8;
+// cage fit Eq. 4, transfer, shape-preserving refinement, detail optimisation
+// Eq. 5, interpolation Eq. 6).
+enum class StageId { Inputs, Align, Cage, Coordinates, Fit, Transfer, Refine, Optimise, Interpolate };
+constexpr int kStageCount = 9;
 const char* stage_name(StageId stage);  // "Inputs", "Align", ...
 const char* stage_key(StageId stage);   // "inputs", "align", ... (project file keys)
 inline StageId stage_at(int index) { return static_cast<StageId>(index); }

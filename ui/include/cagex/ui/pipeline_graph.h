@@ -1,5 +1,5 @@
 // The visual pipeline: a node graph (QGraphicsView) of the stages
-// Inputs -> Align -> Cage -> Coordinates -> Fit -> Transfer -> Optimise ->
+// Inputs -> Align -> Cage -> Coordinates -> Fit -> Transfer -> Refine -> Optimise ->
 // Interpolate. Each node shows its state (colour and text), the progress of
 // a running stage and its last run time; a click selects it.
 #pragma once

@@ -10,6 +10,7 @@
 #include "cagex/coordinates/coordinates.h"
 #include "cagex/shape/detail_optimization.h"
 #include "cagex/shape/interpolation.h"
+#include "cagex/shape/refinement.h"
 
 namespace cagex {
 
@@ -32,6 +33,12 @@ inline bool operator==(const DetailOptions& a, const DetailOptions& b) {
   return a.omega == b.omega && a.max_iterations == b.max_iterations &&
          a.relative_tolerance == b.relative_tolerance && a.tiny_fraction == b.tiny_fraction &&
          a.flip_fallback == b.flip_fallback && a.extrapolation == b.extrapolation &&
+         a.laplacian.clamp_fraction == b.laplacian.clamp_fraction;
+}
+inline bool operator==(const RefineOptions& a, const RefineOptions& b) {
+  return a.weight == b.weight && a.max_iterations == b.max_iterations &&
+         a.relative_tolerance == b.relative_tolerance && a.repair_folds == b.repair_folds &&
+         a.repair_max_rings == b.repair_max_rings && a.repair_iterations == b.repair_iterations &&
          a.laplacian.clamp_fraction == b.laplacian.clamp_fraction;
 }
 inline bool operator==(const InterpolationOptions& a, const InterpolationOptions& b) {

@@ -18,7 +18,7 @@
 
 namespace cagex {
 
-enum class ParameterStage { Align, Cage, Coordinates, Fit, Detail, Interpolation };
+enum class ParameterStage { Align, Cage, Coordinates, Fit, Refine, Detail, Interpolation };
 const char* to_string(ParameterStage stage);  // "align", "cage", ...
 
 enum class ParameterType {

@@ -26,6 +26,7 @@
 #include "cagex/mesh/mesh.h"
 #include "cagex/mesh/progress.h"
 #include "cagex/pipeline/sequence.h"
+#include "cagex/shape/refinement.h"
 #include "cagex/fit/transfer.h"
 
 namespace cagex {
@@ -50,6 +51,10 @@ struct PipelineParams {
   CoordinateKind coords = CoordinateKind::MeanValue;
   CoordinateOptions coord_options;
   FitOptions fit;
+  // Shape-preserving refinement (refinement.h) of every target after the
+  // transfer; the detail optimisation then starts from its result.
+  bool refine = true;
+  RefineOptions refinement;
   bool optimize = true;  // detail optimisation (paper Eq. 5) of every target
   DetailOptions detail;
   // interpolation.frames intermediate frames T0 -> result for every target;
@@ -63,6 +68,10 @@ struct TargetResult {
   SurfaceMesh T1;  // T0's faces (quads stay quads), transferred positions
   TransferCheck check;
   std::vector<std::string> transfer_warnings;
+  bool refined = false;
+  SurfaceMesh T_ref;     // refined: the shape-preserving refinement of T1
+  RefineResult refine;   // refined: its report (X is moved into T_ref)
+  std::vector<std::string> refine_warnings;
   bool optimized = false;
   SurfaceMesh T_op;     // optimized: the detail-restored T1
   DetailResult detail;  // optimized: its report (X is moved into T_op)
@@ -74,10 +83,13 @@ struct TargetResult {
   InterpolationResult interpolation;
   // Against the reference, when one is given.
   std::optional<ReferenceError> error;             // T1
+  std::optional<ReferenceError> error_refined;     // T_ref
   std::optional<ReferenceError> error_optimized;   // T_op
   std::optional<ReferenceError> do_nothing_error;  // T0
 
-  const SurfaceMesh& result() const { return optimized ? T_op : T1; }
+  const SurfaceMesh& result() const { return optimized ? T_op : refined ? T_ref : T1; }
+  // What the detail optimisation starts from: T_ref when refined, else T1.
+  const SurfaceMesh& transferred() const { return refined ? T_ref : T1; }
 };
 
 struct PipelineResult {
@@ -139,6 +151,15 @@ struct TransferStage {
 };
 TransferStage transfer_target(const CageCoordinates& coords_t0, const Cage& cage,
                               const Eigen::MatrixX3d& deformed_V, const SurfaceMesh& T0);
+
+// Shape-preserving refinement of one target (refinement.h) with its checks.
+struct RefineStage {
+  SurfaceMesh T_ref;
+  RefineResult refine;  // X moved into T_ref
+  std::vector<std::string> warnings;
+};
+RefineStage refine_target(const SurfaceMesh& T0, const SurfaceMesh& T1, const RefineOptions& options,
+                          Progress* progress = nullptr);
 
 // Detail optimisation of one target (paper Eq. 5) with its checks.
 struct DetailStage {

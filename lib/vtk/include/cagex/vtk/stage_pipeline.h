@@ -1,5 +1,6 @@
 // The paper's pipeline as one branch of lib/vtk's stage filters (align ->
-// cage -> coordinates -> fit -> transfer -> detail -> interpolation), wired
+// cage -> coordinates -> fit -> transfer -> refine -> detail ->
+// interpolation), wired
 // once here for the window and the tests, with lib/core's parameters
 // (PipelineParams) going to the filters and the filters' results coming
 // back as the PipelineResult that run_pipeline makes from the same inputs:
@@ -17,6 +18,7 @@
 #include "cagex/vtk/vtkCageTransferFilter.h"
 #include "cagex/vtk/vtkDetailOptimizationFilter.h"
 #include "cagex/vtk/vtkShapeInterpolationFilter.h"
+#include "cagex/vtk/vtkShapeRefinementFilter.h"
 
 namespace cagex::vtk {
 
@@ -26,6 +28,7 @@ struct StageBranch {
   vtkSmartPointer<vtkCageCoordinatesFilter> coords_source, coords_target;
   vtkSmartPointer<vtkCageFitFilter> fit;
   vtkSmartPointer<vtkCageTransferFilter> transfer;
+  vtkSmartPointer<vtkShapeRefinementFilter> refine;  // T1 -> T_ref (a pass-through when disabled)
   vtkSmartPointer<vtkDetailOptimizationFilter> detail;
   vtkSmartPointer<vtkShapeInterpolationFilter> interpolate;
 };

@@ -1,0 +1,82 @@
+// Shape-preserving refinement of a transferred target (beyond the paper: its
+// linear cage map flattens and swells limbs, Meng et al. Fig. 12):
+// as-rigid-as-possible (Sorkine and Alexa 2007) towards T0's local shape with
+// a weak pull to the transfer T1,
+//
+//   E(x, R) = sum_i sum_{j in N(i)} w_ij |(x_i - x_j) - R_i (p_i - p_j)|^2
+//             + sum_i lambda_i |x_i - x1_i|^2,
+//
+// p = T0 (rest), x1 = T1, w_ij the clamped cotangent weights of T0
+// (laplacian.h: Pinkall-Polthier for triangles, Bunge et al. 2020 for
+// polygons, where N(i) are the vertices sharing a polygon with i), and
+// lambda_i = weight * A_i / A (A_i the vertex's area on T0, A the total): the
+// pull is weight times the area-weighted mean squared distance to T1, so
+// weight is dimensionless and means the same at any resolution and in any
+// units (both terms are lengths squared). Local/global alternation: R_i =
+// the rotation of the polar decomposition of sum_j w_ij (x_i - x_j)(p_i -
+// p_j)^T, then (2 K + Lambda) x = 2 b + Lambda x1 with K the weighted graph
+// Laplacian of w and b_i = sum_j w_ij (R_i + R_j) / 2 (p_i - p_j);
+// 2 K + Lambda is factorised once, both steps minimise E exactly, so the
+// energy never increases.
+//
+// Fold repair: faces still inverted after the alternation (folds.h) are
+// repaired locally: their k-ring neighbourhood is re-placed by T0's
+// neighbourhood under the best rigid motion onto the region's border, then
+// a few ARAP iterations with the border held fixed; a repair is kept only
+// when it lowers the number of inverted faces, and the ring is grown (up to
+// repair_max_rings) while folds remain.
+#pragma once
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "cagex/shape/laplacian.h"
+#include "cagex/mesh/mesh.h"
+#include "cagex/mesh/progress.h"
+
+namespace cagex {
+
+struct RefineOptions {
+  // Dimensionless weight of the pull to T1 (lambda above). As it goes to 0
+  // the exact minimiser is T0 moved rigidly; large keeps T1. Chosen by
+  // leave-one-pose-out on the Sumner pairs (BENCHMARKS.md, "Refinement").
+  double weight = 10;
+  // Stop when the relative energy decrease (E_k-1 - E_k) / E_k-1 of one
+  // local/global step falls below this, or after max_iterations.
+  int max_iterations = 100;
+  double relative_tolerance = 1e-3;
+  // Local repair of the faces that remain inverted.
+  bool repair_folds = true;
+  int repair_max_rings = 4;     // the neighbourhood grows 1, 2, ... rings
+  int repair_iterations = 10;   // local ARAP steps per attempt
+  LaplacianOptions laplacian;   // clamp of the cotangent weights
+};
+
+struct RefineResult {
+  Eigen::MatrixX3d X;          // #V by 3 refined positions
+  std::vector<double> energy;  // energy[0] at x1 (with its best rotations), then per iteration
+  int iterations = 0;
+  bool converged = false;      // stopped by relative_tolerance
+  int inverted_before = 0;     // inverted faces of T1
+  int inverted_after_arap = 0; // after the alternation, before the repair
+  int inverted_after = 0;      // after the repair (the result)
+  int repaired_regions = 0;    // regions whose repair was kept
+  std::string repair_note;     // why folds remain (empty when none remain)
+  double seconds_factorize = 0, seconds_solve = 0, seconds_repair = 0;
+};
+
+// T0  rest target (its faces and positions: the weights and the rest shape).
+// T1  #V by 3 transferred positions (same vertex order as T0).
+// Throws Error(Mismatch) if the vertex counts differ, Error(InvalidArgument)
+// for weight <= 0 or negative counts, Error(NumericalFailure) if the
+// factorisation fails, Error(Cancelled) through progress.
+RefineResult refine_shape(const SurfaceMesh& T0, const Eigen::MatrixX3d& T1, const RefineOptions& options = {},
+                          Progress* progress = nullptr);
+
+// E(x, R(x)) of the stated energy with the best rotations for x (for tests
+// and reports), with the pull weight `weight` (RefineOptions::weight).
+double refinement_energy(const SurfaceMesh& T0, const Eigen::MatrixX3d& X, const Eigen::MatrixX3d& T1,
+                         double weight, const LaplacianOptions& laplacian = {});
+
+}  // namespace cagex

@@ -1,0 +1,445 @@
+// Shape-preserving refinement: ARAP towards T0 with a weak pull to T1, one
+// factorisation, and a local fold repair (see refinement.h).
+#include "cagex/shape/refinement.h"
+
+#include <algorithm>
+#include <iterator>
+#include <chrono>
+#include <cmath>
+#include <numeric>
+#include <string>
+
+#include "cagex/mesh/error.h"
+#include "cagex/quality/folds.h"
+#include "cagex/mesh/rotation.h"
+#include "sparse_cholesky.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+namespace cagex {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+using RowSparse = Eigen::SparseMatrix<double, Eigen::RowMajor>;
+const char* const kStage = "refinement";
+
+template <class Body>
+void parallel_rows(int n, const Body& body) {
+  tbb::parallel_for(tbb::blocked_range<int>(0, n, 2048), [&](const tbb::blocked_range<int>& r) {
+    for (int i = r.begin(); i != r.end(); ++i) body(i);
+  });
+}
+
+// Symmetric ARAP weights w_ij > 0 (off-diagonal only, row-major): -S_ij of
+// the stiffness matrix (cotangent / polygon Laplacian), clamped from below to
+// clamp_fraction of the mean absolute weight of rows i and j (obtuse
+// triangles' negative weights would make the energy indefinite).
+RowSparse arap_weights(const SurfaceMesh& T0, const LaplacianOptions& options) {
+  const RowSparse S = stiffness_matrix(T0, T0.V);
+  const int nv = T0.num_vertices();
+  Eigen::VectorXd mean_abs = Eigen::VectorXd::Zero(nv);
+  for (int i = 0; i < nv; ++i) {
+    int count = 0;
+    for (RowSparse::InnerIterator it(S, i); it; ++it)
+      if (it.col() != i) mean_abs(i) += std::abs(it.value()), ++count;
+    if (count) mean_abs(i) /= count;
+  }
+  std::vector<Eigen::Triplet<double>> triplets;
+  triplets.reserve(static_cast<std::size_t>(S.nonZeros()));
+  for (int i = 0; i < nv; ++i)
+    for (RowSparse::InnerIterator it(S, i); it; ++it) {
+      const int j = static_cast<int>(it.col());
+      if (j == i) continue;
+      const double floor = options.clamp_fraction * 0.5 * (mean_abs(i) + mean_abs(j));
+      const double w = std::max(-it.value(), floor);
+      if (w > 0) triplets.emplace_back(i, j, w);
+    }
+  RowSparse W(nv, nv);
+  W.setFromTriplets(triplets.begin(), triplets.end());
+  return W;
+}
+
+// The ARAP part of the energy and the rotations: for every vertex in rows
+// (all when empty), R_i = polar(sum_j w_ij e'_ij e_ij^T) and
+// E_i = sum_j w_ij |e'_ij - R_i e_ij|^2 = sum w |e'|^2 - 2 tr(R_i^T S_i) + sum w |e|^2.
+struct ArapTerms {
+  const RowSparse& W;
+  const Eigen::MatrixX3d& P;  // rest positions
+  Eigen::VectorXd rest_sq;    // sum_j w_ij |p_i - p_j|^2
+
+  ArapTerms(const RowSparse& w, const Eigen::MatrixX3d& p) : W(w), P(p), rest_sq(p.rows()) {
+    parallel_rows(static_cast<int>(P.rows()), [&](int i) {
+      double s = 0;
+      for (RowSparse::InnerIterator it(W, i); it; ++it) s += it.value() * (P.row(i) - P.row(it.col())).squaredNorm();
+      rest_sq(i) = s;
+    });
+  }
+
+  void rotation(int i, const Eigen::MatrixX3d& X, std::vector<Eigen::Matrix3d>& R, Eigen::VectorXd& E) const {
+    Eigen::Matrix3d C = Eigen::Matrix3d::Zero();
+    double deformed_sq = 0;
+    for (RowSparse::InnerIterator it(W, i); it; ++it) {
+      const Eigen::Vector3d e = (X.row(i) - X.row(it.col())).transpose();
+      const Eigen::Vector3d e0 = (P.row(i) - P.row(it.col())).transpose();
+      C.noalias() += it.value() * e * e0.transpose();
+      deformed_sq += it.value() * e.squaredNorm();
+    }
+    R[i] = polar_rotation(C);
+    E(i) = std::max(0.0, deformed_sq - 2.0 * (R[i].transpose() * C).trace() + rest_sq(i));
+  }
+
+  // b_i = sum_j w_ij (R_i + R_j) / 2 (p_i - p_j).
+  Eigen::RowVector3d rhs(int i, const std::vector<Eigen::Matrix3d>& R) const {
+    Eigen::Vector3d b = Eigen::Vector3d::Zero();
+    for (RowSparse::InnerIterator it(W, i); it; ++it) {
+      const Eigen::Vector3d e0 = (P.row(i) - P.row(it.col())).transpose();
+      b.noalias() += (0.5 * it.value()) * ((R[i] + R[it.col()]) * e0);
+    }
+    return b.transpose();
+  }
+};
+
+double sum_in_order(const Eigen::VectorXd& v) {
+  double s = 0;  // serial: the same bits on every run and thread count
+  for (Eigen::Index i = 0; i < v.size(); ++i) s += v(i);
+  return s;
+}
+
+// The pull weights lambda_i = weight * A_i / A: A_i the vertex's area (a
+// third of its triangles', a polygon's shared by its corners), A the total,
+// so that the pull is weight times the area-weighted mean squared distance
+// to T1, the same continuous energy at every resolution (a fixed lambda per
+// vertex would pull a mesh of 4x as many vertices 4x as hard against the
+// same ARAP energy). A vertex without area gets a thousandth of the mean.
+Eigen::VectorXd pull_weights(const SurfaceMesh& T0, double weight) {
+  const int nv = T0.num_vertices();
+  Eigen::VectorXd area = Eigen::VectorXd::Zero(nv);
+  for (int f = 0; f < T0.num_faces(); ++f) {
+    const FaceRef face = T0.face(f);
+    const double a = face_vector_area(T0.V, face).norm() / face.size;
+    for (int v : face) area(v) += a;
+  }
+  const double total = area.sum();
+  if (!(total > 0)) return Eigen::VectorXd::Constant(nv, weight / std::max(nv, 1));
+  const double floor = 1e-3 * total / nv;
+  for (int v = 0; v < nv; ++v) area(v) = std::max(area(v), floor);
+  return weight * area / area.sum();
+}
+
+double pull_energy(const Eigen::VectorXd& lambda, const Eigen::MatrixX3d& X, const Eigen::MatrixX3d& T1) {
+  double s = 0;
+  for (Eigen::Index i = 0; i < X.rows(); ++i) s += lambda(i) * (X.row(i) - T1.row(i)).squaredNorm();
+  return s;
+}
+
+// 2 K + diag(lambda) over the vertices in index (index[v] = row, -1: not in
+// the system), K the weighted graph Laplacian of W.
+Eigen::SparseMatrix<double> system_matrix(const RowSparse& W, const std::vector<int>& vertices,
+                                          const std::vector<int>& index, const Eigen::VectorXd& lambda) {
+  std::vector<Eigen::Triplet<double>> t;
+  for (std::size_t r = 0; r < vertices.size(); ++r) {
+    const int i = vertices[r];
+    double diagonal = lambda(i);
+    for (RowSparse::InnerIterator it(W, i); it; ++it) {
+      diagonal += 2.0 * it.value();
+      const int c = index[it.col()];
+      if (c >= 0) t.emplace_back(static_cast<int>(r), c, -2.0 * it.value());
+    }
+    t.emplace_back(static_cast<int>(r), static_cast<int>(r), diagonal);
+  }
+  const int n = static_cast<int>(vertices.size());
+  Eigen::SparseMatrix<double> A(n, n);
+  A.setFromTriplets(t.begin(), t.end());
+  return A;
+}
+
+void factorize(detail::SparseCholesky& cholesky, const Eigen::SparseMatrix<double>& A, const char* what) {
+  cholesky.analyze(A);
+  if (!cholesky.factorize(A))
+    throw Error(ErrorKind::NumericalFailure, std::string("refine_shape: factorisation of 2 K + lambda I failed (") +
+                                                 what + ", " + std::to_string(A.rows()) + " unknowns)");
+}
+
+// Vertex adjacency of the weights (who shares an energy term).
+std::vector<int> grow_rings(const RowSparse& W, std::vector<int> seed, int rings, std::vector<char>& in_set) {
+  const int nv = static_cast<int>(W.rows());
+  in_set.assign(nv, 0);
+  for (int v : seed) in_set[v] = 1;
+  std::vector<int> frontier = seed;
+  for (int r = 0; r < rings; ++r) {
+    std::vector<int> next;
+    for (int v : frontier)
+      for (RowSparse::InnerIterator it(W, v); it; ++it)
+        if (!in_set[it.col()]) in_set[it.col()] = 1, next.push_back(static_cast<int>(it.col()));
+    seed.insert(seed.end(), next.begin(), next.end());
+    frontier = std::move(next);
+  }
+  std::sort(seed.begin(), seed.end());
+  return seed;
+}
+
+struct Repair {
+  Eigen::MatrixX3d X;
+  int inverted = 0;
+};
+
+// One repair attempt on the faces in folded: the core (the folded faces'
+// vertices grown by rings) is re-placed by T0's core under the best rigid
+// motion of each connected piece's border (the vertices just outside), then
+// `iterations` ARAP steps of the whole energy with everything outside the
+// core held fixed.
+Eigen::MatrixX3d repair_region(const SurfaceMesh& T0, const RowSparse& W, const ArapTerms& terms,
+                               const Eigen::MatrixX3d& X0, const Eigen::MatrixX3d& T1, const Eigen::VectorXd& lambda,
+                               const std::vector<int>& folded, int rings, int iterations, std::vector<int>& core_out) {
+  const int nv = T0.num_vertices();
+  std::vector<int> seed;
+  for (int f : folded)
+    for (int v : T0.face(f)) seed.push_back(v);
+  std::sort(seed.begin(), seed.end());
+  seed.erase(std::unique(seed.begin(), seed.end()), seed.end());
+  std::vector<char> in_core;
+  const std::vector<int> core = grow_rings(W, seed, rings, in_core);
+  std::vector<int> index(nv, -1);
+  for (std::size_t r = 0; r < core.size(); ++r) index[core[r]] = static_cast<int>(r);
+
+  Eigen::MatrixX3d X = X0;
+  // Connected pieces of the core, each re-placed rigidly onto its border.
+  std::vector<int> piece(nv, -1);
+  int pieces = 0;
+  for (int s : core) {
+    if (piece[s] >= 0) continue;
+    std::vector<int> members{s}, border;
+    piece[s] = pieces;
+    for (std::size_t k = 0; k < members.size(); ++k)
+      for (RowSparse::InnerIterator it(W, members[k]); it; ++it) {
+        const int j = static_cast<int>(it.col());
+        if (!in_core[j]) border.push_back(j);
+        else if (piece[j] < 0) piece[j] = pieces, members.push_back(j);
+      }
+    ++pieces;
+    std::sort(border.begin(), border.end());
+    border.erase(std::unique(border.begin(), border.end()), border.end());
+    if (border.size() < 3) continue;  // a whole component: keep its positions as the start
+    // Kabsch of the border: T0 -> current.
+    Eigen::RowVector3d cp = Eigen::RowVector3d::Zero(), cx = Eigen::RowVector3d::Zero();
+    for (int b : border) cp += T0.V.row(b), cx += X.row(b);
+    cp /= double(border.size());
+    cx /= double(border.size());
+    Eigen::Matrix3d C = Eigen::Matrix3d::Zero();
+    for (int b : border) C += (X.row(b) - cx).transpose() * (T0.V.row(b) - cp);
+    const Eigen::Matrix3d R = polar_rotation(C);
+    for (int v : members) X.row(v) = cx + (T0.V.row(v) - cp) * R.transpose();
+  }
+
+  detail::SparseCholesky cholesky;
+  factorize(cholesky, system_matrix(W, core, index, lambda), "fold repair");
+  std::vector<Eigen::Matrix3d> Rot(nv, Eigen::Matrix3d::Identity());
+  Eigen::VectorXd E(nv);
+  // Rotations of the core and of its border (every vertex whose term involves a core vertex).
+  std::vector<char> touched;
+  const std::vector<int> region = grow_rings(W, core, 1, touched);
+  Eigen::MatrixXd rhs(core.size(), 3), solution;
+  for (int it = 0; it < iterations; ++it) {
+    for (int i : region) terms.rotation(i, X, Rot, E);
+    for (std::size_t r = 0; r < core.size(); ++r) {
+      const int i = core[r];
+      Eigen::RowVector3d b = 2.0 * terms.rhs(i, Rot) + lambda(i) * T1.row(i);
+      for (RowSparse::InnerIterator e(W, i); e; ++e)
+        if (index[e.col()] < 0) b += 2.0 * e.value() * X.row(e.col());
+      rhs.row(static_cast<Eigen::Index>(r)) = b;
+    }
+    cholesky.solve_into(rhs, solution);
+    for (std::size_t r = 0; r < core.size(); ++r) X.row(core[r]) = solution.row(static_cast<Eigen::Index>(r));
+  }
+  core_out = core;
+  return X;
+}
+
+// The inverted-face test (folds.h) is local: a face's verdict depends on the
+// positions of the vertices of the faces around it. So the faces whose
+// verdict a move of `moved` can change (a vertex within one ring of it) are
+// judged on the submesh of the faces within two rings, for the old and the
+// new positions. (The inside-out test of closed components does not apply
+// to a piece; the final count is the whole mesh's.)
+struct LocalFolds {
+  std::vector<int> faces;          // the faces whose verdict may change
+  std::vector<int> before, after;  // those inverted, with the old and the new positions
+};
+
+LocalFolds local_folds(const SurfaceMesh& T0, const RowSparse& W, const std::vector<std::vector<int>>& vertex_faces,
+                       const std::vector<int>& moved, const Eigen::MatrixX3d& X_old, const Eigen::MatrixX3d& X_new) {
+  std::vector<char> near1, near2;
+  const std::vector<int> ring1 = grow_rings(W, moved, 1, near1);
+  const std::vector<int> ring2 = grow_rings(W, moved, 2, near2);
+  auto faces_at = [&](const std::vector<int>& vertices) {
+    std::vector<int> f;
+    for (int v : vertices) f.insert(f.end(), vertex_faces[v].begin(), vertex_faces[v].end());
+    std::sort(f.begin(), f.end());
+    f.erase(std::unique(f.begin(), f.end()), f.end());
+    return f;
+  };
+  LocalFolds out;
+  out.faces = faces_at(ring1);
+  const std::vector<int> piece_faces = faces_at(ring2);
+  // The submesh of piece_faces, its vertices renumbered.
+  std::vector<int> local(T0.num_vertices(), -1), global;
+  SurfaceMesh piece;
+  std::vector<int> corners;
+  for (int f : piece_faces) {
+    corners.clear();
+    for (int v : T0.face(f)) {
+      if (local[v] < 0) local[v] = static_cast<int>(global.size()), global.push_back(v);
+      corners.push_back(local[v]);
+    }
+    piece.add_face(corners);
+  }
+  piece.V.resize(static_cast<Eigen::Index>(global.size()), 3);
+  Eigen::MatrixX3d A(piece.V.rows(), 3), B(piece.V.rows(), 3);
+  for (std::size_t k = 0; k < global.size(); ++k) {
+    piece.V.row(static_cast<Eigen::Index>(k)) = T0.V.row(global[k]);
+    A.row(static_cast<Eigen::Index>(k)) = X_old.row(global[k]);
+    B.row(static_cast<Eigen::Index>(k)) = X_new.row(global[k]);
+  }
+  std::vector<char> judged(piece_faces.size(), 0);
+  for (std::size_t k = 0, j = 0; k < piece_faces.size(); ++k) {
+    while (j < out.faces.size() && out.faces[j] < piece_faces[k]) ++j;
+    judged[k] = j < out.faces.size() && out.faces[j] == piece_faces[k];
+  }
+  for (int f : inverted_faces(piece, A))
+    if (judged[f]) out.before.push_back(piece_faces[f]);
+  for (int f : inverted_faces(piece, B))
+    if (judged[f]) out.after.push_back(piece_faces[f]);
+  return out;
+}
+
+}  // namespace
+
+double refinement_energy(const SurfaceMesh& T0, const Eigen::MatrixX3d& X, const Eigen::MatrixX3d& T1, double weight,
+                         const LaplacianOptions& laplacian) {
+  const int nv = T0.num_vertices();
+  if (X.rows() != nv || T1.rows() != nv)
+    throw Error(ErrorKind::Mismatch, "refinement_energy: positions do not have one row per vertex of T0 (" +
+                                         std::to_string(nv) + ")");
+  const RowSparse W = arap_weights(T0, laplacian);
+  const ArapTerms terms(W, T0.V);
+  std::vector<Eigen::Matrix3d> R(nv);
+  Eigen::VectorXd E(nv);
+  for (int i = 0; i < nv; ++i) terms.rotation(i, X, R, E);
+  return sum_in_order(E) + pull_energy(pull_weights(T0, weight), X, T1);
+}
+
+RefineResult refine_shape(const SurfaceMesh& T0, const Eigen::MatrixX3d& T1, const RefineOptions& options,
+                          Progress* progress) {
+  const int nv = T0.num_vertices();
+  if (T1.rows() != nv)
+    throw Error(ErrorKind::Mismatch,
+                "refine_shape: T1 has " + std::to_string(T1.rows()) + " vertices, T0 has " + std::to_string(nv));
+  if (!(options.weight > 0) || !std::isfinite(options.weight))
+    throw Error(ErrorKind::InvalidArgument,
+                "refine_shape: weight must be positive, got " + std::to_string(options.weight));
+  if (options.max_iterations < 0 || options.repair_max_rings < 0 || options.repair_iterations < 0)
+    throw Error(ErrorKind::InvalidArgument, "refine_shape: iteration and ring counts must be >= 0");
+  report(progress, kStage, 0.0);
+  RefineResult res;
+
+  auto t0 = Clock::now();
+  const RowSparse W = arap_weights(T0, options.laplacian);
+  const ArapTerms terms(W, T0.V);
+  const Eigen::VectorXd lambda = pull_weights(T0, options.weight);
+  std::vector<int> all(nv), identity(nv);
+  std::iota(all.begin(), all.end(), 0);
+  identity = all;
+  detail::SparseCholesky cholesky;
+  factorize(cholesky, system_matrix(W, all, identity, lambda), "global step");
+  res.seconds_factorize = seconds_since(t0);
+
+  t0 = Clock::now();
+  std::vector<Eigen::Matrix3d> R(nv);
+  Eigen::VectorXd E(nv);
+  Eigen::MatrixX3d X = T1;
+  auto local_step = [&]() {
+    parallel_rows(nv, [&](int i) { terms.rotation(i, X, R, E); });
+    return sum_in_order(E) + pull_energy(lambda, X, T1);
+  };
+  double energy = local_step();
+  res.energy.push_back(energy);
+  const Eigen::MatrixXd pull = lambda.asDiagonal() * T1;
+  Eigen::MatrixXd rhs(nv, 3), solution;
+  for (int it = 0; it < options.max_iterations; ++it) {
+    check_cancelled(progress, kStage);
+    parallel_rows(nv, [&](int i) { rhs.row(i) = 2.0 * terms.rhs(i, R) + pull.row(i); });
+    cholesky.solve_into(rhs, solution);
+    const Eigen::MatrixX3d X_prev = X;
+    X = solution;
+    const double energy_new = local_step();
+    res.iterations = it + 1;
+    if (!(energy_new <= energy)) {  // round-off level: keep the better point
+      X = X_prev;
+      parallel_rows(nv, [&](int i) { terms.rotation(i, X, R, E); });
+      res.converged = true;
+      break;
+    }
+    const double change = (energy - energy_new) / std::max(energy, 1e-300);
+    energy = energy_new;
+    res.energy.push_back(energy);
+    report(progress, kStage, 0.8 * (it + 1) / std::max(options.max_iterations, 1));
+    if (change < options.relative_tolerance) {
+      res.converged = true;
+      break;
+    }
+  }
+  res.seconds_solve = seconds_since(t0);
+
+  t0 = Clock::now();
+  res.inverted_before = static_cast<int>(inverted_faces(T0, T1).size());
+  std::vector<int> folded = inverted_faces(T0, X);
+  res.inverted_after_arap = static_cast<int>(folded.size());
+  if (options.repair_folds && !folded.empty()) {
+    int rings = 1;
+    // Each attempt either lowers the count (and the same ring size is tried on
+    // what remains) or grows the ring; at most twice the ring count in all.
+    std::vector<std::vector<int>> vertex_faces(nv);
+    for (int f = 0; f < T0.num_faces(); ++f)
+      for (int v : T0.face(f)) vertex_faces[v].push_back(f);
+    for (int attempt = 0; !folded.empty() && rings <= options.repair_max_rings &&
+                          attempt < 2 * options.repair_max_rings;
+         ++attempt) {
+      check_cancelled(progress, kStage);
+      std::vector<int> core;
+      Eigen::MatrixX3d candidate =
+          repair_region(T0, W, terms, X, T1, lambda, folded, rings, options.repair_iterations, core);
+      const LocalFolds local = local_folds(T0, W, vertex_faces, core, X, candidate);
+      if (local.after.size() < local.before.size()) {
+        X = std::move(candidate);
+        // folded := (folded minus the judged faces) plus those judged inverted now.
+        std::vector<int> next;
+        std::set_difference(folded.begin(), folded.end(), local.faces.begin(), local.faces.end(),
+                            std::back_inserter(next));
+        next.insert(next.end(), local.after.begin(), local.after.end());
+        std::sort(next.begin(), next.end());
+        folded = std::move(next);
+        ++res.repaired_regions;
+      } else {
+        ++rings;  // not better: a larger neighbourhood next
+      }
+    }
+    if (res.repaired_regions > 0) folded = inverted_faces(T0, X);  // the whole mesh's verdict
+  }
+  res.inverted_after = static_cast<int>(folded.size());
+  if (res.inverted_after > 0)
+    res.repair_note = !options.repair_folds
+                          ? "fold repair is off (refine.repair)"
+                          : std::to_string(res.inverted_after) + " faces stay inverted: re-placing their " +
+                                std::to_string(options.repair_max_rings) +
+                                "-ring neighbourhood by T0's and relaxing it did not lower the count (the "
+                                "transfer folds a larger region there; refine.repair_rings)";
+  res.seconds_repair = seconds_since(t0);
+  res.X = std::move(X);
+  report(progress, kStage, 1.0);
+  return res;
+}
+
+}  // namespace cagex
