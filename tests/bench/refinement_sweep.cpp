@@ -128,10 +128,10 @@ int main(int argc, char** argv) {
   };
   std::vector<Setting> grid;
   const std::vector<double> weights =
-      quick ? std::vector<double>{10} : std::vector<double>{2, 5, 10, 20, 50, 100};
+      quick ? std::vector<double>{20} : std::vector<double>{5, 10, 20, 30, 50, 100};
   const std::vector<std::pair<double, int>> rules =
       quick ? std::vector<std::pair<double, int>>{{0.0, 10}}
-            : std::vector<std::pair<double, int>>{{0.0, 5}, {0.0, 10}, {0.0, 20}, {1e-2, 200}};
+            : std::vector<std::pair<double, int>>{{0.0, 10}, {1e-2, 100}};
   for (double w : weights)
     for (const auto& [tol, its] : rules) grid.push_back({w, tol, its});
   // cells[m][g][p]
@@ -170,10 +170,13 @@ int main(int argc, char** argv) {
     }
 
   // Leave one pose out.
-  auto select = [&](int m, const std::vector<int>& on) {
+  // energy_rule: only the settings that stop on the energy (the library's
+  // rule), i.e. the weight alone is chosen.
+  auto select = [&](int m, const std::vector<int>& on, bool energy_rule) {
     std::size_t best = 0;
     double best_mean = std::numeric_limits<double>::infinity();
     for (std::size_t g = 0; g < grid.size(); ++g) {
+      if (energy_rule && grid[g].tolerance == 0) continue;
       double s = 0;
       for (int p : on) s += cells[m][g][p].error;
       if (s < best_mean) best_mean = s, best = g;
@@ -182,15 +185,15 @@ int main(int argc, char** argv) {
   };
   std::printf("\n## Leave one pose out\n\n| coords | selection | held-out mean h->c | held-out mean c->l | chosen (weight, tol, steps) per held-out pose |\n|---|---|---|---|---|\n");
   for (int m = 0; m < 2; ++m)
-    for (int scope = 0; scope < 2; ++scope) {  // 0: within the pair, 1: over both pairs
+    for (int scope = 0; scope < 4; ++scope) {  // 0, 2: within the pair, 1, 3: over both pairs; 2, 3: energy rule
       double sum[2] = {0, 0};
       int count[2] = {0, 0};
       std::string chosen;
       for (int held = 0; held < np; ++held) {
         std::vector<int> on;
         for (int p = 0; p < np; ++p)
-          if (p != held && (scope == 1 || poses[p].pair == poses[held].pair)) on.push_back(p);
-        const std::size_t g = select(m, on);
+          if (p != held && (scope % 2 == 1 || poses[p].pair == poses[held].pair)) on.push_back(p);
+        const std::size_t g = select(m, on, scope >= 2);
         const int k = poses[held].offset_removed ? 1 : 0;
         sum[k] += cells[m][g][held].error;
         ++count[k];
@@ -200,17 +203,20 @@ int main(int argc, char** argv) {
         chosen += buf;
       }
       std::printf("| %s | %s | %.4f | %.4f | %s |\n", cagex::to_string(kKinds[m]),
-                  scope ? "other 8 poses of both pairs" : "other poses of the pair", sum[0] / count[0],
+                  (std::string(scope % 2 ? "other 8 poses of both pairs" : "other poses of the pair") +
+                   (scope >= 2 ? ", energy rule (weight only)" : ", any rule"))
+                      .c_str(),
+                  sum[0] / count[0],
                   sum[1] / count[1], chosen.c_str());
     }
 
-  // The whole table at the selection on all nine poses, per coordinate kind.
-  std::printf("\n## Per pose at the setting selected on all poses\n\n");
+  // The whole table at the selection on all nine poses (energy rule), per coordinate kind.
+  std::printf("\n## Per pose at the weight selected on all poses (energy rule)\n\n");
   std::printf("| coords | pair | pose | T1 | T1 + Eq. 5 | refined | refined + Eq. 5 | inverted T1 -> refined | pipeline s | refine s |\n|---|---|---|---|---|---|---|---|---|---|\n");
   for (int m = 0; m < 2; ++m) {
     std::vector<int> all(np);
     for (int p = 0; p < np; ++p) all[p] = p;
-    const std::size_t g = select(m, all);
+    const std::size_t g = select(m, all, true);
     cagex::RefineOptions o;
     o.weight = grid[g].weight;
     o.relative_tolerance = grid[g].tolerance;

@@ -240,13 +240,13 @@ void expect_same_run(const SurfaceMesh& S0, const SurfaceMesh& S1, const Surface
     m.erase("stage_seconds");
     m.erase("total_seconds");
     for (auto& t : m["targets"]) {
-      for (const char* k : {"optimize", "interpolation"})
+      for (const char* k : {"refine", "optimize", "interpolation"})
         if (t.contains(k))
           for (const char* s : {"seconds", "seconds_factorize", "seconds_solve", "seconds_start",
-                                "seconds_preconditioner", "seconds_refine"})
+                                "seconds_preconditioner", "seconds_refine", "seconds_repair"})
             t[k].erase(s);
     }
-    for (const char* k : {"optimize", "interpolation"}) m.erase(k);
+    for (const char* k : {"refine", "optimize", "interpolation"}) m.erase(k);
     return m;
   };
   EXPECT_EQ(strip(cagex::metrics_json(params, filters)).dump(1), strip(cagex::metrics_json(params, core)).dump(1));
@@ -262,6 +262,8 @@ TEST(StageFilters, FiltersAndRunPipelineGiveTheSameResult) {
   params.cage.kind = cagex::CageKind::Sphere42;
   params.interpolation.method = cagex::InterpolationMethod::Arap;
   params.optimize = false;
+  expect_same_run(kS0, S1, kT0, R, params);
+  params.refine = false;  // the refinement filter passes T1 through
   expect_same_run(kS0, S1, kT0, R, params);
 }
 

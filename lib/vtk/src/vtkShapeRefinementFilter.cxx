@@ -31,7 +31,10 @@ int vtkShapeRefinementFilter::RequestData(vtkInformation*, vtkInformationVector*
     if (!this->Enabled) return;
     const cagex::SurfaceMesh rest = cv::from_polydata(t0, "T0");
     cv::AlgorithmProgress progress(this);
-    cagex::RefineStage st = cagex::refine_target(rest, cv::from_polydata(t1, "T1"), this->Options, &progress);
+    // The transfer filter's count of T1's inverted faces, when it is upstream.
+    const int t1_inverted = static_cast<int>(cv::field_scalar(t1, "inverted_face_count", -1.0));
+    cagex::RefineStage st =
+        cagex::refine_target(rest, cv::from_polydata(t1, "T1"), this->Options, &progress, t1_inverted);
     cv::set_points(output, st.T_ref.V);
     auto energy = vtkSmartPointer<vtkDoubleArray>::New();
     energy->SetName("refine_energy");

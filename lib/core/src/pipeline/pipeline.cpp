@@ -161,9 +161,9 @@ TransferStage transfer_target(const CageCoordinates& coords_t0, const Cage& cage
 }
 
 RefineStage refine_target(const SurfaceMesh& T0, const SurfaceMesh& T1, const RefineOptions& options,
-                          Progress* progress) {
+                          Progress* progress, int T1_inverted) {
   RefineStage st;
-  st.refine = refine_shape(T0, T1.V, options, progress);
+  st.refine = refine_shape(T0, T1.V, options, progress, T1_inverted);
   st.T_ref = with_positions(T1, st.refine.X);
   st.refine.X.resize(0, 3);
   if (!st.refine.repair_note.empty()) st.warnings.push_back(st.refine.repair_note);
@@ -278,7 +278,7 @@ PipelineResult run_pipeline(const PipelineInputs& in, const PipelineParams& para
     check_cancelled(progress, "transfer");
     if (params.refine) {
       timer.start();
-      RefineStage rs = refine_target(T0, tr.T1, params.refinement, progress);
+      RefineStage rs = refine_target(T0, tr.T1, params.refinement, progress, tr.check.inverted_faces);
       tr.refined = true;
       tr.T_ref = std::move(rs.T_ref);
       tr.refine = std::move(rs.refine);

@@ -332,7 +332,7 @@ double refinement_energy(const SurfaceMesh& T0, const Eigen::MatrixX3d& X, const
 }
 
 RefineResult refine_shape(const SurfaceMesh& T0, const Eigen::MatrixX3d& T1, const RefineOptions& options,
-                          Progress* progress) {
+                          Progress* progress, int T1_inverted) {
   const int nv = T0.num_vertices();
   if (T1.rows() != nv)
     throw Error(ErrorKind::Mismatch,
@@ -394,7 +394,7 @@ RefineResult refine_shape(const SurfaceMesh& T0, const Eigen::MatrixX3d& T1, con
   res.seconds_solve = seconds_since(t0);
 
   t0 = Clock::now();
-  res.inverted_before = static_cast<int>(inverted_faces(T0, T1).size());
+  res.inverted_before = T1_inverted >= 0 ? T1_inverted : static_cast<int>(inverted_faces(T0, T1).size());
   std::vector<int> folded = inverted_faces(T0, X);
   res.inverted_after_arap = static_cast<int>(folded.size());
   if (options.repair_folds && !folded.empty()) {

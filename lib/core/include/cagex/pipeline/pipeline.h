@@ -158,8 +158,9 @@ struct RefineStage {
   RefineResult refine;  // X moved into T_ref
   std::vector<std::string> warnings;
 };
+// T1_inverted: T1's inverted-face count (TransferCheck) when known, else -1.
 RefineStage refine_target(const SurfaceMesh& T0, const SurfaceMesh& T1, const RefineOptions& options,
-                          Progress* progress = nullptr);
+                          Progress* progress = nullptr, int T1_inverted = -1);
 
 // Detail optimisation of one target (paper Eq. 5) with its checks.
 struct DetailStage {

@@ -40,12 +40,17 @@ namespace cagex {
 struct RefineOptions {
   // Dimensionless weight of the pull to T1 (lambda above). As it goes to 0
   // the exact minimiser is T0 moved rigidly; large keeps T1. Chosen by
-  // leave-one-pose-out on the Sumner pairs (BENCHMARKS.md, "Refinement").
-  double weight = 10;
-  // Stop when the relative energy decrease (E_k-1 - E_k) / E_k-1 of one
-  // local/global step falls below this, or after max_iterations.
+  // leave-one-pose-out on the Sumner pairs with the stopping rule below
+  // (BENCHMARKS.md, "Refinement"): 30.
+  double weight = 30;
+  // Stop when one local/global step lowers the energy by less than this
+  // fraction, (E_k-1 - E_k) / E_k-1 < tol, or after max_iterations. ARAP
+  // from T1 first restores the local shape (the cross-sections: most of the
+  // energy, in a few steps) and then creeps towards T0's rigid pose; 1 %
+  // per step is where the first phase ends (10 to 20 steps on the Sumner
+  // pairs), not a figure tuned to them.
   int max_iterations = 100;
-  double relative_tolerance = 1e-3;
+  double relative_tolerance = 1e-2;
   // Local repair of the faces that remain inverted.
   bool repair_folds = true;
   int repair_max_rings = 4;     // the neighbourhood grows 1, 2, ... rings
@@ -70,9 +75,11 @@ struct RefineResult {
 // T1  #V by 3 transferred positions (same vertex order as T0).
 // Throws Error(Mismatch) if the vertex counts differ, Error(InvalidArgument)
 // for weight <= 0 or negative counts, Error(NumericalFailure) if the
-// factorisation fails, Error(Cancelled) through progress.
+// factorisation fails, Error(Cancelled) through progress. T1_inverted: the
+// number of inverted faces of T1 when the caller has it (the transfer's
+// check), else -1 and it is counted here.
 RefineResult refine_shape(const SurfaceMesh& T0, const Eigen::MatrixX3d& T1, const RefineOptions& options = {},
-                          Progress* progress = nullptr);
+                          Progress* progress = nullptr, int T1_inverted = -1);
 
 // E(x, R(x)) of the stated energy with the best rotations for x (for tests
 // and reports), with the pull weight `weight` (RefineOptions::weight).
