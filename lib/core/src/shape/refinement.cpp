@@ -2,6 +2,7 @@
 // factorisation, and a local fold repair (see refinement.h).
 #include "cagex/shape/refinement.h"
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <iterator>
 #include <chrono>
@@ -31,6 +32,28 @@ void parallel_rows(int n, const Body& body) {
   tbb::parallel_for(tbb::blocked_range<int>(0, n, 2048), [&](const tbb::blocked_range<int>& r) {
     for (int i = r.begin(); i != r.end(); ++i) body(i);
   });
+}
+
+// The rotation maximising tr(R^T C) (det R = +1): the local step. A surface
+// vertex's C = sum_j w_ij e'_ij e_ij^T has rank 2 or nearly (its edges lie
+// close to a plane), where the Newton polar iteration of rotation.h falls
+// back to a Jacobi SVD; here C^T C's closed-form 3 x 3 eigenvectors v3, v2
+// (largest singular values) give u_k = C v_k / sigma_k, and the third axis
+// pair u1 = u2 x u3, v1 = v2 x v3 puts the sign on the smallest singular
+// value, which is the proper maximiser. Rank below 2: the SVD.
+Eigen::Matrix3d arap_rotation(const Eigen::Matrix3d& C) {
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
+  eig.computeDirect(C.transpose() * C);  // ascending eigenvalues
+  const Eigen::Vector3d lambda = eig.eigenvalues();
+  if (!(lambda(2) > 0) || !(lambda(1) > 1e-12 * lambda(2))) return polar_rotation(C);
+  const Eigen::Vector3d v3 = eig.eigenvectors().col(2).normalized();
+  Eigen::Vector3d v2 = eig.eigenvectors().col(1);
+  v2 = (v2 - v2.dot(v3) * v3).normalized();
+  const Eigen::Vector3d u3 = (C * v3).normalized();
+  Eigen::Vector3d u2 = C * v2;
+  u2 = (u2 - u2.dot(u3) * u3).normalized();
+  if (!u2.allFinite() || !u3.allFinite()) return polar_rotation(C);
+  return u2.cross(u3) * v2.cross(v3).transpose() + u2 * v2.transpose() + u3 * v3.transpose();
 }
 
 // Symmetric ARAP weights w_ij > 0 (off-diagonal only, row-major): -S_ij of
@@ -87,7 +110,7 @@ struct ArapTerms {
       C.noalias() += it.value() * e * e0.transpose();
       deformed_sq += it.value() * e.squaredNorm();
     }
-    R[i] = polar_rotation(C);
+    R[i] = arap_rotation(C);
     E(i) = std::max(0.0, deformed_sq - 2.0 * (R[i].transpose() * C).trace() + rest_sq(i));
   }
 
