@@ -427,15 +427,45 @@ RefineResult refine_shape(const SurfaceMesh& T0, const Eigen::MatrixX3d& T1, con
     std::vector<std::vector<int>> vertex_faces(nv);
     for (int f = 0; f < T0.num_faces(); ++f)
       for (int v : T0.face(f)) vertex_faces[v].push_back(f);
+    // Each attempt repairs every cluster of folded faces (the connected
+    // pieces of their `rings`-ring neighbourhood) on its own and keeps the
+    // clusters whose count drops; when none does, the ring grows. At most
+    // twice the ring count of attempts.
     for (int attempt = 0; !folded.empty() && rings <= options.repair_max_rings &&
                           attempt < 2 * options.repair_max_rings;
          ++attempt) {
       check_cancelled(progress, kStage);
-      std::vector<int> core;
-      Eigen::MatrixX3d candidate =
-          repair_region(T0, W, terms, X, T1, lambda, folded, rings, options.repair_iterations, core);
-      const LocalFolds local = local_folds(T0, W, vertex_faces, core, X, candidate);
-      if (local.after.size() < local.before.size()) {
+      std::vector<int> seed;
+      for (int f : folded)
+        for (int v : T0.face(f)) seed.push_back(v);
+      std::sort(seed.begin(), seed.end());
+      seed.erase(std::unique(seed.begin(), seed.end()), seed.end());
+      std::vector<char> in_core;
+      const std::vector<int> core_all = grow_rings(W, seed, rings, in_core);
+      std::vector<int> piece(nv, -1);
+      int pieces = 0;
+      for (int s0 : core_all) {
+        if (piece[s0] >= 0) continue;
+        std::vector<int> stack{s0};
+        piece[s0] = pieces;
+        while (!stack.empty()) {
+          const int v = stack.back();
+          stack.pop_back();
+          for (RowSparse::InnerIterator it(W, v); it; ++it)
+            if (in_core[it.col()] && piece[it.col()] < 0) piece[it.col()] = pieces, stack.push_back(static_cast<int>(it.col()));
+        }
+        ++pieces;
+      }
+      std::vector<std::vector<int>> clusters(pieces);
+      for (int f : folded) clusters[piece[T0.face(f)[0]]].push_back(f);
+      bool improved = false;
+      for (const std::vector<int>& cluster : clusters) {
+        if (cluster.empty()) continue;
+        std::vector<int> core;
+        Eigen::MatrixX3d candidate =
+            repair_region(T0, W, terms, X, T1, lambda, cluster, rings, options.repair_iterations, core);
+        const LocalFolds local = local_folds(T0, W, vertex_faces, core, X, candidate);
+        if (local.after.size() >= local.before.size()) continue;
         X = std::move(candidate);
         // folded := (folded minus the judged faces) plus those judged inverted now.
         std::vector<int> next;
@@ -445,9 +475,9 @@ RefineResult refine_shape(const SurfaceMesh& T0, const Eigen::MatrixX3d& T1, con
         std::sort(next.begin(), next.end());
         folded = std::move(next);
         ++res.repaired_regions;
-      } else {
-        ++rings;  // not better: a larger neighbourhood next
+        improved = true;
       }
+      if (!improved) ++rings;  // nothing better: a larger neighbourhood next
     }
     if (res.repaired_regions > 0) folded = inverted_faces(T0, X);  // the whole mesh's verdict
   }

@@ -20,11 +20,12 @@
 // energy never increases.
 //
 // Fold repair: faces still inverted after the alternation (folds.h) are
-// repaired locally: their k-ring neighbourhood is re-placed by T0's
-// neighbourhood under the best rigid motion onto the region's border, then
-// a few ARAP iterations with the border held fixed; a repair is kept only
-// when it lowers the number of inverted faces, and the ring is grown (up to
-// repair_max_rings) while folds remain.
+// repaired locally, each cluster (a connected piece of their k-ring
+// neighbourhood) on its own: the neighbourhood is re-placed by T0's under
+// the best rigid motion onto its border, then a few ARAP iterations with the
+// border held fixed; a cluster's repair is kept only when it lowers the
+// number of inverted faces there, and the ring is grown (up to
+// repair_max_rings) when no cluster improves.
 #pragma once
 
 #include <Eigen/Core>
@@ -53,7 +54,7 @@ struct RefineOptions {
   double relative_tolerance = 1e-2;
   // Local repair of the faces that remain inverted.
   bool repair_folds = true;
-  int repair_max_rings = 4;     // the neighbourhood grows 1, 2, ... rings
+  int repair_max_rings = 8;     // the neighbourhood grows 1, 2, ... rings
   int repair_iterations = 10;   // local ARAP steps per attempt
   LaplacianOptions laplacian;   // clamp of the cotangent weights
 };
