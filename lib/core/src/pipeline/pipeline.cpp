@@ -276,7 +276,11 @@ PipelineResult run_pipeline(const PipelineInputs& in, const PipelineParams& para
     outside.push_back(tr.check.outside_points);
     timer.stop("transfer");
     check_cancelled(progress, "transfer");
-    if (params.refine) {
+    // Not for source sequences yet: every frame would need its own
+    // refinement, and frame 0 alone refined would jump against the others.
+    if (params.refine && sequence)
+      tr.refine_warnings.push_back("not applied to a source sequence (only single poses are refined)");
+    if (params.refine && !sequence) {
       timer.start();
       RefineStage rs = refine_target(T0, tr.T1, params.refinement, progress, tr.check.inverted_faces);
       tr.refined = true;
