@@ -124,6 +124,11 @@ check "[ $rc -eq 3 ] && [ \$(wc -l < '$TMP/err.txt') -eq 1 ] && [ -s '$TMP/nodis
 env -u DISPLAY "$CAGEX" render "$TMP/nodisplay" 2> "$TMP/err.txt"
 rc=$?
 check "[ $rc -eq 3 ] && [ \$(wc -l < '$TMP/err.txt') -eq 1 ]" "render without a display: exit $rc: $(cat "$TMP/err.txt")"
+# A number JSON cannot hold (found by fuzz_project): one ParseError naming the file, exit 2.
+printf '{"version": 2, "detail": {"omega": 1e509}}' > "$TMP/overflow.json"
+"$CAGEX" run "$TMP/overflow.json" --out "$TMP/overflow" 2> "$TMP/err.txt"
+rc=$?
+check "[ $rc -eq 2 ] && grep -q 'overflow.json' '$TMP/err.txt'" "project number overflow: exit $rc: $(cat "$TMP/err.txt")"
 # SIGTERM ends a run within about a second, exit 130, nothing half-written.
 # The signal is sent once the run reports its first stage (its handlers are
 # installed by then), not after a fixed sleep that a loaded machine outlasts

@@ -203,7 +203,7 @@ PipelineParams read_project(const fs::path& path) {
   json j;
   try {
     j = json::parse(in);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // parse_error, and out_of_range for a number like 1e509
     throw Error(ErrorKind::ParseError, path.string() + ": " + e.what());
   }
   return project_from_json(j, fs::absolute(path).parent_path(), path.string());
