@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <memory>
 
 #include "cagex/mesh/error.h"
@@ -189,10 +190,17 @@ DetailStage optimize_target(const SurfaceMesh& T0, const SurfaceMesh& T1, const 
     st.warnings.push_back(std::to_string(st.inverted_faces) + " of " +
                           std::to_string(T0.num_faces()) +
                           " faces of T_op are inverted relative to T0");
-  if (!st.detail.converged)
+  if (!st.detail.converged) {
+    const std::vector<double>& e = st.detail.energy;
+    const double last = e.size() >= 2 ? (e[e.size() - 2] - e.back()) / e[e.size() - 2] : 0.0;
+    char change[32];
+    std::snprintf(change, sizeof change, "%.2g", 100.0 * last);
     st.warnings.push_back("detail optimisation stopped after " +
                           std::to_string(st.detail.iterations) +
-                          " iterations without converging (detail.max_iterations)");
+                          " iterations without converging: its last step still lowered the energy by " +
+                          change + " % (it stops when a step gains less than --detail-tolerance); "
+                          "raise --detail-iterations for the converged result");
+  }
   return st;
 }
 

@@ -26,10 +26,13 @@ struct DetailOptions {
   // Weight of the data term. L is scale invariant, so omega is dimensionless:
   // small omega restores more detail and lets the shape drift more.
   double omega = 0.1;
-  // The alternation converges linearly: the first iteration removes most of
-  // the energy (about 90 % on horse and elephant), later ones a few per cent
-  // each, so the default stops after at most 20.
-  int max_iterations = 20;
+  // A guard, not the stopping rule (relative_tolerance is): the alternation
+  // converges linearly, the first iteration removes most of the energy and
+  // later ones a few per cent each. After the refinement (the default), it
+  // needs 20-53 iterations on the shared Sumner poses (horse -> camel 4-28,
+  // cat -> lion 39-53) and 35 on the bundled example; a cap of 20 stopped
+  // most of them early and warned on every run.
+  int max_iterations = 100;
   // Stop when (E_k-1 - E_k) / E_k-1 falls below this.
   double relative_tolerance = 1e-3;
   // Where (L x)_v is tiny (below this fraction of r_v) or points to the other
