@@ -209,6 +209,28 @@ void run(const RunArgs& a, CLI::App* sub) {
   progress.report("write", 1.0);
   progress.finish();
   if (!a.save_project.empty()) write_project(a.save_project, params);
+  // The run's result first (its warnings and one summary line), then what is
+  // made from the written outputs (screenshots, animation files).
+  if (!a.quiet) {
+    for (const auto& w : result.warnings()) std::cerr << "cagex: warning: " << w << "\n";
+    std::ostringstream os;
+    os.precision(4);
+    os << "wrote " << names.size() << " files to " << params.out.string() << "; cage " << result.cage.num_vertices()
+       << " vertices, fit residual " << result.fit.residual_relative << " of S1's diagonal";
+    for (std::size_t k = 0; k < result.targets.size(); ++k) {
+      const TargetResult& t = result.targets[k];
+      if (!t.error) continue;
+      os << "; target " << k << " error T1 " << t.error->rms;
+      if (t.error_refined) os << ", T_ref " << t.error_refined->rms;
+      if (t.error_optimized) os << ", T_op " << t.error_optimized->rms;
+      os << " (T0: " << t.do_nothing_error->rms << ")";
+    }
+    if (result.sequence.frames > 0)
+      os << "; sequence of " << result.sequence.frames << " frames, " << 1.0 / result.sequence.seconds_per_frame
+         << " frames/s, temporal coherence (output / source acceleration) "
+         << result.sequence.targets[0].coherence.ratio;
+    std::cout << os.str() << "\n";
+  }
   if (a.screenshots) {
     // Rendered from the finished outputs (the same code as `cagex render DIR`),
     // so the pictures show exactly what was written. Needs an X display.
@@ -232,25 +254,6 @@ void run(const RunArgs& a, CLI::App* sub) {
     throw Error(e.kind(), std::string(e.what()) + " (the run's outputs in " + params.out.string() + " are complete)");
   }
 
-  if (!a.quiet) {
-    for (const auto& w : result.warnings()) std::cerr << "cagex: warning: " << w << "\n";
-    std::ostringstream os;
-    os.precision(4);
-    os << "wrote " << names.size() << " files to " << params.out.string() << "; cage " << result.cage.num_vertices()
-       << " vertices, fit residual " << result.fit.residual_relative << " of S1's diagonal";
-    for (std::size_t k = 0; k < result.targets.size(); ++k) {
-      const TargetResult& t = result.targets[k];
-      if (!t.error) continue;
-      os << "; target " << k << " error T1 " << t.error->rms;
-      if (t.error_optimized) os << ", T_op " << t.error_optimized->rms;
-      os << " (T0: " << t.do_nothing_error->rms << ")";
-    }
-    if (result.sequence.frames > 0)
-      os << "; sequence of " << result.sequence.frames << " frames, " << 1.0 / result.sequence.seconds_per_frame
-         << " frames/s, temporal coherence (output / source acceleration) "
-         << result.sequence.targets[0].coherence.ratio;
-    std::cout << os.str() << "\n";
-  }
 }
 
 void setup(CLI::App& app) {
