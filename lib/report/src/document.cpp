@@ -121,6 +121,11 @@ bool any_value(const Row& row) {
   return false;
 }
 
+// A row is shown only when some run has a value in it.
+void add_if_any(Table& t, Row r) {
+  if (any_value(r)) t.rows.push_back(std::move(r));
+}
+
 Row run_header(const std::vector<RunData>& runs, const std::string& first) {
   Row row{header(first)};
   for (const RunData& r : runs) row.push_back(header(r.label));
@@ -294,9 +299,7 @@ Section cage_section(const std::vector<RunData>& runs) {
       "a "
       "non-zero problem count is highlighted.";
   t.rows.push_back(run_header(runs, ""));
-  auto add = [&](Row r) {
-    if (any_value(r)) t.rows.push_back(std::move(r));
-  };
+  auto add = [&t](Row r) { add_if_any(t, std::move(r)); };
   add(metric_row(runs, "cage kind", "/cage/kind", false));
   add(metric_row(runs, "cage vertices", "/cage/vertices", false));
   add(metric_row(runs, "cage faces", "/cage/faces", false));
@@ -338,9 +341,7 @@ Section metrics_section(const std::vector<RunData>& runs) {
       "RMS with the mean offset removed); lower is better" +
       std::string(runs.size() > 1 ? "; the better run is marked." : ".");
   t.rows.push_back(run_header(runs, "Measure"));
-  auto add = [&](Row r) {
-    if (any_value(r)) t.rows.push_back(std::move(r));
-  };
+  auto add = [&t](Row r) { add_if_any(t, std::move(r)); };
   const std::size_t nt = max_targets(runs);
   for (std::size_t i = 0; i < nt; ++i) {
     const std::string p = "/targets/" + std::to_string(i),

@@ -170,15 +170,7 @@ void write_animation_video(const fs::path& path, const Animation& anim, const Vi
       bounds[2 * c + 1] = std::max(bounds[2 * c + 1], X.col(c).maxCoeff());
     }
   const ViewFrame frame = principal_view(anim.rest.V);
-  auto camera = vtkSmartPointer<vtkCamera>::New();
-  const Eigen::Vector3d pos = frame.centre + frame.towards_viewer;
-  camera->SetFocalPoint(frame.centre.data());
-  camera->SetPosition(pos.data());
-  camera->SetViewUp(frame.up.data());
-  camera->Azimuth(options.azimuth);
-  camera->Elevation(options.elevation);
-  camera->OrthogonalizeViewUp();
-  camera->SetViewAngle(30.0);
+  auto camera = make_camera(frame, options.azimuth, options.elevation);
   auto renderer = vtkSmartPointer<vtkRenderer>::New();
   renderer->SetBackground(1.0, 1.0, 1.0);
   renderer->SetActiveCamera(camera);

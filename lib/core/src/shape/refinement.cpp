@@ -204,6 +204,16 @@ std::vector<int> grow_rings(const RowSparse& W, std::vector<int> seed, int rings
   return seed;
 }
 
+// The vertices of the given faces, sorted, each once.
+std::vector<int> face_vertices(const SurfaceMesh& mesh, const std::vector<int>& faces) {
+  std::vector<int> vertices;
+  for (int f : faces)
+    for (int v : mesh.face(f)) vertices.push_back(v);
+  std::sort(vertices.begin(), vertices.end());
+  vertices.erase(std::unique(vertices.begin(), vertices.end()), vertices.end());
+  return vertices;
+}
+
 struct Repair {
   Eigen::MatrixX3d X;
   int inverted = 0;
@@ -218,13 +228,8 @@ Eigen::MatrixX3d repair_region(const SurfaceMesh& T0, const RowSparse& W, const 
                                const Eigen::MatrixX3d& X0, const Eigen::MatrixX3d& T1, const Eigen::VectorXd& lambda,
                                const std::vector<int>& folded, int rings, int iterations, std::vector<int>& core_out) {
   const int nv = T0.num_vertices();
-  std::vector<int> seed;
-  for (int f : folded)
-    for (int v : T0.face(f)) seed.push_back(v);
-  std::sort(seed.begin(), seed.end());
-  seed.erase(std::unique(seed.begin(), seed.end()), seed.end());
   std::vector<char> in_core;
-  const std::vector<int> core = grow_rings(W, seed, rings, in_core);
+  const std::vector<int> core = grow_rings(W, face_vertices(T0, folded), rings, in_core);
   std::vector<int> index(nv, -1);
   for (std::size_t r = 0; r < core.size(); ++r) index[core[r]] = static_cast<int>(r);
 
@@ -435,13 +440,8 @@ RefineResult refine_shape(const SurfaceMesh& T0, const Eigen::MatrixX3d& T1, con
                           attempt < 2 * options.repair_max_rings;
          ++attempt) {
       check_cancelled(progress, kStage);
-      std::vector<int> seed;
-      for (int f : folded)
-        for (int v : T0.face(f)) seed.push_back(v);
-      std::sort(seed.begin(), seed.end());
-      seed.erase(std::unique(seed.begin(), seed.end()), seed.end());
       std::vector<char> in_core;
-      const std::vector<int> core_all = grow_rings(W, seed, rings, in_core);
+      const std::vector<int> core_all = grow_rings(W, face_vertices(T0, folded), rings, in_core);
       std::vector<int> piece(nv, -1);
       int pieces = 0;
       for (int s0 : core_all) {

@@ -4,6 +4,7 @@
 // principal axes of everything shown, so models side by side compare.
 #pragma once
 
+#include <vtkCamera.h>
 #include <vtkSmartPointer.h>
 
 #include <Eigen/Core>
@@ -67,6 +68,11 @@ struct RenderOptions {
 };
 
 ViewFrame principal_view(const Eigen::MatrixX3d& P);
+
+// The camera of a figure: looking at frame.centre from frame.towards_viewer,
+// frame.up up, turned by azimuth and elevation (degrees), 30 degree view
+// angle. The caller fits it to its bounds (ResetCamera).
+vtkSmartPointer<vtkCamera> make_camera(const ViewFrame& frame, double azimuth, double elevation);
 
 // VTK 9.1 on Debian renders through X only (no offscreen path): throws
 // Error(Unavailable), one line saying how to get a display, when no X display
