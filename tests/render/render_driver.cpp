@@ -64,6 +64,19 @@ bool make_case(const std::string& name, std::vector<cv::RenderPanel>* panels, cv
                        "bent: area change"});
     return true;
   }
+  if (name == "blown_up_cage") {
+    // A fit that blew up: one cage vertex 150 cage diagonals away. The
+    // models are framed, the cage is clipped, a line says so.
+    const SurfaceMesh m = cagex::test::bumpy_ellipsoid(3);
+    SurfaceMesh cage_mesh = box_cage(m, 0.1);
+    const double d = (cage_mesh.V.colwise().maxCoeff() - cage_mesh.V.colwise().minCoeff()).norm();
+    cage_mesh.V(7, 0) += 150.0 * d;
+    cv::RenderItem cage{cv::to_polydata(cage_mesh)};
+    cage.wireframe = true;
+    cage.color = {0.8, 0.2, 0.1};
+    panels->push_back({{{cv::to_polydata(m)}, cage}, "T1 with the deformed cage"});
+    return true;
+  }
   return false;
 }
 

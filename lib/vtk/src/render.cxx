@@ -22,6 +22,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <system_error>
 
 #include "cagex/mesh/error.h"
@@ -29,6 +30,19 @@
 #include "cagex/vtk/convert.h"
 
 namespace cagex::vtk {
+
+vtkSmartPointer<vtkCamera> make_camera(const ViewFrame& frame, double azimuth, double elevation) {
+  auto camera = vtkSmartPointer<vtkCamera>::New();
+  const Eigen::Vector3d pos = frame.centre + frame.towards_viewer;
+  camera->SetFocalPoint(frame.centre.data());
+  camera->SetPosition(pos.data());
+  camera->SetViewUp(frame.up.data());
+  camera->Azimuth(azimuth);
+  camera->Elevation(elevation);
+  camera->OrthogonalizeViewUp();
+  camera->SetViewAngle(30.0);
+  return camera;
+}
 
 ViewFrame principal_view(const Eigen::MatrixX3d& P) {
   ViewFrame f;
@@ -61,6 +75,9 @@ ViewFrame principal_view(const Eigen::MatrixX3d& P) {
 
 namespace {
 
+// Frame the models alone when everything shown is this many times larger.
+constexpr double kCageFramingRatio = 3.0;
+
 void add_text(vtkRenderer* r, const std::string& text, int size, double x, double y, int justify) {
   if (text.empty()) return;
   auto t = vtkSmartPointer<vtkTextActor>::New();
@@ -84,6 +101,16 @@ vtkSmartPointer<vtkImageData> render_panels(const std::vector<RenderPanel>& pane
   std::vector<Eigen::MatrixX3d> all;
   Eigen::Index total = 0;
   double bounds[6] = {1e300, -1e300, 1e300, -1e300, 1e300, -1e300};
+  double surfaces[6] = {1e300, -1e300, 1e300, -1e300, 1e300, -1e300};
+  auto grow = [](double* into, const double* b) {
+    for (int k = 0; k < 3; ++k) {
+      into[2 * k] = std::min(into[2 * k], b[2 * k]);
+      into[2 * k + 1] = std::max(into[2 * k + 1], b[2 * k + 1]);
+    }
+  };
+  auto diagonal = [](const double* b) {
+    return b[0] > b[1] ? 0.0 : std::hypot(b[1] - b[0], b[3] - b[2], b[5] - b[4]);
+  };
   for (const RenderPanel& p : panels)
     for (const RenderItem& it : p.items) {
       if (!it.mesh || it.mesh->GetNumberOfPoints() == 0)
@@ -92,11 +119,19 @@ vtkSmartPointer<vtkImageData> render_panels(const std::vector<RenderPanel>& pane
       total += all.back().rows();
       double b[6];
       it.mesh->GetBounds(b);
-      for (int k = 0; k < 3; ++k) {
-        bounds[2 * k] = std::min(bounds[2 * k], b[2 * k]);
-        bounds[2 * k + 1] = std::max(bounds[2 * k + 1], b[2 * k + 1]);
-      }
+      grow(bounds, b);
+      if (!it.wireframe) grow(surfaces, b);
     }
+  // A cage far larger than the models (a fit that blew up throws cage
+  // vertices many diagonals away) would shrink the models to a dot: frame
+  // the models then, show the cage clipped, and say so.
+  double frame_bounds[6];
+  std::copy(bounds, bounds + 6, frame_bounds);
+  double cage_ratio = 0.0;
+  if (diagonal(surfaces) > 0.0 && diagonal(bounds) > kCageFramingRatio * diagonal(surfaces)) {
+    cage_ratio = diagonal(bounds) / diagonal(surfaces);
+    std::copy(surfaces, surfaces + 6, frame_bounds);
+  }
   // The principal frame of the first item of the first panel (the model the
   // figure is about); the bounds cover everything.
   const ViewFrame frame = options.view ? *options.view : principal_view(all.front());
@@ -106,15 +141,7 @@ vtkSmartPointer<vtkImageData> render_panels(const std::vector<RenderPanel>& pane
   window->SetOffScreenRendering(1);
   window->SetMultiSamples(0);
   window->SetSize(options.width * static_cast<int>(panels.size()), options.height);
-  auto camera = vtkSmartPointer<vtkCamera>::New();
-  const Eigen::Vector3d pos = frame.centre + frame.towards_viewer;
-  camera->SetFocalPoint(frame.centre.data());
-  camera->SetPosition(pos.data());
-  camera->SetViewUp(frame.up.data());
-  camera->Azimuth(options.azimuth);
-  camera->Elevation(options.elevation);
-  camera->OrthogonalizeViewUp();
-  camera->SetViewAngle(30.0);
+  auto camera = make_camera(frame, options.azimuth, options.elevation);
 
   auto font = [&](int size) { return static_cast<int>(std::lround(size * options.font_scale)); };
   bool bar_done = false;
@@ -205,12 +232,17 @@ vtkSmartPointer<vtkImageData> render_panels(const std::vector<RenderPanel>& pane
     const double below = !options.title.empty() ? (font(20) + 10.0) / options.height : 0.0;
     add_text(r, panels[i].title, font(18), 0.5, 0.97 - below, VTK_TEXT_CENTERED);
     if (i == 0) add_text(r, options.title, font(20), 0.02, 0.97, VTK_TEXT_LEFT);
+    if (cage_ratio > 0.0 && i == 0) {
+      char note[96];
+      std::snprintf(note, sizeof note, "the cage reaches %.0f times the models' size: clipped", cage_ratio);
+      add_text(r, note, font(14), 0.02, 0.97 - below - (font(18) + 8.0) / options.height, VTK_TEXT_LEFT);
+    }
     window->AddRenderer(r);
     renderers.push_back(r);
   }
   // Fit the shared camera to the union of all bounds, leaving room for the
   // title and the scalar bar.
-  renderers.front()->ResetCamera(bounds);
+  renderers.front()->ResetCamera(frame_bounds);
   camera->Zoom(options.zoom);
   if (options.shift_up != 0.0) camera->SetWindowCenter(0.0, -2.0 * options.shift_up);
   for (auto& r : renderers) r->ResetCameraClippingRange(bounds);

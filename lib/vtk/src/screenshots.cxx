@@ -86,15 +86,17 @@ std::vector<QualityMap> maps_against(const SurfaceMesh& rest, const SurfaceMesh&
 
 // A path from metrics.json "params" (relative paths: to the working folder,
 // else to the run folder's parent, else to the run folder).
-std::optional<fs::path> metrics_path(const fs::path& run_dir, const char* key) {
+std::optional<fs::path> metrics_path(const fs::path& run_dir, const char* key, std::size_t index = 0) {
   std::ifstream in(run_dir / "metrics.json");
   if (!in) return std::nullopt;
   nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
   if (j.is_discarded() || !j.contains("params") || !j["params"].contains(key)) return std::nullopt;
   nlohmann::json v = j["params"][key];
   if (v.is_array()) {
-    if (v.empty()) return std::nullopt;
-    v = v.front();
+    if (v.size() <= index) return std::nullopt;
+    v = v[index];
+  } else if (index > 0) {
+    return std::nullopt;
   }
   if (!v.is_string()) return std::nullopt;
   const fs::path p = v.get<std::string>();
@@ -113,26 +115,13 @@ std::vector<fs::path> write_run_screenshots(const fs::path& run_dir, const Scree
   };
   const auto s0 = load("S0_aligned"), s1 = load("S1_aligned");
   const auto cage = load("cage"), cage1 = load("cage_deformed");
-  // With several targets (T1_0, T_op_0, frame_0_000, ...) the first one.
-  auto t1 = load("T1");
-  const bool several = !t1;
-  if (several) t1 = load("T1_0");
-  const auto top = several ? load("T_op_0") : load("T_op");
-  const auto tref = several ? load("T_ref_0") : load("T_ref");
-  std::optional<SurfaceMesh> t0, reference;
-  if (!o.rest.empty()) t0 = read_mesh(o.rest);
-  else if (auto p = metrics_path(run_dir, "t0")) t0 = read_mesh(*p);
-  if (!o.reference.empty()) reference = read_mesh(o.reference);
-  else if (auto p = metrics_path(run_dir, "reference")) reference = read_mesh(*p);
-
-  std::vector<fs::path> frame_files;
-  if (fs::is_directory(run_dir))
-    for (const auto& e : fs::directory_iterator(run_dir))
-      if (e.is_regular_file() && e.path().filename().string().rfind(several ? "frame_0_" : "frame_", 0) == 0)
-        frame_files.push_back(e.path());
-  std::sort(frame_files.begin(), frame_files.end());
-  if (!s0 && !t1 && !top && frame_files.empty())
-    throw Error(ErrorKind::FileNotFound, run_dir.string() + ": no run output (T1, T_op, S0_aligned, frame_*) found");
+  // One target: T1, T_op, frame_000...; several: T1_0, T_op_0, frame_0_000,
+  // T1_1, ... Every target is drawn; target 0's pictures keep the plain
+  // names (sources.png, transfer.png, ...), target k's end in _k.
+  const bool several = !find_mesh(run_dir, "T1") && find_mesh(run_dir, "T1_0");
+  std::size_t targets = 1;
+  if (several)
+    while (find_mesh(run_dir, "T1_" + std::to_string(targets))) ++targets;
 
   std::vector<fs::path> written;
   auto put = [&](const std::vector<RenderPanel>& panels, const std::string& title, const std::string& name) {
@@ -146,35 +135,66 @@ std::vector<fs::path> write_run_screenshots(const fs::path& run_dir, const Scree
     if (cage1) b.items.push_back(cage_item(*cage1, kDeformedCage));
     put({a, b}, "Sources", "sources.png");
   }
-  if (t0 && cage) put({{{surface(*t0, o), cage_item(*cage, kRestCage)}, "T0 with the cage"}}, "Target", "target_cage.png");
-  if (t1) {
-    RenderPanel b{{surface(*t1, o)}, "T1"};
-    if (cage1) b.items.push_back(cage_item(*cage1, kDeformedCage));
-    if (t0) put({{{surface(*t0, o)}, "T0"}, b}, "Transfer", "transfer.png");
-    else put({b}, "Transfer", "transfer.png");
-  }
-  if (t1 && tref) put({{{surface(*t1, o)}, "T1"}, {{surface(*tref, o)}, "T_ref"}}, "Refinement", "refined.png");
-  if (t1 && top) put({{{surface(*t1, o)}, "T1"}, {{surface(*top, o)}, "T_op"}}, "Detail optimisation", "optimized.png");
-  if (!frame_files.empty()) {
-    const int n = static_cast<int>(frame_files.size());
-    const int k = std::min(n, std::max(2, o.max_frames));
-    std::vector<RenderPanel> strip;
-    for (int i = 0; i < k; ++i) {
-      const int f = k == 1 ? 0 : static_cast<int>(std::lround(double(i) * (n - 1) / (k - 1)));
-      strip.push_back({{surface(read_mesh(frame_files[f]), o)}, frame_files[f].stem().string()});
+  bool any_target_output = false;
+  for (std::size_t k = 0; k < targets; ++k) {
+    const std::string tag = several ? "_" + std::to_string(k) : "";
+    const std::string suffix = k == 0 ? "" : "_" + std::to_string(k);
+    const std::string who = several ? " (target " + std::to_string(k) + ")" : "";
+    const auto t1 = load("T1" + tag), top = load("T_op" + tag), tref = load("T_ref" + tag);
+    std::optional<SurfaceMesh> t0, reference;
+    if (k == 0 && !o.rest.empty()) t0 = read_mesh(o.rest);
+    else if (auto p = metrics_path(run_dir, "t0", k)) t0 = read_mesh(*p);
+    if (k == 0 && !o.reference.empty()) reference = read_mesh(o.reference);
+    else if (auto p = metrics_path(run_dir, "reference", k)) reference = read_mesh(*p);
+
+    std::vector<fs::path> frame_files;
+    const std::string frame_prefix = several ? "frame_" + std::to_string(k) + "_" : "frame_";
+    if (fs::is_directory(run_dir))
+      for (const auto& e : fs::directory_iterator(run_dir))
+        if (e.is_regular_file() && e.path().filename().string().rfind(frame_prefix, 0) == 0)
+          frame_files.push_back(e.path());
+    std::sort(frame_files.begin(), frame_files.end());
+    any_target_output = any_target_output || t1 || top || !frame_files.empty();
+
+    if (t0 && cage)
+      put({{{surface(*t0, o), cage_item(*cage, kRestCage)}, "T0 with the cage"}}, "Target" + who,
+          "target_cage" + suffix + ".png");
+    if (t1) {
+      RenderPanel b{{surface(*t1, o)}, "T1"};
+      if (cage1) b.items.push_back(cage_item(*cage1, kDeformedCage));
+      if (t0) put({{{surface(*t0, o)}, "T0"}, b}, "Transfer" + who, "transfer" + suffix + ".png");
+      else put({b}, "Transfer" + who, "transfer" + suffix + ".png");
     }
-    ScreenshotOptions narrow = o;
-    narrow.width = o.width / 2;
-    const fs::path path = out / "frames.png";
-    render_to_png(strip, render_options(narrow, "Interpolation"), path);
-    written.push_back(path);
+    if (t1 && tref)
+      put({{{surface(*t1, o)}, "T1"}, {{surface(*tref, o)}, "T_ref"}}, "Refinement" + who,
+          "refined" + suffix + ".png");
+    if (t1 && top)
+      put({{{surface(*t1, o)}, "T1"}, {{surface(*top, o)}, "T_op"}}, "Detail optimisation" + who,
+          "optimized" + suffix + ".png");
+    if (!frame_files.empty()) {
+      const int n = static_cast<int>(frame_files.size());
+      const int m = std::min(n, std::max(2, o.max_frames));
+      std::vector<RenderPanel> strip;
+      for (int i = 0; i < m; ++i) {
+        const int f = m == 1 ? 0 : static_cast<int>(std::lround(double(i) * (n - 1) / (m - 1)));
+        strip.push_back({{surface(read_mesh(frame_files[f]), o)}, frame_files[f].stem().string()});
+      }
+      ScreenshotOptions narrow = o;
+      narrow.width = o.width / 2;
+      const fs::path path = out / ("frames" + suffix + ".png");
+      render_to_png(strip, render_options(narrow, "Interpolation" + who), path);
+      written.push_back(path);
+    }
+    const std::optional<SurfaceMesh>& final_mesh = top ? top : tref ? tref : t1;
+    if (final_mesh && o.colour_maps) {
+      const std::string label = std::string(top ? "T_op" : tref ? "T_ref" : "T1") + who;
+      const std::string prefix = k == 0 ? "" : "target_" + std::to_string(k) + "_";
+      write_maps(*final_mesh, curvature_maps(*final_mesh), label, out, prefix, o, &written);
+      if (t0) write_maps(*final_mesh, maps_against(*t0, *final_mesh, reference), label, out, prefix, o, &written);
+    }
   }
-  const std::optional<SurfaceMesh>& final_mesh = top ? top : tref ? tref : t1;
-  if (final_mesh && o.colour_maps) {
-    const std::string label = top ? "T_op" : tref ? "T_ref" : "T1";
-    write_maps(*final_mesh, curvature_maps(*final_mesh), label, out, "", o, &written);
-    if (t0) write_maps(*final_mesh, maps_against(*t0, *final_mesh, reference), label, out, "", o, &written);
-  }
+  if (!s0 && !any_target_output)
+    throw Error(ErrorKind::FileNotFound, run_dir.string() + ": no run output (T1, T_op, S0_aligned, frame_*) found");
   return written;
 }
 
