@@ -35,11 +35,34 @@ TEST(RefinementPipeline, LowersTheErrorOnHorseToCamel) {
   EXPECT_EQ(m["targets"][0]["refine"]["inverted_faces_after"], 0);
   EXPECT_DOUBLE_EQ(m["targets"][0]["reference_refined"]["rms"].get<double>(), t.error_refined->rms);
   EXPECT_TRUE(m.contains("refine"));
+  // Issue 12: T1's folds (this pose has some) are not the result's: the
+  // warnings leave them out once the refinement has repaired them, the
+  // metrics keep the count.
+  auto mentions = [](const std::vector<std::string>& ws, const std::string& what) {
+    for (const auto& w : ws)
+      if (w.find(what) != std::string::npos) return true;
+    return false;
+  };
+  ASSERT_GT(t.check.inverted_faces, 0);
+  ASSERT_FALSE(t.check.fold_warnings.empty());
+  EXPECT_FALSE(mentions(r.warnings(), "faces of T1 are inverted"));
+  EXPECT_FALSE(mentions(r.warnings(), "intersects itself"));
+  EXPECT_GT(m["targets"][0]["inverted_faces"].get<int>(), 0);
+  // Without the refinement T1 is the result, and the warning is there.
+  PipelineParams plain = params;
+  plain.refine = false;
+  const PipelineResult r1 = run_pipeline(in, plain);
+  EXPECT_TRUE(mentions(r1.warnings(), "faces of T1 are inverted"));
   // With Eq. 5 on top, the detail optimisation starts from T_ref.
   params.optimize = true;
   const PipelineResult both = run_pipeline(in, params);
   ASSERT_TRUE(both.targets[0].error_optimized);
   EXPECT_LT(both.targets[0].error_optimized->rms, t.error->rms);
+  // A fold that Eq. 5 adds to a fold-free T_ref is named as such, with the
+  // option that keeps T_ref.
+  if (both.targets[0].T_op_inverted_faces > 0) {
+    EXPECT_TRUE(mentions(both.warnings(), "--no-optimize keeps the input"));
+  }
 }
 
 }  // namespace

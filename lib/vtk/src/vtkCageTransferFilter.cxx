@@ -40,6 +40,7 @@ int vtkCageTransferFilter::RequestData(vtkInformation*, vtkInformationVector** i
     cv::set_field_scalar(output, "inverted_face_count", st.check.inverted_faces);
     cv::set_field_scalar(output, "deformed_cage_self_intersections", st.check.deformed_cage_self_intersections);
     for (const std::string& w : st.warnings) cv::add_warning(output, w);
+    for (const std::string& w : st.check.fold_warnings) cv::add_warning(output, w);
     this->UpdateProgress(1.0);
   });
 }

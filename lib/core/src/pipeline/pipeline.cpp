@@ -57,7 +57,12 @@ std::vector<std::string> PipelineResult::warnings() const {
   for (std::size_t k = 0; k < targets.size(); ++k) {
     const std::string tag =
         targets.size() > 1 ? "target " + std::to_string(k) + ": " : std::string();
-    append(out, tag + "transfer: ", targets[k].transfer_warnings);
+    const TargetResult& t = targets[k];
+    append(out, tag + "transfer: ", t.transfer_warnings);
+    // T1's folds matter where T1 is the result, or where the refinement
+    // did not repair them; else they are in the metrics only.
+    if (!(t.refined && t.refine.inverted_after == 0))
+      append(out, tag + "transfer: ", t.check.fold_warnings);
     append(out, tag + "refine: ", targets[k].refine_warnings);
     append(out, tag + "optimise: ", targets[k].detail_warnings);
   }
@@ -148,14 +153,14 @@ TransferStage transfer_target(const CageCoordinates& coords_t0, const Cage& cage
           ? 0
           : folds_where_the_cage_intersects(coords_t0, cage, pairs, T0, st.check.inverted);
   if (folds > 0)
-    st.warnings.push_back(
+    st.check.fold_warnings.push_back(
         "the deformed cage intersects itself (" + std::to_string(pairs.size()) +
         " triangle pairs, paper Fig. 18) where it moves " + std::to_string(folds) +
         " folded faces of T1: smooth the fit (--regularizer smoothness --regularize 3)");
   if (st.check.inverted_faces > 0)
-    st.warnings.push_back(std::to_string(st.check.inverted_faces) + " of " +
-                          std::to_string(T0.num_faces()) +
-                          " faces of T1 are inverted relative to T0");
+    st.check.fold_warnings.push_back(std::to_string(st.check.inverted_faces) + " of " +
+                                     std::to_string(T0.num_faces()) +
+                                     " faces of T1 are inverted relative to T0");
   append(st.warnings, "",
          outside_warnings(coords_t0.kind, st.check.outside_points, T0.num_vertices(), "target"));
   return st;
@@ -186,10 +191,17 @@ DetailStage optimize_target(const SurfaceMesh& T0, const SurfaceMesh& T1, const 
   st.T_op = with_positions(T1, st.detail.X);
   st.detail.X.resize(0, 3);
   st.inverted_faces = static_cast<int>(inverted_faces(T0, st.T_op.V).size());
-  if (st.inverted_faces > 0)
-    st.warnings.push_back(std::to_string(st.inverted_faces) + " of " +
-                          std::to_string(T0.num_faces()) +
-                          " faces of T_op are inverted relative to T0");
+  if (st.inverted_faces > 0) {
+    // Eq. 5 can fold faces its input did not have folded: then the input is
+    // the better result, and the warning says how to keep it.
+    const int before = static_cast<int>(inverted_faces(T0, T1.V).size());
+    std::string w = std::to_string(st.inverted_faces) + " of " + std::to_string(T0.num_faces()) +
+                    " faces of T_op are inverted relative to T0";
+    if (st.inverted_faces > before)
+      w += ", " + std::to_string(st.inverted_faces - before) + " more than in its input (" +
+           std::to_string(before) + "): --no-optimize keeps the input as the result";
+    st.warnings.push_back(w);
+  }
   if (!st.detail.converged) {
     const std::vector<double>& e = st.detail.energy;
     const double last = e.size() >= 2 ? (e[e.size() - 2] - e.back()) / e[e.size() - 2] : 0.0;

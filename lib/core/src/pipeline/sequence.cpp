@@ -267,6 +267,7 @@ void transfer_sequence(const PipelineInputs& in, const PipelineParams& params, c
       if (check) {
         ts = transfer_target(target_coords[k], res.cage, fit.deformed_cage_V, in.t0[k]);
         warn(f, tag + "transfer: ", ts.warnings);
+        warn(f, tag + "transfer: ", ts.check.fold_warnings);  // frames are not refined
       } else {  // the product alone (positions only: the faces are T0's)
         ts.T1.V = transfer(target_coords[k], res.cage, fit.deformed_cage_V);
         ts.check.inverted_faces = -1;

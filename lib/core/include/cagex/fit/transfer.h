@@ -4,6 +4,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <string>
 #include <vector>
 
 #include "cagex/coordinates/coordinates.h"
@@ -23,6 +24,10 @@ struct TransferCheck {
   int inverted_faces = 0;                    // faces of T1 inverted relative to T0 (folds.h)
   int outside_points = 0;                    // target points outside the rest cage
   std::vector<int> inverted;                 // their indices
+  // The warnings about folds of T1 (its inverted faces; the deformed cage's
+  // self-intersection where it folds them). A run whose refinement leaves
+  // no fold reports them in the metrics only: T1 is not its result.
+  std::vector<std::string> fold_warnings;
 };
 
 // The checks are made by pipeline.h's transfer_target (the one transfer
