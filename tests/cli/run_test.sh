@@ -168,4 +168,25 @@ PY
 "$CAGEX" deform --model "$EX/longneck-rest.obj" --cage "$TMP/out/cage.obj" \
   --deformed-cage "$TMP/moved_cage_reordered.obj" --coords mvc --out "$TMP/deformed2.obj" --quiet
 check "[ \$? -eq 0 ] && cmp -s '$TMP/deformed.obj' '$TMP/deformed2.obj'" "deform accepts the cage's faces in another order"
+# 5. Huge polygons (issue 19): a CAD-style cylinder capped by two 20000-gons
+# runs through every stage (was: 54 s in the fold checks and the polygon
+# Laplacian, quadratic and cubic in the cap's size). Bounded by timeout.
+python3 - "$TMP/cylinder.obj" <<'PY'
+import math, sys
+n = 20000
+with open(sys.argv[1], "w") as f:
+    for z in (0, 1):
+        for i in range(n):
+            a = 2 * math.pi * i / n
+            f.write("v %r %r %d\n" % (math.cos(a), math.sin(a), z))
+    for i in range(n):
+        j = (i + 1) % n
+        f.write("f %d %d %d %d\n" % (i + 1, j + 1, n + j + 1, n + i + 1))
+    f.write("f " + " ".join(str(n - i) for i in range(n)) + "\n")
+    f.write("f " + " ".join(str(n + i + 1) for i in range(n)) + "\n")
+PY
+timeout 120 "$CAGEX" run --s0 "$TMP/cylinder.obj" --s1 "$TMP/cylinder.obj" --t0 "$TMP/cylinder.obj" \
+  --frames 2 --out "$TMP/cylinder" --quiet
+check "[ \$? -eq 0 ] && [ -s '$TMP/cylinder/T_op.obj' ]" "a cylinder with 20000-gon caps runs through every stage within the timeout"
+
 exit $fail

@@ -63,6 +63,28 @@ inline SurfaceMesh quad_torus(int nu, int nv, double R = 1.0, double r = 0.35) {
 }
 
 // Rows of V mapped by x -> A x + t.
+// A closed cylinder of n quads around, radius 1, height h, capped by two
+// n-gons (a CAD-style mesh: with n in the thousands, the caps are the huge
+// polygons that made quadratic per-face work show).
+inline SurfaceMesh capped_cylinder(int n, double h = 1.0) {
+  SurfaceMesh m;
+  m.V.resize(2 * n, 3);
+  for (int z = 0; z < 2; ++z)
+    for (int i = 0; i < n; ++i) {
+      const double a = 2.0 * M_PI * i / n;
+      m.V.row(z * n + i) << std::cos(a), std::sin(a), z * h;
+    }
+  for (int i = 0; i < n; ++i) {
+    const int j = (i + 1) % n;
+    m.add_face({i, j, n + j, n + i});
+  }
+  std::vector<int> bottom, top;
+  for (int i = 0; i < n; ++i) bottom.push_back(n - 1 - i), top.push_back(n + i);
+  m.add_face(bottom);
+  m.add_face(top);
+  return m;
+}
+
 inline SurfaceMesh moved(const SurfaceMesh& m, const Eigen::Matrix3d& A, const Eigen::Vector3d& t) {
   SurfaceMesh out = m;
   out.V = (m.V * A.transpose()).rowwise() + t.transpose();

@@ -156,3 +156,36 @@ TEST(Laplacian, EdgesOfPolygonsWithDiagonals) {
 
 }  // namespace
 }  // namespace cagex
+
+namespace cagex {
+namespace {
+// Issue 19: the polygon Laplacian is dense per face (Bunge et al.'s virtual
+// vertex couples every pair of corners): a 20000-gon cap needed 4e8 entries
+// and an n^3 product. Past 256 corners the fan's boundary edges alone are
+// kept: still symmetric, constants in the null space, positive semidefinite,
+// and sparse. Below it the exact operator is unchanged.
+TEST(Laplacian, HugePolygonsGetASparseOperator) {
+  for (int n : {200, 5000}) {
+    SCOPED_TRACE(n);
+    const SurfaceMesh cyl = test::capped_cylinder(n);
+    const Eigen::SparseMatrix<double> S = stiffness_matrix(cyl, cyl.V);
+    const Eigen::SparseMatrix<double> St = S.transpose();
+    EXPECT_LT((S - St).norm(), 1e-9 * S.norm());
+    const Eigen::VectorXd ones = Eigen::VectorXd::Ones(cyl.num_vertices());
+    EXPECT_LT((S * ones).norm(), 1e-9 * S.norm());
+    std::mt19937 rng(3);
+    std::normal_distribution<double> g;
+    for (int trial = 0; trial < 5; ++trial) {
+      Eigen::VectorXd x(cyl.num_vertices());
+      for (int i = 0; i < x.size(); ++i) x(i) = g(rng);
+      EXPECT_GE(x.dot(S * x), -1e-9 * S.norm() * x.squaredNorm());
+    }
+    if (n > 256) {
+      EXPECT_LT(S.nonZeros(), 12 * cyl.num_vertices());  // no n^2 block per cap
+    } else {
+      EXPECT_GT(S.nonZeros(), n * n);  // the exact, dense caps
+    }
+  }
+}
+}  // namespace
+}  // namespace cagex

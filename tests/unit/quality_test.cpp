@@ -318,3 +318,25 @@ TEST(QualityMaps, DistortionMapsHaveNamesSizesAndColourMaps) {
 }
 
 }  // namespace
+
+namespace {
+// Issue 19: a cylinder capped by two 20000-gons took 18 s per fold check
+// (every side quad visited all corners of both caps). The caps now add only
+// the corners beside the shared vertex to a neighbourhood: the measure still
+// flags nothing on a rigid motion and flags a side quad folded over.
+TEST(InvertedFaces, HugeCapsKeepTheMeasureAndItsWorkBounded) {
+  const SurfaceMesh cyl = cagex::test::capped_cylinder(20000);
+  const Eigen::Matrix3d R =
+      Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+  EXPECT_TRUE(cagex::inverted_faces(cyl, moved(cyl, R, {0.5, -1, 2}).V).empty());
+  // Side quad 0 folded: its two top corners pulled down through the bottom,
+  // so the quad turns upside down against its neighbourhood.
+  Eigen::MatrixX3d V1 = cyl.V;
+  const int n = 20000;
+  V1(n + 0, 2) = -1.0;
+  V1(n + 1, 2) = -1.0;
+  const std::vector<int> folded = cagex::inverted_faces(cyl, V1);
+  EXPECT_NE(std::find(folded.begin(), folded.end(), 0), folded.end());
+  EXPECT_LT(folded.size(), 10u);
+}
+}  // namespace

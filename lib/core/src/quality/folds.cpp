@@ -29,6 +29,10 @@ Eigen::Vector3d face_vector_area(const Eigen::MatrixX3d& V, FaceRef face) {
 
 namespace {
 
+// Neighbouring polygons with more corners than this contribute only the
+// corners beside the shared vertex to a face's neighbourhood.
+constexpr int kLargeFace = 64;
+
 // Faces whose normal at V1 points against the rest normal turned by the best
 // rotation of their neighbourhood (Kabsch, det = +1). Faces in parallel; each
 // task marks the neighbourhood's vertices in its own stamp array instead of
@@ -36,13 +40,20 @@ namespace {
 std::vector<char> folded(const SurfaceMesh& mesh, const Eigen::MatrixX3d& V1) {
   const int n = mesh.num_vertices(), nf = mesh.num_faces();
   // Faces around each vertex, CSR.
-  std::vector<int> start(n + 1, 0), around(mesh.face_vertices().size());
+  // around_corner: the vertex's position in that face.
+  std::vector<int> start(n + 1, 0), around(mesh.face_vertices().size()),
+      around_corner(mesh.face_vertices().size());
   for (int v : mesh.face_vertices()) ++start[v + 1];
   for (int v = 0; v < n; ++v) start[v + 1] += start[v];
   {
     std::vector<int> fill(start.begin(), start.end() - 1);
-    for (int f = 0; f < nf; ++f)
-      for (int v : mesh.face(f)) around[fill[v]++] = f;
+    for (int f = 0; f < nf; ++f) {
+      const FaceRef face = mesh.face(f);
+      for (int c = 0; c < face.size; ++c) {
+        around_corner[fill[face[c]]] = c;
+        around[fill[face[c]]++] = f;
+      }
+    }
   }
   const double d0 = bounding_box_diagonal(mesh.V), d1 = bounding_box_diagonal(V1);
   const double tiny0 = 1e-14 * d0 * d0, tiny1 = 1e-14 * d1 * d1;
@@ -62,18 +73,31 @@ std::vector<char> folded(const SurfaceMesh& mesh, const Eigen::MatrixX3d& V1) {
           Eigen::Vector3d s0 = Eigen::Vector3d::Zero(), s1 = Eigen::Vector3d::Zero();
           Eigen::Matrix3d H = Eigen::Matrix3d::Zero();
           int m = 0;
+          auto add = [&](int u) {
+            if (stamp[u] == f) return;
+            stamp[u] = f;
+            const Eigen::Vector3d p = (mesh.V.row(u) - o0).transpose(),
+                                  q = (V1.row(u) - o1).transpose();
+            s0 += p;
+            s1 += q;
+            H += p * q.transpose();
+            ++m;
+          };
           for (int v : face)
-            for (int k = start[v]; k < start[v + 1]; ++k)
-              for (int u : mesh.face(around[k])) {
-                if (stamp[u] == f) continue;
-                stamp[u] = f;
-                const Eigen::Vector3d p = (mesh.V.row(u) - o0).transpose(),
-                                      q = (V1.row(u) - o1).transpose();
-                s0 += p;
-                s1 += q;
-                H += p * q.transpose();
-                ++m;
+            for (int k = start[v]; k < start[v + 1]; ++k) {
+              const FaceRef g = mesh.face(around[k]);
+              if (g.size <= kLargeFace) {
+                for (int u : g) add(u);
+              } else {
+                // A huge polygon (a cylinder's 20000-gon cap) adds only the
+                // corners beside v: else every face touching it would visit
+                // all of its corners, quadratic in its size.
+                const int c = around_corner[k];
+                add(g[(c + g.size - 1) % g.size]);
+                add(g[c]);
+                add(g[(c + 1) % g.size]);
               }
+            }
           H -= s0 * s1.transpose() / m;
           // The rotation nearest to H^T (Kabsch): it turns the p's onto the q's.
           const Eigen::Matrix3d R = polar_decomposition(H.transpose()).R;

@@ -48,6 +48,10 @@ void add_triangle_stiffness(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
 
 // Bunge et al. 2020, Eq. 3: the virtual vertex minimising the sum of squared
 // fan-triangle areas, as the affine combination of the corners with the
+// Polygons with more corners than this get the sparse approximation in
+// stiffness_matrix (the exact operator is dense per face).
+constexpr int kMaxDensePolygon = 256;
+
 // smallest norm. X  n by 3 corner positions; returns the n weights.
 Eigen::VectorXd virtual_vertex_weights(const Eigen::MatrixX3d& X) {
   const int n = static_cast<int>(X.rows());
@@ -114,6 +118,27 @@ Eigen::SparseMatrix<double> stiffness_matrix(const SurfaceMesh& mesh, const Eige
     for (int i = 0; i < n; ++i) X.row(i) = V.row(face[i]);
     const Eigen::VectorXd w = virtual_vertex_weights(X);
     const Eigen::Vector3d xf = X.transpose() * w;
+    if (n > kMaxDensePolygon) {
+      // S_f couples every pair of corners (n^2 entries: a 20000-gon cap
+      // would need 4e8 and its n^3 product never ends). Beyond this size
+      // keep the fan's boundary edges only: S_f' = A + diag(b) with S_fan =
+      // [A b; b^T c], i.e. the virtual vertex's coupling dropped, rows still
+      // summing to zero (a sparse cycle Laplacian with the fan's weights).
+      for (int i = 0; i < n; ++i) {
+        const int j = (i + 1) % n;
+        Eigen::Matrix3d St = Eigen::Matrix3d::Zero();
+        add_triangle_stiffness(X.row(i), X.row(j), xf, 0, 1, 2, St);
+        // A's entries of this fan triangle, and b's (the spokes to the
+        // virtual vertex) moved onto the diagonal.
+        triplets.emplace_back(face[i], face[i], St(0, 0) + St(0, 2));
+        triplets.emplace_back(face[j], face[j], St(1, 1) + St(1, 2));
+        if (St(0, 1) != 0.0) {
+          triplets.emplace_back(face[i], face[j], St(0, 1));
+          triplets.emplace_back(face[j], face[i], St(1, 0));
+        }
+      }
+      continue;
+    }
     Eigen::MatrixXd Sl = Eigen::MatrixXd::Zero(n + 1, n + 1);
     for (int i = 0; i < n; ++i) {
       const int j = (i + 1) % n;
