@@ -58,11 +58,13 @@ TEST(RefinementPipeline, LowersTheErrorOnHorseToCamel) {
   const PipelineResult both = run_pipeline(in, params);
   ASSERT_TRUE(both.targets[0].error_optimized);
   EXPECT_LT(both.targets[0].error_optimized->rms, t.error->rms);
-  // A fold that Eq. 5 adds to a fold-free T_ref is named as such, with the
-  // option that keeps T_ref.
-  if (both.targets[0].T_op_inverted_faces > 0) {
-    EXPECT_TRUE(mentions(both.warnings(), "--no-optimize keeps the input"));
-  }
+  // Eq. 5 folded one face of the fold-free T_ref here; the input's positions
+  // are put back around it, so the final result has no fold either, and the
+  // error stays that of Eq. 5 (within 1e-5 of T_ref's).
+  EXPECT_EQ(both.targets[0].T_op_inverted_faces, 0);
+  EXPECT_GT(both.targets[0].detail.reverted_vertices, 0);
+  EXPECT_FALSE(mentions(both.warnings(), "faces of T_op are inverted"));
+  EXPECT_NEAR(both.targets[0].error_optimized->rms, t.error_refined->rms, 1e-5);
 }
 
 }  // namespace

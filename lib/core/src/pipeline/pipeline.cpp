@@ -130,6 +130,32 @@ int folds_where_the_cage_intersects(const CageCoordinates& coords, const Cage& c
   return count;
 }
 
+// The vertices of the given faces grown by `rings` rings (through shared
+// faces), sorted.
+std::vector<int> grown_vertices(const SurfaceMesh& mesh, const std::vector<int>& faces, int rings) {
+  const int nv = mesh.num_vertices();
+  std::vector<std::vector<int>> around(static_cast<std::size_t>(nv));
+  for (int f = 0; f < mesh.num_faces(); ++f)
+    for (int v : mesh.face(f)) around[v].push_back(f);
+  std::vector<char> in(static_cast<std::size_t>(nv), 0);
+  std::vector<int> frontier;
+  for (int f : faces)
+    for (int v : mesh.face(f))
+      if (!in[v]) in[v] = 1, frontier.push_back(v);
+  std::vector<int> all = frontier;
+  for (int r = 0; r < rings; ++r) {
+    std::vector<int> next;
+    for (int v : frontier)
+      for (int f : around[v])
+        for (int u : mesh.face(f))
+          if (!in[u]) in[u] = 1, next.push_back(u);
+    all.insert(all.end(), next.begin(), next.end());
+    frontier = std::move(next);
+  }
+  std::sort(all.begin(), all.end());
+  return all;
+}
+
 }  // namespace
 
 TransferStage transfer_target(const CageCoordinates& coords_t0, const Cage& cage,
@@ -190,18 +216,46 @@ DetailStage optimize_target(const SurfaceMesh& T0, const SurfaceMesh& T1, const 
   st.detail = optimizer.optimize(T1.V, warm_start, progress);
   st.T_op = with_positions(T1, st.detail.X);
   st.detail.X.resize(0, 3);
-  st.inverted_faces = static_cast<int>(inverted_faces(T0, st.T_op.V).size());
-  if (st.inverted_faces > 0) {
-    // Eq. 5 can fold faces its input did not have folded: then the input is
-    // the better result, and the warning says how to keep it.
-    const int before = static_cast<int>(inverted_faces(T0, T1.V).size());
-    std::string w = std::to_string(st.inverted_faces) + " of " + std::to_string(T0.num_faces()) +
-                    " faces of T_op are inverted relative to T0";
-    if (st.inverted_faces > before)
-      w += ", " + std::to_string(st.inverted_faces - before) + " more than in its input (" +
-           std::to_string(before) + "): --no-optimize keeps the input as the result";
-    st.warnings.push_back(w);
+  std::vector<int> folded = inverted_faces(T0, st.T_op.V);
+  if (!folded.empty()) {
+    // Eq. 5 can fold faces that its input (T_ref or T1) did not have folded
+    // (horse -> camel pose 01: one of 43814 after a fold-free T_ref). Its
+    // moves are small (a few thousandths of the diagonal), so around such
+    // faces the input's positions are put back, the region grown ring by
+    // ring while that removes more of them.
+    const std::vector<int> before = inverted_faces(T0, T1.V);
+    std::vector<char> was(static_cast<std::size_t>(T0.num_faces()), 0);
+    for (int f : before) was[f] = 1;
+    auto added_of = [&](const std::vector<int>& now) {
+      std::vector<int> added;
+      for (int f : now)
+        if (!was[f]) added.push_back(f);
+      return added;
+    };
+    std::vector<int> added = added_of(folded);
+    for (int rings = 1; rings <= 3 && !added.empty(); ++rings) {
+      const std::vector<int> region = grown_vertices(T0, added, rings);
+      Eigen::MatrixX3d X = st.T_op.V;
+      for (int v : region) X.row(v) = T1.V.row(v);
+      std::vector<int> now = inverted_faces(T0, X);
+      std::vector<int> now_added = added_of(now);
+      if (now_added.size() < added.size()) {
+        st.T_op.V = std::move(X);
+        st.detail.reverted_vertices = static_cast<int>(region.size());
+        folded = std::move(now);
+        added = std::move(now_added);
+      }
+    }
+    if (!folded.empty()) {
+      std::string w = std::to_string(folded.size()) + " of " + std::to_string(T0.num_faces()) +
+                      " faces of T_op are inverted relative to T0";
+      if (!added.empty())
+        w += ", " + std::to_string(added.size()) + " more than in its input (" +
+             std::to_string(before.size()) + "): --no-optimize keeps the input as the result";
+      st.warnings.push_back(w);
+    }
   }
+  st.inverted_faces = static_cast<int>(folded.size());
   if (!st.detail.converged) {
     const std::vector<double>& e = st.detail.energy;
     const double last = e.size() >= 2 ? (e[e.size() - 2] - e.back()) / e[e.size() - 2] : 0.0;

@@ -321,6 +321,7 @@ json metrics_json(const PipelineParams& params, const PipelineResult& r) {
                         {"converged", d.converged},
                         {"energy", d.energy},
                         {"inverted_faces", t.T_op_inverted_faces},
+                        {"reverted_vertices", d.reverted_vertices},
                         {"detail_loss_mean_before", d.detail_loss_mean_before},
                         {"detail_loss_max_before", d.detail_loss_max_before},
                         {"detail_loss_mean_after", d.detail_loss_mean_after},

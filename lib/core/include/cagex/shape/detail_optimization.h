@@ -58,6 +58,9 @@ struct DetailResult {
   double detail_loss_mean_after = 0, detail_loss_max_after = 0;
   double seconds_factorize = 0;  // building L and factorising L^T L + omega^2 I
   double seconds_solve = 0;      // all iterations
+  // Set by the pipeline's optimize_target: vertices put back at their input
+  // positions around faces that Eq. 5 folded and its input had not.
+  int reverted_vertices = 0;
 };
 
 // T0  rest target (its faces and positions define L and r).
