@@ -106,7 +106,7 @@ struct RunArgs {
   std::string project, save_project;
   std::string s0, out, cage;
   std::vector<std::string> s1;  // one pose, or a sequence (files, folders, patterns)
-  std::vector<std::string> t0, reference;
+  std::vector<std::string> t0, reference, sequence_reference;
   std::vector<int> flips;
   std::vector<double> matrix;
   bool quiet = false, json_progress = false, screenshots = false, edges = false;
@@ -129,6 +129,7 @@ cagex::PipelineParams make_params(const RunArgs& a, CLI::App* sub) {
   }
   if (given("--t0")) p.t0.assign(a.t0.begin(), a.t0.end());
   if (given("--reference")) p.reference.assign(a.reference.begin(), a.reference.end());
+  if (given("--sequence-reference")) p.sequence_reference = expand_sequence(a.sequence_reference);
   if (given("--out")) p.out = a.out;
   if (given("--cage")) {
     const auto& kinds = parameter_info("cage.kind").choices;
@@ -229,6 +230,11 @@ void run(const RunArgs& a, CLI::App* sub) {
       os << "; sequence of " << result.sequence.frames << " frames, " << 1.0 / result.sequence.seconds_per_frame
          << " frames/s, temporal coherence (output / source acceleration) "
          << result.sequence.targets[0].coherence.ratio;
+    if (result.sequence.frames > 0 && !result.sequence.targets[0].reference_error.empty()) {
+      double sum = 0.0;
+      for (const auto& e : result.sequence.targets[0].reference_error) sum += e.rms;
+      os << ", mean error to the frames' answers " << sum / double(result.sequence.targets[0].reference_error.size());
+    }
     std::cout << os.str() << "\n";
   }
   if (a.screenshots) {
@@ -271,6 +277,9 @@ void setup(CLI::App& app) {
   sub->add_option("--t0", args->t0, "Target model (repeat for several targets: one cage for all)");
   sub->add_option("--reference", args->reference,
                   "Known answer for each target (same vertex order): RMS/max error in metrics.json");
+  sub->add_option("--sequence-reference", args->sequence_reference,
+                  "Known answers of a source sequence's frames for the one target, as --s1 takes them (files, a "
+                  "folder, a pattern): every frame's error in metrics.json (sequence.targets[0].reference)");
   sub->add_option("--out", args->out, "Output folder");
   {
     const ParameterInfo& kind = parameter_info("cage.kind");

@@ -189,4 +189,28 @@ timeout 120 "$CAGEX" run --s0 "$TMP/cylinder.obj" --s1 "$TMP/cylinder.obj" --t0 
   --frames 2 --out "$TMP/cylinder" --quiet
 check "[ \$? -eq 0 ] && [ -s '$TMP/cylinder/T_op.obj' ]" "a cylinder with 20000-gon caps runs through every stage within the timeout"
 
+# 6. A source sequence with the target's answer per frame (--sequence-reference):
+# every frame's error in metrics.json, frame 0's equal to the single pose's.
+"$CAGEX" run --s0 "$EX/quadruped-rest.obj" --s1 "$EX/quadruped-gallop.obj" "$EX/quadruped-rest.obj" \
+  --t0 "$EX/longneck-rest.obj" --reference "$EX/longneck-gallop-reference.obj" \
+  --sequence-reference "$EX/longneck-gallop-reference.obj" "$EX/longneck-rest.obj" \
+  --frames 0 --out "$TMP/seqref" --quiet
+check "[ \$? -eq 0 ]" "a sequence with per-frame answers runs"
+python3 - "$TMP/seqref/metrics.json" <<'PY' || fail=1
+import json, sys
+m = json.load(open(sys.argv[1]))
+r = m["sequence"]["targets"][0]["reference"]
+t = m["targets"][0]
+assert len(r["rms"]) == 2 and len(r["rms_offset_removed"]) == 2 and len(r["max"]) == 2, r
+assert r["rms"][0] == t["reference_optimized"]["rms"], (r["rms"][0], t["reference_optimized"])
+assert r["rms"][1] < r["rms"][0], r  # back to the rest pose: close to T0
+assert abs(r["rms_mean"] - sum(r["rms"]) / 2) < 1e-15
+print("ok: per-frame errors", r["rms"])
+PY
+"$CAGEX" run --s0 "$EX/quadruped-rest.obj" --s1 "$EX/quadruped-gallop.obj" "$EX/quadruped-rest.obj" \
+  --t0 "$EX/longneck-rest.obj" --sequence-reference "$EX/longneck-rest.obj" \
+  --frames 0 --out "$TMP/seqref_bad" --quiet 2> "$TMP/err.txt"
+rc=$?
+check "[ $rc -eq 2 ] && grep -q '1 --sequence-reference files for 2 frames' '$TMP/err.txt'" "a wrong count of per-frame answers: exit $rc: $(cat "$TMP/err.txt")"
+
 exit $fail

@@ -275,6 +275,17 @@ PipelineResult run_pipeline(const PipelineInputs& in, const PipelineParams& para
   validate_parameters(params, "run");
   if (in.t0.empty()) throw Error(ErrorKind::InvalidArgument, "run: no target (T0) given");
   if (in.s0.num_vertices() == 0) throw Error(ErrorKind::InvalidArgument, "run: S0 has no vertices");
+  if (!in.sequence_references.empty()) {
+    if (in.sequence_references.size() != in.s1_frames.size() || in.t0.size() != 1)
+      throw Error(ErrorKind::InvalidArgument,
+                  "run: " + std::to_string(in.sequence_references.size()) + " sequence references for " +
+                      std::to_string(in.s1_frames.size()) + " source frames and " + std::to_string(in.t0.size()) +
+                      " targets (one per frame, one target)");
+    for (const auto& r : in.sequence_references)
+      if (r.rows() != in.t0[0].num_vertices())
+        throw Error(ErrorKind::Mismatch, "run: a sequence reference has " + std::to_string(r.rows()) +
+                                             " vertices, the target " + std::to_string(in.t0[0].num_vertices()));
+  }
   for (std::size_t k = 0; k < in.s1_frames.size(); ++k)
     if (in.s1_frames[k].rows() != in.s0.num_vertices())
       throw Error(ErrorKind::Mismatch, "run: S0 has " + std::to_string(in.s0.num_vertices()) +

@@ -98,7 +98,7 @@ const std::vector<std::pair<std::string, std::string>>& legacy_keys() {
 }
 
 const std::set<std::string>& path_keys() {
-  static const std::set<std::string> keys = {"s0", "s1", "t0", "reference", "out"};
+  static const std::set<std::string> keys = {"s0", "s1", "t0", "reference", "sequence_reference", "out"};
   return keys;
 }
 
@@ -117,6 +117,10 @@ json project_to_json(const PipelineParams& p, const fs::path& base) {
   for (const auto& t : p.t0) j["t0"].push_back(rel(t, base));
   j["reference"] = json::array();
   for (const auto& r : p.reference) j["reference"].push_back(rel(r, base));
+  if (!p.sequence_reference.empty()) {
+    j["sequence_reference"] = json::array();
+    for (const auto& r : p.sequence_reference) j["sequence_reference"].push_back(rel(r, base));
+  }
   j["out"] = rel(p.out, base);
   for (const ParameterInfo& info : parameter_table()) {
     json v = info.get(p);
@@ -155,6 +159,7 @@ PipelineParams project_from_json(const json& j, const fs::path& base, const std:
   };
   path_list("t0", p.t0);
   path_list("reference", p.reference);
+  path_list("sequence_reference", p.sequence_reference);
   std::vector<std::pair<std::string, const json*>> leaves;
   for (auto it = j.begin(); it != j.end(); ++it) {
     if (path_keys().count(it.key()) || it.key() == "view" || it.key() == "version") continue;
@@ -383,6 +388,20 @@ json metrics_json(const PipelineParams& params, const PipelineResult& r) {
                  {"inverted_faces_max",
                   t.inverted_faces.empty() ? 0 : *std::max_element(t.inverted_faces.begin(), t.inverted_faces.end())},
                  {"temporal_coherence", coherence(t.coherence)}};
+      if (!t.reference_error.empty()) {
+        json rms = json::array(), off = json::array(), mx = json::array();
+        double sum = 0.0, sum_off = 0.0;
+        for (const ReferenceError& e : t.reference_error) {
+          rms.push_back(e.rms), off.push_back(e.rms_offset_removed), mx.push_back(e.max);
+          sum += e.rms, sum_off += e.rms_offset_removed;
+        }
+        const double n = static_cast<double>(t.reference_error.size());
+        tj["reference"] = {{"rms", rms},
+                           {"rms_offset_removed", off},
+                           {"max", mx},
+                           {"rms_mean", sum / n},
+                           {"rms_offset_removed_mean", sum_off / n}};
+      }
       if (!t.detail_iterations.empty()) {
         tj["detail_iterations"] = t.detail_iterations;
         tj["temporal_coherence_transfer"] = coherence(t.coherence_transfer);
@@ -486,6 +505,28 @@ PipelineInputs read_pipeline_inputs(const PipelineParams& p) {
     throw Error(ErrorKind::Mismatch, p.s1.string() + ": its faces differ from those of S0 " + p.s0.string() +
                                          ": the poses must be isomorphic");
   for (const auto& t : p.t0) in.t0.push_back(read_mesh(t));
+  if (!p.sequence_reference.empty()) {
+    const std::size_t frames = p.s1_frames.size();
+    if (frames < 2)
+      throw Error(ErrorKind::InvalidArgument,
+                  "run: --sequence-reference needs a source sequence (--s1 with several frames); for the single "
+                  "pose use --reference");
+    if (p.t0.size() != 1)
+      throw Error(ErrorKind::InvalidArgument, "run: --sequence-reference needs exactly one --t0 (got " +
+                                                  std::to_string(p.t0.size()) + ")");
+    if (p.sequence_reference.size() != frames)
+      throw Error(ErrorKind::InvalidArgument,
+                  "run: " + std::to_string(p.sequence_reference.size()) + " --sequence-reference files for " +
+                      std::to_string(frames) + " frames of --s1 (give one per frame, in the same order)");
+    for (const auto& r : p.sequence_reference) {
+      const SurfaceMesh ref = read_mesh(r);
+      if (ref.num_vertices() != in.t0[0].num_vertices())
+        throw Error(ErrorKind::Mismatch, r.string() + ": has " + std::to_string(ref.num_vertices()) +
+                                             " vertices but the target " + p.t0[0].string() + " has " +
+                                             std::to_string(in.t0[0].num_vertices()));
+      in.sequence_references.push_back(ref.V);
+    }
+  }
   for (std::size_t k = 0; k < p.reference.size(); ++k) {
     in.references.push_back(read_mesh(p.reference[k]));
     if (in.references.back().num_vertices() != in.t0[k].num_vertices())

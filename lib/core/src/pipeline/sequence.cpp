@@ -297,6 +297,10 @@ void transfer_sequence(const PipelineInputs& in, const PipelineParams& params, c
   }
   sq.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   sq.seconds_per_frame = sq.seconds / static_cast<double>(n - 1);
+  // Every frame against its answer, after the timing.
+  if (!in.sequence_references.empty())
+    for (std::size_t f = 0; f < sq.targets[0].frames.size(); ++f)
+      sq.targets[0].reference_error.push_back(reference_error(sq.targets[0].frames[f], in.sequence_references[f]));
   // Coherence: the time spent here is not the transfer's, so it is not in seconds.
   const double source_diagonal = bounding_box_diagonal(res.S0_aligned.V);
   for (std::size_t k = 0; k < targets; ++k) {

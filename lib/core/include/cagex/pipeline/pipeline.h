@@ -44,6 +44,9 @@ struct PipelineParams {
   std::vector<std::filesystem::path> s1_frames;
   std::vector<std::filesystem::path> t0;         // one or more targets (paper Fig. 17)
   std::vector<std::filesystem::path> reference;  // optional answers, one per target (or empty)
+  // Known answers of a source sequence's frames for the (one) target, in
+  // frame order (--sequence-reference): every frame's error in metrics.json.
+  std::vector<std::filesystem::path> sequence_reference;
   std::filesystem::path out;                     // output folder
 
   AlignOptions align;
@@ -119,6 +122,9 @@ struct PipelineInputs {
   std::vector<Eigen::MatrixX3d> s1_frames;
   std::vector<SurfaceMesh> t0;
   std::vector<SurfaceMesh> references;
+  // Per source frame, the target's answer (positions, T0's vertex order);
+  // empty, or one per frame of s1_frames with one target.
+  std::vector<Eigen::MatrixX3d> sequence_references;
 };
 
 // Runs every stage for every target. With a sequence (s1_frames, more than

@@ -14,6 +14,8 @@
 #include <string>
 #include <vector>
 
+#include "cagex/quality/distortion.h"
+
 namespace cagex {
 
 // The files of a sequence, in order. Each spec is
@@ -78,6 +80,9 @@ struct SequenceTarget {
   // With in-betweens: every output frame, frames[k] at k * (inbetweens + 1)
   // and the in-betweens between; empty without.
   std::vector<Eigen::MatrixX3d> output_frames;
+  // Per frame, the error of frames[f] to its answer (with
+  // --sequence-reference; empty without).
+  std::vector<ReferenceError> reference_error;
 };
 
 struct SequenceResult {
