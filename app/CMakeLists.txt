@@ -1,7 +1,7 @@
 # cagex: the command line. Each subcommand lives in its own cmd_*.cpp and
 # registers itself (see command.h), so main.cpp stays a thin dispatcher.
 file(GLOB CAGEX_COMMAND_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cagex/cmd_*.cpp)
-add_executable(cagex cagex/main.cpp cagex/command.cpp cagex/animation_options.cpp ${CAGEX_COMMAND_SOURCES})
+add_executable(cagex cagex/main.cpp cagex/command.cpp cagex/animation_options.cpp cagex/parameter_options.cpp ${CAGEX_COMMAND_SOURCES})
 target_link_libraries(cagex PRIVATE cagex_core cagex_vtk cagex_report cagex_examples CLI11::CLI11 nlohmann_json::nlohmann_json)
 vtk_module_autoinit(TARGETS cagex MODULES ${VTK_LIBRARIES})
 cagex_target_defaults(cagex)

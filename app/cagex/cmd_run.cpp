@@ -22,6 +22,7 @@
 #include "cagex/vtk/screenshots.h"
 #include "animation_options.h"
 #include "command.h"
+#include "parameter_options.h"
 
 namespace {
 
@@ -110,9 +111,7 @@ struct RunArgs {
   std::vector<int> flips;
   std::vector<double> matrix;
   bool quiet = false, json_progress = false, screenshots = false, edges = false;
-  std::map<std::string, std::string> text;  // parameter key -> option text
-  std::map<std::string, bool> flags;        // Bool parameter key -> flag value
-  std::map<std::string, CLI::Option*> options;
+  cagex::cli::ParameterOptions parameters;  // every stage parameter's option
   cagex::cli::AnimationExportArgs animation;
 };
 
@@ -140,12 +139,7 @@ cagex::PipelineParams make_params(const RunArgs& a, CLI::App* sub) {
       p.cage.file = a.cage;
     }
   }
-  for (const ParameterInfo& info : parameter_table()) {
-    auto it = a.options.find(info.key);
-    if (it == a.options.end() || it->second->count() == 0) continue;
-    if (info.type == ParameterType::Bool) set_parameter(p, info.key, a.flags.at(info.key), info.cli);
-    else set_parameter_text(p, info.key, a.text.at(info.key), info.cli);
-  }
+  cli::apply_parameter_options(a.parameters, p);
   // --regularize 0 means no regulariser.
   if (given("--regularize") && p.fit.weight == 0.0) p.fit.regularizer = Regularizer::None;
   if (given("--flip")) {
@@ -285,17 +279,7 @@ void setup(CLI::App& app) {
     const ParameterInfo& kind = parameter_info("cage.kind");
     sub->add_option("--cage", args->cage, parameter_help(kind) + ", or a cage FILE");
   }
-  for (const ParameterInfo& info : parameter_table()) {
-    if (info.cli.empty()) continue;
-    CLI::Option* o = nullptr;
-    if (info.type == ParameterType::Bool) {
-      args->flags[info.key] = false;
-      o = sub->add_flag(info.cli + ",!--no-" + info.cli.substr(2), args->flags[info.key], parameter_help(info));
-    } else {
-      o = sub->add_option(info.cli, args->text[info.key], parameter_help(info));
-    }
-    args->options[info.key] = o;
-  }
+  cagex::cli::add_parameter_options(sub, args->parameters);
   sub->add_option("--flip", args->flips, "Flip 180 degrees about principal axis 0, 1 or 2 (repeatable)")
       ->check(CLI::Range(0, 2));
   sub->add_option("--align-matrix", args->matrix, "Explicit 4x4 (or 3x4) row-major matrix applied to S0 and S1")

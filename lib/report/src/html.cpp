@@ -80,6 +80,8 @@ table.wide { width: 100%; }
 p.caption { color: #444; margin: 0.8em 0 0.2em; }
 th, td { border: 1px solid #ccc; padding: 0.2em 0.55em; text-align: left; vertical-align: top; }
 th { background: #eef1f5; }
+table.sortable th[data-order="up"]::after { content: " \25B2"; }
+table.sortable th[data-order="down"]::after { content: " \25BC"; }
 td.num { text-align: right; font-variant-numeric: tabular-nums; }
 td.best { background: #dff3e4; font-weight: bold; }
 td.best::after { content: " \2713"; color: #1b7a36; }
@@ -91,6 +93,38 @@ figure { margin: 0.8em 0 1.4em; }
 figure div.row { display: flex; flex-wrap: wrap; gap: 8px; align-items: flex-start; }
 figure img { border: 1px solid #ddd; height: auto; }
 figcaption { color: #333; font-size: 0.92em; margin-top: 0.3em; }
+)";
+
+// Sortable tables: a click on a header cell sorts the body rows by that
+// column (numbers as numbers, "—" last), a second click reverses.
+const char* kSortScript = R"(
+document.querySelectorAll("table.sortable").forEach(function (table) {
+  var heads = table.querySelectorAll("thead th");
+  heads.forEach(function (th, col) {
+    th.style.cursor = "pointer";
+    th.title = "Sort by this column";
+    th.addEventListener("click", function () {
+      var body = table.tBodies[0];
+      var rows = Array.prototype.slice.call(body.rows);
+      var up = th.getAttribute("data-order") !== "up";
+      heads.forEach(function (h) { h.removeAttribute("data-order"); });
+      th.setAttribute("data-order", up ? "up" : "down");
+      function key(row) {
+        var t = row.cells[col].textContent.trim();
+        var n = parseFloat(t);
+        return isNaN(n) ? { s: t } : { n: n };
+      }
+      rows.sort(function (a, b) {
+        var x = key(a), y = key(b);
+        if (x.n !== undefined && y.n !== undefined) return up ? x.n - y.n : y.n - x.n;
+        if (x.n !== undefined) return -1;
+        if (y.n !== undefined) return 1;
+        return up ? x.s.localeCompare(y.s) : y.s.localeCompare(x.s);
+      });
+      rows.forEach(function (r) { body.appendChild(r); });
+    });
+  });
+});
 )";
 
 void write_cell(std::ostringstream& os, const Cell& c) {
@@ -115,7 +149,10 @@ void write_cell(std::ostringstream& os, const Cell& c) {
     os << " data-run=\"" << c.run << "\" data-metric=\"" << escape(c.metric) << "\"";
   if (!c.stat.empty()) os << " data-run=\"" << c.run << "\" data-stat=\"" << escape(c.stat) << "\"";
   if (!c.default_of.empty()) os << " data-default=\"" << escape(c.default_of) << "\"";
-  os << ">" << escape(c.text) << "</" << tag << ">";
+  os << ">";
+  if (!c.href.empty()) os << "<a href=\"" << escape(c.href) << "\">" << escape(c.text) << "</a>";
+  else os << escape(c.text);
+  os << "</" << tag << ">";
 }
 
 }  // namespace
@@ -145,7 +182,11 @@ std::string to_html(const Document& doc, const fs::path& images_dir, bool self_c
           // The caption as a paragraph: as wide as the text, not the table.
           if (!b.table.caption.empty())
             os << "<p class=\"caption\">" << escape(b.table.caption) << "</p>\n";
-          os << (b.table.full_width ? "<table class=\"wide\">\n" : "<table>\n");
+          {
+            std::string cls = b.table.full_width ? "wide" : "";
+            if (b.table.sortable) cls += cls.empty() ? "sortable" : " sortable";
+            os << (cls.empty() ? "<table>\n" : "<table class=\"" + cls + "\">\n");
+          }
           for (std::size_t r = 0; r < b.table.rows.size(); ++r) {
             if (r == 0) os << "<thead>\n";
             if (r == 1) os << "<tbody>\n";
@@ -179,6 +220,10 @@ std::string to_html(const Document& doc, const fs::path& images_dir, bool self_c
     }
     os << "</section>\n";
   }
+  bool sortable = false;
+  for (const Section& s : doc.sections)
+    for (const Block& b : s.blocks) sortable = sortable || (b.kind == Block::Kind::Table && b.table.sortable);
+  if (sortable) os << "<script>" << kSortScript << "</script>\n";
   os << "</body>\n</html>\n";
   return os.str();
 }

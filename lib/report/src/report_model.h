@@ -62,6 +62,7 @@ struct Cell {
   std::string stat;  // a map statistic computed by the report ("mean", ...): not in metrics.json
   std::string
       default_of;  // the default of this parameter key (from the parameter table, not metrics.json)
+  std::string href;  // a link (relative to the HTML file) the text points to
 };
 using Row = std::vector<Cell>;
 
@@ -69,6 +70,7 @@ struct Table {
   std::vector<Row> rows;  // rows[0] is the header row
   std::string caption;
   bool full_width = false;  // as wide as the page (many columns)
+  bool sortable = false;    // HTML: a click on a header sorts the rows by that column
 };
 
 struct Picture {

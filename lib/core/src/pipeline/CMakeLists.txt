@@ -1,8 +1,9 @@
 # cagex_pipeline: the one parameter description (parameters.cpp), the whole
 # run for every target (pipeline.cpp), whole source sequences (sequence.cpp)
 # and project files, metrics and outputs
-# (project.cpp).
-add_library(cagex_pipeline STATIC parameters.cpp pipeline.cpp project.cpp sequence.cpp run_info.cpp)
+# (project.cpp); studies of many configurations with their shared stages
+# (study.cpp).
+add_library(cagex_pipeline STATIC parameters.cpp pipeline.cpp project.cpp sequence.cpp run_info.cpp study.cpp)
 target_link_libraries(cagex_pipeline
   PUBLIC cagex_fit cagex_cage cagex_coordinates cagex_shape cagex_quality cagex_mesh Eigen3::Eigen
          nlohmann_json::nlohmann_json

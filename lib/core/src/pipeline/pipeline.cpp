@@ -10,6 +10,7 @@
 
 #include "cagex/mesh/error.h"
 #include "cagex/pipeline/parameters.h"
+#include "cagex/pipeline/study.h"
 #include "sequence_stage.h"
 
 namespace cagex {
@@ -270,8 +271,22 @@ DetailStage optimize_target(const SurfaceMesh& T0, const SurfaceMesh& T1, const 
   return st;
 }
 
-PipelineResult run_pipeline(const PipelineInputs& in, const PipelineParams& params,
-                            Progress* progress) {
+namespace {
+
+// The detail optimiser's cache key: the detail parameters alone (the
+// factorisation depends on T0 and them, not on the cage).
+std::string detail_key(const PipelineParams& params) {
+  nlohmann::json j = nlohmann::json::object();
+  for (const ParameterInfo& p : parameter_table())
+    if (p.stage == ParameterStage::Detail) j[p.key] = p.get(params);
+  return j.dump();
+}
+
+// run_pipeline; with a cache, the alignment, the cage, the coordinates and
+// the detail optimisers are looked up there (made and kept on a miss): the
+// same functions on the same inputs, so the same numbers.
+PipelineResult run_pipeline_impl(const PipelineInputs& in, const PipelineParams& params, StudyCache* cache,
+                                 Progress* progress) {
   validate_parameters(params, "run");
   if (in.t0.empty()) throw Error(ErrorKind::InvalidArgument, "run: no target (T0) given");
   if (in.s0.num_vertices() == 0) throw Error(ErrorKind::InvalidArgument, "run: S0 has no vertices");
@@ -312,7 +327,10 @@ PipelineResult run_pipeline(const PipelineInputs& in, const PipelineParams& para
 
   // 1. Alignment (paper Sec. 3.1): the sources move onto the target.
   timer.start();
-  res.alignment = compute_alignment(in.s0.V, in.t0[main].V, params.align, progress);
+  auto align = [&] { return compute_alignment(in.s0.V, in.t0[main].V, params.align, progress); };
+  res.alignment = cache ? *cache->get<Alignment>("align", stage_key(params, ParameterStage::Align),
+                                                 [&] { return std::make_shared<const Alignment>(align()); })
+                        : align();
   res.S0_aligned = with_positions(in.s0, apply_transform(res.alignment.transform, in.s0.V));
   res.S1_aligned = with_positions(in.s1, apply_transform(res.alignment.transform, in.s1.V));
   timer.stop("align");
@@ -320,13 +338,34 @@ PipelineResult run_pipeline(const PipelineInputs& in, const PipelineParams& para
 
   // 2. Cage (paper Sec. 3.2), enclosing aligned S0 and the main target.
   timer.start();
-  res.cage = build_cage({res.S0_aligned.V, in.t0[main].V}, params.cage, &res.cage_report, progress);
+  if (cache) {
+    using Built = std::pair<Cage, CageReport>;
+    const auto built = cache->get<Built>("cage", stage_key(params, ParameterStage::Cage), [&] {
+      auto b = std::make_shared<Built>();
+      b->first = build_cage({res.S0_aligned.V, in.t0[main].V}, params.cage, &b->second, progress);
+      return std::shared_ptr<const Built>(std::move(b));
+    });
+    res.cage = built->first;
+    res.cage_report = built->second;
+  } else {
+    res.cage = build_cage({res.S0_aligned.V, in.t0[main].V}, params.cage, &res.cage_report, progress);
+  }
+  // Coordinates of `points` ("source", "target k"), from the cache when there is one.
+  auto coordinates = [&](const Eigen::MatrixX3d& points, const std::string& which) {
+    auto make = [&] {
+      return std::make_shared<const CageCoordinates>(
+          compute_coordinates(params.coords, points, res.cage, params.coord_options, progress));
+    };
+    return cache ? cache->get<CageCoordinates>(
+                       "coordinates", stage_key(params, ParameterStage::Coordinates) + "\n" + which, make)
+                 : make();
+  };
   timer.stop("cage");
 
   // 3. Coordinates of the source.
   timer.start();
-  const CageCoordinates cs = compute_coordinates(params.coords, res.S0_aligned.V, res.cage,
-                                                 params.coord_options, progress);
+  const std::shared_ptr<const CageCoordinates> cs_kept = coordinates(res.S0_aligned.V, "source");
+  const CageCoordinates& cs = *cs_kept;
   res.coordinate_warnings = outside_warnings(params.coords, static_cast<int>(cs.outside.size()),
                                              in.s0.num_vertices(), "source");
   timer.stop("coordinates_source");
@@ -344,13 +383,13 @@ PipelineResult run_pipeline(const PipelineInputs& in, const PipelineParams& para
   std::vector<int> outside{static_cast<int>(cs.outside.size())};
   const bool sequence = in.s1_frames.size() > 1;
   // A sequence keeps every target's coordinates and factorisation.
-  std::vector<CageCoordinates> target_coords;
-  std::vector<std::unique_ptr<DetailOptimizer>> optimizers;
+  std::vector<std::shared_ptr<const CageCoordinates>> target_coords;
+  std::vector<std::shared_ptr<const DetailOptimizer>> optimizers;
   for (std::size_t k = 0; k < in.t0.size(); ++k) {
     const SurfaceMesh& T0 = in.t0[k];
     timer.start();
-    CageCoordinates ct =
-        compute_coordinates(params.coords, T0.V, res.cage, params.coord_options, progress);
+    const std::shared_ptr<const CageCoordinates> ct_kept = coordinates(T0.V, "target " + std::to_string(k));
+    const CageCoordinates& ct = *ct_kept;
     timer.stop("coordinates_target");
     timer.start();
     TransferStage ts = transfer_target(ct, res.cage, res.deformed_cage_V, T0);
@@ -376,9 +415,15 @@ PipelineResult run_pipeline(const PipelineInputs& in, const PipelineParams& para
     }
     if (params.optimize) {
       timer.start();
-      auto optimizer = std::make_unique<DetailOptimizer>(T0, params.detail, progress);
+      std::shared_ptr<const DetailOptimizer> optimizer;
+      if (cache)
+        optimizer = cache->get<DetailOptimizer>(
+            "detail_factorisation", detail_key(params) + "\ntarget " + std::to_string(k),
+            [&] { return std::make_shared<const DetailOptimizer>(T0, params.detail, progress); });
+      else
+        optimizer = std::make_shared<const DetailOptimizer>(T0, params.detail, progress);
       DetailStage ds = optimize_target(T0, tr.transferred(), *optimizer, {}, progress);
-      if (sequence) optimizers.push_back(std::move(optimizer));
+      if (sequence) optimizers.push_back(optimizer);
       tr.optimized = true;
       tr.T_op = std::move(ds.T_op);
       tr.detail = std::move(ds.detail);
@@ -400,7 +445,7 @@ PipelineResult run_pipeline(const PipelineInputs& in, const PipelineParams& para
       tr.do_nothing_error = reference_error(T0.V, in.references[k].V);
     }
     res.targets.push_back(std::move(tr));
-    if (sequence) target_coords.push_back(std::move(ct));
+    if (sequence) target_coords.push_back(ct_kept);
   }
   if (sequence) {
     timer.start();
@@ -412,6 +457,20 @@ PipelineResult run_pipeline(const PipelineInputs& in, const PipelineParams& para
   res.cage_report.outside = outside;
   report(progress, "done", 1.0);
   return res;
+}
+
+}  // namespace
+
+PipelineResult run_pipeline(const PipelineInputs& in, const PipelineParams& params, Progress* progress) {
+  return run_pipeline_impl(in, params, nullptr, progress);
+}
+
+PipelineResult run_pipeline(const PipelineInputs& in, const PipelineParams& params, StudyCache& cache,
+                            Progress* progress) {
+  if (in.s1_frames.size() > 1)
+    throw Error(ErrorKind::InvalidArgument,
+                "study: a source sequence is not shared between configurations; give one pose (--s1)");
+  return run_pipeline_impl(in, params, &cache, progress);
 }
 
 }  // namespace cagex

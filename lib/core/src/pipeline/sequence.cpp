@@ -212,8 +212,8 @@ TemporalCoherence temporal_coherence(const std::vector<Eigen::MatrixX3d>& source
 }
 
 void transfer_sequence(const PipelineInputs& in, const PipelineParams& params, const CageFitter& fitter,
-                       const std::vector<CageCoordinates>& target_coords,
-                       const std::vector<std::unique_ptr<DetailOptimizer>>& optimizers, PipelineResult& res,
+                       const std::vector<std::shared_ptr<const CageCoordinates>>& target_coords,
+                       const std::vector<std::shared_ptr<const DetailOptimizer>>& optimizers, PipelineResult& res,
                        Progress* progress) {
   const auto start = std::chrono::steady_clock::now();
   const std::string stage = "sequence";
@@ -265,11 +265,11 @@ void transfer_sequence(const PipelineInputs& in, const PipelineParams& params, c
       SequenceTarget& st = sq.targets[k];
       TransferStage ts;
       if (check) {
-        ts = transfer_target(target_coords[k], res.cage, fit.deformed_cage_V, in.t0[k]);
+        ts = transfer_target(*target_coords[k], res.cage, fit.deformed_cage_V, in.t0[k]);
         warn(f, tag + "transfer: ", ts.warnings);
         warn(f, tag + "transfer: ", ts.check.fold_warnings);  // frames are not refined
       } else {  // the product alone (positions only: the faces are T0's)
-        ts.T1.V = transfer(target_coords[k], res.cage, fit.deformed_cage_V);
+        ts.T1.V = transfer(*target_coords[k], res.cage, fit.deformed_cage_V);
         ts.check.inverted_faces = -1;
       }
       if (!optimize) {

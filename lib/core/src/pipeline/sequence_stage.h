@@ -14,8 +14,8 @@ namespace cagex {
 // with target_coords (one per target), optimised with optimizers (one per
 // target, or none when detail optimisation is off). Fills res.sequence.
 void transfer_sequence(const PipelineInputs& in, const PipelineParams& params, const CageFitter& fitter,
-                       const std::vector<CageCoordinates>& target_coords,
-                       const std::vector<std::unique_ptr<DetailOptimizer>>& optimizers, PipelineResult& res,
+                       const std::vector<std::shared_ptr<const CageCoordinates>>& target_coords,
+                       const std::vector<std::shared_ptr<const DetailOptimizer>>& optimizers, PipelineResult& res,
                        Progress* progress);
 
 }  // namespace cagex

@@ -52,6 +52,16 @@ struct ReportFiles {
 ReportFiles write_report(const std::vector<std::filesystem::path>& run_dirs,
                          const ReportOptions& options, Progress* progress = nullptr);
 
+// The report of a `cagex study` folder (its study.json): the recommendation
+// in one sentence, the ranking rule, a sortable ranking table of every
+// configuration (linked to its run folder, whose `cagex report` shows the
+// pictures), and what was shared. HTML only; no pictures, so no X display is
+// needed. html: empty means study_dir/study.html. Throws Error(InvalidArgument)
+// without study.json, Error(ParseError) for one that is not a study's,
+// Error(IoError) when the file cannot be written.
+std::filesystem::path write_study_report(const std::filesystem::path& study_dir,
+                                         const std::filesystem::path& html = {});
+
 // "a4" / "letter" (case-insensitive); throws Error(InvalidArgument).
 Paper paper_from_string(const std::string& name);
 
