@@ -1,0 +1,255 @@
+// Studies (study.h) on the bundled example: the shared stages give the same
+// results as separate runs bit for bit, the cache computes each stage once,
+// the ranking follows its rule, the cross-validation holds its fold out,
+// and a bad axis value is one error naming it.
+#include <gtest/gtest.h>
+
+#include <set>
+#include <string>
+
+#include "cagex/mesh/error.h"
+#include "cagex/mesh/mesh_io.h"
+#include "cagex/pipeline/study.h"
+#include "test_support.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using namespace cagex;
+
+PipelineInputs example_inputs(bool with_reference = true) {
+  const fs::path ex = cagex::test::source_dir() / "resources/examples";
+  PipelineInputs in;
+  in.s0 = read_mesh(ex / "quadruped-rest.obj");
+  in.s1 = read_mesh(ex / "quadruped-gallop.obj");
+  in.t0 = {read_mesh(ex / "longneck-rest.obj")};
+  if (with_reference) in.references = {read_mesh(ex / "longneck-gallop-reference.obj")};
+  return in;
+}
+
+PipelineParams fast_base() {
+  PipelineParams p;
+  p.interpolation.frames = 0;  // the path does not depend on what is shared; it only costs time here
+  return p;
+}
+
+const StudyCache::Count* count_of(const StudyCache& cache, const std::string& stage) {
+  for (const auto& c : cache.counts())
+    if (c.stage == stage) return &c;
+  return nullptr;
+}
+
+TEST(Study, SharedStagesGiveSeparateRunsResultsBitForBit) {
+  const PipelineInputs in = example_inputs();
+  StudyAxes axes;
+  axes.coords = {"mvc", "gc"};
+  axes.cage = {"box", "joint:20"};
+  axes.regularizer = {"smoothness"};
+  axes.regularize = {"0.1", "0.3"};
+  const std::vector<StudyConfig> configs = study_configurations(fast_base(), axes);
+  ASSERT_EQ(configs.size(), 8u);
+  StudyCache cache;
+  int compared = 0;
+  for (const StudyConfig& c : configs) {
+    const PipelineResult shared = run_pipeline(in, c.params, cache);
+    const PipelineResult alone = run_pipeline(in, c.params);
+    ASSERT_EQ(shared.targets.size(), 1u);
+    // Exact equality: the same functions on the same inputs.
+    EXPECT_TRUE(shared.targets[0].T1.V == alone.targets[0].T1.V) << c.label;
+    EXPECT_TRUE(shared.targets[0].T_ref.V == alone.targets[0].T_ref.V) << c.label;
+    EXPECT_TRUE(shared.targets[0].T_op.V == alone.targets[0].T_op.V) << c.label;
+    EXPECT_TRUE(shared.deformed_cage_V == alone.deformed_cage_V) << c.label;
+    EXPECT_EQ(shared.targets[0].check.inverted_faces, alone.targets[0].check.inverted_faces);
+    EXPECT_EQ(shared.targets[0].error->rms, alone.targets[0].error->rms);
+    ++compared;
+  }
+  EXPECT_EQ(compared, 8);
+  // Alignment once, each cage once, each (cage, kind) once for S0 and T0, the
+  // detail factorisation of T0 once.
+  ASSERT_NE(count_of(cache, "align"), nullptr);
+  EXPECT_EQ(count_of(cache, "align")->computed, 1);
+  EXPECT_EQ(count_of(cache, "align")->reused, 7);
+  EXPECT_EQ(count_of(cache, "cage")->computed, 2);
+  EXPECT_EQ(count_of(cache, "coordinates")->computed, 2 * 2 * 2);
+  EXPECT_EQ(count_of(cache, "coordinates")->reused, 8 * 2 - 8);
+  EXPECT_EQ(count_of(cache, "detail_factorisation")->computed, 1);
+  EXPECT_EQ(count_of(cache, "detail_factorisation")->reused, 7);
+}
+
+TEST(Study, RankingFollowsTheRule) {
+  const PipelineInputs in = example_inputs();
+  StudyAxes axes;
+  axes.coords = {"mvc", "gc"};
+  axes.cage = {"box", "icosahedron", "joint:20"};
+  axes.regularizer = {"linear"};
+  axes.regularize = {"0.1"};
+  PipelineParams base = fast_base();
+  base.refine = false;
+  base.optimize = false;
+  const auto configs = study_configurations(base, axes);
+  StudyCache cache;
+  StudyOptions options;
+  int seen = 0;
+  options.on_result = [&](const StudyEntry& e, const PipelineResult& r) {
+    // The measures are the run's own numbers.
+    EXPECT_EQ(e.measures.inverted_faces, r.targets[0].check.inverted_faces);
+    EXPECT_EQ(e.measures.deformed_cage_self_intersections, r.targets[0].check.deformed_cage_self_intersections);
+    EXPECT_EQ(e.measures.cage_vertices, r.cage.num_vertices());
+    EXPECT_EQ(*e.measures.error_rms, r.targets[0].error->rms);
+    EXPECT_EQ(e.measures.fit_residual_relative, r.fit.residual_relative);
+    EXPECT_GT(e.measures.conformal_distortion_mean, 1.0);
+    ++seen;
+  };
+  const StudyResult res = run_study(in, configs, options, cache);
+  EXPECT_EQ(seen, 6);
+  ASSERT_EQ(res.ranked.size(), 6u);
+  EXPECT_TRUE(res.with_reference);
+  for (std::size_t i = 0; i + 1 < res.ranked.size(); ++i) {
+    const StudyMeasures& a = res.ranked[i].measures;
+    const StudyMeasures& b = res.ranked[i + 1].measures;
+    EXPECT_EQ(res.ranked[i].rank, static_cast<int>(i + 1));
+    EXPECT_LE(a.problems(), b.problems());
+    if (a.problems() == b.problems()) {
+      EXPECT_LE(*a.error_rms, *b.error_rms);
+    }
+  }
+  // The sentence names the winner's axis values and says why.
+  const StudyConfig& best = res.ranked.front().config;
+  EXPECT_NE(res.recommendation.find("Use " + best.coords + " with " + best.cage + " and linear 0.1"),
+            std::string::npos)
+      << res.recommendation;
+  EXPECT_NE(res.recommendation.find("lowest error to the reference"), std::string::npos);
+  // Without the reference's errors the rule ranks by the cross-validated residual.
+  ASSERT_TRUE(res.without_reference.has_value());
+  const StudyMeasures& blind = res.without_reference->measures;
+  for (const StudyEntry& e : res.ranked) {
+    EXPECT_LE(blind.problems(), e.measures.problems());
+    if (e.measures.problems() == blind.problems()) {
+      EXPECT_LE(blind.cv_residual_relative, e.measures.cv_residual_relative);
+    }
+  }
+  ASSERT_TRUE(res.lowest_error.has_value());
+  for (const StudyEntry& e : res.ranked) EXPECT_LE(*res.lowest_error->measures.error_rms, *e.measures.error_rms);
+  const nlohmann::json j = study_json(res);
+  EXPECT_EQ(j["configurations"].size(), 6u);
+  EXPECT_EQ(j["configurations"][0]["name"], best.name);
+  EXPECT_EQ(j["ranked_by"], "error_rms");
+}
+
+TEST(Study, WithoutReferenceRanksByCrossValidatedResidual) {
+  std::vector<StudyEntry> e(3);
+  e[0].config.name = "a";
+  e[0].measures.cv_residual_relative = 0.03;
+  e[1].config.name = "b";
+  e[1].measures.cv_residual_relative = 0.01;
+  e[1].measures.inverted_faces = 2;  // a problem: ranks after every clean one
+  e[2].config.name = "c";
+  e[2].measures.cv_residual_relative = 0.02;
+  const auto r = rank_study(e);
+  EXPECT_EQ(r[0].config.name, "c");
+  EXPECT_EQ(r[1].config.name, "a");
+  EXPECT_EQ(r[2].config.name, "b");
+  EXPECT_NE(study_recommendation(r).find("cross-validated fit residual"), std::string::npos);
+}
+
+TEST(Study, CrossValidationHoldsOutEachFold) {
+  const PipelineInputs in = example_inputs(false);
+  CageOptions co;
+  co.kind = CageKind::Joint;
+  co.vertex_budget = 20;
+  const Cage cage = build_cage({in.s0.V, in.t0[0].V}, co);
+  const CageCoordinates cs = compute_coordinates(CoordinateKind::MeanValue, in.s0.V, cage);
+  const std::vector<int> fold = spatial_folds(in.s0.V, 5);
+  ASSERT_EQ(fold.size(), static_cast<std::size_t>(in.s0.num_vertices()));
+  std::vector<int> size(5, 0);
+  for (int f : fold) {
+    ASSERT_GE(f, 0);
+    ASSERT_LT(f, 5);
+    ++size[f];
+  }
+  for (int s : size) EXPECT_GT(s, in.s0.num_vertices() / 20);  // every fold holds out a real part
+  FitOptions fo;
+  const CrossValidation cv = cross_validate_fit(cs, cage, in.s0.V, in.s1.V, fo, fold);
+  ASSERT_EQ(cv.folds, 5);
+  EXPECT_EQ(cv.fold_size, size);
+  // Held-out points are predicted, not fitted: worse than the in-sample fit.
+  const FitResult full = fit_cage(cs, cage, in.s0.V, in.s1.V, fo);
+  EXPECT_GT(cv.residual_relative, full.residual_relative);
+  // Moving S1 at fold 0's vertices leaves fold 0's cage exactly as it was
+  // (those vertices were not in its fit) and changes its held-out residual;
+  // the other folds, which fitted them, change.
+  Eigen::MatrixX3d S1 = in.s1.V;
+  for (int i = 0; i < S1.rows(); ++i)
+    if (fold[i] == 0) S1(i, 1) += 0.05;
+  const CrossValidation moved = cross_validate_fit(cs, cage, in.s0.V, S1, fo, fold);
+  EXPECT_TRUE(moved.fold_cages[0] == cv.fold_cages[0]);
+  EXPECT_NE(moved.fold_residual_relative[0], cv.fold_residual_relative[0]);
+  for (int f = 1; f < 5; ++f) EXPECT_FALSE(moved.fold_cages[f] == cv.fold_cages[f]) << "fold " << f;
+  EXPECT_THROW(spatial_folds(in.s0.V, 1), Error);
+}
+
+void expect_error_naming(const StudyAxes& axes, const std::string& option, const std::string& value) {
+  try {
+    (void)study_configurations(PipelineParams{}, axes);
+    ADD_FAILURE() << "no error for " << value;
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::InvalidArgument);
+    const std::string what = e.what();
+    EXPECT_NE(what.find(option), std::string::npos) << what;
+    EXPECT_NE(what.find(value), std::string::npos) << what;
+    EXPECT_EQ(what.find('\n'), std::string::npos) << what;
+  }
+}
+
+TEST(Study, BadAxisValueIsOneErrorNamingIt) {
+  StudyAxes a;
+  a.coords = {"mvc", "xyz"};
+  expect_error_naming(a, "--coords", "xyz");
+  a = {};
+  a.cage = {"box", "ball"};
+  expect_error_naming(a, "--cage", "ball");
+  a = {};
+  a.cage = {"box:20"};
+  expect_error_naming(a, "--cage", "box:20");
+  a = {};
+  a.cage = {"joint:many"};
+  expect_error_naming(a, "--cage", "many");
+  a = {};
+  a.cage = {"joint:2"};
+  expect_error_naming(a, "--cage", "joint:2");
+  a = {};
+  a.regularizer = {"linear", "lasso"};
+  expect_error_naming(a, "--regularizer", "lasso");
+  a = {};
+  a.regularize = {"0.1", "-1"};
+  expect_error_naming(a, "--regularize", "-1");
+  a = {};
+  a.regularize = {"0.1", "lots"};
+  expect_error_naming(a, "--regularize", "lots");
+  a = {};
+  a.coords = {"gc", "gc"};
+  expect_error_naming(a, "--coords", "gc");
+}
+
+TEST(Study, AxisValuesMeanWhatCagexRunsOptionsMean) {
+  StudyAxes a;
+  a.coords = {"hc"};
+  a.cage = {"joint:80", "sphere42"};
+  a.regularizer = {"tikhonov"};
+  a.regularize = {"0", "0.3"};
+  const auto c = study_configurations(PipelineParams{}, a);
+  ASSERT_EQ(c.size(), 4u);
+  EXPECT_EQ(c[0].params.coords, CoordinateKind::Harmonic);
+  EXPECT_EQ(c[0].params.cage.kind, CageKind::Joint);
+  EXPECT_EQ(c[0].params.cage.vertex_budget, 80);
+  EXPECT_EQ(c[0].params.fit.regularizer, Regularizer::None);  // --regularize 0: none, as for cagex run
+  EXPECT_EQ(c[1].params.fit.regularizer, Regularizer::Tikhonov);
+  EXPECT_EQ(c[1].params.fit.weight, 0.3);
+  EXPECT_EQ(c[2].params.cage.kind, CageKind::Sphere42);
+  EXPECT_EQ(c[1].name, "hc_joint80_tikhonov_0.3");
+  std::set<std::string> names;
+  for (const auto& x : c) names.insert(x.name);
+  EXPECT_EQ(names.size(), c.size());
+}
+
+}  // namespace
