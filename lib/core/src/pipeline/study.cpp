@@ -380,7 +380,8 @@ std::string study_recommendation(const std::vector<StudyEntry>& ranked) {
   os << (by_error ? *m.error_rms : m.cv_residual_relative) << " of " << (by_error ? "the reference's" : "S1's")
      << " diagonal)";
   if (m.problems() == 0) {
-    os << (clean == static_cast<int>(ranked.size()) ? " of all " + std::to_string(ranked.size()) + " configurations"
+    os << (ranked.size() == 1 ? " (the only configuration)"
+           : clean == static_cast<int>(ranked.size()) ? " of all " + std::to_string(ranked.size()) + " configurations"
                                                      : " of the " + std::to_string(clean) + " of " +
                                                            std::to_string(ranked.size()) +
                                                            " configurations without problems")
