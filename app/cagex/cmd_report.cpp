@@ -44,6 +44,14 @@ class LineProgress : public cagex::Progress {
 
 void run(const ReportArgs& a) {
   using namespace cagex;
+  // A cagex study folder: its ranking report (study.html by default).
+  if (a.runs.size() == 1 && std::filesystem::exists(std::filesystem::path(a.runs[0]) / "study.json") &&
+      !std::filesystem::exists(std::filesystem::path(a.runs[0]) / "metrics.json")) {
+    if (!a.pdf.empty()) throw Error(ErrorKind::InvalidArgument, "report: a study's report is HTML only (no --pdf)");
+    const std::filesystem::path html = reporting::write_study_report(a.runs[0], a.out);
+    if (!a.quiet) std::cout << "wrote " << html.string() << "\n";
+    return;
+  }
   reporting::ReportOptions o;
   if (!a.out.empty())
     o.html = a.out;
@@ -80,7 +88,9 @@ void setup(CLI::App& app) {
                                      "pictures of every stage, colour maps with histograms, "
                                      "metrics; several folders side by side (needs an X "
                                      "display)");
-  sub->add_option("RUN_DIR", args->runs, "cagex run --out folders (several: compared side by side)")
+  sub->add_option("RUN_DIR", args->runs,
+                  "cagex run --out folders (several: compared side by side), or one cagex study folder (its "
+                  "ranking report, study.html)")
       ->required()
       ->check(CLI::ExistingDirectory);
   sub->add_option("--out", args->out,

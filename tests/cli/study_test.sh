@@ -54,6 +54,7 @@ best = cs[0]
 assert s["recommendation"].startswith("Use %s with %s and %s " % (best["coords"], best["cage"], best["regularizer"])), s["recommendation"]
 shared = {x["stage"]: x for x in s["shared"]}
 assert shared["align"]["computed"] == 1 and shared["cage"]["computed"] == 2 and shared["coordinates"]["computed"] == 8, shared
+assert shared["coordinates"]["reused"] == 8 * 2 - 8 and shared["align"]["reused"] == 7, shared
 # The report: well-formed, one sortable ranking row per configuration, every link resolves.
 class P(HTMLParser):
     def __init__(self):
@@ -82,6 +83,10 @@ assert len(p.links) == 8, p.links
 assert s["recommendation"].replace("'", "&#39;") in html or s["recommendation"] in html
 print("ok: study.json ranks the 8 configurations consistently with their metrics.json; report well-formed")
 PY
+
+# cagex report on a study folder rewrites its ranking report.
+"$CAGEX" report "$TMP/study" --out "$TMP/again.html" --quiet
+check "[ \$? -eq 0 ] && grep -q 'class=\"wide sortable\"' '$TMP/again.html' && grep -q \"\$(head -c 40 '$TMP/stdout')\" '$TMP/again.html'" "cagex report STUDY_DIR writes the study's report"
 
 # 2. A configuration's T1 equals a separate cagex run with the same options, byte for byte.
 "$CAGEX" run $IN --coords gc --cage joint --cage-vertices 20 --regularizer smoothness --regularize 0.3 \

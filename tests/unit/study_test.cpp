@@ -102,6 +102,12 @@ TEST(Study, RankingFollowsTheRule) {
   };
   const StudyResult res = run_study(in, configs, options, cache);
   EXPECT_EQ(seen, 6);
+  // 3 cages x 2 kinds x (S0, T0), nothing reused (the cross-validation's own
+  // look-up of S0's coordinates is not counted).
+  EXPECT_EQ(count_of(cache, "coordinates")->computed, 12);
+  EXPECT_EQ(count_of(cache, "coordinates")->reused, 0);
+  EXPECT_EQ(count_of(cache, "cage")->computed, 3);
+  EXPECT_EQ(count_of(cache, "cage")->reused, 3);
   ASSERT_EQ(res.ranked.size(), 6u);
   EXPECT_TRUE(res.with_reference);
   for (std::size_t i = 0; i + 1 < res.ranked.size(); ++i) {

@@ -80,6 +80,9 @@ table.wide { width: 100%; }
 p.caption { color: #444; margin: 0.8em 0 0.2em; }
 th, td { border: 1px solid #ccc; padding: 0.2em 0.55em; text-align: left; vertical-align: top; }
 th { background: #eef1f5; }
+body:has(table.sortable) { max-width: 1200px; }
+table.sortable { font-size: 0.78em; }
+table.sortable th, table.sortable td { padding: 0.2em 0.35em; }
 table.sortable th[data-order="up"]::after { content: " \25B2"; }
 table.sortable th[data-order="down"]::after { content: " \25BC"; }
 td.num { text-align: right; font-variant-numeric: tabular-nums; }

@@ -117,8 +117,7 @@ Document study_document(const json& j, const fs::path& dir, const fs::path& html
                         "CV fit residual", "Fit residual"})
     head.push_back(header_cell(h));
   if (with_reference) head.push_back(header_cell("Error to reference"));
-  for (const char* h : {"Conformal distortion", "Folded faces", "Cage self-intersections", "Points outside",
-                        "Seconds"})
+  for (const char* h : {"Conformal distortion", "Folded faces", "Cage self-intersections", "Points outside"})
     head.push_back(header_cell(h));
   t.rows.push_back(head);
   // The best value of each measure column.
@@ -164,7 +163,6 @@ Document study_document(const json& j, const fs::path& dir, const fs::path& html
       p.warning = c.at(key).get<int>() != 0;
       r.push_back(p);
     }
-    r.push_back(number_cell(c.at("seconds")));
     t.rows.push_back(r);
   }
   rank.blocks.push_back({Block::Kind::Table, "", t, {}});
@@ -173,9 +171,9 @@ Document study_document(const json& j, const fs::path& dir, const fs::path& html
   if (j.contains("shared")) {
     Section shared{"shared", "Shared work", {}, false};
     Table s;
-    s.caption = "Stages computed once and reused by the configurations that share them (the study's cache), "
-                "against " + std::to_string(configs.size()) + " separate runs, which compute each stage " +
-                std::to_string(configs.size()) + " times.";
+    s.caption = "Stages computed once and reused by the configurations that share them (the study's cache); " +
+                std::to_string(configs.size()) + " separate runs would compute each of them " +
+                std::to_string(configs.size()) + " times (the coordinates twice as often: S0 and T0).";
     s.rows.push_back({header_cell("Stage"), header_cell("Computed"), header_cell("Reused")});
     for (const json& c : j.at("shared"))
       s.rows.push_back({cell(c.at("stage").get<std::string>()), number_cell(c.at("computed")),

@@ -420,11 +420,11 @@ StudyResult run_study(const PipelineInputs& in, const std::vector<StudyConfig>& 
       const PipelineResult r = run_pipeline(in, c.params, cache, nullptr);
       // The source's coordinates of this cage and kind: the pipeline's own
       // (kept in the cache under the same key).
-      const auto cs = cache.get<CageCoordinates>(
-          "coordinates", stage_key(c.params, ParameterStage::Coordinates) + "\nsource", [&] {
-            return std::make_shared<const CageCoordinates>(
-                compute_coordinates(c.params.coords, r.S0_aligned.V, r.cage, c.params.coord_options));
-          });
+      std::shared_ptr<const CageCoordinates> cs =
+          cache.find<CageCoordinates>("coordinates", stage_key(c.params, ParameterStage::Coordinates) + "\nsource");
+      if (!cs)
+        cs = std::make_shared<const CageCoordinates>(
+            compute_coordinates(c.params.coords, r.S0_aligned.V, r.cage, c.params.coord_options));
       const std::vector<int> folds = spatial_folds(r.S0_aligned.V, options.folds);
       const CrossValidation cv =
           cross_validate_fit(*cs, r.cage, r.S0_aligned.V, r.S1_aligned.V, c.params.fit, folds, progress);

@@ -53,6 +53,12 @@ class StudyCache {
     entries_.emplace(full, value);
     return value;
   }
+  // The value kept under (stage, key), or null; not counted as a reuse.
+  template <class T>
+  std::shared_ptr<const T> find(const std::string& stage, const std::string& key) const {
+    auto it = entries_.find(stage + "\n" + key);
+    return it == entries_.end() ? nullptr : std::static_pointer_cast<const T>(it->second);
+  }
   // How often each stage was computed and reused, in first-use order.
   struct Count {
     std::string stage;
