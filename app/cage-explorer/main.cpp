@@ -9,6 +9,7 @@
 #include <cstdlib>
 
 #include "cagex/pipeline/parameters.h"
+#include "cagex/ui/study_panel.h"
 #include "cagex/ui/colour_maps.h"
 #include "cagex/ui/log_panel.h"
 #include "cagex/ui/main_window.h"
@@ -54,11 +55,13 @@ int main(int argc, char** argv) {
                                 "(comparison: branch B in its B/ folder).", "folder");
   QCommandLineOption report_file("report", "After the run, write the report (as File > Report...: this HTML file "
                                   "and the PDF beside it).", "file.html");
+  QCommandLineOption study_dir("study", "After the run, run the Study panel's study (its default axes) into this "
+                                "folder, then load the top-ranked configuration and run it.", "folder");
   QCommandLineOption quit("quit-after-run", "Quit when the run (and the screenshot) is done.");
   QCommandLineOption verbose("verbose", "Echo the log panel on stderr.");
   QCommandLineOption size("size", "Window size WxH.", "WxH", "1240x820");
   for (auto* o : {&example, &project, &s0, &s1, &t0, &reference, &compare, &compare_coords, &colour, &layout,
-                  &screenshot, &window_shot, &export_dir, &report_file, &magnification, &transparent, &active_only,
+                  &screenshot, &window_shot, &export_dir, &report_file, &study_dir, &magnification, &transparent, &active_only,
                   &quit, &verbose, &size})
     parser.addOption(*o);
   parser.process(app);
@@ -95,6 +98,7 @@ int main(int argc, char** argv) {
 
   PipelineController* controller = window.controller();
   int exit_code = 0;
+  bool study_started = false;
   auto finish = [&](bool ok) {
     if (parser.isSet(screenshot) &&
         !window.save_screenshot(parser.value(screenshot), !parser.isSet(active_only),
@@ -102,6 +106,19 @@ int main(int argc, char** argv) {
       ok = false;
     if (parser.isSet(window_shot) && !window.save_window_screenshot(parser.value(window_shot))) ok = false;
     if (parser.isSet(export_dir) && !ExportMeshesReaction::export_to(window, parser.value(export_dir))) ok = false;
+    if (parser.isSet(study_dir) && !study_started) {
+      // As the panel's Run button; then the top row, as a click on it, whose
+      // run ends in finish() again.
+      study_started = true;
+      window.study_panel()->start(parser.value(study_dir), [&, ok](bool studied) {
+        if (studied && ok && window.study_panel()->rows() > 0 && window.study_panel()->load_row(0)) return;
+        if (parser.isSet(quit)) {
+          exit_code = 1;
+          QTimer::singleShot(0, &app, [&] { app.exit(exit_code); });
+        }
+      });
+      return;
+    }
     if (parser.isSet(report_file)) {
       // In the background, as from the menu; quitting waits for it.
       ReportReaction::start(window, parser.value(report_file), [&, ok](bool written) {

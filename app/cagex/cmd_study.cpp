@@ -28,7 +28,7 @@ struct StudyArgs {
   std::vector<std::string> t0, reference;
   std::vector<std::string> coords, cage, regularizer, regularize;
   int folds = 5;
-  bool quiet = false;
+  bool quiet = false, json_progress = false;
   cagex::cli::ParameterOptions parameters;
 };
 
@@ -70,7 +70,9 @@ void run(const StudyArgs& a, CLI::App* sub) {
       throw Error(ErrorKind::InvalidArgument,
                   out.string() + ": exists and is neither empty nor an earlier study's folder (no study.json)");
     fs::remove_all(out / "runs", ec);
+    fs::remove_all(out / "projects", ec);
     fs::create_directories(out / "runs", ec);
+    fs::create_directories(out / "projects", ec);
     if (ec) throw Error(ErrorKind::IoError, out.string() + ": cannot create: " + ec.message());
   }
 
@@ -93,8 +95,15 @@ void run(const StudyArgs& a, CLI::App* sub) {
                             {"conformal_distortion_mean", m.conformal_distortion_mean},
                             {"seconds", e.seconds}};
     write_pipeline_outputs(p, r, nlohmann::json{{"study", study}});
+    // The configuration as a project file: `cagex run projects/NAME.json`
+    // (or File > Open project) makes that run again.
+    write_project(out / "projects" / (e.config.name + ".json"), p);
     ++done;
-    if (!a.quiet) {
+    if (a.json_progress) {
+      std::fprintf(stderr, "{\"stage\": \"study\", \"fraction\": %.4f, \"configuration\": \"%s\"}\n",
+                   static_cast<double>(done) / static_cast<double>(configs.size()), e.config.name.c_str());
+      std::fflush(stderr);
+    } else if (!a.quiet) {
       std::ostringstream os;
       os.precision(4);
       os << "[" << done << "/" << configs.size() << "] " << e.config.label << ": cv residual "
@@ -149,7 +158,7 @@ void setup(CLI::App& app) {
       "alignment, the cages and the coordinates; rank them and recommend one (one run folder each, study.json, "
       "study.html)");
   sub->add_option("study", args->study_file,
-                  "Study file: a project file with a \"study\" object of axes (README); options override it")
+                  "Study file: a project file, optionally with a \"study\" object of axes (README); options override it")
       ->check(CLI::ExistingFile);
   sub->add_option("--s0", args->s0, "Source model, rest pose");
   sub->add_option("--s1", args->s1, "Source model, deformed pose (same vertices and faces as S0)");
@@ -173,6 +182,8 @@ void setup(CLI::App& app) {
   // Every other stage parameter, as for cagex run (the same table).
   cagex::cli::add_parameter_options(sub, args->parameters, kAxisKeys);
   sub->add_flag("--quiet", args->quiet, "No progress or summary");
+  sub->add_flag("--json-progress", args->json_progress,
+                "Progress as JSON lines on stderr, one per configuration done (the window's Study panel reads them)");
   sub->callback([args, sub] { run(*args, sub); });
 }
 

@@ -14,4 +14,8 @@ if(TARGET cagex_ui)
   add_test(NAME gui_report
            COMMAND sh ${CMAKE_CURRENT_LIST_DIR}/report_from_window.sh $<TARGET_FILE:cage-explorer> ${CMAKE_SOURCE_DIR})
   set_tests_properties(gui_report PROPERTIES LABELS "gui;render" TIMEOUT 300 ENVIRONMENT "QT_QPA_PLATFORM=xcb")
+  # The Study panel (issue 13): cagex study in the background, the top row loaded and run.
+  add_test(NAME gui_study
+           COMMAND sh ${CMAKE_CURRENT_LIST_DIR}/study_from_window.sh $<TARGET_FILE:cage-explorer> ${CMAKE_SOURCE_DIR})
+  set_tests_properties(gui_study PROPERTIES LABELS "gui;render" TIMEOUT 300 ENVIRONMENT "QT_QPA_PLATFORM=xcb")
 endif()

@@ -1,3 +1,4 @@
+#include "cagex/ui/study_panel.h"
 #include "cagex/ui/main_window.h"
 
 #include <QAction>
@@ -132,6 +133,15 @@ void MainWindow::build_docks() {
   log_dock->setObjectName("dock.log");
   log_dock->setWidget(log_);
   addDockWidget(Qt::BottomDockWidgetArea, log_dock);
+
+  // cagex study on the current project (issue 13), beside the log.
+  study_ = new StudyPanel(this);
+  auto* study_dock = new QDockWidget("Study", this);
+  study_dock->setObjectName("dock.study");
+  study_dock->setWidget(study_);
+  addDockWidget(Qt::BottomDockWidgetArea, study_dock);
+  tabifyDockWidget(log_dock, study_dock);
+  log_dock->raise();
 }
 
 void MainWindow::build_menus() {

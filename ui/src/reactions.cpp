@@ -213,16 +213,14 @@ namespace {
 
 QProcess* g_report = nullptr;  // the report being written (one at a time)
 
-// cagex beside the window's program (build: app/cagex next to
-// app/cage-explorer/; installed: bin/), else on PATH.
+}  // namespace
+
 QString cagex_program() {
   const QString dir = QCoreApplication::applicationDirPath();
   for (const QString& p : {dir + "/cagex", dir + "/../cagex"})
     if (QFileInfo(p).isExecutable() && !QFileInfo(p).isDir()) return QFileInfo(p).canonicalFilePath();
   return QStandardPaths::findExecutable("cagex");
 }
-
-}  // namespace
 
 bool ReportReaction::running() { return g_report != nullptr; }
 

@@ -264,9 +264,11 @@ StudySpec read_study_file(const fs::path& path) {
   } catch (const json::exception& e) {
     throw Error(ErrorKind::ParseError, path.string() + ": " + e.what());
   }
-  if (!j.is_object() || !j.contains("study") || !j.at("study").is_object())
-    throw Error(ErrorKind::ParseError, path.string() + ": a study file is a project file with a \"study\" object");
-  const json axes = j.at("study");
+  if (!j.is_object()) throw Error(ErrorKind::ParseError, path.string() + ": a study file is a JSON object");
+  if (j.contains("study") && !j.at("study").is_object())
+    throw Error(ErrorKind::ParseError, path.string() + ": study: an object of axes expected");
+  // Without "study": a plain project file (the axes come from elsewhere).
+  const json axes = j.contains("study") ? j.at("study") : json::object();
   j.erase("study");
   StudySpec spec;
   spec.base = project_from_json(j, fs::absolute(path).parent_path(), path.string());

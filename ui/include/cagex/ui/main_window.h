@@ -23,6 +23,7 @@ class QToolButton;
 namespace cagex::ui {
 
 class LogPanel;
+class StudyPanel;
 class PipelineGraph;
 class StagePanel;
 class TimelineWidget;
@@ -42,6 +43,7 @@ class MainWindow : public QMainWindow {
   ViewArea* views() const { return views_; }
   PipelineGraph* graph() const { return graph_; }
   LogPanel* log_panel() const { return log_; }
+  StudyPanel* study_panel() const { return study_; }
   TimelineWidget* timeline() const { return timeline_; }
   StagePanel* panel(StageId stage) const { return panels_[int(stage)]; }
   QProgressBar* progress_bar() const { return progress_; }
@@ -98,6 +100,7 @@ class MainWindow : public QMainWindow {
   ViewArea* views_ = nullptr;
   PipelineGraph* graph_ = nullptr;
   LogPanel* log_ = nullptr;
+  StudyPanel* study_ = nullptr;
   TimelineWidget* timeline_ = nullptr;
   QStackedWidget* panel_stack_ = nullptr;
   std::array<StagePanel*, kStageCount> panels_{};

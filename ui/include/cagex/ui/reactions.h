@@ -17,6 +17,11 @@ namespace cagex::ui {
 
 class MainWindow;
 
+// The cagex command-line program: beside the window's program (build:
+// app/cagex next to app/cage-explorer/; installed: bin/), else on PATH;
+// empty when there is none. The report and the study run it as a child process.
+QString cagex_program();
+
 class Reaction : public QObject {
   Q_OBJECT
  public:

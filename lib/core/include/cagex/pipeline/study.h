@@ -146,7 +146,8 @@ std::vector<StudyConfig> study_configurations(const PipelineParams& base, const 
 // A study file: a project file (project.h) with a "study" object holding the
 // axes as lists ({"coords": ["mvc", "gc"], "cage": ["box", "joint:40"],
 // "regularizer": ["linear"], "regularize": [0.03, 0.1]}) and optionally
-// "folds". Paths relative to the file.
+// "folds". Paths relative to the file. A project file without "study" is
+// read as a study of no axes (the command line gives them).
 struct StudySpec {
   PipelineParams base;
   StudyAxes axes;
