@@ -94,6 +94,12 @@ check "[ \$? -eq 0 ] && grep -q 'class=\"wide sortable\"' '$TMP/again.html' && g
 check "cmp -s '$TMP/run/T1.obj' '$TMP/study/runs/gc_joint20_smoothness_0.3/T1.obj'" "gc_joint20_smoothness_0.3 T1 equals cagex run's byte for byte"
 check "cmp -s '$TMP/run/cage_deformed.obj' '$TMP/study/runs/gc_joint20_smoothness_0.3/cage_deformed.obj'" "its deformed cage too"
 
+# Its project file runs it again (cagex run projects/NAME.json): the same T1.
+n=$(ls "$TMP"/study/projects/*.json | wc -l)
+check "[ '$n' -eq 8 ]" "one project file per configuration ($n)"
+"$CAGEX" run "$TMP/study/projects/gc_joint20_smoothness_0.3.json" --out "$TMP/rerun" --quiet
+check "cmp -s '$TMP/rerun/T1.obj' '$TMP/study/runs/gc_joint20_smoothness_0.3/T1.obj'" "cagex run projects/gc_joint20_smoothness_0.3.json: the same T1"
+
 # 3. The same as a study file (paths relative to it).
 cat > "$TMP/study.json" <<JSON
 {"s0": "$EX/quadruped-rest.obj", "s1": "$EX/quadruped-gallop.obj", "t0": "$EX/longneck-rest.obj",
