@@ -1,5 +1,5 @@
 add_subdirectory(core)
-foreach(dir examples vtk report)
+foreach(dir examples vtk report python)
   add_subdirectory(${dir})
 endforeach()
 
