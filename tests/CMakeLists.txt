@@ -23,7 +23,7 @@ cagex_target_defaults(cagex_test_support)
 
 include(${CMAKE_CURRENT_SOURCE_DIR}/fuzz/seeds.cmake)
 
-foreach(dir unit cli filters render gui bench)
+foreach(dir unit cli filters render gui bench python blender)
   add_subdirectory(${dir})
 endforeach()
 
