@@ -8,6 +8,15 @@ cagex_target_defaults(cagex)
 install(TARGETS cagex RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 # The bundled example, where the window looks beside its executable.
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/resources/examples DESTINATION ${CMAKE_INSTALL_DATADIR}/cage-explorer)
+# cagex --version: the project version and the git commit of the build.
+set(CAGEX_GIT_HEADER ${CMAKE_CURRENT_BINARY_DIR}/generated/cagex_git_commit.h)
+add_custom_target(cagex_git_commit
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DOUTPUT=${CAGEX_GIT_HEADER}
+          -P ${CMAKE_SOURCE_DIR}/cmake/git_commit.cmake
+  BYPRODUCTS ${CAGEX_GIT_HEADER}
+  COMMENT "version and git commit for cagex --version")
+add_dependencies(cagex cagex_git_commit)
+target_include_directories(cagex PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 
 if(CAGEX_BUILD_GUI)
   add_subdirectory(cage-explorer)

@@ -7,6 +7,7 @@
 #include "cagex/mesh/memory.h"
 #include "cagex/vtk/formats.h"
 #include "cagex/pipeline/run_info.h"
+#include "cagex_git_commit.h"  // CAGEX_GIT_COMMIT, generated at build time
 #include "command.h"
 
 int main(int argc, char** argv) {
@@ -15,7 +16,8 @@ int main(int argc, char** argv) {
   cagex::vtk::register_formats();  // .vtp
   CLI::App app{"cagex: shape exploration of heterogeneous 3D models with cages"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", std::string("cagex ") + cagex::program_version());
+  app.set_version_flag("--version",
+                       std::string("cagex ") + cagex::program_version() + " (git " CAGEX_GIT_COMMIT ")");
   cagex::cli::setup_all_commands(app);
   // Exit codes (README, "Exit codes"): 0 done; 2 bad input (a file, an
   // option, a project value); 3 a stage failed (numerical failure, a cage
