@@ -4,8 +4,6 @@
 # (the test command, scripts/test.sh, asks for them; the main command does not);
 # with --fuzz-tools, clang and valgrind for scripts/fuzz.sh and scripts/sanitize.sh.
 # Idempotent: quiet and fast when everything is already present.
-# Extra package names given as arguments are installed too (scripts/test.sh
-# adds the test tools).
 set -euo pipefail
 
 PACKAGES=(
@@ -17,7 +15,6 @@ PACKAGES=(
   python3 python3-dev pybind11-dev python3-numpy
   libgtest-dev libgmock-dev googletest libbenchmark-dev
   xvfb xauth x11-utils mesa-utils libgl1-mesa-dri
-  "$@"
 )
 # The clients of the product's outputs, for the tests only: add a tool here
 # when a test starts using it (tests skip with a message where one is absent).

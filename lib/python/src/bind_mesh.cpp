@@ -10,9 +10,9 @@
 #include <vector>
 
 #include "bindings.h"
-#include "cagex/error.h"
-#include "cagex/mesh_io.h"
-#include "cagex/validate.h"
+#include "cagex/mesh/error.h"
+#include "cagex/mesh/mesh_io.h"
+#include "cagex/mesh/validate.h"
 #include "convert.h"
 
 namespace cagex::python {

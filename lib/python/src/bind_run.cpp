@@ -13,12 +13,12 @@
 #include <vector>
 
 #include "bindings.h"
-#include "cagex/error.h"
-#include "cagex/mesh_io.h"
-#include "cagex/parameters.h"
-#include "cagex/pipeline.h"
-#include "cagex/project.h"
-#include "cagex/validate.h"
+#include "cagex/mesh/error.h"
+#include "cagex/mesh/mesh_io.h"
+#include "cagex/pipeline/parameters.h"
+#include "cagex/pipeline/pipeline.h"
+#include "cagex/pipeline/project.h"
+#include "cagex/mesh/validate.h"
 #include "convert.h"
 
 namespace cagex::python {
@@ -203,7 +203,7 @@ py::object optional_error(const std::optional<ReferenceError>& e) {
 
 void bind_run(py::module_& m) {
   m.def("parameter_table", &table_list, R"doc(
-The parameter table of lib/core (cagex/parameters.h), the one description
+The parameter table of lib/core (cagex/pipeline/parameters.h), the one description
 behind `cagex run`'s options, project files and the window's panels: a list
 of dicts with key ("fit.weight"), name (the keyword of run(): "fit_weight"),
 cli ("--regularize"), label, stage, type (bool, int, float, choice, path,

@@ -4,7 +4,7 @@
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 
-#include "cagex/mesh.h"
+#include "cagex/mesh/mesh.h"
 
 namespace cagex::python {
 

@@ -11,8 +11,8 @@
 #include <optional>
 #include <utility>
 
-#include "cagex/error.h"
-#include "cagex/progress.h"
+#include "cagex/mesh/error.h"
+#include "cagex/mesh/progress.h"
 
 namespace cagex::python {
 

@@ -4,7 +4,7 @@
 #include <pybind11/pybind11.h>
 
 #include "bindings.h"
-#include "cagex/error.h"
+#include "cagex/mesh/error.h"
 #include "convert.h"
 
 namespace py = pybind11;
