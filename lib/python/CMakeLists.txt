@@ -26,7 +26,10 @@ set_property(TARGET cagex_mesh cagex_quality cagex_coordinates cagex_cage cagex_
 set(CAGEX_PYTHON_DIR ${CMAKE_CURRENT_BINARY_DIR} CACHE INTERNAL "Folder holding the built cagex Python package")
 set(CAGEX_PYTHON_PACKAGE ${CMAKE_CURRENT_BINARY_DIR}/cagex)
 
-pybind11_add_module(cagex_python MODULE
+# NO_EXTRAS: no link-time optimisation or stripping; the bindings are glue
+# (the work is in the core libraries), built at -O1: pybind11's templates
+# take minutes per file at -O3.
+pybind11_add_module(cagex_python MODULE NO_EXTRAS
   src/module.cpp
   src/bind_mesh.cpp
   src/bind_stages.cpp
@@ -38,6 +41,7 @@ set_target_properties(cagex_python PROPERTIES
 target_include_directories(cagex_python PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(cagex_python PRIVATE cagex_core)
 cagex_target_defaults(cagex_python)
+target_compile_options(cagex_python PRIVATE -O1)
 target_compile_definitions(cagex_python PRIVATE CAGEX_VERSION="${PROJECT_VERSION}")
 
 # The pure-Python part, copied beside the extension.

@@ -10,6 +10,7 @@ objects. Blender stores positions as float32, so the add-on's inputs are the
 OBJ coordinates rounded to float32 and its results are compared with the
 command line's within 1e-5 of the target's bounding-box diagonal.
 """
+import json
 import os
 import subprocess
 import sys
@@ -55,8 +56,12 @@ def read_obj_vertices(path):
 def main():
     bpy.ops.preferences.addon_install(filepath=ZIP)
     bpy.ops.preferences.addon_enable(module="cagex_blender")
-    import cagex_blender
-    check(hasattr(bpy.types, "OBJECT_OT_cagex_transfer_pose"), "the operator is registered")
+    try:
+        bpy.ops.object.cagex_transfer_pose.get_rna_type()
+        registered = True
+    except KeyError:
+        registered = False
+    check(registered, "the operator is registered")
     menu = "".join(getattr(f, "__name__", "") for f in bpy.types.VIEW3D_MT_object._dyn_ui_initialize())
     check("_menu" in menu, "the operator is in the 3D view's Object menu")
 
@@ -104,8 +109,10 @@ def main():
               "at frame {} only cagex_frame_{:03d} is on ({})".format(1 + 10 * i, i, values))
     check(scene.frame_end >= 1 + 10 * (FRAMES + 1), "the scene's range covers the path")
     cage = bpy.data.objects.get("cagex cage")
-    check(cage is not None and cage.display_type == "WIRE" and len(cage.data.vertices) == 40,
-          "the cage is added as a wireframe object of 40 vertices")
+    with open(os.path.join(out, "metrics.json")) as f:
+        cage_vertices = json.load(f)["cage"]["vertices"]
+    check(cage is not None and cage.display_type == "WIRE" and len(cage.data.vertices) == cage_vertices,
+          "the cage is added as a wireframe object of the command line's {} vertices".format(cage_vertices))
     check(bpy.data.objects.get("cagex cage (deformed)") is not None, "the deformed cage is added")
 
     # S0 and S1 as two shape keys of one object give the same shape keys.

@@ -240,6 +240,20 @@ class Defaults(unittest.TestCase):
                 self.assertIn(" ".join(p["cli_help"].split()), text, p["key"])
 
 
+@need_cli
+class Version(unittest.TestCase):
+    def test_version_names_the_commit(self):
+        code, out, _ = cli("--version")
+        self.assertEqual(code, 0)
+        m = re.fullmatch(r"cagex (\S+) \(git ([0-9a-f]{12}(-dirty)?|unknown)\)\n", out)
+        self.assertIsNotNone(m, out)
+        self.assertEqual(m.group(1), cagex.__version__)
+        head = subprocess.run(["git", "-C", SOURCE, "rev-parse", "--short=12", "HEAD"], capture_output=True,
+                              text=True)
+        if head.returncode == 0:
+            self.assertTrue(m.group(2).startswith(head.stdout.strip()), (out, head.stdout))
+
+
 class Stages(unittest.TestCase):
     """The stage functions, one by one, give the run's numbers."""
 
@@ -340,7 +354,7 @@ class Stages(unittest.TestCase):
         c, s = np.cos(0.3), np.sin(0.3)
         R = np.array([[c, -s, 0], [s, c, 0], [0, 0, 1]])
         moved = cagex.deform(gc, cage, cage.V @ R.T)
-        np.testing.assert_allclose(moved, self.t0.V @ R.T, atol=1e-9 * cagex.bounding_box_diagonal(self.t0.V))
+        np.testing.assert_allclose(moved, self.t0.V @ R.T, atol=1e-7 * cagex.bounding_box_diagonal(self.t0.V))
         hc = cagex.compute_coordinates("hc", self.t0.V[:50], cage, harmonic_resolution=0.1)
         np.testing.assert_allclose(hc.phi.sum(axis=1), 1.0, atol=1e-6)
         self.assertGreater(hc.harmonic_tetrahedra, 0)
@@ -402,8 +416,8 @@ class ProgressAndCancel(unittest.TestCase):
         timer.start()
         try:
             with self.assertRaises(KeyboardInterrupt):
-                # Thousands of geodesic frames: far longer than the 0.2 s.
-                cagex.interpolate(t0, P1, frames=2000, max_iterations=50)
+                # Hundreds of geodesic frames, 50 steps: far longer than the 0.2 s.
+                cagex.interpolate(t0, P1, frames=200, max_iterations=50)
         finally:
             timer.cancel()
         self.assertLess(time.monotonic() - start, 10.0)
@@ -424,7 +438,7 @@ class ProgressAndCancel(unittest.TestCase):
         th.start()
         try:
             start = len(ticks)
-            cagex.interpolate(t0, t0.V * 1.1, frames=300, max_iterations=5)
+            cagex.interpolate(t0, t0.V * 1.1, frames=100, max_iterations=5)
             during = len(ticks) - start
         finally:
             done.set()

@@ -15,7 +15,9 @@ class Error(Exception):
 
 
 def _kind(name, *bases, doc):
-    cls = type(name, (Error,) + bases, {"__doc__": doc, "kind": name})
+    if not any(issubclass(b, Error) for b in bases):
+        bases = (Error,) + bases
+    cls = type(name, bases, {"__doc__": doc, "kind": name})
     globals()[name] = cls
     return cls
 

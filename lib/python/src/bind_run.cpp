@@ -91,7 +91,12 @@ void set_keyword(PipelineParams& params, const std::string& name, py::handle val
     set_parameter_text(params, info->key, std::isnan(d) ? "nan" : (d > 0 ? "inf" : "-inf"), name);
     return;
   }
-  set_parameter(params, info->key, to_json(value), name);
+  nlohmann::json v = to_json(value);
+  // Numbers reach the table as doubles, as the command line's text does, so
+  // that a refused 0 reads "0.0 is outside ..." from both.
+  if ((info->type == ParameterType::Int || info->type == ParameterType::Double) && v.is_number())
+    v = v.get<double>();
+  set_parameter(params, info->key, v, name);
 }
 
 bool is_path(py::handle h) {

@@ -22,10 +22,10 @@ bl_info = {
 
 import os
 import sys
+import threading
 
 import bpy
 import numpy as np
-from mathutils import Matrix
 
 
 def _import_cagex():
@@ -213,13 +213,23 @@ class CAGEX_OT_transfer_pose(bpy.types.Operator):
         try:
             s0, s1 = self._sources()
             t0 = blender_to_cagex(target)
-            params = {name: getattr(self, name) for name in (
-                "cage_kind", "cage_vertices", "cage_margin", "coordinates_kind", "fit_regularizer", "fit_weight",
-                "detail_enabled", "detail_omega", "interpolation_frames", "interpolation_method")}
+            params = {}
+            for name in ("cage_kind", "cage_vertices", "cage_margin", "coordinates_kind", "fit_regularizer",
+                         "fit_weight", "detail_enabled", "detail_omega", "interpolation_frames",
+                         "interpolation_method"):
+                value = getattr(self, name)
+                # Blender keeps float properties in single precision: 0.1 is
+                # passed as 0.1, the value shown, not 0.100000001.
+                params[name] = float("%.7g" % value) if isinstance(value, float) else value
+            main = threading.main_thread()
+
+            def progress(stage, fraction):
+                # Blender's API only from its main thread (stages also report from workers).
+                if threading.current_thread() is main:
+                    wm.progress_update(int(100 * fraction))
             wm.progress_begin(0, 100)
             try:
-                result = cagex.run(s0=s0, s1=s1, t0=t0, progress=lambda stage, f: wm.progress_update(int(100 * f)),
-                                   **params)
+                result = cagex.run(s0=s0, s1=s1, t0=t0, progress=progress, **params)
             finally:
                 wm.progress_end()
         except (cagex.Error, ValueError) as e:
