@@ -20,7 +20,7 @@ endif()
 
 # A Python extension is a shared object: the static core libraries it links
 # must be position-independent code.
-set_property(TARGET cagex_mesh cagex_quality cagex_coordinates cagex_cage cagex_fit cagex_shape cagex_pipeline
+set_property(TARGET cagex_mesh cagex_quality cagex_coordinates cagex_cage cagex_fit cagex_shape cagex_pipeline cagex_export
              PROPERTY POSITION_INDEPENDENT_CODE ON)
 
 set(CAGEX_PYTHON_DIR ${CMAKE_CURRENT_BINARY_DIR} CACHE INTERNAL "Folder holding the built cagex Python package")
