@@ -93,11 +93,15 @@ class RunEqualsCommandLine(Temp):
         # The files run(..).write() makes are the command line's, byte for byte.
         py_out = os.path.join(self.tmp, "py")
         names = r.write(py_out)
-        self.assertEqual(sorted(names + ["metrics.json"]), sorted(os.listdir(cli_out)))
+        self.assertEqual(sorted(names), sorted(os.listdir(cli_out)))
+        self.assertIn("T_ref.obj", names)  # the refinement is on by default
         for n in names:
+            if n == "metrics.json":
+                continue  # its timings differ; compared below
             with open(os.path.join(cli_out, n), "rb") as a, open(os.path.join(py_out, n), "rb") as b:
                 self.assertEqual(a.read(), b.read(), n)
-        # metrics.json: the same numbers but for the timings.
+        # metrics.json: the same numbers but for the timings, the run's date and
+        # the output folder.
         import json
         with open(os.path.join(cli_out, "metrics.json")) as f:
             m_cli = json.load(f)
@@ -109,6 +113,10 @@ class RunEqualsCommandLine(Temp):
             if isinstance(x, list):
                 return [strip(v) for v in x]
             return x
+        for m in (m_cli, m_py):
+            del m["run"]["date"]
+        self.assertEqual(m_cli["params"].pop("out"), cli_out)
+        self.assertEqual(m_py["params"].pop("out"), py_out)
         self.assertEqual(strip(m_cli), strip(m_py))
 
     def test_defaults(self):
@@ -318,7 +326,17 @@ class Stages(unittest.TestCase):
         mesh, check, warnings = cagex.transfer_target(c_t0, cage, fit.deformed_cage_V, self.t0)
         self.assertTrue(same_bits(mesh.V, T1))
         self.assertEqual(check["inverted_faces"], r.targets[0].check["inverted_faces"])
-        d = cagex.optimize_detail(self.t0, T1)
+        # The shape-preserving refinement (on by default), then Eq. 5 from its result.
+        self.assertTrue(r.targets[0].refined)
+        ref = cagex.refine_shape(self.t0, T1, T1_inverted=check["inverted_faces"])
+        self.assertTrue(same_bits(ref.X, r.targets[0].T_ref.V))
+        self.assertLessEqual(ref.energy[-1], ref.energy[0])
+        self.assertEqual(ref.inverted_after, r.targets[0].refine.inverted_after)
+        # energy[0] is the energy at T1 itself (its best rotations).
+        self.assertAlmostEqual(cagex.refinement_energy(self.t0, T1, T1), ref.energy[0], delta=1e-9 * ref.energy[0])
+        T_ref, _, _ = cagex.refine_target(self.t0, mesh, check["inverted_faces"])
+        self.assertTrue(same_bits(T_ref.V, ref.X))
+        d = cagex.optimize_detail(self.t0, ref.X)
         self.assertTrue(same_bits(d.X, r.targets[0].T_op.V))
         self.assertLessEqual(d.energy[-1], d.energy[0])
         path = cagex.interpolate(self.t0, d.X, method="linear", frames=2)

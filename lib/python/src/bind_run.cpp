@@ -223,14 +223,14 @@ matrix), minimum, maximum, choices, help, cli_help, default, in_panel.)doc");
             if (!t.optimized) return py::none();
             return py::cast(t.T_op, py::return_value_policy::reference_internal, self);
           },
-          "the detail-optimised target (Mesh), None without detail optimisation")
+          "the detail-optimised target (Mesh, from T_ref when refined), None without detail optimisation")
       .def_property_readonly(
           "result",
           [](py::object self) {
             const auto& t = self.cast<const TargetResult&>();
             return py::cast(t.result(), py::return_value_policy::reference_internal, self);
           },
-          "T_op when optimised, else T1")
+          "T_op when optimised, else T_ref when refined, else T1")
       .def_readonly("optimized", &TargetResult::optimized)
       .def_property_readonly("check", [](const TargetResult& t) {
         return py::dict("deformed_cage_self_intersections"_a = t.check.deformed_cage_self_intersections,
@@ -238,6 +238,24 @@ matrix), minimum, maximum, choices, help, cli_help, default, in_panel.)doc");
                         "inverted"_a = t.check.inverted);
       })
       .def_readonly("transfer_warnings", &TargetResult::transfer_warnings)
+      .def_readonly("refined", &TargetResult::refined)
+      .def_property_readonly(
+          "T_ref",
+          [](py::object self) -> py::object {
+            const auto& t = self.cast<const TargetResult&>();
+            if (!t.refined) return py::none();
+            return py::cast(t.T_ref, py::return_value_policy::reference_internal, self);
+          },
+          "the shape-preserving refinement of T1 (Mesh), None without refinement")
+      .def_property_readonly(
+          "refine",
+          [](py::object self) -> py::object {
+            const auto& t = self.cast<const TargetResult&>();
+            if (!t.refined) return py::none();
+            return py::cast(t.refine, py::return_value_policy::reference_internal, self);
+          },
+          "RefineResult (its X is moved into T_ref), None without refinement")
+      .def_readonly("refine_warnings", &TargetResult::refine_warnings)
       .def_property_readonly(
           "detail",
           [](py::object self) -> py::object {
@@ -260,7 +278,10 @@ matrix), minimum, maximum, choices, help, cli_help, default, in_panel.)doc");
       .def_readonly("interpolation", &TargetResult::interpolation, "InterpolationResult (its frames are moved to frames)")
       .def_property_readonly("error", [](const TargetResult& t) { return optional_error(t.error); },
                              "T1 against the reference: {rms, max, rms_offset_removed} or None")
-      .def_property_readonly("error_optimized", [](const TargetResult& t) { return optional_error(t.error_optimized); })
+      .def_property_readonly("error_refined", [](const TargetResult& t) { return optional_error(t.error_refined); },
+                             "T_ref against the reference, or None")
+      .def_property_readonly("error_optimized", [](const TargetResult& t) { return optional_error(t.error_optimized); },
+                             "T_op against the reference, or None")
       .def_property_readonly("do_nothing_error",
                              [](const TargetResult& t) { return optional_error(t.do_nothing_error); });
 
@@ -309,13 +330,14 @@ metrics.json as a dict; write(out) writes the files `cagex run --out` writes.)do
           [](const RunOutput& r) {
             nlohmann::json j = metrics_json(r.params, r.result);
             j["read_seconds"] = r.read_seconds;
+            j["outputs"] = output_file_names(r.params, r.result);
             return to_python(j);
           },
-          "metrics.json of the run as a dict")
+          "metrics.json of the run as a dict (params.out: the folder of the last write(), else empty)")
       .def("write", &write_outputs, "out"_a, R"doc(
-Writes what `cagex run --out out` writes (T1, T_op, frames, cage, cage_deformed,
-S0_aligned, S1_aligned, metrics.json) into the folder out, replaced as a whole;
-returns the file names. Raises InvalidArgument when out is not empty and not
+Writes what `cagex run --out out` writes (T1, T_ref, T_op, frames, cage,
+cage_deformed, S0_aligned, S1_aligned, metrics.json) into the folder out,
+replaced as a whole; returns the file names. Raises InvalidArgument when out is not empty and not
 an earlier run's.)doc");
 
   m.def(

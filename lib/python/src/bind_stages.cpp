@@ -1,5 +1,5 @@
 // The stages of lib/core one by one: alignment, cages, coordinates, fit,
-// transfer, detail optimisation, interpolation, quality measures. Long stages
+// transfer, shape-preserving refinement, detail optimisation, interpolation, quality measures. Long stages
 // run without the GIL, report to an optional progress callback and stop on
 // Ctrl-C. Every default is the stage option struct's own.
 #include <pybind11/eigen.h>
@@ -22,6 +22,7 @@
 #include "cagex/shape/interpolation.h"
 #include "cagex/pipeline/pipeline.h"
 #include "cagex/quality/quality.h"
+#include "cagex/shape/refinement.h"
 #include "cagex/fit/transfer.h"
 #include "convert.h"
 
@@ -254,6 +255,64 @@ none with the scale-free weight mu (0: off). Returns FitResult.)doc");
 The transfer stage of the run: (T1 Mesh with T0's faces, check dict
 (deformed_cage_self_intersections, inverted_faces, outside_points,
 inverted), warnings) (paper Fig. 18's checks).)doc");
+
+  // ---- Shape-preserving refinement (refinement.h; beyond the paper)
+  py::class_<RefineResult>(m, "RefineResult", "Shape-preserving refinement of a transferred target (ARAP to T0, pull to T1)")
+      .def_readonly("X", &RefineResult::X, "(M, 3) T_ref positions (a view)")
+      .def_readonly("energy", &RefineResult::energy, "at T1, then after each local/global step (non-increasing)")
+      .def_readonly("iterations", &RefineResult::iterations)
+      .def_readonly("converged", &RefineResult::converged, "stopped by relative_tolerance")
+      .def_readonly("inverted_before", &RefineResult::inverted_before, "inverted faces of T1")
+      .def_readonly("inverted_after_arap", &RefineResult::inverted_after_arap, "after the alternation, before the repair")
+      .def_readonly("inverted_after", &RefineResult::inverted_after, "after the fold repair (the result)")
+      .def_readonly("repaired_regions", &RefineResult::repaired_regions)
+      .def_readonly("repair_note", &RefineResult::repair_note, "why folds remain (empty when none remain)")
+      .def_readonly("seconds_factorize", &RefineResult::seconds_factorize)
+      .def_readonly("seconds_solve", &RefineResult::seconds_solve)
+      .def_readonly("seconds_repair", &RefineResult::seconds_repair);
+  {
+    const RefineOptions d;
+    m.def(
+        "refine_shape",
+        [](const SurfaceMesh& T0, const Eigen::MatrixX3d& T1, double weight, int max_iterations,
+           double relative_tolerance, bool repair_folds, int repair_max_rings, int repair_iterations,
+           int T1_inverted, py::object progress) {
+          RefineOptions o;
+          o.weight = weight;
+          o.max_iterations = max_iterations;
+          o.relative_tolerance = relative_tolerance;
+          o.repair_folds = repair_folds;
+          o.repair_max_rings = repair_max_rings;
+          o.repair_iterations = repair_iterations;
+          return call_long(progress, [&](Progress* p) { return refine_shape(T0, T1, o, p, T1_inverted); });
+        },
+        "T0"_a, "T1"_a, "weight"_a = d.weight, "max_iterations"_a = d.max_iterations,
+        "relative_tolerance"_a = d.relative_tolerance, "repair_folds"_a = d.repair_folds,
+        "repair_max_rings"_a = d.repair_max_rings, "repair_iterations"_a = d.repair_iterations,
+        "T1_inverted"_a = -1, "progress"_a = py::none(), R"doc(
+min_x sum_i sum_j w_ij |(x_i - x_j) - R_i (p_i - p_j)|^2 + sum_i lambda_i |x_i - x1_i|^2
+with p = T0 (Mesh: the cotangent weights and the rest shape), x1 = T1 (M, 3)
+and lambda_i = weight * A_i / A (weight dimensionless), then a local repair of
+the faces still inverted. T1_inverted: T1's inverted-face count when known
+(the transfer's check), else -1. Returns RefineResult.)doc");
+  }
+  m.def(
+      "refine_target",
+      [](const SurfaceMesh& T0, const SurfaceMesh& T1, int T1_inverted, py::object progress) {
+        const RefineOptions o;
+        RefineStage s = call_long(progress, [&](Progress* p) { return refine_target(T0, T1, o, p, T1_inverted); });
+        return py::make_tuple(std::move(s.T_ref), std::move(s.refine), s.warnings);
+      },
+      "T0"_a, "T1"_a, "T1_inverted"_a = -1, "progress"_a = py::none(), R"doc(
+The refinement stage of the run with its default options: (T_ref Mesh with
+T0's faces, RefineResult (its X moved into T_ref: empty), warnings).)doc");
+  m.def(
+      "refinement_energy",
+      [](const SurfaceMesh& T0, const Eigen::MatrixX3d& X, const Eigen::MatrixX3d& T1, double weight) {
+        return refinement_energy(T0, X, T1, weight);
+      },
+      "T0"_a, "X"_a, "T1"_a, "weight"_a = RefineOptions{}.weight,
+      "E(X, R(X)) of the refinement energy with the best rotations for X (model units^2)");
 
   // ---- Detail optimisation (paper Eq. 5)
   py::class_<DetailResult>(m, "DetailResult", "Detail-preserving optimisation (paper Eq. 5)")
