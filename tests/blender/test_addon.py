@@ -62,6 +62,12 @@ def main():
     except KeyError:
         registered = False
     check(registered, "the operator is registered")
+    # The module the add-on runs is the build's copy inside the installed zip
+    # (not one installed elsewhere on Blender's sys.path).
+    module = sys.modules.get("cagex")
+    where = os.path.realpath(getattr(module, "__file__", "") or "")
+    check(where.startswith(os.path.realpath(os.environ["BLENDER_USER_SCRIPTS"])),
+          "the add-on uses the cagex module of its zip ({})".format(where))
     menu = "".join(getattr(f, "__name__", "") for f in bpy.types.VIEW3D_MT_object._dyn_ui_initialize())
     check("_menu" in menu, "the operator is in the 3D view's Object menu")
 

@@ -45,6 +45,11 @@ assert bpy.ops.object.cagex_transfer_pose(source="OBJECTS", s0=s0.name, s1=s1.na
 bpy.data.objects["cagex cage"].hide_render = True
 cage = bpy.data.objects["cagex cage (deformed)"]
 cage.hide_render = False
+# A render draws faces, not the viewport's wireframe: thin tubes along the
+# cage's edges instead, so that the result inside stays visible.
+wire = cage.modifiers.new("wire", "WIREFRAME")
+wire.thickness = 0.012
+wire.use_replace = True
 
 # The example is Y-up (OBJ): stand everything up and put the four side by side.
 up = Matrix.Rotation(math.radians(90), 4, "X")
@@ -54,6 +59,17 @@ cage.matrix_world = t0.matrix_world
 for obj, colour in ((s0, (0.55, 0.62, 0.75, 1)), (s1, (0.55, 0.62, 0.75, 1)), (rest, (0.85, 0.6, 0.35, 1)),
                     (t0, (0.9, 0.5, 0.2, 1)), (cage, (0.1, 0.1, 0.1, 1))):
     obj.color = colour
+
+# A caption under each model.
+for x, text in zip((-4.8, -1.6, 1.6, 4.8), ("S0 (rest)", "S1 (posed)", "T0 (target)", "result: shape keys")):
+    curve = bpy.data.curves.new(text, "FONT")
+    curve.body = text
+    curve.align_x = "CENTER"
+    curve.size = 0.32
+    label = bpy.data.objects.new(text, curve)
+    label.matrix_world = Matrix.Translation((x, 0, -0.75)) @ up
+    label.color = (0.15, 0.15, 0.15, 1)
+    bpy.context.collection.objects.link(label)
 
 scene = bpy.context.scene
 scene.frame_set(1 + 10 * (frames + 1))  # the last frame: the detail-optimised result
@@ -67,10 +83,10 @@ scene.world = scene.world or bpy.data.worlds.new("World")
 scene.world.color = (1, 1, 1)
 cam_data = bpy.data.cameras.new("camera")
 cam_data.type = "ORTHO"
-cam_data.ortho_scale = 13.0
+cam_data.ortho_scale = 13.6
 cam = bpy.data.objects.new("camera", cam_data)
 bpy.context.collection.objects.link(cam)
-cam.location = Vector((0.2, -20, 1.1))
+cam.location = Vector((0.35, -20, 1.0))
 cam.rotation_euler = (math.radians(90), 0, 0)
 scene.camera = cam
 scene.render.filepath = PNG

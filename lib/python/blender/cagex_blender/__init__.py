@@ -29,17 +29,14 @@ import numpy as np
 
 
 def _import_cagex():
-    """The cagex module: installed (site-packages, PYTHONPATH), else the copy
-    bundled in this add-on's folder (the zip the build makes)."""
-    try:
-        import cagex
-        return cagex
-    except ImportError:
-        here = os.path.join(os.path.dirname(os.path.abspath(__file__)), "lib")
-        if here not in sys.path:
-            sys.path.insert(0, here)
-        import cagex
-        return cagex
+    """The cagex module: the copy bundled in this add-on's folder (the zip the
+    build makes: the module built with this add-on), else an installed one
+    (site-packages, PYTHONPATH) when the add-on is used from its source folder."""
+    here = os.path.join(os.path.dirname(os.path.abspath(__file__)), "lib")
+    if os.path.isdir(os.path.join(here, "cagex")) and here not in sys.path:
+        sys.path.insert(0, here)
+    import cagex
+    return cagex
 
 
 cagex = _import_cagex()
@@ -121,8 +118,10 @@ def _add_cage_object(context, name, V, F):
     return obj
 
 
-def _mesh_objects(self, context):
-    return [(o.name, o.name, "") for o in bpy.data.objects if o.type == "MESH"]
+# The operator's options that are run() keywords (the parameter table's).
+_RUN_OPTIONS = ("cage_kind", "cage_vertices", "cage_margin", "coordinates_kind", "fit_regularizer", "fit_weight",
+                "refine_enabled", "refine_weight", "detail_enabled", "detail_omega", "interpolation_frames",
+                "interpolation_method")
 
 
 class CAGEX_OT_transfer_pose(bpy.types.Operator):
@@ -149,6 +148,8 @@ class CAGEX_OT_transfer_pose(bpy.types.Operator):
     coordinates_kind: _enum("coordinates.kind")
     fit_regularizer: _enum("fit.regularizer")
     fit_weight: _number("fit.weight")
+    refine_enabled: _bool("refine.enabled")
+    refine_weight: _number("refine.weight")
     detail_enabled: _bool("detail.enabled")
     detail_omega: _number("detail.omega")
     interpolation_frames: _number("interpolation.frames")
@@ -186,9 +187,7 @@ class CAGEX_OT_transfer_pose(bpy.types.Operator):
                 layout.prop_search(self, "s1_key", obj.data.shape_keys, "key_blocks")
         layout.prop_search(self, "target", bpy.data, "objects")
         col = layout.column(align=True)
-        for name in ("cage_kind", "cage_vertices", "cage_margin", "coordinates_kind", "fit_regularizer",
-                     "fit_weight", "detail_enabled", "detail_omega", "interpolation_frames",
-                     "interpolation_method", "frame_start", "frame_step", "add_cage"):
+        for name in _RUN_OPTIONS + ("frame_start", "frame_step", "add_cage"):
             col.prop(self, name)
 
     def _sources(self):
@@ -214,9 +213,7 @@ class CAGEX_OT_transfer_pose(bpy.types.Operator):
             s0, s1 = self._sources()
             t0 = blender_to_cagex(target)
             params = {}
-            for name in ("cage_kind", "cage_vertices", "cage_margin", "coordinates_kind", "fit_regularizer",
-                         "fit_weight", "detail_enabled", "detail_omega", "interpolation_frames",
-                         "interpolation_method"):
+            for name in _RUN_OPTIONS:
                 value = getattr(self, name)
                 # Blender keeps float properties in single precision: 0.1 is
                 # passed as 0.1, the value shown, not 0.100000001.
