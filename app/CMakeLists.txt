@@ -17,6 +17,22 @@ add_custom_target(cagex_git_commit
   COMMENT "version and git commit for cagex --version")
 add_dependencies(cagex cagex_git_commit)
 target_include_directories(cagex PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+# The bash completion script and the man page, written by cagex itself from
+# its options and the parameter table (cmd_docs.cpp), so they follow the program.
+set(CAGEX_COMPLETION ${CMAKE_CURRENT_BINARY_DIR}/share/bash-completion/completions/cagex CACHE INTERNAL
+    "The generated bash completion of cagex")
+set(CAGEX_MAN_PAGE ${CMAKE_CURRENT_BINARY_DIR}/share/man/man1/cagex.1 CACHE INTERNAL "The generated man page of cagex")
+add_custom_command(OUTPUT ${CAGEX_COMPLETION} ${CAGEX_MAN_PAGE}
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_CURRENT_BINARY_DIR}/share/bash-completion/completions
+          ${CMAKE_CURRENT_BINARY_DIR}/share/man/man1
+  COMMAND cagex completion --output ${CAGEX_COMPLETION}
+  COMMAND cagex man --output ${CAGEX_MAN_PAGE}
+  DEPENDS cagex
+  COMMENT "bash completion and man page of cagex"
+  VERBATIM)
+add_custom_target(cagex_shell_docs ALL DEPENDS ${CAGEX_COMPLETION} ${CAGEX_MAN_PAGE})
+install(FILES ${CAGEX_COMPLETION} DESTINATION ${CMAKE_INSTALL_DATADIR}/bash-completion/completions)
+install(FILES ${CAGEX_MAN_PAGE} DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
 
 if(CAGEX_BUILD_GUI)
   add_subdirectory(cage-explorer)

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The test command: installs what is missing, builds, and runs the whole suite
 # (labels unit, cli, render, gui, data, install) under one X display. The
-# test tools (Blender, Chromium, poppler, ffmpeg, pytest) are installed first.
+# test tools (Blender, Chromium, poppler, ffmpeg, pytest, groff and man) are installed first.
 # Extra arguments go to ctest, e.g. scripts/test.sh -L unit
 set -euo pipefail
 top="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"

@@ -12,6 +12,19 @@ cmake --install "$build" --prefix "$work/prefix" > "$work/install.log"
 test -f "$work/prefix/lib/cmake/CageExplorer/CageExplorerConfig.cmake"
 test -f "$work/prefix/include/cagex/pipeline/pipeline.h"
 test -x "$work/prefix/bin/cagex"
+# The command line's generated completion and man page.
+test -f "$work/prefix/share/bash-completion/completions/cagex"
+test -f "$work/prefix/share/man/man1/cagex.1"
+# The Python package in the prefix's site-packages (lib/python3.X/dist-packages
+# on Debian), importable from there with PYTHONPATH, and the Blender add-on zip.
+test -f "$work/prefix/share/cage-explorer/blender/cagex_blender.zip"
+init="$(find "$work/prefix/lib" -path '*/dist-packages/cagex/__init__.py' -o -path '*/site-packages/cagex/__init__.py')"
+test -n "$init" || { echo "consumer: no cagex Python package under $work/prefix/lib" >&2; exit 1; }
+site="$(dirname "$(dirname "$init")")"
+PYTHONPATH="$site" /usr/bin/python3 -c "
+import sys, cagex
+assert cagex.__file__.startswith(sys.argv[1]), cagex.__file__
+print('installed cagex', cagex.__version__, 'from', cagex.__file__)" "$site"
 launcher=()
 command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
 cmake -S "$src/tests/consumer" -B "$work/build" -G Ninja -DCMAKE_BUILD_TYPE=Release \
