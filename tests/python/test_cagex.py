@@ -125,6 +125,38 @@ class RunEqualsCommandLine(Temp):
     def test_green_quad_box(self):
         self.check_case("gc_quad_box")
 
+    def test_sequence(self):
+        """s1 as a list is a whole source sequence, as `cagex run --s1 A B C`."""
+        poses = [S1, S0, S1]
+        cli_out, py_out = os.path.join(self.tmp, "cli"), os.path.join(self.tmp, "py")
+        code, _, err = cli("run", "--s0", S0, "--s1", *poses, "--t0", T0, "--out", cli_out, "--quiet",
+                           "--frames", "0", "--no-optimize")
+        self.assertEqual(code, 0, err)
+        r = cagex.run(s0=S0, s1=poses, t0=T0, out=py_out, interpolation_frames=0, detail_enabled=False)
+        seq = r.sequence
+        self.assertEqual(seq.frames, 3)
+        self.assertEqual(len(seq.files), 3)
+        self.assertEqual(len(seq.targets[0].frames), 3)
+        self.assertEqual(len(seq.fit_residual_relative), 3)
+        names = sorted(os.listdir(py_out))
+        self.assertEqual(names, sorted(os.listdir(cli_out)))
+        self.assertGreater(len(names), 8)
+        for n in names:
+            if n != "metrics.json":
+                with open(os.path.join(cli_out, n), "rb") as a, open(os.path.join(py_out, n), "rb") as b:
+                    self.assertEqual(a.read(), b.read(), n)
+        # Frames 0 and 2 are the same pose: the same output, to the bit.
+        self.assertTrue(same_bits(seq.targets[0].frames[0], seq.targets[0].frames[2]))
+        # Meshes give what their files give.
+        m = cagex.run(s0=cagex.read_mesh(S0), s1=[cagex.read_mesh(p) for p in poses], t0=cagex.read_mesh(T0),
+                      interpolation_frames=0, detail_enabled=False)
+        self.assertEqual(m.sequence.files, [])
+        for a, b in zip(m.sequence.targets[0].frames, seq.targets[0].frames):
+            self.assertTrue(same_bits(a, b))
+        with self.assertRaises(cagex.Mismatch) as ctx:
+            cagex.run(s0=S0, s1=[S1, T0], t0=T0)
+        self.assertIn("frame 1 of S1", str(ctx.exception))
+
     def test_meshes_as_inputs(self):
         """Mesh objects give what their files give."""
         a = cagex.run(s0=S0, s1=S1, t0=T0, interpolation_frames=1, detail_max_iterations=3)

@@ -38,7 +38,10 @@ def run(*, s0, s1, t0, reference=None, out=None, progress=None, **params):
     optimisation (Eq. 5), interpolation (Eq. 6), checks and measures.
 
     s0, s1: the source in its rest and posed form (paths or cagex.Mesh, same
-    vertices and faces); t0: the target (a path or Mesh, or a list of them:
+    vertices and faces); s1 may be a list, a whole source sequence transferred
+    frame by frame (RunResult.sequence), and its paths are taken as
+    `cagex run --s1` takes them (a file, a folder, a printf pattern such as
+    "gallop/%02d.obj" or a glob); t0: the target (a path or Mesh, or a list of them:
     one cage for all); reference: optional known answers, one per target;
     out: a folder to write what `cagex run --out` writes (else nothing is
     written); progress: optional callable progress(stage, fraction).

@@ -18,6 +18,7 @@
 #include "cagex/pipeline/parameters.h"
 #include "cagex/pipeline/pipeline.h"
 #include "cagex/pipeline/project.h"
+#include "cagex/pipeline/sequence.h"
 #include "cagex/mesh/validate.h"
 #include "convert.h"
 
@@ -143,18 +144,28 @@ PipelineParams make_params(const py::dict& keywords) {
 
 // S0, S1, T0 (one or a list), references: paths (read as cagex run reads
 // them, with its checks and messages) or Mesh objects.
-PipelineInputs gather_inputs(PipelineParams& params, py::handle s0, py::handle s1, py::handle t0,
+// s1: one pose, or a whole source sequence (a list: its frames in order):
+// paths are taken as `cagex run --s1` takes them (a file, a folder, a printf
+// pattern or a glob, expanded by expand_sequence; several concatenated).
+PipelineInputs gather_inputs(PipelineParams& params, py::handle s0, py::handle s1_arg, py::handle t0,
                              py::handle reference) {
-  const std::vector<py::object> targets = as_list(t0), references = as_list(reference);
+  const std::vector<py::object> targets = as_list(t0), references = as_list(reference), poses = as_list(s1_arg);
   if (targets.empty()) throw Error(ErrorKind::InvalidArgument, "run: at least one target t0 is required");
-  bool all_paths = is_path(s0) && is_path(s1);
+  if (poses.empty()) throw Error(ErrorKind::InvalidArgument, "run: s1 (a pose, or a list of poses) is required");
+  bool all_paths = is_path(s0);
+  for (const auto& f : poses) all_paths = all_paths && is_path(f);
   for (const auto& t : targets) all_paths = all_paths && is_path(t);
   for (const auto& r : references) all_paths = all_paths && is_path(r);
   params.t0.clear();
   params.reference.clear();
+  params.s1_frames.clear();
   if (all_paths) {
     params.s0 = as_path(s0);
-    params.s1 = as_path(s1);
+    std::vector<std::string> specs;
+    for (const auto& f : poses) specs.push_back(as_path(f).string());
+    const std::vector<std::filesystem::path> frames = expand_sequence(specs);
+    params.s1 = frames.front();
+    if (frames.size() > 1) params.s1_frames = frames;
     for (const auto& t : targets) params.t0.push_back(as_path(t));
     for (const auto& r : references) params.reference.push_back(as_path(r));
     py::gil_scoped_release release;
@@ -174,9 +185,28 @@ PipelineInputs gather_inputs(PipelineParams& params, py::handle s0, py::handle s
     return h.cast<SurfaceMesh>();
   };
   in.s0 = take(s0, params.s0);
-  in.s1 = take(s1, params.s1);
-  check_isomorphic(in.s0, params.s0.empty() ? "S0" : params.s0.string(), in.s1,
-                   params.s1.empty() ? "S1" : params.s1.string());
+  const std::string s0_name = params.s0.empty() ? "S0" : params.s0.string();
+  for (std::size_t f = 0; f < poses.size(); ++f) {
+    std::filesystem::path path;
+    SurfaceMesh pose = take(poses[f], path);
+    std::string name = path.empty() ? "S1" : path.string();
+    if (poses.size() > 1) name += " (frame " + std::to_string(f) + " of S1)";
+    check_isomorphic(in.s0, s0_name, pose, name);
+    if (f == 0) {
+      params.s1 = path;
+      in.s1 = pose;
+    }
+    if (poses.size() > 1) {
+      params.s1_frames.push_back(path);
+      in.s1_frames.push_back(std::move(pose.V));
+    }
+  }
+  // The files of the sequence (metrics.json) only when every frame came from one.
+  for (const auto& f : params.s1_frames)
+    if (f.empty()) {
+      params.s1_frames.clear();
+      break;
+    }
   for (const auto& t : targets) {
     params.t0.emplace_back();
     in.t0.push_back(take(t, params.t0.back()));
@@ -285,9 +315,63 @@ matrix), minimum, maximum, choices, help, cli_help, default, in_panel.)doc");
       .def_property_readonly("do_nothing_error",
                              [](const TargetResult& t) { return optional_error(t.do_nothing_error); });
 
+  py::class_<TemporalCoherence>(m, "TemporalCoherence", R"doc(
+How much a sequence's output jitters compared with its source: RMS per-vertex
+acceleration (second differences over the inner frames), each over its own
+bounding-box diagonal (aligned S0, T0); ratio = output / source.)doc")
+      .def_readonly("source_acceleration_rms", &TemporalCoherence::source_acceleration_rms)
+      .def_readonly("output_acceleration_rms", &TemporalCoherence::output_acceleration_rms)
+      .def_readonly("ratio", &TemporalCoherence::ratio)
+      .def_readonly("max_frame_ratio", &TemporalCoherence::max_frame_ratio)
+      .def_readonly("worst_frame", &TemporalCoherence::worst_frame);
+
+  py::class_<SequenceTarget>(m, "SequenceTarget", "One target's whole sequence (T0's vertex order)")
+      .def_readonly("rest", &SequenceTarget::rest, "(M, 3) T0's positions, the animation's base")
+      .def_property_readonly(
+          "frames",
+          [](py::object self) {
+            const auto& t = self.cast<const SequenceTarget&>();
+            py::list out;
+            for (const auto& f : t.frames) out.append(py::cast(f, py::return_value_policy::reference_internal, self));
+            return out;
+          },
+          "per source frame (M, 3): T_op when optimised, else T1 (views)")
+      .def_property_readonly(
+          "output_frames",
+          [](py::object self) {
+            const auto& t = self.cast<const SequenceTarget&>();
+            py::list out;
+            for (const auto& f : t.output_frames)
+              out.append(py::cast(f, py::return_value_policy::reference_internal, self));
+            return out;
+          },
+          "with in-betweens: every output frame (frames[k] at k * (inbetweens + 1)); empty without")
+      .def_readonly("inverted_faces", &SequenceTarget::inverted_faces, "per frame (-1: not checked)")
+      .def_readonly("detail_iterations", &SequenceTarget::detail_iterations)
+      .def_readonly("coherence", &SequenceTarget::coherence)
+      .def_readonly("coherence_transfer", &SequenceTarget::coherence_transfer, "of the transfers T1, when optimised");
+
+  py::class_<SequenceResult>(m, "SequenceResult", "A whole source sequence S0 -> S1_0, S1_1, ... (frames 0: none)")
+      .def_readonly("frames", &SequenceResult::frames, "source frames (0: the single pose S1)")
+      .def_readonly("files", &SequenceResult::files)
+      .def_readonly("fit_residual_relative", &SequenceResult::fit_residual_relative, "per frame")
+      .def_readonly("fit_iterations", &SequenceResult::fit_iterations, "per frame")
+      .def_property_readonly(
+          "targets",
+          [](py::object self) {
+            auto& r = self.cast<SequenceResult&>();
+            py::list out;
+            for (auto& t : r.targets) out.append(py::cast(t, py::return_value_policy::reference_internal, self));
+            return out;
+          },
+          "one SequenceTarget per target")
+      .def_readonly("seconds", &SequenceResult::seconds)
+      .def_readonly("seconds_per_frame", &SequenceResult::seconds_per_frame)
+      .def_readonly("warnings", &SequenceResult::warnings);
+
   py::class_<RunOutput>(m, "RunResult", R"doc(
 The whole run (cagex.run): alignment, S0_aligned, S1_aligned, cage, cage_report,
-deformed_cage_V (Nc, 3), fit, targets (one TargetResult each), stage_seconds,
+deformed_cage_V (Nc, 3), fit, targets (one TargetResult each), sequence, stage_seconds,
 warnings, parameters (every table keyword with the value used); metrics() is
 metrics.json as a dict; write(out) writes the files `cagex run --out` writes.)doc")
       .def_property_readonly("alignment", [](RunOutput& r) -> Alignment& { return r.result.alignment; },
@@ -320,6 +404,9 @@ metrics.json as a dict; write(out) writes the files `cagex run --out` writes.)do
             for (auto& t : r.result.targets) out.append(py::cast(t, py::return_value_policy::reference_internal, self));
             return out;
           })
+      .def_property_readonly("sequence", [](RunOutput& r) -> SequenceResult& { return r.result.sequence; },
+                             py::return_value_policy::reference_internal,
+                             "the whole source sequence when s1 was several poses (SequenceResult)")
       .def_property_readonly("stage_seconds", [](const RunOutput& r) { return r.result.stage_seconds; })
       .def_property_readonly("warnings", [](const RunOutput& r) { return r.result.warnings(); },
                              "every warning of the run, in stage order")
