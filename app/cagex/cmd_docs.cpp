@@ -256,14 +256,14 @@ void write_text(const std::string& text, const std::string& path) {
 }
 
 void setup(CLI::App& app) {
-  auto output = std::make_shared<std::string>();
+  auto completion_file = std::make_shared<std::string>(), man_file = std::make_shared<std::string>();
   CLI::App* completion =
       app.add_subcommand("completion", "Print the bash completion script (source <(cagex completion))");
-  completion->add_option("-o,--output", *output, "Write it to this file instead of standard output");
-  completion->callback([&app, output] { write_text(bash_completion(app), *output); });
+  completion->add_option("-o,--output", *completion_file, "Write it to this file instead of standard output");
+  completion->callback([&app, completion_file] { write_text(bash_completion(app), *completion_file); });
   CLI::App* man = app.add_subcommand("man", "Print the man page (roff; man -l <(cagex man))");
-  man->add_option("-o,--output", *output, "Write it to this file instead of standard output");
-  man->callback([&app, output] { write_text(man_page(app), *output); });
+  man->add_option("-o,--output", *man_file, "Write it to this file instead of standard output");
+  man->callback([&app, man_file] { write_text(man_page(app), *man_file); });
 }
 
 const bool registered = cagex::cli::register_command(950, &setup);

@@ -30,6 +30,12 @@ if command -v man >/dev/null 2>&1; then
   MANWIDTH=200 man -l "$page" > "$tmp/man.txt" 2>&1 || fail "man -l failed: $(head -3 "$tmp/man.txt")"
   grep -qF "cagex completion" "$tmp/man.txt" || fail "man -l does not show the page"
 fi
+# An output that cannot be written: exit 4, one line naming the file.
+"$cli" man --output "$tmp/missing/cagex.1" 2> "$tmp/err.txt"
+code=$?
+[ "$code" -eq 4 ] || fail "man --output into a missing folder exits $code, not 4"
+grep -qxF "cagex: error: $tmp/missing/cagex.1: cannot be opened for writing" "$tmp/err.txt" ||
+  fail "its message: $(cat "$tmp/err.txt")"
 if [ "$failures" -ne 0 ]; then
   echo "cli_man_page: $failures failure(s)"
   exit 1

@@ -288,10 +288,14 @@ class Version(unittest.TestCase):
         m = re.fullmatch(r"cagex (\S+) \(git ([0-9a-f]{12}(-dirty)?|unknown)\)\n", out)
         self.assertIsNotNone(m, out)
         self.assertEqual(m.group(1), cagex.__version__)
-        head = subprocess.run(["git", "-C", SOURCE, "rev-parse", "--short=12", "HEAD"], capture_output=True,
-                              text=True)
-        if head.returncode == 0:
-            self.assertTrue(m.group(2).startswith(head.stdout.strip()), (out, head.stdout))
+        inside = subprocess.run(["git", "-C", SOURCE, "rev-parse", "--git-dir"], capture_output=True)
+        if inside.returncode == 0:
+            # The commit built is this checkout's HEAD or, when commits were made
+            # since the build, one of its ancestors (a fresh clone's build: HEAD).
+            commit = m.group(2).split("-")[0]
+            self.assertNotEqual(commit, "unknown", out)
+            ancestor = subprocess.run(["git", "-C", SOURCE, "merge-base", "--is-ancestor", commit, "HEAD"])
+            self.assertEqual(ancestor.returncode, 0, (out, "not HEAD or an ancestor of it"))
 
 
 class Stages(unittest.TestCase):
