@@ -5,6 +5,8 @@
 #include <QApplication>
 #include <QCloseEvent>
 #include <QComboBox>
+#include <QDialog>
+#include <QDialogButtonBox>
 #include <QDir>
 #include <QDockWidget>
 #include <QDragEnterEvent>
@@ -18,20 +20,26 @@
 #include <QProgressBar>
 #include <QSaveFile>
 #include <QSettings>
+#include <QShowEvent>
 #include <QStackedWidget>
 #include <QStatusBar>
 #include <QTimer>
+#include <QTableWidget>
+#include <QHeaderView>
 #include <QToolBar>
 #include <QToolButton>
 #include <QVBoxLayout>
 
 #include <algorithm>
 #include <filesystem>
+#include <functional>
 #include <nlohmann/json.hpp>
 
 #include <vtkPolyData.h>
+#include <vtkVersion.h>
 
 #include "cagex/pipeline/project.h"
+#include "cagex/pipeline/run_info.h"
 #include "cagex/ui/log_panel.h"
 #include "cagex/ui/pipeline_graph.h"
 #include "cagex/ui/reactions.h"
@@ -110,6 +118,22 @@ MainWindow::MainWindow(const Options& options, QWidget* parent)
 
 MainWindow::~MainWindow() = default;
 
+void MainWindow::lay_out_docks() {
+  QDockWidget *graph_dock = docks_[0], *panel_dock = docks_[1], *log_dock = docks_[2];
+  resizeDocks({graph_dock, panel_dock}, {graph_->sizeHint().width(), 270}, Qt::Horizontal);
+  resizeDocks({log_dock}, {120}, Qt::Vertical);
+}
+
+void MainWindow::showEvent(QShowEvent* event) {
+  QMainWindow::showEvent(event);
+  // The dock sizes hold once the window has its size (before, the main
+  // window's layout spreads the docks by their size hints).
+  if (!shown_before_) {
+    shown_before_ = true;
+    lay_out_docks();
+  }
+}
+
 void MainWindow::build_docks() {
   graph_ = new PipelineGraph(controller_, this);
   auto* graph_dock = new QDockWidget("Pipeline", this);
@@ -142,10 +166,19 @@ void MainWindow::build_docks() {
   addDockWidget(Qt::BottomDockWidgetArea, study_dock);
   tabifyDockWidget(log_dock, study_dock);
   log_dock->raise();
+
+  // Laid out for 1240 x 820 and up: the side docks take the full height (the
+  // nine pipeline nodes fit without scrolling), the log sits under the views
+  // only, and the properties take what their forms need, not 40 % of the width.
+  setCorner(Qt::BottomLeftCorner, Qt::LeftDockWidgetArea);
+  setCorner(Qt::BottomRightCorner, Qt::RightDockWidgetArea);
+  docks_ = {graph_dock, panel_dock, log_dock, study_dock};
+  lay_out_docks();
 }
 
 void MainWindow::build_menus() {
   QToolBar* tools = addToolBar("Main");
+  tools->setToolButtonStyle(Qt::ToolButtonTextOnly);
   tools->setObjectName("toolbar.main");
   auto add = [this](QMenu* menu, const QString& text, const QKeySequence& keys = {}) {
     auto* a = new QAction(text, this);
@@ -217,13 +250,35 @@ void MainWindow::build_menus() {
   QAction* play = add(view, "Play / pause animation", QKeySequence(Qt::Key_Space));
   new ViewReaction(play, this, [this](bool) { timeline_->set_playing(!timeline_->playing()); });
 
+  view->addSeparator();
+  // Every dock, shown or hidden from here (a closed dock comes back).
+  for (QDockWidget* dock : docks_) view->addAction(dock->toggleViewAction());
+
   QMenu* help = menuBar()->addMenu("&Help");
   help->addAction(example);
-  help->addAction("About Cage Explorer", this, [this] {
-    log_->append(0, "Cage Explorer: pose transfer between heterogeneous models through cages "
-                    "(Meng, Guo, Bonaventura, Sbert, Zhang)");
-  });
+  QAction* keys = help->addAction("&Keyboard shortcuts", this, &MainWindow::show_shortcuts);
+  keys->setShortcut(QKeySequence(Qt::Key_F1));
+  keys->setObjectName("help.shortcuts");
+  help->addAction("&About Cage Explorer", this, &MainWindow::show_about)->setObjectName("help.about");
 
+  // The toolbar's buttons have short names (the menus keep the long ones),
+  // so that every one fits the default window width.
+  example->setIconText("Example");
+  open_project_action->setIconText("Open");
+  save->setIconText("Save");
+  run_action->setIconText("Run");
+  cancel_action->setIconText("Cancel");
+  single->setIconText("Single");
+  grid->setIconText("2 x 2");
+  side->setIconText("Side by side");
+  reset->setIconText("Reset camera");
+  compare->setIconText("Comparison");
+  shot->setIconText("Screenshot");
+  for (QAction* a : {example, open_project_action, save, run_action, cancel_action, single, grid, side, reset,
+                     compare, shot})
+    if (!a->shortcut().isEmpty())
+      a->setToolTip(QString("%1 (%2)").arg(QString(a->text()).remove('&').remove("..."),
+                                           a->shortcut().toString(QKeySequence::NativeText)));
   tools->addAction(example);
   tools->addAction(open_project_action);
   tools->addAction(save);
@@ -239,6 +294,7 @@ void MainWindow::build_menus() {
   // Colour maps and the comparison's branch B on a second row.
   addToolBarBreak();
   tools = addToolBar("Colour map");
+  tools->setToolButtonStyle(Qt::ToolButtonTextOnly);
   tools->setObjectName("toolbar.colour");
   tools->addWidget(new QLabel(" Colour map ", this));
   colour_box_ = new QComboBox(this);
@@ -274,6 +330,78 @@ void MainWindow::build_menus() {
   });
   tools->addWidget(compare_cage_box_);
   tools->addAction(shot);
+}
+
+void MainWindow::show_about() {
+  auto* dialog = findChild<QDialog*>("about");
+  if (!dialog) {
+    dialog = new QDialog(this);
+    dialog->setObjectName("about");
+    dialog->setWindowTitle("About Cage Explorer");
+    auto* column = new QVBoxLayout(dialog);
+    auto* text = new QLabel(
+        QString("<h3>Cage Explorer %1</h3>"
+                "<p>Pose transfer between heterogeneous models through cages: the deformation of a "
+                "source (S0 to S1) carried to a target T0 by a cage fitted to both "
+                "(Meng, Guo, Bonaventura, Sbert, Zhang).</p>"
+                "<p>Qt %2, VTK %3.</p>")
+            .arg(cagex::program_version(), qVersion(), vtkVersion::GetVTKVersion()),
+        dialog);
+    text->setObjectName("about.text");
+    text->setWordWrap(true);
+    text->setTextInteractionFlags(Qt::TextSelectableByMouse);
+    column->addWidget(text);
+    auto* buttons = new QDialogButtonBox(QDialogButtonBox::Close, dialog);
+    connect(buttons, &QDialogButtonBox::rejected, dialog, &QDialog::close);
+    column->addWidget(buttons);
+  }
+  dialog->open();  // window-modal, and the event loop keeps running
+}
+
+void MainWindow::show_shortcuts() {
+  auto* dialog = findChild<QDialog*>("shortcuts");
+  if (!dialog) {
+    dialog = new QDialog(this);
+    dialog->setObjectName("shortcuts");
+    dialog->setWindowTitle("Keyboard shortcuts");
+    auto* column = new QVBoxLayout(dialog);
+    auto* table = new QTableWidget(dialog);
+    table->setObjectName("shortcuts.table");
+    table->setColumnCount(2);
+    table->setHorizontalHeaderLabels({"Keys", "Action"});
+    table->verticalHeader()->hide();
+    table->setEditTriggers(QAbstractItemView::NoEditTriggers);
+    // Every menu action with a shortcut, as the menus name it, then the
+    // mouse in the views.
+    std::vector<std::pair<QString, QString>> rows;
+    std::function<void(QMenu*)> collect = [&](QMenu* menu) {
+      for (QAction* a : menu->actions()) {
+        if (a->menu()) collect(a->menu());
+        else if (!a->shortcut().isEmpty())
+          rows.emplace_back(a->shortcut().toString(QKeySequence::NativeText),
+                            QString(a->text()).remove('&').remove("..."));
+      }
+    };
+    for (QAction* top : menuBar()->actions())
+      if (top->menu()) collect(top->menu());
+    rows.emplace_back("Left drag", "Rotate the view (linked views follow)");
+    rows.emplace_back("Middle drag, Shift + left drag", "Pan");
+    rows.emplace_back("Wheel, right drag", "Zoom");
+    table->setRowCount(int(rows.size()));
+    for (int r = 0; r < int(rows.size()); ++r) {
+      table->setItem(r, 0, new QTableWidgetItem(rows[r].first));
+      table->setItem(r, 1, new QTableWidgetItem(rows[r].second));
+    }
+    table->resizeColumnsToContents();
+    table->horizontalHeader()->setStretchLastSection(true);
+    column->addWidget(table);
+    auto* buttons = new QDialogButtonBox(QDialogButtonBox::Close, dialog);
+    connect(buttons, &QDialogButtonBox::rejected, dialog, &QDialog::close);
+    column->addWidget(buttons);
+    dialog->resize(520, 560);
+  }
+  dialog->show();
+  dialog->raise();
 }
 
 QString MainWindow::examples_dir() {

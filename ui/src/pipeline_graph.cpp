@@ -9,7 +9,8 @@ namespace cagex::ui {
 
 class PipelineNodeItem : public QGraphicsItem {
  public:
-  static constexpr double kWidth = 170, kHeight = 46;
+  // Compact enough that all nine nodes fit the dock at the default window size.
+  static constexpr double kWidth = 170, kHeight = 40;
   PipelineNodeItem(StageId stage) : stage_(stage) { setData(0, int(stage)); }
   QRectF boundingRect() const override { return {0, 0, kWidth, kHeight}; }
   void set_status(const NodeStatus& status, bool selected) {
@@ -39,19 +40,19 @@ class PipelineNodeItem : public QGraphicsItem {
     if (status_.state == NodeState::Running) {
       p->setPen(Qt::NoPen);
       p->setBrush(QColor(120, 180, 255));
-      p->drawRect(QRectF(8, kHeight - 9, (kWidth - 16) * status_.progress, 4));
+      p->drawRect(QRectF(8, kHeight - 6, (kWidth - 16) * status_.progress, 3));
     }
     p->setPen(Qt::white);
     QFont f = p->font();
     f.setBold(true);
     p->setFont(f);
-    p->drawText(QRectF(10, 4, kWidth - 20, 20), Qt::AlignLeft | Qt::AlignVCenter, stage_name(stage_));
+    p->drawText(QRectF(10, 2, kWidth - 20, 19), Qt::AlignLeft | Qt::AlignVCenter, stage_name(stage_));
     f.setBold(false);
     f.setPointSizeF(f.pointSizeF() * 0.85);
     p->setFont(f);
     QString sub = to_string(status_.state);
     if (status_.last_seconds >= 0) sub += QString("  %1 s").arg(status_.last_seconds, 0, 'f', 3);
-    p->drawText(QRectF(10, 22, kWidth - 20, 16), Qt::AlignLeft | Qt::AlignVCenter, sub);
+    p->drawText(QRectF(10, 19, kWidth - 20, 15), Qt::AlignLeft | Qt::AlignVCenter, sub);
   }
 
  private:
@@ -66,7 +67,7 @@ PipelineGraph::PipelineGraph(const PipelineController* controller, QWidget* pare
   setScene(scene);
   setRenderHint(QPainter::Antialiasing);
   setBackgroundBrush(QColor(34, 36, 40));
-  const double gap = 22;
+  const double gap = 12;
   for (int s = 0; s < kStageCount; ++s) {
     nodes_[s] = new PipelineNodeItem(stage_at(s));
     nodes_[s]->setPos(0, s * (PipelineNodeItem::kHeight + gap));
@@ -81,6 +82,7 @@ PipelineGraph::PipelineGraph(const PipelineController* controller, QWidget* pare
       scene->addPolygon(head, pen, QColor(170, 170, 170));
     }
   }
+  setAlignment(Qt::AlignHCenter | Qt::AlignTop);
   setMinimumWidth(int(PipelineNodeItem::kWidth) + 30);
   for (int s = 0; s < kStageCount; ++s) update_node(stage_at(s));
   connect(controller, &PipelineController::status_changed, this, &PipelineGraph::update_node);
@@ -92,6 +94,16 @@ void PipelineGraph::update_node(StageId stage) {
 }
 
 QString PipelineGraph::node_text(StageId stage) const { return nodes_[int(stage)]->text(); }
+
+QRect PipelineGraph::node_rect(StageId stage) const {
+  const PipelineNodeItem* node = nodes_[int(stage)];
+  return mapFromScene(node->mapToScene(node->boundingRect())).boundingRect();
+}
+
+QSize PipelineGraph::sizeHint() const {
+  const QRectF scene_rect = scene()->itemsBoundingRect();
+  return {int(scene_rect.width()) + 2 * frameWidth() + 8, int(scene_rect.height()) + 2 * frameWidth() + 8};
+}
 
 void PipelineGraph::select(StageId stage) {
   const StageId before = selected_;

@@ -1,6 +1,11 @@
 #include "cagex/ui/render_view.h"
 
+#include "scalar_bar_actor.h"
+
 #include <QVBoxLayout>
+
+#include <algorithm>
+#include <cmath>
 #include <QVTKOpenGLNativeWidget.h>
 
 #include <vtkActor.h>
@@ -39,8 +44,10 @@ RenderView::RenderView(const QString& title, QWidget* parent) : QWidget(parent),
   renderer_->GradientBackgroundOn();
   window_->AddRenderer(renderer_);
 
+  // Text sizes are points (the window's DPI is the screen's, below); a
+  // text that does not fit the view's width is set smaller in render().
   title_actor_ = vtkSmartPointer<vtkTextActor>::New();
-  title_actor_->GetTextProperty()->SetFontSize(16);
+  title_actor_->GetTextProperty()->SetFontSize(kTitlePoints);
   title_actor_->GetTextProperty()->SetColor(0.95, 0.95, 0.95);
   title_actor_->GetPositionCoordinate()->SetCoordinateSystemToNormalizedViewport();
   title_actor_->GetTextProperty()->SetVerticalJustificationToTop();
@@ -48,20 +55,33 @@ RenderView::RenderView(const QString& title, QWidget* parent) : QWidget(parent),
   title_actor_->SetInput(title.toUtf8().constData());
   renderer_->AddActor2D(title_actor_);
   annotation_actor_ = vtkSmartPointer<vtkTextActor>::New();
-  annotation_actor_->GetTextProperty()->SetFontSize(13);
+  annotation_actor_->GetTextProperty()->SetFontSize(kAnnotationPoints);
   annotation_actor_->GetTextProperty()->SetColor(0.9, 0.9, 0.7);
+  annotation_actor_->GetTextProperty()->SetLineSpacing(1.15);
   annotation_actor_->GetPositionCoordinate()->SetCoordinateSystemToNormalizedViewport();
   annotation_actor_->SetPosition(0.02, 0.02);
   renderer_->AddActor2D(annotation_actor_);
-  scalar_bar_ = vtkSmartPointer<vtkScalarBarActor>::New();
+  // The scalar bar's text at fixed sizes (not squeezed into the bar's box,
+  // which made the title ~5 px in the 2x2 layout), the title above the top
+  // label with a gap.
+  scalar_bar_ = vtkSmartPointer<vtkCagexScalarBarActor>::New();
   scalar_bar_->SetNumberOfLabels(5);
-  scalar_bar_->SetWidth(0.1);
-  scalar_bar_->SetHeight(0.6);
-  scalar_bar_->SetPosition(0.88, 0.2);
-  scalar_bar_->GetTitleTextProperty()->SetFontSize(12);
+  scalar_bar_->UnconstrainedFontSizeOn();
+  scalar_bar_->SetTextPositionToPrecedeScalarBar();
+  scalar_bar_->SetLabelFormat("%-#6.3g");
+  for (vtkTextProperty* text : {scalar_bar_->GetTitleTextProperty(), scalar_bar_->GetLabelTextProperty()}) {
+    text->SetColor(0.95, 0.95, 0.95);
+    text->ShadowOff();
+    text->ItalicOff();
+    text->BoldOff();
+  }
+  scalar_bar_->GetTitleTextProperty()->SetFontSize(kBarTitlePoints);
+  scalar_bar_->GetLabelTextProperty()->SetFontSize(kBarLabelPoints);
+  scalar_bar_->SetVerticalTitleSeparation(6);
+  scalar_bar_->SetTextPad(6);
+  scalar_bar_->SetBarRatio(0.2);
   scalar_bar_->VisibilityOff();
   renderer_->AddActor2D(scalar_bar_);
-
   vtkNew<vtkCallbackCommand> moved;
   moved->SetClientData(this);
   moved->SetCallback([](vtkObject*, unsigned long, void* self, void*) {
@@ -143,7 +163,17 @@ void RenderView::set_colouring(vtkLookupTable* lut, const QString& bar_title) {
   lut_ = lut;
   if (lut) {
     scalar_bar_->SetLookupTable(lut);
-    scalar_bar_->SetTitle(bar_title.toUtf8().constData());
+    // Two lines when long ("Area distortion" / "(log2)"): the bar's box is
+    // narrow and the title is centred over it.
+    QString text = bar_title;
+    if (text.size() > 14) {
+      int best = -1;
+      for (int i = 0; i < text.size(); ++i)
+        if (text[i] == ' ' && (best < 0 || std::abs(i - text.size() / 2) < std::abs(best - text.size() / 2)))
+          best = i;
+      if (best > 0) text[best] = '\n';
+    }
+    scalar_bar_->SetTitle(text.toUtf8().constData());
   }
   rebuild();
 }
@@ -173,7 +203,75 @@ void RenderView::reset_camera() {
   renderer_->ResetCameraClippingRange();
 }
 
+void RenderView::fit_texts(int scale) {
+  const int* size = window_->GetSize();
+  const int w = size[0], h = size[1];
+  if (w <= 0 || h <= 0) return;
+  // Points at the screen's DPI (QVTKOpenGLNativeWidget leaves VTK's 72).
+  const int dpi = std::max(72, logicalDpiY());
+  if (window_->GetDPI() != dpi) window_->SetDPI(dpi);
+  // Largest size up to the wanted one at which the text fits the width
+  // (a long title in a narrow view of the 2x2 layout).
+  auto fit = [&](vtkTextActor* actor, int points, double room) {
+    vtkTextProperty* p = actor->GetTextProperty();
+    for (int s = points; s >= 6; --s) {
+      p->SetFontSize(s);
+      double extent[2];
+      actor->GetSize(renderer_, extent);
+      if (extent[0] <= room * w) break;
+    }
+    p->SetFontSize(p->GetFontSize() * scale);
+  };
+  fit(title_actor_, kTitlePoints, 0.96);
+  fit(annotation_actor_, kAnnotationPoints, 0.96);
+  // The scalar bar: a fixed width in points (its labels) at the right edge,
+  // from below the title to above the annotation.
+  const double pixels_per_point = window_->GetDPI() / 72.0;
+  scalar_bar_->GetTitleTextProperty()->SetFontSize(kBarTitlePoints * scale);
+  scalar_bar_->GetLabelTextProperty()->SetFontSize(kBarLabelPoints * scale);
+  scalar_bar_->SetVerticalTitleSeparation(6 * scale);
+  scalar_bar_->SetTextPad(6 * scale);
+  const double bar_w = std::min(0.4, 90.0 * pixels_per_point / w);
+  const double top = 1.0 - (36.0 * pixels_per_point) / h;
+  const double bottom = std::min(0.25, (60.0 * pixels_per_point) / h);
+  scalar_bar_->SetPosition(1.0 - bar_w - 0.01, bottom);
+  scalar_bar_->SetPosition2(bar_w, std::max(0.2, top - bottom));
+}
+
+QSize RenderView::text_extent(TextItem item) {
+  vtkTextActor* actor = item == TextItem::Title ? title_actor_.GetPointer() : annotation_actor_.GetPointer();
+  double extent[2];
+  actor->GetSize(renderer_, extent);
+  return {int(std::ceil(extent[0])), int(std::ceil(extent[1]))};
+}
+
+vtkScalarBarActor* RenderView::scalar_bar() const { return scalar_bar_; }
+
+QRect RenderView::scalar_bar_rect() {
+  if (!scalar_bar_->GetVisibility()) return {};
+  const int* p0 = scalar_bar_->GetPositionCoordinate()->GetComputedViewportValue(renderer_);
+  const int* p1 = scalar_bar_->GetPosition2Coordinate()->GetComputedViewportValue(renderer_);
+  return QRect(QPoint(p0[0], p0[1]), QPoint(p1[0], p1[1]));
+}
+
+void RenderView::set_text_scale(int scale) { text_scale_ = std::max(1, scale); }
+
+std::vector<QRectF> RenderView::scalar_bar_text_boxes() {
+  std::vector<QRectF> boxes;
+  if (!scalar_bar_->GetVisibility()) return boxes;
+  auto rect = [](const vtkCagexScalarBarActor::Box& b) { return QRectF(b[0], b[2], b[1] - b[0], b[3] - b[2]); };
+  boxes.push_back(rect(scalar_bar_->GetTitleBox(renderer_)));
+  for (const auto& b : scalar_bar_->GetLabelBoxes(renderer_)) boxes.push_back(rect(b));
+  return boxes;
+}
+
+QString RenderView::annotation() const {
+  const char* text = annotation_actor_->GetInput();
+  return text ? QString::fromUtf8(text) : QString();
+}
+
 void RenderView::render() {
+  fit_texts(text_scale_);
   renderer_->ResetCameraClippingRange();
   window_->Render();
 }
@@ -184,6 +282,11 @@ QImage RenderView::capture(int magnification, bool transparent) {
     renderer_->GradientBackgroundOff();
     renderer_->SetBackgroundAlpha(0.0);
   }
+  // Text at the magnified size: the image is the view rendered in tiles of
+  // the window's size, and VTK draws 2D text at its pixel size in each.
+  const int scale_before = text_scale_;
+  text_scale_ = std::max(1, magnification);
+  fit_texts(text_scale_);
   window_->Render();
   vtkNew<vtkWindowToImageFilter> grab;
   grab->SetInput(window_);
@@ -192,6 +295,8 @@ QImage RenderView::capture(int magnification, bool transparent) {
   grab->ReadFrontBufferOff();
   grab->ShouldRerenderOn();
   grab->Update();
+  text_scale_ = scale_before;
+  fit_texts(text_scale_);
   if (transparent) {
     renderer_->SetGradientBackground(gradient);
     renderer_->SetBackgroundAlpha(1.0);

@@ -22,6 +22,7 @@ StagePanel::StagePanel(PipelineController* controller, StageId stage, QWidget* p
   status_->setWordWrap(true);
   outer->addWidget(status_);
   auto* form = new QFormLayout;
+  form->setRowWrapPolicy(QFormLayout::WrapLongRows);  // a narrow dock puts long labels above their field
   outer->addLayout(form);
   for (const ParameterSpec& spec : controller->parameters(stage)) {
     QWidget* editor = nullptr;
@@ -48,6 +49,8 @@ StagePanel::StagePanel(PipelineController* controller, StageId stage, QWidget* p
       case ParameterSpec::Choice: {
         auto* box = new QComboBox(this);
         box->addItems(spec.choices);
+        box->setSizeAdjustPolicy(QComboBox::AdjustToMinimumContentsLengthWithIcon);
+        box->setMinimumContentsLength(8);
         connect(box, &QComboBox::currentTextChanged, this,
                 [this, key](const QString& v) { edited(key, v); });
         editor = box;
@@ -72,11 +75,14 @@ StagePanel::StagePanel(PipelineController* controller, StageId stage, QWidget* p
     form->addRow(spec.label, editor);
     editors_[key] = editor;
   }
-  if (controller->parameters(stage).empty())
-    outer->addWidget(new QLabel(stage == StageId::Inputs ? "Open S0, S1 and T0 from the File menu "
-                                                           "or drop mesh files on the window."
-                                                         : "No parameters.",
-                                this));
+  if (controller->parameters(stage).empty()) {
+    auto* note = new QLabel(stage == StageId::Inputs ? "Open S0, S1 and T0 from the File menu "
+                                                       "or drop mesh files on the window."
+                                                     : "No parameters.",
+                            this);
+    note->setWordWrap(true);  // else its one line sets the dock's width
+    outer->addWidget(note);
+  }
   auto* buttons = new QHBoxLayout;
   auto* apply = new QPushButton("Apply", this);
   apply->setObjectName(QString("%1.apply").arg(stage_key(stage)));

@@ -28,7 +28,7 @@ ViewLayout view_layout_from_key(const QString& key) {
 
 ViewArea::ViewArea(const PipelineController* controller, QWidget* parent)
     : QWidget(parent), controller_(controller) {
-  const char* titles[] = {"Sources: S0 + cage | S1 + deformed cage", "Target T0 + cage",
+  const char* titles[] = {"S0 + cage | S1 + deformed cage", "Target T0 + cage",
                           "Transfer T1 + deformed cage", "Result T_op", "Comparison"};
   grid_ = new QGridLayout(this);
   grid_->setContentsMargins(0, 0, 0, 0);
@@ -259,18 +259,19 @@ void ViewArea::refresh() {
   // Metrics per branch: time, distortion summary, error to the reference.
   auto metrics = [&](const BranchResults& r) {
     if (!r.t_op) return QString();
+    // One number a line: a narrow view of the 2x2 layout keeps them all.
     QString text = QString("time %1 s").arg(r.seconds, 0, 'f', 3);
     Colouring area = colour_mesh(ColourMap::AreaDistortion, r.t_op, t0, nullptr);
     if (area.unavailable.isEmpty() && !area.values.empty()) {
       double sum = 0;
       for (double v : area.values) sum += std::abs(v);
-      text += QString("   mean |log2 area ratio| %1").arg(sum / area.values.size(), 0, 'g', 3);
+      text += QString("\nmean |log2 area ratio| %1").arg(sum / area.values.size(), 0, 'g', 3);
     }
     // The run's own number (cagex::reference_error, as in metrics.json).
     if (r.result && !r.result->targets.empty()) {
       const cagex::TargetResult& t = r.result->targets[0];
       const auto& e = t.optimized ? t.error_optimized : t.refined ? t.error_refined : t.error;
-      if (e) text += QString("   RMS error / diag %1").arg(e->rms, 0, 'g', 3);
+      if (e) text += QString("\nRMS error / diag %1").arg(e->rms, 0, 'g', 3);
     }
     return text;
   };

@@ -8,12 +8,14 @@
 #include <QStringList>
 
 #include <array>
+#include <vector>
 
 #include "cagex/ui/colour_maps.h"
 #include "cagex/ui/pipeline_controller.h"
 #include "cagex/ui/view_area.h"
 
 class QComboBox;
+class QDockWidget;
 class QLabel;
 class QMenu;
 class QProgressBar;
@@ -47,6 +49,8 @@ class MainWindow : public QMainWindow {
   TimelineWidget* timeline() const { return timeline_; }
   StagePanel* panel(StageId stage) const { return panels_[int(stage)]; }
   QProgressBar* progress_bar() const { return progress_; }
+  // Pipeline, Properties, Log (and Metrics): each toggled from the View menu.
+  const std::vector<QDockWidget*>& docks() const { return docks_; }
 
   // Folder of the bundled example models (resources/examples).
   static QString examples_dir();
@@ -82,15 +86,21 @@ class MainWindow : public QMainWindow {
   bool comparison() const { return controller_->comparison(); }
   void set_layout_mode(ViewLayout layout);
   void select_stage(StageId stage);
+  // Help > About (a dialog with the version) and Help > Keyboard shortcuts
+  // (every menu shortcut and the mouse in the views); both non-blocking.
+  void show_about();
+  void show_shortcuts();
 
  protected:
   void dragEnterEvent(QDragEnterEvent* event) override;
   void dropEvent(QDropEvent* event) override;
   void closeEvent(QCloseEvent* event) override;
+  void showEvent(QShowEvent* event) override;
 
  private:
   void build_menus();
   void build_docks();
+  void lay_out_docks();
   void on_results();
   void add_recent(const QString& path);
   void update_title();
@@ -113,6 +123,8 @@ class MainWindow : public QMainWindow {
   QComboBox* compare_cage_box_ = nullptr;
   QMenu* recent_menu_ = nullptr;
   QString project_path_;
+  std::vector<QDockWidget*> docks_;
+  bool shown_before_ = false;
 };
 
 }  // namespace cagex::ui

@@ -22,6 +22,10 @@ class PipelineGraph : public QGraphicsView {
   StageId selected() const { return selected_; }
   // The text a node shows (state, time), for tests and tooltips.
   QString node_text(StageId stage) const;
+  // A node's box in viewport coordinates (inside viewport()->rect() when it
+  // is visible without scrolling).
+  QRect node_rect(StageId stage) const;
+  QSize sizeHint() const override;
 
  signals:
   void stage_selected(cagex::ui::StageId stage);

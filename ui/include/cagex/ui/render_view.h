@@ -3,6 +3,8 @@
 #pragma once
 
 #include <QImage>
+#include <QRect>
+#include <QRectF>
 #include <QWidget>
 
 #include <array>
@@ -18,6 +20,7 @@ class vtkLookupTable;
 class vtkPolyData;
 class vtkRenderer;
 class vtkScalarBarActor;
+class vtkCagexScalarBarActor;
 class vtkTextActor;
 
 namespace cagex::ui {
@@ -55,6 +58,24 @@ class RenderView : public QWidget {
   vtkRenderer* renderer() const;
   QVTKOpenGLNativeWidget* vtk_widget() const { return widget_; }
 
+  // Pixel extent of the title or the annotation as drawn now, and the
+  // scalar bar's box in view pixels (empty when hidden), for tests.
+  enum class TextItem { Title, Annotation };
+  QSize text_extent(TextItem item);
+  QRect scalar_bar_rect();
+  vtkScalarBarActor* scalar_bar() const;
+  // The scalar bar's title (first) and labels as last drawn, in VTK's view
+  // pixels (origin lower left); empty when the bar is hidden.
+  std::vector<QRectF> scalar_bar_text_boxes();
+  QString annotation() const;
+  // Every text size times scale (capture() sets it to the magnification
+  // while it renders).
+  void set_text_scale(int scale);
+  int text_scale() const { return text_scale_; }
+
+  // Text sizes in points.
+  static constexpr int kTitlePoints = 11, kAnnotationPoints = 10, kBarTitlePoints = 9, kBarLabelPoints = 9;
+
   // The view's pixels through vtkWindowToImageFilter, magnified, with a
   // transparent background (alpha) when asked.
   QImage capture(int magnification = 1, bool transparent = false);
@@ -64,18 +85,23 @@ class RenderView : public QWidget {
 
  private:
   void rebuild();
+  // Title and annotation at their sizes or smaller to fit the width, the
+  // scalar bar placed in points; every text size times scale (a magnified
+  // screenshot).
+  void fit_texts(int scale);
 
   QString title_;
   QVTKOpenGLNativeWidget* widget_ = nullptr;
   vtkSmartPointer<vtkGenericOpenGLRenderWindow> window_;
   vtkSmartPointer<vtkRenderer> renderer_;
   vtkSmartPointer<vtkTextActor> title_actor_, annotation_actor_;
-  vtkSmartPointer<vtkScalarBarActor> scalar_bar_;
+  vtkSmartPointer<vtkCagexScalarBarActor> scalar_bar_;
   vtkSmartPointer<vtkLookupTable> lut_;
   std::vector<Item> items_;
   std::vector<vtkSmartPointer<vtkActor>> actors_;
   bool show_cage_ = true, wireframe_ = false, edges_ = false, scalar_bar_on_ = true;
   unsigned long camera_observer_ = 0;
+  int text_scale_ = 1;
 };
 
 }  // namespace cagex::ui
