@@ -59,7 +59,8 @@ int main(int argc, char** argv) {
                                 "folder, then load the top-ranked configuration and run it.", "folder");
   QCommandLineOption quit("quit-after-run", "Quit when the run (and the screenshot) is done.");
   QCommandLineOption verbose("verbose", "Echo the log panel on stderr.");
-  QCommandLineOption size("size", "Window size WxH.", "WxH", "1240x820");
+  QCommandLineOption size("size", "Window size WxH (default: as the last session left it; 1240x820 the first time and with "
+                          "--quit-after-run).", "WxH");
   for (auto* o : {&example, &project, &s0, &s1, &t0, &reference, &compare, &compare_coords, &colour, &layout,
                   &screenshot, &window_shot, &export_dir, &report_file, &study_dir, &magnification, &transparent, &active_only,
                   &quit, &verbose, &size})
@@ -81,14 +82,45 @@ int main(int argc, char** argv) {
   if (!check_name(colour, colour_names) || !check_name(layout, layout_names) ||
       !check_name(compare_coords, coord_names))
     return 2;
+  // Numbers: the same, an error naming the option and what it takes.
+  int width = 0, height = 0;
+  if (parser.isSet(size)) {
+    const QStringList wh = parser.value(size).split('x');
+    bool ok_w = false, ok_h = false;
+    if (wh.size() == 2) width = wh[0].toInt(&ok_w), height = wh[1].toInt(&ok_h);
+    if (!ok_w || !ok_h || width < 320 || height < 240 || width > 16384 || height > 16384) {
+      std::fprintf(stderr, "cage-explorer: error: --size %s: expected WIDTHxHEIGHT in pixels, at least 320x240 "
+                   "and at most 16384x16384 (e.g. 1240x820)\n", parser.value(size).toLocal8Bit().constData());
+      return 2;
+    }
+  }
+  bool scale_ok = false;
+  const int scale = parser.value(magnification).toInt(&scale_ok);
+  if (!scale_ok || scale < 1 || scale > 8) {
+    std::fprintf(stderr, "cage-explorer: error: --screenshot-scale %s: expected a whole number from 1 to 8\n",
+                 parser.value(magnification).toLocal8Bit().constData());
+    return 2;
+  }
+  // Options that need another: an error, not silently nothing.
+  for (const QCommandLineOption* o : {&transparent, &active_only, &magnification})
+    if (parser.isSet(*o) && !parser.isSet(screenshot)) {
+      std::fprintf(stderr, "cage-explorer: error: --%s needs --screenshot FILE\n",
+                   o->names().first().toLocal8Bit().constData());
+      return 2;
+    }
+  if (!parser.positionalArguments().isEmpty()) {
+    std::fprintf(stderr, "cage-explorer: error: %s: unexpected argument (files are given with --s0/--s1/--t0 "
+                 "or --project)\n", parser.positionalArguments().first().toLocal8Bit().constData());
+    return 2;
+  }
 
   MainWindow::Options options;
   const bool scripted = parser.isSet(example) || parser.isSet(project) || parser.isSet(t0) || parser.isSet(quit);
   options.open_example_on_first_start = !scripted;
   options.auto_run = true;
+  options.restore_layout = !parser.isSet(quit);
   MainWindow window(options);
-  const QStringList wh = parser.value(size).split('x');
-  if (wh.size() == 2) window.resize(wh[0].toInt(), wh[1].toInt());
+  if (parser.isSet(size)) window.resize(width, height);
   if (parser.isSet(verbose) || parser.isSet(quit))
     QObject::connect(window.log_panel(), &LogPanel::appended, [](int severity, const QString& text) {
       static const char* names[] = {"info", "warning", "error"};
@@ -102,7 +134,7 @@ int main(int argc, char** argv) {
   auto finish = [&](bool ok) {
     if (parser.isSet(screenshot) &&
         !window.save_screenshot(parser.value(screenshot), !parser.isSet(active_only),
-                                parser.value(magnification).toInt(), parser.isSet(transparent)))
+                                scale, parser.isSet(transparent)))
       ok = false;
     if (parser.isSet(window_shot) && !window.save_window_screenshot(parser.value(window_shot))) ok = false;
     if (parser.isSet(export_dir) && !ExportMeshesReaction::export_to(window, parser.value(export_dir))) ok = false;

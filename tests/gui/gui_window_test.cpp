@@ -12,6 +12,7 @@
 #include <QDockWidget>
 #include <QDoubleSpinBox>
 #include <QFile>
+#include <QFileInfo>
 #include <QFormLayout>
 #include <QLabel>
 #include <QMenu>
@@ -193,6 +194,173 @@ TEST(GuiWindow, ScalarBarsAreLegibleInEveryLayoutAndMagnification) {
   EXPECT_EQ(twice.size(), 2 * v->size());
   EXPECT_EQ(v->text_scale(), 1);
   EXPECT_EQ(v->scalar_bar()->GetTitleTextProperty()->GetFontSize(), RenderView::kBarTitlePoints);
+}
+
+// Size, place and docks are kept between sessions (QSettings, here in this
+// run's folder): a second window comes back as the first was closed.
+TEST(GuiWindow, WindowGeometryAndDocksAreRestored) {
+  {
+    auto w = make_window();
+    w->resize(1100, 760);
+    dock(*w, "dock.log")->hide();
+    w->resizeDocks({dock(*w, "dock.properties")}, {330}, Qt::Horizontal);
+    QApplication::processEvents();
+    EXPECT_EQ(dock(*w, "dock.properties")->width(), 330);
+    w->close();  // saves
+  }
+  {
+    auto w = make_window();
+    EXPECT_EQ(w->size(), QSize(1100, 760));
+    EXPECT_FALSE(dock(*w, "dock.log")->isVisible()) << "the closed dock stays closed";
+    EXPECT_TRUE(dock(*w, "dock.pipeline")->isVisible());
+    EXPECT_NEAR(dock(*w, "dock.properties")->width(), 330, 4);
+  }
+  // Scripted windows (screenshots) keep the defaults.
+  {
+    MainWindow::Options options;
+    options.open_example_on_first_start = false;
+    options.auto_run = false;
+    options.restore_layout = false;
+    MainWindow w(options);
+    w.show();
+    QApplication::processEvents();
+    EXPECT_EQ(w.size(), QSize(1240, 820));
+    EXPECT_TRUE(dock(w, "dock.log")->isVisible());
+  }
+  QSettings().remove("window");
+}
+
+// A project that did not load (a missing mesh) is not added to Recent
+// projects; one that loaded is.
+TEST(GuiWindow, AProjectThatFailedToLoadIsNotRecent) {
+  REQUIRE_EXAMPLE();
+  cagex::test::TempDir dir("gui-recent");
+  auto w = make_window();
+  ASSERT_TRUE(w->open_example(false));
+  const QString good = QString::fromStdString((dir / "good.json").string());
+  ASSERT_TRUE(SaveProjectReaction::save(*w, good));
+  EXPECT_TRUE(w->recent_projects().contains(QFileInfo(good).absoluteFilePath()));
+  // The same project pointing at a mesh that is not there.
+  QFile in(good);
+  ASSERT_TRUE(in.open(QIODevice::ReadOnly));
+  QString text = QString::fromUtf8(in.readAll());
+  text.replace("longneck-rest.obj", "no-such-target.obj");
+  const QString bad = QString::fromStdString((dir / "bad.json").string());
+  QFile out(bad);
+  ASSERT_TRUE(out.open(QIODevice::WriteOnly));
+  out.write(text.toUtf8());
+  out.close();
+  auto w2 = make_window();
+  EXPECT_FALSE(OpenProjectReaction::open(*w2, bad));
+  EXPECT_FALSE(w2->recent_projects().contains(QFileInfo(bad).absoluteFilePath()));
+  EXPECT_TRUE(w2->log_panel()->entries().join("\n").contains("no-such-target.obj"));
+  // A "view" value of the wrong type is a warning, not an exception.
+  QFile again(good);
+  ASSERT_TRUE(again.open(QIODevice::ReadOnly));
+  QString with_view = QString::fromUtf8(again.readAll());
+  again.close();
+  ASSERT_TRUE(with_view.contains("\"wireframe\": false")) << with_view.toStdString();
+  with_view.replace("\"wireframe\": false", "\"wireframe\": \"yes\"");
+  const QString odd = QString::fromStdString((dir / "odd.json").string());
+  QFile odd_file(odd);
+  ASSERT_TRUE(odd_file.open(QIODevice::WriteOnly));
+  odd_file.write(with_view.toUtf8());
+  odd_file.close();
+  EXPECT_TRUE(OpenProjectReaction::open(*w2, odd));
+  EXPECT_TRUE(w2->log_panel()->entries().join("\n").contains("view.wireframe"));
+}
+
+// The View menu shows and hides every dock; Help has the About dialog with
+// the version and the list of shortcuts.
+TEST(GuiWindow, MenusReachEveryDockAndTheHelp) {
+  auto w = make_window();
+  QMenu* view_menu = nullptr;
+  for (QAction* top : w->menuBar()->actions())
+    if (top->text().remove('&') == "View") view_menu = top->menu();
+  ASSERT_NE(view_menu, nullptr);
+  ASSERT_GE(w->docks().size(), 3u);
+  for (QDockWidget* d : w->docks()) {
+    QAction* toggle = d->toggleViewAction();
+    EXPECT_TRUE(view_menu->actions().contains(toggle)) << d->windowTitle().toStdString();
+    EXPECT_TRUE(d->isVisible());
+    toggle->trigger();
+    EXPECT_FALSE(d->isVisible()) << d->windowTitle().toStdString();
+    toggle->trigger();
+    EXPECT_TRUE(d->isVisible()) << d->windowTitle().toStdString();
+  }
+
+  w->show_about();
+  auto* about = w->findChild<QDialog*>("about");
+  ASSERT_NE(about, nullptr);
+  EXPECT_TRUE(about->isVisible());
+  auto* text = about->findChild<QLabel*>("about.text");
+  ASSERT_NE(text, nullptr);
+  EXPECT_TRUE(text->text().contains(cagex::program_version())) << text->text().toStdString();
+  about->close();
+
+  w->show_shortcuts();
+  auto* table = w->findChild<QTableWidget*>("shortcuts.table");
+  ASSERT_NE(table, nullptr);
+  QStringList rows;
+  for (int r = 0; r < table->rowCount(); ++r) rows << table->item(r, 0)->text() + " = " + table->item(r, 1)->text();
+  const QString all = rows.join("\n");
+  for (const char* expected : {"F5 = Run out-of-date stages", "F12 = Screenshot", "Ctrl+M = Comparison mode",
+                               "Space = Play / pause animation", "Esc = Cancel"})
+    EXPECT_TRUE(all.contains(expected)) << expected << " not in\n" << all.toStdString();
+  EXPECT_GE(table->rowCount(), 20);
+}
+
+// VTK's own keys are off in the views: '3' would turn on (magenta) stereo,
+// 'w' make one view wireframe behind the View menu's back, 'e' quit.
+TEST(GuiWindow, VtkRenderWindowKeysAreOff) {
+  REQUIRE_EXAMPLE();
+  auto w = make_window();
+  ASSERT_TRUE(run_example(*w));
+  RenderView* v = w->views()->view(ViewArea::Transfer);
+  vtkRenderWindowInteractor* interactor = v->render_window()->GetInteractor();
+  ASSERT_NE(interactor, nullptr);
+  for (char key : {'3', 'w', 's', 'f', 'p', 'j', 'e', 'q'}) {
+    const char sym[2] = {key, 0};
+    interactor->SetKeyEventInformation(0, 0, key, 1, sym);
+    interactor->InvokeEvent(vtkCommand::KeyPressEvent);
+    interactor->InvokeEvent(vtkCommand::CharEvent);
+    interactor->InvokeEvent(vtkCommand::KeyReleaseEvent);
+  }
+  v->render();
+  EXPECT_FALSE(v->render_window()->GetStereoRender()) << "'3' turned on stereo";
+  vtkActorCollection* actors = v->renderer()->GetActors();
+  actors->InitTraversal();
+  int surfaces = 0;
+  while (vtkActor* a = actors->GetNextActor())
+    surfaces += a->GetProperty()->GetRepresentation() == VTK_SURFACE;
+  EXPECT_GE(surfaces, 1) << "'w' made the mesh wireframe";
+  EXPECT_TRUE(w->isVisible()) << "'e' or 'q' closed the window";
+}
+
+// Spin boxes step by a tenth of the default's order (omega 0.1 -> 0.15 in
+// five clicks), the flips are named by their principal axis, the cage file
+// has a browse button.
+TEST(GuiWindow, PanelsStepSensiblyNameTheFlipsAndBrowseForTheCage) {
+  auto w = make_window();
+  auto* omega = qobject_cast<QDoubleSpinBox*>(w->panel(StageId::Optimise)->editor("detail.omega"));
+  ASSERT_NE(omega, nullptr);
+  omega->setValue(0.1);
+  for (int i = 0; i < 5; ++i) omega->stepUp();
+  EXPECT_NEAR(omega->value(), 0.15, 1e-9);
+  StagePanel* align = w->panel(StageId::Align);
+  for (int k = 1; k <= 3; ++k) {
+    QWidget* flip = align->editor(QString("align.flip_axis_%1").arg(k));
+    ASSERT_NE(flip, nullptr);
+    auto* form = align->findChild<QFormLayout*>();
+    ASSERT_NE(form, nullptr);
+    auto* label = qobject_cast<QLabel*>(form->labelForField(flip));
+    ASSERT_NE(label, nullptr);
+    EXPECT_TRUE(label->text().contains(QString("axis %1").arg(k))) << label->text().toStdString();
+  }
+  StagePanel* cage = w->panel(StageId::Cage);
+  auto* browse = cage->findChild<QToolButton*>("cage.cage.file.browse");
+  ASSERT_NE(browse, nullptr) << "no browse button beside the cage file";
+  EXPECT_NE(cage->editor("cage.file"), nullptr);
 }
 
 int main(int argc, char** argv) {

@@ -109,7 +109,14 @@ MainWindow::MainWindow(const Options& options, QWidget* parent)
   resize(1240, 820);
   update_title();
 
+  // The window's size, place and docks as the last session left them.
   QSettings settings;
+  if (options_.restore_layout && settings.contains("window/geometry"))
+    restoreGeometry(settings.value("window/geometry").toByteArray());
+  if (options_.restore_layout && settings.contains("window/state")) {
+    restoreState(settings.value("window/state").toByteArray());
+    layout_restored_ = true;
+  }
   if (options_.open_example_on_first_start && !settings.value("started_before", false).toBool()) {
     settings.setValue("started_before", true);
     QTimer::singleShot(0, this, [this] { open_example(options_.auto_run); });
@@ -130,7 +137,7 @@ void MainWindow::showEvent(QShowEvent* event) {
   // window's layout spreads the docks by their size hints).
   if (!shown_before_) {
     shown_before_ = true;
-    lay_out_docks();
+    if (!layout_restored_) lay_out_docks();
   }
 }
 
@@ -471,9 +478,9 @@ void MainWindow::add_recent(const QString& path) {
   QSettings().setValue("recent_projects", list);
 }
 
-void MainWindow::set_project_path(const QString& path) {
+void MainWindow::set_project_path(const QString& path, bool remember) {
   project_path_ = QFileInfo(path).absoluteFilePath();
-  add_recent(project_path_);
+  if (remember) add_recent(project_path_);
   update_title();
 }
 
@@ -560,7 +567,14 @@ void MainWindow::dropEvent(QDropEvent* event) {
   event->acceptProposedAction();
 }
 
+void MainWindow::save_window_layout() {
+  QSettings settings;
+  settings.setValue("window/geometry", saveGeometry());
+  settings.setValue("window/state", saveState());
+}
+
 void MainWindow::closeEvent(QCloseEvent* event) {
+  if (options_.restore_layout) save_window_layout();
   controller_->cancel();
   controller_->wait_for_run(10000);
   event->accept();

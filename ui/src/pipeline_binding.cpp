@@ -80,6 +80,7 @@ std::array<std::vector<ParameterSpec>, kStageCount> parameter_specs() {
                                                 ParameterSpec::Double, ParameterSpec::Choice,
                                                 ParameterSpec::Path,   ParameterSpec::Path};
     s.kind = kinds[int(info.type)];
+    s.is_file = info.type == ParameterType::Path;
     // A step of a tenth of the default's order of magnitude (omega 0.1 moves
     // by 0.01 a click), at least the range's thousandth.
     const nlohmann::json def = parameter_default(info);

@@ -131,8 +131,19 @@ bool OpenProjectReaction::open(MainWindow& window, const QString& path) {
   controller->set_params(params);
   if (j.contains("view") && j["view"].is_object()) {
     const nlohmann::json& v = j["view"];
-    auto flag = [&](const char* k, bool fallback) { return v.contains(k) ? v[k].get<bool>() : fallback; };
-    auto text = [&](const char* k) { return v.contains(k) ? QString::fromStdString(v[k].get<std::string>()) : QString(); };
+    // The window's own settings: a value of the wrong type is ignored with a
+    // warning (it must not throw out of the event loop).
+    auto flag = [&](const char* k, bool fallback) {
+      if (!v.contains(k)) return fallback;
+      if (v[k].is_boolean()) return v[k].get<bool>();
+      log->append(1, QString("%1: view.%2: expected true or false, ignored").arg(path, k));
+      return fallback;
+    };
+    auto text = [&](const char* k) {
+      if (v.contains(k) && v[k].is_string()) return QString::fromStdString(v[k].get<std::string>());
+      if (v.contains(k)) log->append(1, QString("%1: view.%2: expected a string, ignored").arg(path, k));
+      return QString();
+    };
     if (v.contains("comparison_coords")) controller->set_comparison_setting("coords", text("comparison_coords"));
     if (v.contains("comparison_cage")) controller->set_comparison_setting("cage", text("comparison_cage"));
     views->set_linked_cameras(flag("linked_cameras", true));
@@ -146,8 +157,9 @@ bool OpenProjectReaction::open(MainWindow& window, const QString& path) {
     if (v.contains("colour_map")) window.set_colour_map(colour_map_from_key(text("colour_map")));
   }
   window.sync_widgets();
-  window.set_project_path(path);
-  log->append(ok ? 0 : 1, QString("opened project %1").arg(path));
+  window.set_project_path(path, ok);
+  log->append(ok ? 0 : 1, ok ? QString("opened project %1").arg(path)
+                             : QString("opened project %1 without every input (not added to Recent projects)").arg(path));
   if (window.options().auto_run && controller->inputs_complete()) window.run();
   return ok;
 }

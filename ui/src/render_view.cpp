@@ -1,5 +1,6 @@
 #include "cagex/ui/render_view.h"
 
+#include "interactor_style.h"
 #include "scalar_bar_actor.h"
 
 #include <QVBoxLayout>
@@ -89,6 +90,10 @@ RenderView::RenderView(const QString& title, QWidget* parent) : QWidget(parent),
   });
   // User input only (not renders), after the interactor style has moved the
   // camera (lower priority), so that linked views follow without feedback.
+  if (vtkRenderWindowInteractor* interactor = window_->GetInteractor()) {
+    vtkNew<vtkCagexInteractorStyle> style;
+    interactor->SetInteractorStyle(style);
+  }
   if (vtkRenderWindowInteractor* interactor = window_->GetInteractor())
     for (unsigned long e : {vtkCommand::MouseMoveEvent, vtkCommand::MouseWheelForwardEvent,
                             vtkCommand::MouseWheelBackwardEvent, vtkCommand::KeyPressEvent})

@@ -9,7 +9,10 @@
 #include <QLineEdit>
 #include <QPushButton>
 #include <QSpinBox>
+#include <QToolButton>
 #include <QVBoxLayout>
+#include <QFileDialog>
+#include <QFileInfo>
 
 namespace cagex::ui {
 
@@ -67,6 +70,32 @@ StagePanel::StagePanel(PipelineController* controller, StageId stage, QWidget* p
         connect(line, &QLineEdit::editingFinished, this,
                 [this, key, line] { edited(key, line->text()); });
         editor = line;
+        if (spec.is_file) {
+          // The field and a browse button; the field stays the editor.
+          auto* row = new QWidget(this);
+          auto* h = new QHBoxLayout(row);
+          h->setContentsMargins(0, 0, 0, 0);
+          line->setParent(row);
+          h->addWidget(line, 1);
+          auto* browse = new QToolButton(row);
+          browse->setText("...");
+          browse->setObjectName(QString("%1.%2.browse").arg(stage_key(stage), key));
+          browse->setToolTip("Choose the file");
+          connect(browse, &QToolButton::clicked, this, [this, key, line, label = spec.label] {
+            const QString path = QFileDialog::getOpenFileName(
+                this, label, QFileInfo(line->text()).absolutePath(),
+                "Cage or mesh files (*.obj *.off *.ply *.stl *.om *.vtp);;All files (*)");
+            if (path.isEmpty()) return;
+            line->setText(path);
+            edited(key, path);
+          });
+          h->addWidget(browse);
+          line->setToolTip(spec.tooltip);
+          line->setObjectName(QString("%1.%2").arg(stage_key(stage), key));
+          form->addRow(spec.label, row);
+          editors_[key] = editor;
+          continue;
+        }
         break;
       }
     }

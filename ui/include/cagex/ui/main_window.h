@@ -36,6 +36,9 @@ class MainWindow : public QMainWindow {
   struct Options {
     bool open_example_on_first_start = true;
     bool auto_run = true;  // run after loading / opening a project
+    // Size, place and docks from the last session (QSettings); scripted runs
+    // (screenshots) keep the defaults, so that they look the same everywhere.
+    bool restore_layout = true;
   };
   explicit MainWindow(const Options& options, QWidget* parent = nullptr);
   MainWindow() : MainWindow(Options{}) {}
@@ -65,7 +68,9 @@ class MainWindow : public QMainWindow {
   // (OpenProjectReaction::open, SaveProjectReaction::save,
   // ExportMeshesReaction::export_to); the window keeps the current path.
   QString project_path() const { return project_path_; }
-  void set_project_path(const QString& path);  // and Recent projects, and the title
+  // The title too; remember: add it to Recent projects (not for a project
+  // that did not load completely).
+  void set_project_path(const QString& path, bool remember = true);
   QStringList recent_projects() const;
   const Options& options() const { return options_; }
   // The comparison boxes and the property panels from the controller's parameters.
@@ -90,6 +95,9 @@ class MainWindow : public QMainWindow {
   // (every menu shortcut and the mouse in the views); both non-blocking.
   void show_about();
   void show_shortcuts();
+  // Size, place and dock layout into QSettings (closing does it; the next
+  // window restores them).
+  void save_window_layout();
 
  protected:
   void dragEnterEvent(QDragEnterEvent* event) override;
@@ -125,6 +133,7 @@ class MainWindow : public QMainWindow {
   QString project_path_;
   std::vector<QDockWidget*> docks_;
   bool shown_before_ = false;
+  bool layout_restored_ = false;
 };
 
 }  // namespace cagex::ui

@@ -66,6 +66,7 @@ struct ParameterSpec {
   double step = 0;      // spin boxes: one click
   QStringList choices;  // Choice: the values (strings)
   QString tooltip;      // the core's help, with its default and range
+  bool is_file = false;  // Path: a file name (a browse button beside the field), not a matrix
   std::function<QVariant()> get;
 };
 
