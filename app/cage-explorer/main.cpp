@@ -44,7 +44,7 @@ int main(int argc, char** argv) {
   QCommandLineOption compare("compare", "Comparison mode (MVC vs GC unless --compare-coords).");
   QCommandLineOption compare_coords("compare-coords", "Coordinates of branch B: mvc, gc, hc.", "kind");
   QCommandLineOption colour("colour-map", "none, mean-curvature, gaussian-curvature, area-distortion, "
-                            "conformal-distortion, edge-length-change, detail-loss, error-to-reference.", "name");
+                            "conformal-distortion, edge-length-change, detail-loss, error-to-reference, folded-faces.", "name");
   QCommandLineOption layout("layout", "single, grid, side-by-side.", "name");
   QCommandLineOption screenshot("screenshot", "After the run, save the view area to this PNG.", "file");
   QCommandLineOption magnification("screenshot-scale", "Screenshot magnification (1-8).", "n", "1");

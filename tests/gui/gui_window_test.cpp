@@ -8,6 +8,7 @@
 
 #include <QAction>
 #include <QApplication>
+#include <QComboBox>
 #include <QDialog>
 #include <QDockWidget>
 #include <QDoubleSpinBox>
@@ -17,6 +18,7 @@
 #include <QLabel>
 #include <QMenu>
 #include <QMenuBar>
+#include <QRegularExpression>
 #include <QSettings>
 #include <QTableWidget>
 #include <QToolBar>
@@ -361,6 +363,69 @@ TEST(GuiWindow, PanelsStepSensiblyNameTheFlipsAndBrowseForTheCage) {
   auto* browse = cage->findChild<QToolButton*>("cage.cage.file.browse");
   ASSERT_NE(browse, nullptr) << "no browse button beside the cage file";
   EXPECT_NE(cage->editor("cage.file"), nullptr);
+}
+
+// No message shows a source path, a line of our code or a pointer: VTK's
+// error texts are cleaned wherever they come from; the user's paths stay.
+TEST(GuiWindow, MessagesCarryNoSourcePathsOrPointers) {
+  const QString vtk_error =
+      "ERROR: In /work/main/lib/vtk/src/stage_common.h, line 23\n"
+      "vtkCageAlignmentFilter (0x55d0c3a4e2b0): S1 has 2401 vertices, S0 has 3001";
+  const QString cleaned = user_message(vtk_error);
+  EXPECT_EQ(cleaned.toStdString(), "vtkCageAlignmentFilter: S1 has 2401 vertices, S0 has 3001");
+  EXPECT_EQ(user_message("Warning: In vtkXMLParser.cxx, line 377 vtkXMLDataParser (0xabcdef12): bad").toStdString(),
+            "vtkXMLDataParser: bad");
+  EXPECT_EQ(user_message("/home/me/models/T0.obj: face 3 refers to vertex 9").toStdString(),
+            "/home/me/models/T0.obj: face 3 refers to vertex 9");
+  EXPECT_FALSE(user_message("object at 0x7ffd5e8c1a20 failed").contains("0x7ffd"));
+
+  REQUIRE_EXAMPLE();
+  auto w = make_window();
+  w->log_panel()->append(2, vtk_error);
+  EXPECT_TRUE(w->log_panel()->entries().last().endsWith(cleaned)) << w->log_panel()->entries().last().toStdString();
+  // An S1 of another vertex count: refused naming both counts, and a run
+  // afterwards (F5) shows no internal text either.
+  ASSERT_TRUE(w->open_example(false));
+  const QString other = MainWindow::examples_dir() + "/longneck-rest.obj";
+  EXPECT_FALSE(w->load_input(InputSlot::S1, other));
+  const QString refusal = w->log_panel()->entries().last();
+  EXPECT_TRUE(refusal.contains("2401") && refusal.contains("3001")) << refusal.toStdString();
+  ASSERT_TRUE(run(*w));
+  for (const QString& entry : w->log_panel()->entries()) {
+    EXPECT_FALSE(entry.contains(QRegularExpression(R"(0x[0-9a-fA-F]{4,})"))) << entry.toStdString();
+    EXPECT_FALSE(entry.contains(QRegularExpression(R"(\.(cxx|cpp|h), line)"))) << entry.toStdString();
+  }
+}
+
+// The folded-faces map (lib/core's folded_faces, through vtkDistortionFilter)
+// is in the colour-map list; on T1 it marks as many faces as the run counted.
+TEST(GuiWindow, FoldedFacesIsAColourMap) {
+  REQUIRE_EXAMPLE();
+  auto w = make_window();
+  ASSERT_TRUE(run_example(*w));
+  auto* box = w->findChild<QComboBox*>("colour_map");
+  ASSERT_NE(box, nullptr);
+  const int index = box->findData("folded-faces");
+  ASSERT_GE(index, 0) << "no folded-faces entry";
+  box->setCurrentIndex(index);
+  EXPECT_EQ(w->colour_map(), ColourMap::FoldedFaces);
+  EXPECT_TRUE(w->views()->colour_map_problem().isEmpty()) << w->views()->colour_map_problem().toStdString();
+  const BranchResults& r = w->controller()->results(0);
+  ASSERT_TRUE(r.result && !r.result->targets.empty());
+  vtkPolyData* t0 = w->controller()->input_mesh(InputSlot::T0);
+  for (auto [mesh, expected] : {std::pair<vtkPolyData*, int>{r.t1, r.result->targets[0].check.inverted_faces},
+                                std::pair<vtkPolyData*, int>{r.t_op, r.result->targets[0].T_op_inverted_faces}}) {
+    const Colouring c = colour_mesh(ColourMap::FoldedFaces, mesh, t0, nullptr);
+    ASSERT_TRUE(c.unavailable.isEmpty()) << c.unavailable.toStdString();
+    EXPECT_TRUE(c.on_cells);
+    double folded = 0;
+    for (double v : c.values) folded += v;
+    EXPECT_EQ(int(folded), expected);
+  }
+  RenderView* result = w->views()->view(ViewArea::Result);
+  result->render();
+  EXPECT_EQ(result->scalar_bar()->GetNumberOfLabels(), 2);
+  EXPECT_TRUE(result->scalar_bar()->GetVisibility());
 }
 
 int main(int argc, char** argv) {

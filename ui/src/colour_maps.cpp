@@ -26,13 +26,14 @@ namespace cagex::ui {
 const char* colour_map_key(ColourMap map) {
   static const char* keys[] = {"none", "mean-curvature", "gaussian-curvature", "area-distortion",
                                "conformal-distortion", "edge-length-change", "detail-loss",
-                               "error-to-reference"};
+                               "error-to-reference", "folded-faces"};
   return keys[int(map)];
 }
 const char* colour_map_title(ColourMap map) {
   static const char* titles[] = {"None", "Mean curvature", "Gaussian curvature",
                                  "Area distortion (log2)", "Conformal distortion",
-                                 "Edge-length change", "Detail loss", "Error to reference"};
+                                 "Edge-length change", "Detail loss", "Error to reference",
+                                 "Folded faces"};
   return titles[int(map)];
 }
 ColourMap colour_map_from_key(const QString& key) {
@@ -111,7 +112,8 @@ Colouring colour_mesh(ColourMap map, vtkPolyData* mesh, vtkPolyData* rest, vtkPo
       }
       case ColourMap::AreaDistortion:
       case ColourMap::ConformalDistortion:
-      case ColourMap::EdgeLengthChange: {
+      case ColourMap::EdgeLengthChange:
+      case ColourMap::FoldedFaces: {
         if (!rest || rest->GetNumberOfPoints() != mesh->GetNumberOfPoints()) {
           c.unavailable = "needs the rest mesh T0 (same vertices)";
           return c;
@@ -120,8 +122,11 @@ Colouring colour_mesh(ColourMap map, vtkPolyData* mesh, vtkPolyData* rest, vtkPo
         f->SetInputData(mesh);
         f->SetRestData(rest);
         f->Update();
+        // Folded faces: the filter's "inverted" cells, lib/core's folded_faces
+        // (the count the run reports for T1 and T_op).
         return from_filter_output(f->GetOutput(), map == ColourMap::AreaDistortion ? "area_log2_ratio"
                                                   : map == ColourMap::ConformalDistortion ? "conformal_distortion"
+                                                  : map == ColourMap::FoldedFaces         ? "inverted"
                                                                                           : "edge_length_change");
       }
       case ColourMap::ErrorToReference: {

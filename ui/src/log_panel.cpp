@@ -2,10 +2,28 @@
 
 #include <QDateTime>
 #include <QListWidget>
+#include <QRegularExpression>
 #include <QStyle>
 #include <QVBoxLayout>
 
 namespace cagex::ui {
+
+QString user_message(const QString& text) {
+  QString out = text;
+  // "ERROR: In /path/file.cxx, line 23" and "Warning: In ...": the location.
+  static const QRegularExpression location(
+      R"((ERROR|Error|Warning|WARNING|Generic Warning):\s*In\s+\S+\.(cxx|cpp|cc|c|h|hxx|hpp|txx),\s*line\s+\d+\s*)");
+  out.replace(location, QString());
+  static const QRegularExpression source_line(R"(\S+\.(cxx|cpp|cc|hxx|hpp|txx|h),\s*line\s+\d+:?\s*)");
+  out.replace(source_line, QString());
+  // "vtkFilter (0x55d0c3a4e2b0): " -> "vtkFilter: "; any other address.
+  static const QRegularExpression object(R"(\s*\(0x[0-9a-fA-F]+\))");
+  out.replace(object, QString());
+  static const QRegularExpression address(R"(\b0x[0-9a-fA-F]{6,}\b)");
+  out.replace(address, "(address)");
+  out.replace(QRegularExpression(R"(\s*\n\s*)"), " ");
+  return out.trimmed();
+}
 
 LogPanel::LogPanel(QWidget* parent) : QWidget(parent) {
   auto* layout = new QVBoxLayout(this);
@@ -29,7 +47,8 @@ QStringList LogPanel::entries() const {
   return out;
 }
 
-void LogPanel::append(int severity, const QString& text) {
+void LogPanel::append(int severity, const QString& raw) {
+  const QString text = user_message(raw);
   static const QStyle::StandardPixmap icons[] = {QStyle::SP_MessageBoxInformation,
                                                  QStyle::SP_MessageBoxWarning,
                                                  QStyle::SP_MessageBoxCritical};

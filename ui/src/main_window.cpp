@@ -80,7 +80,7 @@ MainWindow::MainWindow(const Options& options, QWidget* parent)
 
   connect(controller_, &PipelineController::log_message, log_, &LogPanel::append);
   connect(controller_, &PipelineController::log_message, this, [this](int severity, const QString& text) {
-    if (severity > 0) statusBar()->showMessage(text, 8000);
+    if (severity > 0) statusBar()->showMessage(user_message(text), 8000);
   });
   connect(controller_, &PipelineController::run_started, this, [this] {
     progress_->setValue(0);

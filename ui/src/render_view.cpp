@@ -168,6 +168,8 @@ void RenderView::set_colouring(vtkLookupTable* lut, const QString& bar_title) {
   lut_ = lut;
   if (lut) {
     scalar_bar_->SetLookupTable(lut);
+    // A two-colour table (folded faces: 0 no, 1 yes) has two labels.
+    scalar_bar_->SetNumberOfLabels(lut->GetNumberOfTableValues() == 2 ? 2 : 5);
     // Two lines when long ("Area distortion" / "(log2)"): the bar's box is
     // narrow and the title is centred over it.
     QString text = bar_title;

@@ -25,8 +25,9 @@ enum class ColourMap {
   EdgeLengthChange,     // relative edge-length change to the rest mesh
   DetailLoss,           // | ||L x|| - ||delta(x0)|| | per vertex (paper Eq. 5)
   ErrorToReference,     // distance to the reference / its bounding-box diagonal
+  FoldedFaces,          // faces turned over against the rest mesh (lib/core's folded_faces), 0/1 per face
 };
-constexpr int kColourMapCount = 8;
+constexpr int kColourMapCount = 9;
 const char* colour_map_key(ColourMap map);    // "none", "mean-curvature", ...
 const char* colour_map_title(ColourMap map);  // "Mean curvature", ...
 ColourMap colour_map_from_key(const QString& key);  // None when unknown

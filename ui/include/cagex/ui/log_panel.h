@@ -9,6 +9,12 @@ class QListWidget;
 
 namespace cagex::ui {
 
+// A message as the user reads it: VTK's "ERROR: In /src/x.cxx, line 23
+// vtkFilter (0x55d0...): text" becomes "vtkFilter: text"; no source file and
+// line, no object address, whatever produced it. Paths of the user's files
+// stay.
+QString user_message(const QString& text);
+
 class LogPanel : public QWidget {
   Q_OBJECT
  public:
@@ -21,6 +27,8 @@ class LogPanel : public QWidget {
   void appended(int severity, const QString& text);
 
  public slots:
+  // Through user_message(): the panel, its signal and the status bar never
+  // show source paths or pointers.
   void append(int severity, const QString& text);
   void clear();
 
