@@ -53,6 +53,8 @@ int main(int argc, char** argv) {
   QCommandLineOption active_only("active-view", "Screenshot of the active view only.");
   QCommandLineOption export_dir("export", "After the run, write into this folder the files `cagex run --out` writes "
                                 "(comparison: branch B in its B/ folder).", "folder");
+  QCommandLineOption metrics_csv("export-metrics", "After the run, write the Metrics dock's table (both branches "
+                                 "in comparison mode) to this CSV file.", "file.csv");
   QCommandLineOption report_file("report", "After the run, write the report (as File > Report...: this HTML file "
                                   "and the PDF beside it).", "file.html");
   QCommandLineOption study_dir("study", "After the run, run the Study panel's study (its default axes) into this "
@@ -62,7 +64,7 @@ int main(int argc, char** argv) {
   QCommandLineOption size("size", "Window size WxH (default: as the last session left it; 1240x820 the first time and with "
                           "--quit-after-run).", "WxH");
   for (auto* o : {&example, &project, &s0, &s1, &t0, &reference, &compare, &compare_coords, &colour, &layout,
-                  &screenshot, &window_shot, &export_dir, &report_file, &study_dir, &magnification, &transparent, &active_only,
+                  &screenshot, &window_shot, &export_dir, &metrics_csv, &report_file, &study_dir, &magnification, &transparent, &active_only,
                   &quit, &verbose, &size})
     parser.addOption(*o);
   parser.process(app);
@@ -138,6 +140,7 @@ int main(int argc, char** argv) {
       ok = false;
     if (parser.isSet(window_shot) && !window.save_window_screenshot(parser.value(window_shot))) ok = false;
     if (parser.isSet(export_dir) && !ExportMeshesReaction::export_to(window, parser.value(export_dir))) ok = false;
+    if (parser.isSet(metrics_csv) && !window.export_metrics(parser.value(metrics_csv))) ok = false;
     if (parser.isSet(study_dir) && !study_started) {
       // As the panel's Run button; then the top row, as a click on it, whose
       // run ends in finish() again.

@@ -9,6 +9,7 @@
 #include <QAction>
 #include <QApplication>
 #include <QComboBox>
+#include <QClipboard>
 #include <QDialog>
 #include <QDockWidget>
 #include <QDoubleSpinBox>
@@ -36,11 +37,18 @@
 #include <vtkScalarBarActor.h>
 #include <vtkTextProperty.h>
 
+#include <filesystem>
+#include <fstream>
+#include <map>
 #include <memory>
+#include <set>
+
+#include <nlohmann/json.hpp>
 
 #include "cagex/pipeline/run_info.h"
 #include "cagex/ui/log_panel.h"
 #include "cagex/ui/main_window.h"
+#include "cagex/ui/metrics_panel.h"
 #include "cagex/ui/pipeline_graph.h"
 #include "cagex/ui/reactions.h"
 #include "cagex/ui/render_view.h"
@@ -281,14 +289,17 @@ TEST(GuiWindow, MenusReachEveryDockAndTheHelp) {
     if (top->text().remove('&') == "View") view_menu = top->menu();
   ASSERT_NE(view_menu, nullptr);
   ASSERT_GE(w->docks().size(), 3u);
+  ASSERT_EQ(w->docks().size(), 5u) << "Pipeline, Properties, Log, Study, Metrics";
   for (QDockWidget* d : w->docks()) {
+    // (A dock behind another's tab is shown but not visible: isHidden.)
     QAction* toggle = d->toggleViewAction();
     EXPECT_TRUE(view_menu->actions().contains(toggle)) << d->windowTitle().toStdString();
-    EXPECT_TRUE(d->isVisible());
+    EXPECT_TRUE(toggle->isChecked());
+    EXPECT_FALSE(d->isHidden());
     toggle->trigger();
-    EXPECT_FALSE(d->isVisible()) << d->windowTitle().toStdString();
+    EXPECT_TRUE(d->isHidden()) << d->windowTitle().toStdString();
     toggle->trigger();
-    EXPECT_TRUE(d->isVisible()) << d->windowTitle().toStdString();
+    EXPECT_FALSE(d->isHidden()) << d->windowTitle().toStdString();
   }
 
   w->show_about();
@@ -426,6 +437,107 @@ TEST(GuiWindow, FoldedFacesIsAColourMap) {
   result->render();
   EXPECT_EQ(result->scalar_bar()->GetNumberOfLabels(), 2);
   EXPECT_TRUE(result->scalar_bar()->GetVisibility());
+}
+
+namespace {
+// metrics.json as rows, written here independently of the panel: dotted
+// keys, arrays of at most 4 entries by index; params, run, outputs left out.
+void flatten(const nlohmann::json& v, const std::string& key, std::map<std::string, nlohmann::json>& out) {
+  if (v.is_object()) {
+    for (auto it = v.begin(); it != v.end(); ++it)
+      if (!(key.empty() && (it.key() == "params" || it.key() == "run" || it.key() == "outputs")))
+        flatten(it.value(), key.empty() ? it.key() : key + "." + it.key(), out);
+  } else if (v.is_array()) {
+    if (v.size() <= 4)
+      for (size_t i = 0; i < v.size(); ++i) flatten(v[i], key + "[" + std::to_string(i) + "]", out);
+  } else if (!v.is_null()) {
+    out[key] = v;
+  }
+}
+std::map<std::string, nlohmann::json> read_metrics(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  const nlohmann::json j = nlohmann::json::parse(in);
+  std::map<std::string, nlohmann::json> out;
+  flatten(j, "", out);
+  return out;
+}
+}  // namespace
+
+// The Metrics dock shows both branches' numbers, equal to the metrics.json
+// the export writes (A in the folder, B in B/), marks the better value, and
+// copies and exports them.
+TEST(GuiWindow, MetricsDockEqualsMetricsJson) {
+  REQUIRE_EXAMPLE();
+  auto w = make_window();
+  ASSERT_TRUE(run_example(*w));
+  w->set_comparison(true);
+  ASSERT_TRUE(run(*w));
+  cagex::test::TempDir dir("gui-metrics");
+  const QString folder = QString::fromStdString(dir.path().string());
+  ASSERT_TRUE(ExportMeshesReaction::export_to(*w, folder));
+  const auto a = read_metrics(dir / "metrics.json");
+  const auto b = read_metrics(dir.path() / "B" / "metrics.json");
+  ASSERT_GT(a.size(), 50u);
+
+  QTableWidget* table = w->metrics_panel()->table();
+  ASSERT_EQ(table->columnCount(), 3);
+  EXPECT_TRUE(table->horizontalHeaderItem(1)->text().startsWith("A: MVC"));
+  EXPECT_TRUE(table->horizontalHeaderItem(2)->text().startsWith("B: GC"));
+  std::set<std::string> keys;
+  for (const auto& [k, v] : a) keys.insert(k);
+  for (const auto& [k, v] : b) keys.insert(k);
+  ASSERT_EQ(table->rowCount(), int(keys.size()));
+  int marked = 0, compared = 0;
+  for (int row = 0; row < table->rowCount(); ++row) {
+    const std::string key = table->item(row, 0)->text().toStdString();
+    ASSERT_TRUE(keys.count(key)) << key;
+    for (int branch = 0; branch < 2; ++branch) {
+      const auto& m = branch == 0 ? a : b;
+      const QTableWidgetItem* cell = table->item(row, 1 + branch);
+      auto it = m.find(key);
+      if (it == m.end()) {
+        EXPECT_TRUE(cell->text().isEmpty()) << key;
+        continue;
+      }
+      const QString exact = cell->data(Qt::UserRole).toString();
+      if (it->second.is_number()) {
+        bool ok = false;
+        EXPECT_EQ(exact.toDouble(&ok), it->second.get<double>()) << key;
+        EXPECT_TRUE(ok) << key << ": " << exact.toStdString();
+        ++compared;
+      } else if (it->second.is_string()) {
+        EXPECT_EQ(exact.toStdString(), it->second.get<std::string>()) << key;
+      } else if (it->second.is_boolean()) {
+        EXPECT_EQ(exact, it->second.get<bool>() ? "yes" : "no") << key;
+      }
+    }
+    // The better value: the smaller error of the two.
+    if (key.find("reference") != std::string::npos && key.size() > 4 && key.substr(key.size() - 4) == ".rms" &&
+        a.count(key) && b.count(key) && a.at(key).is_number() &&
+        a.at(key).get<double>() != b.at(key).get<double>()) {
+      const int better = a.at(key).get<double>() < b.at(key).get<double>() ? 1 : 2;
+      EXPECT_TRUE(table->item(row, better)->data(Qt::UserRole + 1).toBool()) << key;
+      EXPECT_FALSE(table->item(row, 3 - better)->data(Qt::UserRole + 1).toBool()) << key;
+      ++marked;
+    }
+  }
+  EXPECT_GT(compared, 100);
+  EXPECT_GT(marked, 0) << "no reference error differs between MVC and GC?";
+
+  // CSV: a header and one line per row, numbers at full precision.
+  const QString csv = QString::fromStdString((dir / "metrics.csv").string());
+  ASSERT_TRUE(w->export_metrics(csv));
+  QFile f(csv);
+  ASSERT_TRUE(f.open(QIODevice::ReadOnly));
+  const QStringList lines = QString::fromUtf8(f.readAll()).split('\n', Qt::SkipEmptyParts);
+  EXPECT_EQ(lines.size(), table->rowCount() + 1);
+  EXPECT_TRUE(lines[0].startsWith("metric,\"A: MVC")) << lines[0].toStdString();
+  // Copy: everything when nothing is selected, tab-separated.
+  table->clearSelection();
+  w->metrics_panel()->copy_to_clipboard();
+  const QStringList copied = QApplication::clipboard()->text().split('\n', Qt::SkipEmptyParts);
+  EXPECT_EQ(copied.size(), table->rowCount() + 1);
+  EXPECT_EQ(copied[1].count('\t'), 2);
 }
 
 int main(int argc, char** argv) {

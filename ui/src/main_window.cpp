@@ -11,6 +11,7 @@
 #include <QDockWidget>
 #include <QDragEnterEvent>
 #include <QDropEvent>
+#include <QFileDialog>
 #include <QFile>
 #include <QFileInfo>
 #include <QLabel>
@@ -41,6 +42,7 @@
 #include "cagex/pipeline/project.h"
 #include "cagex/pipeline/run_info.h"
 #include "cagex/ui/log_panel.h"
+#include "cagex/ui/metrics_panel.h"
 #include "cagex/ui/pipeline_graph.h"
 #include "cagex/ui/reactions.h"
 #include "cagex/ui/render_view.h"
@@ -179,7 +181,16 @@ void MainWindow::build_docks() {
   // only, and the properties take what their forms need, not 40 % of the width.
   setCorner(Qt::BottomLeftCorner, Qt::LeftDockWidgetArea);
   setCorner(Qt::BottomRightCorner, Qt::RightDockWidgetArea);
-  docks_ = {graph_dock, panel_dock, log_dock, study_dock};
+  // The run's numbers, a tab beside the log.
+  metrics_ = new MetricsPanel(controller_, this);
+  auto* metrics_dock = new QDockWidget("Metrics", this);
+  metrics_dock->setObjectName("dock.metrics");
+  metrics_dock->setWidget(metrics_);
+  addDockWidget(Qt::BottomDockWidgetArea, metrics_dock);
+  tabifyDockWidget(log_dock, metrics_dock);
+  log_dock->raise();
+
+  docks_ = {graph_dock, panel_dock, log_dock, study_dock, metrics_dock};
   lay_out_docks();
 }
 
@@ -216,6 +227,10 @@ void MainWindow::build_menus() {
   QAction* example = add(file, "Open the bundled &example", QKeySequence(Qt::CTRL | Qt::Key_E));
   new OpenExampleReaction(example, this);
   new ExportMeshesReaction(add(file, "E&xport result meshes...", QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_E)), this);
+  connect(add(file, "Export &metrics (CSV)..."), &QAction::triggered, this, [this] {
+    const QString path = QFileDialog::getSaveFileName(this, "Export metrics", "metrics.csv", "CSV (*.csv)");
+    if (!path.isEmpty()) export_metrics(path);
+  });
   new ReportReaction(add(file, "&Report...", QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_R)), this);
   QAction* shot = add(file, "Screens&hot...", QKeySequence(Qt::Key_F12));
   new ScreenshotReaction(shot, this);
@@ -543,9 +558,25 @@ void MainWindow::set_range_preset(RangePreset preset) {
   views_->set_range_preset(preset, views_->colour_range());
 }
 
+bool MainWindow::export_metrics(const QString& path) {
+  if (!controller_->results(0).result) {
+    log_->append(1, "export metrics: run the pipeline first");
+    return false;
+  }
+  metrics_->refresh();
+  QString error;
+  if (!metrics_->export_csv(path, &error)) {
+    log_->append(2, QString("%1: could not write the metrics: %2").arg(path, error));
+    return false;
+  }
+  log_->append(0, QString("metrics %1 (%2 rows)").arg(path).arg(metrics_->table()->rowCount()));
+  return true;
+}
+
 void MainWindow::set_comparison(bool on) {
   controller_->set_comparison(on);
   views_->set_comparison(on);
+  metrics_->refresh();
   if (on && options_.auto_run && controller_->inputs_complete()) run();
 }
 

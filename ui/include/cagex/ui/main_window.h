@@ -26,6 +26,7 @@ namespace cagex::ui {
 
 class LogPanel;
 class StudyPanel;
+class MetricsPanel;
 class PipelineGraph;
 class StagePanel;
 class TimelineWidget;
@@ -49,6 +50,9 @@ class MainWindow : public QMainWindow {
   PipelineGraph* graph() const { return graph_; }
   LogPanel* log_panel() const { return log_; }
   StudyPanel* study_panel() const { return study_; }
+  MetricsPanel* metrics_panel() const { return metrics_; }
+  // The Metrics dock's table as CSV (File > Export metrics, --export-metrics).
+  bool export_metrics(const QString& path);
   TimelineWidget* timeline() const { return timeline_; }
   StagePanel* panel(StageId stage) const { return panels_[int(stage)]; }
   QProgressBar* progress_bar() const { return progress_; }
@@ -119,6 +123,7 @@ class MainWindow : public QMainWindow {
   PipelineGraph* graph_ = nullptr;
   LogPanel* log_ = nullptr;
   StudyPanel* study_ = nullptr;
+  MetricsPanel* metrics_ = nullptr;
   TimelineWidget* timeline_ = nullptr;
   QStackedWidget* panel_stack_ = nullptr;
   std::array<StagePanel*, kStageCount> panels_{};
