@@ -175,26 +175,34 @@ TEST(GuiWindow, ScalarBarsAreLegibleInEveryLayoutAndMagnification) {
       EXPECT_EQ(v->scalar_bar()->GetTitleTextProperty()->GetFontSize(), RenderView::kBarTitlePoints * scale);
       EXPECT_EQ(v->scalar_bar()->GetLabelTextProperty()->GetFontSize(), RenderView::kBarLabelPoints * scale);
       const std::vector<QRectF> boxes = v->scalar_bar_text_boxes();
-      ASSERT_GE(boxes.size(), 3u) << view_layout_key(layout);
-      const QRectF title = boxes[0];
+      ASSERT_GE(boxes.size(), 4u) << view_layout_key(layout);
+      const QRectF swatch = boxes[0], title = boxes[1];
+      // Magnified text in the view at its own size: only the sizes are
+      // checked (the magnified screenshot renders a view of scale x the
+      // pixels, in tiles; looked at in README's screenshots).
+      if (scale == 2) {
+        EXPECT_NEAR(title.height() / title_height_1x, 2.0, 0.35) << "text follows the magnification";
+        continue;
+      }
+      title_height_1x = title.height();
+      EXPECT_GT(swatch.width(), 4.0);
+      EXPECT_GT(swatch.height(), 60.0);
+      EXPECT_FALSE(title.intersects(swatch)) << "the title overlaps the bar";
       // 9 points at the screen's DPI (>= 72): at least 9 px high.
-      EXPECT_GE(title.height(), 9.0 * scale) << view_layout_key(layout);
-      if (scale == 1) title_height_1x = title.height();
-      else EXPECT_NEAR(title.height() / title_height_1x, 2.0, 0.35) << "text follows the magnification";
-      for (size_t k = 1; k < boxes.size(); ++k) {
-        EXPECT_GE(boxes[k].height(), 8.0 * scale) << "label " << k;
-        EXPECT_FALSE(title.intersects(boxes[k]))
-            << view_layout_key(layout) << " x" << scale << ": the title overlaps label " << k;
-        if (scale == 1) {
-          EXPECT_GE(boxes[k].left(), 0);
-          EXPECT_LE(boxes[k].right(), v->width());
+      EXPECT_GE(title.height(), 9.0) << view_layout_key(layout);
+      for (size_t k = 2; k < boxes.size(); ++k) {
+        EXPECT_GE(boxes[k].height(), 8.0) << "label " << k;
+        EXPECT_FALSE(boxes[k].intersects(swatch)) << view_layout_key(layout) << ": label " << k << " overlaps the bar";
+        EXPECT_FALSE(title.intersects(boxes[k])) << view_layout_key(layout) << ": the title overlaps label " << k;
+        if (k + 1 < boxes.size()) {
+          EXPECT_FALSE(boxes[k].intersects(boxes[k + 1])) << "labels " << k << " and " << k + 1 << " overlap";
         }
+        EXPECT_GE(boxes[k].left(), 0);
+        EXPECT_LE(boxes[k].right(), v->width()) << "label " << k << " is cut at the right edge";
       }
-      if (scale == 1) {
-        EXPECT_GE(title.left(), 0);
-        EXPECT_LE(title.right(), v->width()) << "the title is cut at the right edge";
-        EXPECT_LE(title.bottom(), v->height());
-      }
+      EXPECT_GE(title.left(), 0);
+      EXPECT_LE(title.right(), v->width()) << "the title is cut at the right edge";
+      EXPECT_LE(title.bottom(), v->height());
     }
     v->set_text_scale(1);
   }

@@ -68,8 +68,8 @@ RenderView::RenderView(const QString& title, QWidget* parent) : QWidget(parent),
   scalar_bar_ = vtkSmartPointer<vtkCagexScalarBarActor>::New();
   scalar_bar_->SetNumberOfLabels(5);
   scalar_bar_->UnconstrainedFontSizeOn();
-  scalar_bar_->SetTextPositionToPrecedeScalarBar();
-  scalar_bar_->SetLabelFormat("%-#6.3g");
+  scalar_bar_->SetTextPositionToSucceedScalarBar();
+  scalar_bar_->SetLabelFormat("%.3g");
   for (vtkTextProperty* text : {scalar_bar_->GetTitleTextProperty(), scalar_bar_->GetLabelTextProperty()}) {
     text->SetColor(0.95, 0.95, 0.95);
     text->ShadowOff();
@@ -267,6 +267,7 @@ std::vector<QRectF> RenderView::scalar_bar_text_boxes() {
   std::vector<QRectF> boxes;
   if (!scalar_bar_->GetVisibility()) return boxes;
   auto rect = [](const vtkCagexScalarBarActor::Box& b) { return QRectF(b[0], b[2], b[1] - b[0], b[3] - b[2]); };
+  boxes.push_back(rect(scalar_bar_->GetSwatchBox(renderer_)));
   boxes.push_back(rect(scalar_bar_->GetTitleBox(renderer_)));
   for (const auto& b : scalar_bar_->GetLabelBoxes(renderer_)) boxes.push_back(rect(b));
   return boxes;

@@ -31,3 +31,12 @@ std::vector<vtkCagexScalarBarActor::Box> vtkCagexScalarBarActor::GetLabelBoxes(v
   for (vtkTextActor* label : this->P->TextActors) boxes.push_back(box_of(label, viewport));
   return boxes;
 }
+
+vtkCagexScalarBarActor::Box vtkCagexScalarBarActor::GetSwatchBox(vtkViewport* viewport) {
+  // The boxes are laid out about the actor's position (P->Frame), vertical
+  // bars as (thickness, length) = (width, height).
+  const int* origin = this->PositionCoordinate->GetComputedViewportValue(viewport);
+  const vtkScalarBarBox& b = this->P->ScalarBarBox;
+  const double x0 = origin[0] + b.Posn[0], y0 = origin[1] + b.Posn[1];
+  return {{x0, x0 + b.Size[0], y0, y0 + b.Size[1]}};
+}

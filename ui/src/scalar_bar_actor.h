@@ -19,6 +19,8 @@ class vtkCagexScalarBarActor : public vtkScalarBarActor {
   using Box = std::array<double, 4>;
   Box GetTitleBox(vtkViewport* viewport);
   std::vector<Box> GetLabelBoxes(vtkViewport* viewport);
+  // The colour swatch (the bar itself), in the same pixels.
+  Box GetSwatchBox(vtkViewport* viewport);
 
  protected:
   vtkCagexScalarBarActor() = default;

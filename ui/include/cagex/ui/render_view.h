@@ -64,8 +64,9 @@ class RenderView : public QWidget {
   QSize text_extent(TextItem item);
   QRect scalar_bar_rect();
   vtkScalarBarActor* scalar_bar() const;
-  // The scalar bar's title (first) and labels as last drawn, in VTK's view
-  // pixels (origin lower left); empty when the bar is hidden.
+  // The scalar bar's colour swatch (first), title (second) and labels as
+  // last drawn, in VTK's view pixels (origin lower left); empty when the bar
+  // is hidden.
   std::vector<QRectF> scalar_bar_text_boxes();
   QString annotation() const;
   // Every text size times scale (capture() sets it to the magnification
