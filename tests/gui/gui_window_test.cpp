@@ -29,6 +29,7 @@
 #include <QVTKOpenGLNativeWidget.h>
 #include <vtkActor.h>
 #include <vtkActorCollection.h>
+#include <vtkCamera.h>
 #include <vtkGenericOpenGLRenderWindow.h>
 #include <vtkPolyData.h>
 #include <vtkProperty.h>
@@ -37,6 +38,7 @@
 #include <vtkScalarBarActor.h>
 #include <vtkTextProperty.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -546,6 +548,102 @@ TEST(GuiWindow, MetricsDockEqualsMetricsJson) {
   const QStringList copied = QApplication::clipboard()->text().split('\n', Qt::SkipEmptyParts);
   EXPECT_EQ(copied.size(), table->rowCount() + 1);
   EXPECT_EQ(copied[1].count('\t'), 2);
+}
+
+// Reset camera frames everything each view shows (T1's deformed cage, the
+// comparison's halves in the side-by-side layout): every corner of the shown
+// props' bounds projects inside its view.
+void expect_framed(MainWindow& w, bool compare);
+
+TEST(GuiWindow, ResetCameraFramesEverythingShown) {
+  REQUIRE_EXAMPLE();
+  auto w = make_window();
+  ASSERT_TRUE(run_example(*w));
+  expect_framed(*w, true);
+}
+
+// Horse -> camel (Sumner): side by side cropped the camel's head.
+TEST(GuiWindow, ResetCameraFramesTheCamel) {
+  CAGEX_REQUIRE_SHARED(camel, "sumner/camel/camel-reference.obj");
+  const auto horse = cagex::test::shared_data_dir() / "sumner/horse";
+  auto w = make_window();
+  ASSERT_TRUE(w->load_input(InputSlot::S0, QString::fromStdString((horse / "horse-reference.obj").string())));
+  ASSERT_TRUE(w->load_input(InputSlot::S1, QString::fromStdString((horse / "horse-04.obj").string())));
+  ASSERT_TRUE(w->load_input(InputSlot::T0, QString::fromStdString(camel.string())));
+  ASSERT_TRUE(w->controller()->set_parameter(StageId::Interpolate, "interpolation.frames", 0));
+  ASSERT_TRUE(run(*w));
+  expect_framed(*w, true);
+}
+
+void expect_framed(MainWindow& window, bool with_comparison) {
+  MainWindow* w = &window;
+  for (bool compare : {false, with_comparison}) {
+    w->set_comparison(compare);
+    if (compare) {
+      ASSERT_TRUE(run(*w));
+    }
+    for (ViewLayout layout : {ViewLayout::Grid, ViewLayout::SideBySide}) {
+      w->set_layout_mode(layout);
+      QApplication::processEvents();
+      w->views()->reset_cameras();
+      for (int i = ViewArea::Target; i < ViewArea::kViewCount; ++i) {
+        if (!w->views()->is_visible_in_layout(i)) continue;
+        RenderView* v = w->views()->view(i);
+        vtkRenderer* r = v->renderer();
+        double b[6];
+        r->ComputeVisiblePropBounds(b);
+        ASSERT_LE(b[0], b[1]) << v->title().toStdString();
+        const int* size = r->GetSize();
+        for (int corner = 0; corner < 8; ++corner) {
+          r->SetWorldPoint(b[corner & 1 ? 1 : 0], b[corner & 2 ? 3 : 2], b[corner & 4 ? 5 : 4], 1.0);
+          r->WorldToDisplay();
+          const double* d = r->GetDisplayPoint();
+          EXPECT_TRUE(d[0] >= -1 && d[0] <= size[0] + 1 && d[1] >= -1 && d[1] <= size[1] + 1)
+              << view_layout_key(layout) << (compare ? " comparison " : " ") << v->title().toStdString()
+              << ": corner " << corner << " at (" << d[0] << ", " << d[1] << ") outside " << size[0] << " x "
+              << size[1];
+        }
+      }
+    }
+  }
+}
+
+// The linked views share a camera: whenever a view renders (also when Qt
+// repaints it on its own), the clipping range is its own, so another view's
+// range does not clip its model or cage.
+TEST(GuiWindow, EveryRenderUsesItsOwnClippingRange) {
+  REQUIRE_EXAMPLE();
+  auto w = make_window();
+  ASSERT_TRUE(run_example(*w));
+  w->set_layout_mode(ViewLayout::Grid);
+  QApplication::processEvents();
+  w->views()->reset_cameras();
+  for (int first : {ViewArea::Result, ViewArea::Transfer}) {
+    const int second = first == ViewArea::Result ? ViewArea::Transfer : ViewArea::Result;
+    RenderView* a = w->views()->view(first);
+    RenderView* b = w->views()->view(second);
+    ASSERT_EQ(a->camera(), b->camera());
+    a->render();
+    b->render_window()->Render();  // as QVTKOpenGLNativeWidget::paintGL does
+    vtkCamera* camera = b->camera();
+    double range[2], position[3], focal[3], bounds[6];
+    camera->GetClippingRange(range);
+    camera->GetPosition(position);
+    camera->GetFocalPoint(focal);
+    b->renderer()->ComputeVisiblePropBounds(bounds);
+    double dir[3] = {focal[0] - position[0], focal[1] - position[1], focal[2] - position[2]};
+    const double n = std::sqrt(dir[0] * dir[0] + dir[1] * dir[1] + dir[2] * dir[2]);
+    double nearest = 1e300, farthest = -1e300;
+    for (int corner = 0; corner < 8; ++corner) {
+      const double p[3] = {bounds[corner & 1 ? 1 : 0], bounds[corner & 2 ? 3 : 2], bounds[corner & 4 ? 5 : 4]};
+      const double d = ((p[0] - position[0]) * dir[0] + (p[1] - position[1]) * dir[1] +
+                        (p[2] - position[2]) * dir[2]) / n;
+      nearest = std::min(nearest, d);
+      farthest = std::max(farthest, d);
+    }
+    EXPECT_LE(range[0], std::max(nearest, 0.0) + 1e-9) << b->title().toStdString() << " clipped in front";
+    EXPECT_GE(range[1], farthest - 1e-9) << b->title().toStdString() << " clipped behind";
+  }
 }
 
 int main(int argc, char** argv) {

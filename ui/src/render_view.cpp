@@ -83,6 +83,16 @@ RenderView::RenderView(const QString& title, QWidget* parent) : QWidget(parent),
   scalar_bar_->SetBarRatio(0.2);
   scalar_bar_->VisibilityOff();
   renderer_->AddActor2D(scalar_bar_);
+  // The linked views share one camera, so its clipping range is made this
+  // view's whenever this view renders, also when Qt repaints the widget on
+  // its own (expose, resize), not the range another view left.
+  vtkNew<vtkCallbackCommand> clip;
+  clip->SetClientData(renderer_.GetPointer());
+  clip->SetCallback([](vtkObject*, unsigned long, void* renderer, void*) {
+    static_cast<vtkRenderer*>(renderer)->ResetCameraClippingRange();
+  });
+  renderer_->AddObserver(vtkCommand::StartEvent, clip);
+
   vtkNew<vtkCallbackCommand> moved;
   moved->SetClientData(this);
   moved->SetCallback([](vtkObject*, unsigned long, void* self, void*) {

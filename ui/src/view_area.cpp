@@ -161,9 +161,37 @@ void ViewArea::set_frame(int frame) {
 
 void ViewArea::reset_cameras() {
   views_[Sources]->reset_camera();
-  views_[Target]->reset_camera();
-  for (RenderView* v : views_)
-    if (!linked_) v->reset_camera();
+  if (!linked_) {
+    for (RenderView* v : views_) v->reset_camera();
+    render_all();
+    return;
+  }
+  // One camera for the linked views: it frames everything any of them shows
+  // (T1's deformed cage can reach beyond T0's), fitted in the narrowest view
+  // (the side-by-side layout's tall halves cropped the model otherwise).
+  double bounds[6] = {1, -1, 1, -1, 1, -1};
+  RenderView* narrowest = nullptr;
+  double narrowest_aspect = 0;
+  for (int i = Target; i < kViewCount; ++i) {
+    RenderView* v = views_[i];
+    if (!is_visible_in_layout(i)) continue;
+    double b[6];
+    v->renderer()->ComputeVisiblePropBounds(b);
+    if (b[0] > b[1]) continue;  // nothing shown
+    for (int k = 0; k < 3; ++k) {
+      if (bounds[2 * k] > bounds[2 * k + 1]) bounds[2 * k] = b[2 * k], bounds[2 * k + 1] = b[2 * k + 1];
+      bounds[2 * k] = std::min(bounds[2 * k], b[2 * k]);
+      bounds[2 * k + 1] = std::max(bounds[2 * k + 1], b[2 * k + 1]);
+    }
+    const double aspect = double(std::max(1, v->width())) / std::max(1, v->height());
+    if (!narrowest || aspect < narrowest_aspect) narrowest = v, narrowest_aspect = aspect;
+  }
+  if (narrowest) {
+    narrowest->renderer()->ResetCamera(bounds);
+    narrowest->renderer()->ResetCameraClippingRange();
+  } else {
+    views_[Target]->reset_camera();
+  }
   render_all();
 }
 
@@ -280,11 +308,14 @@ void ViewArea::refresh() {
   for (int i = 0; i < kViewCount; ++i)
     views_[i]->set_colouring(i >= Target && colourings[i].mesh ? lut.GetPointer() : nullptr,
                              colour_map_title(map_));
-  // Fit the cameras when the shown models change (new inputs, new alignment).
-  if (t0 && t0 != fitted_target_) {
+  // Fit the cameras when the shown models change (new inputs, new
+  // alignment) and when a target's first results come (its deformed cage).
+  const bool new_target = t0 && t0 != fitted_target_;
+  const bool first_results = t0 && a.deformed_cage && fitted_results_for_ != t0;
+  if (new_target || first_results) {
     fitted_target_ = t0;
-    for (int i = Target; i < kViewCount; ++i)
-      if (i == Target || !linked_) views_[i]->reset_camera();
+    if (a.deformed_cage) fitted_results_for_ = t0;
+    reset_cameras();
   }
   if (s1 && s1 != fitted_sources_) {
     fitted_sources_ = s1;

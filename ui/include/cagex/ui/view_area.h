@@ -66,6 +66,8 @@ class ViewArea : public QWidget {
   int frame() const { return frame_; }
   int frame_count() const;
 
+  // Each view frames everything it shows; the linked views share one camera
+  // that frames everything any of them shows, in the narrowest of them.
   void reset_cameras();
   void render_all();
   // Re-reads the controller's inputs and results (now, or once when the
@@ -98,6 +100,7 @@ class ViewArea : public QWidget {
   bool refresh_pending_ = false;
   const void* fitted_target_ = nullptr;  // the meshes the cameras were last fitted to
   const void* fitted_sources_ = nullptr;
+  const void* fitted_results_for_ = nullptr;  // the target whose results the cameras were fitted to
 };
 
 }  // namespace cagex::ui
