@@ -646,6 +646,30 @@ TEST(GuiWindow, EveryRenderUsesItsOwnClippingRange) {
   }
 }
 
+// The Inputs panel lists the loaded files with their counts and face types.
+TEST(GuiWindow, InputsPanelListsTheLoadedFiles) {
+  REQUIRE_EXAMPLE();
+  auto w = make_window();
+  auto* files = w->panel(StageId::Inputs)->findChild<QLabel*>("inputs.files");
+  ASSERT_NE(files, nullptr);
+  EXPECT_TRUE(files->text().contains("not loaded"));
+  ASSERT_TRUE(w->open_example(false));
+  QApplication::processEvents();
+  const QString text = files->text();
+  for (const char* expected : {"quadruped-rest.obj", "quadruped-gallop.obj", "longneck-rest.obj",
+                               "longneck-gallop-reference.obj", "3001 vertices, 5998 faces (5998 triangles)",
+                               "2401 vertices, 4798 faces (4798 triangles)"})
+    EXPECT_TRUE(text.contains(expected)) << expected << " not in " << text.toStdString();
+  EXPECT_FALSE(text.contains("not loaded"));
+  // A quad-dominant target says so.
+  const QString quad = MainWindow::examples_dir() + "/longneck-quad-rest.obj";
+  if (QFile::exists(quad)) {
+    ASSERT_TRUE(w->load_input(InputSlot::T0, quad));
+    QApplication::processEvents();
+    EXPECT_TRUE(files->text().contains("quads")) << files->text().toStdString();
+  }
+}
+
 int main(int argc, char** argv) {
   ::testing::InitGoogleTest(&argc, argv);
   // QSettings in a folder of this run, never the user's.

@@ -11,6 +11,9 @@
 #include <QSpinBox>
 #include <QToolButton>
 #include <QVBoxLayout>
+
+#include <vtkCellArray.h>
+#include <vtkPolyData.h>
 #include <QFileDialog>
 #include <QFileInfo>
 
@@ -104,6 +107,17 @@ StagePanel::StagePanel(PipelineController* controller, StageId stage, QWidget* p
     form->addRow(spec.label, editor);
     editors_[key] = editor;
   }
+  if (stage == StageId::Inputs) {
+    // The loaded files: path, counts and face types of each.
+    inputs_ = new QLabel(this);
+    inputs_->setObjectName("inputs.files");
+    inputs_->setWordWrap(true);
+    inputs_->setTextInteractionFlags(Qt::TextSelectableByMouse);
+    inputs_->setTextFormat(Qt::RichText);
+    outer->addWidget(inputs_);
+    connect(controller, &PipelineController::inputs_changed, this, &StagePanel::update_inputs);
+    update_inputs();
+  }
   if (controller->parameters(stage).empty()) {
     auto* note = new QLabel(stage == StageId::Inputs ? "Open S0, S1 and T0 from the File menu "
                                                        "or drop mesh files on the window."
@@ -165,6 +179,42 @@ void StagePanel::edited(const QString& key, const QVariant& value) {
     return;
   }
   if (auto_apply()) emit apply_requested();
+}
+
+void StagePanel::update_inputs() {
+  if (!inputs_) return;
+  QString html;
+  for (int i = 0; i < kInputCount; ++i) {
+    const InputSlot slot = InputSlot(i);
+    const QString path = controller_->input_path(slot);
+    vtkPolyData* mesh = controller_->input_mesh(slot);
+    html += QString("<p><b>%1</b>: ").arg(input_name(slot));
+    if (!mesh || path.isEmpty()) {
+      html += "<i>not loaded</i></p>";
+      continue;
+    }
+    // Faces by their corner count: triangles, quads, larger polygons.
+    long triangles = 0, quads = 0, polygons = 0;
+    vtkCellArray* polys = mesh->GetPolys();
+    const vtkIdType* ids = nullptr;
+    vtkIdType n = 0;
+    for (polys->InitTraversal(); polys->GetNextCell(n, ids);) {
+      if (n == 3) ++triangles;
+      else if (n == 4) ++quads;
+      else ++polygons;
+    }
+    QStringList kinds;
+    if (triangles) kinds << QString("%1 triangles").arg(triangles);
+    if (quads) kinds << QString("%1 quads").arg(quads);
+    if (polygons) kinds << QString("%1 larger polygons").arg(polygons);
+    html += QString("%1<br>%2 vertices, %3 faces (%4)<br><small>%5</small></p>")
+                .arg(QFileInfo(path).fileName().toHtmlEscaped())
+                .arg(mesh->GetNumberOfPoints())
+                .arg(mesh->GetNumberOfPolys())
+                .arg(kinds.join(", "))
+                .arg(QFileInfo(path).absolutePath().toHtmlEscaped());
+  }
+  inputs_->setText(html);
 }
 
 void StagePanel::update_status() {

@@ -34,11 +34,13 @@ class StagePanel : public QWidget {
  private:
   void edited(const QString& key, const QVariant& value);
   void update_status();
+  void update_inputs();  // the Inputs panel: each loaded file, its counts and face types
 
   PipelineController* controller_;
   StageId stage_;
   std::map<QString, QWidget*> editors_;
   QLabel* status_ = nullptr;
+  QLabel* inputs_ = nullptr;
   QCheckBox* auto_apply_ = nullptr;
   bool updating_ = false;
 };
