@@ -670,6 +670,34 @@ TEST(GuiWindow, InputsPanelListsTheLoadedFiles) {
   }
 }
 
+// The active view is marked and always one on screen; a click makes a view
+// active; the active-view screenshot is of that view.
+TEST(GuiWindow, TheActiveViewIsMarkedAndOnScreen) {
+  REQUIRE_EXAMPLE();
+  auto w = make_window();
+  ASSERT_TRUE(run_example(*w));
+  ViewArea* views = w->views();
+  w->set_layout_mode(ViewLayout::Grid);
+  QApplication::processEvents();
+  RenderView* transfer = views->view(ViewArea::Transfer);
+  QTest::mouseClick(transfer->vtk_widget(), Qt::LeftButton, {}, QPoint(20, 20));
+  QApplication::processEvents();
+  EXPECT_EQ(views->active_index(), int(ViewArea::Transfer));
+  int marked = 0;
+  for (int i = 0; i < ViewArea::kViewCount; ++i) marked += views->view(i)->is_active();
+  EXPECT_EQ(marked, 1);
+  EXPECT_TRUE(transfer->is_active());
+  const QImage active = w->screenshot(false, 1, false);
+  EXPECT_EQ(active.size(), transfer->size());
+  // Side by side (T0 | T_op) hides the Transfer view: the active one is shown.
+  w->set_layout_mode(ViewLayout::SideBySide);
+  QApplication::processEvents();
+  EXPECT_TRUE(views->is_visible_in_layout(views->active_index()));
+  EXPECT_TRUE(views->active_view()->isVisible());
+  EXPECT_TRUE(views->active_view()->is_active());
+  EXPECT_FALSE(transfer->is_active());
+}
+
 int main(int argc, char** argv) {
   ::testing::InitGoogleTest(&argc, argv);
   // QSettings in a folder of this run, never the user's.

@@ -3,6 +3,7 @@
 #include "interactor_style.h"
 #include "scalar_bar_actor.h"
 
+#include <QEvent>
 #include <QVBoxLayout>
 
 #include <algorithm>
@@ -35,6 +36,7 @@ RenderView::RenderView(const QString& title, QWidget* parent) : QWidget(parent),
   auto* layout = new QVBoxLayout(this);
   layout->setContentsMargins(0, 0, 0, 0);
   widget_ = new QVTKOpenGLNativeWidget(this);
+  widget_->installEventFilter(this);
   layout->addWidget(widget_);
   window_ = vtkSmartPointer<vtkGenericOpenGLRenderWindow>::New();
   window_->SetAlphaBitPlanes(1);
@@ -163,6 +165,23 @@ void RenderView::rebuild() {
     actors_.push_back(actor);
   }
   scalar_bar_->SetVisibility(lut_ && scalar_bar_on_);
+}
+
+void RenderView::set_active(bool on) {
+  if (on == active_) return;
+  active_ = on;
+  // Drawn by VTK (a Qt frame would make the view's pixels smaller than the
+  // widget): the title in the cage's orange, bold.
+  vtkTextProperty* p = title_actor_->GetTextProperty();
+  if (on) p->SetColor(1.0, 0.67, 0.24);
+  else p->SetColor(0.95, 0.95, 0.95);
+  p->SetBold(on);
+  set_title(title_);
+}
+
+bool RenderView::eventFilter(QObject* watched, QEvent* event) {
+  if (watched == widget_ && event->type() == QEvent::MouseButtonPress) emit activated();
+  return QWidget::eventFilter(watched, event);
 }
 
 void RenderView::set_title(const QString& title) {

@@ -37,6 +37,9 @@ ViewArea::ViewArea(const PipelineController* controller, QWidget* parent)
   for (int i = 0; i < kViewCount; ++i) {
     views_[i] = new RenderView(titles[i], this);
     connect(views_[i], &RenderView::camera_moved, this, [this, i] { follow_camera(i); });
+    connect(views_[i], &RenderView::activated, this, [this, i] {
+      if (i != active_) set_active_view(i);
+    });
   }
   set_linked_cameras(true);
   relayout();
@@ -66,6 +69,7 @@ void ViewArea::relayout() {
     views_[i]->show();
     ++slot;
   }
+  mark_active();
 }
 
 void ViewArea::set_layout_mode(ViewLayout layout) {
@@ -77,7 +81,23 @@ void ViewArea::set_layout_mode(ViewLayout layout) {
 void ViewArea::set_active_view(int index) {
   active_ = std::clamp(index, 0, kViewCount - 1);
   if (layout_ == ViewLayout::Single) relayout();
+  mark_active();
   render_all();
+}
+
+int ViewArea::active_index() const {
+  // The active view is always one on screen: a layout that hides it makes
+  // the first shown view active (the screenshot of the active view saved a
+  // hidden view).
+  if (is_visible_in_layout(active_)) return active_;
+  for (int i = kViewCount - 1; i >= 0; --i)
+    if (i != Sources && is_visible_in_layout(i)) return i;
+  return active_;
+}
+
+void ViewArea::mark_active() {
+  const int shown = active_index();
+  for (int i = 0; i < kViewCount; ++i) views_[i]->set_active(i == shown && layout_ != ViewLayout::Single);
 }
 
 void ViewArea::show_stage(StageId stage) {

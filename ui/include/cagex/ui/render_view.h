@@ -39,6 +39,11 @@ class RenderView : public QWidget {
   void set_items(const std::vector<Item>& items);
   int item_count() const { return int(items_.size()); }
 
+  // The active view's title is marked (orange, bold); it is the one "screenshot of the active view" saves. A click in a
+  // view makes it active.
+  void set_active(bool on);
+  bool is_active() const { return active_; }
+
   void set_title(const QString& title);
   QString title() const { return title_; }
   void set_annotation(const QString& text);  // lower-left corner: metrics
@@ -83,6 +88,10 @@ class RenderView : public QWidget {
 
  signals:
   void camera_moved();
+  void activated();  // clicked
+
+ protected:
+  bool eventFilter(QObject* watched, QEvent* event) override;
 
  private:
   void rebuild();
@@ -103,6 +112,7 @@ class RenderView : public QWidget {
   bool show_cage_ = true, wireframe_ = false, edges_ = false, scalar_bar_on_ = true;
   unsigned long camera_observer_ = 0;
   int text_scale_ = 1;
+  bool active_ = false;
 };
 
 }  // namespace cagex::ui

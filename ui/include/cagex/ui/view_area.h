@@ -34,8 +34,9 @@ class ViewArea : public QWidget {
   explicit ViewArea(const PipelineController* controller, QWidget* parent = nullptr);
 
   RenderView* view(int index) const { return views_[index]; }
-  RenderView* active_view() const { return views_[active_]; }
-  int active_index() const { return active_; }
+  // The active view: marked by a frame, always one shown in the layout.
+  RenderView* active_view() const { return views_[active_index()]; }
+  int active_index() const;
   bool is_visible_in_layout(int index) const;
 
   void set_layout_mode(ViewLayout layout);
@@ -80,6 +81,7 @@ class ViewArea : public QWidget {
 
  private:
   void relayout();
+  void mark_active();
   void update_colours();
   void follow_camera(int from);
 
