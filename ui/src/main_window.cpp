@@ -20,6 +20,7 @@
 #include <QPainter>
 #include <QProgressBar>
 #include <QSaveFile>
+#include <QScrollArea>
 #include <QSettings>
 #include <QShowEvent>
 #include <QStackedWidget>
@@ -171,7 +172,13 @@ void MainWindow::build_docks() {
   study_ = new StudyPanel(this);
   auto* study_dock = new QDockWidget("Study", this);
   study_dock->setObjectName("dock.study");
-  study_dock->setWidget(study_);
+  // In a scroll area: the panel's own minimum height made the bottom docks
+  // take half the default window.
+  auto* study_scroll = new QScrollArea(this);
+  study_scroll->setWidgetResizable(true);
+  study_scroll->setFrameShape(QFrame::NoFrame);
+  study_scroll->setWidget(study_);
+  study_dock->setWidget(study_scroll);
   addDockWidget(Qt::BottomDockWidgetArea, study_dock);
   tabifyDockWidget(log_dock, study_dock);
   log_dock->raise();
