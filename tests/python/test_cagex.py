@@ -5,6 +5,7 @@ the cagex executable and CAGEX_SOURCE_DIR the checkout: python3 -m pytest
 tests/python (or python3 -m unittest discover tests/python).
 """
 import inspect
+import json
 import os
 import re
 import shutil
@@ -156,6 +157,25 @@ class RunEqualsCommandLine(Temp):
         with self.assertRaises(cagex.Mismatch) as ctx:
             cagex.run(s0=S0, s1=[S1, T0], t0=T0)
         self.assertIn("frame 1 of S1", str(ctx.exception))
+
+    def test_sequence_reference(self):
+        """Per-frame answers give what `cagex run --sequence-reference` gives."""
+        poses = [S1, S0]
+        answers = [REF, T0]
+        cli_out = os.path.join(self.tmp, "cli")
+        code, _, err = cli("run", "--s0", S0, "--s1", *poses, "--t0", T0, "--sequence-reference", *answers,
+                           "--out", cli_out, "--quiet", "--frames", "0")
+        self.assertEqual(code, 0, err)
+        with open(os.path.join(cli_out, "metrics.json")) as f:
+            expected = json.load(f)["sequence"]["targets"][0]["reference"]
+        for given in (answers, [cagex.read_mesh(p) for p in answers]):
+            r = cagex.run(s0=S0, s1=poses, t0=T0, sequence_reference=given, interpolation_frames=0)
+            errors = r.sequence.targets[0].reference_error
+            self.assertEqual([e["rms"] for e in errors], expected["rms"])
+            self.assertEqual([e["max"] for e in errors], expected["max"])
+        with self.assertRaises(cagex.InvalidArgument) as ctx:
+            cagex.run(s0=S0, s1=poses, t0=T0, sequence_reference=[T0])
+        self.assertIn("sequence", str(ctx.exception))
 
     def test_meshes_as_inputs(self):
         """Mesh objects give what their files give."""

@@ -32,7 +32,7 @@ def defaults():
     return {p["name"]: p["default"] for p in _TABLE}
 
 
-def run(*, s0, s1, t0, reference=None, out=None, progress=None, **params):
+def run(*, s0, s1, t0, reference=None, sequence_reference=None, out=None, progress=None, **params):
     """The whole run of `cagex run` (paper Sec. 3): align S0/S1 onto T0, one
     cage around both, coordinates, fit (Eq. 4), transfer, detail
     optimisation (Eq. 5), interpolation (Eq. 6), checks and measures.
@@ -43,13 +43,16 @@ def run(*, s0, s1, t0, reference=None, out=None, progress=None, **params):
     `cagex run --s1` takes them (a file, a folder, a printf pattern such as
     "gallop/%02d.obj" or a glob); t0: the target (a path or Mesh, or a list of them:
     one cage for all); reference: optional known answers, one per target;
+    sequence_reference: with a source sequence and one target, the target's
+    known answer per frame (paths, taken as s1's, or Meshes), as
+    `cagex run --sequence-reference`: SequenceTarget.reference_error;
     out: a folder to write what `cagex run --out` writes (else nothing is
     written); progress: optional callable progress(stage, fraction).
     **params: the parameter table's keys with '.' as '_' (the dotted key
     works too), same defaults, ranges and messages as the command line.
     Returns a cagex.RunResult.
     """
-    return _core._run(s0, s1, t0, reference, out, params, progress)
+    return _core._run(s0, s1, t0, reference, sequence_reference, out, params, progress)
 
 
 def _describe(p):

@@ -148,16 +148,19 @@ PipelineParams make_params(const py::dict& keywords) {
 // paths are taken as `cagex run --s1` takes them (a file, a folder, a printf
 // pattern or a glob, expanded by expand_sequence; several concatenated).
 PipelineInputs gather_inputs(PipelineParams& params, py::handle s0, py::handle s1_arg, py::handle t0,
-                             py::handle reference) {
-  const std::vector<py::object> targets = as_list(t0), references = as_list(reference), poses = as_list(s1_arg);
+                             py::handle reference, py::handle sequence_reference) {
+  const std::vector<py::object> targets = as_list(t0), references = as_list(reference), poses = as_list(s1_arg),
+                                answers = as_list(sequence_reference);
   if (targets.empty()) throw Error(ErrorKind::InvalidArgument, "run: at least one target t0 is required");
   if (poses.empty()) throw Error(ErrorKind::InvalidArgument, "run: s1 (a pose, or a list of poses) is required");
   bool all_paths = is_path(s0);
   for (const auto& f : poses) all_paths = all_paths && is_path(f);
   for (const auto& t : targets) all_paths = all_paths && is_path(t);
   for (const auto& r : references) all_paths = all_paths && is_path(r);
+  for (const auto& r : answers) all_paths = all_paths && is_path(r);
   params.t0.clear();
   params.reference.clear();
+  params.sequence_reference.clear();
   params.s1_frames.clear();
   if (all_paths) {
     params.s0 = as_path(s0);
@@ -168,6 +171,11 @@ PipelineInputs gather_inputs(PipelineParams& params, py::handle s0, py::handle s
     if (frames.size() > 1) params.s1_frames = frames;
     for (const auto& t : targets) params.t0.push_back(as_path(t));
     for (const auto& r : references) params.reference.push_back(as_path(r));
+    if (!answers.empty()) {
+      std::vector<std::string> answer_specs;
+      for (const auto& r : answers) answer_specs.push_back(as_path(r).string());
+      params.sequence_reference = expand_sequence(answer_specs);
+    }
     py::gil_scoped_release release;
     return read_pipeline_inputs(params);
   }
@@ -218,6 +226,11 @@ PipelineInputs gather_inputs(PipelineParams& params, py::handle s0, py::handle s
       throw Error(ErrorKind::Mismatch, "reference " + std::to_string(k) + ": has " +
                                            std::to_string(in.references.back().num_vertices()) +
                                            " vertices but its target has " + std::to_string(in.t0[k].num_vertices()));
+  }
+  // Per-frame answers (run_pipeline checks their count against the frames).
+  for (const auto& r : answers) {
+    std::filesystem::path path;
+    in.sequence_references.push_back(take(r, path).V);
   }
   return in;
 }
@@ -348,6 +361,14 @@ bounding-box diagonal (aligned S0, T0); ratio = output / source.)doc")
           "with in-betweens: every output frame (frames[k] at k * (inbetweens + 1)); empty without")
       .def_readonly("inverted_faces", &SequenceTarget::inverted_faces, "per frame (-1: not checked)")
       .def_readonly("detail_iterations", &SequenceTarget::detail_iterations)
+      .def_property_readonly(
+          "reference_error",
+          [](const SequenceTarget& t) {
+            py::list out;
+            for (const ReferenceError& e : t.reference_error) out.append(optional_error(e));
+            return out;
+          },
+          "per frame {rms, max, rms_offset_removed} to its answer (sequence_reference); empty without")
       .def_readonly("coherence", &SequenceTarget::coherence)
       .def_readonly("coherence_transfer", &SequenceTarget::coherence_transfer, "of the transfers T1, when optimised");
 
@@ -429,19 +450,19 @@ an earlier run's.)doc");
 
   m.def(
       "_run",
-      [](py::handle s0, py::handle s1, py::handle t0, py::handle reference, py::object out, py::dict keywords,
-         py::object progress) {
+      [](py::handle s0, py::handle s1, py::handle t0, py::handle reference, py::handle sequence_reference,
+         py::object out, py::dict keywords, py::object progress) {
         auto r = std::make_unique<RunOutput>();
         r->params = make_params(keywords);
         if (!out.is_none()) check_output_folder(as_path(out));
         const auto t_read = std::chrono::steady_clock::now();
-        const PipelineInputs inputs = gather_inputs(r->params, s0, s1, t0, reference);
+        const PipelineInputs inputs = gather_inputs(r->params, s0, s1, t0, reference, sequence_reference);
         r->read_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_read).count();
         r->result = call_long(progress, [&](Progress* p) { return run_pipeline(inputs, r->params, p); });
         if (!out.is_none()) write_outputs(*r, as_path(out));
         return r;
       },
-      "s0"_a, "s1"_a, "t0"_a, "reference"_a, "out"_a, "keywords"_a, "progress"_a);
+      "s0"_a, "s1"_a, "t0"_a, "reference"_a, "sequence_reference"_a, "out"_a, "keywords"_a, "progress"_a);
 }
 
 }  // namespace cagex::python

@@ -183,7 +183,9 @@ TransferStage transfer_target(const CageCoordinates& coords_t0, const Cage& cage
     st.check.fold_warnings.push_back(
         "the deformed cage intersects itself (" + std::to_string(pairs.size()) +
         " triangle pairs, paper Fig. 18) where it moves " + std::to_string(folds) +
-        " folded faces of T1: smooth the fit (--regularizer smoothness --regularize 3)");
+        " folded faces of T1: a smoother fit removes such folds at some cost in accuracy "
+        "(--regularizer smoothness --regularize 3; horse -> camel pose 01: 26 pairs and 30 folds -> 0, "
+        "error of T1 0.056 -> 0.062)");
   if (st.check.inverted_faces > 0)
     st.check.fold_warnings.push_back(std::to_string(st.check.inverted_faces) + " of " +
                                      std::to_string(T0.num_faces()) +
