@@ -27,8 +27,7 @@ std::string format_number(double v) {
   return buf;
 }
 
-namespace {
-
+// The date line of every document, "2026-12-18 15:04 UTC".
 std::string utc_now() {
   const std::time_t t = std::time(nullptr);
   std::tm tm{};
@@ -37,6 +36,8 @@ std::string utc_now() {
   std::strftime(buf, sizeof buf, "%Y-%m-%d %H:%M UTC", &tm);
   return buf;
 }
+
+namespace {
 
 Cell header(const std::string& text) {
   Cell c;

@@ -18,6 +18,9 @@
 namespace cagex::reporting {
 
 // Statistics of a measure's finite values.
+// Now, for a document's date line (document.cpp).
+std::string utc_now();
+
 struct Stats {
   int count = 0;
   double mean = 0, median = 0, p95 = 0, max = 0, min = 0;

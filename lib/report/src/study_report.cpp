@@ -35,15 +35,6 @@ Cell number_cell(const json& v) {
   return cell(format_number(v.get<double>()));
 }
 
-std::string utc_now() {
-  const std::time_t t = std::time(nullptr);
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%d %H:%M UTC", &tm);
-  return buf;
-}
-
 json read_study(const fs::path& dir) {
   const fs::path file = dir / "study.json";
   std::ifstream in(file);
