@@ -710,3 +710,68 @@ int main(int argc, char** argv) {
   QApplication::setApplicationName("gui_window");
   return RUN_ALL_TESTS();
 }
+
+// The comparison's times are what each branch's stages cost (a stage that was
+// up to date counts its last run), in metrics.json's stage_seconds too;
+// warnings name their branch and stage, and an omega-only re-run does not
+// post the upstream stages' warnings again.
+TEST(GuiWindow, BranchTimesAreStageCostsAndWarningsNameTheirBranch) {
+  REQUIRE_EXAMPLE();
+  auto w = make_window();
+  ASSERT_TRUE(run_example(*w));
+  PipelineController* c = w->controller();
+  w->set_comparison(true);
+  // One refinement step cannot converge: the Refine stage warns, per branch.
+  ASSERT_TRUE(c->set_parameter(StageId::Refine, "refine.iterations", 1));
+  const int before = w->log_panel()->count();
+  ASSERT_TRUE(run(*w));
+  QStringList posted = w->log_panel()->entries().mid(before);
+  auto count_with = [](const QStringList& lines, const QString& text) {
+    int n = 0;
+    for (const QString& l : lines) n += l.contains(text) ? 1 : 0;
+    return n;
+  };
+  EXPECT_EQ(count_with(posted, "A (MVC, joint cage) / Refine: refinement stopped after 1 iterations"), 1)
+      << posted.join("\n").toStdString();
+  EXPECT_EQ(count_with(posted, "B (GC, joint cage) / Refine: refinement stopped after 1 iterations"), 1)
+      << posted.join("\n").toStdString();
+
+  auto stage_seconds = [](const BranchResults& r) {
+    std::map<std::string, double> out;
+    if (r.result)
+      for (const auto& [k, v] : r.result->stage_seconds) out[k] = v;
+    return out;
+  };
+  const auto a1 = stage_seconds(c->results(0)), b1 = stage_seconds(c->results(1));
+  for (const char* stage : {"align", "cage", "coordinates", "fit", "transfer", "refine", "optimize", "interpolate"}) {
+    EXPECT_TRUE(a1.count(stage)) << stage;
+    EXPECT_TRUE(b1.count(stage)) << stage;
+  }
+  double sum = 0;
+  for (const auto& [k, v] : a1) sum += v;
+  EXPECT_DOUBLE_EQ(c->results(0).seconds, sum);
+
+  // Omega only: Optimise and Interpolate run again; the others keep their
+  // cost, and Refine's warning is not posted again.
+  ASSERT_TRUE(c->set_parameter(StageId::Optimise, "detail.omega", 0.2));
+  const int before2 = w->log_panel()->count();
+  ASSERT_TRUE(run(*w));
+  posted = w->log_panel()->entries().mid(before2);
+  EXPECT_EQ(count_with(posted, "/ Refine:"), 0) << posted.join("\n").toStdString();
+  const auto a2 = stage_seconds(c->results(0)), b2 = stage_seconds(c->results(1));
+  for (const char* stage : {"align", "cage", "coordinates", "fit", "transfer", "refine"}) {
+    EXPECT_EQ(a2.at(stage), a1.at(stage)) << stage;
+    EXPECT_EQ(b2.at(stage), b1.at(stage)) << stage;
+  }
+  EXPECT_NE(a2.at("optimize"), a1.at("optimize"));
+  // The cost of the whole branch, not the wall time of what ran.
+  EXPECT_GT(c->results(0).seconds, c->results(0).run_seconds);
+  EXPECT_GT(c->results(0).seconds, a2.at("coordinates") + a2.at("optimize"));
+  // The exported metrics carry them.
+  cagex::test::TempDir dir("gui-branch-times");
+  ASSERT_TRUE(ExportMeshesReaction::export_to(*w, QString::fromStdString(dir.path().string())));
+  std::ifstream in(dir / "B" / "metrics.json");
+  const nlohmann::json m = nlohmann::json::parse(in);
+  ASSERT_TRUE(m.contains("stage_seconds"));
+  EXPECT_DOUBLE_EQ(m["stage_seconds"]["coordinates"].get<double>(), b2.at("coordinates"));
+}

@@ -61,6 +61,7 @@ class StageObserver : public vtkCommand {
   PipelineController* controller = nullptr;
   std::function<void(std::function<void()>)> post;
   std::function<void(unsigned long, double, QString)> on_event;  // runs on the GUI thread
+  std::function<void(double)> on_end;  // runs where the filter ran (the worker): its seconds
   void Execute(vtkObject*, unsigned long event, void* data) override {
     double value = 0;
     QString text;
@@ -68,6 +69,7 @@ class StageObserver : public vtkCommand {
       start_ = Clock::now();
     } else if (event == vtkCommand::EndEvent) {
       value = std::chrono::duration<double>(Clock::now() - start_).count();
+      if (on_end) on_end(value);
     } else if (event == vtkCommand::ProgressEvent) {
       value = data ? *static_cast<double*>(data) : 0.0;
     } else if (event == vtkCommand::ErrorEvent || event == vtkCommand::WarningEvent) {
@@ -140,11 +142,19 @@ QVariant to_variant(const nlohmann::json& j) {
 
 }  // namespace
 
+// Seconds per branch and stage; < 0: never ran.
+using StageSeconds = std::array<std::array<double, kStageCount>, 2>;
+
 struct RunState {
   std::atomic<bool> cancel{false};
   std::array<bool, 2> branch_ok{{false, false}};
   std::array<BranchResults, 2> results;
-  std::array<QStringList, kStageCount> warnings;
+  // Per branch: the warnings of the stages that ran in this run.
+  std::array<std::array<QStringList, kStageCount>, 2> warnings;
+  // What each branch's stages cost: this run's (written by the observers on
+  // the worker thread, read after it ended) and, for stages that were up to
+  // date, their last run's.
+  StageSeconds seconds, previous;
   bool compare = false;
   std::shared_ptr<const SurfaceMesh> reference;  // for the result's errors, or null
   std::array<PipelineParams, 2> params;
@@ -158,7 +168,15 @@ struct RunBook {
   std::array<bool, kStageCount> executed{};
   std::array<bool, kStageCount> failed{};
   std::array<QStringList, kStageCount> warnings;
+  StageSeconds branch_seconds;  // per branch, each stage's last execution
 };
+
+// The stage names of metrics.json's stage_seconds (cagex run's).
+static const char* stage_seconds_key(StageId stage) {
+  static const char* keys[] = {"inputs", "align", "cage", "coordinates",
+                               "fit", "transfer", "refine", "optimize", "interpolate"};
+  return keys[int(stage)];
+}
 
 PipelineController::PipelineController(QObject* parent)
     : QObject(parent), pipeline_(make_stage_pipeline()), book_(std::make_unique<RunBook>()) {
@@ -172,6 +190,7 @@ PipelineController::PipelineController(QObject* parent)
   set_parameter_text(params_[1], "coordinates.kind", "gc", "comparison");
   for (int b = 0; b < 2; ++b) cagex::vtk::apply_parameters(pipeline_->branches[b], params_[b]);
   RunBook& book = *book_;
+  for (auto& branch : book.branch_seconds) branch.fill(-1.0);
   for (int b = 0; b < 2; ++b) {
     for (int s = 0; s < kStageCount; ++s) {
       for (vtkAlgorithm* alg : stage_algorithms(pipeline_->branches[b], stage_at(s))) {
@@ -180,7 +199,14 @@ PipelineController::PipelineController(QObject* parent)
         obs->post = [this](std::function<void()> f) {
           QMetaObject::invokeMethod(this, std::move(f), Qt::QueuedConnection);
         };
-        obs->on_event = [this, stage](unsigned long event, double value, QString text) {
+        // run_ is set before the worker starts and reset after it ended.
+        obs->on_end = [this, b, s](double seconds) {
+          if (const std::shared_ptr<RunState> state = run_) {
+            double& slot = state->seconds[b][s];
+            slot = (slot < 0 ? 0.0 : slot) + seconds;
+          }
+        };
+        obs->on_event = [this, stage, b](unsigned long event, double value, QString text) {
           RunBook& bk = *book_;
           NodeStatus& st = status_[int(stage)];
           if (event == vtkCommand::StartEvent) {
@@ -197,11 +223,11 @@ PipelineController::PipelineController(QObject* parent)
           } else if (event == vtkCommand::ErrorEvent) {
             bk.failed[int(stage)] = true;
             st.message = text;
-            log(2, QString("%1: %2").arg(stage_name(stage), text));
+            log(2, QString("%1: %2").arg(where_of(b, stage), text));
           } else if (event == vtkCommand::WarningEvent) {
             bk.warnings[int(stage)] << text;
             st.message = text;
-            log(1, QString("%1: %2").arg(stage_name(stage), text));
+            log(1, QString("%1: %2").arg(where_of(b, stage), text));
           }
           emit status_changed(stage);
         };
@@ -409,6 +435,16 @@ void PipelineController::refresh_states() {
   }
 }
 
+QString PipelineController::branch_label(int branch) const {
+  return QString("%1, %2 cage").arg(QString(cagex::to_string(params_[branch].coords)).toUpper(),
+                                    QString(cagex::to_string(params_[branch].cage.kind)));
+}
+
+QString PipelineController::where_of(int branch, StageId stage) const {
+  if (!comparison_) return stage_name(stage);
+  return QString("%1 (%2) / %3").arg(branch == 0 ? "A" : "B", branch_label(branch), stage_name(stage));
+}
+
 bool PipelineController::run() {
   if (worker_) return false;
   if (!inputs_complete()) {
@@ -431,12 +467,11 @@ bool PipelineController::run() {
   if (inputs_[int(InputSlot::Reference)])
     state->reference = std::make_shared<const SurfaceMesh>(
         cagex::vtk::from_polydata(inputs_[int(InputSlot::Reference)], "reference"));
+  for (auto& branch : state->seconds) branch.fill(-1.0);
+  state->previous = book.branch_seconds;
   run_ = state;
   StagePipeline* p = pipeline_.get();
-  std::array<QString, 2> labels;
-  for (int b = 0; b < 2; ++b)
-    labels[b] = QString("%1, %2 cage").arg(QString(cagex::to_string(params_[b].coords)).toUpper(),
-                                           QString(cagex::to_string(params_[b].cage.kind)));
+  const std::array<QString, 2> labels{{branch_label(0), branch_label(1)}};
   // The worker: the GUI thread does not touch the pipeline until it ends.
   worker_ = QThread::create([p, state, labels] {
     for (int b = 0; b < (state->compare ? 2 : 1); ++b) {
@@ -457,7 +492,9 @@ bool PipelineController::run() {
           ok = ok && alg->GetAbortExecute() == 0;
           for (auto& w : attached_warnings(alg)) {
             state->results[b].warnings << w;
-            if (!state->warnings[s].contains(w)) state->warnings[s] << w;
+            // Posted again only by a stage that ran again (an omega change
+            // does not repost the transfer's warnings).
+            if (state->seconds[b][s] >= 0 && !state->warnings[b][s].contains(w)) state->warnings[b][s] << w;
           }
         }
       BranchResults& r = state->results[b];
@@ -468,16 +505,26 @@ bool PipelineController::run() {
       r.t1 = copy_of(branch.transfer->GetOutputPort());
       r.t_op = copy_of(branch.detail->GetOutputPort());
       r.params = state->params[b];
+      // What the branch's stages cost: this run's, or their last run's.
+      std::vector<std::pair<std::string, double>> stage_seconds;
+      r.seconds = 0;
+      for (int s = 1; s < kStageCount; ++s) {
+        const double sec = state->seconds[b][s] >= 0 ? state->seconds[b][s] : state->previous[b][s];
+        if (sec < 0) continue;
+        stage_seconds.emplace_back(stage_seconds_key(stage_at(s)), sec);
+        r.seconds += sec;
+      }
       if (ok && !state->cancel) {
         try {
-          r.result = std::make_shared<const PipelineResult>(
-              cagex::vtk::collect_result(branch, state->reference.get()));
+          auto result = std::make_shared<PipelineResult>(cagex::vtk::collect_result(branch, state->reference.get()));
+          result->stage_seconds = std::move(stage_seconds);
+          r.result = std::move(result);
         } catch (const std::exception&) {
           ok = false;  // the filters reported why
         }
       }
       r.frames = std::move(frames);
-      r.seconds = std::chrono::duration<double>(Clock::now() - start).count();
+      r.run_seconds = std::chrono::duration<double>(Clock::now() - start).count();
       r.label = labels[b];
       state->branch_ok[b] = ok && !state->cancel && r.t_op;
     }
@@ -537,15 +584,21 @@ void PipelineController::on_worker_done() {
     if (!any_failed)
       for (auto& producer : pipeline_->producers) book.run_mtime[producer] = producer->GetMTime();
     // Warnings the filters attached to their outputs (points outside the
-    // cage, a self-intersecting deformed cage, inverted faces), on their node.
-    for (int s = 1; s < kStageCount; ++s)
-      for (const QString& w : state->warnings[s]) {
-        log(1, QString("%1: %2").arg(stage_name(stage_at(s)), w));
-        book.warnings[s] << w;
-        status_[s].message = w;
-      }
+    // cage, a self-intersecting deformed cage, inverted faces), on their
+    // node, named by branch and stage.
     for (int b = 0; b < branches; ++b)
-      if (state->branch_ok[b]) results_[b] = state->results[b];
+      for (int s = 1; s < kStageCount; ++s)
+        for (const QString& w : state->warnings[b][s]) {
+          log(1, QString("%1: %2").arg(where_of(b, stage_at(s)), w));
+          book.warnings[s] << w;
+          status_[s].message = w;
+        }
+    for (int b = 0; b < branches; ++b) {
+      if (!state->branch_ok[b]) continue;
+      results_[b] = state->results[b];
+      for (int s = 1; s < kStageCount; ++s)
+        if (state->seconds[b][s] >= 0) book.branch_seconds[b][s] = state->seconds[b][s];
+    }
     if (!ok) log(2, "run failed: the last good results stay in place");
   }
   for (int s = 1; s < kStageCount; ++s)

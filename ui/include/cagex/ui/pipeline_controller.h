@@ -79,7 +79,10 @@ struct BranchResults {
   PipelineParams params;  // the parameters (and input paths) it was made with
   vtkSmartPointer<vtkPolyData> aligned_s0, aligned_s1, cage, deformed_cage, t1, t_op;
   std::vector<vtkSmartPointer<vtkPolyData>> frames;  // T0 -> T_op
-  double seconds = 0;                                 // wall time of the branch's last run
+  // What the branch's stages cost: each stage's last execution (a stage that
+  // was up to date counts what it cost when it ran), as in result->stage_seconds.
+  double seconds = 0;
+  double run_seconds = 0;  // wall time of the branch's last run (only what was out of date)
   QStringList warnings;
   QString label;  // e.g. "MVC, custom cage"
 };
@@ -145,6 +148,9 @@ class PipelineController : public QObject {
   void refresh_states();
   void on_worker_done();
   void log(int severity, const QString& text) { emit log_message(severity, text); }
+  // "A (MVC, joint cage) / Transfer" in comparison mode, else "Transfer".
+  QString where_of(int branch, StageId stage) const;
+  QString branch_label(int branch) const;  // "MVC, joint cage"
 
   std::unique_ptr<StagePipeline> pipeline_;
   std::unique_ptr<RunBook> book_;
