@@ -21,6 +21,7 @@
 #include <QMenuBar>
 #include <QRegularExpression>
 #include <QSettings>
+#include <QStandardItemModel>
 #include <QTableWidget>
 #include <QToolBar>
 #include <QToolButton>
@@ -56,6 +57,7 @@
 #include "cagex/ui/render_view.h"
 #include "cagex/ui/stage_panel.h"
 #include "cagex/ui/surface_format.h"
+#include "cagex/ui/view_area.h"
 #include "test_support.h"
 
 using namespace cagex::ui;
@@ -774,4 +776,85 @@ TEST(GuiWindow, BranchTimesAreStageCostsAndWarningsNameTheirBranch) {
   const nlohmann::json m = nlohmann::json::parse(in);
   ASSERT_TRUE(m.contains("stage_seconds"));
   EXPECT_DOUBLE_EQ(m["stage_seconds"]["coordinates"].get<double>(), b2.at("coordinates"));
+}
+
+// Colour ranges: the range drawn is shown in the min/max fields, editable with
+// "fixed"; "symmetric" only for signed measures; a locked range stays across
+// animation frames; the error to the reference is not drawn on in-between
+// frames as if the final pose's answer were theirs.
+TEST(GuiWindow, ColourRangeFieldsLockAndSignedPresets) {
+  REQUIRE_EXAMPLE();
+  auto w = make_window();
+  ASSERT_TRUE(run_example(*w));
+  ViewArea* views = w->views();
+  auto* preset = w->findChild<QComboBox*>("range_preset");
+  auto* lo = w->findChild<QDoubleSpinBox*>("range_min");
+  auto* hi = w->findChild<QDoubleSpinBox*>("range_max");
+  ASSERT_TRUE(preset && lo && hi);
+  auto* model = qobject_cast<QStandardItemModel*>(preset->model());
+  ASSERT_TRUE(model);
+
+  // Signed measure: symmetric is offered and gives [-m, m].
+  w->set_colour_map(ColourMap::AreaDistortion);
+  EXPECT_TRUE(model->item(int(RangePreset::Symmetric))->isEnabled());
+  w->set_range_preset(RangePreset::Symmetric);
+  EXPECT_EQ(views->range_preset(), RangePreset::Symmetric);
+  EXPECT_DOUBLE_EQ(views->colour_range()[0], -views->colour_range()[1]);
+  // The fields show the range drawn, read-only outside "fixed".
+  EXPECT_FALSE(lo->isEnabled());
+  EXPECT_DOUBLE_EQ(lo->value(), std::round(views->colour_range()[0] * 1e6) / 1e6);
+  EXPECT_DOUBLE_EQ(hi->value(), std::round(views->colour_range()[1] * 1e6) / 1e6);
+  // An unsigned measure: symmetric is not offered and falls back to auto.
+  w->set_colour_map(ColourMap::DetailLoss);
+  EXPECT_FALSE(model->item(int(RangePreset::Symmetric))->isEnabled());
+  EXPECT_EQ(views->range_preset(), RangePreset::Auto);
+  w->set_range_preset(RangePreset::Symmetric);
+  EXPECT_EQ(views->range_preset(), RangePreset::Auto);
+  EXPECT_GE(views->colour_range()[0], 0.0);
+
+  // Fixed: the fields set the range; a reversed one is refused.
+  w->set_fixed_range(0.0, 0.004);
+  EXPECT_EQ(views->range_preset(), RangePreset::Fixed);
+  EXPECT_TRUE(lo->isEnabled() && hi->isEnabled());
+  EXPECT_EQ(views->colour_range(), (std::array<double, 2>{{0.0, 0.004}}));
+  const int warnings = w->log_panel()->count(1);
+  w->set_fixed_range(0.5, 0.1);
+  EXPECT_EQ(views->colour_range(), (std::array<double, 2>{{0.0, 0.004}}));
+  EXPECT_EQ(w->log_panel()->count(1), warnings + 1);
+  hi->setValue(0.002);
+  emit hi->editingFinished();
+  EXPECT_EQ(views->colour_range(), (std::array<double, 2>{{0.0, 0.002}}));
+
+  // Lock: the per-frame range of a percentile preset stays put.
+  w->set_colour_map(ColourMap::MeanCurvature);
+  w->set_range_preset(RangePreset::Percentile);
+  const int n = views->frame_count();
+  ASSERT_GE(n, 3);
+  views->set_frame(0);
+  const auto first = views->colour_range();
+  bool differs = false;
+  for (int f = 1; f < n; ++f) {
+    views->set_frame(f);
+    differs |= views->colour_range() != first;
+  }
+  ASSERT_TRUE(differs) << "the frames' percentile ranges are all equal: the lock test would prove nothing";
+  views->set_frame(0);
+  w->set_range_locked(true);
+  for (int f = 1; f < n; ++f) {
+    views->set_frame(f);
+    EXPECT_EQ(views->colour_range(), first) << "frame " << f;
+  }
+  w->set_range_locked(false);
+  views->set_frame(n - 1);
+  views->set_frame(0);
+  EXPECT_EQ(views->colour_range(), first);
+
+  // The error to the reference on an in-between frame: not drawn, said why.
+  w->set_colour_map(ColourMap::ErrorToReference);
+  views->set_frame(-1);
+  EXPECT_TRUE(views->colour_map_problem().isEmpty()) << views->colour_map_problem().toStdString();
+  views->set_frame(1);
+  EXPECT_TRUE(views->colour_map_problem().contains("final pose")) << views->colour_map_problem().toStdString();
+  views->set_frame(n - 1);
+  EXPECT_TRUE(views->colour_map_problem().isEmpty());
 }

@@ -36,6 +36,10 @@ const char* colour_map_title(ColourMap map) {
                                  "Folded faces"};
   return titles[int(map)];
 }
+bool colour_map_is_signed(ColourMap map) {
+  return map == ColourMap::MeanCurvature || map == ColourMap::GaussianCurvature ||
+         map == ColourMap::AreaDistortion || map == ColourMap::EdgeLengthChange;
+}
 ColourMap colour_map_from_key(const QString& key) {
   for (int i = 0; i < kColourMapCount; ++i)
     if (key == colour_map_key(ColourMap(i))) return ColourMap(i);

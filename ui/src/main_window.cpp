@@ -4,7 +4,10 @@
 #include <QAction>
 #include <QApplication>
 #include <QCloseEvent>
+#include <QCheckBox>
 #include <QComboBox>
+#include <QDoubleSpinBox>
+#include <QStandardItemModel>
 #include <QDialog>
 #include <QDialogButtonBox>
 #include <QDir>
@@ -33,6 +36,7 @@
 #include <QVBoxLayout>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <functional>
 #include <nlohmann/json.hpp>
@@ -339,6 +343,36 @@ void MainWindow::build_menus() {
   connect(preset_box_, QOverload<int>::of(&QComboBox::currentIndexChanged), this,
           [this](int i) { set_range_preset(RangePreset(i)); });
   tools->addWidget(preset_box_);
+  // The range drawn; editable with the "fixed" preset.
+  auto range_field = [this](const char* name, const QString& tip) {
+    auto* box = new QDoubleSpinBox(this);
+    box->setObjectName(name);
+    box->setDecimals(6);
+    box->setRange(-1e12, 1e12);
+    box->setStepType(QAbstractSpinBox::AdaptiveDecimalStepType);
+    box->setKeyboardTracking(false);
+    box->setEnabled(false);
+    box->setMaximumWidth(90);
+    box->setToolTip(tip);
+    connect(box, &QDoubleSpinBox::editingFinished, this, [this] {
+      if (views_->range_preset() == RangePreset::Fixed) set_fixed_range(range_min_->value(), range_max_->value());
+    });
+    return box;
+  };
+  range_min_ = range_field("range_min", "Lowest value of the colour range (editable with the fixed preset)");
+  range_max_ = range_field("range_max", "Highest value of the colour range (editable with the fixed preset)");
+  tools->addWidget(range_min_);
+  tools->addWidget(range_max_);
+  range_lock_ = new QCheckBox("lock", this);
+  range_lock_->setObjectName("range_lock");
+  range_lock_->setToolTip("Keep the colour range across animation frames, branches and re-runs");
+  connect(range_lock_, &QCheckBox::toggled, this, [this](bool on) { set_range_locked(on); });
+  tools->addWidget(range_lock_);
+  connect(views_, &ViewArea::colour_range_changed, this, [this](double lo, double hi) {
+    const QSignalBlocker block_min(range_min_), block_max(range_max_);
+    range_min_->setValue(lo);
+    range_max_->setValue(hi);
+  });
   tools->addWidget(new QLabel(" B: ", this));
   compare_coords_box_ = new QComboBox(this);
   compare_coords_box_->setObjectName("compare_coords");
@@ -552,6 +586,18 @@ void MainWindow::set_colour_map(ColourMap map) {
     colour_box_->setCurrentIndex(int(map));  // comes back here through the signal
     return;
   }
+  // "symmetric" is for signed measures only.
+  const bool is_signed = colour_map_is_signed(map) || map == ColourMap::None;
+  if (auto* model = qobject_cast<QStandardItemModel*>(preset_box_->model()))
+    if (QStandardItem* item = model->item(int(RangePreset::Symmetric))) {
+      item->setEnabled(is_signed);
+      item->setToolTip(is_signed ? QString() : QString("%1 is not signed").arg(colour_map_title(map)));
+    }
+  if (!is_signed && views_->range_preset() == RangePreset::Symmetric) {
+    const QSignalBlocker block(preset_box_);
+    preset_box_->setCurrentIndex(int(RangePreset::Auto));
+    views_->set_range_preset(RangePreset::Auto);
+  }
   views_->set_colour_map(map);
   if (!views_->colour_map_problem().isEmpty())
     log_->append(1, QString("%1: %2").arg(colour_map_title(map), views_->colour_map_problem()));
@@ -562,7 +608,39 @@ void MainWindow::set_range_preset(RangePreset preset) {
     preset_box_->setCurrentIndex(int(preset));
     return;
   }
+  if (preset == RangePreset::Symmetric && !colour_map_is_signed(views_->colour_map()) &&
+      views_->colour_map() != ColourMap::None) {
+    log_->append(1, QString("colour range: symmetric is for signed measures, %1 is not")
+                        .arg(colour_map_title(views_->colour_map())));
+    set_range_preset(RangePreset::Auto);
+    return;
+  }
+  range_min_->setEnabled(preset == RangePreset::Fixed);
+  range_max_->setEnabled(preset == RangePreset::Fixed);
+  // Fixed starts from the range shown.
   views_->set_range_preset(preset, views_->colour_range());
+}
+
+void MainWindow::set_fixed_range(double minimum, double maximum) {
+  if (!(minimum < maximum) || !std::isfinite(minimum) || !std::isfinite(maximum)) {
+    log_->append(1, QString("colour range: the minimum (%1) must be below the maximum (%2)").arg(minimum).arg(maximum));
+    return;
+  }
+  if (preset_box_->currentIndex() != int(RangePreset::Fixed)) {
+    const QSignalBlocker block(preset_box_);
+    preset_box_->setCurrentIndex(int(RangePreset::Fixed));
+  }
+  range_min_->setEnabled(true);
+  range_max_->setEnabled(true);
+  views_->set_range_preset(RangePreset::Fixed, {{minimum, maximum}});
+}
+
+void MainWindow::set_range_locked(bool on) {
+  if (range_lock_->isChecked() != on) {
+    range_lock_->setChecked(on);  // comes back here through the signal
+    return;
+  }
+  views_->set_range_locked(on);
 }
 
 bool MainWindow::export_metrics(const QString& path) {

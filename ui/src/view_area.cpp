@@ -168,6 +168,13 @@ void ViewArea::set_colour_map(ColourMap map) {
 void ViewArea::set_range_preset(RangePreset preset, std::array<double, 2> fixed) {
   preset_ = preset;
   fixed_ = fixed;
+  locked_valid_ = false;  // a new preset is a new range, locked again at once
+  refresh();
+}
+
+void ViewArea::set_range_locked(bool on) {
+  locked_ = on;
+  locked_valid_ = false;
   refresh();
 }
 
@@ -257,6 +264,9 @@ void ViewArea::refresh() {
                                               comparison_ ? frame_or_final(b, frame_) : nullptr}};
   map_problem_.clear();
   std::vector<const Colouring*> used;
+  // The reference is the final pose's answer: an animation frame between
+  // T0 and T_op is not compared with it as if it were its own.
+  const bool in_between = frame_ >= 0 && frame_ < frame_count() - 1;
   for (int i = Target; i < kViewCount; ++i) {
     if (!shown[i]) continue;
     if (map_ == ColourMap::None) continue;
@@ -264,6 +274,11 @@ void ViewArea::refresh() {
     const bool rest_only = i == Target && map_ != ColourMap::MeanCurvature &&
                            map_ != ColourMap::GaussianCurvature;
     if (rest_only) continue;
+    if (map_ == ColourMap::ErrorToReference && in_between && (i == Result || i == Comparison)) {
+      map_problem_ = QString("the reference is the final pose's answer: the error is shown on T_op and the "
+                             "last frame, not on frame %1 of %2").arg(frame_ + 1).arg(frame_count());
+      continue;
+    }
     colourings[i] = colour_mesh(map_, shown[i], t0, reference);
     if (!colourings[i].unavailable.isEmpty()) {
       map_problem_ = colourings[i].unavailable;
@@ -279,7 +294,13 @@ void ViewArea::refresh() {
     diverging |= col->diverging;
     if (colormap.empty()) colormap = col->colormap;
   }
-  range_ = shared_range(preset_, used, fixed_);
+  if (!locked_ || !locked_valid_ || locked_map_ != map_) {
+    if (coloured || !locked_) range_ = shared_range(preset_, used, fixed_);
+    if (locked_ && coloured) {
+      locked_valid_ = true;
+      locked_map_ = map_;
+    }
+  }
   vtkSmartPointer<vtkLookupTable> lut = coloured ? make_lookup_table(diverging, range_, colormap) : nullptr;
 
   auto item = [](vtkPolyData* mesh, bool cage, double dx = 0) {
@@ -315,11 +336,12 @@ void ViewArea::refresh() {
       for (double v : area.values) sum += std::abs(v);
       text += QString("\nmean |log2 area ratio| %1").arg(sum / area.values.size(), 0, 'g', 3);
     }
-    // The run's own number (cagex::reference_error, as in metrics.json).
+    // The run's own number (cagex::reference_error, as in metrics.json): the
+    // final result's, whatever frame is shown.
     if (r.result && !r.result->targets.empty()) {
       const cagex::TargetResult& t = r.result->targets[0];
       const auto& e = t.optimized ? t.error_optimized : t.refined ? t.error_refined : t.error;
-      if (e) text += QString("\nRMS error / diag %1").arg(e->rms, 0, 'g', 3);
+      if (e) text += QString("\nRMS error / diag %1%2").arg(e->rms, 0, 'g', 3).arg(in_between ? " (T_op)" : "");
     }
     return text;
   };
@@ -328,6 +350,7 @@ void ViewArea::refresh() {
   for (int i = 0; i < kViewCount; ++i)
     views_[i]->set_colouring(i >= Target && colourings[i].mesh ? lut.GetPointer() : nullptr,
                              colour_map_title(map_));
+  if (coloured) emit colour_range_changed(range_[0], range_[1]);
   // Fit the cameras when the shown models change (new inputs, new
   // alignment) and when a target's first results come (its deformed cage).
   const bool new_target = t0 && t0 != fitted_target_;

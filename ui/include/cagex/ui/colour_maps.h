@@ -30,6 +30,9 @@ enum class ColourMap {
 constexpr int kColourMapCount = 9;
 const char* colour_map_key(ColourMap map);    // "none", "mean-curvature", ...
 const char* colour_map_title(ColourMap map);  // "Mean curvature", ...
+// Signed measures (curvatures, log2 area ratio, edge-length change): the
+// symmetric range preset is offered only for these.
+bool colour_map_is_signed(ColourMap map);
 ColourMap colour_map_from_key(const QString& key);  // None when unknown
 
 enum class RangePreset { Auto, Symmetric, Percentile, Fixed };

@@ -14,7 +14,9 @@
 #include "cagex/ui/pipeline_controller.h"
 #include "cagex/ui/view_area.h"
 
+class QCheckBox;
 class QComboBox;
+class QDoubleSpinBox;
 class QDockWidget;
 class QLabel;
 class QMenu;
@@ -91,6 +93,9 @@ class MainWindow : public QMainWindow {
   void set_colour_map(ColourMap map);
   ColourMap colour_map() const { return views_->colour_map(); }
   void set_range_preset(RangePreset preset);
+  // The "fixed" preset with this range (the toolbar's min and max fields).
+  void set_fixed_range(double minimum, double maximum);
+  void set_range_locked(bool on);
   void set_comparison(bool on);
   bool comparison() const { return controller_->comparison(); }
   void set_layout_mode(ViewLayout layout);
@@ -132,6 +137,9 @@ class MainWindow : public QMainWindow {
   QLabel* status_text_ = nullptr;
   QComboBox* colour_box_ = nullptr;
   QComboBox* preset_box_ = nullptr;
+  QDoubleSpinBox* range_min_ = nullptr;
+  QDoubleSpinBox* range_max_ = nullptr;
+  QCheckBox* range_lock_ = nullptr;
   QComboBox* compare_coords_box_ = nullptr;
   QComboBox* compare_cage_box_ = nullptr;
   QMenu* recent_menu_ = nullptr;

@@ -60,6 +60,10 @@ class ViewArea : public QWidget {
   void set_range_preset(RangePreset preset, std::array<double, 2> fixed = {{0, 1}});
   RangePreset range_preset() const { return preset_; }
   std::array<double, 2> colour_range() const { return range_; }
+  // Locked: the range stays as it is across animation frames, branches and
+  // re-runs (a new colour map gets its range once, then keeps it).
+  void set_range_locked(bool on);
+  bool range_locked() const { return locked_; }
   QString colour_map_problem() const { return map_problem_; }
 
   // Animation frame of the result views (clamped); -1: the final T_op.
@@ -79,6 +83,10 @@ class ViewArea : public QWidget {
   // The active view, or all views of the layout composed as on screen.
   QImage capture(bool whole_area, int magnification, bool transparent);
 
+ signals:
+  // The range the colour maps are drawn with, after each refresh that colours.
+  void colour_range_changed(double minimum, double maximum);
+
  private:
   void relayout();
   void mark_active();
@@ -95,6 +103,9 @@ class ViewArea : public QWidget {
   ColourMap map_ = ColourMap::None;
   RangePreset preset_ = RangePreset::Auto;
   std::array<double, 2> fixed_{{0, 1}}, range_{{0, 1}};
+  bool locked_ = false;
+  ColourMap locked_map_ = ColourMap::None;  // the map range_ was locked for
+  bool locked_valid_ = false;
   QString map_problem_;
   int frame_ = -1;
   vtkSmartPointer<vtkCamera> shared_camera_;
