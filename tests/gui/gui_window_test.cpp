@@ -32,6 +32,9 @@
 #include <vtkActorCollection.h>
 #include <vtkCamera.h>
 #include <vtkGenericOpenGLRenderWindow.h>
+#include <vtkImageData.h>
+#include <vtkNew.h>
+#include <vtkWindowToImageFilter.h>
 #include <vtkPolyData.h>
 #include <vtkProperty.h>
 #include <vtkRenderWindowInteractor.h>
@@ -49,6 +52,8 @@
 #include <nlohmann/json.hpp>
 
 #include "cagex/pipeline/run_info.h"
+#include "cagex/quality/quality.h"
+#include "cagex/ui/histogram_view.h"
 #include "cagex/ui/log_panel.h"
 #include "cagex/ui/main_window.h"
 #include "cagex/ui/metrics_panel.h"
@@ -301,7 +306,7 @@ TEST(GuiWindow, MenusReachEveryDockAndTheHelp) {
     if (top->text().remove('&') == "View") view_menu = top->menu();
   ASSERT_NE(view_menu, nullptr);
   ASSERT_GE(w->docks().size(), 3u);
-  ASSERT_EQ(w->docks().size(), 5u) << "Pipeline, Properties, Log, Study, Metrics";
+  ASSERT_EQ(w->docks().size(), 6u) << "Pipeline, Properties, Log, Study, Metrics, Histogram";
   for (QDockWidget* d : w->docks()) {
     // (A dock behind another's tab is shown but not visible: isHidden.)
     QAction* toggle = d->toggleViewAction();
@@ -857,4 +862,58 @@ TEST(GuiWindow, ColourRangeFieldsLockAndSignedPresets) {
   EXPECT_TRUE(views->colour_map_problem().contains("final pose")) << views->colour_map_problem().toStdString();
   views->set_frame(n - 1);
   EXPECT_TRUE(views->colour_map_problem().isEmpty());
+}
+
+// The Histogram dock (a tab beside the Metrics): the colour map shown, per branch, on the
+// views' shared range, with its statistics; drawn by VTK's charts.
+TEST(GuiWindow, MetricsDockHistogramOfTheShownColourMap) {
+  REQUIRE_EXAMPLE();
+  auto w = make_window();
+  ASSERT_TRUE(run_example(*w));
+  w->set_comparison(true);
+  ASSERT_TRUE(run(*w));
+  HistogramView* h = w->histogram();
+  ASSERT_TRUE(h);
+  w->set_colour_map(ColourMap::None);
+  EXPECT_EQ(h->series_count(), 0);
+  w->set_colour_map(ColourMap::AreaDistortion);
+  ASSERT_EQ(h->series_count(), 2);
+  const int faces = int(w->controller()->results(0).t_op->GetNumberOfCells());
+  for (int b = 0; b < 2; ++b) {
+    const std::vector<double>& v = w->views()->shown_values(b);
+    ASSERT_EQ(int(v.size()), faces);
+    double total = 0;
+    for (double c : h->counts(b)) total += c;
+    EXPECT_EQ(total, double(faces));
+    const cagex::ValueStats s = cagex::value_stats(Eigen::Map<const Eigen::VectorXd>(v.data(), Eigen::Index(v.size())));
+    EXPECT_EQ(h->stats(b).mean, s.mean);
+    EXPECT_EQ(h->stats(b).p95, s.p95);
+  }
+  EXPECT_TRUE(h->summary().contains("A: MVC")) << h->summary().toStdString();
+  EXPECT_TRUE(h->summary().contains("B: GC")) << h->summary().toStdString();
+  EXPECT_TRUE(h->summary().contains("95th percentile"));
+  // The branches differ (MVC vs GC): not one series drawn twice.
+  EXPECT_NE(h->counts(0), h->counts(1));
+
+  // Drawn: the chart has bars in both branch colours.
+  dock(*w, "dock.histogram")->raise();
+  QApplication::processEvents();
+  h->chart_widget()->renderWindow()->Render();
+  vtkNew<vtkWindowToImageFilter> grab;
+  grab->SetInput(h->chart_widget()->renderWindow());
+  grab->ReadFrontBufferOff();
+  grab->Update();
+  vtkImageData* img = grab->GetOutput();
+  int dims[3];
+  img->GetDimensions(dims);
+  int blue = 0, orange = 0;
+  for (int y = 0; y < dims[1]; ++y)
+    for (int x = 0; x < dims[0]; ++x) {
+      const auto* p = static_cast<unsigned char*>(img->GetScalarPointer(x, y, 0));
+      blue += std::abs(p[0] - 0) < 30 && std::abs(p[1] - 114) < 30 && std::abs(p[2] - 178) < 30;
+      orange += std::abs(p[0] - 230) < 30 && std::abs(p[1] - 159) < 30 && std::abs(p[2] - 0) < 30;
+    }
+  EXPECT_GT(blue, 20);
+  EXPECT_GT(orange, 20);
+  ASSERT_TRUE(w->save_window_screenshot("gui_window_metrics_histogram.png"));
 }

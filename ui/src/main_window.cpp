@@ -45,6 +45,7 @@
 #include <vtkVersion.h>
 
 #include "cagex/pipeline/project.h"
+#include "cagex/ui/histogram_view.h"
 #include "cagex/pipeline/run_info.h"
 #include "cagex/ui/log_panel.h"
 #include "cagex/ui/metrics_panel.h"
@@ -199,9 +200,16 @@ void MainWindow::build_docks() {
   metrics_dock->setWidget(metrics_);
   addDockWidget(Qt::BottomDockWidgetArea, metrics_dock);
   tabifyDockWidget(log_dock, metrics_dock);
+  // The histogram of the colour map shown, per branch, a tab beside the metrics.
+  histogram_ = new HistogramView(this);
+  auto* histogram_dock = new QDockWidget("Histogram", this);
+  histogram_dock->setObjectName("dock.histogram");
+  histogram_dock->setWidget(histogram_);
+  addDockWidget(Qt::BottomDockWidgetArea, histogram_dock);
+  tabifyDockWidget(log_dock, histogram_dock);
   log_dock->raise();
 
-  docks_ = {graph_dock, panel_dock, log_dock, study_dock, metrics_dock};
+  docks_ = {graph_dock, panel_dock, log_dock, study_dock, metrics_dock, histogram_dock};
   lay_out_docks();
 }
 
@@ -368,6 +376,7 @@ void MainWindow::build_menus() {
   range_lock_->setToolTip("Keep the colour range across animation frames, branches and re-runs");
   connect(range_lock_, &QCheckBox::toggled, this, [this](bool on) { set_range_locked(on); });
   tools->addWidget(range_lock_);
+  connect(views_, &ViewArea::colour_values_changed, this, &MainWindow::update_histogram);
   connect(views_, &ViewArea::colour_range_changed, this, [this](double lo, double hi) {
     const QSignalBlocker block_min(range_min_), block_max(range_max_);
     range_min_->setValue(lo);
@@ -619,6 +628,21 @@ void MainWindow::set_range_preset(RangePreset preset) {
   range_max_->setEnabled(preset == RangePreset::Fixed);
   // Fixed starts from the range shown.
   views_->set_range_preset(preset, views_->colour_range());
+}
+
+void MainWindow::update_histogram() {
+  std::vector<HistogramView::Series> series;
+  for (int b = 0; b < 2; ++b) {
+    const std::vector<double>& v = views_->shown_values(b);
+    if (v.empty()) continue;
+    HistogramView::Series s;
+    s.label = comparison() ? QString("%1: %2").arg(b == 0 ? "A" : "B", controller_->results(b).label)
+                           : QString("result");
+    s.values = Eigen::Map<const Eigen::VectorXd>(v.data(), Eigen::Index(v.size()));
+    series.push_back(std::move(s));
+  }
+  const std::array<double, 2> r = views_->colour_range();
+  histogram_->set_data(colour_map_title(views_->colour_map()), ScalarRange{r[0], r[1]}, series);
 }
 
 void MainWindow::set_fixed_range(double minimum, double maximum) {

@@ -351,6 +351,9 @@ void ViewArea::refresh() {
     views_[i]->set_colouring(i >= Target && colourings[i].mesh ? lut.GetPointer() : nullptr,
                              colour_map_title(map_));
   if (coloured) emit colour_range_changed(range_[0], range_[1]);
+  shown_values_[0] = colourings[Result].values;
+  shown_values_[1] = comparison_ ? colourings[Comparison].values : std::vector<double>{};
+  emit colour_values_changed();
   // Fit the cameras when the shown models change (new inputs, new
   // alignment) and when a target's first results come (its deformed cage).
   const bool new_target = t0 && t0 != fitted_target_;

@@ -92,14 +92,11 @@ void write_histogram(const std::string& title, const std::string& unit, const Sc
     auto c = vtkSmartPointer<vtkDoubleArray>::New();
     c->SetName(labels[r].c_str());
     c->SetNumberOfTuples(kBins);
-    c->Fill(0.0);
-    const Eigen::VectorXd& v = maps[r]->map.values;
-    for (Eigen::Index i = 0; i < v.size(); ++i) {
-      if (!std::isfinite(v[i])) continue;
-      const int b = std::clamp(static_cast<int>(std::floor((v[i] - lo) / width)), 0, kBins - 1);
-      c->SetValue(b, c->GetValue(b) + 1.0);
+    const std::vector<double> counts = histogram_counts(maps[r]->map.values, range, kBins);
+    for (int b = 0; b < kBins; ++b) {
+      c->SetValue(b, counts[b]);
+      top = std::max(top, counts[b]);
     }
-    for (int b = 0; b < kBins; ++b) top = std::max(top, c->GetValue(b));
     table->AddColumn(c);
   }
   if (top <= 0) top = 1;

@@ -17,15 +17,12 @@
 
 namespace cagex::reporting {
 
-// Statistics of a measure's finite values.
 // Now, for a document's date line (document.cpp).
 std::string utc_now();
 
-struct Stats {
-  int count = 0;
-  double mean = 0, median = 0, p95 = 0, max = 0, min = 0;
-};
-Stats statistics(const Eigen::VectorXd& values);
+// Statistics of a measure's finite values (lib/core's value_stats).
+using Stats = ValueStats;
+inline Stats statistics(const Eigen::VectorXd& values) { return value_stats(values); }
 
 // One colour map of a run's result mesh (lib/core quality maps).
 struct MapData {

@@ -18,32 +18,6 @@ const std::vector<std::string> kMapOrder = {
     "conformal_distortion", "edge_length_change", "inverted",
     "detail_loss",          "reference_error",    "branch_difference"};
 
-Stats statistics(const Eigen::VectorXd& values) {
-  std::vector<double> v;
-  v.reserve(values.size());
-  for (Eigen::Index i = 0; i < values.size(); ++i)
-    if (std::isfinite(values[i])) v.push_back(values[i]);
-  Stats s;
-  s.count = static_cast<int>(v.size());
-  if (v.empty()) return s;
-  std::sort(v.begin(), v.end());
-  // Linear-interpolated quantiles, as lib/core's percentile_range.
-  auto quantile = [&](double q) {
-    const double pos = q * (v.size() - 1);
-    const std::size_t i = static_cast<std::size_t>(std::floor(pos));
-    const std::size_t j = std::min(i + 1, v.size() - 1);
-    return v[i] + (pos - i) * (v[j] - v[i]);
-  };
-  double sum = 0;
-  for (double x : v) sum += x;
-  s.mean = sum / v.size();
-  s.median = quantile(0.5);
-  s.p95 = quantile(0.95);
-  s.min = v.front();
-  s.max = v.back();
-  return s;
-}
-
 namespace {
 
 std::optional<fs::path> find_mesh(const fs::path& dir, const std::string& stem) {

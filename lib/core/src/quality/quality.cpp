@@ -29,6 +29,33 @@ double quantile(std::vector<double>& v, double q) {
 
 }  // namespace
 
+ValueStats value_stats(const Eigen::VectorXd& values) {
+  std::vector<double> v = finite_values(values, false);
+  ValueStats s;
+  s.count = static_cast<int>(v.size());
+  if (v.empty()) return s;
+  double sum = 0;
+  for (double x : v) sum += x;
+  s.mean = sum / v.size();
+  s.median = quantile(v, 0.5);  // sorts v
+  s.p95 = quantile(v, 0.95);
+  s.min = v.front();
+  s.max = v.back();
+  return s;
+}
+
+std::vector<double> histogram_counts(const Eigen::VectorXd& values, ScalarRange range, int bins) {
+  std::vector<double> counts(static_cast<std::size_t>(std::max(bins, 1)), 0.0);
+  const double width = (range.max - range.min) / counts.size();
+  const int last = static_cast<int>(counts.size()) - 1;
+  for (Eigen::Index i = 0; i < values.size(); ++i) {
+    if (!std::isfinite(values[i])) continue;
+    const double at = width > 0 ? std::floor((values[i] - range.min) / width) : 0.0;
+    counts[static_cast<std::size_t>(std::clamp(at, 0.0, double(last)))] += 1.0;
+  }
+  return counts;
+}
+
 ScalarRange symmetric_range(const Eigen::VectorXd& values, double q) {
   std::vector<double> v = finite_values(values, true);
   double m = v.empty() ? 0.0 : quantile(v, q);

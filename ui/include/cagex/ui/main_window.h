@@ -26,6 +26,7 @@ class QToolButton;
 
 namespace cagex::ui {
 
+class HistogramView;
 class LogPanel;
 class StudyPanel;
 class MetricsPanel;
@@ -53,6 +54,7 @@ class MainWindow : public QMainWindow {
   LogPanel* log_panel() const { return log_; }
   StudyPanel* study_panel() const { return study_; }
   MetricsPanel* metrics_panel() const { return metrics_; }
+  HistogramView* histogram() const { return histogram_; }
   // The Metrics dock's table as CSV (File > Export metrics, --export-metrics).
   bool export_metrics(const QString& path);
   TimelineWidget* timeline() const { return timeline_; }
@@ -96,6 +98,8 @@ class MainWindow : public QMainWindow {
   // The "fixed" preset with this range (the toolbar's min and max fields).
   void set_fixed_range(double minimum, double maximum);
   void set_range_locked(bool on);
+  // The Metrics dock's histogram from the colour map shown.
+  void update_histogram();
   void set_comparison(bool on);
   bool comparison() const { return controller_->comparison(); }
   void set_layout_mode(ViewLayout layout);
@@ -129,6 +133,7 @@ class MainWindow : public QMainWindow {
   LogPanel* log_ = nullptr;
   StudyPanel* study_ = nullptr;
   MetricsPanel* metrics_ = nullptr;
+  HistogramView* histogram_ = nullptr;
   TimelineWidget* timeline_ = nullptr;
   QStackedWidget* panel_stack_ = nullptr;
   std::array<StagePanel*, kStageCount> panels_{};

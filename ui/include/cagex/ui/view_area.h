@@ -65,6 +65,9 @@ class ViewArea : public QWidget {
   void set_range_locked(bool on);
   bool range_locked() const { return locked_; }
   QString colour_map_problem() const { return map_problem_; }
+  // The shown colour map's values on the result view of branch 0 (A) and 1
+  // (B, in comparison mode); empty when not coloured.
+  const std::vector<double>& shown_values(int branch) const { return shown_values_[branch]; }
 
   // Animation frame of the result views (clamped); -1: the final T_op.
   void set_frame(int frame);
@@ -86,6 +89,8 @@ class ViewArea : public QWidget {
  signals:
   // The range the colour maps are drawn with, after each refresh that colours.
   void colour_range_changed(double minimum, double maximum);
+  // After each refresh: shown_values() and colour_range() are current.
+  void colour_values_changed();
 
  private:
   void relayout();
@@ -107,6 +112,7 @@ class ViewArea : public QWidget {
   ColourMap locked_map_ = ColourMap::None;  // the map range_ was locked for
   bool locked_valid_ = false;
   QString map_problem_;
+  std::array<std::vector<double>, 2> shown_values_;
   int frame_ = -1;
   vtkSmartPointer<vtkCamera> shared_camera_;
   bool follow_pending_ = false;

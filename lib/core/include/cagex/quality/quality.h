@@ -30,6 +30,19 @@ ScalarRange symmetric_range(const Eigen::VectorXd& values, double quantile = 0.9
 // non-empty interval when all values are equal.
 ScalarRange percentile_range(const Eigen::VectorXd& values, double lo = 0.02, double hi = 0.98);
 
+// Summary of a measure's finite values (quantiles linear-interpolated, as
+// percentile_range's): what the report's histograms and the window's
+// Metrics dock print beside the pictures.
+struct ValueStats {
+  int count = 0;
+  double mean = 0, median = 0, p95 = 0, max = 0, min = 0;
+};
+ValueStats value_stats(const Eigen::VectorXd& values);
+
+// Counts of the finite values in `bins` equal bins over range; values beyond
+// it are counted in the end bins.
+std::vector<double> histogram_counts(const Eigen::VectorXd& values, ScalarRange range, int bins);
+
 enum class Association { Vertex, Face };
 
 struct QualityMap {
