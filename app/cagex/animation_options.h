@@ -1,24 +1,18 @@
-// The animation exports shared by `cagex run` (after the run) and
-// `cagex export RUN_DIR` (of a run already made): glTF, video, mesh sequences.
+// The animation export options shared by `cagex run` (after the run) and
+// `cagex export RUN_DIR` (of a run already made): glTF, video, mesh
+// sequences. The request, its descriptions, checks and the export are
+// lib/vtk's (animation_export_request.h), which the window's File > Export
+// animation uses too; here they are only bound to options.
 #pragma once
 
 #include <CLI/CLI.hpp>
 #include <filesystem>
-#include <string>
+
+#include "cagex/vtk/animation_export_request.h"
 
 namespace cagex::cli {
 
-struct AnimationExportArgs {
-  std::string gltf;          // .glb or .gltf
-  std::string video;         // .ogv (VTK's Ogg Theora writer) or .mp4 (ffmpeg)
-  std::string meshes;        // a folder: one mesh per frame
-  std::string mesh_format = "obj";
-  double fps = 24.0;
-  std::string interpolation = "linear";
-  int width = 640;  // the height is 3/4 of it (even)
-  int target = 0;
-  bool any() const { return !gltf.empty() || !video.empty() || !meshes.empty(); }
-};
+using AnimationExportArgs = cagex::vtk::AnimationExportRequest;
 
 // prefix "--export-" for cagex run (--export-gltf), "--" for cagex export (--gltf).
 void add_animation_export_options(CLI::App* sub, AnimationExportArgs& args, const std::string& prefix);

@@ -51,6 +51,13 @@ check "[ \$? -ne 0 ] && grep -q 'nowhere: not a run folder' '$TMP/err'" "a folde
 "$CAGEX" run --s0 "$EX/quadruped-rest.obj" --s1 "$TMP/none_%03d.obj" --t0 "$EX/longneck-rest.obj" \
   --out "$TMP/bad" 2>"$TMP/err"
 check "[ \$? -eq 2 ] && grep -q 'none_%03d.obj: no file matches' '$TMP/err'" "a pattern without files is refused"
+# A frame range: frames 1 to 2 of the three, renumbered from 0; a range
+# outside the animation names it and the frame count.
+"$CAGEX" export "$TMP/run" --meshes "$TMP/range" --first-frame 1 --last-frame 2 --quiet
+check "[ \$? -eq 0 ] && cmp -s '$TMP/range/frame_0000.obj' '$TMP/run/sequence_001.obj' && cmp -s '$TMP/range/frame_0001.obj' '$TMP/run/sequence_002.obj' && [ ! -e '$TMP/range/frame_0002.obj' ]" "--first-frame 1 --last-frame 2 writes frames 1 and 2"
+"$CAGEX" export "$TMP/run" --gltf "$TMP/r.glb" --first-frame 2 --last-frame 5 2>"$TMP/err"
+check "[ \$? -ne 0 ] && grep -q 'frames 2 to 5: the animation has 3 frames' '$TMP/err' && [ ! -e '$TMP/r.glb' ]" "a range outside the animation is refused"
+check "[ -z \"\$(ls -A '$TMP' | grep '^\\.')\" ]" "no temporary file is left beside the exports"
 
 # Blender, the tool users open the result in.
 if command -v blender >/dev/null 2>&1; then

@@ -12,6 +12,7 @@
 
 #include <algorithm>
 #include <cstring>
+#include <fstream>
 
 #include "cagex/export/animation_export.h"
 #include "cagex/mesh/error.h"
@@ -185,6 +186,82 @@ TEST(MeshSequence, FilesKeepTheFacesAndSortInFrameOrder) {
   EXPECT_EQ(files.back().filename().string(), "frame_10000.off");
   EXPECT_TRUE(std::is_sorted(files.begin(), files.end()));
   EXPECT_THROW(cagex::write_mesh_sequence(dir / "x", anim, ".stl"), cagex::Error);
+}
+
+// Counts the entries of dir whose names start with '.' (staging folders).
+int hidden_entries(const fs::path& dir) {
+  int n = 0;
+  for (const auto& e : fs::directory_iterator(dir)) n += e.path().filename().string().rfind('.', 0) == 0;
+  return n;
+}
+
+// Cancels at the n-th poll.
+class CancelAt : public cagex::Progress {
+ public:
+  explicit CancelAt(int n) : n_(n) {}
+  bool cancelled() const override { return ++polls_ >= n_; }
+  int polls() const { return polls_; }
+
+ private:
+  int n_;
+  mutable int polls_ = 0;
+};
+
+TEST(StagedExports, ACancelLeavesNoFileAndAnEarlierFileStays) {
+  TempDir dir("cagex-staged");
+  const cagex::Animation anim = quad_animation(6);
+  // glTF with its .bin: cancelled between frames, nothing (and no staging folder) is left.
+  for (int at : {1, 4, 8}) {  // the first frame, the fourth, after writing (before the rename)
+    CancelAt cancel(at);
+    EXPECT_THROW(cagex::write_gltf(dir / "a.gltf", anim, {}, &cancel), cagex::Error);
+    EXPECT_FALSE(fs::exists(dir / "a.gltf"));
+    EXPECT_FALSE(fs::exists(dir / "a.bin"));
+  }
+  // A mesh sequence cancelled after three frames: no folder, no frame.
+  CancelAt cancel(4);
+  try {
+    cagex::write_mesh_sequence(dir / "seq", anim, ".obj", "frame", &cancel);
+    FAIL() << "not cancelled";
+  } catch (const cagex::Error& e) {
+    EXPECT_EQ(e.kind(), cagex::ErrorKind::Cancelled);
+  }
+  EXPECT_EQ(cancel.polls(), 4);
+  EXPECT_FALSE(fs::exists(dir / "seq"));
+  EXPECT_EQ(hidden_entries(dir.path()), 0);
+  // An export replaces an earlier file as a whole; a cancelled one keeps it.
+  cagex::write_gltf(dir / "b.glb", anim);
+  const auto before = fs::file_size(dir / "b.glb");
+  CancelAt late(3);
+  EXPECT_THROW(cagex::write_gltf(dir / "b.glb", quad_animation(2), {}, &late), cagex::Error);
+  EXPECT_EQ(fs::file_size(dir / "b.glb"), before);
+  cagex::write_gltf(dir / "b.glb", quad_animation(2));
+  EXPECT_LT(fs::file_size(dir / "b.glb"), before);
+  // Into an existing folder: the frames join its other files.
+  fs::create_directories(dir / "existing");
+  std::ofstream(dir / "existing" / "notes.txt") << "kept";
+  EXPECT_EQ(cagex::write_mesh_sequence(dir / "existing", anim, ".ply").size(), 6u);
+  EXPECT_TRUE(fs::exists(dir / "existing" / "notes.txt"));
+  EXPECT_TRUE(fs::exists(dir / "existing" / "frame_0005.ply"));
+  EXPECT_EQ(hidden_entries(dir.path()), 0);
+}
+
+TEST(SelectFrames, ARangeKeepsTheRestAndABadRangeIsNamed) {
+  const cagex::Animation anim = quad_animation(6);
+  const cagex::Animation part = cagex::select_frames(anim, 2, 4);
+  ASSERT_EQ(part.frames.size(), 3u);
+  EXPECT_EQ(part.frames[0], anim.frames[2]);
+  EXPECT_EQ(part.frames[2], anim.frames[4]);
+  EXPECT_EQ(part.rest.V, anim.rest.V);
+  EXPECT_EQ(cagex::select_frames(anim, 3, -1).frames.size(), 3u);
+  try {
+    cagex::select_frames(anim, 2, 6);
+    FAIL();
+  } catch (const cagex::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("frames 2 to 6: the animation has 6 frames (0 to 5)"), std::string::npos)
+        << e.what();
+  }
+  EXPECT_THROW(cagex::select_frames(anim, 4, 3), cagex::Error);
+  EXPECT_THROW(cagex::select_frames(anim, -1, 3), cagex::Error);
 }
 
 }  // namespace

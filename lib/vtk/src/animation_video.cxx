@@ -32,6 +32,7 @@
 #include <string>
 #include <system_error>
 
+#include "cagex/export/staged_files.h"
 #include "cagex/mesh/error.h"
 #include "cagex/vtk/convert.h"
 #include "cagex/vtk/render.h"
@@ -127,21 +128,52 @@ void check_video_path(const fs::path& path) {
                                             "(apt-get install ffmpeg); .ogv needs nothing more");
 }
 
-void write_animation_video(const fs::path& path, const Animation& anim, const VideoOptions& options) {
+struct AnimationVideoWriter::Impl {
+  fs::path path;
+  std::unique_ptr<StagedFiles> staged;
+  fs::path tmp;  // where the encoder writes
+  Animation anim;
+  VideoOptions options;
+  bool ogg = true;
+  int written = 0;
+  bool finished = false;
+  vtkSmartPointer<vtkPolyData> mesh;
+  vtkSmartPointer<vtkRenderWindow> window;
+  vtkSmartPointer<vtkWindowToImageFilter> grab;
+  vtkSmartPointer<vtkOggTheoraWriter> theora;
+  std::unique_ptr<FfmpegPipe> ffmpeg;
+  bool theora_started = false;
+
+  ~Impl() {
+    // Not finished: stop the encoder; the staged file goes with staged.
+    if (theora && theora_started && !finished) theora->End();
+    ffmpeg.reset();
+    if (window) window->Finalize();
+  }
+};
+
+AnimationVideoWriter::AnimationVideoWriter(const fs::path& path, const Animation& anim, const VideoOptions& options)
+    : impl_(std::make_unique<Impl>()) {
   check_video_path(path);
   if (anim.frames.empty()) throw Error(ErrorKind::InvalidArgument, path.string() + ": the animation has no frames");
   if (options.width < 16 || options.height < 16 || options.width % 2 || options.height % 2)
     throw Error(ErrorKind::InvalidArgument, path.string() + ": the video size must be even and at least 16 pixels");
+  if (!(options.fps > 0) || !std::isfinite(options.fps))
+    throw Error(ErrorKind::InvalidArgument, path.string() + ": the frame rate must be positive");
   for (std::size_t k = 0; k < anim.frames.size(); ++k)
     if (anim.frames[k].rows() != anim.rest.num_vertices())
       throw Error(ErrorKind::InvalidArgument, path.string() + ": frame " + std::to_string(k) + " has " +
                                                   std::to_string(anim.frames[k].rows()) + " vertices, the rest mesh " +
                                                   std::to_string(anim.rest.num_vertices()));
   require_display();
+  Impl& m = *impl_;
+  m.path = path;
+  m.anim = anim;
+  m.options = options;
 
-  vtkSmartPointer<vtkPolyData> mesh = to_polydata(anim.rest);
+  m.mesh = to_polydata(anim.rest);
   auto normals = vtkSmartPointer<vtkPolyDataNormals>::New();
-  normals->SetInputData(mesh);
+  normals->SetInputData(m.mesh);
   normals->SplittingOff();
   normals->ConsistencyOff();
   normals->ComputePointNormalsOn();
@@ -161,76 +193,127 @@ void write_animation_video(const fs::path& path, const Animation& anim, const Vi
     prop->SetEdgeColor(0.15, 0.15, 0.15);
   }
 
-  // One camera for every frame: the rest mesh's principal view, fit to the
-  // bounds of all frames (the animation moves inside a still picture).
+  // One camera for every frame (the animation moves inside a still
+  // picture): the given one, else the rest mesh's principal view fit to the
+  // bounds of all frames.
   double bounds[6] = {1e300, -1e300, 1e300, -1e300, 1e300, -1e300};
   for (const Eigen::MatrixX3d& X : anim.frames)
     for (int c = 0; c < 3; ++c) {
       bounds[2 * c] = std::min(bounds[2 * c], X.col(c).minCoeff());
       bounds[2 * c + 1] = std::max(bounds[2 * c + 1], X.col(c).maxCoeff());
     }
-  const ViewFrame frame = principal_view(anim.rest.V);
-  auto camera = make_camera(frame, options.azimuth, options.elevation);
   auto renderer = vtkSmartPointer<vtkRenderer>::New();
   renderer->SetBackground(1.0, 1.0, 1.0);
-  renderer->SetActiveCamera(camera);
   renderer->TwoSidedLightingOn();
   renderer->AddActor(actor);
-  renderer->ResetCamera(bounds);
-  camera->Zoom(0.95);
-  renderer->ResetCameraClippingRange(bounds);
-  auto window = vtkSmartPointer<vtkRenderWindow>::New();
-  window->SetOffScreenRendering(1);
-  window->SetMultiSamples(0);
-  window->SetSize(options.width, options.height);
-  window->AddRenderer(renderer);
-  auto grab = vtkSmartPointer<vtkWindowToImageFilter>::New();
-  grab->SetInput(window);
-  grab->SetInputBufferTypeToRGB();
-  grab->ReadFrontBufferOff();
-
-  std::error_code ec;
-  if (path.has_parent_path()) fs::create_directories(path.parent_path(), ec);
-  const bool ogg = is_ogg(path);
-  vtkSmartPointer<vtkOggTheoraWriter> theora;
-  std::unique_ptr<FfmpegPipe> ffmpeg;
-  if (ogg) {
-    theora = vtkSmartPointer<vtkOggTheoraWriter>::New();
-    theora->SetInputConnection(grab->GetOutputPort());
-    theora->SetFileName(path.c_str());
-    theora->SetRate(std::max(1, static_cast<int>(std::lround(options.fps))));
-    theora->SetQuality(2);  // the best of 0..2
-    theora->SetSubsampling(0);
+  if (options.camera) {
+    const VideoCamera& c = *options.camera;
+    auto camera = vtkSmartPointer<vtkCamera>::New();
+    camera->SetPosition(c.position.data());
+    camera->SetFocalPoint(c.focal_point.data());
+    camera->SetViewUp(c.view_up.data());
+    camera->SetViewAngle(c.view_angle);
+    camera->SetParallelProjection(c.parallel);
+    camera->SetParallelScale(c.parallel_scale);
+    renderer->SetActiveCamera(camera);
   } else {
-    ffmpeg = std::make_unique<FfmpegPipe>(find_ffmpeg(), path, options.width, options.height, options.fps);
+    const ViewFrame frame = principal_view(anim.rest.V);
+    auto camera = make_camera(frame, options.azimuth, options.elevation);
+    renderer->SetActiveCamera(camera);
+    renderer->ResetCamera(bounds);
+    camera->Zoom(0.95);
   }
-  vtkPoints* points = mesh->GetPoints();
-  for (std::size_t k = 0; k < anim.frames.size(); ++k) {
-    const Eigen::MatrixX3d& X = anim.frames[k];
-    for (Eigen::Index v = 0; v < X.rows(); ++v) points->SetPoint(v, X(v, 0), X(v, 1), X(v, 2));
-    points->Modified();
-    mesh->Modified();
-    window->Render();
-    grab->Modified();
-    grab->Update();
-    if (ogg) {
-      if (k == 0) theora->Start();
-      theora->Write();
-      if (theora->GetError())
-        throw Error(ErrorKind::IoError, path.string() + ": the Ogg Theora writer failed at frame " + std::to_string(k));
-    } else {
-      vtkImageData* image = grab->GetOutput();
-      auto* rgb = vtkUnsignedCharArray::SafeDownCast(image->GetPointData()->GetScalars());
-      if (!rgb || rgb->GetNumberOfComponents() != 3)
-        throw Error(ErrorKind::IoError, path.string() + ": the rendered frame is not RGB");
-      ffmpeg->write(rgb->GetPointer(0), static_cast<std::size_t>(rgb->GetNumberOfValues()));
+  renderer->ResetCameraClippingRange(bounds);
+  m.window = vtkSmartPointer<vtkRenderWindow>::New();
+  m.window->SetOffScreenRendering(1);
+  m.window->SetMultiSamples(0);
+  m.window->SetSize(options.width, options.height);
+  m.window->AddRenderer(renderer);
+  m.grab = vtkSmartPointer<vtkWindowToImageFilter>::New();
+  m.grab->SetInput(m.window);
+  m.grab->SetInputBufferTypeToRGB();
+  m.grab->ReadFrontBufferOff();
+
+  // Under a temporary name beside path (the extension kept: ffmpeg picks
+  // the container by it), renamed into place by finish().
+  m.staged = std::make_unique<StagedFiles>(path.has_parent_path() ? path.parent_path() : fs::path("."));
+  m.tmp = m.staged->path(path.filename().string());
+  m.ogg = is_ogg(path);
+  if (m.ogg) {
+    m.theora = vtkSmartPointer<vtkOggTheoraWriter>::New();
+    m.theora->SetInputConnection(m.grab->GetOutputPort());
+    m.theora->SetFileName(m.tmp.c_str());
+    m.theora->SetRate(std::max(1, static_cast<int>(std::lround(options.fps))));
+    m.theora->SetQuality(2);  // the best of 0..2
+    m.theora->SetSubsampling(0);
+  } else {
+    m.ffmpeg = std::make_unique<FfmpegPipe>(find_ffmpeg(), m.tmp, options.width, options.height, options.fps);
+  }
+}
+
+AnimationVideoWriter::~AnimationVideoWriter() = default;
+
+int AnimationVideoWriter::frame_count() const { return static_cast<int>(impl_->anim.frames.size()); }
+int AnimationVideoWriter::frames_written() const { return impl_->written; }
+
+void AnimationVideoWriter::write_frame() {
+  Impl& m = *impl_;
+  if (m.finished || m.written >= frame_count())
+    throw Error(ErrorKind::InvalidArgument, m.path.string() + ": every frame is written already");
+  const int k = m.written;
+  const Eigen::MatrixX3d& X = m.anim.frames[static_cast<std::size_t>(k)];
+  vtkPoints* points = m.mesh->GetPoints();
+  for (Eigen::Index v = 0; v < X.rows(); ++v) points->SetPoint(v, X(v, 0), X(v, 1), X(v, 2));
+  points->Modified();
+  m.mesh->Modified();
+  m.window->Render();
+  m.grab->Modified();
+  m.grab->Update();
+  if (m.ogg) {
+    if (!m.theora_started) {
+      m.theora->Start();
+      m.theora_started = true;
     }
+    m.theora->Write();
+    if (m.theora->GetError())
+      throw Error(ErrorKind::IoError, m.path.string() + ": the Ogg Theora writer failed at frame " + std::to_string(k));
+  } else {
+    vtkImageData* image = m.grab->GetOutput();
+    auto* rgb = vtkUnsignedCharArray::SafeDownCast(image->GetPointData()->GetScalars());
+    if (!rgb || rgb->GetNumberOfComponents() != 3)
+      throw Error(ErrorKind::IoError, m.path.string() + ": the rendered frame is not RGB");
+    m.ffmpeg->write(rgb->GetPointer(0), static_cast<std::size_t>(rgb->GetNumberOfValues()));
   }
-  if (ogg) theora->End();
-  else ffmpeg->finish();
-  window->Finalize();
-  if (!fs::exists(path, ec) || fs::file_size(path, ec) == 0)
-    throw Error(ErrorKind::IoError, path.string() + ": the video was not written");
+  ++m.written;
+}
+
+void AnimationVideoWriter::finish() {
+  Impl& m = *impl_;
+  if (m.finished) return;
+  if (m.written != frame_count())
+    throw Error(ErrorKind::InvalidArgument, m.path.string() + ": " + std::to_string(m.written) + " of " +
+                                                std::to_string(frame_count()) + " frames written");
+  if (m.ogg) m.theora->End();
+  else m.ffmpeg->finish();
+  m.finished = true;
+  m.window->Finalize();
+  std::error_code ec;
+  if (!fs::exists(m.tmp, ec) || fs::file_size(m.tmp, ec) == 0)
+    throw Error(ErrorKind::IoError, m.path.string() + ": the video was not written");
+  m.staged->commit({m.path.filename().string()});
+}
+
+void write_animation_video(const fs::path& path, const Animation& anim, const VideoOptions& options,
+                           Progress* progress) {
+  AnimationVideoWriter writer(path, anim, options);
+  while (!writer.all_frames_written()) {
+    check_cancelled(progress, "video");
+    report(progress, "video", static_cast<double>(writer.frames_written()) / writer.frame_count());
+    writer.write_frame();
+  }
+  check_cancelled(progress, "video");
+  writer.finish();
+  report(progress, "video", 1.0);
 }
 
 }  // namespace cagex::vtk

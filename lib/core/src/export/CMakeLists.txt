@@ -1,8 +1,8 @@
 # cagex_export: the target's animation out of the tool (issue 14): glTF 2.0
 # through tinygltf (Debian's libtinygltf-dev, header-only), mesh sequences,
 # the animation of a run folder.
-add_library(cagex_export STATIC animation_gltf.cpp animation_files.cpp)
-target_link_libraries(cagex_export PUBLIC cagex_mesh PRIVATE cagex_shape nlohmann_json::nlohmann_json)
+add_library(cagex_export STATIC animation_gltf.cpp animation_files.cpp staged_files.cpp)
+target_link_libraries(cagex_export PUBLIC cagex_mesh cagex_pipeline PRIVATE cagex_shape nlohmann_json::nlohmann_json)
 cagex_target_defaults(cagex_export)
 # Header-only: Debian's TinyGLTFConfig.cmake names a shared library the
 # package does not ship, so the header is found directly.

@@ -13,6 +13,7 @@
 #include <system_error>
 
 #include "cagex/export/animation_export.h"
+#include "cagex/export/staged_files.h"
 #include "cagex/mesh/error.h"
 #include "cagex/shape/laplacian.h"
 
@@ -97,7 +98,7 @@ int add_scalars(tinygltf::Model& model, const std::vector<float>& values, bool w
 
 }  // namespace
 
-void write_gltf(const fs::path& path, const Animation& anim, const GltfOptions& options) {
+void write_gltf(const fs::path& path, const Animation& anim, const GltfOptions& options, Progress* progress) {
   const std::string ext = lower_extension(path);
   if (ext != ".glb" && ext != ".gltf")
     throw Error(ErrorKind::InvalidArgument, path.string() + ": a glTF file ends in .glb or .gltf");
@@ -140,6 +141,8 @@ void write_gltf(const fs::path& path, const Animation& anim, const GltfOptions& 
   const std::size_t n = anim.frames.size();
   std::vector<tinygltf::Value> names;
   for (std::size_t k = 0; k < n; ++k) {
+    check_cancelled(progress, "glTF");
+    report(progress, "glTF", 0.9 * static_cast<double>(k) / static_cast<double>(n));
     // Displacements from the base, taken in double before the cast so that
     // base + displacement is the frame within float precision.
     const Eigen::MatrixX3f dP = (anim.frames[k] - anim.rest.V).cast<float>();
@@ -200,11 +203,18 @@ void write_gltf(const fs::path& path, const Animation& anim, const GltfOptions& 
   model.buffers[0].name = "animation";
   if (!binary) model.buffers[0].uri = path.stem().string() + ".bin";  // written beside the .gltf
 
-  std::error_code ec;
-  if (path.has_parent_path()) fs::create_directories(path.parent_path(), ec);
+  check_cancelled(progress, "glTF");
+  // Written beside path under temporary names (the .bin named as the .gltf
+  // refers to it), then renamed into place: never half of a file.
+  StagedFiles staged(path.has_parent_path() ? path.parent_path() : fs::path("."));
+  const fs::path tmp = staged.path(path.filename().string());
   tinygltf::TinyGLTF writer;
-  if (!writer.WriteGltfSceneToFile(&model, path.string(), false, binary, !binary, binary))
+  if (!writer.WriteGltfSceneToFile(&model, tmp.string(), false, binary, !binary, binary))
     throw Error(ErrorKind::IoError, path.string() + ": cannot write the glTF file");
+  check_cancelled(progress, "glTF");
+  if (binary) staged.commit({path.filename().string()});
+  else staged.commit({path.stem().string() + ".bin", path.filename().string()});
+  report(progress, "glTF", 1.0);
 }
 
 }  // namespace cagex

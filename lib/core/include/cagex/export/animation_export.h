@@ -12,6 +12,7 @@
 
 #include "cagex/mesh/enum_names.h"
 #include "cagex/mesh/mesh.h"
+#include "cagex/mesh/progress.h"
 
 namespace cagex {
 
@@ -44,17 +45,29 @@ struct GltfOptions {
 // fan-triangulated for glTF only (the run's meshes keep them). Positions
 // are stored as 32-bit floats (glTF's type). Throws Error(InvalidArgument)
 // for no frames, a frame of the wrong size, an extension that is neither, a
-// bad fps; Error(IoError) naming the file when it cannot be written.
-void write_gltf(const std::filesystem::path& path, const Animation& animation, const GltfOptions& options = {});
+// bad fps; Error(IoError) naming the file when it cannot be written;
+// Error(Cancelled) when progress says so. The files are written beside path
+// under temporary names and renamed into place when complete (staged_files.h):
+// a failure or a cancel leaves no half-written file.
+void write_gltf(const std::filesystem::path& path, const Animation& animation, const GltfOptions& options = {},
+                Progress* progress = nullptr);
 
 // Writes every frame into folder (created if needed) as <stem>_0000<ext>
 // with the rest mesh's faces (quads stay quads), ext ".obj" or ".ply"
 // (".off" too); the number is zero-padded to at least 4 digits, more when
 // the count needs them, so that names sort in frame order. Returns the
-// written paths.
+// written paths. Every frame is written into a temporary folder beside
+// folder first and moved in when all are: a failure or a cancel
+// (Error(Cancelled), polled per frame) leaves none of them.
 std::vector<std::filesystem::path> write_mesh_sequence(const std::filesystem::path& folder, const Animation& animation,
                                                        const std::string& extension = ".obj",
-                                                       const std::string& stem = "frame");
+                                                       const std::string& stem = "frame",
+                                                       Progress* progress = nullptr);
+
+// The frames first..last (inclusive; last < 0: the last frame) of animation,
+// on the same rest mesh. Throws Error(InvalidArgument) naming the range and
+// the frame count when it is empty or outside the animation.
+Animation select_frames(const Animation& animation, int first, int last);
 
 // The animation of a run folder (cagex run's --out, read through its
 // metrics.json): the sequence of a sequence run (sequence_*.* on T0),
@@ -62,5 +75,13 @@ std::vector<std::filesystem::path> write_mesh_sequence(const std::filesystem::pa
 // T0 -> the result. target picks a target of a run with several. Throws
 // Error(FileNotFound / ParseError / InvalidArgument) naming the folder or file.
 Animation read_run_animation(const std::filesystem::path& run_dir, int target = 0);
+
+struct PipelineResult;
+// The same animation from a run's results in memory (what
+// read_run_animation gives back from the folder write_pipeline_outputs
+// writes of it, as the window exports it without writing the run):
+// the source sequence's frames on T0, else the interpolated path on its
+// first frame. Throws Error(InvalidArgument) when the result has neither.
+Animation result_animation(const PipelineResult& result, int target = 0);
 
 }  // namespace cagex

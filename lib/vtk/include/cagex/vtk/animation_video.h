@@ -1,22 +1,38 @@
-// Video of a target's animation from a fixed camera (issue 14): Ogg Theora
-// through VTK's vtkOggTheoraWriter (IOMovie), MP4 through the ffmpeg program
-// when it is installed. Rendered like the screenshots (render.h), so it
-// needs an X display.
+// Video of a target's animation (issue 14): Ogg Theora through VTK's
+// vtkOggTheoraWriter (IOMovie), MP4 through the ffmpeg program when it is
+// installed. Rendered like the screenshots (render.h), so it needs an X
+// display. From a fixed camera (the command line's) or a given one (the
+// window's current view).
 #pragma once
 
 #include <array>
 #include <filesystem>
+#include <memory>
+#include <optional>
 
 #include "cagex/export/animation_export.h"
+#include "cagex/mesh/progress.h"
 
 namespace cagex::vtk {
+
+// A camera as vtkCamera holds it (the window's view: position, focal point,
+// view up, vertical view angle in degrees, or a parallel projection's scale).
+struct VideoCamera {
+  std::array<double, 3> position{0, 0, 1}, focal_point{0, 0, 0}, view_up{0, 1, 0};
+  double view_angle = 30.0;
+  bool parallel = false;
+  double parallel_scale = 1.0;
+};
 
 struct VideoOptions {
   double fps = 24.0;
   int width = 640, height = 480;  // pixels, even
   bool edges = false;             // draw polygon edges
   std::array<double, 3> color{0.87, 0.84, 0.76};
-  double azimuth = 30.0, elevation = 15.0;  // as RenderOptions
+  double azimuth = 30.0, elevation = 15.0;  // as RenderOptions (the fixed camera)
+  // Empty: the fixed camera (the rest mesh's principal view, turned by
+  // azimuth and elevation, fit to every frame's bounds); else this one.
+  std::optional<VideoCamera> camera;
 };
 
 // Throws Error(InvalidArgument) unless path ends in .ogv / .ogg or .mp4, and
@@ -26,11 +42,39 @@ void check_video_path(const std::filesystem::path& path);
 // The ffmpeg program on the PATH, or empty.
 std::filesystem::path find_ffmpeg();
 
-// Renders every frame with one camera that sees all of them (the principal
-// view of the rest mesh, fit to the bounds of every frame) and writes the
-// video. Throws Error(Unavailable) without an X display (require_display) or
-// without ffmpeg for .mp4, Error(IoError) naming the file when writing fails.
+// Renders and writes one frame at a time (the window calls write_frame from
+// its event loop, so that it stays responsive). The video is written under
+// a temporary name beside path and renamed into place by finish(); a writer
+// destroyed before finish() (cancel, error) removes it: no half-written file.
+class AnimationVideoWriter {
+ public:
+  // Checks everything that can be checked first (path, sizes, frames, the
+  // display, ffmpeg for .mp4) and sets up the render window. Throws
+  // Error(InvalidArgument / Unavailable / IoError).
+  AnimationVideoWriter(const std::filesystem::path& path, const Animation& animation, const VideoOptions& options);
+  ~AnimationVideoWriter();
+  AnimationVideoWriter(const AnimationVideoWriter&) = delete;
+  AnimationVideoWriter& operator=(const AnimationVideoWriter&) = delete;
+
+  int frame_count() const;
+  int frames_written() const;
+  bool all_frames_written() const { return frames_written() == frame_count(); }
+  // Renders the next frame and hands it to the encoder. Error(IoError)
+  // naming the file when the encoder fails.
+  void write_frame();
+  // After every frame: closes the encoder and moves the file into place.
+  void finish();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// Every frame through AnimationVideoWriter. Throws Error(Unavailable)
+// without an X display (require_display) or without ffmpeg for .mp4,
+// Error(IoError) naming the file when writing fails, Error(Cancelled) when
+// progress says so (polled per frame; nothing is left then).
 void write_animation_video(const std::filesystem::path& path, const Animation& animation,
-                           const VideoOptions& options = {});
+                           const VideoOptions& options = {}, Progress* progress = nullptr);
 
 }  // namespace cagex::vtk
