@@ -246,6 +246,10 @@ void MainWindow::build_menus() {
   QAction* example = add(file, "Open the bundled &example", QKeySequence(Qt::CTRL | Qt::Key_E));
   new OpenExampleReaction(example, this);
   new ExportMeshesReaction(add(file, "E&xport result meshes...", QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_E)), this);
+  QAction* export_animation = add(file, "Export a&nimation...");
+  export_animation->setObjectName("file.export_animation");
+  new ExportAnimationReaction(export_animation, this);
+  file->setToolTipsVisible(true);  // a disabled action says why
   connect(add(file, "Export &metrics (CSV)..."), &QAction::triggered, this, [this] {
     const QString path = QFileDialog::getSaveFileName(this, "Export metrics", "metrics.csv", "CSV (*.csv)");
     if (!path.isEmpty()) export_metrics(path);

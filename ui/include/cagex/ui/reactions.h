@@ -84,6 +84,17 @@ class ExportMeshesReaction : public Reaction {
   void update_enable_state() override;
 };
 
+// File > Export animation...: the dialog (animation_export.h), then the
+// export in the background; disabled, with the reason as its tooltip, when
+// there is no animation to export.
+class ExportAnimationReaction : public Reaction {
+ public:
+  using Reaction::Reaction;
+ protected:
+  void on_triggered() override;
+  void update_enable_state() override;
+};
+
 // File > Report...: the document `cagex report` writes (HTML and PDF), of the
 // current results: they are exported (ExportMeshesReaction::export_to) into
 // "<stem>_run/" beside the HTML (branch B into its B/), and `cagex report`
