@@ -4,16 +4,20 @@
 // range with step keys); the Ogg video decodes (ffprobe) to the frames and
 // size asked for and is not blank; a cancel leaves no file; the action is
 // disabled with a reason without an animation; MP4 is disabled without
-// ffmpeg; an unwritable path gives one clear message. The dialog is
-// grabbed to a PNG (CAGEX_DIALOG_SHOT) for a look at the default size.
+// ffmpeg; an unwritable path gives one clear message; the shown colour map
+// and its scalar bar are burnt into a video. The dialog is grabbed to a PNG
+// (CAGEX_DIALOG_SHOT) for a look at the default size, a coloured video
+// frame too (CAGEX_VIDEO_FRAME_SHOT).
 #include <gtest/gtest.h>
 
 #include <QAction>
 #include <QApplication>
+#include <QCheckBox>
 #include <QComboBox>
 #include <QDir>
 #include <QElapsedTimer>
 #include <QFile>
+#include <QImage>
 #include <QLabel>
 #include <QLineEdit>
 #include <QProcess>
@@ -24,6 +28,7 @@
 #include <QTimer>
 #include <QtTest/QTest>
 
+#include <algorithm>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -316,6 +321,82 @@ TEST(GuiAnimationExport, OggVideoHasTheFramesAndSizeAndIsNotBlank) {
   EXPECT_GT(dark, 320 * 240 / 50) << "frame " << frames / 2 << " is (nearly) blank: " << dark << " dark pixels";
   EXPECT_LT(dark, 320 * 240 * 9 / 10);
   EXPECT_EQ(hidden_entries(dir.path()), 0);
+}
+
+// Pixels of an RGB frame whose channels differ by more than 80: the beige
+// model and the white background have none, a colour map many.
+int saturated_pixels(const std::string& rgb) {
+  int n = 0;
+  for (std::size_t i = 0; i + 2 < rgb.size(); i += 3) {
+    const int r = (unsigned char)rgb[i], g = (unsigned char)rgb[i + 1], b = (unsigned char)rgb[i + 2];
+    n += std::max({r, g, b}) - std::min({r, g, b}) > 80;
+  }
+  return n;
+}
+
+TEST(GuiAnimationExport, VideoBurnsInTheShownColourMapAndItsScalarBar) {
+  REQUIRE_EXAMPLE();
+  const QString ffmpeg = QStandardPaths::findExecutable("ffmpeg");
+  if (ffmpeg.isEmpty()) GTEST_SKIP() << "ffmpeg not installed (scripts/install-deps.sh --test-tools)";
+  auto w = make_window();
+  ASSERT_TRUE(run_example(*w));
+  cagex::test::TempDir dir("gui-colour");
+  const int frames = int(w->controller()->results(0).frames.size());
+  AnimationExportSettings s;
+  s.format = AnimationFormat::Ogg;
+  s.last_frame = frames - 1;
+  s.width = 320;
+  s.camera = VideoCameraChoice::Fixed;
+  auto middle_frame = [&](const QString& video) {
+    const QString raw = q(dir / "frame.rgb");
+    QString out;
+    EXPECT_EQ(run_program(ffmpeg, {"-v", "error", "-y", "-i", video, "-vf", QString("select=eq(n\\,%1)").arg(frames / 2),
+                                   "-frames:v", "1", "-f", "rawvideo", "-pix_fmt", "rgb24", raw},
+                          &out),
+              0)
+        << out.toStdString();
+    return read_bytes(raw.toStdString());
+  };
+  // Plain shading: no colour map shown.
+  w->set_colour_map(ColourMap::None);
+  s.path = q(dir / "plain.ogv");
+  ASSERT_TRUE(export_now(*w, s)) << w->log_panel()->entries().join("\n").toStdString();
+  const std::string plain = middle_frame(s.path);
+  ASSERT_EQ(int(plain.size()), 320 * 240 * 3);
+  // Mean curvature with its scalar bar, as the views show it.
+  w->set_colour_map(ColourMap::MeanCurvature);
+  AnimationExportDialog dialog(w.get());
+  auto* colours = dialog.findChild<QCheckBox*>("export_animation.colour_map");
+  ASSERT_NE(colours, nullptr);
+  auto* format = dialog.findChild<QComboBox*>("export_animation.format");
+  format->setCurrentIndex(int(AnimationFormat::Ogg));
+  EXPECT_TRUE(colours->isEnabled());
+  EXPECT_TRUE(colours->text().contains("Mean curvature")) << colours->text().toStdString();
+  EXPECT_TRUE(colours->text().contains("scalar bar")) << colours->text().toStdString();
+  s.path = q(dir / "mean.ogv");
+  ASSERT_TRUE(export_now(*w, s)) << w->log_panel()->entries().join("\n").toStdString();
+  const std::string mean = middle_frame(s.path);
+  ASSERT_EQ(int(mean.size()), 320 * 240 * 3);
+  if (const QString shot = qEnvironmentVariable("CAGEX_VIDEO_FRAME_SHOT"); !shot.isEmpty())
+    QImage(reinterpret_cast<const uchar*>(mean.data()), 320, 240, 320 * 3, QImage::Format_RGB888).save(shot);
+  const int before = saturated_pixels(plain), after = saturated_pixels(mean);
+  EXPECT_LT(before, 320 * 240 / 500) << "the plain video has colours";
+  EXPECT_GT(after, 320 * 240 / 50) << "the colour map is not in the video";
+  // The scalar bar: saturated pixels in the right fifth of the picture (the
+  // model ends before it).
+  int bar = 0;
+  for (int y = 0; y < 240; ++y)
+    for (int x = 256; x < 320; ++x) {
+      const std::size_t i = 3 * std::size_t(y * 320 + x);
+      const int r = (unsigned char)mean[i], g = (unsigned char)mean[i + 1], b = (unsigned char)mean[i + 2];
+      bar += std::max({r, g, b}) - std::min({r, g, b}) > 80;
+    }
+  EXPECT_GT(bar, 200) << "no scalar bar at the right";
+  // Off: plain shading again, whatever the views show.
+  s.colour_map = false;
+  s.path = q(dir / "off.ogv");
+  ASSERT_TRUE(export_now(*w, s));
+  EXPECT_LT(saturated_pixels(middle_frame(s.path)), 320 * 240 / 500);
 }
 
 TEST(GuiAnimationExport, CancelLeavesNoFile) {

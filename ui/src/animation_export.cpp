@@ -2,6 +2,7 @@
 #include "cagex/ui/animation_export.h"
 
 #include <QAction>
+#include <QCheckBox>
 #include <QComboBox>
 #include <QDialogButtonBox>
 #include <QDir>
@@ -22,13 +23,16 @@
 #include <QTimer>
 #include <QVBoxLayout>
 
+#include <algorithm>
 #include <atomic>
 #include <memory>
+#include <optional>
 
 #include <vtkCamera.h>
 #include <vtkPolyData.h>
 
 #include "cagex/mesh/error.h"
+#include "cagex/ui/colour_maps.h"
 #include "cagex/ui/log_panel.h"
 #include "cagex/ui/main_window.h"
 #include "cagex/ui/reactions.h"
@@ -111,6 +115,7 @@ class ExportJob : public QObject, public Progress {
   QThread* worker = nullptr;
   std::string error;  // the worker's
   std::unique_ptr<cagex::vtk::AnimationVideoWriter> video;
+  std::optional<cagex::vtk::VideoColouring> colouring;
   QTimer* tick = nullptr;
   QProgressDialog* dialog = nullptr;
   std::function<void(bool)> done;
@@ -154,8 +159,9 @@ void video_step() {
   try {
     if (!job->video) {
       const Animation anim = select_frames(job->animation, job->request.first_frame, job->request.last_frame);
-      job->video = std::make_unique<cagex::vtk::AnimationVideoWriter>(job->request.video, anim,
-                                                                       cagex::vtk::video_options(job->request));
+      cagex::vtk::VideoOptions options = cagex::vtk::video_options(job->request);
+      options.colouring = job->colouring;
+      job->video = std::make_unique<cagex::vtk::AnimationVideoWriter>(job->request.video, anim, options);
     } else if (!job->video->all_frames_written()) {
       job->video->write_frame();
     } else {
@@ -226,6 +232,42 @@ cagex::vtk::AnimationExportRequest make_request(const MainWindow& window, const 
   return r;
 }
 
+std::optional<cagex::vtk::VideoColouring> shown_colouring(const MainWindow& window, int branch, int first_frame,
+                                                          QString* why) {
+  auto say = [&](const QString& text) {
+    if (why) *why = text;
+    return std::nullopt;
+  };
+  const ColourMap map = window.views()->colour_map();
+  if (map == ColourMap::None) return say("no colour map is shown (toolbar: Colour map)");
+  const BranchResults* r = branch_results(window, branch);
+  if (!r || r->frames.empty()) return say("no frames");
+  PipelineController* c = window.controller();
+  // The frames as the result view shows them, with the rest and the
+  // reference the views use: the same values, range and table.
+  vtkSmartPointer<vtkPolyData> t0 = c->input_mesh(InputSlot::T0), reference = c->input_mesh(InputSlot::Reference);
+  std::vector<vtkSmartPointer<vtkPolyData>> frames(r->frames.begin() + std::clamp(first_frame, 0, int(r->frames.size())),
+                                                   r->frames.end());
+  if (frames.empty()) return say("no frames");
+  const Colouring first = colour_mesh(map, frames.front(), t0, reference);
+  if (!first.unavailable.isEmpty()) return say(QString("%1: %2").arg(colour_map_title(map), first.unavailable));
+  cagex::vtk::VideoColouring v;
+  v.on_faces = first.on_cells;
+  // The table make_lookup_table (colour_maps.h) gives the views.
+  v.colormap = first.colormap.empty() ? (first.diverging ? "cool_warm" : "viridis") : first.colormap;
+  v.lo = window.views()->colour_range()[0];
+  v.hi = window.views()->colour_range()[1];
+  if (!(v.lo < v.hi)) return say(QString("%1: the range is empty").arg(colour_map_title(map)));
+  v.bar_title = colour_map_title(map);
+  v.scalar_bar = window.views()->scalar_bar();
+  v.values = [map, frames, t0, reference](int k) {
+    if (k < 0 || k >= int(frames.size())) return std::vector<double>();
+    const Colouring col = colour_mesh(map, frames[std::size_t(k)], t0, reference);
+    return col.values;
+  };
+  return v;
+}
+
 bool animation_export_running() { return g_job != nullptr; }
 
 void cancel_animation_export() {
@@ -257,6 +299,8 @@ bool start_animation_export(MainWindow& window, const AnimationExportSettings& s
     job->request = make_request(window, settings);
     cagex::vtk::check_animation_export(job->request, is_video(settings.format));
     job->frames = int(select_frames(job->animation, settings.first_frame, settings.last_frame).frames.size());
+    if (is_video(settings.format) && settings.colour_map)
+      job->colouring = shown_colouring(window, settings.branch, settings.first_frame);
   } catch (const std::exception& e) {
     return fail(QString::fromLocal8Bit(e.what()));
   }
@@ -409,6 +453,11 @@ AnimationExportDialog::AnimationExportDialog(MainWindow* window) : QDialog(windo
   camera_->setToolTip(help::camera);
   form->addRow("Video camera", camera_);
 
+  colours_ = new QCheckBox(this);
+  colours_->setObjectName("export_animation.colour_map");
+  colours_->setChecked(true);
+  form->addRow("Video colours", colours_);
+
   note_ = new QLabel(this);
   note_->setObjectName("export_animation.note");
   note_->setWordWrap(true);
@@ -455,6 +504,7 @@ AnimationExportSettings AnimationExportDialog::settings() const {
   s.width = width_->value();
   s.camera = VideoCameraChoice(camera_->currentIndex());
   s.step_keys = keys_->currentIndex() == 1;
+  s.colour_map = colours_->isChecked();
   return s;
 }
 
@@ -468,6 +518,7 @@ void AnimationExportDialog::set_settings(const AnimationExportSettings& s) {
   width_->setValue(s.width);
   camera_->setCurrentIndex(int(s.camera));
   keys_->setCurrentIndex(s.step_keys ? 1 : 0);
+  colours_->setChecked(s.colour_map);
   update_widgets();
 }
 
@@ -509,6 +560,15 @@ void AnimationExportDialog::update_widgets() {
   camera_->setEnabled(is_video(f));
   height_->setText(QString("x %1 px").arg(cagex::vtk::video_height(width_->value())));
   height_->setEnabled(is_video(f));
+  QString no_colours;
+  const auto colouring = shown_colouring(*window_, branch_->currentIndex(), first_->value() - 1, &no_colours);
+  colours_->setEnabled(is_video(f) && colouring.has_value());
+  colours_->setText(colouring ? QString("%1 burnt in%2")
+                                    .arg(QString::fromStdString(colouring->bar_title))
+                                    .arg(colouring->scalar_bar ? ", with its scalar bar" : "")
+                              : QString("plain shading: %1").arg(no_colours));
+  colours_->setToolTip("The colour map the views show, with their range and colours (and the scalar bar when "
+                       "View > Scalar bar is on), drawn into every frame of the video");
   const QString why = problem();
   ok_->setEnabled(why.isEmpty());
   if (!why.isEmpty()) {

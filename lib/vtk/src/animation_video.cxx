@@ -8,7 +8,12 @@
 
 #include <vtkActor.h>
 #include <vtkCamera.h>
+#include <vtkCellData.h>
+#include <vtkDoubleArray.h>
+#include <vtkScalarBarActor.h>
+#include <vtkTextProperty.h>
 #include <vtkImageData.h>
+#include <vtkLookupTable.h>
 #include <vtkOggTheoraWriter.h>
 #include <vtkPoints.h>
 #include <vtkPolyData.h>
@@ -34,6 +39,7 @@
 
 #include "cagex/export/staged_files.h"
 #include "cagex/mesh/error.h"
+#include "cagex/vtk/colormap.h"
 #include "cagex/vtk/convert.h"
 #include "cagex/vtk/render.h"
 
@@ -143,6 +149,7 @@ struct AnimationVideoWriter::Impl {
   vtkSmartPointer<vtkOggTheoraWriter> theora;
   std::unique_ptr<FfmpegPipe> ffmpeg;
   bool theora_started = false;
+  vtkSmartPointer<vtkDoubleArray> scalars;  // the colouring's values of the frame
 
   ~Impl() {
     // Not finished: stop the encoder; the staged file goes with staged.
@@ -181,6 +188,59 @@ AnimationVideoWriter::AnimationVideoWriter(const fs::path& path, const Animation
   auto mapper = vtkSmartPointer<vtkPolyDataMapper>::New();
   mapper->SetInputConnection(normals->GetOutputPort());
   mapper->ScalarVisibilityOff();
+  vtkSmartPointer<vtkScalarBarActor> bar;
+  if (options.colouring) {
+    const VideoColouring& c = *options.colouring;
+    if (!c.values || !(c.lo < c.hi))
+      throw Error(ErrorKind::InvalidArgument, path.string() + ": a colour map needs its values and a range lo < hi");
+    vtkSmartPointer<vtkLookupTable> lut = make_lookup_table(c.colormap, c.lo, c.hi);
+    m.scalars = vtkSmartPointer<vtkDoubleArray>::New();
+    m.scalars->SetName("colour_map");
+    m.scalars->SetNumberOfTuples(c.on_faces ? m.mesh->GetNumberOfCells() : m.mesh->GetNumberOfPoints());
+    m.scalars->Fill(0.0);
+    if (c.on_faces) m.mesh->GetCellData()->SetScalars(m.scalars);
+    else m.mesh->GetPointData()->SetScalars(m.scalars);
+    mapper->ScalarVisibilityOn();
+    mapper->SetScalarModeToDefault();
+    mapper->SetColorModeToMapScalars();
+    mapper->SetLookupTable(lut);
+    mapper->UseLookupTableScalarRangeOn();
+    mapper->SetInterpolateScalarsBeforeMapping(!c.on_faces);
+    if (c.scalar_bar) {
+      // At the right, sized in pixels of the video (the window's bar is
+      // sized in points; a video has no DPI).
+      bar = vtkSmartPointer<vtkScalarBarActor>::New();
+      bar->SetLookupTable(lut);
+      // Two lines when long ("Mean" / "curvature"), as the window does: the
+      // title is centred over the narrow bar and would leave the picture.
+      std::string title = c.bar_title;
+      if (title.size() > 10) {
+        std::size_t best = std::string::npos;
+        for (std::size_t i = 0; i < title.size(); ++i)
+          if (title[i] == ' ' && (best == std::string::npos ||
+                                  std::abs(double(i) - title.size() / 2.0) < std::abs(double(best) - title.size() / 2.0)))
+            best = i;
+        if (best != std::string::npos) title[best] = '\n';
+      }
+      bar->SetTitle(title.c_str());
+      bar->SetNumberOfLabels(lut->GetNumberOfTableValues() == 2 ? 2 : 5);  // folded faces: 0 and 1
+      bar->SetLabelFormat("%-#6.3g");
+      bar->UnconstrainedFontSizeOn();
+      const int font = std::max(8, options.height / 34);
+      for (vtkTextProperty* t : {bar->GetTitleTextProperty(), bar->GetLabelTextProperty()}) {
+        t->SetColor(0.1, 0.1, 0.1);
+        t->SetFontSize(font);
+        t->ShadowOff();
+        t->BoldOff();
+        t->ItalicOff();
+      }
+      bar->GetPositionCoordinate()->SetCoordinateSystemToNormalizedViewport();
+      bar->GetPositionCoordinate()->SetValue(0.84, 0.1);
+      bar->SetWidth(0.12);
+      bar->SetHeight(0.78);
+      bar->SetBarRatio(0.3);
+    }
+  }
   auto actor = vtkSmartPointer<vtkActor>::New();
   actor->SetMapper(mapper);
   vtkProperty* prop = actor->GetProperty();
@@ -206,6 +266,7 @@ AnimationVideoWriter::AnimationVideoWriter(const fs::path& path, const Animation
   renderer->SetBackground(1.0, 1.0, 1.0);
   renderer->TwoSidedLightingOn();
   renderer->AddActor(actor);
+  if (bar) renderer->AddActor2D(bar);
   if (options.camera) {
     const VideoCamera& c = *options.camera;
     auto camera = vtkSmartPointer<vtkCamera>::New();
@@ -265,6 +326,16 @@ void AnimationVideoWriter::write_frame() {
   vtkPoints* points = m.mesh->GetPoints();
   for (Eigen::Index v = 0; v < X.rows(); ++v) points->SetPoint(v, X(v, 0), X(v, 1), X(v, 2));
   points->Modified();
+  if (m.scalars) {
+    const std::vector<double> values = m.options.colouring->values(k);
+    if (static_cast<vtkIdType>(values.size()) != m.scalars->GetNumberOfTuples())
+      throw Error(ErrorKind::InvalidArgument, m.path.string() + ": the colour map of frame " + std::to_string(k) +
+                                                  " has " + std::to_string(values.size()) + " values, the mesh " +
+                                                  std::to_string(m.scalars->GetNumberOfTuples()) +
+                                                  (m.options.colouring->on_faces ? " faces" : " vertices"));
+    for (vtkIdType i = 0; i < m.scalars->GetNumberOfTuples(); ++i) m.scalars->SetValue(i, values[std::size_t(i)]);
+    m.scalars->Modified();
+  }
   m.mesh->Modified();
   m.window->Render();
   m.grab->Modified();

@@ -13,6 +13,7 @@
 
 #include "cagex/vtk/animation_export_request.h"
 
+class QCheckBox;
 class QComboBox;
 class QDoubleSpinBox;
 class QLabel;
@@ -43,6 +44,9 @@ struct AnimationExportSettings {
   int width = 640;       // video; the height is 3/4 of it
   VideoCameraChoice camera = VideoCameraChoice::CurrentView;
   bool step_keys = false;  // glTF: step instead of linear
+  // Video: the colour map the views show (its range, table and scalar
+  // bar) burnt in; ignored when none is shown.
+  bool colour_map = true;
 };
 
 // Why the window cannot export an animation now (no results, no frames:
@@ -52,6 +56,13 @@ QString animation_unavailable_reason(const MainWindow& window, int branch = 0);
 // The request lib/vtk's export_animation takes for these settings (the
 // current view's camera read from the window's result view).
 cagex::vtk::AnimationExportRequest make_request(const MainWindow& window, const AnimationExportSettings& settings);
+
+// The colour map the views show, for a video of branch's frames first..last:
+// per frame the values of the result view's map (colour_mesh), the views'
+// shared range and table, the scalar bar when it is shown. Empty when no
+// map is shown (or it cannot be shown); why in *why then.
+std::optional<cagex::vtk::VideoColouring> shown_colouring(const MainWindow& window, int branch, int first_frame,
+                                                          QString* why = nullptr);
 
 // Starts an export of the window's current results: glTF and meshes on a
 // worker thread, a video frame by frame from the event loop (it renders);
@@ -90,6 +101,7 @@ class AnimationExportDialog : public QDialog {
   QLabel* height_ = nullptr;
   QComboBox* camera_ = nullptr;
   QComboBox* keys_ = nullptr;
+  QCheckBox* colours_ = nullptr;
   QLabel* note_ = nullptr;
   QPushButton* ok_ = nullptr;
   AnimationFormat last_format_ = AnimationFormat::Glb;

@@ -7,8 +7,11 @@
 
 #include <array>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <optional>
+#include <string>
+#include <vector>
 
 #include "cagex/export/animation_export.h"
 #include "cagex/mesh/progress.h"
@@ -24,6 +27,21 @@ struct VideoCamera {
   double parallel_scale = 1.0;
 };
 
+// A colour map burnt into the video, with its scalar bar (the window's
+// current colour map, its range and table).
+struct VideoColouring {
+  // The values of frame k (0-based, of the frames written): one per vertex,
+  // or one per face when on_faces. Called once per frame, when it is rendered.
+  std::function<std::vector<double>(int frame)> values;
+  bool on_faces = false;
+  // The colours: lib/vtk's table of that name (colormap.h: "cool_warm",
+  // "viridis", "inverted") over [lo, hi], as the window's views use it.
+  std::string colormap = "viridis";
+  double lo = 0.0, hi = 1.0;
+  std::string bar_title;  // the scalar bar's title
+  bool scalar_bar = true;
+};
+
 struct VideoOptions {
   double fps = 24.0;
   int width = 640, height = 480;  // pixels, even
@@ -33,6 +51,8 @@ struct VideoOptions {
   // Empty: the fixed camera (the rest mesh's principal view, turned by
   // azimuth and elevation, fit to every frame's bounds); else this one.
   std::optional<VideoCamera> camera;
+  // Empty: plain shading in color.
+  std::optional<VideoColouring> colouring;
 };
 
 // Throws Error(InvalidArgument) unless path ends in .ogv / .ogg or .mp4, and
@@ -60,7 +80,8 @@ class AnimationVideoWriter {
   int frames_written() const;
   bool all_frames_written() const { return frames_written() == frame_count(); }
   // Renders the next frame and hands it to the encoder. Error(IoError)
-  // naming the file when the encoder fails.
+  // naming the file when the encoder fails; Error(InvalidArgument) when the
+  // colouring gives a frame the wrong number of values.
   void write_frame();
   // After every frame: closes the encoder and moves the file into place.
   void finish();
