@@ -42,6 +42,7 @@
 #include "cagex/ui/log_panel.h"
 #include "cagex/ui/main_window.h"
 #include "cagex/ui/reactions.h"
+#include "cagex/ui/render_view.h"
 #include "cagex/ui/surface_format.h"
 #include "cagex/ui/timeline_widget.h"
 #include "test_support.h"
@@ -314,6 +315,11 @@ TEST(GuiAnimationExport, OggVideoHasTheFramesAndSizeAndIsNotBlank) {
                         &out),
             0)
       << out.toStdString();
+  if (const QString shot = qEnvironmentVariable("CAGEX_VIEW_FRAME_SHOT"); !shot.isEmpty()) {
+    run_program(ffmpeg, {"-v", "error", "-y", "-i", s.path, "-vf", QString("select=eq(n\\,%1)").arg(frames / 2),
+                         "-frames:v", "1", shot});
+    w->views()->view(ViewArea::Result)->capture().save(shot + ".view.png");
+  }
   const std::string pixels = read_bytes(gray.toStdString());
   ASSERT_EQ(int(pixels.size()), 320 * 240);
   int dark = 0;
@@ -321,6 +327,47 @@ TEST(GuiAnimationExport, OggVideoHasTheFramesAndSizeAndIsNotBlank) {
   EXPECT_GT(dark, 320 * 240 / 50) << "frame " << frames / 2 << " is (nearly) blank: " << dark << " dark pixels";
   EXPECT_LT(dark, 320 * 240 * 9 / 10);
   EXPECT_EQ(hidden_entries(dir.path()), 0);
+}
+
+// Comparison mode: branch B's animation equals `cagex export` of `cagex run
+// P --coords gc` (B's coordinates; the comparison's default), A's does not.
+TEST(GuiAnimationExport, BranchBEqualsTheCommandLineRunOfItsSettings) {
+  REQUIRE_EXAMPLE();
+  auto w = make_window();
+  ASSERT_TRUE(run_example(*w));
+  w->set_comparison(true);
+  ASSERT_TRUE(w->run());
+  ASSERT_TRUE(w->controller()->wait_for_run(kRunTimeoutMs));
+  ASSERT_TRUE(w->controller()->results(1).result);
+  ASSERT_EQ(w->controller()->comparison_setting("coords").toString(), "gc");
+  cagex::test::TempDir dir("gui-anim-b");
+  const fs::path project = dir / "window.json";
+  ASSERT_TRUE(SaveProjectReaction::save(*w, q(project)));
+  QString out;
+  ASSERT_EQ(run_program(CAGEX_PROGRAM, {"run", q(project), "--coords", "gc", "--out", q(dir / "run_b"), "--quiet"}, &out),
+            0)
+      << out.toStdString();
+  AnimationExportDialog dialog(w.get());
+  auto* branch = dialog.findChild<QComboBox*>("export_animation.branch");
+  ASSERT_NE(branch, nullptr);
+  EXPECT_TRUE(branch->isEnabled());
+  branch->setCurrentIndex(1);
+  AnimationExportSettings s = dialog.settings();
+  EXPECT_EQ(s.branch, 1);
+  s.path = q(dir / "b.glb");
+  ASSERT_TRUE(export_now(*w, s)) << w->log_panel()->entries().join("\n").toStdString();
+  s.branch = 0;
+  s.path = q(dir / "a.glb");
+  ASSERT_TRUE(export_now(*w, s));
+  ASSERT_EQ(run_program(CAGEX_PROGRAM, {"export", q(dir / "run_b"), "--gltf", q(dir / "cli_b.glb"), "--fps",
+                                        QString::number(s.fps), "--quiet"},
+                        &out),
+            0)
+      << out.toStdString();
+  const std::string b = read_bytes(dir / "b.glb");
+  ASSERT_FALSE(b.empty());
+  EXPECT_TRUE(b == read_bytes(dir / "cli_b.glb")) << "branch B's glTF differs from cagex export of the GC run";
+  EXPECT_FALSE(b == read_bytes(dir / "a.glb")) << "branch A and B exported the same animation";
 }
 
 // Pixels of an RGB frame whose channels differ by more than 80: the beige
