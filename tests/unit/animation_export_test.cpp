@@ -217,6 +217,17 @@ TEST(StagedExports, ACancelLeavesNoFileAndAnEarlierFileStays) {
     EXPECT_FALSE(fs::exists(dir / "a.gltf"));
     EXPECT_FALSE(fs::exists(dir / "a.bin"));
   }
+  // Into a folder the export makes: a cancel removes it again; the
+  // temporary files are made inside the destination folder (its parent
+  // need not be writable), and never stay.
+  {
+    CancelAt cancel(2);
+    EXPECT_THROW(cagex::write_gltf(dir / "new" / "c.glb", anim, {}, &cancel), cagex::Error);
+    EXPECT_FALSE(fs::exists(dir / "new"));
+    cagex::write_gltf(dir / "new" / "c.glb", anim);
+    EXPECT_TRUE(fs::exists(dir / "new" / "c.glb"));
+    EXPECT_EQ(hidden_entries(dir / "new"), 0);
+  }
   // A mesh sequence cancelled after three frames: no folder, no frame.
   CancelAt cancel(4);
   try {

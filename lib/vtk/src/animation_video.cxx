@@ -297,7 +297,8 @@ AnimationVideoWriter::AnimationVideoWriter(const fs::path& path, const Animation
 
   // Under a temporary name beside path (the extension kept: ffmpeg picks
   // the container by it), renamed into place by finish().
-  m.staged = std::make_unique<StagedFiles>(path.has_parent_path() ? path.parent_path() : fs::path("."));
+  m.staged = std::make_unique<StagedFiles>(path.has_parent_path() ? path.parent_path() : fs::path("."),
+                                           StagedFiles::Where::Inside, path.filename().string());
   m.tmp = m.staged->path(path.filename().string());
   m.ogg = is_ogg(path);
   if (m.ogg) {

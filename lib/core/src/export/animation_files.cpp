@@ -34,7 +34,7 @@ std::vector<fs::path> write_mesh_sequence(const fs::path& folder, const Animatio
   for (std::size_t n = 10000; n < anim.frames.size(); n *= 10) ++width;
   // Every frame into a temporary folder beside folder, then moved in: a
   // failure or a cancel leaves none of them.
-  StagedFiles staged(folder);
+  StagedFiles staged(folder, StagedFiles::Where::Beside);
   std::vector<std::string> names;
   SurfaceMesh frame = anim.rest;  // the rest mesh's faces: quads stay quads
   for (std::size_t k = 0; k < anim.frames.size(); ++k) {

@@ -206,7 +206,8 @@ void write_gltf(const fs::path& path, const Animation& anim, const GltfOptions& 
   check_cancelled(progress, "glTF");
   // Written beside path under temporary names (the .bin named as the .gltf
   // refers to it), then renamed into place: never half of a file.
-  StagedFiles staged(path.has_parent_path() ? path.parent_path() : fs::path("."));
+  StagedFiles staged(path.has_parent_path() ? path.parent_path() : fs::path("."), StagedFiles::Where::Inside,
+                     path.filename().string());
   const fs::path tmp = staged.path(path.filename().string());
   tinygltf::TinyGLTF writer;
   if (!writer.WriteGltfSceneToFile(&model, tmp.string(), false, binary, !binary, binary))

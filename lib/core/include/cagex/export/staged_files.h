@@ -12,12 +12,20 @@ namespace cagex {
 
 class StagedFiles {
  public:
-  // destination: the folder the files end up in (created by commit). The
-  // staging folder is a hidden sibling of it ("<parent>/.<name>.tmp-<pid>-<n>",
-  // or inside it when it has no parent), so that commit renames within one
-  // file system.
-  explicit StagedFiles(const std::filesystem::path& destination);
-  // Not committed: the staging folder and whatever is in it are removed.
+  // Where the hidden staging folder goes (always on the destination's file
+  // system, so that commit renames):
+  //   Inside: in destination, "<destination>/.<tag>.tmp-<pid>-<n>", for
+  //     files added to a folder (a glTF, a video: the user's folder is
+  //     writable, its parent need not be);
+  //   Beside: next to destination, "<parent>/.<name>.tmp-<pid>-<n>", for a
+  //     folder made whole (a mesh sequence: nothing of it appears before
+  //     commit).
+  enum class Where { Inside, Beside };
+  // destination: the folder the files end up in. Throws Error(IoError)
+  // naming it when the staging folder cannot be made.
+  StagedFiles(const std::filesystem::path& destination, Where where, const std::string& tag = "export");
+  // Not committed: the staging folder and whatever is in it are removed,
+  // and so is a destination folder this object created (when still empty).
   ~StagedFiles();
   StagedFiles(const StagedFiles&) = delete;
   StagedFiles& operator=(const StagedFiles&) = delete;
@@ -33,6 +41,7 @@ class StagedFiles {
 
  private:
   std::filesystem::path destination_, staging_;
+  bool created_destination_ = false, committed_ = false;
 };
 
 }  // namespace cagex
