@@ -565,7 +565,9 @@ TEST(GuiAnimationExport, DialogFitsTheDefaultWindow) {
   }
   const QString shot = qEnvironmentVariable("CAGEX_DIALOG_SHOT");
   if (!shot.isEmpty()) {
-    format->setCurrentIndex(int(AnimationFormat::Glb));
+    // The video rows on, with the shown colour map: every row enabled.
+    w->set_colour_map(ColourMap::MeanCurvature);
+    format->setCurrentIndex(int(AnimationFormat::Ogg));
     QApplication::processEvents();
     EXPECT_TRUE(dialog.grab().save(shot));
   }

@@ -590,9 +590,12 @@ void AnimationExportDialog::update_widgets() {
                                               : QString("%1 morph targets (one per frame) on %2 vertices")
                                                     .arg(frames)
                                                     .arg(vertices);
-  note_->setText(QString("Writes %1. The same files as `cagex export` of this project's run, written in the "
-                         "background: Cancel leaves none.")
-                     .arg(what));
+  note_->setText(is_video(f) ? QString("Writes %1, one at a time while the window stays usable; Cancel leaves "
+                                       "no file. (`cagex export --video` renders the fixed camera, plain shading.)")
+                                   .arg(what)
+                             : QString("Writes %1: the same bytes as `cagex export` of this project's run, in the "
+                                       "background; Cancel leaves no file.")
+                                   .arg(what));
 }
 
 void AnimationExportDialog::browse() {
