@@ -420,6 +420,13 @@ TEST(GuiAnimationExport, VideoBurnsInTheShownColourMapAndItsScalarBar) {
   EXPECT_TRUE(colours->isEnabled());
   EXPECT_TRUE(colours->text().contains("Mean curvature")) << colours->text().toStdString();
   EXPECT_TRUE(colours->text().contains("scalar bar")) << colours->text().toStdString();
+  // The error to the reference is the final pose's: not offered for the frames.
+  w->set_colour_map(ColourMap::ErrorToReference);
+  format->setCurrentIndex(int(AnimationFormat::Glb));
+  format->setCurrentIndex(int(AnimationFormat::Ogg));
+  EXPECT_FALSE(colours->isEnabled());
+  EXPECT_TRUE(colours->text().contains("final pose")) << colours->text().toStdString();
+  w->set_colour_map(ColourMap::MeanCurvature);
   s.path = q(dir / "mean.ogv");
   ASSERT_TRUE(export_now(*w, s)) << w->log_panel()->entries().join("\n").toStdString();
   const std::string mean = middle_frame(s.path);

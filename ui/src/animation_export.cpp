@@ -240,6 +240,10 @@ std::optional<cagex::vtk::VideoColouring> shown_colouring(const MainWindow& wind
   };
   const ColourMap map = window.views()->colour_map();
   if (map == ColourMap::None) return say("no colour map is shown (toolbar: Colour map)");
+  // As the views: the reference is the final pose's answer, not an
+  // in-between frame's.
+  if (map == ColourMap::ErrorToReference)
+    return say("the error to the reference is the final pose's, not drawn on the animation's frames");
   const BranchResults* r = branch_results(window, branch);
   if (!r || r->frames.empty()) return say("no frames");
   PipelineController* c = window.controller();
