@@ -130,9 +130,15 @@ TEST(GuiMainWindow, ScreenshotsAreNotBlankHaveTheSizeAndFollowTheColourMap) {
     const auto range = w->views()->colour_range();
     EXPECT_LT(range[0], range[1]);
     if (preset == RangePreset::Symmetric) {
-      EXPECT_DOUBLE_EQ(range[0], -range[1]);
+      // The error is unsigned: symmetric falls back to auto (from 0).
+      EXPECT_GE(range[0], 0.0);
     }
   }
+  // A signed measure gets the symmetric range.
+  w->set_colour_map(ColourMap::MeanCurvature);
+  w->set_range_preset(RangePreset::Symmetric);
+  EXPECT_DOUBLE_EQ(w->views()->colour_range()[0], -w->views()->colour_range()[1]);
+  w->set_colour_map(ColourMap::ErrorToReference);
 
   // The active view alone, magnified 2x, with a transparent background.
   const RenderView* active = w->views()->active_view();
