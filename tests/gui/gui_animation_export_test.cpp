@@ -9,6 +9,7 @@
 // (CAGEX_DIALOG_SHOT) for a look at the default size, a coloured video
 // frame too (CAGEX_VIDEO_FRAME_SHOT).
 #include <gtest/gtest.h>
+#include <vtkPolyData.h>
 
 #include <QAction>
 #include <QApplication>
@@ -27,15 +28,12 @@
 #include <QStandardPaths>
 #include <QTimer>
 #include <QtTest/QTest>
-
 #include <algorithm>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <memory>
 #include <nlohmann/json.hpp>
-
-#include <vtkPolyData.h>
 
 #include "cagex/export/animation_export.h"
 #include "cagex/ui/animation_export.h"
@@ -122,7 +120,8 @@ QString q(const fs::path& p) { return QString::fromStdString(p.string()); }
 int hidden_entries(const fs::path& dir) {
   int n = 0;
   std::error_code ec;
-  for (const auto& e : fs::directory_iterator(dir, ec)) n += e.path().filename().string().rfind('.', 0) == 0;
+  for (const auto& e : fs::directory_iterator(dir, ec))
+    n += e.path().filename().string().rfind('.', 0) == 0;
   return n;
 }
 
@@ -139,7 +138,8 @@ class CliRun {
     const fs::path project = dir / "window.json";
     saved_ = SaveProjectReaction::save(w, q(project));
     QString out;
-    ran_ = saved_ && run_program(CAGEX_PROGRAM, {"run", q(project), "--out", q(run_), "--quiet"}, &out) == 0;
+    ran_ = saved_ &&
+           run_program(CAGEX_PROGRAM, {"run", q(project), "--out", q(run_), "--quiet"}, &out) == 0;
     log_ = out;
   }
   bool ok() const { return saved_ && ran_; }
@@ -147,7 +147,8 @@ class CliRun {
   const fs::path& dir() const { return run_; }
   bool export_(const QStringList& args) {
     QString out;
-    const int rc = run_program(CAGEX_PROGRAM, QStringList{"export", q(run_), "--quiet"} + args, &out);
+    const int rc =
+        run_program(CAGEX_PROGRAM, QStringList{"export", q(run_), "--quiet"} + args, &out);
     log_ += out;
     return rc == 0;
   }
@@ -167,7 +168,8 @@ TEST(GuiAnimationExport, DisabledWithAReasonUntilThereIsAnAnimation) {
   ASSERT_NE(action, nullptr);
   QApplication::processEvents();
   EXPECT_FALSE(action->isEnabled());
-  EXPECT_TRUE(action->toolTip().contains("run the pipeline first")) << action->toolTip().toStdString();
+  EXPECT_TRUE(action->toolTip().contains("run the pipeline first"))
+      << action->toolTip().toStdString();
   // A run without interpolated frames has no animation: said so.
   ASSERT_TRUE(w->open_example(false));
   ASSERT_TRUE(w->controller()->set_parameter(StageId::Interpolate, "interpolation.frames", 0));
@@ -192,7 +194,8 @@ TEST(GuiAnimationExport, GltfAndObjSequenceEqualCagexExportOfTheSavedProject) {
   ASSERT_TRUE(w->open_example(false));
   ASSERT_TRUE(w->controller()->set_parameter(StageId::Interpolate, "interpolation.frames", 8));
   ASSERT_TRUE(w->run());
-  ASSERT_TRUE(w->controller()->wait_for_run(kRunTimeoutMs)) << w->log_panel()->entries().join("\n").toStdString();
+  ASSERT_TRUE(w->controller()->wait_for_run(kRunTimeoutMs))
+      << w->log_panel()->entries().join("\n").toStdString();
   cagex::test::TempDir dir("gui-anim");
   CliRun cli(*w, dir);
   ASSERT_TRUE(cli.ok()) << cli.log().toStdString();
@@ -212,15 +215,18 @@ TEST(GuiAnimationExport, GltfAndObjSequenceEqualCagexExportOfTheSavedProject) {
   s.path = q(dir / "window.glb");
   dialog.set_settings(s);
   EXPECT_TRUE(dialog.problem().isEmpty()) << dialog.problem().toStdString();
-  ASSERT_TRUE(export_now(*w, dialog.settings())) << w->log_panel()->entries().join("\n").toStdString();
+  ASSERT_TRUE(export_now(*w, dialog.settings()))
+      << w->log_panel()->entries().join("\n").toStdString();
   // The dialog starts at the timeline's frame rate.
   EXPECT_EQ(s.fps, double(w->timeline()->fps()));
   const QString fps = QString::number(s.fps);
   ASSERT_TRUE(cli.export_({"--gltf", q(dir / "cli.glb"), "--fps", fps})) << cli.log().toStdString();
-  const std::string window_glb = read_bytes(dir / "window.glb"), cli_glb = read_bytes(dir / "cli.glb");
+  const std::string window_glb = read_bytes(dir / "window.glb"),
+                    cli_glb = read_bytes(dir / "cli.glb");
   ASSERT_FALSE(window_glb.empty());
-  EXPECT_TRUE(window_glb == cli_glb) << "window.glb (" << window_glb.size() << " bytes) differs from cagex export's ("
-                                     << cli_glb.size() << " bytes)";
+  EXPECT_TRUE(window_glb == cli_glb)
+      << "window.glb (" << window_glb.size() << " bytes) differs from cagex export's ("
+      << cli_glb.size() << " bytes)";
   // What the core writer makes of the window's frames, and its structure.
   const cagex::Animation anim = cagex::result_animation(*r.result, 0);
   cagex::GltfOptions options;
@@ -231,7 +237,8 @@ TEST(GuiAnimationExport, GltfAndObjSequenceEqualCagexExportOfTheSavedProject) {
   ASSERT_TRUE(j.is_object());
   const auto& prim = j["meshes"][0]["primitives"][0];
   EXPECT_EQ(int(prim["targets"].size()), frames);
-  EXPECT_EQ(j["accessors"][prim["attributes"]["POSITION"].get<int>()]["count"].get<int>(), vertices);
+  EXPECT_EQ(j["accessors"][prim["attributes"]["POSITION"].get<int>()]["count"].get<int>(),
+            vertices);
   EXPECT_EQ(j["animations"][0]["samplers"][0]["interpolation"], "LINEAR");
   EXPECT_EQ(hidden_entries(dir.path()), 0) << "a staging folder was left";
 
@@ -244,8 +251,8 @@ TEST(GuiAnimationExport, GltfAndObjSequenceEqualCagexExportOfTheSavedProject) {
   s.step_keys = true;
   s.fps = 12;
   ASSERT_TRUE(export_now(*w, s)) << w->log_panel()->entries().join("\n").toStdString();
-  ASSERT_TRUE(cli.export_({"--gltf", q(dir / "cli_range.gltf"), "--first-frame", "2", "--last-frame", "6",
-                           "--key-interpolation", "step", "--fps", "12"}))
+  ASSERT_TRUE(cli.export_({"--gltf", q(dir / "cli_range.gltf"), "--first-frame", "2",
+                           "--last-frame", "6", "--key-interpolation", "step", "--fps", "12"}))
       << cli.log().toStdString();
   EXPECT_TRUE(read_bytes(dir / "range.bin") == read_bytes(dir / "cli_range.bin"));
   const nlohmann::json range = nlohmann::json::parse(read_bytes(dir / "range.gltf"));
@@ -263,23 +270,28 @@ TEST(GuiAnimationExport, GltfAndObjSequenceEqualCagexExportOfTheSavedProject) {
   ASSERT_TRUE(export_now(*w, s)) << w->log_panel()->entries().join("\n").toStdString();
   ASSERT_TRUE(cli.export_({"--meshes", q(dir / "cli_obj")})) << cli.log().toStdString();
   std::vector<std::string> names;
-  for (const auto& e : fs::directory_iterator(dir / "cli_obj")) names.push_back(e.path().filename().string());
+  for (const auto& e : fs::directory_iterator(dir / "cli_obj"))
+    names.push_back(e.path().filename().string());
   std::sort(names.begin(), names.end());
   ASSERT_EQ(int(names.size()), frames);
   EXPECT_EQ(names.front(), "frame_0000.obj");
   int window_files = 0;
-  for (const auto& e : fs::directory_iterator(dir / "window_obj")) window_files += e.is_regular_file();
+  for (const auto& e : fs::directory_iterator(dir / "window_obj"))
+    window_files += e.is_regular_file();
   EXPECT_EQ(window_files, frames);
   for (const std::string& n : names)
-    EXPECT_TRUE(read_bytes(dir / "window_obj" / n) == read_bytes(dir / "cli_obj" / n)) << n << " differs";
+    EXPECT_TRUE(read_bytes(dir / "window_obj" / n) == read_bytes(dir / "cli_obj" / n))
+        << n << " differs";
   EXPECT_EQ(hidden_entries(dir.path()), 0) << "a staging folder was left";
 }
 
 TEST(GuiAnimationExport, OggVideoHasTheFramesAndSizeAndIsNotBlank) {
   REQUIRE_EXAMPLE();
-  const QString ffprobe = QStandardPaths::findExecutable("ffprobe"), ffmpeg = QStandardPaths::findExecutable("ffmpeg");
+  const QString ffprobe = QStandardPaths::findExecutable("ffprobe"),
+                ffmpeg = QStandardPaths::findExecutable("ffmpeg");
   if (ffprobe.isEmpty() || ffmpeg.isEmpty())
-    GTEST_SKIP() << "ffprobe/ffmpeg not installed (scripts/install-deps.sh --test-tools): the video is not decoded";
+    GTEST_SKIP() << "ffprobe/ffmpeg not installed (scripts/install-deps.sh --test-tools): the "
+                    "video is not decoded";
   auto w = make_window();
   ASSERT_TRUE(run_example(*w));
   cagex::test::TempDir dir("gui-ogv");
@@ -301,8 +313,9 @@ TEST(GuiAnimationExport, OggVideoHasTheFramesAndSizeAndIsNotBlank) {
   side.stop();
   EXPECT_GT(ticks, frames) << "the event loop was blocked during the export";
   QString info;
-  ASSERT_EQ(run_program(ffprobe, {"-v", "error", "-count_frames", "-select_streams", "v:0", "-show_entries",
-                                  "stream=nb_read_frames,width,height", "-of", "csv=p=0", s.path},
+  ASSERT_EQ(run_program(ffprobe,
+                        {"-v", "error", "-count_frames", "-select_streams", "v:0", "-show_entries",
+                         "stream=nb_read_frames,width,height", "-of", "csv=p=0", s.path},
                         &info),
             0)
       << info.toStdString();
@@ -310,21 +323,24 @@ TEST(GuiAnimationExport, OggVideoHasTheFramesAndSizeAndIsNotBlank) {
   // A middle frame: the model on the white background, not a blank picture.
   const QString gray = q(dir / "mid.gray");
   QString out;
-  ASSERT_EQ(run_program(ffmpeg, {"-v", "error", "-y", "-i", s.path, "-vf", QString("select=eq(n\\,%1)").arg(frames / 2),
-                                 "-frames:v", "1", "-f", "rawvideo", "-pix_fmt", "gray", gray},
+  ASSERT_EQ(run_program(ffmpeg,
+                        {"-v", "error", "-y", "-i", s.path, "-vf",
+                         QString("select=eq(n\\,%1)").arg(frames / 2), "-frames:v", "1", "-f",
+                         "rawvideo", "-pix_fmt", "gray", gray},
                         &out),
             0)
       << out.toStdString();
   if (const QString shot = qEnvironmentVariable("CAGEX_VIEW_FRAME_SHOT"); !shot.isEmpty()) {
-    run_program(ffmpeg, {"-v", "error", "-y", "-i", s.path, "-vf", QString("select=eq(n\\,%1)").arg(frames / 2),
-                         "-frames:v", "1", shot});
+    run_program(ffmpeg, {"-v", "error", "-y", "-i", s.path, "-vf",
+                         QString("select=eq(n\\,%1)").arg(frames / 2), "-frames:v", "1", shot});
     w->views()->view(ViewArea::Result)->capture().save(shot + ".view.png");
   }
   const std::string pixels = read_bytes(gray.toStdString());
   ASSERT_EQ(int(pixels.size()), 320 * 240);
   int dark = 0;
   for (unsigned char p : pixels) dark += p < 200;
-  EXPECT_GT(dark, 320 * 240 / 50) << "frame " << frames / 2 << " is (nearly) blank: " << dark << " dark pixels";
+  EXPECT_GT(dark, 320 * 240 / 50) << "frame " << frames / 2 << " is (nearly) blank: " << dark
+                                  << " dark pixels";
   EXPECT_LT(dark, 320 * 240 * 9 / 10);
   EXPECT_EQ(hidden_entries(dir.path()), 0);
 }
@@ -344,7 +360,9 @@ TEST(GuiAnimationExport, BranchBEqualsTheCommandLineRunOfItsSettings) {
   const fs::path project = dir / "window.json";
   ASSERT_TRUE(SaveProjectReaction::save(*w, q(project)));
   QString out;
-  ASSERT_EQ(run_program(CAGEX_PROGRAM, {"run", q(project), "--coords", "gc", "--out", q(dir / "run_b"), "--quiet"}, &out),
+  ASSERT_EQ(run_program(CAGEX_PROGRAM,
+                        {"run", q(project), "--coords", "gc", "--out", q(dir / "run_b"), "--quiet"},
+                        &out),
             0)
       << out.toStdString();
   AnimationExportDialog dialog(w.get());
@@ -359,14 +377,16 @@ TEST(GuiAnimationExport, BranchBEqualsTheCommandLineRunOfItsSettings) {
   s.branch = 0;
   s.path = q(dir / "a.glb");
   ASSERT_TRUE(export_now(*w, s));
-  ASSERT_EQ(run_program(CAGEX_PROGRAM, {"export", q(dir / "run_b"), "--gltf", q(dir / "cli_b.glb"), "--fps",
-                                        QString::number(s.fps), "--quiet"},
+  ASSERT_EQ(run_program(CAGEX_PROGRAM,
+                        {"export", q(dir / "run_b"), "--gltf", q(dir / "cli_b.glb"), "--fps",
+                         QString::number(s.fps), "--quiet"},
                         &out),
             0)
       << out.toStdString();
   const std::string b = read_bytes(dir / "b.glb");
   ASSERT_FALSE(b.empty());
-  EXPECT_TRUE(b == read_bytes(dir / "cli_b.glb")) << "branch B's glTF differs from cagex export of the GC run";
+  EXPECT_TRUE(b == read_bytes(dir / "cli_b.glb"))
+      << "branch B's glTF differs from cagex export of the GC run";
   EXPECT_FALSE(b == read_bytes(dir / "a.glb")) << "branch A and B exported the same animation";
 }
 
@@ -375,7 +395,8 @@ TEST(GuiAnimationExport, BranchBEqualsTheCommandLineRunOfItsSettings) {
 int saturated_pixels(const std::string& rgb) {
   int n = 0;
   for (std::size_t i = 0; i + 2 < rgb.size(); i += 3) {
-    const int r = (unsigned char)rgb[i], g = (unsigned char)rgb[i + 1], b = (unsigned char)rgb[i + 2];
+    const int r = (unsigned char)rgb[i], g = (unsigned char)rgb[i + 1],
+              b = (unsigned char)rgb[i + 2];
     n += std::max({r, g, b}) - std::min({r, g, b}) > 80;
   }
   return n;
@@ -384,7 +405,8 @@ int saturated_pixels(const std::string& rgb) {
 TEST(GuiAnimationExport, VideoBurnsInTheShownColourMapAndItsScalarBar) {
   REQUIRE_EXAMPLE();
   const QString ffmpeg = QStandardPaths::findExecutable("ffmpeg");
-  if (ffmpeg.isEmpty()) GTEST_SKIP() << "ffmpeg not installed (scripts/install-deps.sh --test-tools)";
+  if (ffmpeg.isEmpty())
+    GTEST_SKIP() << "ffmpeg not installed (scripts/install-deps.sh --test-tools)";
   auto w = make_window();
   ASSERT_TRUE(run_example(*w));
   cagex::test::TempDir dir("gui-colour");
@@ -397,8 +419,10 @@ TEST(GuiAnimationExport, VideoBurnsInTheShownColourMapAndItsScalarBar) {
   auto middle_frame = [&](const QString& video) {
     const QString raw = q(dir / "frame.rgb");
     QString out;
-    EXPECT_EQ(run_program(ffmpeg, {"-v", "error", "-y", "-i", video, "-vf", QString("select=eq(n\\,%1)").arg(frames / 2),
-                                   "-frames:v", "1", "-f", "rawvideo", "-pix_fmt", "rgb24", raw},
+    EXPECT_EQ(run_program(ffmpeg,
+                          {"-v", "error", "-y", "-i", video, "-vf",
+                           QString("select=eq(n\\,%1)").arg(frames / 2), "-frames:v", "1", "-f",
+                           "rawvideo", "-pix_fmt", "rgb24", raw},
                           &out),
               0)
         << out.toStdString();
@@ -432,7 +456,8 @@ TEST(GuiAnimationExport, VideoBurnsInTheShownColourMapAndItsScalarBar) {
   const std::string mean = middle_frame(s.path);
   ASSERT_EQ(int(mean.size()), 320 * 240 * 3);
   if (const QString shot = qEnvironmentVariable("CAGEX_VIDEO_FRAME_SHOT"); !shot.isEmpty())
-    QImage(reinterpret_cast<const uchar*>(mean.data()), 320, 240, 320 * 3, QImage::Format_RGB888).save(shot);
+    QImage(reinterpret_cast<const uchar*>(mean.data()), 320, 240, 320 * 3, QImage::Format_RGB888)
+        .save(shot);
   const int before = saturated_pixels(plain), after = saturated_pixels(mean);
   EXPECT_LT(before, 320 * 240 / 500) << "the plain video has colours";
   EXPECT_GT(after, 320 * 240 / 50) << "the colour map is not in the video";
@@ -442,7 +467,8 @@ TEST(GuiAnimationExport, VideoBurnsInTheShownColourMapAndItsScalarBar) {
   for (int y = 0; y < 240; ++y)
     for (int x = 256; x < 320; ++x) {
       const std::size_t i = 3 * std::size_t(y * 320 + x);
-      const int r = (unsigned char)mean[i], g = (unsigned char)mean[i + 1], b = (unsigned char)mean[i + 2];
+      const int r = (unsigned char)mean[i], g = (unsigned char)mean[i + 1],
+                b = (unsigned char)mean[i + 2];
       bar += std::max({r, g, b}) - std::min({r, g, b}) > 80;
     }
   EXPECT_GT(bar, 200) << "no scalar bar at the right";
@@ -469,7 +495,8 @@ TEST(GuiAnimationExport, CancelLeavesNoFile) {
   ASSERT_TRUE(start_animation_export(*w, s, [result](bool ok) { *result = {true, ok}; }));
   QElapsedTimer t;
   t.start();
-  while (animation_export_progress_frames() < 2 && animation_export_running() && t.elapsed() < kRunTimeoutMs)
+  while (animation_export_progress_frames() < 2 && animation_export_running() &&
+         t.elapsed() < kRunTimeoutMs)
     QTest::qWait(5);
   ASSERT_TRUE(animation_export_running()) << "the export ended before it could be cancelled";
   EXPECT_LT(animation_export_progress_frames(), frames);
@@ -478,7 +505,8 @@ TEST(GuiAnimationExport, CancelLeavesNoFile) {
   EXPECT_TRUE(result->called);
   EXPECT_FALSE(result->ok);
   EXPECT_FALSE(fs::exists(dir / "cancelled.ogv"));
-  EXPECT_TRUE(w->log_panel()->entries().last().contains("cancelled")) << w->log_panel()->entries().last().toStdString();
+  EXPECT_TRUE(w->log_panel()->entries().last().contains("cancelled"))
+      << w->log_panel()->entries().last().toStdString();
 
   // A mesh sequence (worker thread), cancelled before its first frame.
   s.format = AnimationFormat::Ply;
@@ -515,14 +543,16 @@ TEST(GuiAnimationExport, ErrorsAreOneClearMessage) {
   EXPECT_FALSE(export_now(*w, s));
   const QString last = w->log_panel()->entries().last();
   EXPECT_TRUE(last.contains("taken") && last.contains("not a folder")) << last.toStdString();
-  EXPECT_FALSE(last.contains("0x") || last.contains(".cpp") || last.contains(".cxx")) << last.toStdString();
+  EXPECT_FALSE(last.contains("0x") || last.contains(".cpp") || last.contains(".cxx"))
+      << last.toStdString();
   // A frame range outside the animation names the range and the count.
   s.format = AnimationFormat::Glb;
   s.path = q(dir / "x.glb");
   s.first_frame = 0;
   s.last_frame = 999;
   EXPECT_FALSE(start_animation_export(*w, s));
-  EXPECT_TRUE(w->log_panel()->entries().last().contains("999")) << w->log_panel()->entries().last().toStdString();
+  EXPECT_TRUE(w->log_panel()->entries().last().contains("999"))
+      << w->log_panel()->entries().last().toStdString();
   EXPECT_FALSE(fs::exists(dir / "x.glb"));
 }
 
@@ -568,7 +598,8 @@ TEST(GuiAnimationExport, DialogFitsTheDefaultWindow) {
   for (AnimationFormat f : {AnimationFormat::Ogg, AnimationFormat::Obj}) {
     format->setCurrentIndex(int(f));
     const QString text = dialog.findChild<QLineEdit*>("export_animation.path")->text();
-    EXPECT_TRUE(f == AnimationFormat::Ogg ? text.endsWith(".ogv") : text.endsWith("_obj")) << text.toStdString();
+    EXPECT_TRUE(f == AnimationFormat::Ogg ? text.endsWith(".ogv") : text.endsWith("_obj"))
+        << text.toStdString();
   }
   const QString shot = qEnvironmentVariable("CAGEX_DIALOG_SHOT");
   if (!shot.isEmpty()) {

@@ -1,6 +1,9 @@
 // File > Export animation...: the dialog, and the export in the background.
 #include "cagex/ui/animation_export.h"
 
+#include <vtkCamera.h>
+#include <vtkPolyData.h>
+
 #include <QAction>
 #include <QCheckBox>
 #include <QComboBox>
@@ -22,14 +25,10 @@
 #include <QThread>
 #include <QTimer>
 #include <QVBoxLayout>
-
 #include <algorithm>
 #include <atomic>
 #include <memory>
 #include <optional>
-
-#include <vtkCamera.h>
-#include <vtkPolyData.h>
 
 #include "cagex/mesh/error.h"
 #include "cagex/ui/colour_maps.h"
@@ -48,17 +47,18 @@ struct FormatInfo {
   const char* suffix;  // of the default name: an extension, or "_obj" for a folder
 };
 const FormatInfo kFormats[kAnimationFormatCount] = {
-    {"glTF binary (.glb)", ".glb"},        {"glTF text (.gltf + .bin)", ".gltf"},
-    {"Ogg Theora video (.ogv)", ".ogv"},   {"MP4 video (.mp4, ffmpeg)", ".mp4"},
-    {"OBJ sequence (a folder)", "_obj"},   {"PLY sequence (a folder)", "_ply"}};
+    {"glTF binary (.glb)", ".glb"},      {"glTF text (.gltf + .bin)", ".gltf"},
+    {"Ogg Theora video (.ogv)", ".ogv"}, {"MP4 video (.mp4, ffmpeg)", ".mp4"},
+    {"OBJ sequence (a folder)", "_obj"}, {"PLY sequence (a folder)", "_ply"}};
 
 const FormatInfo& info(AnimationFormat f) { return kFormats[int(f)]; }
 
 QString ffmpeg_missing() {
-  return cagex::vtk::find_ffmpeg().empty()
-             ? QString("MP4 is written through the ffmpeg program, which is not installed (apt-get install ffmpeg); "
-                       "Ogg Theora needs nothing more")
-             : QString();
+  return cagex::vtk::find_ffmpeg().empty() ? QString(
+                                                 "MP4 is written through the ffmpeg program, which "
+                                                 "is not installed (apt-get install ffmpeg); "
+                                                 "Ogg Theora needs nothing more")
+                                           : QString();
 }
 
 // path with its format suffix replaced by format's (or added).
@@ -93,7 +93,8 @@ int animation_frames(const MainWindow& window, int branch) {
 // during an export stops it, and the worker is waited for.
 class ExportJob : public QObject, public Progress {
  public:
-  ExportJob(MainWindow& w, const AnimationExportSettings& s) : QObject(&w), window(&w), settings(s) {}
+  ExportJob(MainWindow& w, const AnimationExportSettings& s)
+      : QObject(&w), window(&w), settings(s) {}
   ~ExportJob() override {
     cancel = true;
     if (worker) {
@@ -149,7 +150,9 @@ void finish_job(bool ok, const QString& message) {
 }
 
 QString success_message(const ExportJob& job) {
-  return QString("export animation: wrote %1 (%2 frames)").arg(output_name(job.settings)).arg(job.frames);
+  return QString("export animation: wrote %1 (%2 frames)")
+      .arg(output_name(job.settings))
+      .arg(job.frames);
 }
 
 void video_step() {
@@ -158,10 +161,12 @@ void video_step() {
   if (job->cancel) return finish_job(false, "export animation: cancelled; no file written");
   try {
     if (!job->video) {
-      const Animation anim = select_frames(job->animation, job->request.first_frame, job->request.last_frame);
+      const Animation anim =
+          select_frames(job->animation, job->request.first_frame, job->request.last_frame);
       cagex::vtk::VideoOptions options = cagex::vtk::video_options(job->request);
       options.colouring = job->colouring;
-      job->video = std::make_unique<cagex::vtk::AnimationVideoWriter>(job->request.video, anim, options);
+      job->video =
+          std::make_unique<cagex::vtk::AnimationVideoWriter>(job->request.video, anim, options);
     } else if (!job->video->all_frames_written()) {
       job->video->write_frame();
     } else {
@@ -184,27 +189,35 @@ void video_step() {
 
 const char* animation_format_title(AnimationFormat format) { return info(format).title; }
 bool is_video(AnimationFormat f) { return f == AnimationFormat::Ogg || f == AnimationFormat::Mp4; }
-bool is_sequence(AnimationFormat f) { return f == AnimationFormat::Obj || f == AnimationFormat::Ply; }
+bool is_sequence(AnimationFormat f) {
+  return f == AnimationFormat::Obj || f == AnimationFormat::Ply;
+}
 
 QString animation_unavailable_reason(const MainWindow& window, int branch) {
   PipelineController* c = window.controller();
   if (g_job) return "an animation is being exported";
   if (c->is_running()) return "a run is going";
   if (!branch_results(window, branch))
-    return branch == 1 && !c->comparison() ? "branch B exists in comparison mode only" : "run the pipeline first";
+    return branch == 1 && !c->comparison() ? "branch B exists in comparison mode only"
+                                           : "run the pipeline first";
   if (animation_frames(window, branch) == 0)
     return "the result has no animation: set Interpolate > frames above 0 and run";
   return {};
 }
 
-cagex::vtk::AnimationExportRequest make_request(const MainWindow& window, const AnimationExportSettings& s) {
+cagex::vtk::AnimationExportRequest make_request(const MainWindow& window,
+                                                const AnimationExportSettings& s) {
   cagex::vtk::AnimationExportRequest r;
   const std::string path = s.path.toStdString();
   switch (s.format) {
     case AnimationFormat::Glb:
-    case AnimationFormat::Gltf: r.gltf = path; break;
+    case AnimationFormat::Gltf:
+      r.gltf = path;
+      break;
     case AnimationFormat::Ogg:
-    case AnimationFormat::Mp4: r.video = path; break;
+    case AnimationFormat::Mp4:
+      r.video = path;
+      break;
     case AnimationFormat::Obj:
     case AnimationFormat::Ply:
       r.meshes = path;
@@ -218,7 +231,8 @@ cagex::vtk::AnimationExportRequest make_request(const MainWindow& window, const 
   r.last_frame = s.last_frame;
   if (is_video(s.format) && s.camera == VideoCameraChoice::CurrentView) {
     // The result view of the branch: what the user looks at.
-    RenderView* view = window.views()->view(s.branch == 1 ? ViewArea::Comparison : ViewArea::Result);
+    RenderView* view =
+        window.views()->view(s.branch == 1 ? ViewArea::Comparison : ViewArea::Result);
     vtkCamera* cam = view->camera();
     cagex::vtk::VideoCamera c;
     cam->GetPosition(c.position.data());
@@ -232,8 +246,8 @@ cagex::vtk::AnimationExportRequest make_request(const MainWindow& window, const 
   return r;
 }
 
-std::optional<cagex::vtk::VideoColouring> shown_colouring(const MainWindow& window, int branch, int first_frame,
-                                                          QString* why) {
+std::optional<cagex::vtk::VideoColouring> shown_colouring(const MainWindow& window, int branch,
+                                                          int first_frame, QString* why) {
   auto say = [&](const QString& text) {
     if (why) *why = text;
     return std::nullopt;
@@ -243,22 +257,26 @@ std::optional<cagex::vtk::VideoColouring> shown_colouring(const MainWindow& wind
   // As the views: the reference is the final pose's answer, not an
   // in-between frame's.
   if (map == ColourMap::ErrorToReference)
-    return say("the error to the reference is the final pose's, not drawn on the animation's frames");
+    return say(
+        "the error to the reference is the final pose's, not drawn on the animation's frames");
   const BranchResults* r = branch_results(window, branch);
   if (!r || r->frames.empty()) return say("no frames");
   PipelineController* c = window.controller();
   // The frames as the result view shows them, with the rest and the
   // reference the views use: the same values, range and table.
-  vtkSmartPointer<vtkPolyData> t0 = c->input_mesh(InputSlot::T0), reference = c->input_mesh(InputSlot::Reference);
-  std::vector<vtkSmartPointer<vtkPolyData>> frames(r->frames.begin() + std::clamp(first_frame, 0, int(r->frames.size())),
-                                                   r->frames.end());
+  vtkSmartPointer<vtkPolyData> t0 = c->input_mesh(InputSlot::T0),
+                               reference = c->input_mesh(InputSlot::Reference);
+  std::vector<vtkSmartPointer<vtkPolyData>> frames(
+      r->frames.begin() + std::clamp(first_frame, 0, int(r->frames.size())), r->frames.end());
   if (frames.empty()) return say("no frames");
   const Colouring first = colour_mesh(map, frames.front(), t0, reference);
-  if (!first.unavailable.isEmpty()) return say(QString("%1: %2").arg(colour_map_title(map), first.unavailable));
+  if (!first.unavailable.isEmpty())
+    return say(QString("%1: %2").arg(colour_map_title(map), first.unavailable));
   cagex::vtk::VideoColouring v;
   v.on_faces = first.on_cells;
   // The table make_lookup_table (colour_maps.h) gives the views.
-  v.colormap = first.colormap.empty() ? (first.diverging ? "cool_warm" : "viridis") : first.colormap;
+  v.colormap =
+      first.colormap.empty() ? (first.diverging ? "cool_warm" : "viridis") : first.colormap;
   v.lo = window.views()->colour_range()[0];
   v.hi = window.views()->colour_range()[1];
   if (!(v.lo < v.hi)) return say(QString("%1: the range is empty").arg(colour_map_title(map)));
@@ -302,7 +320,8 @@ bool start_animation_export(MainWindow& window, const AnimationExportSettings& s
     job->animation = result_animation(*branch_results(window, settings.branch)->result, 0);
     job->request = make_request(window, settings);
     cagex::vtk::check_animation_export(job->request, is_video(settings.format));
-    job->frames = int(select_frames(job->animation, settings.first_frame, settings.last_frame).frames.size());
+    job->frames =
+        int(select_frames(job->animation, settings.first_frame, settings.last_frame).frames.size());
     if (is_video(settings.format) && settings.colour_map)
       job->colouring = shown_colouring(window, settings.branch, settings.first_frame);
   } catch (const std::exception& e) {
@@ -312,8 +331,8 @@ bool start_animation_export(MainWindow& window, const AnimationExportSettings& s
   g_job = job.release();
   ExportJob* j = g_job;
 
-  j->dialog = new QProgressDialog(QString("Exporting %1").arg(output_name(settings)), "Cancel", 0, j->frames,
-                                  &window);
+  j->dialog = new QProgressDialog(QString("Exporting %1").arg(output_name(settings)), "Cancel", 0,
+                                  j->frames, &window);
   j->dialog->setObjectName("export_animation.progress");
   j->dialog->setWindowTitle("Export animation");
   j->dialog->setWindowModality(Qt::NonModal);  // the window stays usable
@@ -323,7 +342,9 @@ bool start_animation_export(MainWindow& window, const AnimationExportSettings& s
   j->dialog->setValue(0);
   QObject::connect(j->dialog, &QProgressDialog::canceled, j, [] { cancel_animation_export(); });
   j->dialog->show();
-  log->append(0, QString("export animation: writing %1 (%2 frames)").arg(output_name(settings)).arg(j->frames));
+  log->append(0, QString("export animation: writing %1 (%2 frames)")
+                     .arg(output_name(settings))
+                     .arg(j->frames));
 
   j->tick = new QTimer(j);
   if (is_video(settings.format)) {
@@ -341,13 +362,20 @@ bool start_animation_export(MainWindow& window, const AnimationExportSettings& s
         j->error = e.what();
       }
     });
-    QObject::connect(j->worker, &QThread::finished, j, [j] {
-      if (g_job != j) return;
-      if (j->cancel) finish_job(false, "export animation: cancelled; no file written");
-      else if (!j->error.empty())
-        finish_job(false, QString("export animation: %1").arg(QString::fromLocal8Bit(j->error.c_str())));
-      else finish_job(true, success_message(*j));
-    }, Qt::QueuedConnection);
+    QObject::connect(
+        j->worker, &QThread::finished, j,
+        [j] {
+          if (g_job != j) return;
+          if (j->cancel)
+            finish_job(false, "export animation: cancelled; no file written");
+          else if (!j->error.empty())
+            finish_job(
+                false,
+                QString("export animation: %1").arg(QString::fromLocal8Bit(j->error.c_str())));
+          else
+            finish_job(true, success_message(*j));
+        },
+        Qt::QueuedConnection);
     j->tick->setInterval(50);
     QObject::connect(j->tick, &QTimer::timeout, j, [j] {
       if (j->dialog) j->dialog->setValue(int(j->fraction * j->frames));
@@ -364,7 +392,8 @@ bool start_animation_export(MainWindow& window, const AnimationExportSettings& s
 
 // ---- The dialog.
 
-AnimationExportDialog::AnimationExportDialog(MainWindow* window) : QDialog(window), window_(window) {
+AnimationExportDialog::AnimationExportDialog(MainWindow* window)
+    : QDialog(window), window_(window) {
   setObjectName("export_animation");
   setWindowTitle("Export animation");
   namespace help = cagex::vtk::export_help;
@@ -375,7 +404,8 @@ AnimationExportDialog::AnimationExportDialog(MainWindow* window) : QDialog(windo
 
   format_ = new QComboBox(this);
   format_->setObjectName("export_animation.format");
-  for (int f = 0; f < kAnimationFormatCount; ++f) format_->addItem(animation_format_title(AnimationFormat(f)));
+  for (int f = 0; f < kAnimationFormatCount; ++f)
+    format_->addItem(animation_format_title(AnimationFormat(f)));
   if (const QString why = ffmpeg_missing(); !why.isEmpty()) {
     auto* model = qobject_cast<QStandardItemModel*>(format_->model());
     QStandardItem* mp4 = model->item(int(AnimationFormat::Mp4));
@@ -405,8 +435,9 @@ AnimationExportDialog::AnimationExportDialog(MainWindow* window) : QDialog(windo
   auto* range = new QHBoxLayout;
   first_ = new QSpinBox(this);
   first_->setObjectName("export_animation.first");
-  first_->setToolTip("First frame exported, numbered from 1 as on the timeline (`cagex export --first-frame` "
-                     "counts from 0)");
+  first_->setToolTip(
+      "First frame exported, numbered from 1 as on the timeline (`cagex export --first-frame` "
+      "counts from 0)");
   last_ = new QSpinBox(this);
   last_->setObjectName("export_animation.last");
   last_->setToolTip(QString(help::last_frame) + ", numbered from 1 as on the timeline");
@@ -423,7 +454,8 @@ AnimationExportDialog::AnimationExportDialog(MainWindow* window) : QDialog(windo
   fps_->setRange(0.1, 1000.0);
   fps_->setDecimals(1);
   fps_->setSuffix(" frames/s");
-  fps_->setToolTip(QString(help::fps) + "; the timeline's rate to begin with (`cagex export --fps`: 24)");
+  fps_->setToolTip(QString(help::fps) +
+                   "; the timeline's rate to begin with (`cagex export --fps`: 24)");
   fps_->setValue(window->timeline()->fps() > 0 ? window->timeline()->fps() : 24.0);
   auto* fps_row = new QHBoxLayout;
   fps_row->addWidget(fps_);
@@ -481,7 +513,8 @@ AnimationExportDialog::AnimationExportDialog(MainWindow* window) : QDialog(windo
 
   const QString project = window->project_path();
   const QString dir = project.isEmpty() ? QDir::homePath() : QFileInfo(project).absolutePath();
-  const QString stem = project.isEmpty() ? QString("animation") : QFileInfo(project).completeBaseName() + "_animation";
+  const QString stem = project.isEmpty() ? QString("animation")
+                                         : QFileInfo(project).completeBaseName() + "_animation";
   path_->setText(QDir(dir).filePath(stem + info(AnimationFormat::Glb).suffix));
 
   connect(format_, QOverload<int>::of(&QComboBox::currentIndexChanged), this, [this](int) {
@@ -490,9 +523,11 @@ AnimationExportDialog::AnimationExportDialog(MainWindow* window) : QDialog(windo
     last_format_ = f;
     update_widgets();
   });
-  connect(branch_, QOverload<int>::of(&QComboBox::currentIndexChanged), this, [this](int) { update_widgets(); });
+  connect(branch_, QOverload<int>::of(&QComboBox::currentIndexChanged), this,
+          [this](int) { update_widgets(); });
   for (QSpinBox* s : {first_, last_, width_})
-    connect(s, QOverload<int>::of(&QSpinBox::valueChanged), this, [this](int) { update_widgets(); });
+    connect(s, QOverload<int>::of(&QSpinBox::valueChanged), this,
+            [this](int) { update_widgets(); });
   connect(path_, &QLineEdit::textChanged, this, [this] { update_widgets(); });
   update_widgets();
 }
@@ -528,7 +563,8 @@ void AnimationExportDialog::set_settings(const AnimationExportSettings& s) {
 
 QString AnimationExportDialog::problem() const {
   const AnimationExportSettings s = settings();
-  if (const QString why = animation_unavailable_reason(*window_, s.branch); !why.isEmpty()) return why;
+  if (const QString why = animation_unavailable_reason(*window_, s.branch); !why.isEmpty())
+    return why;
   if (s.format == AnimationFormat::Mp4 && !ffmpeg_missing().isEmpty()) return ffmpeg_missing();
   if (s.path.isEmpty()) return "choose where to write (Browse...)";
   const QFileInfo out(s.path);
@@ -537,9 +573,11 @@ QString AnimationExportDialog::problem() const {
   } else {
     if (out.isDir()) return QString("%1: is a folder; give a file name").arg(s.path);
     const QString ext = "." + out.suffix().toLower();
-    const bool ok = s.format == AnimationFormat::Ogg ? ext == ".ogv" || ext == ".ogg" : ext == info(s.format).suffix;
-    if (!ok) return QString("%1: a %2 file ends in %3").arg(out.fileName(), animation_format_title(s.format),
-                                                             info(s.format).suffix);
+    const bool ok = s.format == AnimationFormat::Ogg ? ext == ".ogv" || ext == ".ogg"
+                                                     : ext == info(s.format).suffix;
+    if (!ok)
+      return QString("%1: a %2 file ends in %3")
+          .arg(out.fileName(), animation_format_title(s.format), info(s.format).suffix);
   }
   if (s.first_frame > s.last_frame) return "the first frame is after the last";
   if (is_video(s.format) && s.width % 2) return "the video width must be even";
@@ -565,14 +603,16 @@ void AnimationExportDialog::update_widgets() {
   height_->setText(QString("x %1 px").arg(cagex::vtk::video_height(width_->value())));
   height_->setEnabled(is_video(f));
   QString no_colours;
-  const auto colouring = shown_colouring(*window_, branch_->currentIndex(), first_->value() - 1, &no_colours);
+  const auto colouring =
+      shown_colouring(*window_, branch_->currentIndex(), first_->value() - 1, &no_colours);
   colours_->setEnabled(is_video(f) && colouring.has_value());
   colours_->setText(colouring ? QString("%1 burnt in%2")
                                     .arg(QString::fromStdString(colouring->bar_title))
                                     .arg(colouring->scalar_bar ? ", with its scalar bar" : "")
                               : QString("plain shading: %1").arg(no_colours));
-  colours_->setToolTip("The colour map the views show, with their range and colours (and the scalar bar when "
-                       "View > Scalar bar is on), drawn into every frame of the video");
+  colours_->setToolTip(
+      "The colour map the views show, with their range and colours (and the scalar bar when "
+      "View > Scalar bar is on), drawn into every frame of the video");
   const QString why = problem();
   ok_->setEnabled(why.isEmpty());
   if (!why.isEmpty()) {
@@ -584,29 +624,32 @@ void AnimationExportDialog::update_widgets() {
   const int frames = std::max(0, last_->value() - first_->value() + 1);
   const BranchResults* r = branch_results(*window_, branch_->currentIndex());
   const int vertices = r && r->t_op ? int(r->t_op->GetNumberOfPoints()) : 0;
-  QString what = is_sequence(f) ? QString("%1 files frame_0000%2 ... into the folder")
-                                      .arg(frames)
-                                      .arg(f == AnimationFormat::Obj ? ".obj" : ".ply")
-                                : is_video(f) ? QString("%1 frames rendered at %2 x %3 px")
-                                                    .arg(frames)
-                                                    .arg(width_->value())
-                                                    .arg(cagex::vtk::video_height(width_->value()))
-                                              : QString("%1 morph targets (one per frame) on %2 vertices")
-                                                    .arg(frames)
-                                                    .arg(vertices);
-  note_->setText(is_video(f) ? QString("Writes %1, one at a time while the window stays usable; Cancel leaves "
-                                       "no file. (`cagex export --video` renders the fixed camera, plain shading.)")
-                                   .arg(what)
-                             : QString("Writes %1: the same bytes as `cagex export` of this project's run, in the "
-                                       "background; Cancel leaves no file.")
-                                   .arg(what));
+  QString what =
+      is_sequence(f) ? QString("%1 files frame_0000%2 ... into the folder")
+                           .arg(frames)
+                           .arg(f == AnimationFormat::Obj ? ".obj" : ".ply")
+      : is_video(f)
+          ? QString("%1 frames rendered at %2 x %3 px")
+                .arg(frames)
+                .arg(width_->value())
+                .arg(cagex::vtk::video_height(width_->value()))
+          : QString("%1 morph targets (one per frame) on %2 vertices").arg(frames).arg(vertices);
+  note_->setText(
+      is_video(f)
+          ? QString("Writes %1, one at a time while the window stays usable; Cancel leaves "
+                    "no file. (`cagex export --video` renders the fixed camera, plain shading.)")
+                .arg(what)
+          : QString("Writes %1: the same bytes as `cagex export` of this project's run, in the "
+                    "background; Cancel leaves no file.")
+                .arg(what));
 }
 
 void AnimationExportDialog::browse() {
   const AnimationFormat f = AnimationFormat(format_->currentIndex());
   QString chosen;
   if (is_sequence(f)) {
-    chosen = QFileDialog::getExistingDirectory(this, "Export the frames into", QFileInfo(path_->text()).absolutePath());
+    chosen = QFileDialog::getExistingDirectory(this, "Export the frames into",
+                                               QFileInfo(path_->text()).absolutePath());
   } else {
     const QString filter = f == AnimationFormat::Glb    ? "glTF binary (*.glb)"
                            : f == AnimationFormat::Gltf ? "glTF (*.gltf)"
@@ -630,8 +673,9 @@ void ExportAnimationReaction::on_triggered() {
 void ExportAnimationReaction::update_enable_state() {
   const QString why = animation_unavailable_reason(*window_, 0);
   action_->setEnabled(why.isEmpty());
-  const QString tip = why.isEmpty() ? QString("Write the animation as glTF, a video or a mesh sequence")
-                                    : QString("Export animation: %1").arg(why);
+  const QString tip = why.isEmpty()
+                          ? QString("Write the animation as glTF, a video or a mesh sequence")
+                          : QString("Export animation: %1").arg(why);
   action_->setToolTip(tip);
   action_->setStatusTip(tip);
 }

@@ -16,7 +16,8 @@ namespace {
 
 std::string lower_extension(const std::string& p) {
   std::string e = fs::path(p).extension().string();
-  std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  std::transform(e.begin(), e.end(), e.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   return e;
 }
 
@@ -40,19 +41,22 @@ int video_height(int width) { return (width * 3 / 4) / 2 * 2; }
 
 void check_animation_export(const AnimationExportRequest& a, bool display) {
   if (!(a.fps > 0) || !std::isfinite(a.fps) || a.fps > 1000)
-    throw Error(ErrorKind::InvalidArgument, "--fps " + std::to_string(a.fps) + ": must be in (0, 1000]");
+    throw Error(ErrorKind::InvalidArgument,
+                "--fps " + std::to_string(a.fps) + ": must be in (0, 1000]");
   if (!a.gltf.empty() && lower_extension(a.gltf) != ".glb" && lower_extension(a.gltf) != ".gltf")
     throw Error(ErrorKind::InvalidArgument, a.gltf + ": a glTF file ends in .glb or .gltf");
   if (a.mesh_format != "obj" && a.mesh_format != "ply" && a.mesh_format != "off")
     throw Error(ErrorKind::InvalidArgument, "--mesh-format " + a.mesh_format + ": obj, ply or off");
   key_interpolation_from_string(a.interpolation);  // throws naming the value
   if (a.width < 16 || a.width > 7680 || a.width % 2)
-    throw Error(ErrorKind::InvalidArgument, "--video-size " + std::to_string(a.width) + ": an even width from 16 to 7680");
+    throw Error(ErrorKind::InvalidArgument,
+                "--video-size " + std::to_string(a.width) + ": an even width from 16 to 7680");
   if (a.target < 0) throw Error(ErrorKind::InvalidArgument, "--animation-target: must be >= 0");
   if (a.first_frame < 0) throw Error(ErrorKind::InvalidArgument, "--first-frame: must be >= 0");
   if (a.last_frame >= 0 && a.last_frame < a.first_frame)
     throw Error(ErrorKind::InvalidArgument, "--last-frame " + std::to_string(a.last_frame) +
-                                                ": before --first-frame " + std::to_string(a.first_frame));
+                                                ": before --first-frame " +
+                                                std::to_string(a.first_frame));
   if (!a.video.empty()) {
     check_video_path(a.video);
     if (display) require_display();  // before a run computes anything, not after
@@ -82,7 +86,8 @@ std::vector<fs::path> export_animation(const Animation& animation, const Animati
     PartProgress p(progress, part++, parts);
     write_gltf(a.gltf, anim, g, &p);
     out.push_back(a.gltf);
-    if (lower_extension(a.gltf) == ".gltf") out.push_back(fs::path(a.gltf).replace_extension(".bin"));
+    if (lower_extension(a.gltf) == ".gltf")
+      out.push_back(fs::path(a.gltf).replace_extension(".bin"));
   }
   if (!a.meshes.empty()) {
     PartProgress p(progress, part++, parts);

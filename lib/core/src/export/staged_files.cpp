@@ -19,7 +19,8 @@ std::atomic<int> g_staging_count{0};
 StagedFiles::StagedFiles(const fs::path& destination, Where where, const std::string& tag)
     : destination_(fs::absolute(destination).lexically_normal()) {
   if (destination_.filename().empty()) destination_ = destination_.parent_path();
-  const std::string suffix = ".tmp-" + std::to_string(::getpid()) + "-" + std::to_string(g_staging_count++);
+  const std::string suffix =
+      ".tmp-" + std::to_string(::getpid()) + "-" + std::to_string(g_staging_count++);
   std::error_code ec;
   const fs::path parent = destination_.parent_path();
   if (where == Where::Inside || parent.empty() || parent == destination_) {
@@ -61,7 +62,9 @@ std::vector<fs::path> StagedFiles::commit(const std::vector<std::string>& names)
   for (const std::string& name : names) {
     out.push_back(destination_ / name);
     fs::rename(staging_ / name, out.back(), ec);
-    if (ec) throw Error(ErrorKind::IoError, out.back().string() + ": cannot move it into place: " + ec.message());
+    if (ec)
+      throw Error(ErrorKind::IoError,
+                  out.back().string() + ": cannot move it into place: " + ec.message());
   }
   return out;
 }

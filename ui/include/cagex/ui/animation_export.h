@@ -8,7 +8,6 @@
 
 #include <QDialog>
 #include <QString>
-
 #include <functional>
 
 #include "cagex/vtk/animation_export_request.h"
@@ -37,11 +36,11 @@ enum class VideoCameraChoice { Fixed, CurrentView };
 // (the dialog shows them 1-based, as the timeline does).
 struct AnimationExportSettings {
   AnimationFormat format = AnimationFormat::Glb;
-  QString path;          // a file; a folder for the sequences
-  int branch = 0;        // comparison mode: 0 = A, 1 = B
+  QString path;                          // a file; a folder for the sequences
+  int branch = 0;                        // comparison mode: 0 = A, 1 = B
   int first_frame = 0, last_frame = -1;  // -1: the last
   double fps = 24.0;
-  int width = 640;       // video; the height is 3/4 of it
+  int width = 640;  // video; the height is 3/4 of it
   VideoCameraChoice camera = VideoCameraChoice::CurrentView;
   bool step_keys = false;  // glTF: step instead of linear
   // Video: the colour map the views show (its range, table and scalar
@@ -55,14 +54,16 @@ QString animation_unavailable_reason(const MainWindow& window, int branch = 0);
 
 // The request lib/vtk's export_animation takes for these settings (the
 // current view's camera read from the window's result view).
-cagex::vtk::AnimationExportRequest make_request(const MainWindow& window, const AnimationExportSettings& settings);
+cagex::vtk::AnimationExportRequest make_request(const MainWindow& window,
+                                                const AnimationExportSettings& settings);
 
-// The colour map the views show, for a video of branch's frames first..last:
+// The colour map the views show, for a video of branch's frames from
+// first_frame on (the values function takes the k-th of them):
 // per frame the values of the result view's map (colour_mesh), the views'
 // shared range and table, the scalar bar when it is shown. Empty when no
 // map is shown (or it cannot be shown); why in *why then.
-std::optional<cagex::vtk::VideoColouring> shown_colouring(const MainWindow& window, int branch, int first_frame,
-                                                          QString* why = nullptr);
+std::optional<cagex::vtk::VideoColouring> shown_colouring(const MainWindow& window, int branch,
+                                                          int first_frame, QString* why = nullptr);
 
 // Starts an export of the window's current results: glTF and meshes on a
 // worker thread, a video frame by frame from the event loop (it renders);

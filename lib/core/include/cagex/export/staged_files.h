@@ -23,7 +23,8 @@ class StagedFiles {
   enum class Where { Inside, Beside };
   // destination: the folder the files end up in. Throws Error(IoError)
   // naming it when the staging folder cannot be made.
-  StagedFiles(const std::filesystem::path& destination, Where where, const std::string& tag = "export");
+  StagedFiles(const std::filesystem::path& destination, Where where,
+              const std::string& tag = "export");
   // Not committed: the staging folder and whatever is in it are removed,
   // and so is a destination folder this object created (when still empty).
   ~StagedFiles();

@@ -18,14 +18,14 @@
 namespace cagex::vtk {
 
 struct AnimationExportRequest {
-  std::string gltf;                   // .glb, or .gltf with its .bin beside it
-  std::string video;                  // .ogv (VTK's Ogg Theora writer) or .mp4 (ffmpeg)
-  std::string meshes;                 // a folder: one mesh per frame
-  std::string mesh_format = "obj";    // obj, ply or off
-  double fps = 24.0;                  // glTF and video
+  std::string gltf;                      // .glb, or .gltf with its .bin beside it
+  std::string video;                     // .ogv (VTK's Ogg Theora writer) or .mp4 (ffmpeg)
+  std::string meshes;                    // a folder: one mesh per frame
+  std::string mesh_format = "obj";       // obj, ply or off
+  double fps = 24.0;                     // glTF and video
   std::string interpolation = "linear";  // glTF keys: linear or step
-  int width = 640;                    // video width; the height is video_height(width)
-  int target = 0;                     // with several targets: the one to export
+  int width = 640;                       // video width; the height is video_height(width)
+  int target = 0;                        // with several targets: the one to export
   int first_frame = 0, last_frame = -1;  // the frames exported, inclusive; -1: the last
   // Video: the camera; empty: the fixed camera of the command line.
   std::optional<VideoCamera> camera;
@@ -39,10 +39,12 @@ int video_height(int width);
 // and the dialog's tooltips.
 namespace export_help {
 inline constexpr const char* gltf =
-    "Write the target's animation as glTF 2.0: FILE.glb, or FILE.gltf with FILE.bin (one morph target per frame, "
+    "Write the target's animation as glTF 2.0: FILE.glb, or FILE.gltf with FILE.bin (one morph "
+    "target per frame, "
     "an animation of the weights; Blender imports it as shape keys)";
 inline constexpr const char* video =
-    "Render the animation to a video: FILE.ogv (Ogg Theora, VTK) or FILE.mp4 (through ffmpeg, when installed); "
+    "Render the animation to a video: FILE.ogv (Ogg Theora, VTK) or FILE.mp4 (through ffmpeg, when "
+    "installed); "
     "needs an X display";
 inline constexpr const char* meshes = "Write one mesh per frame into FOLDER (frame_0000.obj, ...)";
 inline constexpr const char* mesh_format = "Format of the mesh sequence: obj, ply or off";
@@ -51,10 +53,12 @@ inline constexpr const char* interpolation =
     "glTF keys: linear (consecutive frames blend) or step (each frame held until the next)";
 inline constexpr const char* width = "Video width in pixels, even; the height is 3/4 of it";
 inline constexpr const char* target = "With several targets: the one to export";
-inline constexpr const char* first_frame = "First frame exported, numbered from 0 as the run's frame files";
+inline constexpr const char* first_frame =
+    "First frame exported, numbered from 0 as the run's frame files";
 inline constexpr const char* last_frame = "Last frame exported, inclusive";
 inline constexpr const char* camera =
-    "Video camera: the fixed camera of the command line (the rest mesh's principal view, fit to every frame) or "
+    "Video camera: the fixed camera of the command line (the rest mesh's principal view, fit to "
+    "every frame) or "
     "the window's current view";
 }  // namespace export_help
 
@@ -71,7 +75,8 @@ VideoOptions video_options(const AnimationExportRequest& request);
 // sequence, video, in that order; each staged and renamed into place, so a
 // failure or a cancel (progress, polled per frame) leaves no half-written
 // file. Returns the files written.
-std::vector<std::filesystem::path> export_animation(const Animation& animation, const AnimationExportRequest& request,
+std::vector<std::filesystem::path> export_animation(const Animation& animation,
+                                                    const AnimationExportRequest& request,
                                                     Progress* progress = nullptr);
 
 }  // namespace cagex::vtk
