@@ -22,6 +22,13 @@ int exit_code(ErrorKind kind) {
   }
 }
 
+namespace {
+int g_exit_code = 0;
+}  // namespace
+
+void set_exit_code(int code) { g_exit_code = code; }
+int exit_code_set() { return g_exit_code; }
+
 bool register_command(int order, SetupFunction setup) {
   registry().emplace_back(order, setup);
   return true;

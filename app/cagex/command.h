@@ -17,6 +17,12 @@ using SetupFunction = void (*)(CLI::App& app);
 // The exit code of an error of this kind (main.cpp documents the scheme).
 int exit_code(ErrorKind kind);
 
+// A command that finished but must report a partial failure (cagex study:
+// some configurations failed, their results written) sets the exit code main
+// returns instead of 0.
+void set_exit_code(int code);
+int exit_code_set();
+
 // order sorts the subcommands in --help (smaller first).
 bool register_command(int order, SetupFunction setup);
 void setup_all_commands(CLI::App& app);

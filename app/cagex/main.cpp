@@ -44,5 +44,5 @@ int main(int argc, char** argv) {
     std::cerr << "cagex: error: " << e.what() << "\n";
     return 3;
   }
-  return 0;
+  return cagex::cli::exit_code_set();
 }

@@ -96,6 +96,7 @@ TEST(Study, RankingFollowsTheRule) {
     EXPECT_EQ(e.measures.deformed_cage_self_intersections, r.targets[0].check.deformed_cage_self_intersections);
     EXPECT_EQ(e.measures.cage_vertices, r.cage.num_vertices());
     EXPECT_EQ(*e.measures.error_rms, r.targets[0].error->rms);
+    EXPECT_EQ(*e.measures.error_rms_offset_removed, r.targets[0].error->rms_offset_removed);
     EXPECT_EQ(e.measures.fit_residual_relative, r.fit.residual_relative);
     EXPECT_GT(e.measures.conformal_distortion_mean, 1.0);
     ++seen;
@@ -116,7 +117,8 @@ TEST(Study, RankingFollowsTheRule) {
     EXPECT_EQ(res.ranked[i].rank, static_cast<int>(i + 1));
     EXPECT_LE(a.problems(), b.problems());
     if (a.problems() == b.problems()) {
-      EXPECT_LE(*a.error_rms, *b.error_rms);
+      // With a reference: the error with the mean offset removed.
+      EXPECT_LE(*a.error_rms_offset_removed, *b.error_rms_offset_removed);
     }
   }
   // The sentence names the winner's axis values and says why.
@@ -124,7 +126,8 @@ TEST(Study, RankingFollowsTheRule) {
   EXPECT_NE(res.recommendation.find("Use " + best.coords + " with " + best.cage + " and linear 0.1"),
             std::string::npos)
       << res.recommendation;
-  EXPECT_NE(res.recommendation.find("lowest error to the reference"), std::string::npos);
+  EXPECT_NE(res.recommendation.find("lowest error to the reference with the mean offset removed"), std::string::npos)
+      << res.recommendation;
   // Without the reference's errors the rule ranks by the cross-validated residual.
   ASSERT_TRUE(res.without_reference.has_value());
   const StudyMeasures& blind = res.without_reference->measures;
@@ -135,11 +138,19 @@ TEST(Study, RankingFollowsTheRule) {
     }
   }
   ASSERT_TRUE(res.lowest_error.has_value());
-  for (const StudyEntry& e : res.ranked) EXPECT_LE(*res.lowest_error->measures.error_rms, *e.measures.error_rms);
+  for (const StudyEntry& e : res.ranked)
+    EXPECT_LE(*res.lowest_error->measures.error_rms_offset_removed, *e.measures.error_rms_offset_removed);
+  // What the raw RMS error would rank first, for the report's comparison.
+  ASSERT_TRUE(res.by_raw_error.has_value());
+  for (const StudyEntry& e : res.ranked)
+    if (e.measures.problems() == res.by_raw_error->measures.problems()) {
+      EXPECT_LE(*res.by_raw_error->measures.error_rms, *e.measures.error_rms);
+    }
   const nlohmann::json j = study_json(res);
   EXPECT_EQ(j["configurations"].size(), 6u);
   EXPECT_EQ(j["configurations"][0]["name"], best.name);
-  EXPECT_EQ(j["ranked_by"], "error_rms");
+  EXPECT_EQ(j["ranked_by"], "error_rms_offset_removed");
+  EXPECT_EQ(j["failed"], 0);
 }
 
 TEST(Study, WithoutReferenceRanksByCrossValidatedResidual) {
@@ -192,6 +203,131 @@ TEST(Study, CrossValidationHoldsOutEachFold) {
   EXPECT_NE(moved.fold_residual_relative[0], cv.fold_residual_relative[0]);
   for (int f = 1; f < 5; ++f) EXPECT_FALSE(moved.fold_cages[f] == cv.fold_cages[f]) << "fold " << f;
   EXPECT_THROW(spatial_folds(in.s0.V, 1), Error);
+}
+
+StudyEntry measured(const std::string& name, double raw, double offset_removed, int folded = 0) {
+  StudyEntry e;
+  e.config.name = name;
+  e.config.label = name;
+  e.config.coords = "mvc";
+  e.config.cage = "box";
+  e.config.regularizer = "linear";
+  e.config.regularize = "0.1";
+  e.measures.cv_residual_relative = 0.01;
+  e.measures.error_rms = raw;
+  e.measures.error_rms_offset_removed = offset_removed;
+  e.measures.inverted_faces = folded;
+  return e;
+}
+
+TEST(Study, WithReferenceRanksByTheErrorWithTheMeanOffsetRemoved) {
+  // "a" has the lowest raw error only because its translation happens to
+  // match the reference's; "b" makes the better shape. cat -> lion is like
+  // this (BENCHMARKS.md "Studies": raw 0.185-0.216 against about 0.05-0.06).
+  std::vector<StudyEntry> e = {measured("a", 0.150, 0.070), measured("b", 0.160, 0.050),
+                               measured("c", 0.170, 0.050), measured("d", 0.100, 0.010, 3)};
+  const StudyResult r = rank_study_result(e, 5);
+  ASSERT_EQ(r.ranked.size(), 4u);
+  EXPECT_EQ(r.ranked[0].config.name, "b");  // offset removed 0.050, raw breaks the tie with c
+  EXPECT_EQ(r.ranked[1].config.name, "c");
+  EXPECT_EQ(r.ranked[2].config.name, "a");
+  EXPECT_EQ(r.ranked[3].config.name, "d");  // folds faces: after every clean one
+  EXPECT_TRUE(r.with_reference);
+  ASSERT_TRUE(r.by_raw_error.has_value());
+  EXPECT_EQ(r.by_raw_error->config.name, "a");  // what ranking by the raw RMS error would pick
+  EXPECT_EQ(r.by_raw_error->rank, 3);
+  ASSERT_TRUE(r.lowest_error.has_value());
+  EXPECT_EQ(r.lowest_error->config.name, "d");  // lowest of the grid, problems or not
+  EXPECT_NE(r.recommendation.find("Use mvc with box and linear 0.1: lowest error to the reference with the mean "
+                                  "offset removed (0.05 of the reference's diagonal; 0.16 with the offset)"),
+            std::string::npos)
+      << r.recommendation;
+  const nlohmann::json j = study_json(r);
+  EXPECT_EQ(j["ranked_by"], "error_rms_offset_removed");
+  EXPECT_EQ(j["by_raw_error"]["name"], "a");
+  EXPECT_EQ(j["configurations"][0]["error_rms_offset_removed"], 0.050);
+  EXPECT_EQ(j["configurations"][0]["error_rms"], 0.160);
+  // Without a reference on every configuration, the cross-validated residual ranks.
+  e[1].measures.error_rms.reset();
+  e[1].measures.error_rms_offset_removed.reset();
+  EXPECT_FALSE(rank_study_result(e, 5).with_reference);
+}
+
+TEST(Study, AFailingConfigurationIsRecordedAndTheOthersRun) {
+  // Harmonic coordinates at the finest resolution the table allows would take
+  // about 1.1e7 tetrahedra in the box cage, over the 2e6 limit: hc fails, every
+  // time, before meshing; mvc runs.
+  const PipelineInputs in = example_inputs();
+  StudyAxes axes;
+  axes.coords = {"hc", "mvc"};
+  axes.cage = {"box"};
+  axes.regularizer = {"linear"};
+  axes.regularize = {"0.1", "0.3"};
+  PipelineParams base = fast_base();
+  base.refine = false;
+  base.optimize = false;
+  base.coord_options.harmonic_resolution = 0.005;
+  const auto configs = study_configurations(base, axes);
+  ASSERT_EQ(configs.size(), 4u);
+  ASSERT_EQ(configs[0].coords, "hc");
+  StudyCache cache;
+  StudyOptions options;
+  std::vector<std::string> results, failures;
+  options.on_result = [&](const StudyEntry& e, const PipelineResult&) {
+    results.push_back(e.config.name);
+    // A failure after the run (e.g. its folder cannot be written) fails that configuration too.
+    if (e.config.regularize == "0.3") throw Error(ErrorKind::IoError, "runs/x: cannot write");
+  };
+  options.on_failure = [&](const StudyEntry& e) { failures.push_back(e.config.name); };
+  const StudyResult res = run_study(in, configs, options, cache);
+  EXPECT_EQ(results, (std::vector<std::string>{"mvc_box_linear_0.1", "mvc_box_linear_0.3"}));
+  EXPECT_EQ(failures, (std::vector<std::string>{"hc_box_linear_0.1", "hc_box_linear_0.3", "mvc_box_linear_0.3"}));
+  EXPECT_EQ(res.failed, 3);
+  ASSERT_EQ(res.ranked.size(), 4u);
+  // The one that ran is first; the failed ones follow in the grid's order, each with its one line.
+  EXPECT_EQ(res.ranked[0].config.name, "mvc_box_linear_0.1");
+  EXPECT_FALSE(res.ranked[0].failed());
+  EXPECT_GT(res.ranked[0].measures.cv_residual_relative, 0.0);
+  EXPECT_EQ(res.ranked[1].config.name, "hc_box_linear_0.1");
+  EXPECT_EQ(res.ranked[2].config.name, "hc_box_linear_0.3");
+  EXPECT_EQ(res.ranked[3].config.name, "mvc_box_linear_0.3");
+  for (int i = 1; i < 4; ++i) {
+    EXPECT_TRUE(res.ranked[i].failed());
+    EXPECT_EQ(res.ranked[i].rank, i + 1);
+    EXPECT_EQ(res.ranked[i].error.find('\n'), std::string::npos);
+  }
+  EXPECT_NE(res.ranked[1].error.find("harmonic_resolution"), std::string::npos) << res.ranked[1].error;
+  EXPECT_NE(res.ranked[1].error.find("tetrahedra"), std::string::npos) << res.ranked[1].error;
+  EXPECT_EQ(res.ranked[3].error, "runs/x: cannot write");
+  EXPECT_NE(res.recommendation.find("Use mvc with box and linear 0.1"), std::string::npos) << res.recommendation;
+  EXPECT_NE(res.recommendation.find("3 of 4 configurations failed"), std::string::npos) << res.recommendation;
+  const nlohmann::json j = study_json(res);
+  EXPECT_EQ(j["failed"], 3);
+  EXPECT_EQ(j["configurations"][0]["status"], "ok");
+  EXPECT_EQ(j["configurations"][1]["status"], "failed");
+  EXPECT_EQ(j["configurations"][1]["error"], res.ranked[1].error);
+  EXPECT_FALSE(j["configurations"][1].contains("cv_residual_relative"));
+  // A job's result file reads back to the same entry.
+  for (const StudyEntry& e : res.ranked) {
+    const StudyEntry back = study_entry_from_json(study_entry_json(e));
+    EXPECT_EQ(back.config.name, e.config.name);
+    EXPECT_EQ(back.error, e.error);
+    EXPECT_EQ(back.rank, e.rank);
+    EXPECT_EQ(back.measures.cv_residual_relative, e.measures.cv_residual_relative);
+    EXPECT_EQ(back.measures.error_rms_offset_removed, e.measures.error_rms_offset_removed);
+    EXPECT_EQ(back.measures.conformal_distortion_mean, e.measures.conformal_distortion_mean);
+    EXPECT_EQ(study_entry_json(back).dump(), study_entry_json(e).dump());
+  }
+  // Every configuration failing: no recommendation, each still listed.
+  const StudyResult none = run_study(in, {configs[0], configs[1]}, StudyOptions{}, cache);
+  EXPECT_EQ(none.failed, 2);
+  EXPECT_EQ(none.recommendation.rfind("No configuration ran: all 2 failed", 0), 0u) << none.recommendation;
+  // Cancelling still stops the study.
+  struct Cancel : Progress {
+    void report(const std::string&, double) override {}
+    bool cancelled() const override { return true; }
+  } cancel;
+  EXPECT_THROW(run_study(in, configs, StudyOptions{}, cache, &cancel), Error);
 }
 
 void expect_error_naming(const StudyAxes& axes, const std::string& option, const std::string& value) {

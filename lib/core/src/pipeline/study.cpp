@@ -312,7 +312,7 @@ StudyMeasures study_measures(const PipelineInputs& in, const PipelineResult& r, 
   m.cage_vertices = r.cage.num_vertices();
   m.outside_points = 0;
   for (int o : r.cage_report.outside) m.outside_points += o;
-  double distortion = 0.0, error = 0.0;
+  double distortion = 0.0, error = 0.0, error_offset = 0.0;
   long faces = 0;
   int with_reference = 0;
   for (std::size_t k = 0; k < r.targets.size(); ++k) {
@@ -327,33 +327,52 @@ StudyMeasures study_measures(const PipelineInputs& in, const PipelineResult& r, 
     faces += d.size();
     if (t.error) {
       error += t.error->rms;
+      error_offset += t.error->rms_offset_removed;
       ++with_reference;
     }
   }
   m.conformal_distortion_mean = faces ? distortion / static_cast<double>(faces) : 1.0;
-  if (with_reference > 0) m.error_rms = error / with_reference;
+  if (with_reference > 0) {
+    m.error_rms = error / with_reference;
+    m.error_rms_offset_removed = error_offset / with_reference;
+  }
   return m;
 }
 
 namespace {
 
+// Every configuration that ran has a reference error (failed ones have no measures).
 bool all_have_reference(const std::vector<StudyEntry>& e) {
-  return !e.empty() && std::all_of(e.begin(), e.end(), [](const StudyEntry& x) { return x.measures.error_rms.has_value(); });
+  bool any = false;
+  for (const StudyEntry& x : e) {
+    if (x.failed()) continue;
+    if (!x.measures.error_rms || !x.measures.error_rms_offset_removed) return false;
+    any = true;
+  }
+  return any;
 }
 
-}  // namespace
+int count_failed(const std::vector<StudyEntry>& e) {
+  return static_cast<int>(std::count_if(e.begin(), e.end(), [](const StudyEntry& x) { return x.failed(); }));
+}
 
-std::vector<StudyEntry> rank_study(std::vector<StudyEntry> entries) {
-  const bool by_error = all_have_reference(entries);
+std::vector<StudyEntry> rank_by(std::vector<StudyEntry> entries, bool by_error, bool offset_removed) {
   std::vector<std::size_t> order(entries.size());
   std::iota(order.begin(), order.end(), 0);
   std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    if (entries[a].failed() != entries[b].failed()) return entries[b].failed();
+    if (entries[a].failed()) return false;  // failed ones keep the grid order
     const StudyMeasures& x = entries[a].measures;
     const StudyMeasures& y = entries[b].measures;
     if (x.problems() != y.problems()) return x.problems() < y.problems();
-    const double px = by_error ? *x.error_rms : x.cv_residual_relative;
-    const double py = by_error ? *y.error_rms : y.cv_residual_relative;
-    if (px != py) return px < py;
+    if (by_error) {
+      const double px = offset_removed ? *x.error_rms_offset_removed : *x.error_rms;
+      const double py = offset_removed ? *y.error_rms_offset_removed : *y.error_rms;
+      if (px != py) return px < py;
+      if (*x.error_rms != *y.error_rms) return *x.error_rms < *y.error_rms;
+    } else if (x.cv_residual_relative != y.cv_residual_relative) {
+      return x.cv_residual_relative < y.cv_residual_relative;
+    }
     if (x.conformal_distortion_mean != y.conformal_distortion_mean)
       return x.conformal_distortion_mean < y.conformal_distortion_mean;
     return x.cage_vertices < y.cage_vertices;
@@ -367,8 +386,20 @@ std::vector<StudyEntry> rank_study(std::vector<StudyEntry> entries) {
   return ranked;
 }
 
+}  // namespace
+
+std::vector<StudyEntry> rank_study(std::vector<StudyEntry> entries) {
+  const bool by_error = all_have_reference(entries);
+  return rank_by(std::move(entries), by_error, true);
+}
+
 std::string study_recommendation(const std::vector<StudyEntry>& ranked) {
   if (ranked.empty()) return "No configuration ran.";
+  const int failed = count_failed(ranked);
+  const int total = static_cast<int>(ranked.size());
+  if (failed == total)
+    return "No configuration ran: all " + std::to_string(total) + " failed (" + ranked.front().config.label + ": " +
+           ranked.front().error + ").";
   const StudyEntry& best = ranked.front();
   const StudyMeasures& m = best.measures;
   const bool by_error = all_have_reference(ranked);
@@ -376,17 +407,21 @@ std::string study_recommendation(const std::vector<StudyEntry>& ranked) {
   std::ostringstream os;
   os.precision(3);
   os << "Use " << c.coords << " with " << c.cage << " and " << c.regularizer << " " << c.regularize << ": ";
-  const int clean = static_cast<int>(
-      std::count_if(ranked.begin(), ranked.end(), [](const StudyEntry& e) { return e.measures.problems() == 0; }));
-  os << "lowest " << (by_error ? "error to the reference (" : "cross-validated fit residual (");
-  os << (by_error ? *m.error_rms : m.cv_residual_relative) << " of " << (by_error ? "the reference's" : "S1's")
-     << " diagonal)";
+  const int ran = total - failed;
+  const int clean = static_cast<int>(std::count_if(ranked.begin(), ranked.end(), [](const StudyEntry& e) {
+    return !e.failed() && e.measures.problems() == 0;
+  }));
+  if (by_error)
+    os << "lowest error to the reference with the mean offset removed (" << *m.error_rms_offset_removed
+       << " of the reference's diagonal; " << *m.error_rms << " with the offset)";
+  else
+    os << "lowest cross-validated fit residual (" << m.cv_residual_relative << " of S1's diagonal)";
+  const std::string of_ran = failed ? " that ran" : "";
   if (m.problems() == 0) {
-    os << (ranked.size() == 1 ? " (the only configuration)"
-           : clean == static_cast<int>(ranked.size()) ? " of all " + std::to_string(ranked.size()) + " configurations"
-                                                     : " of the " + std::to_string(clean) + " of " +
-                                                           std::to_string(ranked.size()) +
-                                                           " configurations without problems")
+    os << (ran == 1 ? " (the only configuration" + of_ran + ")"
+           : clean == ran ? " of all " + std::to_string(ran) + " configurations" + of_ran
+                          : " of the " + std::to_string(clean) + " of " + std::to_string(ran) +
+                                " configurations" + of_ran + " without problems")
        << ", no folded faces, no deformed-cage self-intersection, no points outside";
   } else {
     os << " among the configurations with the fewest problems (every one has some): ";
@@ -401,11 +436,47 @@ std::string study_recommendation(const std::vector<StudyEntry>& ranked) {
                                      : "no points outside");
     for (std::size_t i = 0; i < p.size(); ++i) os << (i ? ", " : "") << p[i];
   }
+  if (failed) os << "; " << failed << " of " << total << " configurations failed (listed last)";
   os << ".";
   return os.str();
 }
 
 // ---- The study.
+
+StudyEntry run_study_configuration(const PipelineInputs& in, const StudyConfig& c, int folds, StudyCache* cache,
+                                   PipelineResult* result_out, Progress* progress) {
+  const auto t0 = std::chrono::steady_clock::now();
+  StudyEntry e;
+  e.config = c;
+  const PipelineResult r = cache ? run_pipeline(in, c.params, *cache, nullptr) : run_pipeline(in, c.params, nullptr);
+  // The source's coordinates of this cage and kind: the pipeline's own (kept
+  // in the cache under the same key), else computed again (no cache).
+  std::shared_ptr<const CageCoordinates> cs;
+  if (cache)
+    cs = cache->find<CageCoordinates>("coordinates", stage_key(c.params, ParameterStage::Coordinates) + "\nsource");
+  if (!cs)
+    cs = std::make_shared<const CageCoordinates>(
+        compute_coordinates(c.params.coords, r.S0_aligned.V, r.cage, c.params.coord_options));
+  const std::vector<int> fold = spatial_folds(r.S0_aligned.V, folds);
+  const CrossValidation cv =
+      cross_validate_fit(*cs, r.cage, r.S0_aligned.V, r.S1_aligned.V, c.params.fit, fold, progress);
+  e.measures = study_measures(in, r, cv);
+  e.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (result_out) *result_out = r;
+  return e;
+}
+
+namespace {
+
+// An error as one line (the messages are one line; a stray newline is not
+// allowed to break a table row or the job file).
+std::string one_line(std::string s) {
+  for (char& ch : s)
+    if (ch == '\n' || ch == '\r') ch = ' ';
+  return s;
+}
+
+}  // namespace
 
 StudyResult run_study(const PipelineInputs& in, const std::vector<StudyConfig>& configs, const StudyOptions& options,
                       StudyCache& cache, Progress* progress) {
@@ -417,89 +488,150 @@ StudyResult run_study(const PipelineInputs& in, const std::vector<StudyConfig>& 
     check_cancelled(progress, "study");
     const auto t0 = std::chrono::steady_clock::now();
     StudyEntry e;
-    e.config = c;
     try {
-      const PipelineResult r = run_pipeline(in, c.params, cache, nullptr);
-      // The source's coordinates of this cage and kind: the pipeline's own
-      // (kept in the cache under the same key).
-      std::shared_ptr<const CageCoordinates> cs =
-          cache.find<CageCoordinates>("coordinates", stage_key(c.params, ParameterStage::Coordinates) + "\nsource");
-      if (!cs)
-        cs = std::make_shared<const CageCoordinates>(
-            compute_coordinates(c.params.coords, r.S0_aligned.V, r.cage, c.params.coord_options));
-      const std::vector<int> folds = spatial_folds(r.S0_aligned.V, options.folds);
-      const CrossValidation cv =
-          cross_validate_fit(*cs, r.cage, r.S0_aligned.V, r.S1_aligned.V, c.params.fit, folds, progress);
-      e.measures = study_measures(in, r, cv);
-      e.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      PipelineResult r;
+      e = run_study_configuration(in, c, options.folds, &cache, &r, progress);
       if (options.on_result) options.on_result(e, r);
     } catch (const Error& err) {
-      throw Error(err.kind(), "study: configuration " + c.label + ": " + err.what());
+      if (err.kind() == ErrorKind::Cancelled) throw;
+      e = StudyEntry{};
+      e.config = c;
+      e.error = one_line(err.what());
+    } catch (const std::bad_alloc&) {
+      e = StudyEntry{};
+      e.config = c;
+      e.error = "out of memory";
+    } catch (const std::exception& err) {
+      e = StudyEntry{};
+      e.config = c;
+      e.error = one_line(err.what());
+    }
+    if (e.failed()) {
+      e.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      if (options.on_failure) options.on_failure(e);
     }
     entries.push_back(std::move(e));
   }
-  StudyResult res;
-  res.folds = options.folds;
-  res.with_reference = all_have_reference(entries);
-  if (res.with_reference) {
-    std::vector<StudyEntry> blind = entries;
-    for (StudyEntry& e : blind) e.measures.error_rms.reset();
-    blind = rank_study(std::move(blind));
-    res.recommendation_without_reference = study_recommendation(blind);
-    for (const StudyEntry& e : entries)
-      if (e.config.name == blind.front().config.name) res.without_reference = e;
-    res.lowest_error = *std::min_element(entries.begin(), entries.end(), [](const StudyEntry& a, const StudyEntry& b) {
-      return *a.measures.error_rms < *b.measures.error_rms;
-    });
-  }
-  res.ranked = rank_study(std::move(entries));
-  res.recommendation = study_recommendation(res.ranked);
-  if (res.without_reference)
-    for (const StudyEntry& e : res.ranked) {
-      if (e.config.name == res.without_reference->config.name) res.without_reference->rank = e.rank;
-      if (e.config.name == res.lowest_error->config.name) res.lowest_error->rank = e.rank;
-    }
+  StudyResult res = rank_study_result(std::move(entries), options.folds);
   res.cache_counts = cache.counts();
   res.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   report(progress, "study", 1.0);
   return res;
 }
 
+StudyResult rank_study_result(std::vector<StudyEntry> entries, int folds) {
+  StudyResult res;
+  res.folds = folds;
+  res.failed = count_failed(entries);
+  res.with_reference = all_have_reference(entries);
+  res.ranked = rank_study(entries);
+  res.recommendation = study_recommendation(res.ranked);
+  if (res.with_reference && res.failed < static_cast<int>(entries.size())) {
+    std::vector<StudyEntry> blind = entries;
+    for (StudyEntry& e : blind) {
+      e.measures.error_rms.reset();
+      e.measures.error_rms_offset_removed.reset();
+    }
+    blind = rank_study(std::move(blind));
+    res.recommendation_without_reference = study_recommendation(blind);
+    const std::vector<StudyEntry> raw = rank_by(entries, true, false);
+    const StudyEntry* lowest = nullptr;
+    for (const StudyEntry& e : res.ranked) {
+      if (e.config.name == blind.front().config.name) res.without_reference = e;
+      if (e.config.name == raw.front().config.name) res.by_raw_error = e;
+      if (!e.failed() && (!lowest || *e.measures.error_rms_offset_removed < *lowest->measures.error_rms_offset_removed))
+        lowest = &e;
+    }
+    if (lowest) res.lowest_error = *lowest;
+  }
+  return res;
+}
+
+json study_entry_json(const StudyEntry& e) {
+  const StudyMeasures& m = e.measures;
+  json c = {{"rank", e.rank},
+            {"name", e.config.name},
+            {"label", e.config.label},
+            {"coords", e.config.coords},
+            {"cage", e.config.cage},
+            {"regularizer", e.config.regularizer},
+            {"regularize", e.config.params.fit.weight},
+            {"seconds", e.seconds}};
+  if (e.failed()) {
+    c["status"] = "failed";
+    c["error"] = e.error;
+    return c;
+  }
+  c["status"] = "ok";
+  c["cv_residual_relative"] = m.cv_residual_relative;
+  c["fit_residual_relative"] = m.fit_residual_relative;
+  c["conformal_distortion_mean"] = m.conformal_distortion_mean;
+  c["inverted_faces"] = m.inverted_faces;
+  c["deformed_cage_self_intersections"] = m.deformed_cage_self_intersections;
+  c["outside_points"] = m.outside_points;
+  c["cage_vertices"] = m.cage_vertices;
+  c["problems"] = m.problems();
+  c["error_rms"] = m.error_rms ? json(*m.error_rms) : json(nullptr);
+  c["error_rms_offset_removed"] = m.error_rms_offset_removed ? json(*m.error_rms_offset_removed) : json(nullptr);
+  return c;
+}
+
+StudyEntry study_entry_from_json(const json& j) {
+  StudyEntry e;
+  try {
+    e.rank = j.value("rank", 0);
+    e.config.name = j.at("name").get<std::string>();
+    e.config.label = j.at("label").get<std::string>();
+    e.config.coords = j.at("coords").get<std::string>();
+    e.config.cage = j.at("cage").get<std::string>();
+    e.config.regularizer = j.at("regularizer").get<std::string>();
+    e.config.params.fit.weight = j.at("regularize").get<double>();
+    e.config.regularize = number_text(e.config.params.fit.weight);
+    e.seconds = j.value("seconds", 0.0);
+    if (j.value("status", std::string("ok")) == "failed") {
+      e.error = j.at("error").get<std::string>();
+      if (e.error.empty()) e.error = "failed";
+      return e;
+    }
+    StudyMeasures& m = e.measures;
+    m.cv_residual_relative = j.at("cv_residual_relative").get<double>();
+    m.fit_residual_relative = j.at("fit_residual_relative").get<double>();
+    m.conformal_distortion_mean = j.at("conformal_distortion_mean").get<double>();
+    m.inverted_faces = j.at("inverted_faces").get<int>();
+    m.deformed_cage_self_intersections = j.at("deformed_cage_self_intersections").get<int>();
+    m.outside_points = j.at("outside_points").get<int>();
+    m.cage_vertices = j.at("cage_vertices").get<int>();
+    if (j.contains("error_rms") && !j.at("error_rms").is_null()) m.error_rms = j.at("error_rms").get<double>();
+    if (j.contains("error_rms_offset_removed") && !j.at("error_rms_offset_removed").is_null())
+      m.error_rms_offset_removed = j.at("error_rms_offset_removed").get<double>();
+  } catch (const json::exception& x) {
+    throw Error(ErrorKind::ParseError, std::string("a study configuration: ") + x.what());
+  }
+  return e;
+}
+
 json study_json(const StudyResult& r) {
   json j;
   j["recommendation"] = r.recommendation;
   j["rule"] =
-      "fewer problems first (folded faces of T1, deformed-cage self-intersection, points outside); then " +
-      std::string(r.with_reference ? "the RMS error of T1 to the reference" : "the cross-validated fit residual") +
+      "configurations that ran before failed ones; fewer problems first (folded faces of T1, deformed-cage "
+      "self-intersection, points outside); then " +
+      std::string(r.with_reference ? "the RMS error of T1 to the reference with the mean offset removed (then the raw RMS error)"
+                                   : "the cross-validated fit residual") +
       "; then the mean conformal distortion of T1; then fewer cage vertices";
-  j["ranked_by"] = r.with_reference ? "error_rms" : "cv_residual_relative";
+  j["ranked_by"] = r.with_reference ? "error_rms_offset_removed" : "cv_residual_relative";
   j["folds"] = r.folds;
   j["seconds"] = r.seconds;
+  j["failed"] = r.failed;
   j["configurations"] = json::array();
-  for (const StudyEntry& e : r.ranked) {
-    const StudyMeasures& m = e.measures;
-    json c = {{"rank", e.rank},
-              {"name", e.config.name},
-              {"label", e.config.label},
-              {"coords", e.config.coords},
-              {"cage", e.config.cage},
-              {"regularizer", e.config.regularizer},
-              {"regularize", e.config.params.fit.weight},
-              {"cv_residual_relative", m.cv_residual_relative},
-              {"fit_residual_relative", m.fit_residual_relative},
-              {"conformal_distortion_mean", m.conformal_distortion_mean},
-              {"inverted_faces", m.inverted_faces},
-              {"deformed_cage_self_intersections", m.deformed_cage_self_intersections},
-              {"outside_points", m.outside_points},
-              {"cage_vertices", m.cage_vertices},
-              {"problems", m.problems()},
-              {"seconds", e.seconds}};
-    c["error_rms"] = m.error_rms ? json(*m.error_rms) : json(nullptr);
-    j["configurations"].push_back(c);
-  }
+  for (const StudyEntry& e : r.ranked) j["configurations"].push_back(study_entry_json(e));
   auto brief = [](const StudyEntry& e) {
-    return json{{"name", e.config.name}, {"label", e.config.label}, {"rank", e.rank},
-                {"error_rms", *e.measures.error_rms}, {"cv_residual_relative", e.measures.cv_residual_relative},
+    return json{{"name", e.config.name},
+                {"label", e.config.label},
+                {"rank", e.rank},
+                {"error_rms", *e.measures.error_rms},
+                {"error_rms_offset_removed", *e.measures.error_rms_offset_removed},
+                {"cv_residual_relative", e.measures.cv_residual_relative},
                 {"problems", e.measures.problems()}};
   };
   if (r.without_reference) {
@@ -507,6 +639,7 @@ json study_json(const StudyResult& r) {
     j["without_reference"]["recommendation"] = r.recommendation_without_reference;
   }
   if (r.lowest_error) j["lowest_error"] = brief(*r.lowest_error);
+  if (r.by_raw_error) j["by_raw_error"] = brief(*r.by_raw_error);
   j["shared"] = json::array();
   for (const StudyCache::Count& c : r.cache_counts)
     j["shared"].push_back({{"stage", c.stage}, {"computed", c.computed}, {"reused", c.reused}});

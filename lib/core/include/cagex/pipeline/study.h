@@ -168,6 +168,9 @@ struct StudyMeasures {
   int outside_points = 0;                   // source and every target
   int cage_vertices = 0;
   std::optional<double> error_rms;  // T1 against the reference (mean over the targets that have one)
+  // The same with the mean offset of T1 to the reference removed (a
+  // translation of the whole answer: ReferenceError::rms_offset_removed).
+  std::optional<double> error_rms_offset_removed;
   // Problems: folded faces of T1, a self-intersecting deformed cage, points
   // outside the cage (0 .. 3).
   int problems() const;
@@ -177,15 +180,21 @@ StudyMeasures study_measures(const PipelineInputs& inputs, const PipelineResult&
 
 struct StudyEntry {
   StudyConfig config;
-  StudyMeasures measures;
+  StudyMeasures measures;  // meaningless when failed()
   int rank = 0;  // 1 = recommended
   double seconds = 0.0;  // this configuration's own work (the shared stages counted where first made)
+  // Why the configuration failed (one line: the error's message), empty when
+  // it ran. A failed configuration is ranked after every one that ran.
+  std::string error;
+  bool failed() const { return !error.empty(); }
 };
 
-// The ranking rule (README, "cagex study"): fewer problems first; then the
-// reference error when every configuration has one, else the cross-validated
-// fit residual; then the conformal distortion; then fewer cage vertices;
-// then the grid order. Sets rank and returns the entries sorted by it.
+// The ranking rule (README, "cagex study"): configurations that ran before
+// failed ones; fewer problems first; then, when every configuration that ran
+// has a reference, the error to it with the mean offset removed (then the raw
+// RMS error), else the cross-validated fit residual; then the conformal
+// distortion; then fewer cage vertices; then the grid order. Sets rank and
+// returns the entries sorted by it.
 std::vector<StudyEntry> rank_study(std::vector<StudyEntry> entries);
 
 // One sentence for the best-ranked entry of a ranked list:
@@ -194,12 +203,14 @@ std::vector<StudyEntry> rank_study(std::vector<StudyEntry> entries);
 std::string study_recommendation(const std::vector<StudyEntry>& ranked);
 
 struct StudyResult {
-  std::vector<StudyEntry> ranked;  // rank order
+  std::vector<StudyEntry> ranked;  // rank order (failed configurations last)
+  int failed = 0;                  // configurations that failed
   std::string recommendation;
   // With a reference: what the rule picks when the errors are not looked at
-  // (what a user without the answer would be told), and the configuration
-  // with the lowest error of the grid (problems or not).
-  std::optional<StudyEntry> without_reference, lowest_error;
+  // (what a user without the answer would be told), the configuration with
+  // the lowest offset-removed error of the grid (problems or not), and the one
+  // the raw RMS error would rank first (problems first, as the rule).
+  std::optional<StudyEntry> without_reference, lowest_error, by_raw_error;
   std::string recommendation_without_reference;
   std::vector<StudyCache::Count> cache_counts;
   int folds = 0;
@@ -212,13 +223,35 @@ struct StudyOptions {
   // Called after each configuration (e.g. to write its run folder); the
   // result is released afterwards.
   std::function<void(const StudyEntry&, const PipelineResult&)> on_result;
+  // Called for a configuration that failed (its error set).
+  std::function<void(const StudyEntry&)> on_failure;
 };
 
 // Runs every configuration through run_pipeline(inputs, params, cache),
-// cross-validates its fit, measures and ranks. Throws what run_pipeline throws
-// (the configuration's label prefixed).
+// cross-validates its fit, measures and ranks. A configuration that throws
+// (run_pipeline, the cross-validation or on_result) is recorded as failed with
+// the error's one line, and the others still run; only Error(Cancelled)
+// stops the study.
 StudyResult run_study(const PipelineInputs& inputs, const std::vector<StudyConfig>& configs,
                       const StudyOptions& options, StudyCache& cache, Progress* progress = nullptr);
+
+// One configuration alone (what a job of a manifest runs): run_pipeline,
+// the cross-validation and the measures, as run_study does for it (the same
+// numbers: run_pipeline with and without a cache agree bit for bit). Throws
+// what they throw.
+StudyEntry run_study_configuration(const PipelineInputs& inputs, const StudyConfig& config, int folds,
+                                   StudyCache* cache, PipelineResult* result = nullptr,
+                                   Progress* progress = nullptr);
+
+// The ranking, the recommendations and the comparisons of a set of measured
+// (or failed) entries: what run_study returns, without running anything
+// (`cagex study --collect` ranks a manifest's finished jobs with it).
+StudyResult rank_study_result(std::vector<StudyEntry> entries, int folds);
+
+// A measured entry as JSON (study.json's configurations, a job's job.json) and
+// back: the axis values, the measures, the seconds and the error.
+nlohmann::json study_entry_json(const StudyEntry& entry);
+StudyEntry study_entry_from_json(const nlohmann::json& j);
 
 // study.json: the axes, the rule, every entry's measures and rank (and its run
 // folder's name), the recommendation, the cache counts.
