@@ -8,6 +8,7 @@
 
 #include "cagex/mesh/error.h"
 #include "cagex/report/report.h"
+#include "cagex/vtk/render.h"
 #include "command.h"
 
 namespace {
@@ -44,12 +45,27 @@ class LineProgress : public cagex::Progress {
 
 void run(const ReportArgs& a) {
   using namespace cagex;
-  // A cagex study folder: its ranking report (study.html by default).
+  // A cagex study folder: its ranking report (study.html by default), with
+  // pictures when an X display opens.
   if (a.runs.size() == 1 && std::filesystem::exists(std::filesystem::path(a.runs[0]) / "study.json") &&
       !std::filesystem::exists(std::filesystem::path(a.runs[0]) / "metrics.json")) {
-    if (!a.pdf.empty()) throw Error(ErrorKind::InvalidArgument, "report: a study's report is HTML only (no --pdf)");
-    const std::filesystem::path html = reporting::write_study_report(a.runs[0], a.out);
-    if (!a.quiet) std::cout << "wrote " << html.string() << "\n";
+    reporting::StudyReportOptions o;
+    o.html = a.out;
+    o.pdf = a.pdf;
+    o.paper = reporting::paper_from_string(a.paper);
+    try {
+      cagex::vtk::require_display();
+    } catch (const Error& e) {
+      o.pictures = false;
+      if (!a.quiet) std::cerr << "cagex: note: the study report has no pictures: " << e.what() << "\n";
+    }
+    const reporting::StudyReportFiles f = reporting::write_study_report(a.runs[0], o);
+    if (a.quiet) return;
+    for (const std::string& n : f.notes) std::cerr << "cagex: note: " << n << "\n";
+    std::cout << "wrote " << f.html.string();
+    if (f.images) std::cout << " (" << f.images << " pictures)";
+    if (!f.pdf.empty()) std::cout << " and " << f.pdf.string();
+    std::cout << "\n";
     return;
   }
   reporting::ReportOptions o;

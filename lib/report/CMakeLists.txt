@@ -9,7 +9,8 @@ add_library(cagex_report STATIC
   src/html.cpp
   src/pdf.cpp
   src/report.cpp
-  src/study_report.cpp)
+  src/study_report.cpp
+  src/study_figures.cxx)
 target_include_directories(cagex_report PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 set(CAGEX_REPORT_VTK_MODULES VTK::ChartsCore VTK::ViewsContext2D VTK::RenderingContext2D VTK::RenderingContextOpenGL2)
 target_link_libraries(cagex_report

@@ -30,7 +30,8 @@ d = sys.argv[1]
 s = json.load(open(os.path.join(d, "study.json")))
 cs = s["configurations"]
 assert len(cs) == 8, len(cs)
-assert s["ranked_by"] == "error_rms"
+assert s["ranked_by"] == "error_rms_offset_removed"
+assert s["failed"] == 0
 assert [c["rank"] for c in cs] == list(range(1, 9))
 # Every number of the ranking is the run's own (metrics.json), and the order follows the rule.
 for c in cs:
@@ -39,6 +40,10 @@ for c in cs:
     assert c["inverted_faces"] == t["inverted_faces"], c["name"]
     assert c["deformed_cage_self_intersections"] == t["deformed_cage_self_intersections"], c["name"]
     assert c["error_rms"] == t["reference"]["rms"], c["name"]
+    assert c["error_rms_offset_removed"] == t["reference"]["rms_offset_removed"], c["name"]
+    assert c["status"] == "ok"
+    j = json.load(open(os.path.join(d, "runs", c["name"], "job.json")))
+    assert j["cv_residual_relative"] == c["cv_residual_relative"] and j["status"] == "ok", c["name"]
     assert c["fit_residual_relative"] == m["fit"]["residual_relative"], c["name"]
     assert c["cage_vertices"] == m["sizes"]["Nc"], c["name"]
     assert c["outside_points"] == m["cage"]["outside_source"] + sum(m["cage"]["outside_targets"]), c["name"]
@@ -48,7 +53,7 @@ for c in cs:
     assert m["params"]["fit"]["weight"] == c["regularize"]
     problems = (t["inverted_faces"] > 0) + (t["deformed_cage_self_intersections"] != 0) + (c["outside_points"] > 0)
     assert c["problems"] == problems
-keys = [(c["problems"], c["error_rms"]) for c in cs]
+keys = [(c["problems"], c["error_rms_offset_removed"], c["error_rms"]) for c in cs]
 assert keys == sorted(keys), keys
 best = cs[0]
 assert s["recommendation"].startswith("Use %s with %s and %s " % (best["coords"], best["cage"], best["regularizer"])), s["recommendation"]
@@ -110,7 +115,57 @@ JSON
 check "[ \$? -eq 0 ] && [ \$(ls -d '$TMP'/fromfile/runs/*/ | wc -l) -eq 2 ]" "study file: 2 run folders"
 check "python3 -c \"import json; s=json.load(open('$TMP/fromfile/study.json')); assert s['ranked_by']=='cv_residual_relative' and s['folds']==4 and 'cross-validated' in s['recommendation']\"" "no reference: ranked by the cross-validated residual"
 
-# 4. Bad axis values: non-zero exit, one line naming the value, nothing computed.
+# 4. A failing configuration does not stop the study: hc at --harmonic-resolution 0.005 in the box cage
+# (about 1.1e7 tetrahedra, over the 2e6 limit) fails every time; mvc runs. Exit 3; study.json lists it.
+"$CAGEX" study $IN --coords hc,mvc --cage box --regularizer linear --regularize 0.1 --harmonic-resolution 0.005 \
+  --no-refine --no-optimize --frames 0 --out "$TMP/failing" > "$TMP/fstdout" 2> "$TMP/fstderr"; rc=$?
+check "[ $rc -eq 3 ]" "a configuration failed: exit 3 ($rc)"
+check "grep -q 'cagex: error: study: 1 of 2 configurations failed' '$TMP/fstderr'" "one error line: $(tail -1 "$TMP/fstderr")"
+python3 - "$TMP/failing" <<'PY' || fail=1
+import json, os, sys
+d = sys.argv[1]
+s = json.load(open(os.path.join(d, "study.json")))
+cs = s["configurations"]
+assert s["failed"] == 1, s["failed"]
+assert [c["name"] for c in cs] == ["mvc_box_linear_0.1", "hc_box_linear_0.1"], [c["name"] for c in cs]
+assert cs[0]["status"] == "ok" and cs[0]["rank"] == 1 and cs[1]["status"] == "failed" and cs[1]["rank"] == 2
+assert "harmonic_resolution" in cs[1]["error"] and "tetrahedra" in cs[1]["error"] and "\n" not in cs[1]["error"], cs[1]
+assert os.path.exists(os.path.join(d, "runs", "mvc_box_linear_0.1", "metrics.json"))
+j = json.load(open(os.path.join(d, "runs", "hc_box_linear_0.1", "job.json")))
+assert j["status"] == "failed" and j["error"] == cs[1]["error"], j
+assert s["recommendation"].startswith("Use mvc with box and linear 0.1") and "1 of 2 configurations failed" in s["recommendation"]
+html = open(os.path.join(d, "study.html")).read()
+assert "Failed configurations" in html and "failed: coordinates.harmonic_resolution" in html
+print("ok: the failed configuration is listed last with its error, the other ran and is recommended")
+PY
+
+# 5. The same grid as a manifest of independent jobs, run on the local cores: the numbers of the in-process study.
+"$CAGEX" study $IN --coords mvc,gc --cage box,joint:20 --regularizer smoothness --regularize 0.1,0.3 \
+  --no-refine --no-optimize --frames 0 --out "$TMP/manifest" --manifest-only > "$TMP/mstdout" 2>&1
+check "[ \$? -eq 0 ] && [ -s '$TMP/manifest/manifest.json' ] && [ -s '$TMP/manifest/jobs.txt' ] && [ ! -e '$TMP/manifest/study.json' ]" "--manifest-only writes manifest.json and jobs.txt, runs nothing"
+check "[ \$(ls '$TMP'/manifest/projects/*.json | wc -l) -eq 8 ] && [ \$(wc -l < '$TMP/manifest/jobs.txt') -eq 8 ] && [ -z \"\$(ls '$TMP/manifest/runs')\" ]" "one project file per job"
+check "grep -q '^#SBATCH --array=0-7\$' '$TMP/manifest/slurm.sbatch' && grep -q 'study --run-manifest .* --job \"\$SLURM_ARRAY_TASK_ID\"' '$TMP/manifest/slurm.sbatch' && [ -x '$TMP/manifest/slurm.sbatch' ]" "slurm.sbatch: an array of the 8 jobs"
+check "sh -n '$TMP/manifest/slurm.sbatch'" "slurm.sbatch is valid sh"
+"$CAGEX" study --run-manifest "$TMP/manifest/manifest.json" --job 3 --quiet
+check "[ \$? -eq 0 ] && [ \$(ls '$TMP/manifest/runs' | wc -l) -eq 1 ] && [ -s \"\$(ls -d '$TMP'/manifest/runs/*)/job.json\" ]" "--job 3 runs that job alone"
+"$CAGEX" study --run-manifest "$TMP/manifest/manifest.json" --job 8 2> "$TMP/err"; rc=$?
+check "[ $rc -eq 2 ] && [ \$(wc -l < '$TMP/err') -eq 1 ] && grep -q 'the manifest has 8 jobs' '$TMP/err'" "--job 8 of 8: $(cat "$TMP/err")"
+"$CAGEX" study --run-manifest "$TMP/manifest" --coords mvc 2> "$TMP/err"; rc=$?
+check "[ $rc -eq 2 ] && grep -q 'given by the manifest' '$TMP/err'" "grid options with --run-manifest are refused: $(cat "$TMP/err")"
+"$CAGEX" study --run-manifest "$TMP/manifest" --parallel 2 > "$TMP/mrun" 2>&1
+check "[ \$? -eq 0 ] && [ -s '$TMP/manifest/study.json' ] && [ -s '$TMP/manifest/study.html' ]" "--run-manifest runs every job on the local cores and collects them"
+python3 "$SRC/tests/cli/study_compare.py" "$TMP/study" "$TMP/manifest" || fail=1
+for d in "$TMP"/study/runs/*/; do
+  n=$(basename "$d")
+  cmp -s "$d/T1.obj" "$TMP/manifest/runs/$n/T1.obj" || { echo "FAIL: $n: T1 of the job differs from the in-process study's"; fail=1; }
+done
+echo "ok: every job's T1 equals the in-process study's byte for byte"
+# A job that did not finish: collect ranks the others and says so.
+rm "$TMP/manifest/runs/mvc_box_smoothness_0.1/job.json"
+"$CAGEX" study --collect "$TMP/manifest" --quiet 2> "$TMP/err"; rc=$?
+check "[ $rc -eq 3 ] && python3 -c \"import json; s=json.load(open('$TMP/manifest/study.json')); c=[x for x in s['configurations'] if x['status']=='failed']; assert s['failed']==1 and s['jobs']['finished']==7 and c[0]['name']=='mvc_box_smoothness_0.1' and 'did not finish' in c[0]['error'] and c[0]['rank']==8\"" "--collect with an unfinished job: ranked last as not finished, exit 3"
+
+# 6. Bad axis values: non-zero exit, one line naming the value, nothing computed.
 for bad in "--coords mvc,xyz|xyz" "--cage box,ball|ball" "--cage box:20|box:20" "--cage joint:x|x" "--regularizer lasso|lasso" "--regularize 0.1,abc|abc"; do
   opt=${bad%%|*}; val=${bad#*|}
   "$CAGEX" study $IN $opt --out "$TMP/bad" 2> "$TMP/err"; rc=$?

@@ -116,6 +116,21 @@ Figures render_figures(std::vector<RunData>& runs, const std::filesystem::path& 
 Document build_document(const std::vector<RunData>& runs, const Figures& figures,
                         const ReportOptions& options);
 
+// The study report's pictures (study_figures.cxx), rendered into images_dir
+// from study.json and the study folder's run folders.
+struct StudyFigures {
+  std::optional<Picture> models, chart;
+  std::string models_caption, chart_caption;
+  std::vector<std::string> notes;  // what is not pictured and why
+  int count = 0;
+};
+StudyFigures render_study_figures(const nlohmann::json& study, const std::filesystem::path& study_dir,
+                                  const std::filesystem::path& images_dir);
+// The first file of study.json inputs[key] (a path or a list of them), as
+// written, else relative to the study folder or its parent; none when absent.
+std::optional<std::filesystem::path> study_input_path(const nlohmann::json& inputs, const char* key,
+                                                      const std::filesystem::path& study_dir);
+
 // Number formatting shared by every cell: 4 significant digits ("0.03238",
 // "1.2e-05"), whole numbers as they are.
 std::string format_number(double value);

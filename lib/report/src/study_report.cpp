@@ -1,5 +1,6 @@
 // The report of a study folder (report.h, write_study_report): the same
-// document tree and HTML writer as the run report, from study.json.
+// document tree, HTML writer and PDF writer as the run report, from
+// study.json, with the pictures of study_figures.cxx.
 #include <unistd.h>
 
 #include <ctime>
@@ -51,17 +52,21 @@ json read_study(const fs::path& dir) {
   return j;
 }
 
-Document study_document(const json& j, const fs::path& dir, const fs::path& html) {
+bool failed(const json& c) { return c.value("status", std::string("ok")) == "failed"; }
+
+Document study_document(const json& j, const fs::path& dir, const fs::path& html, const StudyFigures* fig,
+                        bool pdf) {
   Document doc;
   doc.title = "Cage Explorer study: " + dir.filename().string();
   doc.lines.push_back("Made " + utc_now() + " by cagex study " + program_version() + ".");
   if (j.contains("inputs")) {
     const json& in = j.at("inputs");
-    std::string line = "S0 " + in.value("s0", "") + ", S1 " + in.value("s1", "") + ", T0";
-    for (const auto& t : in.value("t0", json::array())) line += " " + t.get<std::string>();
+    auto name = [](const json& v) { return fs::path(v.get<std::string>()).filename().string(); };
+    std::string line = "S0 " + name(in.at("s0")) + ", S1 " + name(in.at("s1")) + ", T0";
+    for (const auto& t : in.value("t0", json::array())) line += " " + name(t);
     if (in.contains("reference") && !in.at("reference").empty()) {
       line += ", reference";
-      for (const auto& t : in.at("reference")) line += " " + t.get<std::string>();
+      for (const auto& t : in.at("reference")) line += " " + name(t);
     }
     doc.lines.push_back(line + ".");
   }
@@ -70,11 +75,23 @@ Document study_document(const json& j, const fs::path& dir, const fs::path& html
     doc.lines.push_back("Machine: " + m.value("cpu", std::string("unknown CPU")) + ", " +
                         std::to_string(m.value("cores", 0)) + " hardware threads.");
   }
+  if (j.contains("jobs")) {
+    const json& jb = j.at("jobs");
+    doc.lines.push_back("Run as " + std::to_string(jb.value("total", 0)) + " independent jobs of a manifest (" +
+                        jb.value("manifest", std::string()) + "), collected " + utc_now() + ".");
+  }
   const json& configs = j.at("configurations");
-  const bool with_reference = j.value("ranked_by", "") == "error_rms";
+  const bool with_reference = j.value("ranked_by", "") == "error_rms_offset_removed";
+  const int n_failed = j.value("failed", 0);
 
   Section rec{"recommendation", "Recommendation", {}, false};
   rec.blocks.push_back({Block::Kind::Paragraph, j.at("recommendation").get<std::string>(), {}, {}});
+  if (n_failed > 0)
+    rec.blocks.push_back({Block::Kind::Warning,
+                          std::to_string(n_failed) + " of " + std::to_string(configs.size()) +
+                              " configurations failed; they are ranked last and listed under Failed configurations.",
+                          {},
+                          {}});
   rec.blocks.push_back({Block::Kind::Paragraph,
                         "Ranking rule: " + j.value("rule", std::string()) + ". The cross-validated residual fits the cage on " +
                             std::to_string(j.value("folds", 0) - 1) + " of " + std::to_string(j.value("folds", 0)) +
@@ -82,21 +99,47 @@ Document study_document(const json& j, const fs::path& dir, const fs::path& html
                             "cage with more vertices is not favoured for fitting the source more closely.",
                         {},
                         {}});
+  if (with_reference)
+    rec.blocks.push_back(
+        {Block::Kind::Paragraph,
+         "Why the error with the mean offset removed: a translation of the whole answer against the reference "
+         "(a reference posed with one vertex pinned, or placed elsewhere) is not something a configuration controls, "
+         "and where it is large it dominates the raw RMS error, which then orders the configurations by how they "
+         "happen to shift the centre rather than by the shape they make (Sumner's cat -> lion: 0.196 raw against "
+         "0.060 with the offset removed for the same T1). The raw RMS error is in the table and breaks ties.",
+         {},
+         {}});
   if (j.contains("without_reference")) {
     const json& w = j.at("without_reference");
     const json& b = j.at("lowest_error");
-    rec.blocks.push_back(
-        {Block::Kind::Paragraph,
-         "Without the reference the rule would pick " + w.at("label").get<std::string>() + " (rank " +
-             std::to_string(w.at("rank").get<int>()) + " here, error " + format_number(w.at("error_rms").get<double>()) +
-             "); the lowest error of the grid is " + b.at("label").get<std::string>() + "'s, " +
-             format_number(b.at("error_rms").get<double>()) + ".",
-         {},
-         {}});
+    std::string text = "Without the reference the rule would pick " + w.at("label").get<std::string>() + " (rank " +
+                       std::to_string(w.at("rank").get<int>()) + " here, error " +
+                       format_number(w.at("error_rms_offset_removed").get<double>()) +
+                       " offset removed); the lowest offset-removed error of the grid is " +
+                       b.at("label").get<std::string>() + "'s, " +
+                       format_number(b.at("error_rms_offset_removed").get<double>()) + " (rank " +
+                       std::to_string(b.at("rank").get<int>()) + ").";
+    if (j.contains("by_raw_error")) {
+      const json& r = j.at("by_raw_error");
+      text += " Ranked by the raw RMS error instead, the first would be " + r.at("label").get<std::string>() +
+              " (raw " + format_number(r.at("error_rms").get<double>()) + ", offset removed " +
+              format_number(r.at("error_rms_offset_removed").get<double>()) + ", rank " +
+              std::to_string(r.at("rank").get<int>()) + " here).";
+    }
+    rec.blocks.push_back({Block::Kind::Paragraph, text, {}, {}});
   }
   doc.sections.push_back(rec);
 
-  Section rank{"ranking", "Ranking", {}, false};
+  if (fig && (fig->models || fig->chart || !fig->notes.empty())) {
+    Section pics{"pictures", "Pictures", {}, false};
+    if (fig->models) pics.blocks.push_back({Block::Kind::Pictures, fig->models_caption, {}, {*fig->models}});
+    if (fig->chart) pics.blocks.push_back({Block::Kind::Pictures, fig->chart_caption, {}, {*fig->chart}});
+    for (const std::string& n : fig->notes)
+      pics.blocks.push_back({Block::Kind::Paragraph, "Not pictured: " + n + ".", {}, {}});
+    doc.sections.push_back(pics);
+  }
+
+  Section rank{"ranking", "Ranking", {}, pdf};
   Table t;
   t.caption = "Every configuration, best first (click a header to sort). Each name links to its run folder "
               "(cagex report on it shows its pictures). Residuals and errors are relative to the bounding-box "
@@ -107,44 +150,60 @@ Document study_document(const json& j, const fs::path& dir, const fs::path& html
   for (const char* h : {"Rank", "Configuration", "Coordinates", "Cage", "Regulariser", "Weight", "Cage vertices",
                         "CV fit residual", "Fit residual"})
     head.push_back(header_cell(h));
-  if (with_reference) head.push_back(header_cell("Error to reference"));
+  if (with_reference) {
+    head.push_back(header_cell("Error, offset removed"));
+    head.push_back(header_cell("Error (raw RMS)"));
+  }
   for (const char* h : {"Conformal distortion", "Folded faces", "Cage self-intersections", "Points outside"})
     head.push_back(header_cell(h));
   t.rows.push_back(head);
-  // The best value of each measure column.
+  // The best value of each measure column (of the configurations that ran).
   auto best_of = [&](const char* key) {
     double b = 0;
     bool any = false;
     for (const json& c : configs)
-      if (c.contains(key) && c.at(key).is_number() && (!any || c.at(key).get<double>() < b)) {
+      if (!failed(c) && c.contains(key) && c.at(key).is_number() && (!any || c.at(key).get<double>() < b)) {
         b = c.at(key).get<double>();
         any = true;
       }
     return b;
   };
-  const double best_cv = best_of("cv_residual_relative"), best_error = best_of("error_rms"),
-               best_distortion = best_of("conformal_distortion_mean");
+  const double best_cv = best_of("cv_residual_relative"), best_error = best_of("error_rms_offset_removed"),
+               best_raw = best_of("error_rms"), best_distortion = best_of("conformal_distortion_mean");
   const fs::path base = fs::absolute(html).parent_path();
   for (const json& c : configs) {
     Row r;
     r.push_back(cell(std::to_string(c.at("rank").get<int>())));
     Cell name = cell(c.at("name").get<std::string>());
     const fs::path run = fs::absolute(dir) / "runs" / name.text;
-    name.href = run.lexically_normal().lexically_relative(base.lexically_normal()).generic_string() + "/metrics.json";
+    name.href = run.lexically_normal().lexically_relative(base.lexically_normal()).generic_string() +
+                (failed(c) ? "/job.json" : "/metrics.json");
     r.push_back(name);
     r.push_back(cell(c.at("coords").get<std::string>()));
     r.push_back(cell(c.at("cage").get<std::string>()));
     r.push_back(cell(c.at("regularizer").get<std::string>()));
     r.push_back(number_cell(c.at("regularize")));
+    if (failed(c)) {
+      Cell e = cell("failed: " + c.value("error", std::string()));
+      e.warning = true;
+      r.push_back(e);
+      const std::size_t rest = head.size() - r.size();
+      for (std::size_t i = 0; i < rest; ++i) r.push_back(cell("—"));
+      t.rows.push_back(r);
+      continue;
+    }
     r.push_back(number_cell(c.at("cage_vertices")));
     Cell cv = number_cell(c.at("cv_residual_relative"));
     cv.best = c.at("cv_residual_relative").get<double>() == best_cv;
     r.push_back(cv);
     r.push_back(number_cell(c.at("fit_residual_relative")));
     if (with_reference) {
-      Cell e = number_cell(c.at("error_rms"));
-      e.best = !c.at("error_rms").is_null() && c.at("error_rms").get<double>() == best_error;
+      Cell e = number_cell(c.at("error_rms_offset_removed"));
+      e.best = !c.at("error_rms_offset_removed").is_null() && c.at("error_rms_offset_removed").get<double>() == best_error;
       r.push_back(e);
+      Cell w = number_cell(c.at("error_rms"));
+      w.best = !c.at("error_rms").is_null() && c.at("error_rms").get<double>() == best_raw;
+      r.push_back(w);
     }
     Cell d = number_cell(c.at("conformal_distortion_mean"));
     d.best = c.at("conformal_distortion_mean").get<double>() == best_distortion;
@@ -159,7 +218,29 @@ Document study_document(const json& j, const fs::path& dir, const fs::path& html
   rank.blocks.push_back({Block::Kind::Table, "", t, {}});
   doc.sections.push_back(rank);
 
-  if (j.contains("shared")) {
+  if (n_failed > 0) {
+    Section f{"failed", "Failed configurations", {}, false};
+    for (const json& c : configs)
+      if (failed(c))
+        f.blocks.push_back({Block::Kind::Warning, c.at("label").get<std::string>() + ": " + c.value("error", std::string()),
+                            {}, {}});
+    doc.sections.push_back(f);
+  }
+
+  if (j.contains("jobs")) {
+    Section shared{"shared", "Jobs", {}, false};
+    const json& jb = j.at("jobs");
+    shared.blocks.push_back(
+        {Block::Kind::Paragraph,
+         "The configurations ran as " + std::to_string(jb.value("total", 0)) +
+             " independent jobs (cagex study --run-manifest, locally or as a Slurm array), which share nothing: "
+             "each computed its own alignment, cage and coordinates. " +
+             std::to_string(jb.value("finished", 0)) + " finished, " + std::to_string(jb.value("failed", 0)) +
+             " failed or did not finish.",
+         {},
+         {}});
+    doc.sections.push_back(shared);
+  } else if (j.contains("shared")) {
     Section shared{"shared", "Shared work", {}, false};
     Table s;
     s.caption = "Stages computed once and reused by the configurations that share them (the study's cache); " +
@@ -180,30 +261,67 @@ Document study_document(const json& j, const fs::path& dir, const fs::path& html
   return doc;
 }
 
-}  // namespace
-
-fs::path write_study_report(const fs::path& study_dir, const fs::path& html_in) {
-  const json j = read_study(study_dir);
-  const fs::path html = fs::absolute(html_in.empty() ? study_dir / "study.html" : html_in).lexically_normal();
-  if (fs::is_directory(html))
-    throw Error(ErrorKind::InvalidArgument, html.string() + ": is a folder; give the HTML file's name");
+void write_text_atomic(const fs::path& path, const std::string& text) {
+  const fs::path tmp = path.string() + ".tmp-" + std::to_string(::getpid());
   std::error_code ec;
-  fs::create_directories(html.parent_path(), ec);
-  const Document doc = study_document(j, study_dir, html);
-  const std::string text = to_html(doc, {}, false, "");
-  const fs::path tmp = html.string() + ".tmp-" + std::to_string(::getpid());
   {
     std::ofstream out(tmp, std::ios::binary);
     out << text;
     out.flush();
     if (!out) {
       fs::remove(tmp, ec);
-      throw Error(ErrorKind::IoError, html.string() + ": cannot write");
+      throw Error(ErrorKind::IoError, path.string() + ": cannot write");
     }
   }
-  fs::rename(tmp, html, ec);
-  if (ec) throw Error(ErrorKind::IoError, html.string() + ": " + ec.message());
-  return html;
+  fs::rename(tmp, path, ec);
+  if (ec) throw Error(ErrorKind::IoError, path.string() + ": " + ec.message());
+}
+
+}  // namespace
+
+StudyReportFiles write_study_report(const fs::path& study_dir, const StudyReportOptions& options) {
+  const json j = read_study(study_dir);
+  const fs::path html =
+      fs::absolute(options.html.empty() ? study_dir / "study.html" : options.html).lexically_normal();
+  if (fs::is_directory(html))
+    throw Error(ErrorKind::InvalidArgument, html.string() + ": is a folder; give the HTML file's name");
+  if (!options.pdf.empty() && fs::is_directory(options.pdf))
+    throw Error(ErrorKind::InvalidArgument, options.pdf.string() + ": is a folder; give the PDF file's name");
+  std::error_code ec;
+  fs::create_directories(html.parent_path(), ec);
+  const std::string href = html.stem().string() + "_files";
+  const fs::path images = html.parent_path() / href;
+  const fs::path tmp_images = html.parent_path() / ("." + href + ".tmp-" + std::to_string(::getpid()));
+  fs::remove_all(tmp_images, ec);
+  StudyReportFiles files;
+  try {
+    std::optional<StudyFigures> fig;
+    if (options.pictures) fig = render_study_figures(j, study_dir, tmp_images);
+    const Document doc = study_document(j, study_dir, html, fig ? &*fig : nullptr, false);
+    const std::string text = to_html(doc, tmp_images, false, href);
+    if (!options.pdf.empty()) {
+      const fs::path pdf = fs::absolute(options.pdf).lexically_normal();
+      fs::create_directories(pdf.parent_path(), ec);
+      write_pdf(study_document(j, study_dir, html, fig ? &*fig : nullptr, true), tmp_images, pdf, options.paper);
+      files.pdf = pdf;
+    }
+    // The pictures' folder is replaced as a whole, then the HTML that names them.
+    fs::remove_all(images, ec);
+    if (fig && fig->count > 0) {
+      fs::rename(tmp_images, images, ec);
+      if (ec) throw Error(ErrorKind::IoError, images.string() + ": " + ec.message());
+      files.images_dir = images;
+      files.images = fig->count;
+    }
+    if (fig) files.notes = fig->notes;
+    write_text_atomic(html, text);
+    files.html = html;
+  } catch (...) {
+    fs::remove_all(tmp_images, ec);
+    throw;
+  }
+  fs::remove_all(tmp_images, ec);
+  return files;
 }
 
 }  // namespace cagex::reporting

@@ -53,14 +53,28 @@ ReportFiles write_report(const std::vector<std::filesystem::path>& run_dirs,
                          const ReportOptions& options, Progress* progress = nullptr);
 
 // The report of a `cagex study` folder (its study.json): the recommendation
-// in one sentence, the ranking rule, a sortable ranking table of every
-// configuration (linked to its run folder, whose `cagex report` shows the
-// pictures), and what was shared. HTML only; no pictures, so no X display is
-// needed. html: empty means study_dir/study.html. Throws Error(InvalidArgument)
-// without study.json, Error(ParseError) for one that is not a study's,
-// Error(IoError) when the file cannot be written.
-std::filesystem::path write_study_report(const std::filesystem::path& study_dir,
-                                         const std::filesystem::path& html = {});
+// in one sentence, the ranking rule and why it uses the offset-removed error,
+// a sortable ranking table of every configuration (linked to its run folder;
+// failed ones listed last with their error), the failures, what was shared;
+// with pictures, T1 of the recommended, the lowest-error and the last-ranked
+// configuration from the report's fixed camera and the ranking as a bar chart
+// (VTK's charts); as HTML (pictures in "<stem>_files/" beside it) and
+// optionally PDF (the run report's Qt writer).
+struct StudyReportOptions {
+  std::filesystem::path html;  // empty: study_dir/study.html
+  std::filesystem::path pdf;   // empty: no PDF
+  Paper paper = Paper::A4;
+  bool pictures = true;  // false: no pictures, no X display needed
+};
+struct StudyReportFiles {
+  std::filesystem::path html, images_dir, pdf;
+  int images = 0;
+  std::vector<std::string> notes;  // what is not pictured and why
+};
+// Throws Error(InvalidArgument) without study.json, Error(ParseError) for one
+// that is not a study's, Error(Unavailable) for pictures without an X
+// display, Error(IoError) when a file cannot be written.
+StudyReportFiles write_study_report(const std::filesystem::path& study_dir, const StudyReportOptions& options);
 
 // "a4" / "letter" (case-insensitive); throws Error(InvalidArgument).
 Paper paper_from_string(const std::string& name);
