@@ -19,7 +19,7 @@ PACKAGES=(
 # The clients of the product's outputs, for the tests only: add a tool here
 # when a test starts using it (tests skip with a message where one is absent).
 TEST_TOOLS=(
-  blender ffmpeg poppler-utils chromium python3-pytest groff-base man-db
+  blender ffmpeg poppler-utils chromium python3-pytest groff-base man-db slurm-wlm
 )
 # scripts/fuzz.sh and scripts/sanitize.sh: clang with libFuzzer, valgrind.
 FUZZ_TOOLS=(clang libclang-rt-14-dev valgrind)

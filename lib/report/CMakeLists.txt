@@ -12,7 +12,7 @@ add_library(cagex_report STATIC
   src/study_report.cpp
   src/study_figures.cxx)
 target_include_directories(cagex_report PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-set(CAGEX_REPORT_VTK_MODULES VTK::ChartsCore VTK::ViewsContext2D VTK::RenderingContext2D VTK::RenderingContextOpenGL2)
+set(CAGEX_REPORT_VTK_MODULES VTK::ChartsCore VTK::CommonColor VTK::ViewsContext2D VTK::RenderingContext2D VTK::RenderingContextOpenGL2)
 target_link_libraries(cagex_report
   PUBLIC cagex_core
   PRIVATE cagex_vtk ${CAGEX_REPORT_VTK_MODULES} Qt5::Gui nlohmann_json::nlohmann_json)

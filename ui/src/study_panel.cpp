@@ -3,9 +3,11 @@
 #include "cagex/ui/study_panel.h"
 
 #include <QCheckBox>
+#include <QColor>
 #include <QDir>
 #include <QDockWidget>
 #include <QFile>
+#include <QFileInfo>
 #include <QFormLayout>
 #include <QHBoxLayout>
 #include <QHeaderView>
@@ -39,7 +41,7 @@ class NumberItem : public QTableWidgetItem {
 };
 
 const char* kColumns[] = {"Rank",          "Coordinates",  "Cage",         "Regulariser",
-                          "Weight",        "Cage vertices", "CV residual", "Error",
+                          "Weight",        "Cage vertices", "CV residual", "Error (offset removed)",
                           "Distortion",    "Folded faces", "Cage self-intersections", "Outside"};
 
 }  // namespace
@@ -139,7 +141,12 @@ bool StudyPanel::start(const QString& folder, std::function<void(bool)> done) {
   });
   connect(process_, qOverload<int, QProcess::ExitStatus>(&QProcess::finished), this,
           [this, log, last_error, done](int code, QProcess::ExitStatus status) {
-            const bool ok = status == QProcess::NormalExit && code == 0;
+            // Exit 3 with a study.json (cagex study removes an earlier one
+            // first): the study finished, some configurations failed; they are
+            // in the table, ranked last.
+            const bool partial = status == QProcess::NormalExit && code == 3 &&
+                                 QFileInfo::exists(study_dir_ + "/study.json");
+            const bool ok = (status == QProcess::NormalExit && code == 0) || partial;
             process_->deleteLater();
             process_ = nullptr;
             update_buttons();
@@ -147,6 +154,7 @@ bool StudyPanel::start(const QString& folder, std::function<void(bool)> done) {
               fill_table();
               // Show the ranking (the panel shares its dock area with the log).
               if (auto* dock = qobject_cast<QDockWidget*>(parentWidget())) dock->raise();
+              if (partial) log->append(1, "study: " + *last_error);
               log->append(0, "study: " + recommendation_->text());
             } else {
               log->append(2, "study: " + (last_error->isEmpty() ? QString("cagex study stopped") : *last_error));
@@ -193,8 +201,17 @@ void StudyPanel::fill_table() {
     text(3, "regularizer");
     number(4, "regularize");
     number(5, "cage_vertices");
+    if (c.value("status").toString() == "failed") {
+      // The error in the residual's cell (and its tooltip); the measures are "—".
+      for (int col = 5; col < table_->columnCount(); ++col) table_->setItem(r, col, new QTableWidgetItem("—"));
+      auto* item = new QTableWidgetItem("failed");
+      item->setToolTip(c.value("error").toString());
+      item->setForeground(QColor(155, 28, 28));
+      table_->setItem(r, 6, item);
+      continue;
+    }
     number(6, "cv_residual_relative");
-    number(7, "error_rms");
+    number(7, "error_rms_offset_removed");
     number(8, "conformal_distortion_mean");
     number(9, "inverted_faces");
     number(10, "deformed_cage_self_intersections");

@@ -6,10 +6,13 @@
 #include <vtkAxis.h>
 #include <vtkChartLegend.h>
 #include <vtkChartXY.h>
+#include <vtkColor.h>
+#include <vtkColorSeries.h>
 #include <vtkContextScene.h>
 #include <vtkContextView.h>
 #include <vtkDoubleArray.h>
 #include <vtkPlot.h>
+#include <vtkPlotBar.h>
 #include <vtkPlotPoints.h>
 #include <vtkRenderWindow.h>
 #include <vtkRenderer.h>
@@ -33,8 +36,8 @@ using nlohmann::json;
 namespace cagex::reporting {
 namespace {
 
-constexpr int kPanelWidth = 640, kPanelHeight = 520;
-constexpr double kPanelFont = 1.6;
+constexpr int kPanelWidth = 720, kPanelHeight = 540;
+constexpr double kPanelFont = 1.3;
 constexpr int kChartWidth = 1400, kChartHeight = 620;
 
 std::pair<int, int> png_size(const fs::path& path) {
@@ -125,6 +128,7 @@ StudyFigures render_study_figures(const json& study, const fs::path& dir, const 
     std::vector<vtk::RenderPanel> panels;
     std::vector<QualityMap> maps;
     std::vector<SurfaceMesh> meshes;
+    std::string order;
     for (const Shown& s : shown) {
       const std::string name = s.config->at("name").get<std::string>();
       const std::optional<fs::path> t1 = t1_file(dir / "runs" / name);
@@ -139,12 +143,13 @@ StudyFigures render_study_figures(const json& study, const fs::path& dir, const 
         const Eigen::RowVector3d offset = (V - reference->V).colwise().mean();
         V.rowwise() -= offset;
         QualityMap m = reference_error_map(V, reference->V);
-        m.title = "Error to the reference, mean offset removed / diagonal";
+        m.title = "Error, offset removed / diagonal";
         maps.push_back(m);
       }
       vtk::RenderPanel panel;
-      panel.title = "#" + std::to_string(s.config->at("rank").get<int>()) + " (" + s.why + "): " +
-                    s.config->at("label").get<std::string>();
+      panel.title = "#" + std::to_string(s.config->at("rank").get<int>()) + ": " + s.config->at("label").get<std::string>();
+      order += (order.empty() ? "" : ", ") + std::string(order.empty() ? "left" : panels.size() == 1 ? "middle" : "right") +
+               " " + s.why + " (#" + std::to_string(s.config->at("rank").get<int>()) + ")";
       panels.push_back(panel);
     }
     if (!panels.empty()) {
@@ -173,9 +178,10 @@ StudyFigures render_study_figures(const json& study, const fs::path& dir, const 
       ro.scalar_bar = coloured;
       const fs::path path = images_dir / "t1_ranked.png";
       vtk::render_to_png(panels, ro, path);
+      if (panels.size() == 2) order.replace(order.find("middle"), 6, "right");
       std::string caption =
           "T1 of the recommended configuration, of the one with the lowest error of the grid (when another) and of "
-          "the last-ranked one that ran, from one camera (the principal view of T0, as in cagex report)";
+          "the last-ranked one that ran (" + order + "), from one camera (the principal view of T0, as in cagex report)";
       caption += coloured ? ", coloured by the error to the reference with the mean offset removed (what the "
                             "ranking uses), over the reference's bounding-box diagonal, on one range."
                           : ".";
@@ -229,12 +235,16 @@ StudyFigures render_study_figures(const json& study, const fs::path& dir, const 
                              : "Ranking: cross-validated fit residual");
     style_text(chart->GetTitleProperties(), 30);
     chart->SetBarWidthFraction(0.8f);
-    const unsigned char colours[2][3] = {{0, 114, 178}, {213, 94, 0}};
-    for (int s = 0; s < 2; ++s) {
-      vtkPlot* bar = chart->AddPlot(vtkChart::BAR);
-      bar->SetInputData(table, 0, s + 1);
-      bar->SetColor(colours[s][0], colours[s][1], colours[s][2], 255);
-    }
+    // One bar series, stacked from the two columns (one of them is 0 for
+    // every rank), so each bar stands on its rank's tick.
+    auto* bar = vtkPlotBar::SafeDownCast(chart->AddPlot(vtkChart::BAR));
+    bar->SetInputData(table, 0, 1);
+    bar->SetInputArray(2, problems->GetName());
+    auto colours = vtkSmartPointer<vtkColorSeries>::New();
+    colours->ClearColors();
+    colours->AddColor(vtkColor3ub(0, 114, 178));
+    colours->AddColor(vtkColor3ub(213, 94, 0));
+    bar->SetColorSeries(colours);
     if (by_error) {
       vtkPlot* points = chart->AddPlot(vtkChart::POINTS);
       points->SetInputData(table, 0, 3);
@@ -249,7 +259,7 @@ StudyFigures render_study_figures(const json& study, const fs::path& dir, const 
     vtkAxis* ax = chart->GetAxis(vtkAxis::BOTTOM);
     vtkAxis* ay = chart->GetAxis(vtkAxis::LEFT);
     ax->SetTitle("rank (1 = recommended)");
-    ay->SetTitle(by_error ? "RMS error / reference diagonal" : "CV residual / S1 diagonal");
+    ay->SetTitle(by_error ? "RMS error / reference diagonal (diamonds: raw)" : "CV residual / S1 diagonal");
     for (vtkAxis* a : {ax, ay}) {
       style_text(a->GetTitleProperties(), 24);
       style_text(a->GetLabelProperties(), 22);

@@ -139,7 +139,7 @@ Document study_document(const json& j, const fs::path& dir, const fs::path& html
     doc.sections.push_back(pics);
   }
 
-  Section rank{"ranking", "Ranking", {}, pdf};
+  Section rank{"ranking", "Ranking", {}, false};
   Table t;
   t.caption = "Every configuration, best first (click a header to sort). Each name links to its run folder "
               "(cagex report on it shows its pictures). Residuals and errors are relative to the bounding-box "
@@ -147,15 +147,24 @@ Document study_document(const json& j, const fs::path& dir, const fs::path& html
   t.full_width = true;
   t.sortable = true;
   Row head;
-  for (const char* h : {"Rank", "Configuration", "Coordinates", "Cage", "Regulariser", "Weight", "Cage vertices",
-                        "CV fit residual", "Fit residual"})
-    head.push_back(header_cell(h));
+  // The PDF shows the configuration by its label ("mvc, joint:20, smoothness
+  // 0.1": it wraps at its spaces) instead of its name and four axis columns,
+  // and shortens the headers, so that the numbers fit their cells.
+  head.push_back(header_cell("Rank"));
+  head.push_back(header_cell("Configuration"));
+  if (!pdf)
+    for (const char* h : {"Coordinates", "Cage", "Regulariser", "Weight"}) head.push_back(header_cell(h));
+  head.push_back(header_cell(pdf ? "Cage verts" : "Cage vertices"));
+  head.push_back(header_cell(pdf ? "CV residual" : "CV fit residual"));
+  head.push_back(header_cell("Fit residual"));
   if (with_reference) {
     head.push_back(header_cell("Error, offset removed"));
-    head.push_back(header_cell("Error (raw RMS)"));
+    head.push_back(header_cell(pdf ? "Error (raw)" : "Error (raw RMS)"));
   }
-  for (const char* h : {"Conformal distortion", "Folded faces", "Cage self-intersections", "Points outside"})
-    head.push_back(header_cell(h));
+  head.push_back(header_cell(pdf ? "Conformal dist." : "Conformal distortion"));
+  head.push_back(header_cell("Folded faces"));
+  head.push_back(header_cell(pdf ? "Cage self-int." : "Cage self-intersections"));
+  head.push_back(header_cell("Points outside"));
   t.rows.push_back(head);
   // The best value of each measure column (of the configurations that ran).
   auto best_of = [&](const char* key) {
@@ -178,13 +187,18 @@ Document study_document(const json& j, const fs::path& dir, const fs::path& html
     const fs::path run = fs::absolute(dir) / "runs" / name.text;
     name.href = run.lexically_normal().lexically_relative(base.lexically_normal()).generic_string() +
                 (failed(c) ? "/job.json" : "/metrics.json");
-    r.push_back(name);
-    r.push_back(cell(c.at("coords").get<std::string>()));
-    r.push_back(cell(c.at("cage").get<std::string>()));
-    r.push_back(cell(c.at("regularizer").get<std::string>()));
-    r.push_back(number_cell(c.at("regularize")));
+    if (pdf) {
+      r.push_back(cell(c.at("label").get<std::string>()));
+    } else {
+      r.push_back(name);
+      r.push_back(cell(c.at("coords").get<std::string>()));
+      r.push_back(cell(c.at("cage").get<std::string>()));
+      r.push_back(cell(c.at("regularizer").get<std::string>()));
+      r.push_back(number_cell(c.at("regularize")));
+    }
     if (failed(c)) {
-      Cell e = cell("failed: " + c.value("error", std::string()));
+      // The PDF's narrow cell says where the error is; the HTML shows it.
+      Cell e = cell(pdf ? std::string("failed") : "failed: " + c.value("error", std::string()));
       e.warning = true;
       r.push_back(e);
       const std::size_t rest = head.size() - r.size();
