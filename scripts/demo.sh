@@ -45,15 +45,15 @@ echo "== cagex report: the example's report (HTML and PDF), and MVC against GC"
   --out "$out/mvc-vs-gc.html" --pdf "$out/mvc-vs-gc.pdf"
 
 echo "== cagex study: 12 configurations (coordinates x cage x regulariser) ranked, one recommended"
-"$cagex" study --s0 "$ex/quadruped-rest.obj" --s1 "$ex/quadruped-gallop.obj" \
+"$display" "$cagex" study --s0 "$ex/quadruped-rest.obj" --s1 "$ex/quadruped-gallop.obj" \
   --t0 "$ex/longneck-rest.obj" --reference "$ex/longneck-gallop-reference.obj" \
   --coords mvc,gc --cage box,joint:20,joint:40 --regularizer linear,smoothness --regularize 0.1 \
-  --no-refine --no-optimize --frames 0 --out "$out/study" 2>/dev/null  # prints the recommendation
+  --no-refine --no-optimize --frames 0 --out "$out/study" --pdf "$out/study/study.pdf" 2>/dev/null  # prints the recommendation
 
 echo "== results: $out/{longneck,longneck-quad,longneck-open}/ (meshes, metrics.json, screenshots/)"
 echo "   animation: $out/longneck.glb (glTF 2.0, shape keys), $out/longneck.ogv (video)"
 echo "   report: $out/longneck/report.{html,pdf}; MVC against GC: $out/mvc-vs-gc.{html,pdf}"
-echo "   study: $out/study/study.html (ranking), $out/study/runs/ (one run folder per configuration)"
+echo "   study: $out/study/study.{html,pdf} (ranking, pictures), $out/study/runs/ (one run folder per configuration)"
 if [ -z "${CI:-}" ] && [ -n "${DISPLAY:-}" ] && xdpyinfo >/dev/null 2>&1 && [ -t 0 ]; then
   echo "== opening cage-explorer on the bundled example"
   exec "$gui" --example

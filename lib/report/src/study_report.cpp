@@ -105,8 +105,9 @@ Document study_document(const json& j, const fs::path& dir, const fs::path& html
          "Why the error with the mean offset removed: a translation of the whole answer against the reference "
          "(a reference posed with one vertex pinned, or placed elsewhere) is not something a configuration controls, "
          "and where it is large it dominates the raw RMS error, which then orders the configurations by how they "
-         "happen to shift the centre rather than by the shape they make (Sumner's cat -> lion: 0.196 raw against "
-         "0.060 with the offset removed for the same T1). The raw RMS error is in the table and breaks ties.",
+         "happen to shift the centre rather than by the shape they make (Sumner's cat -> lion: 0.185-0.216 raw over "
+         "108 configurations, 0.047-0.080 with the offset removed; BENCHMARKS.md). The raw RMS error is in the "
+         "table and breaks ties.",
          {},
          {}});
   if (j.contains("without_reference")) {
