@@ -103,6 +103,7 @@ std::string qt_html(const Document& doc, int width) {
               if (c.warning)
                 style += "background-color: #fde2e1; color: #9b1c1c; font-weight: bold;";
               os << "<td" << (style.empty() ? "" : " style=\"" + style + "\"")
+                 << (c.pdf_width > 0 ? " width=\"" + std::to_string(c.pdf_width) + "%\"" : std::string())
                  << (is_number(c.text) ? " align=\"right\"" : "") << ">" << escape(c.text)
                  << (c.best ? " &#10003;" : "") << "</td>";
             }

@@ -63,6 +63,7 @@ struct Cell {
   std::string
       default_of;  // the default of this parameter key (from the parameter table, not metrics.json)
   std::string href;  // a link (relative to the HTML file) the text points to
+  int pdf_width = 0;  // PDF: the column's share of the table in percent (on a header cell; 0: Qt's choice)
 };
 using Row = std::vector<Cell>;
 

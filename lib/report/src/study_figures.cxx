@@ -37,7 +37,7 @@ namespace cagex::reporting {
 namespace {
 
 constexpr int kPanelWidth = 720, kPanelHeight = 540;
-constexpr double kPanelFont = 1.3;
+constexpr double kPanelFont = 1.6;
 constexpr int kChartWidth = 1400, kChartHeight = 620;
 
 std::pair<int, int> png_size(const fs::path& path) {
@@ -231,7 +231,7 @@ StudyFigures render_study_figures(const json& study, const fs::path& dir, const 
     view->GetRenderer()->SetBackground(1.0, 1.0, 1.0);
     auto chart = vtkSmartPointer<vtkChartXY>::New();
     view->GetScene()->AddItem(chart);
-    chart->SetTitle(by_error ? "Ranking: error to the reference, mean offset removed"
+    chart->SetTitle(by_error ? "Ranking: error to the reference, mean offset removed (bars) and raw (diamonds)"
                              : "Ranking: cross-validated fit residual");
     style_text(chart->GetTitleProperties(), 30);
     chart->SetBarWidthFraction(0.8f);
@@ -259,7 +259,7 @@ StudyFigures render_study_figures(const json& study, const fs::path& dir, const 
     vtkAxis* ax = chart->GetAxis(vtkAxis::BOTTOM);
     vtkAxis* ay = chart->GetAxis(vtkAxis::LEFT);
     ax->SetTitle("rank (1 = recommended)");
-    ay->SetTitle(by_error ? "RMS error / reference diagonal (diamonds: raw)" : "CV residual / S1 diagonal");
+    ay->SetTitle(by_error ? "RMS error / reference diagonal" : "CV residual / S1 diagonal");
     for (vtkAxis* a : {ax, ay}) {
       style_text(a->GetTitleProperties(), 24);
       style_text(a->GetLabelProperties(), 22);

@@ -153,6 +153,7 @@ Document study_document(const json& j, const fs::path& dir, const fs::path& html
   // and shortens the headers, so that the numbers fit their cells.
   head.push_back(header_cell("Rank"));
   head.push_back(header_cell("Configuration"));
+  if (pdf) head.back().pdf_width = 19;  // "mvc, joint:20," over "smoothness 0.1"
   if (!pdf)
     for (const char* h : {"Coordinates", "Cage", "Regulariser", "Weight"}) head.push_back(header_cell(h));
   head.push_back(header_cell(pdf ? "Cage verts" : "Cage vertices"));
@@ -189,7 +190,11 @@ Document study_document(const json& j, const fs::path& dir, const fs::path& html
     name.href = run.lexically_normal().lexically_relative(base.lexically_normal()).generic_string() +
                 (failed(c) ? "/job.json" : "/metrics.json");
     if (pdf) {
-      r.push_back(cell(c.at("label").get<std::string>()));
+      // "mvc, joint:20," over "smoothness 0.1": no-break spaces elsewhere,
+      // so the narrow cell wraps in two lines, not four.
+      const std::string nbsp = "\u00a0";
+      r.push_back(cell(c.at("coords").get<std::string>() + "," + nbsp + c.at("cage").get<std::string>() + ", " +
+                       c.at("regularizer").get<std::string>() + nbsp + format_number(c.at("regularize").get<double>())));
     } else {
       r.push_back(name);
       r.push_back(cell(c.at("coords").get<std::string>()));
