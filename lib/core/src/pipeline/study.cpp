@@ -448,12 +448,16 @@ StudyEntry run_study_configuration(const PipelineInputs& in, const StudyConfig& 
   const auto t0 = std::chrono::steady_clock::now();
   StudyEntry e;
   e.config = c;
-  const PipelineResult r = cache ? run_pipeline(in, c.params, *cache, nullptr) : run_pipeline(in, c.params, nullptr);
+  // Without a cache (a job alone) one of its own, so that the
+  // cross-validation takes the pipeline's coordinates of the source instead
+  // of computing them again (the results are the same bit for bit).
+  StudyCache own;
+  StudyCache& used = cache ? *cache : own;
+  const PipelineResult r = run_pipeline(in, c.params, used, nullptr);
   // The source's coordinates of this cage and kind: the pipeline's own (kept
-  // in the cache under the same key), else computed again (no cache).
-  std::shared_ptr<const CageCoordinates> cs;
-  if (cache)
-    cs = cache->find<CageCoordinates>("coordinates", stage_key(c.params, ParameterStage::Coordinates) + "\nsource");
+  // in the cache under the same key).
+  std::shared_ptr<const CageCoordinates> cs =
+      used.find<CageCoordinates>("coordinates", stage_key(c.params, ParameterStage::Coordinates) + "\nsource");
   if (!cs)
     cs = std::make_shared<const CageCoordinates>(
         compute_coordinates(c.params.coords, r.S0_aligned.V, r.cage, c.params.coord_options));

@@ -237,8 +237,8 @@ StudyResult run_study(const PipelineInputs& inputs, const std::vector<StudyConfi
 
 // One configuration alone (what a job of a manifest runs): run_pipeline,
 // the cross-validation and the measures, as run_study does for it (the same
-// numbers: run_pipeline with and without a cache agree bit for bit). Throws
-// what they throw.
+// numbers: run_pipeline with and without a shared cache agree bit for bit).
+// cache: the study's, or null for one of its own. Throws what they throw.
 StudyEntry run_study_configuration(const PipelineInputs& inputs, const StudyConfig& config, int folds,
                                    StudyCache* cache, PipelineResult* result = nullptr,
                                    Progress* progress = nullptr);
