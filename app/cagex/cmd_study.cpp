@@ -332,9 +332,13 @@ void write_manifest(const StudyArgs& a, CLI::App* sub) {
     const StudyConfig& c = configs[i];
     const PipelineParams p = config_project(base, c, out);
     write_project(out / "projects" / (c.name + ".json"), p);
-    json job = study_entry_json(StudyEntry{c, {}, 0, 0.0, ""});
-    for (const char* k : {"rank", "seconds", "status"}) job.erase(k);
-    job["index"] = i;
+    json job = {{"index", i},
+                {"name", c.name},
+                {"label", c.label},
+                {"coords", c.coords},
+                {"cage", c.cage},
+                {"regularizer", c.regularizer},
+                {"regularize", c.params.fit.weight}};
     job["project"] = "projects/" + c.name + ".json";
     job["run"] = "runs/" + c.name;
     jobs.push_back(job);
@@ -395,9 +399,25 @@ Manifest read_manifest(const fs::path& given) {
   return m;
 }
 
-cagex::StudyConfig job_config(const json& job) {
-  cagex::StudyEntry e = cagex::study_entry_from_json(job);
-  return e.config;
+// A manifest's job as a configuration (its axis values; the parameters come
+// from its project file).
+cagex::StudyConfig job_config(const json& job, const fs::path& manifest) {
+  cagex::StudyConfig c;
+  try {
+    c.name = job.at("name").get<std::string>();
+    c.label = job.at("label").get<std::string>();
+    c.coords = job.at("coords").get<std::string>();
+    c.cage = job.at("cage").get<std::string>();
+    c.regularizer = job.at("regularizer").get<std::string>();
+    c.params.fit.weight = job.at("regularize").get<double>();
+    std::ostringstream os;
+    os.precision(6);
+    os << c.params.fit.weight;
+    c.regularize = os.str();
+  } catch (const json::exception& e) {
+    throw cagex::Error(cagex::ErrorKind::ParseError, manifest.string() + ": a job: " + e.what());
+  }
+  return c;
 }
 
 int run_job(const Manifest& m, int index, const StudyArgs& a) {
@@ -408,7 +428,7 @@ int run_job(const Manifest& m, int index, const StudyArgs& a) {
                                                 std::to_string(jobs.size()) + " jobs (0 to " +
                                                 std::to_string(static_cast<int>(jobs.size()) - 1) + ")");
   const json& job = jobs.at(static_cast<std::size_t>(index));
-  StudyConfig c = job_config(job);
+  StudyConfig c = job_config(job, m.file);
   const fs::path project = m.dir / job.at("project").get<std::string>();
   const fs::path run = m.dir / job.at("run").get<std::string>();
   PipelineParams p = read_project(project);
@@ -428,6 +448,16 @@ int run_job(const Manifest& m, int index, const StudyArgs& a) {
     e = StudyEntry{};
     e.config = c;
     e.error = err.what();
+  } catch (const std::bad_alloc&) {
+    e = StudyEntry{};
+    e.config = c;
+    e.error = "out of memory";
+  } catch (const std::exception& err) {
+    e = StudyEntry{};
+    e.config = c;
+    e.error = err.what();
+  }
+  if (e.failed()) {
     fs::remove_all(run, ec);
     write_failed_entry(run, e);
   }
@@ -456,7 +486,7 @@ void collect(const fs::path& given, const StudyArgs& a) {
                                                job.at("name").get<std::string>());
       ++finished;
     } else {
-      e.config = job_config(job);
+      e.config = job_config(job, m.file);
       e.error = "did not finish: no " + file.string() + " (see logs/job_" +
                 std::to_string(job.at("index").get<int>()) + ".log)";
     }
