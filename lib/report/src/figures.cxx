@@ -31,6 +31,35 @@
 namespace fs = std::filesystem;
 
 namespace cagex::reporting {
+
+namespace {
+// Width and height from a PNG's IHDR chunk.
+std::pair<int, int> png_size(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  unsigned char b[24] = {};
+  in.read(reinterpret_cast<char*>(b), sizeof b);
+  if (!in) throw Error(ErrorKind::IoError, path.string() + ": not a PNG that can be read back");
+  auto be = [&](int o) { return (b[o] << 24) | (b[o + 1] << 16) | (b[o + 2] << 8) | b[o + 3]; };
+  return {be(16), be(20)};
+}
+}  // namespace
+
+Picture picture_file(const fs::path& images_dir, const fs::path& file, const std::string& alt) {
+  Picture p;
+  p.file = file.lexically_relative(images_dir).generic_string();
+  p.alt = alt;
+  std::tie(p.width, p.height) = png_size(file);
+  return p;
+}
+
+void style_text(vtkTextProperty* t, int size) {
+  t->SetFontSize(size);
+  t->SetColor(0.1, 0.1, 0.1);
+  t->BoldOff();
+  t->ItalicOff();
+  t->ShadowOff();
+}
+
 namespace {
 
 // Pixel sizes: the pictures are drawn at about twice the size they are shown
@@ -42,35 +71,10 @@ constexpr double kMapFont = 2.2;
 constexpr int kHistogramWidth = 900, kHistogramHeight = 700;
 constexpr int kBins = 40;
 
-// Width and height from a PNG's IHDR chunk.
-std::pair<int, int> png_size(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  unsigned char b[24] = {};
-  in.read(reinterpret_cast<char*>(b), sizeof b);
-  if (!in) throw Error(ErrorKind::IoError, path.string() + ": not a PNG that can be read back");
-  auto be = [&](int o) { return (b[o] << 24) | (b[o + 1] << 16) | (b[o + 2] << 8) | b[o + 3]; };
-  return {be(16), be(20)};
-}
-
-Picture picture(const fs::path& images_dir, const fs::path& file, const std::string& alt) {
-  Picture p;
-  p.file = file.lexically_relative(images_dir).generic_string();
-  p.alt = alt;
-  std::tie(p.width, p.height) = png_size(file);
-  return p;
-}
-
 // Colours of the runs' bars (Okabe-Ito: told apart in colour-blind vision too).
 const std::array<std::array<unsigned char, 3>, 6> kRunColours = {
     {{0, 114, 178}, {230, 159, 0}, {0, 158, 115}, {204, 121, 167}, {86, 180, 233}, {213, 94, 0}}};
 
-void style_text(vtkTextProperty* t, int size) {
-  t->SetFontSize(size);
-  t->SetColor(0.1, 0.1, 0.1);
-  t->BoldOff();
-  t->ItalicOff();
-  t->ShadowOff();
-}
 
 // The histogram of one measure over the shared range (values beyond it are
 // counted in the end bins), one bar series per run; with one run, the mean,
@@ -241,7 +245,7 @@ Figures render_figures(std::vector<RunData>& runs, const fs::path& images_dir,
     for (const char* name : stage_names)
       for (const fs::path& p : written)
         if (p.stem() == name)
-          stages.emplace_back(name, picture(images_dir, p, runs[k].label + ": " + name));
+          stages.emplace_back(name, picture_file(images_dir, p, runs[k].label + ": " + name));
     fig.count += static_cast<int>(stages.size());
     fig.stages.push_back(std::move(stages));
     tick();
@@ -285,7 +289,7 @@ Figures render_figures(std::vector<RunData>& runs, const fs::path& images_dir,
       ro.title = runs.size() > 1 ? runs[k].label + ": " + runs[k].result_name : runs[k].result_name;
       const fs::path path = images_dir / ("run" + std::to_string(k)) / ("map_" + name + ".png");
       vtk::render_to_png({{{item}, ""}}, ro, path);
-      pictures[k] = picture(images_dir, path, runs[k].label + ": " + m.title);
+      pictures[k] = picture_file(images_dir, path, runs[k].label + ": " + m.title);
       ++fig.count;
     }
     fig.maps.emplace_back(name, pictures);
@@ -294,7 +298,7 @@ Figures render_figures(std::vector<RunData>& runs, const fs::path& images_dir,
       write_histogram(present.front()->map.title, present.front()->map.title, range, present,
                       present_labels, path);
       fig.histograms.emplace_back(
-          name, picture(images_dir, path, "histogram of " + present.front()->map.title));
+          name, picture_file(images_dir, path, "histogram of " + present.front()->map.title));
       ++fig.count;
     }
     tick();

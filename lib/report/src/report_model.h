@@ -15,6 +15,8 @@
 #include "cagex/quality/quality.h"
 #include "cagex/report/report.h"
 
+class vtkTextProperty;
+
 namespace cagex::reporting {
 
 // Now, for a document's date line (document.cpp).
@@ -110,6 +112,12 @@ struct Figures {
   std::vector<std::pair<std::string, ScalarRange>> ranges;  // the shared range per map
   int count = 0;
 };
+
+// The Picture of a PNG written into images_dir (its size read from the file),
+// and the report's chart text style (figures.cxx).
+Picture picture_file(const std::filesystem::path& images_dir, const std::filesystem::path& file,
+                     const std::string& alt);
+void style_text(vtkTextProperty* text, int size);
 
 Figures render_figures(std::vector<RunData>& runs, const std::filesystem::path& images_dir,
                        const ReportOptions& options, Progress* progress);

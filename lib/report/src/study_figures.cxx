@@ -40,31 +40,6 @@ constexpr int kPanelWidth = 720, kPanelHeight = 540;
 constexpr double kPanelFont = 1.6;
 constexpr int kChartWidth = 1400, kChartHeight = 620;
 
-std::pair<int, int> png_size(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  unsigned char b[24] = {};
-  in.read(reinterpret_cast<char*>(b), sizeof b);
-  if (!in) throw Error(ErrorKind::IoError, path.string() + ": not a PNG that can be read back");
-  auto be = [&](int o) { return (b[o] << 24) | (b[o + 1] << 16) | (b[o + 2] << 8) | b[o + 3]; };
-  return {be(16), be(20)};
-}
-
-Picture picture(const fs::path& images_dir, const fs::path& file, const std::string& alt) {
-  Picture p;
-  p.file = file.lexically_relative(images_dir).generic_string();
-  p.alt = alt;
-  std::tie(p.width, p.height) = png_size(file);
-  return p;
-}
-
-void style_text(vtkTextProperty* t, int size) {
-  t->SetFontSize(size);
-  t->SetColor(0.1, 0.1, 0.1);
-  t->BoldOff();
-  t->ItalicOff();
-  t->ShadowOff();
-}
-
 // T1 of a configuration's run folder (T1.obj, T1.off, ...; T1_0.* with several targets).
 std::optional<fs::path> t1_file(const fs::path& run) {
   std::error_code ec;
@@ -185,7 +160,7 @@ StudyFigures render_study_figures(const json& study, const fs::path& dir, const 
       caption += coloured ? ", coloured by the error to the reference with the mean offset removed (what the "
                             "ranking uses), over the reference's bounding-box diagonal, on one range."
                           : ".";
-      fig.models = picture(images_dir, path, "T1 of the ranked configurations");
+      fig.models = picture_file(images_dir, path, "T1 of the ranked configurations");
       fig.models_caption = caption;
       ++fig.count;
     }
@@ -288,7 +263,7 @@ StudyFigures render_study_figures(const json& study, const fs::path& dir, const 
     const fs::path path = images_dir / "ranking_chart.png";
     vtk::write_png(grab->GetOutput(), path);
     window->Finalize();
-    fig.chart = picture(images_dir, path, "the ranking as a bar chart");
+    fig.chart = picture_file(images_dir, path, "the ranking as a bar chart");
     fig.chart_caption =
         std::string("Each configuration that ran, by rank: ") +
         (by_error ? "its error to the reference with the mean offset removed (bars: the ranking's measure) and "
