@@ -15,6 +15,8 @@
 #include "cagex/quality/quality.h"
 #include "cagex/report/report.h"
 
+class vtkTextProperty;
+
 namespace cagex::reporting {
 
 // Now, for a document's date line (document.cpp).
@@ -63,6 +65,7 @@ struct Cell {
   std::string
       default_of;  // the default of this parameter key (from the parameter table, not metrics.json)
   std::string href;  // a link (relative to the HTML file) the text points to
+  int pdf_width = 0;  // PDF: the column's share of the table in percent (on a header cell; 0: Qt's choice)
 };
 using Row = std::vector<Cell>;
 
@@ -110,11 +113,32 @@ struct Figures {
   int count = 0;
 };
 
+// The Picture of a PNG written into images_dir (its size read from the file),
+// and the report's chart text style (figures.cxx).
+Picture picture_file(const std::filesystem::path& images_dir, const std::filesystem::path& file,
+                     const std::string& alt);
+void style_text(vtkTextProperty* text, int size);
+
 Figures render_figures(std::vector<RunData>& runs, const std::filesystem::path& images_dir,
                        const ReportOptions& options, Progress* progress);
 
 Document build_document(const std::vector<RunData>& runs, const Figures& figures,
                         const ReportOptions& options);
+
+// The study report's pictures (study_figures.cxx), rendered into images_dir
+// from study.json and the study folder's run folders.
+struct StudyFigures {
+  std::optional<Picture> models, chart;
+  std::string models_caption, chart_caption;
+  std::vector<std::string> notes;  // what is not pictured and why
+  int count = 0;
+};
+StudyFigures render_study_figures(const nlohmann::json& study, const std::filesystem::path& study_dir,
+                                  const std::filesystem::path& images_dir);
+// The first file of study.json inputs[key] (a path or a list of them), as
+// written, else relative to the study folder or its parent; none when absent.
+std::optional<std::filesystem::path> study_input_path(const nlohmann::json& inputs, const char* key,
+                                                      const std::filesystem::path& study_dir);
 
 // Number formatting shared by every cell: 4 significant digits ("0.03238",
 // "1.2e-05"), whole numbers as they are.
