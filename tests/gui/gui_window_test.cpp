@@ -20,9 +20,11 @@
 #include <QMenu>
 #include <QMenuBar>
 #include <QRegularExpression>
+#include <QElapsedTimer>
 #include <QSettings>
 #include <QStandardItemModel>
 #include <QTableWidget>
+#include <QTimer>
 #include <QToolBar>
 #include <QToolButton>
 #include <QtTest/QTest>
@@ -916,4 +918,56 @@ TEST(GuiWindow, MetricsDockHistogramOfTheShownColourMap) {
   EXPECT_GT(blue, 20);
   EXPECT_GT(orange, 20);
   ASSERT_TRUE(w->save_window_screenshot("gui_window_metrics_histogram.png"));
+}
+
+// Large models are coloured off the GUI thread (issue 18: no stall over
+// 50 ms): the switch returns at once with the plain mesh, a timer keeps
+// firing while the worker runs, and the colouring then appears and is kept
+// (a second switch back is immediate). Horse -> camel (21887 vertices).
+TEST(GuiWindow, LargeModelsAreColouredOffTheGuiThread) {
+  const std::filesystem::path data = cagex::test::shared_data_dir() / "sumner";
+  if (!std::filesystem::exists(data / "camel" / "camel-reference.obj"))
+    GTEST_SKIP() << "shared Sumner meshes not found under " << data;
+  auto w = make_window();
+  PipelineController* c = w->controller();
+  auto path = [&](const char* p) { return QString::fromStdString((data / p).string()); };
+  ASSERT_TRUE(c->load_input(InputSlot::S0, path("horse/horse-reference.obj")));
+  ASSERT_TRUE(c->load_input(InputSlot::S1, path("horse/horse-01.obj")));
+  ASSERT_TRUE(c->load_input(InputSlot::T0, path("camel/camel-reference.obj")));
+  ASSERT_TRUE(c->set_parameter(StageId::Interpolate, "interpolation.frames", 0));
+  ASSERT_TRUE(run(*w));
+  ViewArea* views = w->views();
+  ASSERT_TRUE(views->wait_for_colours(kRunTimeoutMs));
+
+  QElapsedTimer clock;
+  qint64 last = 0, longest = 0;
+  QTimer tick;
+  QObject::connect(&tick, &QTimer::timeout, [&] {
+    const qint64 now = clock.elapsed();
+    longest = std::max(longest, now - last);
+    last = now;
+  });
+  clock.start();
+  tick.start(5);
+  const qint64 before = clock.elapsed();
+  w->set_colour_map(ColourMap::AreaDistortion);
+  const qint64 switched = clock.elapsed() - before;
+  EXPECT_TRUE(views->colours_pending());
+  EXPECT_TRUE(views->shown_values(0).empty()) << "coloured before the worker ended?";
+  ASSERT_TRUE(views->wait_for_colours(kRunTimeoutMs));
+  tick.stop();
+  EXPECT_EQ(views->shown_values(0).size(), std::size_t(c->results(0).t_op->GetNumberOfCells()));
+  // Printed, not asserted on a shared machine: the issue's goal is < 50 ms.
+  std::printf("colour-map switch on the camel: returned after %lld ms, longest GUI gap %lld ms\n",
+              static_cast<long long>(switched), static_cast<long long>(longest));
+  EXPECT_LT(switched, 1000) << "the switch computed the map on the GUI thread?";
+  // Kept: back and forth without computing again (what is left of a switch
+  // is drawing the views, software OpenGL under Xvfb here).
+  w->set_colour_map(ColourMap::None);
+  QElapsedTimer again;
+  again.start();
+  w->set_colour_map(ColourMap::AreaDistortion);
+  std::printf("switch back to the kept colouring: %lld ms (redraw only)\n", static_cast<long long>(again.elapsed()));
+  EXPECT_FALSE(views->colours_pending());
+  EXPECT_FALSE(views->shown_values(0).empty());
 }

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <vector>
 
@@ -340,3 +341,27 @@ TEST(InvertedFaces, HugeCapsKeepTheMeasureAndItsWorkBounded) {
   EXPECT_LT(folded.size(), 10u);
 }
 }  // namespace
+
+// value_stats and histogram_counts: what the report's and the window's
+// histograms print and draw.
+TEST(ValueSummary, StatisticsOfTheFiniteValues) {
+  Eigen::VectorXd v(7);
+  v << 4, 1, 3, std::nan(""), 2, 5, std::numeric_limits<double>::infinity();
+  const cagex::ValueStats s = cagex::value_stats(v);
+  EXPECT_EQ(s.count, 5);
+  EXPECT_DOUBLE_EQ(s.mean, 3.0);
+  EXPECT_DOUBLE_EQ(s.median, 3.0);
+  EXPECT_DOUBLE_EQ(s.p95, 4.8);  // at position 0.95 x 4 = 3.8 of the sorted five: 4 + 0.8
+  EXPECT_DOUBLE_EQ(s.min, 1.0);
+  EXPECT_DOUBLE_EQ(s.max, 5.0);
+  EXPECT_EQ(cagex::value_stats(Eigen::VectorXd()).count, 0);
+}
+
+TEST(ValueSummary, HistogramCountsEndBinsTakeWhatIsBeyond) {
+  Eigen::VectorXd v(6);
+  v << -10, 0.1, 0.3, 0.35, 0.99, 10;
+  const std::vector<double> c = cagex::histogram_counts(v, {0.0, 1.0}, 4);
+  EXPECT_EQ(c, (std::vector<double>{2, 2, 0, 2}));
+  const std::vector<double> flat = cagex::histogram_counts(v, {1.0, 1.0}, 3);
+  EXPECT_EQ(flat[0], 6.0);
+}

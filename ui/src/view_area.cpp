@@ -1,7 +1,11 @@
 #include "cagex/ui/view_area.h"
 
+#include <QCoreApplication>
+#include <QElapsedTimer>
+#include <QEventLoop>
 #include <QGridLayout>
 #include <QPainter>
+#include <QThread>
 #include <QTimer>
 
 #include <algorithm>
@@ -43,6 +47,13 @@ ViewArea::ViewArea(const PipelineController* controller, QWidget* parent)
   }
   set_linked_cameras(true);
   relayout();
+}
+
+ViewArea::~ViewArea() {
+  if (colour_worker_) {
+    colour_worker_->wait();
+    delete colour_worker_;
+  }
 }
 
 bool ViewArea::is_visible_in_layout(int index) const {
@@ -240,6 +251,84 @@ double width_of(vtkPolyData* mesh) {
 }
 }  // namespace
 
+ViewArea::ColourKey ViewArea::key_of(const ColourRequest& r) {
+  return {int(r.map), r.mesh.GetPointer(), r.rest.GetPointer(), r.reference.GetPointer()};
+}
+
+const Colouring* ViewArea::colouring(const ColourRequest& request, std::vector<ColourRequest>& missing) {
+  const ColourKey key = key_of(request);
+  auto it = colour_cache_.find(key);
+  if (it != colour_cache_.end()) return &it->second.colouring;
+  if (!request.mesh) return nullptr;
+  if (request.mesh->GetNumberOfPoints() >= kSyncVertices) {
+    for (const ColourRequest& m : missing)
+      if (key_of(m) == key) return nullptr;
+    missing.push_back(request);
+    return nullptr;
+  }
+  return remember(request, colour_mesh(request.map, request.mesh, request.rest, request.reference));
+}
+
+const Colouring* ViewArea::remember(const ColourRequest& request, Colouring c) {
+  const ColourKey key = key_of(request);
+  auto it = colour_cache_.find(key);
+  if (it != colour_cache_.end()) return &it->second.colouring;
+  // At most this many colourings are kept (the oldest go first).
+  constexpr std::size_t kCacheSize = 32;
+  while (colour_order_.size() >= kCacheSize) {
+    colour_cache_.erase(colour_order_.front());
+    colour_order_.pop_front();
+  }
+  colour_order_.push_back(key);
+  return &(colour_cache_[key] = CachedColouring{request, std::move(c)}).colouring;
+}
+
+void ViewArea::start_colour_worker(std::vector<ColourRequest> requests) {
+  if (colour_worker_ || requests.empty()) return;  // the end of the running job refreshes again
+  // The worker colours its own copies: the GUI thread keeps rendering the
+  // originals meanwhile. One copy per distinct mesh.
+  std::map<const vtkPolyData*, vtkSmartPointer<vtkPolyData>> copies;
+  auto copy = [&](const vtkSmartPointer<vtkPolyData>& m) -> vtkSmartPointer<vtkPolyData> {
+    if (!m) return nullptr;
+    auto& c = copies[m.GetPointer()];
+    if (!c) {
+      c = vtkSmartPointer<vtkPolyData>::New();
+      c->DeepCopy(m);
+    }
+    return c;
+  };
+  auto job = std::make_shared<std::vector<std::pair<ColourRequest, Colouring>>>();
+  std::vector<ColourRequest> copied;
+  for (const ColourRequest& r : requests) {
+    job->push_back({r, Colouring{}});
+    copied.push_back({r.map, copy(r.mesh), copy(r.rest), copy(r.reference)});
+  }
+  colour_job_ = job;
+  colour_worker_ = QThread::create([job, copied] {
+    for (std::size_t i = 0; i < copied.size(); ++i)
+      (*job)[i].second = colour_mesh(copied[i].map, copied[i].mesh, copied[i].rest, copied[i].reference);
+  });
+  connect(colour_worker_, &QThread::finished, this, &ViewArea::on_colours_done, Qt::QueuedConnection);
+  colour_worker_->start();
+}
+
+void ViewArea::on_colours_done() {
+  colour_worker_->wait();
+  delete colour_worker_;
+  colour_worker_ = nullptr;
+  for (auto& [request, c] : *colour_job_) remember(request, std::move(c));
+  colour_job_.reset();
+  refresh();  // shows them, and starts the next job for anything still missing
+}
+
+bool ViewArea::wait_for_colours(int msec) {
+  QElapsedTimer timer;
+  timer.start();
+  while (colour_worker_ && timer.elapsed() < msec)
+    QCoreApplication::processEvents(QEventLoop::AllEvents, 10);
+  return colour_worker_ == nullptr;
+}
+
 void ViewArea::request_refresh() {
   if (refresh_pending_) return;
   refresh_pending_ = true;
@@ -264,6 +353,7 @@ void ViewArea::refresh() {
                                               comparison_ ? frame_or_final(b, frame_) : nullptr}};
   map_problem_.clear();
   std::vector<const Colouring*> used;
+  std::vector<ColourRequest> missing;
   // The reference is the final pose's answer: an animation frame between
   // T0 and T_op is not compared with it as if it were its own.
   const bool in_between = frame_ >= 0 && frame_ < frame_count() - 1;
@@ -279,7 +369,9 @@ void ViewArea::refresh() {
                              "last frame, not on frame %1 of %2").arg(frame_ + 1).arg(frame_count());
       continue;
     }
-    colourings[i] = colour_mesh(map_, shown[i], t0, reference);
+    const Colouring* cached = colouring({map_, shown[i], t0, reference}, missing);
+    if (!cached) continue;  // on the worker: the plain mesh until it ends
+    colourings[i] = *cached;
     if (!colourings[i].unavailable.isEmpty()) {
       map_problem_ = colourings[i].unavailable;
       colourings[i] = Colouring{};
@@ -330,11 +422,13 @@ void ViewArea::refresh() {
     if (!r.t_op) return QString();
     // One number a line: a narrow view of the 2x2 layout keeps them all.
     QString text = QString("time %1 s").arg(r.seconds, 0, 'f', 3);
-    Colouring area = colour_mesh(ColourMap::AreaDistortion, r.t_op, t0, nullptr);
-    if (area.unavailable.isEmpty() && !area.values.empty()) {
+    const Colouring* area = colouring({ColourMap::AreaDistortion, r.t_op, t0, nullptr}, missing);
+    if (!area) {
+      text += "\nmean |log2 area ratio| ...";
+    } else if (area->unavailable.isEmpty() && !area->values.empty()) {
       double sum = 0;
-      for (double v : area.values) sum += std::abs(v);
-      text += QString("\nmean |log2 area ratio| %1").arg(sum / area.values.size(), 0, 'g', 3);
+      for (double v : area->values) sum += std::abs(v);
+      text += QString("\nmean |log2 area ratio| %1").arg(sum / area->values.size(), 0, 'g', 3);
     }
     // The run's own number (cagex::reference_error, as in metrics.json): the
     // final result's, whatever frame is shown.
@@ -350,6 +444,7 @@ void ViewArea::refresh() {
   for (int i = 0; i < kViewCount; ++i)
     views_[i]->set_colouring(i >= Target && colourings[i].mesh ? lut.GetPointer() : nullptr,
                              colour_map_title(map_));
+  start_colour_worker(std::move(missing));
   if (coloured) emit colour_range_changed(range_[0], range_[1]);
   shown_values_[0] = colourings[Result].values;
   shown_values_[1] = comparison_ ? colourings[Comparison].values : std::vector<double>{};

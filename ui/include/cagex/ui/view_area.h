@@ -8,6 +8,10 @@
 #include <QWidget>
 
 #include <array>
+#include <deque>
+#include <map>
+#include <memory>
+#include <tuple>
 
 #include <vtkSmartPointer.h>
 
@@ -15,7 +19,9 @@
 #include "cagex/ui/pipeline_controller.h"
 
 class QGridLayout;
+class QThread;
 class vtkCamera;
+class vtkPolyData;
 
 namespace cagex::ui {
 
@@ -32,6 +38,7 @@ class ViewArea : public QWidget {
   static constexpr int kViewCount = 5;
 
   explicit ViewArea(const PipelineController* controller, QWidget* parent = nullptr);
+  ~ViewArea() override;  // waits for a colouring that is being computed
 
   RenderView* view(int index) const { return views_[index]; }
   // The active view: marked by a frame, always one shown in the layout.
@@ -86,6 +93,17 @@ class ViewArea : public QWidget {
   // The active view, or all views of the layout composed as on screen.
   QImage capture(bool whole_area, int magnification, bool transparent);
 
+  // Colour maps of meshes of kSyncVertices vertices or more are computed on a
+  // worker thread (the views show the plain mesh meanwhile and are coloured
+  // when it ends), so that the window never stalls on a large model; smaller
+  // ones (a few ms) at once. Every colouring is kept (keyed by mesh) until
+  // its mesh goes, so frames, presets and layouts do not compute it again.
+  static constexpr int kSyncVertices = 10000;
+  bool colours_pending() const { return colour_worker_ != nullptr; }
+  // For tests and scripts: processes events until no colouring is pending
+  // (true) or msec pass (false).
+  bool wait_for_colours(int msec);
+
  signals:
   // The range the colour maps are drawn with, after each refresh that colours.
   void colour_range_changed(double minimum, double maximum);
@@ -97,6 +115,28 @@ class ViewArea : public QWidget {
   void mark_active();
   void update_colours();
   void follow_camera(int from);
+
+  // A colouring: of which map, on which mesh, against which rest and reference.
+  struct ColourRequest {
+    ColourMap map = ColourMap::None;
+    vtkSmartPointer<vtkPolyData> mesh, rest, reference;
+  };
+  using ColourKey = std::tuple<int, const vtkPolyData*, const vtkPolyData*, const vtkPolyData*>;
+  static ColourKey key_of(const ColourRequest& r);
+  // The cached colouring, computed now when small; null when it is being (or
+  // about to be) computed on the worker.
+  const Colouring* colouring(const ColourRequest& request, std::vector<ColourRequest>& missing);
+  const Colouring* remember(const ColourRequest& request, Colouring c);
+  void start_colour_worker(std::vector<ColourRequest> requests);
+  void on_colours_done();
+  struct CachedColouring {
+    ColourRequest request;  // keeps its meshes alive: a key's pointers are not reused
+    Colouring colouring;
+  };
+  std::map<ColourKey, CachedColouring> colour_cache_;
+  std::deque<ColourKey> colour_order_;  // oldest first, for the bound
+  QThread* colour_worker_ = nullptr;
+  std::shared_ptr<std::vector<std::pair<ColourRequest, Colouring>>> colour_job_;
 
   const PipelineController* controller_;
   std::array<RenderView*, kViewCount> views_{};
