@@ -29,7 +29,7 @@ find_package(VTK 9.1 REQUIRED COMPONENTS
   ImagingCore ImagingHybrid
   IOCore IOXML IOImage IOGeometry IOPLY IOLegacy IOMovie IOOggTheora
   RenderingCore RenderingOpenGL2 RenderingFreeType RenderingAnnotation
-  InteractionStyle TestingRendering GUISupportQt
+  InteractionStyle InteractionWidgets TestingRendering GUISupportQt
   ChartsCore ViewsContext2D RenderingContext2D RenderingContextOpenGL2)
 if(CAGEX_BUILD_GUI)
   find_package(Qt5 5.15 REQUIRED COMPONENTS Core Gui Widgets OpenGL Test)

@@ -47,6 +47,8 @@
 #include "cagex/pipeline/project.h"
 #include "cagex/ui/histogram_view.h"
 #include "cagex/pipeline/run_info.h"
+#include "cagex/ui/cage_editor.h"
+#include "cagex/ui/edit_history.h"
 #include "cagex/ui/log_panel.h"
 #include "cagex/ui/metrics_panel.h"
 #include "cagex/ui/pipeline_graph.h"
@@ -61,6 +63,7 @@ MainWindow::MainWindow(const Options& options, QWidget* parent)
     : QMainWindow(parent), options_(options) {
   setObjectName("cage-explorer");
   controller_ = new PipelineController(this);
+  history_ = new EditHistory(controller_, this);
   auto* central = new QWidget(this);
   auto* column = new QVBoxLayout(central);
   column->setContentsMargins(2, 2, 2, 2);
@@ -69,6 +72,7 @@ MainWindow::MainWindow(const Options& options, QWidget* parent)
   column->addWidget(views_, 1);
   column->addWidget(timeline_);
   setCentralWidget(central);
+  cage_editor_ = new CageEditor(controller_, history_, views_->view(ViewArea::Transfer), this);
   build_docks();
   build_menus();
 
@@ -159,6 +163,7 @@ void MainWindow::build_docks() {
   panel_stack_ = new QStackedWidget(this);
   for (int s = 0; s < kStageCount; ++s) {
     panels_[s] = new StagePanel(controller_, stage_at(s), panel_stack_);
+    panels_[s]->set_history(history_);
     panel_stack_->addWidget(panels_[s]);
     connect(panels_[s], &StagePanel::apply_requested, this, &MainWindow::run);
   }
@@ -260,6 +265,8 @@ void MainWindow::build_menus() {
   file->addSeparator();
   QAction* quit = add(file, "&Quit", QKeySequence::Quit);
   connect(quit, &QAction::triggered, this, &QWidget::close);
+
+  build_edit_menu();
 
   QMenu* pipeline = menuBar()->addMenu("&Pipeline");
   QAction* run_action = add(pipeline, "&Run out-of-date stages", QKeySequence(Qt::Key_F5));
@@ -463,6 +470,7 @@ void MainWindow::show_shortcuts() {
     rows.emplace_back("Left drag", "Rotate the view (linked views follow)");
     rows.emplace_back("Middle drag, Shift + left drag", "Pan");
     rows.emplace_back("Wheel, right drag", "Zoom");
+    rows.emplace_back("Left drag on a cage handle", "Move that cage vertex (Edit > Edit cage vertices); T1 follows");
     table->setRowCount(int(rows.size()));
     for (int r = 0; r < int(rows.size()); ++r) {
       table->setItem(r, 0, new QTableWidgetItem(rows[r].first));

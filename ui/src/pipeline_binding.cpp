@@ -33,7 +33,7 @@ std::vector<vtkAlgorithm*> stage_algorithms(const cagex::vtk::StageBranch& b, St
     case StageId::Fit:
       return {b.fit};
     case StageId::Transfer:
-      return {b.transfer};
+      return {b.correct, b.transfer};  // the user's cage correction, then T1
     case StageId::Refine:
       return {b.refine};
     case StageId::Optimise:

@@ -24,6 +24,7 @@
 #include "cagex/mesh/error.h"
 #include "cagex/pipeline/parameters.h"
 #include "cagex/vtk/convert.h"
+#include "cagex/vtk/stage_data.h"
 #include "mesh_conversion.h"
 #include "pipeline_binding.h"
 
@@ -62,14 +63,20 @@ class StageObserver : public vtkCommand {
   std::function<void(std::function<void()>)> post;
   std::function<void(unsigned long, double, QString)> on_event;  // runs on the GUI thread
   std::function<void(double)> on_end;  // runs where the filter ran (the worker): its seconds
-  void Execute(vtkObject*, unsigned long event, void* data) override {
+  void Execute(vtkObject* caller, unsigned long event, void* data) override {
     double value = 0;
     QString text;
     if (event == vtkCommand::StartEvent) {
       start_ = Clock::now();
+      started = running = true;
+      completed = false;
     } else if (event == vtkCommand::EndEvent) {
       value = std::chrono::duration<double>(Clock::now() - start_).count();
       if (on_end) on_end(value);
+      // Ended by itself, not stopped by a cancel (the abort flag) or an error.
+      auto* alg = vtkAlgorithm::SafeDownCast(caller);
+      completed = !failed && alg && alg->GetAbortExecute() == 0;
+      running = false;
     } else if (event == vtkCommand::ProgressEvent) {
       value = data ? *static_cast<double*>(data) : 0.0;
     } else if (event == vtkCommand::ErrorEvent || event == vtkCommand::WarningEvent) {
@@ -85,6 +92,9 @@ class StageObserver : public vtkCommand {
     post([handler, event, value, text] { handler(event, value, text); });
   }
   std::atomic<bool> failed{false};
+  // In the current run: the filter started, and ended with its output made.
+  std::atomic<bool> started{false}, completed{false};
+  std::atomic<bool> running{false};  // between its start and end events
 
  private:
   Clock::time_point start_;
@@ -148,6 +158,7 @@ using StageSeconds = std::array<std::array<double, kStageCount>, 2>;
 struct RunState {
   std::atomic<bool> cancel{false};
   std::array<bool, 2> branch_ok{{false, false}};
+  std::array<bool, 2> frames_done{{false, false}};  // the frame loop went to its end
   std::array<BranchResults, 2> results;
   // Per branch: the warnings of the stages that ran in this run.
   std::array<std::array<QStringList, kStageCount>, 2> warnings;
@@ -351,10 +362,12 @@ void PipelineController::set_params(const PipelineParams& params) {
   PipelineParams b = params;
   b.coords = params_[1].coords;  // the comparison's own settings
   b.cage.kind = params_[1].cage.kind;
+  b.cage_correction.clear();  // made on A's cage
   params_ = {params, b};
   for (int i = 0; i < 2; ++i) cagex::vtk::apply_parameters(pipeline_->branches[i], params_[i]);
   for (bool& f : book_->failed) f = false;
   refresh_states();
+  emit params_replaced();
 }
 
 void PipelineController::set_comparison(bool on) {
@@ -458,7 +471,7 @@ bool PipelineController::run() {
   book.executed = {};
   book.failed = {};
   for (auto& w : book.warnings) w.clear();
-  for (auto& [alg, obs] : book.observers) obs->failed = false;
+  for (auto& [alg, obs] : book.observers) obs->failed = obs->started = obs->completed = obs->running = false;
   cancel_requested_ = false;
 
   auto state = std::make_shared<RunState>();
@@ -486,6 +499,7 @@ bool PipelineController::run() {
         auto frame = vtkSmartPointer<vtkPolyData>::New();
         if (auto* out = vtkPolyData::SafeDownCast(interp->GetOutputDataObject(0))) frame->DeepCopy(out);
         frames.push_back(frame);
+        state->frames_done[b] = i + 1 == n && ok;
       }
       for (int s = 0; s < kStageCount; ++s)
         for (vtkAlgorithm* alg : stage_algorithms(branch, stage_at(s))) {
@@ -501,7 +515,7 @@ bool PipelineController::run() {
       r.aligned_s0 = copy_of(branch.align->GetOutputPort(0));
       r.aligned_s1 = copy_of(branch.align->GetOutputPort(1));
       r.cage = copy_of(branch.cage->GetOutputPort());
-      r.deformed_cage = copy_of(branch.fit->GetOutputPort());
+      r.deformed_cage = copy_of(branch.correct->GetOutputPort());  // the fit plus the user's correction
       r.t1 = copy_of(branch.transfer->GetOutputPort());
       r.t_op = copy_of(branch.detail->GetOutputPort());
       r.params = state->params[b];
@@ -519,6 +533,13 @@ bool PipelineController::run() {
           auto result = std::make_shared<PipelineResult>(cagex::vtk::collect_result(branch, state->reference.get()));
           result->stage_seconds = std::move(stage_seconds);
           r.result = std::move(result);
+          if (b == 0) {  // what the cage editing's preview multiplies (preview_cage)
+            r.target_coordinates = std::make_shared<const CageCoordinates>(
+                cagex::vtk::coordinates_of(branch.coords_target->GetOutputDataObject(0), "T0"));
+            r.rest_cage = std::make_shared<const Cage>(cagex::vtk::cage_from_polydata(
+                vtkPolyData::SafeDownCast(branch.cage->GetOutputDataObject(0)), "cage"));
+            r.fitted_cage = cagex::vtk::points_of(vtkPolyData::SafeDownCast(branch.fit->GetOutputDataObject(0)));
+          }
         } catch (const std::exception&) {
           ok = false;  // the filters reported why
         }
@@ -540,10 +561,15 @@ void PipelineController::cancel() {
   if (!worker_) return;
   cancel_requested_ = true;
   if (run_) run_->cancel = true;
-  // The filters poll their abort flag (vtkAlgorithm::AbortExecute).
+  // The running filter polls its abort flag (vtkAlgorithm::AbortExecute);
+  // the others are left alone: setting the flag modifies a filter, and VTK
+  // would execute again the finished ones whose outputs are kept (issue 18).
+  // A filter that starts after this runs to its end (it resets the flag),
+  // but only where its inputs did not fail; the frame loop stops.
   for (auto& branch : pipeline_->branches)
     for (int s = 0; s < kStageCount; ++s)
-      for (vtkAlgorithm* alg : stage_algorithms(branch, stage_at(s))) alg->SetAbortExecute(1);
+      for (vtkAlgorithm* alg : stage_algorithms(branch, stage_at(s)))
+        if (book_->observers[alg]->running) alg->SetAbortExecute(1);
   log(1, "cancelling the run");
 }
 
@@ -560,13 +586,35 @@ void PipelineController::on_worker_done() {
   for (int b = 0; b < branches; ++b) ok = ok && state->branch_ok[b];
   for (int s = 1; s < kStageCount; ++s) ok = ok && !book.failed[s];
   if (cancel_requested_) {
-    // Partial outputs must run again: mark every filter modified.
-    for (auto& branch : pipeline_->branches)
-      for (int s = 0; s < kStageCount; ++s)
-        for (vtkAlgorithm* alg : stage_algorithms(branch, stage_at(s))) {
+    // Issue 18: the filters that ended before the cancel keep their outputs
+    // (up to date: the next run does not repeat them); the one that was
+    // stopped is marked modified, so that it and what follows run again.
+    bool inputs_consumed = true;
+    for (int b = 0; b < 2; ++b)
+      for (int s = 1; s < kStageCount; ++s)
+        for (vtkAlgorithm* alg : stage_algorithms(pipeline_->branches[b], stage_at(s))) {
           alg->SetAbortExecute(0);
-          alg->Modified();
+          if (b >= branches) continue;
+          const StageObserver& obs = *book.observers[alg];
+          // The interpolation is done when every frame is.
+          const bool done = obs.completed && (stage_at(s) != StageId::Interpolate || state->frames_done[b]);
+          if (obs.started && done) book.run_mtime[alg] = alg->GetMTime();
+          else if (obs.started) alg->Modified();
+          if (stage_at(s) == StageId::Align) inputs_consumed = inputs_consumed && obs.completed;
         }
+    // The alignment read the inputs as they are now.
+    if (inputs_consumed)
+      for (auto& producer : pipeline_->producers) book.run_mtime[producer] = producer->GetMTime();
+    // The warnings of the stages that stay up to date.
+    for (int s = 1; s < kStageCount; ++s) {
+      bool current = true;
+      for (int b = 0; b < branches; ++b)
+        for (vtkAlgorithm* alg : stage_algorithms(pipeline_->branches[b], stage_at(s))) {
+          auto it = book.run_mtime.find(alg);
+          current = current && it != book.run_mtime.end() && it->second == alg->GetMTime();
+        }
+      if (current) book.warnings[s] = state->warnings[s];
+    }
     log(1, "run cancelled: the last good results stay in place");
   } else {
     for (int b = 0; b < branches; ++b) {
@@ -613,6 +661,73 @@ void PipelineController::on_worker_done() {
   }
   emit progress(1.0, ok ? "done" : "stopped");
   emit run_finished(ok);
+}
+
+bool PipelineController::can_edit_cage() const {
+  const BranchResults& r = results_[0];
+  return r.target_coordinates && r.rest_cage && r.t1 && r.deformed_cage &&
+         r.fitted_cage.rows() == r.rest_cage->num_vertices() &&
+         r.target_coordinates->phi.rows() == r.t1->GetNumberOfPoints() &&
+         r.deformed_cage->GetNumberOfPoints() == r.fitted_cage.rows();
+}
+
+namespace {
+// Overwrites the points of a shown copy (same count), so that the mappers
+// showing it redraw without a new actor.
+void write_points(vtkPolyData* pd, const Eigen::MatrixX3d& V) {
+  vtkPoints* points = pd->GetPoints();
+  for (Eigen::Index i = 0; i < V.rows(); ++i) points->SetPoint(i, V(i, 0), V(i, 1), V(i, 2));
+  points->Modified();
+  pd->Modified();
+}
+}  // namespace
+
+bool PipelineController::preview_cage(const CageCorrection& correction) {
+  if (!can_edit_cage()) return false;
+  QElapsedTimer timer;
+  timer.start();
+  BranchResults& r = results_[0];
+  Eigen::MatrixX3d V;
+  try {
+    V = cagex::corrected_cage(r.fitted_cage, correction);
+  } catch (const cagex::Error& e) {
+    log(2, QString::fromStdString(e.what()));
+    return false;
+  }
+  // The transfer stage's product (paper Eq. 4) on the run's own coordinates.
+  const Eigen::MatrixX3d T1 = cagex::transfer(*r.target_coordinates, *r.rest_cage, V);
+  write_points(r.deformed_cage, V);
+  write_points(r.t1, T1);
+  preview_seconds_ = timer.nsecsElapsed() * 1e-9;
+  emit preview_changed();
+  return true;
+}
+
+Eigen::MatrixX3d PipelineController::edited_cage() const {
+  const BranchResults& r = results_[0];
+  return r.deformed_cage ? cagex::vtk::points_of(r.deformed_cage) : Eigen::MatrixX3d(0, 3);
+}
+
+bool PipelineController::set_cage_correction(const CageCorrection& correction) {
+  if (is_running()) {
+    log(1, "cage edit: not applied, a run is going (cancel it first)");
+    return false;
+  }
+  const BranchResults& r = results_[0];
+  if (r.fitted_cage.rows() > 0) {
+    try {
+      (void)cagex::corrected_cage(r.fitted_cage, correction);
+    } catch (const cagex::Error& e) {
+      log(2, QString::fromStdString(e.what()));
+      return false;
+    }
+  }
+  params_[0].cage_correction = correction;
+  cagex::vtk::apply_parameters(pipeline_->branches[0], params_[0]);
+  for (int s = int(StageId::Transfer); s < kStageCount; ++s) book_->failed[s] = false;
+  refresh_states();
+  preview_cage(correction);
+  return true;
 }
 
 bool PipelineController::wait_for_run(int msec) {

@@ -1,5 +1,7 @@
 #include "cagex/ui/stage_panel.h"
 
+#include "cagex/ui/edit_history.h"
+
 #include <QCheckBox>
 #include <QComboBox>
 #include <QDoubleSpinBox>
@@ -174,7 +176,8 @@ void StagePanel::update_widget_from_filter() {
 
 void StagePanel::edited(const QString& key, const QVariant& value) {
   if (updating_) return;
-  if (!controller_->set_parameter(stage_, key, value)) {
+  const bool taken = history_ ? history_->set_parameter(stage_, key, value) : controller_->set_parameter(stage_, key, value);
+  if (!taken) {
     update_widget_from_filter();  // refused (running): show the filter's value again
     return;
   }

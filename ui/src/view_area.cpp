@@ -47,6 +47,12 @@ ViewArea::ViewArea(const PipelineController* controller, QWidget* parent)
   }
   set_linked_cameras(true);
   relayout();
+  // Cage editing moves T1 and the deformed cage in place: draw them again
+  // (a colour map is computed again, once the event loop comes back).
+  connect(controller_, &PipelineController::preview_changed, this, [this] {
+    if (map_ != ColourMap::None) request_refresh();
+    else render_all();
+  });
 }
 
 ViewArea::~ViewArea() {

@@ -28,10 +28,12 @@ StageBranch make_stage_branch(vtkAlgorithmOutput* s0, vtkAlgorithmOutput* s1,
   b.fit->SetInputConnection(0, b.coords_source->GetOutputPort());
   b.fit->SetSourcePoseConnection(b.align->GetOutputPort(1));
   b.fit->SetCageConnection(b.cage->GetOutputPort());
+  b.correct = vtkSmartPointer<vtkCageCorrectionFilter>::New();
+  b.correct->SetInputConnection(0, b.fit->GetOutputPort());
   b.transfer = vtkSmartPointer<vtkCageTransferFilter>::New();
   b.transfer->SetInputConnection(0, b.coords_target->GetOutputPort());
   b.transfer->SetCageConnection(b.cage->GetOutputPort());
-  b.transfer->SetDeformedCageConnection(b.fit->GetOutputPort());
+  b.transfer->SetDeformedCageConnection(b.correct->GetOutputPort());
   b.refine = vtkSmartPointer<vtkShapeRefinementFilter>::New();
   b.refine->SetInputConnection(0, t0);
   b.refine->SetTransferredConnection(b.transfer->GetOutputPort());
@@ -53,6 +55,7 @@ void apply_parameters(StageBranch& b, const PipelineParams& p) {
     c->SetOptions(p.coord_options);
   }
   b.fit->SetOptions(p.fit);
+  b.correct->SetCorrection(p.cage_correction);
   b.refine->SetEnabled(p.refine);
   b.refine->SetOptions(p.refinement);
   b.detail->SetEnabled(p.optimize);
@@ -67,6 +70,7 @@ PipelineParams branch_parameters(const StageBranch& b) {
   p.coords = b.coords_source->GetCoordinateKind();
   p.coord_options = b.coords_source->GetOptions();
   p.fit = b.fit->GetOptions();
+  p.cage_correction = b.correct->GetCorrection();
   p.refine = b.refine->GetEnabled();
   p.refinement = b.refine->GetOptions();
   p.optimize = b.detail->GetEnabled();
@@ -102,7 +106,7 @@ PipelineResult collect_result(const StageBranch& b, const SurfaceMesh* reference
                            b.coords_target->GetNumberOfOutsidePoints()};
   r.coordinate_warnings = b.coords_source->GetWarnings();
   r.fit = b.fit->GetResult();
-  r.deformed_cage_V = r.fit.deformed_cage_V;
+  r.deformed_cage_V = points_of(vtkPolyData::SafeDownCast(b.correct->GetOutputDataObject(0)));
   r.num_source_points = r.S0_aligned.num_vertices();
   TargetResult t;
   t.T1 = output_mesh(b.transfer, 0, "T1");

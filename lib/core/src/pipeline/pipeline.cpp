@@ -291,6 +291,10 @@ PipelineResult run_pipeline_impl(const PipelineInputs& in, const PipelineParams&
                                  Progress* progress) {
   validate_parameters(params, "run");
   if (in.t0.empty()) throw Error(ErrorKind::InvalidArgument, "run: no target (T0) given");
+  if (!params.cage_correction.empty() && in.s1_frames.size() > 1)
+    throw Error(ErrorKind::InvalidArgument,
+                "run: a cage correction (cage_correction) applies to a single pose; a source sequence refits "
+                "the cage for every frame");
   if (in.s0.num_vertices() == 0) throw Error(ErrorKind::InvalidArgument, "run: S0 has no vertices");
   if (!in.sequence_references.empty()) {
     if (in.sequence_references.size() != in.s1_frames.size() || in.t0.size() != 1)
@@ -377,7 +381,7 @@ PipelineResult run_pipeline_impl(const PipelineInputs& in, const PipelineParams&
   // The factorisation is kept for the frames of a sequence.
   const CageFitter fitter(cs, res.cage, res.S0_aligned.V, params.fit, progress);
   res.fit = fitter.fit(res.S1_aligned.V, {}, progress);
-  res.deformed_cage_V = res.fit.deformed_cage_V;
+  res.deformed_cage_V = corrected_cage(res.fit.deformed_cage_V, params.cage_correction);
   timer.stop("fit");
 
   // 5. Every target: transfer and checks (paper Fig. 18), detail (Eq. 5),

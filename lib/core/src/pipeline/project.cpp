@@ -97,6 +97,41 @@ const std::vector<std::pair<std::string, std::string>>& legacy_keys() {
   return keys;
 }
 
+// "cage_correction": [{"vertex": 12, "offset": [dx, dy, dz]}, ...] (transfer.h).
+json correction_json(const CageCorrection& correction) {
+  json j = json::array();
+  for (const CageVertexOffset& c : correction)
+    j.push_back({{"vertex", c.vertex}, {"offset", {c.offset.x(), c.offset.y(), c.offset.z()}}});
+  return j;
+}
+
+CageCorrection correction_from_json(const json& j, const std::string& file) {
+  const std::string where = file + ": cage_correction";
+  if (!j.is_array()) throw Error(ErrorKind::ParseError, where + ": a list of {\"vertex\", \"offset\"} expected");
+  CageCorrection out;
+  for (std::size_t k = 0; k < j.size(); ++k) {
+    const json& e = j[k];
+    const std::string entry = where + ": entry " + std::to_string(k);
+    if (!e.is_object() || !e.contains("vertex") || !e.contains("offset") || e.size() != 2)
+      throw Error(ErrorKind::ParseError, entry + ": an object with \"vertex\" and \"offset\" (only) expected");
+    const json& v = e.at("vertex");
+    if (!v.is_number_integer() || v.get<long long>() < 0 || v.get<long long>() > 100000000)
+      throw Error(ErrorKind::ParseError, entry + ": vertex must be a non-negative integer");
+    const json& o = e.at("offset");
+    if (!o.is_array() || o.size() != 3 || !o[0].is_number() || !o[1].is_number() || !o[2].is_number())
+      throw Error(ErrorKind::ParseError, entry + ": offset must be three numbers [dx, dy, dz]");
+    CageVertexOffset c;
+    c.vertex = v.get<int>();
+    c.offset = Eigen::Vector3d(o[0].get<double>(), o[1].get<double>(), o[2].get<double>());
+    if (!c.offset.allFinite()) throw Error(ErrorKind::ParseError, entry + ": offset is not finite");
+    for (const CageVertexOffset& d : out)
+      if (d.vertex == c.vertex)
+        throw Error(ErrorKind::ParseError, entry + ": vertex " + std::to_string(c.vertex) + " is listed twice");
+    out.push_back(c);
+  }
+  return out;
+}
+
 const std::set<std::string>& path_keys() {
   static const std::set<std::string> keys = {"s0", "s1", "t0", "reference", "sequence_reference", "out"};
   return keys;
@@ -127,6 +162,7 @@ json project_to_json(const PipelineParams& p, const fs::path& base) {
     if (info.type == ParameterType::Path) v = rel(fs::path(v.get<std::string>()), base);
     put_path(j, info.key, v);
   }
+  if (!p.cage_correction.empty()) j["cage_correction"] = correction_json(p.cage_correction);
   return j;
 }
 
@@ -160,9 +196,12 @@ PipelineParams project_from_json(const json& j, const fs::path& base, const std:
   path_list("t0", p.t0);
   path_list("reference", p.reference);
   path_list("sequence_reference", p.sequence_reference);
+  if (j.contains("cage_correction")) p.cage_correction = correction_from_json(j.at("cage_correction"), file);
   std::vector<std::pair<std::string, const json*>> leaves;
   for (auto it = j.begin(); it != j.end(); ++it) {
-    if (path_keys().count(it.key()) || it.key() == "view" || it.key() == "version") continue;
+    if (path_keys().count(it.key()) || it.key() == "view" || it.key() == "version" ||
+        it.key() == "cage_correction")
+      continue;
     if (it.value().is_object()) flatten(it.value(), it.key(), leaves);
     else leaves.emplace_back(it.key(), &it.value());
   }

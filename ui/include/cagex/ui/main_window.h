@@ -26,6 +26,8 @@ class QToolButton;
 
 namespace cagex::ui {
 
+class CageEditor;
+class EditHistory;
 class HistogramView;
 class LogPanel;
 class StudyPanel;
@@ -58,6 +60,10 @@ class MainWindow : public QMainWindow {
   // The Metrics dock's table as CSV (File > Export metrics, --export-metrics).
   bool export_metrics(const QString& path);
   TimelineWidget* timeline() const { return timeline_; }
+  // Undo and redo of the parameter and cage edits (the Edit menu).
+  EditHistory* history() const { return history_; }
+  // The deformed cage's handles in the T1 view (Edit > Edit cage vertices).
+  CageEditor* cage_editor() const { return cage_editor_; }
   StagePanel* panel(StageId stage) const { return panels_[int(stage)]; }
   QProgressBar* progress_bar() const { return progress_; }
   // Pipeline, Properties, Log (and Metrics): each toggled from the View menu.
@@ -121,6 +127,7 @@ class MainWindow : public QMainWindow {
  private:
   void build_menus();
   void build_docks();
+  void build_edit_menu();  // edit_menu.cpp
   void lay_out_docks();
   void on_results();
   void add_recent(const QString& path);
@@ -135,6 +142,8 @@ class MainWindow : public QMainWindow {
   MetricsPanel* metrics_ = nullptr;
   HistogramView* histogram_ = nullptr;
   TimelineWidget* timeline_ = nullptr;
+  EditHistory* history_ = nullptr;
+  CageEditor* cage_editor_ = nullptr;
   QStackedWidget* panel_stack_ = nullptr;
   std::array<StagePanel*, kStageCount> panels_{};
   QProgressBar* progress_ = nullptr;

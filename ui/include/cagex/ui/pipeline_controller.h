@@ -85,6 +85,13 @@ struct BranchResults {
   double run_seconds = 0;  // wall time of the branch's last run (only what was out of date)
   QStringList warnings;
   QString label;  // e.g. "MVC, custom cage"
+  // What the transfer filter used (a finished run of branch A), so that the
+  // cage editing's T1 = A_t V (+ B_t N(V)) is the run's own product: the
+  // target's coordinates, the rest cage, the fit's deformed cage before the
+  // correction.
+  std::shared_ptr<const CageCoordinates> target_coordinates;
+  std::shared_ptr<const Cage> rest_cage;
+  Eigen::MatrixX3d fitted_cage;
 };
 
 class PipelineController : public QObject {
@@ -135,6 +142,25 @@ class PipelineController : public QObject {
 
   const BranchResults& results(int branch) const { return results_[branch]; }
 
+  // ---- Cage editing (branch A; the comparison's branch B has its own cage).
+  // The user's correction on top of the fit (PipelineParams::cage_correction,
+  // saved in the project file).
+  const CageCorrection& cage_correction() const { return params_[0].cage_correction; }
+  // Sets it on branch A's filters (Transfer and what follows become out of
+  // date; the fit does not) and shows it (preview_cage). Refused (false,
+  // logged) while running or for a vertex the cage does not have.
+  bool set_cage_correction(const CageCorrection& correction);
+  // A finished run left what preview_cage needs.
+  bool can_edit_cage() const;
+  // The edited deformed cage (the fit plus correction) and its T1, written
+  // into results(0).deformed_cage and .t1 (the views' copies) by one matrix
+  // product, without a pipeline update; the other results stay those of the
+  // last run until the next one. Emits preview_changed.
+  bool preview_cage(const CageCorrection& correction);
+  // The edited deformed cage shown now (Nc by 3), empty without a result.
+  Eigen::MatrixX3d edited_cage() const;
+  double last_preview_seconds() const { return preview_seconds_; }
+
  signals:
   void status_changed(cagex::ui::StageId stage);
   void progress(double fraction, const QString& text);
@@ -142,6 +168,8 @@ class PipelineController : public QObject {
   void run_finished(bool ok);
   void results_changed();
   void inputs_changed();
+  void preview_changed();  // results(0).t1 and .deformed_cage moved (cage editing)
+  void params_replaced();  // set_params: every parameter at once (a project opened)
   void log_message(int severity, const QString& text);  // 0 info, 1 warning, 2 error
 
  private:
@@ -164,6 +192,7 @@ class PipelineController : public QObject {
   bool comparison_ = false;
   QThread* worker_ = nullptr;
   bool cancel_requested_ = false;
+  double preview_seconds_ = 0;
 };
 
 }  // namespace cagex::ui

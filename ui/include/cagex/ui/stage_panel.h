@@ -16,6 +16,8 @@ class QLabel;
 
 namespace cagex::ui {
 
+class EditHistory;
+
 class StagePanel : public QWidget {
   Q_OBJECT
  public:
@@ -27,6 +29,8 @@ class StagePanel : public QWidget {
   QWidget* editor(const QString& key) const;
   bool auto_apply() const;
   void set_auto_apply(bool on);
+  // Edits go through the window's undo history (one step each) when set.
+  void set_history(EditHistory* history) { history_ = history; }
 
  signals:
   void apply_requested();
@@ -37,6 +41,7 @@ class StagePanel : public QWidget {
   void update_inputs();  // the Inputs panel: each loaded file, its counts and face types
 
   PipelineController* controller_;
+  EditHistory* history_ = nullptr;
   StageId stage_;
   std::map<QString, QWidget*> editors_;
   QLabel* status_ = nullptr;

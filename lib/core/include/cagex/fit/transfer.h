@@ -30,6 +30,27 @@ struct TransferCheck {
   std::vector<std::string> fold_warnings;
 };
 
+// A user's correction of the fitted cage (the window's cage editing): an
+// offset added to some vertices of the deformed cage V_C1 before the
+// transfer, so that T1 = A_t (V_C1 + D) (+ the Green face term of the
+// corrected cage). Recorded in the project file ("cage_correction") and
+// applied by run_pipeline, so `cagex run` of a project edited in the window
+// gives the window's T1.
+struct CageVertexOffset {
+  int vertex = 0;                                     // index into the cage's vertices
+  Eigen::Vector3d offset = Eigen::Vector3d::Zero();  // added to its fitted position
+};
+using CageCorrection = std::vector<CageVertexOffset>;  // each vertex at most once
+inline bool operator==(const CageVertexOffset& a, const CageVertexOffset& b) {
+  return a.vertex == b.vertex && a.offset == b.offset;
+}
+inline bool operator!=(const CageVertexOffset& a, const CageVertexOffset& b) { return !(a == b); }
+
+// fitted (Nc by 3) plus the offsets. Throws Error(InvalidArgument) for a
+// vertex outside [0, Nc) ("the correction was made on another cage"), one
+// listed twice, or an offset that is not finite.
+Eigen::MatrixX3d corrected_cage(const Eigen::MatrixX3d& fitted, const CageCorrection& correction);
+
 // The checks are made by pipeline.h's transfer_target (the one transfer
 // stage of the command line and the filters).
 

@@ -54,6 +54,11 @@ struct PipelineParams {
   CoordinateKind coords = CoordinateKind::MeanValue;
   CoordinateOptions coord_options;
   FitOptions fit;
+  // The user's correction of the fitted cage (transfer.h; the window's cage
+  // editing), applied before every target's transfer: deformed_cage_V is
+  // the corrected cage, fit.deformed_cage_V the fit's own. Single poses
+  // only (a source sequence refits every frame).
+  CageCorrection cage_correction;
   // Shape-preserving refinement (refinement.h) of every target after the
   // transfer; the detail optimisation then starts from its result.
   bool refine = true;
@@ -101,7 +106,7 @@ struct PipelineResult {
   Cage cage;                                     // the rest cage
   CageReport cage_report;                        // outside counts: aligned S0, then each target
   std::vector<std::string> coordinate_warnings;  // of the source's coordinates
-  Eigen::MatrixX3d deformed_cage_V;              // Nc by 3
+  Eigen::MatrixX3d deformed_cage_V;              // Nc by 3: the fit plus params.cage_correction
   FitResult fit;
   std::vector<TargetResult> targets;
   SequenceResult sequence;  // the whole source sequence, when one was given

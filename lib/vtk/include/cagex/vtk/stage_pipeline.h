@@ -1,5 +1,5 @@
 // The paper's pipeline as one branch of lib/vtk's stage filters (align ->
-// cage -> coordinates -> fit -> transfer -> refine -> detail ->
+// cage -> coordinates -> fit -> cage correction -> transfer -> refine -> detail ->
 // interpolation), wired
 // once here for the window and the tests, with lib/core's parameters
 // (PipelineParams) going to the filters and the filters' results coming
@@ -12,6 +12,7 @@
 
 #include "cagex/pipeline/pipeline.h"
 #include "cagex/vtk/vtkCageAlignmentFilter.h"
+#include "cagex/vtk/vtkCageCorrectionFilter.h"
 #include "cagex/vtk/vtkCageCoordinatesFilter.h"
 #include "cagex/vtk/vtkCageFitFilter.h"
 #include "cagex/vtk/vtkCageSource.h"
@@ -27,6 +28,7 @@ struct StageBranch {
   vtkSmartPointer<vtkCageSource> cage;  // around aligned S0 and T0 (the joint cage's models)
   vtkSmartPointer<vtkCageCoordinatesFilter> coords_source, coords_target;
   vtkSmartPointer<vtkCageFitFilter> fit;
+  vtkSmartPointer<vtkCageCorrectionFilter> correct;  // the fit plus the user's cage correction
   vtkSmartPointer<vtkCageTransferFilter> transfer;
   vtkSmartPointer<vtkShapeRefinementFilter> refine;  // T1 -> T_ref (a pass-through when disabled)
   vtkSmartPointer<vtkDetailOptimizationFilter> detail;
