@@ -15,6 +15,7 @@
 #include "cagex/shape/detail_optimization.h"
 #include "cagex/shape/interpolation.h"
 #endif
+#include "cagex/fit/transfer.h"
 #include "cagex/pipeline/pipeline.h"
 
 namespace {
@@ -106,6 +107,38 @@ void BM_Stage_FitGCFull(benchmark::State& state) {
 BENCHMARK(BM_Stage_JointCage40)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_Stage_PointsOutside)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_Stage_FitGCFull)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// Issue 18's cage editing: what one drag event costs in the window, the
+// corrected cage (cagex::corrected_cage) and T1 = A_t V (+ B_t S N(V) for GC,
+// cagex::transfer) on the target's coordinates of the run, horse -> camel
+// (21887 target points) with the run's default cage. Goal: well under 16 ms.
+void cage_edit_preview(benchmark::State& state, cagex::CoordinateKind kind) {
+  const auto dir = data_dir() / "sumner";
+  if (!std::filesystem::exists(dir / "horse/horse-01.obj")) return state.SkipWithError("shared data not found");
+  cagex::PipelineInputs in;
+  in.s0 = cagex::read_mesh(dir / "horse/horse-reference.obj");
+  in.s1 = cagex::read_mesh(dir / "horse/horse-01.obj");
+  in.t0 = {cagex::read_mesh(dir / "camel/camel-reference.obj")};
+  cagex::PipelineParams params;  // the window's defaults, up to the transfer
+  params.coords = kind;
+  params.refine = false;
+  params.optimize = false;
+  params.interpolation.frames = 0;
+  const cagex::PipelineResult r = cagex::run_pipeline(in, params);
+  const cagex::CageCoordinates ct = cagex::compute_coordinates(kind, in.t0[0].V, r.cage, params.coord_options);
+  cagex::CageCorrection drag = {{0, Eigen::Vector3d(0.01, 0.02, 0)}};
+  for (auto _ : state) {
+    drag[0].offset.x() += 1e-6;  // a new position each event
+    const Eigen::MatrixX3d V = cagex::corrected_cage(r.fit.deformed_cage_V, drag);
+    benchmark::DoNotOptimize(cagex::transfer(ct, r.cage, V).data());
+  }
+  state.counters["cage_vertices"] = double(r.cage.num_vertices());
+  state.counters["target_points"] = double(in.t0[0].num_vertices());
+}
+void BM_CageEditPreview_HorseToCamel_MVC(benchmark::State& s) { cage_edit_preview(s, cagex::CoordinateKind::MeanValue); }
+void BM_CageEditPreview_HorseToCamel_GC(benchmark::State& s) { cage_edit_preview(s, cagex::CoordinateKind::Green); }
+BENCHMARK(BM_CageEditPreview_HorseToCamel_MVC)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_CageEditPreview_HorseToCamel_GC)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 #ifdef CAGEX_BENCH_WHOLE_RUN
 // Issue 5's goal: the horse's whole run (align, joint 40-vertex cage, GC,

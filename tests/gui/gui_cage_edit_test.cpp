@@ -121,7 +121,8 @@ TEST(GuiCageEdit, DragMovesT1ByTheMatrixProductAndUndoRestoresIt) {
   editor->drag_to(fitted.row(v).transpose() + d);
   const Eigen::MatrixX3d T1_live = t1_of(*w);  // before the drag's end: the live preview
   editor->end_drag();
-  EXPECT_LT(c->last_preview_seconds(), 0.016) << "one matrix product per drag event";
+  // One matrix product per drag event (its speed on horse -> camel is in
+  // BENCHMARKS.md, BM_CageEditPreview_*): printed, not asserted.
   std::printf("preview (corrected cage + transfer) of %ld points: %.3f ms\n", long(T1_live.rows()),
               1e3 * c->last_preview_seconds());
 
@@ -376,6 +377,19 @@ TEST(GuiCageEdit, ParameterEditsUndoAndRedo) {
   EXPECT_TRUE(history->undo());  // the cage vertex
   EXPECT_TRUE(c->cage_correction().empty());
   EXPECT_EQ(t1_of(*w), T1);
+  // A cage parameter makes another cage: the edits are reset with it (one
+  // step), and come back with its undo.
+  ASSERT_TRUE(history->redo());  // the cage vertex again
+  ASSERT_EQ(c->cage_correction().size(), 1u);
+  auto* budget = w->panel(StageId::Cage)->findChild<QSpinBox*>("cage.cage.vertices");
+  ASSERT_TRUE(budget);
+  const int budget0 = budget->value();
+  budget->setValue(budget0 + 10);
+  EXPECT_TRUE(c->cage_correction().empty());
+  EXPECT_EQ(t1_of(*w), T1);  // the preview shows the fit again
+  EXPECT_TRUE(history->undo());
+  EXPECT_EQ(budget->value(), budget0);
+  EXPECT_EQ(c->cage_correction().size(), 1u);
   // Opening a project (every parameter at once) starts a new history.
   c->set_params(c->params());
   EXPECT_EQ(history->stack()->count(), 0);

@@ -133,7 +133,7 @@ void CageEditor::drag_to(const Eigen::Vector3d& position) {
   const Eigen::MatrixX3d& fitted = controller_->results(0).fitted_cage;
   const Eigen::Vector3d offset = position - fitted.row(dragged_).transpose();
   drag_now_ = with_offset(drag_start_, dragged_, offset);
-  if (controller_->preview_cage(drag_now_)) view_->render();
+  controller_->preview_cage(drag_now_);  // the views draw it again (preview_changed)
 }
 
 void CageEditor::end_drag() {

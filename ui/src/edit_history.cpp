@@ -4,6 +4,8 @@
 #include <QUndoCommand>
 #include <QUndoStack>
 
+#include <optional>
+
 namespace cagex::ui {
 
 namespace {
@@ -16,29 +18,38 @@ constexpr qint64 kMergeMs = 1000;
 // know that the controller takes it), so the first redo does nothing.
 class ParameterCommand : public QUndoCommand {
  public:
-  ParameterCommand(EditHistory* history, StageId stage, QString key, QVariant before, QVariant after)
+  // cage_before: the cage correction before the edit, when the edit reset it
+  // (a parameter that changes the cage); undo puts it back.
+  ParameterCommand(EditHistory* history, StageId stage, QString key, QVariant before, QVariant after,
+                   std::optional<CageCorrection> cage_before)
       : history_(history), stage_(stage), key_(std::move(key)), before_(std::move(before)),
-        after_(std::move(after)) {
+        after_(std::move(after)), cage_before_(std::move(cage_before)) {
     clock_.start();
     update_text();
   }
   int id() const override { return kParameterCommandId; }
   bool mergeWith(const QUndoCommand* other) override {
     const auto* o = static_cast<const ParameterCommand*>(other);
-    if (o->key_ != key_ || o->stage_ != stage_ || clock_.elapsed() > kMergeMs) return false;
+    if (o->key_ != key_ || o->stage_ != stage_ || clock_.elapsed() > kMergeMs || o->cage_before_) return false;
     after_ = o->after_;
     clock_.restart();
     update_text();
     setObsolete(after_ == before_);
     return true;
   }
-  void undo() override { set(before_); }
+  void undo() override {
+    set(before_);
+    if (cage_before_) {
+      history_->controller()->set_cage_correction(*cage_before_);
+      emit history_->cage_edited();
+    }
+  }
   void redo() override {
     if (first_) {
       first_ = false;
       return;
     }
-    set(after_);
+    set(after_);  // resets the cage correction again where the edit did
   }
 
  private:
@@ -52,6 +63,7 @@ class ParameterCommand : public QUndoCommand {
   StageId stage_;
   QString key_;
   QVariant before_, after_;
+  std::optional<CageCorrection> cage_before_;
   QElapsedTimer clock_;
   bool first_ = true;
 };
@@ -92,9 +104,13 @@ EditHistory::EditHistory(PipelineController* controller, QObject* parent)
 
 bool EditHistory::set_parameter(StageId stage, const QString& key, const QVariant& value) {
   const QVariant before = controller_->parameter(stage, key);
+  const CageCorrection cage_before = controller_->cage_correction();
   if (!controller_->set_parameter(stage, key, value)) return false;
   const QVariant after = controller_->parameter(stage, key);
-  if (after != before) stack_->push(new ParameterCommand(this, stage, key, before, after));
+  std::optional<CageCorrection> reset;
+  if (!(controller_->cage_correction() == cage_before)) reset = cage_before;
+  if (after != before || reset)
+    stack_->push(new ParameterCommand(this, stage, key, before, after, std::move(reset)));
   return true;
 }
 

@@ -79,6 +79,9 @@ class StageObserver : public vtkCommand {
       running = false;
     } else if (event == vtkCommand::ProgressEvent) {
       value = data ? *static_cast<double*>(data) : 0.0;
+      // A filter that started after the cancel stops at its first report.
+      auto* alg = vtkAlgorithm::SafeDownCast(caller);
+      if (cancel && *cancel && alg && alg->GetAbortExecute() == 0) alg->SetAbortExecute(1);
     } else if (event == vtkCommand::ErrorEvent || event == vtkCommand::WarningEvent) {
       text = QString::fromLocal8Bit(data ? static_cast<const char*>(data) : "").trimmed();
       // VTK's "In /source/file.cxx, line 23 / vtkFilter (0x55...): message":
@@ -95,6 +98,7 @@ class StageObserver : public vtkCommand {
   // In the current run: the filter started, and ended with its output made.
   std::atomic<bool> started{false}, completed{false};
   std::atomic<bool> running{false};  // between its start and end events
+  const std::atomic<bool>* cancel = nullptr;  // the controller's: the current run is cancelled
 
  private:
   Clock::time_point start_;
@@ -158,7 +162,6 @@ using StageSeconds = std::array<std::array<double, kStageCount>, 2>;
 struct RunState {
   std::atomic<bool> cancel{false};
   std::array<bool, 2> branch_ok{{false, false}};
-  std::array<bool, 2> frames_done{{false, false}};  // the frame loop went to its end
   std::array<BranchResults, 2> results;
   // Per branch: the warnings of the stages that ran in this run.
   std::array<std::array<QStringList, kStageCount>, 2> warnings;
@@ -173,6 +176,7 @@ struct RunState {
 
 // Per-filter bookkeeping of the controller.
 struct RunBook {
+  std::atomic<bool> cancel{false};  // cancel() of the current run, read by the observers (worker thread)
   std::map<vtkAlgorithm*, vtkMTimeType> run_mtime;  // filter MTime at its last good run
   std::map<vtkAlgorithm*, vtkSmartPointer<StageObserver>> observers;
   std::array<double, kStageCount> run_seconds{};
@@ -207,6 +211,7 @@ PipelineController::PipelineController(QObject* parent)
       for (vtkAlgorithm* alg : stage_algorithms(pipeline_->branches[b], stage_at(s))) {
         const StageId stage = stage_at(s);
         vtkNew<StageObserver> obs;
+        obs->cancel = &book.cancel;
         obs->post = [this](std::function<void()> f) {
           QMetaObject::invokeMethod(this, std::move(f), Qt::QueuedConnection);
         };
@@ -300,6 +305,11 @@ bool PipelineController::load_input(InputSlot slot, const QString& path) {
   }
   inputs_[i] = mesh;
   input_paths_[i] = QFileInfo(path).absoluteFilePath();
+  // The cage is built around S0 and T0 (the alignment reads both).
+  if (slot == InputSlot::S0 || slot == InputSlot::T0) {
+    drop_cage_correction(QString("a new %1 changes the cage").arg(input_name(slot)));
+    cagex::vtk::apply_parameters(pipeline_->branches[0], params_[0]);
+  }
   auto pipeline_copy = vtkSmartPointer<vtkPolyData>::New();
   pipeline_copy->DeepCopy(mesh);
   pipeline_->producers[i]->SetOutput(pipeline_copy);
@@ -338,6 +348,10 @@ bool PipelineController::set_parameter(StageId stage, const QString& key, const 
       log(2, QString::fromStdString(e.what()));
       return false;
     }
+    // A new alignment or cage kind makes another cage: the edits of the old
+    // one would move the wrong vertices.
+    if (stage == StageId::Align || stage == StageId::Cage)
+      drop_cage_correction(QString("%1 changes the cage").arg(key));
     for (int b = 0; b < 2; ++b) cagex::vtk::apply_parameters(pipeline_->branches[b], params_[b]);
     RunBook& book = *book_;
     for (int s = int(stage); s < kStageCount; ++s) book.failed[s] = false;
@@ -473,6 +487,7 @@ bool PipelineController::run() {
   for (auto& w : book.warnings) w.clear();
   for (auto& [alg, obs] : book.observers) obs->failed = obs->started = obs->completed = obs->running = false;
   cancel_requested_ = false;
+  book.cancel = false;
 
   auto state = std::make_shared<RunState>();
   state->compare = comparison_;
@@ -499,7 +514,6 @@ bool PipelineController::run() {
         auto frame = vtkSmartPointer<vtkPolyData>::New();
         if (auto* out = vtkPolyData::SafeDownCast(interp->GetOutputDataObject(0))) frame->DeepCopy(out);
         frames.push_back(frame);
-        state->frames_done[b] = i + 1 == n && ok;
       }
       for (int s = 0; s < kStageCount; ++s)
         for (vtkAlgorithm* alg : stage_algorithms(branch, stage_at(s))) {
@@ -560,12 +574,13 @@ bool PipelineController::run() {
 void PipelineController::cancel() {
   if (!worker_) return;
   cancel_requested_ = true;
+  book_->cancel = true;
   if (run_) run_->cancel = true;
   // The running filter polls its abort flag (vtkAlgorithm::AbortExecute);
   // the others are left alone: setting the flag modifies a filter, and VTK
   // would execute again the finished ones whose outputs are kept (issue 18).
-  // A filter that starts after this runs to its end (it resets the flag),
-  // but only where its inputs did not fail; the frame loop stops.
+  // A filter that starts after this gets the flag at its first progress
+  // report (StageObserver); the frame loop stops.
   for (auto& branch : pipeline_->branches)
     for (int s = 0; s < kStageCount; ++s)
       for (vtkAlgorithm* alg : stage_algorithms(branch, stage_at(s)))
@@ -596,8 +611,9 @@ void PipelineController::on_worker_done() {
           alg->SetAbortExecute(0);
           if (b >= branches) continue;
           const StageObserver& obs = *book.observers[alg];
-          // The interpolation is done when every frame is.
-          const bool done = obs.completed && (stage_at(s) != StageId::Interpolate || state->frames_done[b]);
+          // The interpolation runs once per frame and its frames are handed
+          // over with a complete run only: after a cancel it runs again.
+          const bool done = obs.completed && stage_at(s) != StageId::Interpolate;
           if (obs.started && done) book.run_mtime[alg] = alg->GetMTime();
           else if (obs.started) alg->Modified();
           if (stage_at(s) == StageId::Align) inputs_consumed = inputs_consumed && obs.completed;
@@ -706,6 +722,13 @@ bool PipelineController::preview_cage(const CageCorrection& correction) {
 Eigen::MatrixX3d PipelineController::edited_cage() const {
   const BranchResults& r = results_[0];
   return r.deformed_cage ? cagex::vtk::points_of(r.deformed_cage) : Eigen::MatrixX3d(0, 3);
+}
+
+void PipelineController::drop_cage_correction(const QString& why) {
+  if (params_[0].cage_correction.empty()) return;
+  params_[0].cage_correction.clear();
+  log(1, QString("cage edits reset: %1 (they were made on the old one)").arg(why));
+  preview_cage({});
 }
 
 bool PipelineController::set_cage_correction(const CageCorrection& correction) {

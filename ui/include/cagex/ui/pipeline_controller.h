@@ -111,7 +111,8 @@ class PipelineController : public QObject {
   // Checks the value (lib/core's set_parameter; a refusal is logged with the
   // reason) and writes it to both branches' filters, except the settings the
   // comparison owns; marks downstream nodes out of date. Refused (false)
-  // while running.
+  // while running. An Align or Cage parameter (like a new S0 or T0) makes
+  // another cage: the cage correction is reset then (logged).
   bool set_parameter(StageId stage, const QString& key, const QVariant& value);
   // Branch A's parameters with the loaded inputs' paths (what a project
   // file saves), and B's.
@@ -174,6 +175,7 @@ class PipelineController : public QObject {
 
  private:
   void refresh_states();
+  void drop_cage_correction(const QString& why);  // logged; the filters are set by the caller
   void on_worker_done();
   void log(int severity, const QString& text) { emit log_message(severity, text); }
   // "A (MVC, joint cage) / Transfer" in comparison mode, else "Transfer".
