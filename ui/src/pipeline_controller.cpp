@@ -621,7 +621,7 @@ void PipelineController::on_worker_done() {
     // The alignment read the inputs as they are now.
     if (inputs_consumed)
       for (auto& producer : pipeline_->producers) book.run_mtime[producer] = producer->GetMTime();
-    // The warnings of the stages that stay up to date.
+    // The warnings of the stages that ran and stay up to date.
     for (int s = 1; s < kStageCount; ++s) {
       bool current = true;
       for (int b = 0; b < branches; ++b)
@@ -629,7 +629,13 @@ void PipelineController::on_worker_done() {
           auto it = book.run_mtime.find(alg);
           current = current && it != book.run_mtime.end() && it->second == alg->GetMTime();
         }
-      if (current) book.warnings[s] = state->warnings[s];
+      if (!current) continue;
+      for (int b = 0; b < branches; ++b)
+        for (const QString& w : state->warnings[b][s]) {
+          log(1, QString("%1: %2").arg(where_of(b, stage_at(s)), w));
+          book.warnings[s] << w;
+          status_[s].message = w;
+        }
     }
     log(1, "run cancelled: the last good results stay in place");
   } else {
