@@ -201,6 +201,48 @@ TEST(GuiCageEdit, DragMovesT1ByTheMatrixProductAndUndoRestoresIt) {
   EXPECT_EQ(saved.V, c->edited_cage());
 }
 
+TEST(GuiCageEdit, ADragDuringARunCancelsItAndIsAppliedAfter) {
+  REQUIRE_EXAMPLE();
+  auto w = make_window();
+  ASSERT_TRUE(run_example(*w));
+  PipelineController* c = w->controller();
+  action(*w, "edit.cage")->setChecked(true);
+  CageEditor* editor = w->cage_editor();
+  const Eigen::MatrixX3d fitted = c->results(0).fitted_cage;
+  const int v = most_influential_vertex(c->results(0));
+  const double diag = bbox_diagonal(t1_of(*w));
+  // A first edit and its run (as the window's auto-run starts it).
+  editor->begin_drag(v);
+  editor->drag_to(fitted.row(v).transpose() + Eigen::Vector3d(0.02 * diag, 0, 0));
+  editor->end_drag();
+  ASSERT_EQ(c->cage_correction().size(), 1u);
+  const int align_runs = c->status(StageId::Align).executions;
+  ASSERT_TRUE(w->run());
+  // The handles stay; a second drag while it runs cancels it.
+  EXPECT_EQ(editor->handle_count(), int(fitted.rows()));
+  const int u = (v + 1) % int(fitted.rows());
+  ASSERT_TRUE(c->is_running());
+  editor->begin_drag(u);
+  editor->drag_to(fitted.row(u).transpose() + Eigen::Vector3d(0, 0.02 * diag, 0));
+  const Eigen::MatrixX3d live = t1_of(*w);
+  editor->end_drag();
+  EXPECT_EQ(c->cage_correction().size(), 1u) << "not while the cancelled run is ending";
+  ASSERT_TRUE(c->wait_for_run(kRunTimeoutMs));
+  QApplication::processEvents();
+  // Applied when the run stopped: both vertices, one undo step each.
+  ASSERT_EQ(c->cage_correction().size(), 2u);
+  EXPECT_EQ(c->cage_correction()[0].vertex, std::min(u, v));
+  EXPECT_EQ(t1_of(*w), live);
+  EXPECT_EQ(c->status(StageId::Transfer).state, NodeState::OutOfDate);
+  EXPECT_NE(c->status(StageId::Fit).state, NodeState::OutOfDate);
+  EXPECT_EQ(editor->handle_count(), int(fitted.rows()));
+  ASSERT_TRUE(run(*w));
+  EXPECT_EQ(c->status(StageId::Align).executions, align_runs);
+  EXPECT_EQ(t1_of(*w), live);
+  EXPECT_TRUE(w->history()->undo());
+  EXPECT_EQ(c->cage_correction().size(), 1u);
+}
+
 TEST(GuiCageEdit, HandleWidgetDragThroughMouseEvents) {
   REQUIRE_EXAMPLE();
   auto w = make_window();

@@ -52,13 +52,18 @@ CageCorrection with_offset(CageCorrection c, int vertex, const Eigen::Vector3d& 
 
 CageEditor::CageEditor(PipelineController* controller, EditHistory* history, RenderView* view, QObject* parent)
     : QObject(parent), controller_(controller), history_(history), view_(view) {
-  // A run replaces the cage (or takes the pipeline): no handle meanwhile.
-  connect(controller_, &PipelineController::run_started, this, [this] {
-    if (dragged_ >= 0) end_drag();
-    handles_.clear();
-    observers_.clear();
+  // The handles stay during a run (the shown results are the last run's
+  // until it ends); a drag then cancels it (begin_drag). When it ends they
+  // are made again on its results, after a drag that is going on, and an
+  // edit made meanwhile is applied.
+  connect(controller_, &PipelineController::run_finished, this, [this] {
+    if (dragged_ >= 0) {
+      rebuild_after_drag_ = true;
+      return;
+    }
+    apply_pending();
+    rebuild();
   });
-  connect(controller_, &PipelineController::run_finished, this, [this] { rebuild(); });
   connect(controller_, &PipelineController::preview_changed, this, [this] { place_handles(); });
 }
 
@@ -76,8 +81,9 @@ void CageEditor::rebuild() {
   handles_.clear();
   observers_.clear();
   dragged_ = -1;
+  rebuild_after_drag_ = false;
   vtkRenderWindowInteractor* interactor = view_->render_window()->GetInteractor();
-  if (!enabled_ || controller_->is_running() || !controller_->can_edit_cage() || !interactor) {
+  if (!enabled_ || !controller_->can_edit_cage() || !interactor) {
     view_->render();
     return;
   }
@@ -122,10 +128,13 @@ void CageEditor::place_handles() {
 }
 
 void CageEditor::begin_drag(int vertex) {
-  if (!controller_->can_edit_cage() || controller_->is_running()) return;
+  if (!controller_->can_edit_cage()) return;
   if (vertex < 0 || vertex >= controller_->results(0).fitted_cage.rows()) return;
+  // A run going (the re-run after the last drag): it would show a cage that
+  // is no longer the user's. The stages before the transfer stay done.
+  if (controller_->is_running()) controller_->cancel();
   dragged_ = vertex;
-  drag_start_ = drag_now_ = controller_->cage_correction();
+  drag_start_ = drag_now_ = pending_ ? pending_->first : controller_->cage_correction();
 }
 
 void CageEditor::drag_to(const Eigen::Vector3d& position) {
@@ -140,13 +149,27 @@ void CageEditor::end_drag() {
   if (dragged_ < 0) return;
   const int vertex = dragged_;
   dragged_ = -1;
-  if (drag_now_ == drag_start_) return;
-  if (history_->set_cage_correction(drag_now_, QString("Move cage vertex %1").arg(vertex))) emit edit_finished();
-  else controller_->preview_cage(controller_->cage_correction());  // refused: back to the kept correction
+  if (!(drag_now_ == drag_start_)) {
+    const QString text = QString("Move cage vertex %1").arg(vertex);
+    if (controller_->is_running()) pending_ = std::make_pair(drag_now_, text);  // applied when the run ends
+    else if (history_->set_cage_correction(drag_now_, text)) emit edit_finished();
+    else controller_->preview_cage(controller_->cage_correction());  // refused: back to the kept correction
+  }
+  if (rebuild_after_drag_ && !controller_->is_running()) {
+    apply_pending();
+    rebuild();
+  }
+}
+
+void CageEditor::apply_pending() {
+  if (!pending_) return;
+  const auto [correction, text] = *pending_;
+  pending_.reset();
+  if (history_->set_cage_correction(correction, text)) emit edit_finished();
 }
 
 bool CageEditor::reset() {
-  if (controller_->cage_correction().empty()) return false;
+  if (controller_->is_running() || controller_->cage_correction().empty()) return false;
   if (!history_->set_cage_correction({}, "Reset cage edits")) return false;
   emit edit_finished();
   return true;

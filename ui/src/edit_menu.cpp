@@ -55,7 +55,9 @@ void MainWindow::build_edit_menu() {
   auto* reset = edit->addAction("Rese&t cage edits");
   reset->setObjectName("edit.reset_cage");
   connect(reset, &QAction::triggered, this, [this] {
-    if (!cage_editor_->reset()) log_->append(0, "cage editing: the cage is the fit's (nothing to reset)");
+    if (cage_editor_->reset()) return;
+    if (controller_->is_running()) log_->append(1, "cage editing: not reset, a run is going (cancel it first)");
+    else log_->append(0, "cage editing: the cage is the fit's (nothing to reset)");
   });
   auto* save = edit->addAction("Sa&ve edited cage...");
   save->setObjectName("edit.save_cage");

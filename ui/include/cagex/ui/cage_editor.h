@@ -13,6 +13,8 @@
 #include <QString>
 
 #include <Eigen/Core>
+#include <optional>
+#include <utility>
 #include <vector>
 
 #include <vtkCommand.h>
@@ -32,8 +34,9 @@ class CageEditor : public QObject {
   CageEditor(PipelineController* controller, EditHistory* history, RenderView* view, QObject* parent = nullptr);
   ~CageEditor() override;
 
-  // Handles shown and draggable (Edit > Edit cage vertices); off while a run
-  // is going and where no run has left a cage.
+  // Handles shown and draggable (Edit > Edit cage vertices), where a run has
+  // left a cage. A drag during a run (the background re-run after the last
+  // edit) cancels the run; its edit is applied when the run has ended.
   void set_enabled(bool on);
   bool enabled() const { return enabled_; }
   int handle_count() const { return int(handles_.size()); }
@@ -41,7 +44,7 @@ class CageEditor : public QObject {
 
   // What a handle's drag calls (public for tests and scripts): the start on
   // a vertex, each move (its new position, world coordinates), the end (one
-  // undo step when the vertex moved).
+  // undo step when the vertex moved; while a run is ending, once it has).
   void begin_drag(int vertex);
   void drag_to(const Eigen::Vector3d& position);
   void end_drag();
@@ -59,7 +62,7 @@ class CageEditor : public QObject {
  private:
   void rebuild();
   void place_handles();
-  void set_handles_active(bool on);
+  void apply_pending();
 
   PipelineController* controller_;
   EditHistory* history_;
@@ -69,6 +72,10 @@ class CageEditor : public QObject {
   bool enabled_ = false;
   int dragged_ = -1;
   CageCorrection drag_start_, drag_now_;
+  // A drag that ended while a run was going (it is cancelled): its
+  // correction and step name, set when the run has ended.
+  std::optional<std::pair<CageCorrection, QString>> pending_;
+  bool rebuild_after_drag_ = false;  // a run ended during the drag
 };
 
 }  // namespace cagex::ui
