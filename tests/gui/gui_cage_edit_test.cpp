@@ -11,6 +11,7 @@
 #include <QAction>
 #include <QApplication>
 #include <QDoubleSpinBox>
+#include <QElapsedTimer>
 #include <QFile>
 #include <QProcess>
 #include <QSettings>
@@ -26,6 +27,7 @@
 #include <vtkRenderWindowInteractor.h>
 #include <vtkRenderer.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -500,6 +502,53 @@ TEST(GuiCageEdit, CancelKeepsTheStagesUpstreamOfTheStoppedOne) {
   EXPECT_EQ(c->status(StageId::Align).executions, runs[int(StageId::Align)]);
   EXPECT_EQ(c->status(StageId::Cage).executions, runs[int(StageId::Cage)] + 1);
   EXPECT_FALSE(c->anything_out_of_date());
+}
+
+// Horse -> camel (21887 target points): a drag event in the window, the
+// preview (corrected cage, product, points written into the shown meshes)
+// and the whole drag_to call with the T1 view's render, medians over 25
+// events, printed (BENCHMARKS.md has the product's Google Benchmark); T1 is
+// the product.
+TEST(GuiCageEdit, DragEventsOnHorseToCamel) {
+  CAGEX_REQUIRE_SHARED(dir, "sumner");
+  auto w = make_window();
+  ASSERT_TRUE(w->load_input(InputSlot::S0, QString::fromStdString((dir / "horse/horse-reference.obj").string())));
+  ASSERT_TRUE(w->load_input(InputSlot::S1, QString::fromStdString((dir / "horse/horse-01.obj").string())));
+  ASSERT_TRUE(w->load_input(InputSlot::T0, QString::fromStdString((dir / "camel/camel-reference.obj").string())));
+  PipelineController* c = w->controller();
+  // The transfer stages only: the preview does not depend on the others.
+  ASSERT_TRUE(c->set_parameter(StageId::Refine, "refine.enabled", false));
+  ASSERT_TRUE(c->set_parameter(StageId::Optimise, "detail.enabled", false));
+  ASSERT_TRUE(c->set_parameter(StageId::Interpolate, "interpolation.frames", 0));
+  ASSERT_TRUE(run(*w));
+  ASSERT_TRUE(c->can_edit_cage());
+  action(*w, "edit.cage")->setChecked(true);
+  QApplication::processEvents();
+  const BranchResults& r = c->results(0);
+  ASSERT_EQ(r.t1->GetNumberOfPoints(), 21887);
+  const int v = most_influential_vertex(r);
+  const Eigen::MatrixX3d fitted = r.fitted_cage;
+  const double diag = bbox_diagonal(t1_of(*w));
+  CageEditor* editor = w->cage_editor();
+  std::vector<double> preview, event;
+  editor->begin_drag(v);
+  for (int k = 1; k <= 25; ++k) {
+    QElapsedTimer timer;
+    timer.start();
+    editor->drag_to(fitted.row(v).transpose() + Eigen::Vector3d(0.002 * k * diag, 0, 0));
+    event.push_back(timer.nsecsElapsed() * 1e-6);
+    preview.push_back(1e3 * c->last_preview_seconds());
+  }
+  editor->end_drag();
+  Eigen::MatrixX3d V = fitted;
+  V.row(v) += Eigen::RowVector3d(0.05 * diag, 0, 0);
+  EXPECT_LT((t1_of(*w) - r.target_coordinates->phi * V).cwiseAbs().maxCoeff(), 1e-9 * diag);
+  auto median = [](std::vector<double> x) {
+    std::sort(x.begin(), x.end());
+    return x[x.size() / 2];
+  };
+  std::printf("horse -> camel, %d cage vertices: preview %.2f ms, drag event with the T1 view's render %.2f ms (medians of 25)\n",
+              int(fitted.rows()), median(preview), median(event));
 }
 
 TEST(GuiCageEdit, HandlesAtTheDefaultSizeShowAndLeaveTheModelVisible) {

@@ -47,11 +47,21 @@ ViewArea::ViewArea(const PipelineController* controller, QWidget* parent)
   }
   set_linked_cameras(true);
   relayout();
-  // Cage editing moves T1 and the deformed cage in place: draw them again
-  // (a colour map is computed again, once the event loop comes back).
-  connect(controller_, &PipelineController::preview_changed, this, [this] {
-    if (map_ != ColourMap::None) request_refresh();
+  // Cage editing moves T1 and the deformed cage in place: the T1 view draws
+  // them at every drag event, the other views (the sources' deformed cage)
+  // and a colour map follow when the drag pauses (each render of a large
+  // model costs tens of ms without a GPU: all views at every event made a
+  // drag on the camel 4 x slower).
+  auto* after_pause = new QTimer(this);
+  after_pause->setSingleShot(true);
+  after_pause->setInterval(120);
+  connect(after_pause, &QTimer::timeout, this, [this] {
+    if (map_ != ColourMap::None) refresh();
     else render_all();
+  });
+  connect(controller_, &PipelineController::preview_changed, this, [this, after_pause] {
+    if (views_[Transfer]->isVisible()) views_[Transfer]->render();
+    after_pause->start();
   });
 }
 
