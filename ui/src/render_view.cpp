@@ -98,7 +98,20 @@ RenderView::RenderView(const QString& title, QWidget* parent) : QWidget(parent),
   vtkNew<vtkCallbackCommand> moved;
   moved->SetClientData(this);
   moved->SetCallback([](vtkObject*, unsigned long, void* self, void*) {
-    emit static_cast<RenderView*>(self)->camera_moved();
+    // Only when the camera moved: a drag of a cage handle (or a hover) does
+    // not make the linked views render again.
+    auto* view = static_cast<RenderView*>(self);
+    vtkCamera* cam = view->camera();
+    if (!cam) return;
+    std::array<double, 11> pose{};
+    cam->GetPosition(&pose[0]);
+    cam->GetFocalPoint(&pose[3]);
+    cam->GetViewUp(&pose[6]);
+    pose[9] = cam->GetViewAngle();
+    pose[10] = cam->GetParallelScale();
+    if (pose == view->camera_pose_) return;
+    view->camera_pose_ = pose;
+    emit view->camera_moved();
   });
   // User input only (not renders), after the interactor style has moved the
   // camera (lower priority), so that linked views follow without feedback.

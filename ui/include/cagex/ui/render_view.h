@@ -111,6 +111,7 @@ class RenderView : public QWidget {
   std::vector<vtkSmartPointer<vtkActor>> actors_;
   bool show_cage_ = true, wireframe_ = false, edges_ = false, scalar_bar_on_ = true;
   unsigned long camera_observer_ = 0;
+  std::array<double, 11> camera_pose_{};  // at the last camera_moved
   int text_scale_ = 1;
   bool active_ = false;
 };
