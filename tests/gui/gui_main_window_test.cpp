@@ -126,8 +126,6 @@ TEST(GuiMainWindow, ScreenshotsAreNotBlankHaveTheSizeAndFollowTheColourMap) {
   const QImage error = w->screenshot(true, 1, false);
   EXPECT_GT(fraction_of_differing_pixels(mean, error), 0.01);
   for (RangePreset preset : {RangePreset::Symmetric, RangePreset::Percentile}) {
-    // Symmetric is for signed measures (mean curvature); the error is not.
-    w->set_colour_map(preset == RangePreset::Symmetric ? ColourMap::MeanCurvature : ColourMap::ErrorToReference);
     w->set_range_preset(preset);
     const auto range = w->views()->colour_range();
     EXPECT_LT(range[0], range[1]);
