@@ -7,6 +7,13 @@
 // stopped. Writes gui_cage_edit_handles.png (the T1 view with the handles
 // at the default window size) in the test's working folder, to be looked at.
 #include <gtest/gtest.h>
+#include <vtkCamera.h>
+#include <vtkGenericOpenGLRenderWindow.h>
+#include <vtkHandleRepresentation.h>
+#include <vtkHandleWidget.h>
+#include <vtkPolyData.h>
+#include <vtkRenderWindowInteractor.h>
+#include <vtkRenderer.h>
 
 #include <QAction>
 #include <QApplication>
@@ -18,21 +25,11 @@
 #include <QSpinBox>
 #include <QUndoStack>
 #include <QtTest/QTest>
-
-#include <vtkCamera.h>
-#include <vtkGenericOpenGLRenderWindow.h>
-#include <vtkHandleRepresentation.h>
-#include <vtkHandleWidget.h>
-#include <vtkPolyData.h>
-#include <vtkRenderWindowInteractor.h>
-#include <vtkRenderer.h>
-
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <memory>
-
 #include <nlohmann/json.hpp>
 
 #include "cagex/mesh/mesh_io.h"
@@ -68,10 +65,13 @@ std::unique_ptr<MainWindow> make_window() {
 bool run(MainWindow& w) { return w.run() && w.controller()->wait_for_run(kRunTimeoutMs); }
 
 bool run_example(MainWindow& w) {
-  return w.open_example(true) && w.controller()->wait_for_run(kRunTimeoutMs) && w.controller()->results(0).t_op;
+  return w.open_example(true) && w.controller()->wait_for_run(kRunTimeoutMs) &&
+         w.controller()->results(0).t_op;
 }
 
-Eigen::MatrixX3d t1_of(const MainWindow& w) { return cagex::vtk::points_of(w.controller()->results(0).t1); }
+Eigen::MatrixX3d t1_of(const MainWindow& w) {
+  return cagex::vtk::points_of(w.controller()->results(0).t1);
+}
 
 double bbox_diagonal(const Eigen::MatrixX3d& V) {
   return (V.colwise().maxCoeff() - V.colwise().minCoeff()).norm();
@@ -259,7 +259,8 @@ TEST(GuiCageEdit, HandleWidgetDragThroughMouseEvents) {
   const int v = most_influential_vertex(c->results(0));
   const Eigen::MatrixX3d before = t1_of(*w);
   // The handle's place on screen, then press, move 25 px right, release.
-  double world[4] = {c->results(0).fitted_cage(v, 0), c->results(0).fitted_cage(v, 1), c->results(0).fitted_cage(v, 2), 1};
+  double world[4] = {c->results(0).fitted_cage(v, 0), c->results(0).fitted_cage(v, 1),
+                     c->results(0).fitted_cage(v, 2), 1};
   vtkRenderer* ren = view->renderer();
   ren->SetWorldPoint(world);
   ren->WorldToDisplay();
@@ -270,7 +271,8 @@ TEST(GuiCageEdit, HandleWidgetDragThroughMouseEvents) {
   interactor->SetEventInformation(x, y);
   interactor->InvokeEvent(vtkCommand::MouseMoveEvent);
   interactor->InvokeEvent(vtkCommand::LeftButtonPressEvent);
-  EXPECT_EQ(w->cage_editor()->dragged_vertex(), v) << "the press at (" << x << ", " << y << ") picks the handle";
+  EXPECT_EQ(w->cage_editor()->dragged_vertex(), v)
+      << "the press at (" << x << ", " << y << ") picks the handle";
   for (int dx = 5; dx <= 25; dx += 5) {
     interactor->SetEventInformation(x + dx, y);
     interactor->InvokeEvent(vtkCommand::MouseMoveEvent);
@@ -283,7 +285,8 @@ TEST(GuiCageEdit, HandleWidgetDragThroughMouseEvents) {
   double dop[3];
   ren->GetActiveCamera()->GetDirectionOfProjection(dop);
   EXPECT_GT(offset.norm(), 0.0);
-  EXPECT_LT(std::abs(offset.dot(Eigen::Vector3d(dop[0], dop[1], dop[2]))), 1e-6 * offset.norm() + 1e-12);
+  EXPECT_LT(std::abs(offset.dot(Eigen::Vector3d(dop[0], dop[1], dop[2]))),
+            1e-6 * offset.norm() + 1e-12);
   EXPECT_GT((t1_of(*w) - before).cwiseAbs().maxCoeff(), 0.0);
   w->history()->undo();
   EXPECT_EQ(t1_of(*w), before);
@@ -303,7 +306,8 @@ TEST(GuiCageEdit, EditedProjectThroughCagexRunGivesTheWindowsT1) {
   editor->drag_to(r.fitted_cage.row(v).transpose() + Eigen::Vector3d(0, 0.05 * diag, 0));
   editor->end_drag();
   editor->begin_drag((v + 1) % int(r.fitted_cage.rows()));
-  editor->drag_to(r.fitted_cage.row((v + 1) % r.fitted_cage.rows()).transpose() + Eigen::Vector3d(-0.03 * diag, 0, 0));
+  editor->drag_to(r.fitted_cage.row((v + 1) % r.fitted_cage.rows()).transpose() +
+                  Eigen::Vector3d(-0.03 * diag, 0, 0));
   editor->end_drag();
   ASSERT_EQ(c->cage_correction().size(), 2u);
   ASSERT_TRUE(run(*w));
@@ -331,7 +335,8 @@ TEST(GuiCageEdit, EditedProjectThroughCagexRunGivesTheWindowsT1) {
   for (const char* name : {"T1.obj", "T_op.obj", "cage_deformed.obj"}) {
     std::ifstream a((tmp.path() / "cli" / name).string(), std::ios::binary),
         b((tmp.path() / "gui" / name).string(), std::ios::binary);
-    const std::string sa((std::istreambuf_iterator<char>(a)), {}), sb((std::istreambuf_iterator<char>(b)), {});
+    const std::string sa((std::istreambuf_iterator<char>(a)), {}),
+        sb((std::istreambuf_iterator<char>(b)), {});
     EXPECT_FALSE(sa.empty()) << name;
     EXPECT_TRUE(sa == sb) << name << " differs between cagex run and the window";
   }
@@ -345,8 +350,9 @@ TEST(GuiCageEdit, EditedProjectThroughCagexRunGivesTheWindowsT1) {
     out << j.dump(1);
   }
   QProcess bad;
-  bad.start(CAGEX_CLI_PATH, {"run", QString::fromStdString((tmp.path() / "bad.json").string()), "--out",
-                             QString::fromStdString((tmp.path() / "bad").string()), "--quiet"});
+  bad.start(CAGEX_CLI_PATH,
+            {"run", QString::fromStdString((tmp.path() / "bad.json").string()), "--out",
+             QString::fromStdString((tmp.path() / "bad").string()), "--quiet"});
   ASSERT_TRUE(bad.waitForFinished(kRunTimeoutMs));
   EXPECT_NE(bad.exitCode(), 0);
   EXPECT_TRUE(QString(bad.readAllStandardError()).contains("vertex 100000"));
@@ -370,7 +376,8 @@ TEST(GuiCageEdit, ParameterEditsUndoAndRedo) {
   box->setValue(0.6);
   EXPECT_EQ(history->stack()->count(), steps + 1);
   // Another parameter is a step of its own.
-  auto* frames = w->panel(StageId::Interpolate)->findChild<QSpinBox*>("interpolate.interpolation.frames");
+  auto* frames =
+      w->panel(StageId::Interpolate)->findChild<QSpinBox*>("interpolate.interpolation.frames");
   ASSERT_TRUE(frames);
   const int frames0 = frames->value();
   frames->setValue(frames0 + 3);
@@ -464,16 +471,17 @@ TEST(GuiCageEdit, CancelKeepsTheStagesUpstreamOfTheStoppedOne) {
   // Optimise ran before the cancel and stays done; nothing above it is out
   // of date; the interpolation that was stopped is.
   EXPECT_GT(c->status(StageId::Optimise).executions, runs[int(StageId::Optimise)]);
-  for (StageId s : {StageId::Inputs, StageId::Align, StageId::Cage, StageId::Coordinates, StageId::Fit,
-                    StageId::Transfer, StageId::Refine, StageId::Optimise})
-    EXPECT_TRUE(c->status(s).state == NodeState::UpToDate || c->status(s).state == NodeState::Warning)
+  for (StageId s : {StageId::Inputs, StageId::Align, StageId::Cage, StageId::Coordinates,
+                    StageId::Fit, StageId::Transfer, StageId::Refine, StageId::Optimise})
+    EXPECT_TRUE(c->status(s).state == NodeState::UpToDate ||
+                c->status(s).state == NodeState::Warning)
         << stage_name(s) << ": " << to_string(c->status(s).state);
   EXPECT_EQ(c->status(StageId::Interpolate).state, NodeState::OutOfDate);
   for (int s = 0; s < kStageCount; ++s) runs[s] = c->status(stage_at(s)).executions;
   // The next run does the interpolation only.
   ASSERT_TRUE(run(*w));
-  for (StageId s : {StageId::Align, StageId::Cage, StageId::Coordinates, StageId::Fit, StageId::Transfer,
-                    StageId::Refine, StageId::Optimise})
+  for (StageId s : {StageId::Align, StageId::Cage, StageId::Coordinates, StageId::Fit,
+                    StageId::Transfer, StageId::Refine, StageId::Optimise})
     EXPECT_EQ(c->status(s).executions, runs[int(s)]) << stage_name(s) << " ran again";
   EXPECT_GT(c->status(StageId::Interpolate).executions, runs[int(StageId::Interpolate)]);
   EXPECT_EQ(int(c->results(0).frames.size()), 40 + 2);
@@ -512,9 +520,12 @@ TEST(GuiCageEdit, CancelKeepsTheStagesUpstreamOfTheStoppedOne) {
 TEST(GuiCageEdit, DragEventsOnHorseToCamel) {
   CAGEX_REQUIRE_SHARED(dir, "sumner");
   auto w = make_window();
-  ASSERT_TRUE(w->load_input(InputSlot::S0, QString::fromStdString((dir / "horse/horse-reference.obj").string())));
-  ASSERT_TRUE(w->load_input(InputSlot::S1, QString::fromStdString((dir / "horse/horse-01.obj").string())));
-  ASSERT_TRUE(w->load_input(InputSlot::T0, QString::fromStdString((dir / "camel/camel-reference.obj").string())));
+  ASSERT_TRUE(w->load_input(InputSlot::S0,
+                            QString::fromStdString((dir / "horse/horse-reference.obj").string())));
+  ASSERT_TRUE(
+      w->load_input(InputSlot::S1, QString::fromStdString((dir / "horse/horse-01.obj").string())));
+  ASSERT_TRUE(w->load_input(InputSlot::T0,
+                            QString::fromStdString((dir / "camel/camel-reference.obj").string())));
   PipelineController* c = w->controller();
   // The transfer stages only: the preview does not depend on the others.
   ASSERT_TRUE(c->set_parameter(StageId::Refine, "refine.enabled", false));
@@ -547,8 +558,10 @@ TEST(GuiCageEdit, DragEventsOnHorseToCamel) {
     std::sort(x.begin(), x.end());
     return x[x.size() / 2];
   };
-  std::printf("horse -> camel, %d cage vertices: preview %.2f ms, drag event with the T1 view's render %.2f ms (medians of 25)\n",
-              int(fitted.rows()), median(preview), median(event));
+  std::printf(
+      "horse -> camel, %d cage vertices: preview %.2f ms, drag event with the T1 view's render "
+      "%.2f ms (medians of 25)\n",
+      int(fitted.rows()), median(preview), median(event));
 }
 
 TEST(GuiCageEdit, HandlesAtTheDefaultSizeShowAndLeaveTheModelVisible) {
@@ -569,21 +582,25 @@ TEST(GuiCageEdit, HandlesAtTheDefaultSizeShowAndLeaveTheModelVisible) {
     for (int x = 0; x < with.width(); ++x) {
       const QColor a = with.pixelColor(x, y), b = without.pixelColor(x, y);
       if (a.blue() > 180 && a.green() > 150 && a.red() < 140) ++handle_pixels;
-      changed += std::abs(a.red() - b.red()) + std::abs(a.green() - b.green()) + std::abs(a.blue() - b.blue()) > 40;
+      changed += std::abs(a.red() - b.red()) + std::abs(a.green() - b.green()) +
+                     std::abs(a.blue() - b.blue()) >
+                 40;
     }
   const double area = double(with.width()) * with.height();
   const int n = w->cage_editor()->handle_count();
   EXPECT_GT(handle_pixels, 10 * n / 2) << "the handles show";
   EXPECT_LT(double(changed) / area, 0.06) << "the handles hide little of the view";
-  std::printf("T1 view %d x %d: %d handles, %ld handle pixels, %.2f %% of the view changed\n", with.width(),
-              with.height(), n, handle_pixels, 100.0 * double(changed) / area);
+  std::printf("T1 view %d x %d: %d handles, %ld handle pixels, %.2f %% of the view changed\n",
+              with.width(), with.height(), n, handle_pixels, 100.0 * double(changed) / area);
 }
 
 int main(int argc, char** argv) {
   ::testing::InitGoogleTest(&argc, argv);
   static cagex::test::TempDir settings_dir("gui-cage-edit-settings");
-  QSettings::setPath(QSettings::NativeFormat, QSettings::UserScope, QString::fromStdString(settings_dir.path().string()));
-  QSettings::setPath(QSettings::IniFormat, QSettings::UserScope, QString::fromStdString(settings_dir.path().string()));
+  QSettings::setPath(QSettings::NativeFormat, QSettings::UserScope,
+                     QString::fromStdString(settings_dir.path().string()));
+  QSettings::setPath(QSettings::IniFormat, QSettings::UserScope,
+                     QString::fromStdString(settings_dir.path().string()));
   set_default_surface_format();
   QApplication app(argc, argv);
   QApplication::setOrganizationName("cage-explorer-test");

@@ -34,9 +34,12 @@ TEST(CageCorrection, AddsTheOffsetsAndRefusesWhatDoesNotFit) {
     }
     return std::string("no error");
   };
-  EXPECT_NE(message({{4, Eigen::Vector3d::Zero()}}).find("vertex 4, but the cage has 4 vertices"), std::string::npos);
+  EXPECT_NE(message({{4, Eigen::Vector3d::Zero()}}).find("vertex 4, but the cage has 4 vertices"),
+            std::string::npos);
   EXPECT_NE(message({{-1, Eigen::Vector3d::Zero()}}).find("vertex -1"), std::string::npos);
-  EXPECT_NE(message({{1, Eigen::Vector3d::Zero()}, {1, Eigen::Vector3d::Ones()}}).find("listed twice"), std::string::npos);
+  EXPECT_NE(
+      message({{1, Eigen::Vector3d::Zero()}, {1, Eigen::Vector3d::Ones()}}).find("listed twice"),
+      std::string::npos);
   const double nan = std::numeric_limits<double>::quiet_NaN();
   EXPECT_NE(message({{3, Eigen::Vector3d(0, nan, 0)}}).find("not finite"), std::string::npos);
 }
@@ -44,7 +47,8 @@ TEST(CageCorrection, AddsTheOffsetsAndRefusesWhatDoesNotFit) {
 TEST(CageCorrection, ProjectFileKeepsItExactly) {
   PipelineParams p;
   EXPECT_FALSE(project_to_json(p, {}).contains("cage_correction"));  // no key without an edit
-  p.cage_correction = {{7, Eigen::Vector3d(0.1, 1.0 / 3.0, -2e-17)}, {11, Eigen::Vector3d(-0.7, 0, 5)}};
+  p.cage_correction = {{7, Eigen::Vector3d(0.1, 1.0 / 3.0, -2e-17)},
+                       {11, Eigen::Vector3d(-0.7, 0, 5)}};
   const nlohmann::json j = project_to_json(p, {});
   ASSERT_TRUE(j.contains("cage_correction"));
   EXPECT_EQ(j["cage_correction"][0]["vertex"], 7);
@@ -98,7 +102,8 @@ TEST(CageCorrection, RunPipelineTransfersThroughTheCorrectedCage) {
   EXPECT_EQ(edited.fit.deformed_cage_V, plain.fit.deformed_cage_V);
   EXPECT_EQ(edited.deformed_cage_V, corrected_cage(plain.deformed_cage_V, params.cage_correction));
   // T1 moves by phi(:, 5) d^T (mean value coordinates: linear in the cage).
-  const CageCoordinates ct = compute_coordinates(params.coords, in.t0[0].V, plain.cage, params.coord_options);
+  const CageCoordinates ct =
+      compute_coordinates(params.coords, in.t0[0].V, plain.cage, params.coord_options);
   const Eigen::MatrixX3d change = ct.phi.col(5) * params.cage_correction[0].offset.transpose();
   EXPECT_LT((edited.targets[0].T1.V - plain.targets[0].T1.V - change).cwiseAbs().maxCoeff(), 1e-12);
   EXPECT_GT(change.cwiseAbs().maxCoeff(), 1e-3);
@@ -108,7 +113,8 @@ TEST(CageCorrection, RunPipelineTransfersThroughTheCorrectedCage) {
     run_pipeline(in, params);
     ADD_FAILURE() << "a correction of vertex 8 of a box cage was accepted";
   } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("vertex 8, but the cage has 8 vertices"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("vertex 8, but the cage has 8 vertices"),
+              std::string::npos);
   }
   // A source sequence refits every frame: no correction there.
   params.cage_correction = {{0, Eigen::Vector3d::Zero()}};

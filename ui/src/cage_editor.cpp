@@ -1,8 +1,5 @@
 #include "cagex/ui/cage_editor.h"
 
-#include <algorithm>
-#include <exception>
-
 #include <vtkCommand.h>
 #include <vtkFixedSizeHandleRepresentation3D.h>
 #include <vtkGenericOpenGLRenderWindow.h>
@@ -11,6 +8,9 @@
 #include <vtkProperty.h>
 #include <vtkRenderWindowInteractor.h>
 #include <vtkRenderer.h>
+
+#include <algorithm>
+#include <exception>
 
 #include "cagex/mesh/mesh_io.h"
 #include "cagex/ui/edit_history.h"
@@ -42,15 +42,19 @@ class HandleObserver : public vtkCommand {
 
 // The correction with vertex's offset set (kept in vertex order).
 CageCorrection with_offset(CageCorrection c, int vertex, const Eigen::Vector3d& offset) {
-  auto it = std::find_if(c.begin(), c.end(), [&](const CageVertexOffset& e) { return e.vertex >= vertex; });
-  if (it != c.end() && it->vertex == vertex) it->offset = offset;
-  else c.insert(it, CageVertexOffset{vertex, offset});
+  auto it = std::find_if(c.begin(), c.end(),
+                         [&](const CageVertexOffset& e) { return e.vertex >= vertex; });
+  if (it != c.end() && it->vertex == vertex)
+    it->offset = offset;
+  else
+    c.insert(it, CageVertexOffset{vertex, offset});
   return c;
 }
 
 }  // namespace
 
-CageEditor::CageEditor(PipelineController* controller, EditHistory* history, RenderView* view, QObject* parent)
+CageEditor::CageEditor(PipelineController* controller, EditHistory* history, RenderView* view,
+                       QObject* parent)
     : QObject(parent), controller_(controller), history_(history), view_(view) {
   // The handles stay during a run (the shown results are the last run's
   // until it ends); a drag then cancels it (begin_drag). When it ends they
@@ -151,9 +155,13 @@ void CageEditor::end_drag() {
   dragged_ = -1;
   if (!(drag_now_ == drag_start_)) {
     const QString text = QString("Move cage vertex %1").arg(vertex);
-    if (controller_->is_running()) pending_ = std::make_pair(drag_now_, text);  // applied when the run ends
-    else if (history_->set_cage_correction(drag_now_, text)) emit edit_finished();
-    else controller_->preview_cage(controller_->cage_correction());  // refused: back to the kept correction
+    if (controller_->is_running())
+      pending_ = std::make_pair(drag_now_, text);  // applied when the run ends
+    else if (history_->set_cage_correction(drag_now_, text))
+      emit edit_finished();
+    else
+      controller_->preview_cage(
+          controller_->cage_correction());  // refused: back to the kept correction
   }
   if (rebuild_after_drag_ && !controller_->is_running()) {
     apply_pending();
@@ -182,7 +190,8 @@ bool CageEditor::save_edited_cage(const QString& path, QString* error) {
     return false;
   }
   try {
-    write_mesh(path.toStdString(), SurfaceMesh::from_triangles(controller_->edited_cage(), r.rest_cage->F));
+    write_mesh(path.toStdString(),
+               SurfaceMesh::from_triangles(controller_->edited_cage(), r.rest_cage->F));
   } catch (const std::exception& e) {
     if (error) *error = QString::fromLocal8Bit(e.what());
     return false;

@@ -3,7 +3,6 @@
 #include <QElapsedTimer>
 #include <QUndoCommand>
 #include <QUndoStack>
-
 #include <optional>
 
 namespace cagex::ui {
@@ -20,17 +19,22 @@ class ParameterCommand : public QUndoCommand {
  public:
   // cage_before: the cage correction before the edit, when the edit reset it
   // (a parameter that changes the cage); undo puts it back.
-  ParameterCommand(EditHistory* history, StageId stage, QString key, QVariant before, QVariant after,
-                   std::optional<CageCorrection> cage_before)
-      : history_(history), stage_(stage), key_(std::move(key)), before_(std::move(before)),
-        after_(std::move(after)), cage_before_(std::move(cage_before)) {
+  ParameterCommand(EditHistory* history, StageId stage, QString key, QVariant before,
+                   QVariant after, std::optional<CageCorrection> cage_before)
+      : history_(history),
+        stage_(stage),
+        key_(std::move(key)),
+        before_(std::move(before)),
+        after_(std::move(after)),
+        cage_before_(std::move(cage_before)) {
     clock_.start();
     update_text();
   }
   int id() const override { return kParameterCommandId; }
   bool mergeWith(const QUndoCommand* other) override {
     const auto* o = static_cast<const ParameterCommand*>(other);
-    if (o->key_ != key_ || o->stage_ != stage_ || clock_.elapsed() > kMergeMs || o->cage_before_) return false;
+    if (o->key_ != key_ || o->stage_ != stage_ || clock_.elapsed() > kMergeMs || o->cage_before_)
+      return false;
     after_ = o->after_;
     clock_.restart();
     update_text();
@@ -70,7 +74,8 @@ class ParameterCommand : public QUndoCommand {
 
 class CageCommand : public QUndoCommand {
  public:
-  CageCommand(EditHistory* history, CageCorrection before, CageCorrection after, const QString& text)
+  CageCommand(EditHistory* history, CageCorrection before, CageCorrection after,
+              const QString& text)
       : history_(history), before_(std::move(before)), after_(std::move(after)) {
     setText(text);
   }

@@ -16,7 +16,8 @@ void vtkCageCorrectionFilter::SetCorrection(const cagex::CageCorrection& correct
   this->Modified();
 }
 
-int vtkCageCorrectionFilter::RequestData(vtkInformation*, vtkInformationVector** in, vtkInformationVector* out) {
+int vtkCageCorrectionFilter::RequestData(vtkInformation*, vtkInformationVector** in,
+                                         vtkInformationVector* out) {
   vtkPolyData* fitted = vtkPolyData::GetData(in[0]);
   vtkPolyData* output = vtkPolyData::GetData(out);
   if (!fitted) {
@@ -27,7 +28,8 @@ int vtkCageCorrectionFilter::RequestData(vtkInformation*, vtkInformationVector**
     namespace cv = cagex::vtk;
     // The fit's warnings stay on the fit's output (else the node would post them twice).
     cv::shallow_copy_without_warnings(output, fitted);
-    if (!this->Correction.empty()) cv::set_points(output, cagex::corrected_cage(cv::points_of(fitted), this->Correction));
+    if (!this->Correction.empty())
+      cv::set_points(output, cagex::corrected_cage(cv::points_of(fitted), this->Correction));
   });
 }
 

@@ -9,17 +9,16 @@
 // controller's.
 #pragma once
 
-#include <QObject>
-#include <QString>
-
-#include <Eigen/Core>
-#include <optional>
-#include <utility>
-#include <vector>
-
 #include <vtkCommand.h>
 #include <vtkHandleWidget.h>
 #include <vtkSmartPointer.h>
+
+#include <Eigen/Core>
+#include <QObject>
+#include <QString>
+#include <optional>
+#include <utility>
+#include <vector>
 
 #include "cagex/ui/pipeline_controller.h"
 
@@ -31,7 +30,8 @@ class RenderView;
 class CageEditor : public QObject {
   Q_OBJECT
  public:
-  CageEditor(PipelineController* controller, EditHistory* history, RenderView* view, QObject* parent = nullptr);
+  CageEditor(PipelineController* controller, EditHistory* history, RenderView* view,
+             QObject* parent = nullptr);
   ~CageEditor() override;
 
   // Handles shown and draggable (Edit > Edit cage vertices), where a run has

@@ -15,8 +15,8 @@
 class CAGEX_VTK_EXPORT vtkCageCorrectionFilter : public vtkPolyDataAlgorithm {
  public:
   static vtkCageCorrectionFilter* New();
-  vtkTypeMacro(vtkCageCorrectionFilter, vtkPolyDataAlgorithm)
-  void PrintSelf(ostream& os, vtkIndent indent) override;
+  vtkTypeMacro(vtkCageCorrectionFilter,
+               vtkPolyDataAlgorithm) void PrintSelf(ostream& os, vtkIndent indent) override;
 
   // Marks the filter modified only when the correction changes.
   void SetCorrection(const cagex::CageCorrection& correction);
