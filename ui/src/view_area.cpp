@@ -268,7 +268,8 @@ double width_of(vtkPolyData* mesh) {
 }  // namespace
 
 ViewArea::ColourKey ViewArea::key_of(const ColourRequest& r) {
-  return {int(r.map), r.mesh.GetPointer(), r.rest.GetPointer(), r.reference.GetPointer()};
+  return {int(r.map), r.mesh.GetPointer(), r.mesh ? static_cast<unsigned long>(r.mesh->GetMTime()) : 0ul,
+          r.rest.GetPointer(), r.reference.GetPointer()};
 }
 
 const Colouring* ViewArea::colouring(const ColourRequest& request, std::vector<ColourRequest>& missing) {

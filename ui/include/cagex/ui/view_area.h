@@ -121,7 +121,8 @@ class ViewArea : public QWidget {
     ColourMap map = ColourMap::None;
     vtkSmartPointer<vtkPolyData> mesh, rest, reference;
   };
-  using ColourKey = std::tuple<int, const vtkPolyData*, const vtkPolyData*, const vtkPolyData*>;
+  // With the mesh's MTime: the cage editing moves T1's points in place.
+  using ColourKey = std::tuple<int, const vtkPolyData*, unsigned long, const vtkPolyData*, const vtkPolyData*>;
   static ColourKey key_of(const ColourRequest& r);
   // The cached colouring, computed now when small; null when it is being (or
   // about to be) computed on the worker.
