@@ -10,6 +10,7 @@
 #include "cagex/report/report.h"
 #include "cagex/vtk/render.h"
 #include "command.h"
+#include "report_output.h"
 
 namespace {
 
@@ -53,19 +54,7 @@ void run(const ReportArgs& a) {
     o.html = a.out;
     o.pdf = a.pdf;
     o.paper = reporting::paper_from_string(a.paper);
-    try {
-      cagex::vtk::require_display();
-    } catch (const Error& e) {
-      o.pictures = false;
-      if (!a.quiet) std::cerr << "cagex: note: the study report has no pictures: " << e.what() << "\n";
-    }
-    const reporting::StudyReportFiles f = reporting::write_study_report(a.runs[0], o);
-    if (a.quiet) return;
-    for (const std::string& n : f.notes) std::cerr << "cagex: note: " << n << "\n";
-    std::cout << "wrote " << f.html.string();
-    if (f.images) std::cout << " (" << f.images << " pictures)";
-    if (!f.pdf.empty()) std::cout << " and " << f.pdf.string();
-    std::cout << "\n";
+    cli::write_study_report_and_say(a.runs[0], o, a.quiet);
     return;
   }
   reporting::ReportOptions o;

@@ -30,6 +30,7 @@
 #include "cagex/vtk/render.h"
 #include "command.h"
 #include "parameter_options.h"
+#include "report_output.h"
 
 extern char** environ;
 
@@ -103,26 +104,11 @@ json axes_json(const cagex::StudyAxes& axes) {
 
 // The study report, with pictures when an X display opens (else a note).
 void write_report(const fs::path& out, const StudyArgs& a) {
-  using namespace cagex;
-  reporting::StudyReportOptions o;
+  cagex::reporting::StudyReportOptions o;
   o.pdf = a.pdf;
-  o.paper = reporting::paper_from_string(a.paper);
+  o.paper = cagex::reporting::paper_from_string(a.paper);
   o.pictures = !a.no_pictures;
-  if (o.pictures) {
-    try {
-      cagex::vtk::require_display();
-    } catch (const Error& e) {
-      o.pictures = false;
-      if (!a.quiet) std::cerr << "cagex: note: the study report has no pictures: " << e.what() << "\n";
-    }
-  }
-  const reporting::StudyReportFiles f = reporting::write_study_report(out, o);
-  if (a.quiet) return;
-  for (const std::string& n : f.notes) std::cerr << "cagex: note: " << n << "\n";
-  std::cout << "wrote " << f.html.string();
-  if (f.images) std::cout << " (" << f.images << " pictures)";
-  if (!f.pdf.empty()) std::cout << " and " << f.pdf.string();
-  std::cout << "\n";
+  cagex::cli::write_study_report_and_say(out, o, a.quiet);
 }
 
 // The base, the axes and the folds from the study file and the options.
@@ -437,26 +423,13 @@ int run_job(const Manifest& m, int index, const StudyArgs& a) {
   c.params.out.clear();
   std::error_code ec;
   fs::remove_all(run, ec);
-  StudyEntry e;
-  try {
+  StudyEntry e = guarded_study_entry(c, [&] {
     const PipelineInputs inputs = read_pipeline_inputs(p);
     PipelineResult r;
-    e = run_study_configuration(inputs, c, m.j.value("folds", 5), nullptr, &r);
-    write_entry_outputs(p, e, r, m.j.value("folds", 5));
-  } catch (const Error& err) {
-    if (err.kind() == ErrorKind::Cancelled) throw;
-    e = StudyEntry{};
-    e.config = c;
-    e.error = err.what();
-  } catch (const std::bad_alloc&) {
-    e = StudyEntry{};
-    e.config = c;
-    e.error = "out of memory";
-  } catch (const std::exception& err) {
-    e = StudyEntry{};
-    e.config = c;
-    e.error = err.what();
-  }
+    StudyEntry done = run_study_configuration(inputs, c, m.j.value("folds", 5), nullptr, &r);
+    write_entry_outputs(p, done, r, m.j.value("folds", 5));
+    return done;
+  });
   if (e.failed()) {
     fs::remove_all(run, ec);
     write_failed_entry(run, e);
@@ -660,3 +633,26 @@ void setup(CLI::App& app) {
 const bool registered = cagex::cli::register_command(25, &setup);
 
 }  // namespace
+
+namespace cagex::cli {
+
+void write_study_report_and_say(const std::filesystem::path& study_dir, reporting::StudyReportOptions options,
+                                bool quiet) {
+  if (options.pictures) {
+    try {
+      cagex::vtk::require_display();
+    } catch (const Error& e) {
+      options.pictures = false;
+      if (!quiet) std::cerr << "cagex: note: the study report has no pictures: " << e.what() << "\n";
+    }
+  }
+  const reporting::StudyReportFiles f = reporting::write_study_report(study_dir, options);
+  if (quiet) return;
+  for (const std::string& n : f.notes) std::cerr << "cagex: note: " << n << "\n";
+  std::cout << "wrote " << f.html.string();
+  if (f.images) std::cout << " (" << f.images << " pictures)";
+  if (!f.pdf.empty()) std::cout << " and " << f.pdf.string();
+  std::cout << "\n";
+}
+
+}  // namespace cagex::cli

@@ -146,6 +146,13 @@ std::string vtp(const std::string& points, const std::string& piece = pieces("4"
          offsets + "\n   </Polys>\n  </Piece>\n </PolyData>\n</VTKFile>\n";
 }
 
+// text without the first occurrence of part.
+std::string without(std::string text, const std::string& part) {
+  const std::size_t at = text.find(part);
+  if (at != std::string::npos) text.erase(at, part.size());
+  return text;
+}
+
 // The four points of a unit square as a VTK binary array: a UInt32 byte
 // count, then 12 doubles.
 std::string square_points() { return bytes_of<double>({0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0}); }
@@ -294,6 +301,9 @@ std::vector<BadFile> corpus() {
       {"ObjSignedIntegerHeader", "signed.obj", "3 -1 0\n" + tri + "f 1 2 3\n",
        ErrorKind::ParseError, "line 1: unknown statement '3'"},
       {"ObjCountHeaderOnly", "counts.obj", "3 1 0\n", ErrorKind::EmptyFile, "no vertices"},
+      // Found by fuzz_vtp (a leak inside VTK's reader on this path).
+      {"VtpPointsWithoutThreeComponents", "flat.vtp", without(vtp(square_array()), "NumberOfComponents=\"3\" "),
+       ErrorKind::ParseError, "the DataArray of <Points>: NumberOfComponents='1', positions need 3"},
       {"VtpInvalidBase64", "foreign.vtp", vtp(foreign), ErrorKind::ParseError,
        "line 7: the DataArray of <Points>: invalid base64"},
       {"VtpBase64ShorterThanItsHeader", "half.vtp", vtp(half), ErrorKind::Truncated,

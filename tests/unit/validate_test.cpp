@@ -298,7 +298,10 @@ TEST(Validate, AHugePolygonValidatesInLinearTime) {
   const MeshReport r = cagex::validate(m);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::printf("validate: one %d-gon in %.3f s\n", k, seconds);
-  EXPECT_LT(seconds, 1.0);
+  // Linear: ~0.1 s in a release build, 1-2 s under AddressSanitizer on a
+  // loaded machine; the quadratic check took 33 s. The bound tells them apart.
+  constexpr double kLinearBound = 10.0;
+  EXPECT_LT(seconds, kLinearBound);
   EXPECT_EQ(r.num_degenerate_faces, 0);
   EXPECT_EQ(r.num_boundary_edges, k);
   EXPECT_EQ(r.num_boundary_loops, 1);
@@ -310,7 +313,7 @@ TEST(Validate, AHugePolygonValidatesInLinearTime) {
   repeated.add_face(face);
   const auto again = std::chrono::steady_clock::now();
   const MeshReport rr = cagex::validate(repeated);
-  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - again).count(), 1.0);
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - again).count(), kLinearBound);
   EXPECT_EQ(rr.degenerate_faces, std::vector<int>{0});
 }
 

@@ -60,6 +60,22 @@ void style_text(vtkTextProperty* t, int size) {
   t->ShadowOff();
 }
 
+OffscreenChart offscreen_chart(int width, int height, const std::string& title) {
+  OffscreenChart c;
+  c.view = vtkSmartPointer<vtkContextView>::New();
+  vtkRenderWindow* window = c.view->GetRenderWindow();
+  window->SetOffScreenRendering(1);
+  window->SetMultiSamples(0);
+  window->SetSize(width, height);
+  c.view->GetRenderer()->SetBackground(1.0, 1.0, 1.0);
+  auto chart = vtkSmartPointer<vtkChartXY>::New();
+  c.view->GetScene()->AddItem(chart);
+  c.chart = chart;
+  chart->SetTitle(title);
+  style_text(chart->GetTitleProperties(), 30);
+  return c;
+}
+
 namespace {
 
 // Pixel sizes: the pictures are drawn at about twice the size they are shown
@@ -105,16 +121,10 @@ void write_histogram(const std::string& title, const std::string& unit, const Sc
   }
   if (top <= 0) top = 1;
 
-  auto view = vtkSmartPointer<vtkContextView>::New();
+  const OffscreenChart off = offscreen_chart(kHistogramWidth, kHistogramHeight, title);
+  vtkContextView* view = off.view;
   vtkRenderWindow* window = view->GetRenderWindow();
-  window->SetOffScreenRendering(1);
-  window->SetMultiSamples(0);
-  window->SetSize(kHistogramWidth, kHistogramHeight);
-  view->GetRenderer()->SetBackground(1.0, 1.0, 1.0);
-  auto chart = vtkSmartPointer<vtkChartXY>::New();
-  view->GetScene()->AddItem(chart);
-  chart->SetTitle(title);
-  style_text(chart->GetTitleProperties(), 30);
+  vtkChartXY* chart = off.chart;
   chart->SetBarWidthFraction(maps.size() > 1 ? 0.9f : 0.95f);
   for (std::size_t r = 0; r < maps.size(); ++r) {
     vtkPlot* bar = chart->AddPlot(vtkChart::BAR);

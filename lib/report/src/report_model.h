@@ -10,11 +10,15 @@
 #include <string>
 #include <vector>
 
+#include <vtkSmartPointer.h>
+
 #include "cagex/mesh/mesh.h"
 #include "cagex/pipeline/pipeline.h"
 #include "cagex/quality/quality.h"
 #include "cagex/report/report.h"
 
+class vtkChartXY;
+class vtkContextView;
 class vtkTextProperty;
 
 namespace cagex::reporting {
@@ -118,6 +122,13 @@ struct Figures {
 Picture picture_file(const std::filesystem::path& images_dir, const std::filesystem::path& file,
                      const std::string& alt);
 void style_text(vtkTextProperty* text, int size);
+// An off-screen chart of the report's size and style (white, no multisampling),
+// its title styled; the view owns the chart.
+struct OffscreenChart {
+  vtkSmartPointer<vtkContextView> view;
+  vtkChartXY* chart = nullptr;
+};
+OffscreenChart offscreen_chart(int width, int height, const std::string& title);
 
 Figures render_figures(std::vector<RunData>& runs, const std::filesystem::path& images_dir,
                        const ReportOptions& options, Progress* progress);

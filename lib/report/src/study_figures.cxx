@@ -198,17 +198,13 @@ StudyFigures render_study_figures(const json& study, const fs::path& dir, const 
     if (by_error) table->AddColumn(raw);
     if (!(top > 0)) top = 1;
 
-    auto view = vtkSmartPointer<vtkContextView>::New();
+    const OffscreenChart off =
+        offscreen_chart(kChartWidth, kChartHeight,
+                        by_error ? "Ranking: error to the reference, mean offset removed (bars) and raw (diamonds)"
+                                 : "Ranking: cross-validated fit residual");
+    vtkContextView* view = off.view;
     vtkRenderWindow* window = view->GetRenderWindow();
-    window->SetOffScreenRendering(1);
-    window->SetMultiSamples(0);
-    window->SetSize(kChartWidth, kChartHeight);
-    view->GetRenderer()->SetBackground(1.0, 1.0, 1.0);
-    auto chart = vtkSmartPointer<vtkChartXY>::New();
-    view->GetScene()->AddItem(chart);
-    chart->SetTitle(by_error ? "Ranking: error to the reference, mean offset removed (bars) and raw (diamonds)"
-                             : "Ranking: cross-validated fit residual");
-    style_text(chart->GetTitleProperties(), 30);
+    vtkChartXY* chart = off.chart;
     chart->SetBarWidthFraction(0.8f);
     // One bar series, stacked from the two columns (one of them is 0 for
     // every rank), so each bar stands on its rank's tick.

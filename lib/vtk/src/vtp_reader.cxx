@@ -457,6 +457,11 @@ Counts check_vtp(const std::string& name, const std::string& data) {
         fail_line(ErrorKind::ParseError, name, line(),
                   label.text + ": NumberOfComponents=" + quote(nc) +
                       " or NumberOfTuples=" + quote(nt) + " is not a non-negative integer");
+      // Positions have three components. VTK's reader refuses others too, but
+      // leaks the array it made on that path (found by fuzz_vtp).
+      if (parent == "Points" && components != 3)
+        fail_line(ErrorKind::ParseError, name, line(),
+                  label.text + ": NumberOfComponents=" + quote(nc) + ", positions need 3 (x, y, z)");
       if (parent == "Points" || parent == "PointData") {
         tuples = piece[0];
       } else if (parent == "CellData") {

@@ -482,6 +482,22 @@ std::string one_line(std::string s) {
 
 }  // namespace
 
+StudyEntry guarded_study_entry(const StudyConfig& config, const std::function<StudyEntry()>& work) {
+  StudyEntry e;
+  try {
+    return work();
+  } catch (const Error& err) {
+    if (err.kind() == ErrorKind::Cancelled) throw;
+    e.error = one_line(err.what());
+  } catch (const std::bad_alloc&) {
+    e.error = "out of memory";
+  } catch (const std::exception& err) {
+    e.error = one_line(err.what());
+  }
+  e.config = config;
+  return e;
+}
+
 StudyResult run_study(const PipelineInputs& in, const std::vector<StudyConfig>& configs, const StudyOptions& options,
                       StudyCache& cache, Progress* progress) {
   const auto t_start = std::chrono::steady_clock::now();
@@ -491,25 +507,12 @@ StudyResult run_study(const PipelineInputs& in, const std::vector<StudyConfig>& 
     report(progress, "study", static_cast<double>(i) / static_cast<double>(configs.size()));
     check_cancelled(progress, "study");
     const auto t0 = std::chrono::steady_clock::now();
-    StudyEntry e;
-    try {
+    StudyEntry e = guarded_study_entry(c, [&] {
       PipelineResult r;
-      e = run_study_configuration(in, c, options.folds, &cache, &r, progress);
-      if (options.on_result) options.on_result(e, r);
-    } catch (const Error& err) {
-      if (err.kind() == ErrorKind::Cancelled) throw;
-      e = StudyEntry{};
-      e.config = c;
-      e.error = one_line(err.what());
-    } catch (const std::bad_alloc&) {
-      e = StudyEntry{};
-      e.config = c;
-      e.error = "out of memory";
-    } catch (const std::exception& err) {
-      e = StudyEntry{};
-      e.config = c;
-      e.error = one_line(err.what());
-    }
+      StudyEntry done = run_study_configuration(in, c, options.folds, &cache, &r, progress);
+      if (options.on_result) options.on_result(done, r);
+      return done;
+    });
     if (e.failed()) {
       e.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       if (options.on_failure) options.on_failure(e);

@@ -253,6 +253,11 @@ StudyResult rank_study_result(std::vector<StudyEntry> entries, int folds);
 nlohmann::json study_entry_json(const StudyEntry& entry);
 StudyEntry study_entry_from_json(const nlohmann::json& j);
 
+// Runs work() for one configuration: any error but cancelling (rethrown)
+// becomes the configuration's failed entry, its message on one line (out of
+// memory included), so that one configuration cannot stop a study.
+StudyEntry guarded_study_entry(const StudyConfig& config, const std::function<StudyEntry()>& work);
+
 // study.json: the axes, the rule, every entry's measures and rank (and its run
 // folder's name), the recommendation, the cache counts.
 nlohmann::json study_json(const StudyResult& result);
