@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # Fuzzes every reader (tests/fuzz, RELIABILITY.md) for SECONDS each (default
-# 30) in a clang build of its own ($CAGEX_FUZZ_BUILD_DIR, default build-fuzz),
+# 30) in the sanitized clang build ($CAGEX_FUZZ_BUILD_DIR, default build-asan,
+# the one scripts/sanitize.sh uses; scripts/configure-sanitized.sh),
 # starting from the seeds that the regular build's fuzz_make_seeds writes.
 # Fails on the first crash, sanitizer report, leak or timeout; the input that
-# caused it is kept in build-fuzz/findings/ (make it a regression test).
+# caused it is kept in build-asan/findings/ (make it a regression test).
 # Usage: scripts/fuzz.sh [SECONDS] [FORMAT...]
 set -euo pipefail
 top="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -12,16 +13,10 @@ shift || true
 formats=("$@")
 [ ${#formats[@]} -gt 0 ] || formats=(obj off ply stl om vtp project cage)
 build="${CAGEX_BUILD_DIR:-$top/build}"
-fuzz_build="${CAGEX_FUZZ_BUILD_DIR:-$top/build-fuzz}"
+fuzz_build="${CAGEX_FUZZ_BUILD_DIR:-${CAGEX_SANITIZE_BUILD_DIR:-$top/build-asan}}"
 "$top/scripts/install-deps.sh" --fuzz-tools
 "$top/scripts/build.sh" --target fuzz_make_seeds
-if [ ! -f "$fuzz_build/build.ninja" ]; then
-  launcher=()
-  command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
-  cmake -S "$top" -B "$fuzz_build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-    -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ "${launcher[@]}" \
-    -DCAGEX_FUZZ=ON -DCAGEX_BUILD_TESTS=OFF -DCAGEX_BUILD_BENCHMARKS=OFF -DCAGEX_BUILD_GUI=OFF >/dev/null
-fi
+"$top/scripts/configure-sanitized.sh" "$fuzz_build"
 cmake --build "$fuzz_build" --target $(printf 'fuzz_%s ' "${formats[@]}")
 seeds="$fuzz_build/seeds"
 rm -rf "$seeds"

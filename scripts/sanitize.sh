@@ -1,20 +1,16 @@
 #!/usr/bin/env bash
-# AddressSanitizer + UndefinedBehaviorSanitizer (GCC) build of the library,
+# AddressSanitizer + UndefinedBehaviorSanitizer (clang) build of the library,
 # the command line and the unit and CLI tests ($CAGEX_SANITIZE_BUILD_DIR,
-# default build-asan), then those tests, then valgrind on the VTP reader
-# tests of the regular build (RELIABILITY.md). Any report fails the run.
+# default build-asan, shared with scripts/fuzz.sh), then those tests, then
+# valgrind on the VTP reader tests of the regular build (RELIABILITY.md).
+# Any report fails the run. .ci/run runs it.
 # Usage: scripts/sanitize.sh [ctest arguments]
 set -euo pipefail
 top="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${CAGEX_BUILD_DIR:-$top/build}"
 asan_build="${CAGEX_SANITIZE_BUILD_DIR:-$top/build-asan}"
 "$top/scripts/install-deps.sh" --fuzz-tools
-if [ ! -f "$asan_build/build.ninja" ]; then
-  launcher=()
-  command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
-  cmake -S "$top" -B "$asan_build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo "${launcher[@]}" \
-    -DCAGEX_SANITIZE=address,undefined -DCAGEX_BUILD_GUI=OFF -DCAGEX_BUILD_BENCHMARKS=OFF >/dev/null
-fi
+"$top/scripts/configure-sanitized.sh" "$asan_build"
 # The unit tests, the command line and its tests (no GUI, no render tests:
 # VTK's OpenGL under Xvfb is not ours to sanitize).
 tests=$(cd "$asan_build" && ninja -t targets all | sed -n 's#^tests/unit/\([a-z_]*\): CXX_EXECUTABLE.*#\1#p' | sort -u)

@@ -36,6 +36,13 @@ TEST(Memory, LargeBlocksComeFromHugePages) {
   if (mode.empty() || mode.find("[never]") != std::string::npos)
     GTEST_SKIP() << "transparent huge pages are not available on this kernel";
   unsetenv("CAGEX_NO_HUGE_PAGES");
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "AddressSanitizer build: its allocator replaces glibc's malloc";
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+  GTEST_SKIP() << "AddressSanitizer build: its allocator replaces glibc's malloc";
+#endif
+#endif
   ASSERT_TRUE(cagex::prefer_huge_pages(std::size_t(96) << 20));
   const long before = anon_huge_kb();
   // A 64 MiB matrix-sized block, written once as a stage would.

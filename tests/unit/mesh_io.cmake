@@ -8,4 +8,4 @@ cagex_add_test(NAME mesh_io_shared_test SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/mesh
 # (truncations, random bytes, the fuzzer's crash input) one Error each.
 cagex_add_test(NAME om_reader_test SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/om_reader_test.cpp
   LIBS cagex_mesh OpenMeshCore LABELS unit TIMEOUT 120)
-set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/om_reader_test.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/om_reader_test.cpp PROPERTIES COMPILE_OPTIONS $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)

@@ -445,7 +445,9 @@ Section maps_section(const std::vector<RunData>& runs, const Figures& fig) {
       "the mean, "
       "median, 95th percentile and max are of all values, computed by the report from the run's "
       "meshes."));
-  for (const auto& [name, pictures] : fig.maps) {
+  for (const auto& [map_name, pictures] : fig.maps) {
+    // (A lambda cannot capture a structured binding before C++20: clang refuses it.)
+    const std::string& name = map_name;
     const auto range_it = std::find_if(fig.ranges.begin(), fig.ranges.end(),
                                        [&](auto& r) { return r.first == name; });
     std::string title = name;

@@ -8,5 +8,5 @@ cagex_target_defaults(cagex_cage)
 # CGAL's Garland-Heckbert quadric storage copies a default-constructed Eigen
 # 4x4 matrix, which trips GCC 12's -Wmaybe-uninitialized inside the library
 # headers (a false positive, not the project's code).
-set_source_files_properties(cage_builder.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
+set_source_files_properties(cage_builder.cpp PROPERTIES COMPILE_OPTIONS $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)
 cagex_cgal_sources(cage_builder.cpp cgal_checks.cpp)

@@ -8,7 +8,7 @@ target_link_libraries(cagex_coordinates PUBLIC cagex_mesh Eigen3::Eigen PRIVATE 
 cagex_target_defaults(cagex_coordinates)
 # Boost.Graph inside CGAL's feature detection trips GCC 12's
 # -Wmaybe-uninitialized (a false positive in the library headers).
-set_source_files_properties(harmonic_coordinates.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
+set_source_files_properties(harmonic_coordinates.cpp PROPERTIES COMPILE_OPTIONS $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)
 # The batched kernels need vectorisable sqrt and division: no errno, no
 # rounding-mode dependence (the global -frounding-math is for CGAL, which this
 # file does not use) and selects that may evaluate both sides; no FMA

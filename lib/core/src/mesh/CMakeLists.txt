@@ -13,4 +13,4 @@ target_link_libraries(cagex_mesh
 cagex_target_defaults(cagex_mesh)
 # OpenMesh's property vectors trip GCC 12's -Wmaybe-uninitialized inside the
 # library's headers (a false positive, not the project's code).
-set_source_files_properties(io/om.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
+set_source_files_properties(io/om.cpp PROPERTIES COMPILE_OPTIONS $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)

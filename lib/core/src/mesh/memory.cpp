@@ -9,10 +9,22 @@
 #include <sys/mman.h>
 #endif
 
+// AddressSanitizer (GCC defines __SANITIZE_ADDRESS__, clang has the feature).
+#if defined(__SANITIZE_ADDRESS__)
+#define CAGEX_ADDRESS_SANITIZER 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define CAGEX_ADDRESS_SANITIZER 1
+#endif
+#endif
+#ifndef CAGEX_ADDRESS_SANITIZER
+#define CAGEX_ADDRESS_SANITIZER 0
+#endif
+
 namespace cagex {
 
 bool prefer_huge_pages(std::size_t reserve_bytes) {
-#if defined(__linux__) && defined(__GLIBC__) && defined(MADV_HUGEPAGE)
+#if defined(__linux__) && defined(__GLIBC__) && defined(MADV_HUGEPAGE) && !CAGEX_ADDRESS_SANITIZER
   if (std::getenv("CAGEX_NO_HUGE_PAGES")) return false;
   // Large blocks from the heap (brk) instead of one mmap each, and never trim
   // the heap's top: the advised reserve stays mapped and is reused.

@@ -19,7 +19,8 @@ namespace cagex {
 // Debian default). Memory freed later stays in the process for reuse instead
 // of going back to the system until exit, so the resident size is the run's
 // high-water mark. Call once, first thing in main(); returns whether the
-// advice was accepted.
+// advice was accepted. Always false in an AddressSanitizer build (its
+// allocator replaces glibc's malloc, which mallopt tunes).
 bool prefer_huge_pages(std::size_t reserve_bytes = std::size_t(512) << 20);
 
 }  // namespace cagex
