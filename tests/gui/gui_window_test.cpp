@@ -20,8 +20,11 @@
 #include <QMenu>
 #include <QMenuBar>
 #include <QRegularExpression>
+#include <QElapsedTimer>
 #include <QSettings>
+#include <QStandardItemModel>
 #include <QTableWidget>
+#include <QTimer>
 #include <QToolBar>
 #include <QToolButton>
 #include <QtTest/QTest>
@@ -31,6 +34,9 @@
 #include <vtkActorCollection.h>
 #include <vtkCamera.h>
 #include <vtkGenericOpenGLRenderWindow.h>
+#include <vtkImageData.h>
+#include <vtkNew.h>
+#include <vtkWindowToImageFilter.h>
 #include <vtkPolyData.h>
 #include <vtkProperty.h>
 #include <vtkRenderWindowInteractor.h>
@@ -48,6 +54,8 @@
 #include <nlohmann/json.hpp>
 
 #include "cagex/pipeline/run_info.h"
+#include "cagex/quality/quality.h"
+#include "cagex/ui/histogram_view.h"
 #include "cagex/ui/log_panel.h"
 #include "cagex/ui/main_window.h"
 #include "cagex/ui/metrics_panel.h"
@@ -56,6 +64,7 @@
 #include "cagex/ui/render_view.h"
 #include "cagex/ui/stage_panel.h"
 #include "cagex/ui/surface_format.h"
+#include "cagex/ui/view_area.h"
 #include "test_support.h"
 
 using namespace cagex::ui;
@@ -299,7 +308,7 @@ TEST(GuiWindow, MenusReachEveryDockAndTheHelp) {
     if (top->text().remove('&') == "View") view_menu = top->menu();
   ASSERT_NE(view_menu, nullptr);
   ASSERT_GE(w->docks().size(), 3u);
-  ASSERT_EQ(w->docks().size(), 5u) << "Pipeline, Properties, Log, Study, Metrics";
+  ASSERT_EQ(w->docks().size(), 6u) << "Pipeline, Properties, Log, Study, Metrics, Histogram";
   for (QDockWidget* d : w->docks()) {
     // (A dock behind another's tab is shown but not visible: isHidden.)
     QAction* toggle = d->toggleViewAction();
@@ -709,4 +718,256 @@ int main(int argc, char** argv) {
   QApplication::setOrganizationName("cage-explorer-test");
   QApplication::setApplicationName("gui_window");
   return RUN_ALL_TESTS();
+}
+
+// The comparison's times are what each branch's stages cost (a stage that was
+// up to date counts its last run), in metrics.json's stage_seconds too;
+// warnings name their branch and stage, and an omega-only re-run does not
+// post the upstream stages' warnings again.
+TEST(GuiWindow, BranchTimesAreStageCostsAndWarningsNameTheirBranch) {
+  REQUIRE_EXAMPLE();
+  auto w = make_window();
+  ASSERT_TRUE(run_example(*w));
+  PipelineController* c = w->controller();
+  w->set_comparison(true);
+  // One refinement step cannot converge: the Refine stage warns, per branch.
+  ASSERT_TRUE(c->set_parameter(StageId::Refine, "refine.iterations", 1));
+  const int before = w->log_panel()->count();
+  ASSERT_TRUE(run(*w));
+  QStringList posted = w->log_panel()->entries().mid(before);
+  auto count_with = [](const QStringList& lines, const QString& text) {
+    int n = 0;
+    for (const QString& l : lines) n += l.contains(text) ? 1 : 0;
+    return n;
+  };
+  EXPECT_EQ(count_with(posted, "A (MVC, joint cage) / Refine: refinement stopped after 1 iterations"), 1)
+      << posted.join("\n").toStdString();
+  EXPECT_EQ(count_with(posted, "B (GC, joint cage) / Refine: refinement stopped after 1 iterations"), 1)
+      << posted.join("\n").toStdString();
+
+  auto stage_seconds = [](const BranchResults& r) {
+    std::map<std::string, double> out;
+    if (r.result)
+      for (const auto& [k, v] : r.result->stage_seconds) out[k] = v;
+    return out;
+  };
+  const auto a1 = stage_seconds(c->results(0)), b1 = stage_seconds(c->results(1));
+  for (const char* stage : {"align", "cage", "coordinates", "fit", "transfer", "refine", "optimize", "interpolate"}) {
+    EXPECT_TRUE(a1.count(stage)) << stage;
+    EXPECT_TRUE(b1.count(stage)) << stage;
+  }
+  double sum = 0;
+  for (const auto& [k, v] : a1) sum += v;
+  EXPECT_DOUBLE_EQ(c->results(0).seconds, sum);
+
+  // Omega only: Optimise and Interpolate run again; the others keep their
+  // cost, and Refine's warning is not posted again.
+  ASSERT_TRUE(c->set_parameter(StageId::Optimise, "detail.omega", 0.2));
+  const int before2 = w->log_panel()->count();
+  ASSERT_TRUE(run(*w));
+  posted = w->log_panel()->entries().mid(before2);
+  EXPECT_EQ(count_with(posted, "/ Refine:"), 0) << posted.join("\n").toStdString();
+  const auto a2 = stage_seconds(c->results(0)), b2 = stage_seconds(c->results(1));
+  for (const char* stage : {"align", "cage", "coordinates", "fit", "transfer", "refine"}) {
+    EXPECT_EQ(a2.at(stage), a1.at(stage)) << stage;
+    EXPECT_EQ(b2.at(stage), b1.at(stage)) << stage;
+  }
+  EXPECT_NE(a2.at("optimize"), a1.at("optimize"));
+  // The cost of the whole branch, not the wall time of what ran.
+  EXPECT_GT(c->results(0).seconds, c->results(0).run_seconds);
+  EXPECT_GT(c->results(0).seconds, a2.at("coordinates") + a2.at("optimize"));
+  // The exported metrics carry them.
+  cagex::test::TempDir dir("gui-branch-times");
+  ASSERT_TRUE(ExportMeshesReaction::export_to(*w, QString::fromStdString(dir.path().string())));
+  std::ifstream in(dir / "B" / "metrics.json");
+  const nlohmann::json m = nlohmann::json::parse(in);
+  ASSERT_TRUE(m.contains("stage_seconds"));
+  EXPECT_DOUBLE_EQ(m["stage_seconds"]["coordinates"].get<double>(), b2.at("coordinates"));
+}
+
+// Colour ranges: the range drawn is shown in the min/max fields, editable with
+// "fixed"; "symmetric" only for signed measures; a locked range stays across
+// animation frames; the error to the reference is not drawn on in-between
+// frames as if the final pose's answer were theirs.
+TEST(GuiWindow, ColourRangeFieldsLockAndSignedPresets) {
+  REQUIRE_EXAMPLE();
+  auto w = make_window();
+  ASSERT_TRUE(run_example(*w));
+  ViewArea* views = w->views();
+  auto* preset = w->findChild<QComboBox*>("range_preset");
+  auto* lo = w->findChild<QDoubleSpinBox*>("range_min");
+  auto* hi = w->findChild<QDoubleSpinBox*>("range_max");
+  ASSERT_TRUE(preset && lo && hi);
+  auto* model = qobject_cast<QStandardItemModel*>(preset->model());
+  ASSERT_TRUE(model);
+
+  // Signed measure: symmetric is offered and gives [-m, m].
+  w->set_colour_map(ColourMap::AreaDistortion);
+  EXPECT_TRUE(model->item(int(RangePreset::Symmetric))->isEnabled());
+  w->set_range_preset(RangePreset::Symmetric);
+  EXPECT_EQ(views->range_preset(), RangePreset::Symmetric);
+  EXPECT_DOUBLE_EQ(views->colour_range()[0], -views->colour_range()[1]);
+  // The fields show the range drawn, read-only outside "fixed".
+  EXPECT_FALSE(lo->isEnabled());
+  EXPECT_DOUBLE_EQ(lo->value(), std::round(views->colour_range()[0] * 1e6) / 1e6);
+  EXPECT_DOUBLE_EQ(hi->value(), std::round(views->colour_range()[1] * 1e6) / 1e6);
+  // An unsigned measure: symmetric is not offered and falls back to auto.
+  w->set_colour_map(ColourMap::DetailLoss);
+  EXPECT_FALSE(model->item(int(RangePreset::Symmetric))->isEnabled());
+  EXPECT_EQ(views->range_preset(), RangePreset::Auto);
+  w->set_range_preset(RangePreset::Symmetric);
+  EXPECT_EQ(views->range_preset(), RangePreset::Auto);
+  EXPECT_GE(views->colour_range()[0], 0.0);
+
+  // Fixed: the fields set the range; a reversed one is refused.
+  w->set_fixed_range(0.0, 0.004);
+  EXPECT_EQ(views->range_preset(), RangePreset::Fixed);
+  EXPECT_TRUE(lo->isEnabled() && hi->isEnabled());
+  EXPECT_EQ(views->colour_range(), (std::array<double, 2>{{0.0, 0.004}}));
+  const int warnings = w->log_panel()->count(1);
+  w->set_fixed_range(0.5, 0.1);
+  EXPECT_EQ(views->colour_range(), (std::array<double, 2>{{0.0, 0.004}}));
+  EXPECT_EQ(w->log_panel()->count(1), warnings + 1);
+  hi->setValue(0.002);
+  emit hi->editingFinished();
+  EXPECT_EQ(views->colour_range(), (std::array<double, 2>{{0.0, 0.002}}));
+
+  // Lock: the per-frame range of a percentile preset stays put.
+  w->set_colour_map(ColourMap::MeanCurvature);
+  w->set_range_preset(RangePreset::Percentile);
+  const int n = views->frame_count();
+  ASSERT_GE(n, 3);
+  views->set_frame(0);
+  const auto first = views->colour_range();
+  bool differs = false;
+  for (int f = 1; f < n; ++f) {
+    views->set_frame(f);
+    differs |= views->colour_range() != first;
+  }
+  ASSERT_TRUE(differs) << "the frames' percentile ranges are all equal: the lock test would prove nothing";
+  views->set_frame(0);
+  w->set_range_locked(true);
+  for (int f = 1; f < n; ++f) {
+    views->set_frame(f);
+    EXPECT_EQ(views->colour_range(), first) << "frame " << f;
+  }
+  w->set_range_locked(false);
+  views->set_frame(n - 1);
+  views->set_frame(0);
+  EXPECT_EQ(views->colour_range(), first);
+
+  // The error to the reference on an in-between frame: not drawn, said why.
+  w->set_colour_map(ColourMap::ErrorToReference);
+  views->set_frame(-1);
+  EXPECT_TRUE(views->colour_map_problem().isEmpty()) << views->colour_map_problem().toStdString();
+  views->set_frame(1);
+  EXPECT_TRUE(views->colour_map_problem().contains("final pose")) << views->colour_map_problem().toStdString();
+  views->set_frame(n - 1);
+  EXPECT_TRUE(views->colour_map_problem().isEmpty());
+}
+
+// The Histogram dock (a tab beside the Metrics): the colour map shown, per branch, on the
+// views' shared range, with its statistics; drawn by VTK's charts.
+TEST(GuiWindow, MetricsDockHistogramOfTheShownColourMap) {
+  REQUIRE_EXAMPLE();
+  auto w = make_window();
+  ASSERT_TRUE(run_example(*w));
+  w->set_comparison(true);
+  ASSERT_TRUE(run(*w));
+  HistogramView* h = w->histogram();
+  ASSERT_TRUE(h);
+  w->set_colour_map(ColourMap::None);
+  EXPECT_EQ(h->series_count(), 0);
+  w->set_colour_map(ColourMap::AreaDistortion);
+  ASSERT_EQ(h->series_count(), 2);
+  const int faces = int(w->controller()->results(0).t_op->GetNumberOfCells());
+  for (int b = 0; b < 2; ++b) {
+    const std::vector<double>& v = w->views()->shown_values(b);
+    ASSERT_EQ(int(v.size()), faces);
+    double total = 0;
+    for (double c : h->counts(b)) total += c;
+    EXPECT_EQ(total, double(faces));
+    const cagex::ValueStats s = cagex::value_stats(Eigen::Map<const Eigen::VectorXd>(v.data(), Eigen::Index(v.size())));
+    EXPECT_EQ(h->stats(b).mean, s.mean);
+    EXPECT_EQ(h->stats(b).p95, s.p95);
+  }
+  EXPECT_TRUE(h->summary().contains("A: MVC")) << h->summary().toStdString();
+  EXPECT_TRUE(h->summary().contains("B: GC")) << h->summary().toStdString();
+  EXPECT_TRUE(h->summary().contains("95th percentile"));
+  // The branches differ (MVC vs GC): not one series drawn twice.
+  EXPECT_NE(h->counts(0), h->counts(1));
+
+  // Drawn: the chart has bars in both branch colours.
+  dock(*w, "dock.histogram")->raise();
+  QApplication::processEvents();
+  h->chart_widget()->renderWindow()->Render();
+  vtkNew<vtkWindowToImageFilter> grab;
+  grab->SetInput(h->chart_widget()->renderWindow());
+  grab->ReadFrontBufferOff();
+  grab->Update();
+  vtkImageData* img = grab->GetOutput();
+  int dims[3];
+  img->GetDimensions(dims);
+  int blue = 0, orange = 0;
+  for (int y = 0; y < dims[1]; ++y)
+    for (int x = 0; x < dims[0]; ++x) {
+      const auto* p = static_cast<unsigned char*>(img->GetScalarPointer(x, y, 0));
+      blue += std::abs(p[0] - 0) < 30 && std::abs(p[1] - 114) < 30 && std::abs(p[2] - 178) < 30;
+      orange += std::abs(p[0] - 230) < 30 && std::abs(p[1] - 159) < 30 && std::abs(p[2] - 0) < 30;
+    }
+  EXPECT_GT(blue, 20);
+  EXPECT_GT(orange, 20);
+  ASSERT_TRUE(w->save_window_screenshot("gui_window_metrics_histogram.png"));
+}
+
+// Large models are coloured off the GUI thread (issue 18: no stall over
+// 50 ms): the switch returns at once with the plain mesh, a timer keeps
+// firing while the worker runs, and the colouring then appears and is kept
+// (a second switch back is immediate). Horse -> camel (21887 vertices).
+TEST(GuiWindow, LargeModelsAreColouredOffTheGuiThread) {
+  const std::filesystem::path data = cagex::test::shared_data_dir() / "sumner";
+  if (!std::filesystem::exists(data / "camel" / "camel-reference.obj"))
+    GTEST_SKIP() << "shared Sumner meshes not found under " << data;
+  auto w = make_window();
+  PipelineController* c = w->controller();
+  auto path = [&](const char* p) { return QString::fromStdString((data / p).string()); };
+  ASSERT_TRUE(c->load_input(InputSlot::S0, path("horse/horse-reference.obj")));
+  ASSERT_TRUE(c->load_input(InputSlot::S1, path("horse/horse-01.obj")));
+  ASSERT_TRUE(c->load_input(InputSlot::T0, path("camel/camel-reference.obj")));
+  ASSERT_TRUE(c->set_parameter(StageId::Interpolate, "interpolation.frames", 0));
+  ASSERT_TRUE(run(*w));
+  ViewArea* views = w->views();
+  ASSERT_TRUE(views->wait_for_colours(kRunTimeoutMs));
+
+  QElapsedTimer clock;
+  qint64 last = 0, longest = 0;
+  QTimer tick;
+  QObject::connect(&tick, &QTimer::timeout, [&] {
+    const qint64 now = clock.elapsed();
+    longest = std::max(longest, now - last);
+    last = now;
+  });
+  clock.start();
+  tick.start(5);
+  const qint64 before = clock.elapsed();
+  w->set_colour_map(ColourMap::AreaDistortion);
+  const qint64 switched = clock.elapsed() - before;
+  EXPECT_TRUE(views->colours_pending());
+  EXPECT_TRUE(views->shown_values(0).empty()) << "coloured before the worker ended?";
+  ASSERT_TRUE(views->wait_for_colours(kRunTimeoutMs));
+  tick.stop();
+  EXPECT_EQ(views->shown_values(0).size(), std::size_t(c->results(0).t_op->GetNumberOfCells()));
+  // Printed, not asserted on a shared machine: the issue's goal is < 50 ms.
+  std::printf("colour-map switch on the camel: returned after %lld ms, longest GUI gap %lld ms\n",
+              static_cast<long long>(switched), static_cast<long long>(longest));
+  EXPECT_LT(switched, 1000) << "the switch computed the map on the GUI thread?";
+  // Kept: back and forth without computing again (what is left of a switch
+  // is drawing the views, software OpenGL under Xvfb here).
+  w->set_colour_map(ColourMap::None);
+  QElapsedTimer again;
+  again.start();
+  w->set_colour_map(ColourMap::AreaDistortion);
+  std::printf("switch back to the kept colouring: %lld ms (redraw only)\n", static_cast<long long>(again.elapsed()));
+  EXPECT_FALSE(views->colours_pending());
+  EXPECT_FALSE(views->shown_values(0).empty());
 }

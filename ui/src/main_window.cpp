@@ -4,7 +4,10 @@
 #include <QAction>
 #include <QApplication>
 #include <QCloseEvent>
+#include <QCheckBox>
 #include <QComboBox>
+#include <QDoubleSpinBox>
+#include <QStandardItemModel>
 #include <QDialog>
 #include <QDialogButtonBox>
 #include <QDir>
@@ -33,6 +36,7 @@
 #include <QVBoxLayout>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <functional>
 #include <nlohmann/json.hpp>
@@ -41,6 +45,7 @@
 #include <vtkVersion.h>
 
 #include "cagex/pipeline/project.h"
+#include "cagex/ui/histogram_view.h"
 #include "cagex/pipeline/run_info.h"
 #include "cagex/ui/log_panel.h"
 #include "cagex/ui/metrics_panel.h"
@@ -195,9 +200,16 @@ void MainWindow::build_docks() {
   metrics_dock->setWidget(metrics_);
   addDockWidget(Qt::BottomDockWidgetArea, metrics_dock);
   tabifyDockWidget(log_dock, metrics_dock);
+  // The histogram of the colour map shown, per branch, a tab beside the metrics.
+  histogram_ = new HistogramView(this);
+  auto* histogram_dock = new QDockWidget("Histogram", this);
+  histogram_dock->setObjectName("dock.histogram");
+  histogram_dock->setWidget(histogram_);
+  addDockWidget(Qt::BottomDockWidgetArea, histogram_dock);
+  tabifyDockWidget(log_dock, histogram_dock);
   log_dock->raise();
 
-  docks_ = {graph_dock, panel_dock, log_dock, study_dock, metrics_dock};
+  docks_ = {graph_dock, panel_dock, log_dock, study_dock, metrics_dock, histogram_dock};
   lay_out_docks();
 }
 
@@ -234,6 +246,10 @@ void MainWindow::build_menus() {
   QAction* example = add(file, "Open the bundled &example", QKeySequence(Qt::CTRL | Qt::Key_E));
   new OpenExampleReaction(example, this);
   new ExportMeshesReaction(add(file, "E&xport result meshes...", QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_E)), this);
+  QAction* export_animation = add(file, "Export a&nimation...");
+  export_animation->setObjectName("file.export_animation");
+  new ExportAnimationReaction(export_animation, this);
+  file->setToolTipsVisible(true);  // a disabled action says why
   connect(add(file, "Export &metrics (CSV)..."), &QAction::triggered, this, [this] {
     const QString path = QFileDialog::getSaveFileName(this, "Export metrics", "metrics.csv", "CSV (*.csv)");
     if (!path.isEmpty()) export_metrics(path);
@@ -339,6 +355,37 @@ void MainWindow::build_menus() {
   connect(preset_box_, QOverload<int>::of(&QComboBox::currentIndexChanged), this,
           [this](int i) { set_range_preset(RangePreset(i)); });
   tools->addWidget(preset_box_);
+  // The range drawn; editable with the "fixed" preset.
+  auto range_field = [this](const char* name, const QString& tip) {
+    auto* box = new QDoubleSpinBox(this);
+    box->setObjectName(name);
+    box->setDecimals(6);
+    box->setRange(-1e12, 1e12);
+    box->setStepType(QAbstractSpinBox::AdaptiveDecimalStepType);
+    box->setKeyboardTracking(false);
+    box->setEnabled(false);
+    box->setMaximumWidth(90);
+    box->setToolTip(tip);
+    connect(box, &QDoubleSpinBox::editingFinished, this, [this] {
+      if (views_->range_preset() == RangePreset::Fixed) set_fixed_range(range_min_->value(), range_max_->value());
+    });
+    return box;
+  };
+  range_min_ = range_field("range_min", "Lowest value of the colour range (editable with the fixed preset)");
+  range_max_ = range_field("range_max", "Highest value of the colour range (editable with the fixed preset)");
+  tools->addWidget(range_min_);
+  tools->addWidget(range_max_);
+  range_lock_ = new QCheckBox("lock", this);
+  range_lock_->setObjectName("range_lock");
+  range_lock_->setToolTip("Keep the colour range across animation frames, branches and re-runs");
+  connect(range_lock_, &QCheckBox::toggled, this, [this](bool on) { set_range_locked(on); });
+  tools->addWidget(range_lock_);
+  connect(views_, &ViewArea::colour_values_changed, this, &MainWindow::update_histogram);
+  connect(views_, &ViewArea::colour_range_changed, this, [this](double lo, double hi) {
+    const QSignalBlocker block_min(range_min_), block_max(range_max_);
+    range_min_->setValue(lo);
+    range_max_->setValue(hi);
+  });
   tools->addWidget(new QLabel(" B: ", this));
   compare_coords_box_ = new QComboBox(this);
   compare_coords_box_->setObjectName("compare_coords");
@@ -552,6 +599,18 @@ void MainWindow::set_colour_map(ColourMap map) {
     colour_box_->setCurrentIndex(int(map));  // comes back here through the signal
     return;
   }
+  // "symmetric" is for signed measures only.
+  const bool is_signed = colour_map_is_signed(map) || map == ColourMap::None;
+  if (auto* model = qobject_cast<QStandardItemModel*>(preset_box_->model()))
+    if (QStandardItem* item = model->item(int(RangePreset::Symmetric))) {
+      item->setEnabled(is_signed);
+      item->setToolTip(is_signed ? QString() : QString("%1 is not signed").arg(colour_map_title(map)));
+    }
+  if (!is_signed && views_->range_preset() == RangePreset::Symmetric) {
+    const QSignalBlocker block(preset_box_);
+    preset_box_->setCurrentIndex(int(RangePreset::Auto));
+    views_->set_range_preset(RangePreset::Auto);
+  }
   views_->set_colour_map(map);
   if (!views_->colour_map_problem().isEmpty())
     log_->append(1, QString("%1: %2").arg(colour_map_title(map), views_->colour_map_problem()));
@@ -562,7 +621,54 @@ void MainWindow::set_range_preset(RangePreset preset) {
     preset_box_->setCurrentIndex(int(preset));
     return;
   }
+  if (preset == RangePreset::Symmetric && !colour_map_is_signed(views_->colour_map()) &&
+      views_->colour_map() != ColourMap::None) {
+    log_->append(1, QString("colour range: symmetric is for signed measures, %1 is not")
+                        .arg(colour_map_title(views_->colour_map())));
+    set_range_preset(RangePreset::Auto);
+    return;
+  }
+  range_min_->setEnabled(preset == RangePreset::Fixed);
+  range_max_->setEnabled(preset == RangePreset::Fixed);
+  // Fixed starts from the range shown.
   views_->set_range_preset(preset, views_->colour_range());
+}
+
+void MainWindow::update_histogram() {
+  std::vector<HistogramView::Series> series;
+  for (int b = 0; b < 2; ++b) {
+    const std::vector<double>& v = views_->shown_values(b);
+    if (v.empty()) continue;
+    HistogramView::Series s;
+    s.label = comparison() ? QString("%1: %2").arg(b == 0 ? "A" : "B", controller_->results(b).label)
+                           : QString("result");
+    s.values = Eigen::Map<const Eigen::VectorXd>(v.data(), Eigen::Index(v.size()));
+    series.push_back(std::move(s));
+  }
+  const std::array<double, 2> r = views_->colour_range();
+  histogram_->set_data(colour_map_title(views_->colour_map()), ScalarRange{r[0], r[1]}, series);
+}
+
+void MainWindow::set_fixed_range(double minimum, double maximum) {
+  if (!(minimum < maximum) || !std::isfinite(minimum) || !std::isfinite(maximum)) {
+    log_->append(1, QString("colour range: the minimum (%1) must be below the maximum (%2)").arg(minimum).arg(maximum));
+    return;
+  }
+  if (preset_box_->currentIndex() != int(RangePreset::Fixed)) {
+    const QSignalBlocker block(preset_box_);
+    preset_box_->setCurrentIndex(int(RangePreset::Fixed));
+  }
+  range_min_->setEnabled(true);
+  range_max_->setEnabled(true);
+  views_->set_range_preset(RangePreset::Fixed, {{minimum, maximum}});
+}
+
+void MainWindow::set_range_locked(bool on) {
+  if (range_lock_->isChecked() != on) {
+    range_lock_->setChecked(on);  // comes back here through the signal
+    return;
+  }
+  views_->set_range_locked(on);
 }
 
 bool MainWindow::export_metrics(const QString& path) {

@@ -1,7 +1,11 @@
 #include "cagex/ui/view_area.h"
 
+#include <QCoreApplication>
+#include <QElapsedTimer>
+#include <QEventLoop>
 #include <QGridLayout>
 #include <QPainter>
+#include <QThread>
 #include <QTimer>
 
 #include <algorithm>
@@ -43,6 +47,13 @@ ViewArea::ViewArea(const PipelineController* controller, QWidget* parent)
   }
   set_linked_cameras(true);
   relayout();
+}
+
+ViewArea::~ViewArea() {
+  if (colour_worker_) {
+    colour_worker_->wait();
+    delete colour_worker_;
+  }
 }
 
 bool ViewArea::is_visible_in_layout(int index) const {
@@ -168,6 +179,13 @@ void ViewArea::set_colour_map(ColourMap map) {
 void ViewArea::set_range_preset(RangePreset preset, std::array<double, 2> fixed) {
   preset_ = preset;
   fixed_ = fixed;
+  locked_valid_ = false;  // a new preset is a new range, locked again at once
+  refresh();
+}
+
+void ViewArea::set_range_locked(bool on) {
+  locked_ = on;
+  locked_valid_ = false;
   refresh();
 }
 
@@ -233,6 +251,84 @@ double width_of(vtkPolyData* mesh) {
 }
 }  // namespace
 
+ViewArea::ColourKey ViewArea::key_of(const ColourRequest& r) {
+  return {int(r.map), r.mesh.GetPointer(), r.rest.GetPointer(), r.reference.GetPointer()};
+}
+
+const Colouring* ViewArea::colouring(const ColourRequest& request, std::vector<ColourRequest>& missing) {
+  const ColourKey key = key_of(request);
+  auto it = colour_cache_.find(key);
+  if (it != colour_cache_.end()) return &it->second.colouring;
+  if (!request.mesh) return nullptr;
+  if (request.mesh->GetNumberOfPoints() >= kSyncVertices) {
+    for (const ColourRequest& m : missing)
+      if (key_of(m) == key) return nullptr;
+    missing.push_back(request);
+    return nullptr;
+  }
+  return remember(request, colour_mesh(request.map, request.mesh, request.rest, request.reference));
+}
+
+const Colouring* ViewArea::remember(const ColourRequest& request, Colouring c) {
+  const ColourKey key = key_of(request);
+  auto it = colour_cache_.find(key);
+  if (it != colour_cache_.end()) return &it->second.colouring;
+  // At most this many colourings are kept (the oldest go first).
+  constexpr std::size_t kCacheSize = 32;
+  while (colour_order_.size() >= kCacheSize) {
+    colour_cache_.erase(colour_order_.front());
+    colour_order_.pop_front();
+  }
+  colour_order_.push_back(key);
+  return &(colour_cache_[key] = CachedColouring{request, std::move(c)}).colouring;
+}
+
+void ViewArea::start_colour_worker(std::vector<ColourRequest> requests) {
+  if (colour_worker_ || requests.empty()) return;  // the end of the running job refreshes again
+  // The worker colours its own copies: the GUI thread keeps rendering the
+  // originals meanwhile. One copy per distinct mesh.
+  std::map<const vtkPolyData*, vtkSmartPointer<vtkPolyData>> copies;
+  auto copy = [&](const vtkSmartPointer<vtkPolyData>& m) -> vtkSmartPointer<vtkPolyData> {
+    if (!m) return nullptr;
+    auto& c = copies[m.GetPointer()];
+    if (!c) {
+      c = vtkSmartPointer<vtkPolyData>::New();
+      c->DeepCopy(m);
+    }
+    return c;
+  };
+  auto job = std::make_shared<std::vector<std::pair<ColourRequest, Colouring>>>();
+  std::vector<ColourRequest> copied;
+  for (const ColourRequest& r : requests) {
+    job->push_back({r, Colouring{}});
+    copied.push_back({r.map, copy(r.mesh), copy(r.rest), copy(r.reference)});
+  }
+  colour_job_ = job;
+  colour_worker_ = QThread::create([job, copied] {
+    for (std::size_t i = 0; i < copied.size(); ++i)
+      (*job)[i].second = colour_mesh(copied[i].map, copied[i].mesh, copied[i].rest, copied[i].reference);
+  });
+  connect(colour_worker_, &QThread::finished, this, &ViewArea::on_colours_done, Qt::QueuedConnection);
+  colour_worker_->start();
+}
+
+void ViewArea::on_colours_done() {
+  colour_worker_->wait();
+  delete colour_worker_;
+  colour_worker_ = nullptr;
+  for (auto& [request, c] : *colour_job_) remember(request, std::move(c));
+  colour_job_.reset();
+  refresh();  // shows them, and starts the next job for anything still missing
+}
+
+bool ViewArea::wait_for_colours(int msec) {
+  QElapsedTimer timer;
+  timer.start();
+  while (colour_worker_ && timer.elapsed() < msec)
+    QCoreApplication::processEvents(QEventLoop::AllEvents, 10);
+  return colour_worker_ == nullptr;
+}
+
 void ViewArea::request_refresh() {
   if (refresh_pending_) return;
   refresh_pending_ = true;
@@ -257,6 +353,10 @@ void ViewArea::refresh() {
                                               comparison_ ? frame_or_final(b, frame_) : nullptr}};
   map_problem_.clear();
   std::vector<const Colouring*> used;
+  std::vector<ColourRequest> missing;
+  // The reference is the final pose's answer: an animation frame between
+  // T0 and T_op is not compared with it as if it were its own.
+  const bool in_between = frame_ >= 0 && frame_ < frame_count() - 1;
   for (int i = Target; i < kViewCount; ++i) {
     if (!shown[i]) continue;
     if (map_ == ColourMap::None) continue;
@@ -264,7 +364,14 @@ void ViewArea::refresh() {
     const bool rest_only = i == Target && map_ != ColourMap::MeanCurvature &&
                            map_ != ColourMap::GaussianCurvature;
     if (rest_only) continue;
-    colourings[i] = colour_mesh(map_, shown[i], t0, reference);
+    if (map_ == ColourMap::ErrorToReference && in_between && (i == Result || i == Comparison)) {
+      map_problem_ = QString("the reference is the final pose's answer: the error is shown on T_op and the "
+                             "last frame, not on frame %1 of %2").arg(frame_ + 1).arg(frame_count());
+      continue;
+    }
+    const Colouring* cached = colouring({map_, shown[i], t0, reference}, missing);
+    if (!cached) continue;  // on the worker: the plain mesh until it ends
+    colourings[i] = *cached;
     if (!colourings[i].unavailable.isEmpty()) {
       map_problem_ = colourings[i].unavailable;
       colourings[i] = Colouring{};
@@ -279,7 +386,13 @@ void ViewArea::refresh() {
     diverging |= col->diverging;
     if (colormap.empty()) colormap = col->colormap;
   }
-  range_ = shared_range(preset_, used, fixed_);
+  if (!locked_ || !locked_valid_ || locked_map_ != map_) {
+    if (coloured || !locked_) range_ = shared_range(preset_, used, fixed_);
+    if (locked_ && coloured) {
+      locked_valid_ = true;
+      locked_map_ = map_;
+    }
+  }
   vtkSmartPointer<vtkLookupTable> lut = coloured ? make_lookup_table(diverging, range_, colormap) : nullptr;
 
   auto item = [](vtkPolyData* mesh, bool cage, double dx = 0) {
@@ -309,17 +422,20 @@ void ViewArea::refresh() {
     if (!r.t_op) return QString();
     // One number a line: a narrow view of the 2x2 layout keeps them all.
     QString text = QString("time %1 s").arg(r.seconds, 0, 'f', 3);
-    Colouring area = colour_mesh(ColourMap::AreaDistortion, r.t_op, t0, nullptr);
-    if (area.unavailable.isEmpty() && !area.values.empty()) {
+    const Colouring* area = colouring({ColourMap::AreaDistortion, r.t_op, t0, nullptr}, missing);
+    if (!area) {
+      text += "\nmean |log2 area ratio| ...";
+    } else if (area->unavailable.isEmpty() && !area->values.empty()) {
       double sum = 0;
-      for (double v : area.values) sum += std::abs(v);
-      text += QString("\nmean |log2 area ratio| %1").arg(sum / area.values.size(), 0, 'g', 3);
+      for (double v : area->values) sum += std::abs(v);
+      text += QString("\nmean |log2 area ratio| %1").arg(sum / area->values.size(), 0, 'g', 3);
     }
-    // The run's own number (cagex::reference_error, as in metrics.json).
+    // The run's own number (cagex::reference_error, as in metrics.json): the
+    // final result's, whatever frame is shown.
     if (r.result && !r.result->targets.empty()) {
       const cagex::TargetResult& t = r.result->targets[0];
       const auto& e = t.optimized ? t.error_optimized : t.refined ? t.error_refined : t.error;
-      if (e) text += QString("\nRMS error / diag %1").arg(e->rms, 0, 'g', 3);
+      if (e) text += QString("\nRMS error / diag %1%2").arg(e->rms, 0, 'g', 3).arg(in_between ? " (T_op)" : "");
     }
     return text;
   };
@@ -328,6 +444,11 @@ void ViewArea::refresh() {
   for (int i = 0; i < kViewCount; ++i)
     views_[i]->set_colouring(i >= Target && colourings[i].mesh ? lut.GetPointer() : nullptr,
                              colour_map_title(map_));
+  start_colour_worker(std::move(missing));
+  if (coloured) emit colour_range_changed(range_[0], range_[1]);
+  shown_values_[0] = colourings[Result].values;
+  shown_values_[1] = comparison_ ? colourings[Comparison].values : std::vector<double>{};
+  emit colour_values_changed();
   // Fit the cameras when the shown models change (new inputs, new
   // alignment) and when a target's first results come (its deformed cage).
   const bool new_target = t0 && t0 != fitted_target_;

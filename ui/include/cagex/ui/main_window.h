@@ -14,7 +14,9 @@
 #include "cagex/ui/pipeline_controller.h"
 #include "cagex/ui/view_area.h"
 
+class QCheckBox;
 class QComboBox;
+class QDoubleSpinBox;
 class QDockWidget;
 class QLabel;
 class QMenu;
@@ -24,6 +26,7 @@ class QToolButton;
 
 namespace cagex::ui {
 
+class HistogramView;
 class LogPanel;
 class StudyPanel;
 class MetricsPanel;
@@ -51,6 +54,7 @@ class MainWindow : public QMainWindow {
   LogPanel* log_panel() const { return log_; }
   StudyPanel* study_panel() const { return study_; }
   MetricsPanel* metrics_panel() const { return metrics_; }
+  HistogramView* histogram() const { return histogram_; }
   // The Metrics dock's table as CSV (File > Export metrics, --export-metrics).
   bool export_metrics(const QString& path);
   TimelineWidget* timeline() const { return timeline_; }
@@ -91,6 +95,11 @@ class MainWindow : public QMainWindow {
   void set_colour_map(ColourMap map);
   ColourMap colour_map() const { return views_->colour_map(); }
   void set_range_preset(RangePreset preset);
+  // The "fixed" preset with this range (the toolbar's min and max fields).
+  void set_fixed_range(double minimum, double maximum);
+  void set_range_locked(bool on);
+  // The Metrics dock's histogram from the colour map shown.
+  void update_histogram();
   void set_comparison(bool on);
   bool comparison() const { return controller_->comparison(); }
   void set_layout_mode(ViewLayout layout);
@@ -124,6 +133,7 @@ class MainWindow : public QMainWindow {
   LogPanel* log_ = nullptr;
   StudyPanel* study_ = nullptr;
   MetricsPanel* metrics_ = nullptr;
+  HistogramView* histogram_ = nullptr;
   TimelineWidget* timeline_ = nullptr;
   QStackedWidget* panel_stack_ = nullptr;
   std::array<StagePanel*, kStageCount> panels_{};
@@ -132,6 +142,9 @@ class MainWindow : public QMainWindow {
   QLabel* status_text_ = nullptr;
   QComboBox* colour_box_ = nullptr;
   QComboBox* preset_box_ = nullptr;
+  QDoubleSpinBox* range_min_ = nullptr;
+  QDoubleSpinBox* range_max_ = nullptr;
+  QCheckBox* range_lock_ = nullptr;
   QComboBox* compare_coords_box_ = nullptr;
   QComboBox* compare_cage_box_ = nullptr;
   QMenu* recent_menu_ = nullptr;
