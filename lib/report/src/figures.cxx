@@ -15,7 +15,6 @@
 #include <vtkRenderer.h>
 #include <vtkTable.h>
 #include <vtkTextProperty.h>
-#include <vtkWindowToImageFilter.h>
 
 #include <algorithm>
 #include <array>
@@ -187,13 +186,7 @@ void write_histogram(const std::string& title, const std::string& unit, const Sc
   ax->SetNotation(std::max(std::abs(lo), std::abs(hi)) < 0.01 ? vtkAxis::SCIENTIFIC_NOTATION
                                                               : vtkAxis::STANDARD_NOTATION);
   ax->SetPrecision(2);
-  window->Render();
-  auto grab = vtkSmartPointer<vtkWindowToImageFilter>::New();
-  grab->SetInput(window);
-  grab->SetInputBufferTypeToRGB();
-  grab->ReadFrontBufferOff();
-  grab->Update();
-  vtk::write_png(grab->GetOutput(), path);
+  vtk::write_png(vtk::capture_window(window), path);
   window->Finalize();
 }
 

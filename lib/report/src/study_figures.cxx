@@ -3,6 +3,7 @@
 // the report's fixed camera (the principal view of T0), coloured by the error
 // to the reference with the mean offset removed on one shared range; and the
 // ranking as a bar chart drawn by VTK's charts (vtkChartXY, vtkPlotBar).
+#include <vtkImageData.h>
 #include <vtkAxis.h>
 #include <vtkChartLegend.h>
 #include <vtkChartXY.h>
@@ -19,7 +20,6 @@
 #include <vtkStringArray.h>
 #include <vtkTable.h>
 #include <vtkTextProperty.h>
-#include <vtkWindowToImageFilter.h>
 
 #include <algorithm>
 #include <fstream>
@@ -250,14 +250,8 @@ StudyFigures render_study_figures(const json& study, const fs::path& dir, const 
     }
     ay->SetBehavior(vtkAxis::FIXED);
     ay->SetRange(0.0, top * 1.45);  // room for the legend above the bars
-    window->Render();
-    auto grab = vtkSmartPointer<vtkWindowToImageFilter>::New();
-    grab->SetInput(window);
-    grab->SetInputBufferTypeToRGB();
-    grab->ReadFrontBufferOff();
-    grab->Update();
     const fs::path path = images_dir / "ranking_chart.png";
-    vtk::write_png(grab->GetOutput(), path);
+    vtk::write_png(vtk::capture_window(window), path);
     window->Finalize();
     fig.chart = picture_file(images_dir, path, "the ranking as a bar chart");
     fig.chart_caption =

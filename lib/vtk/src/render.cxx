@@ -246,8 +246,13 @@ vtkSmartPointer<vtkImageData> render_panels(const std::vector<RenderPanel>& pane
   camera->Zoom(options.zoom);
   if (options.shift_up != 0.0) camera->SetWindowCenter(0.0, -2.0 * options.shift_up);
   for (auto& r : renderers) r->ResetCameraClippingRange(bounds);
-  window->Render();
+  vtkSmartPointer<vtkImageData> image = capture_window(window);
+  window->Finalize();
+  return image;
+}
 
+vtkSmartPointer<vtkImageData> capture_window(vtkRenderWindow* window) {
+  window->Render();
   auto grab = vtkSmartPointer<vtkWindowToImageFilter>::New();
   grab->SetInput(window);
   grab->SetInputBufferTypeToRGB();
@@ -255,7 +260,6 @@ vtkSmartPointer<vtkImageData> render_panels(const std::vector<RenderPanel>& pane
   grab->Update();
   auto image = vtkSmartPointer<vtkImageData>::New();
   image->DeepCopy(grab->GetOutput());
-  window->Finalize();
   return image;
 }
 

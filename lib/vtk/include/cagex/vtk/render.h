@@ -20,6 +20,7 @@
 #include <vtkPolyData.h>
 
 class vtkImageData;
+class vtkRenderWindow;
 
 
 namespace cagex::vtk {
@@ -84,6 +85,10 @@ void require_display();
 // empty mesh, Error(Unavailable) without an X display.
 vtkSmartPointer<vtkImageData> render_panels(const std::vector<RenderPanel>& panels,
                                             const RenderOptions& options = {});
+
+// Renders window and returns a copy of its back buffer as RGB (what
+// render_panels, the report's charts and the study's figures save).
+vtkSmartPointer<vtkImageData> capture_window(vtkRenderWindow* window);
 
 // Writes image as PNG (atomically: temporary file, then rename); throws
 // Error(IoError) when it cannot.
