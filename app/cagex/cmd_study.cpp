@@ -12,6 +12,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
@@ -220,7 +221,7 @@ void progress_line(const StudyArgs& a, std::size_t done, std::size_t total, cons
       const cagex::StudyMeasures& m = e.measures;
       os << "cv residual " << m.cv_residual_relative;
       if (m.error_rms) os << ", error " << *m.error_rms_offset_removed << " (raw " << *m.error_rms << ")";
-      os << ", folded " << m.inverted_faces << " (" << e.seconds << " s)";
+      os << ", folded " << m.inverted_faces << " (" << std::round(e.seconds * 100) / 100 << " s)";
     }
     std::cerr << os.str() << "\n";
   }
@@ -267,7 +268,7 @@ void run_in_process(const StudyArgs& a, CLI::App* sub) {
   if (!a.quiet) {
     std::cout << result.recommendation << "\n";
     std::cout << "wrote " << result.ranked.size() << " run folders to " << (out / "runs").string() << " and "
-              << (out / "study.json").string() << " (" << result.seconds << " s)\n";
+              << (out / "study.json").string() << " (" << std::round(result.seconds * 100) / 100 << " s)\n";
   }
   write_report(out, a);
   report_failures(result);
