@@ -372,6 +372,9 @@ void MainWindow::build_menus() {
     box->setKeyboardTracking(false);
     box->setEnabled(false);
     box->setMaximumWidth(90);
+    // No colour map, no range: a dash rather than a made-up 0.
+    box->setSpecialValueText("-");
+    box->setValue(box->minimum());
     box->setToolTip(tip);
     connect(box, &QDoubleSpinBox::editingFinished, this, [this] {
       if (views_->range_preset() == RangePreset::Fixed) set_fixed_range(range_min_->value(), range_max_->value());
@@ -620,6 +623,11 @@ void MainWindow::set_colour_map(ColourMap map) {
     views_->set_range_preset(RangePreset::Auto);
   }
   views_->set_colour_map(map);
+  if (map == ColourMap::None) {
+    const QSignalBlocker block_min(range_min_), block_max(range_max_);
+    range_min_->setValue(range_min_->minimum());
+    range_max_->setValue(range_max_->minimum());
+  }
   if (!views_->colour_map_problem().isEmpty())
     log_->append(1, QString("%1: %2").arg(colour_map_title(map), views_->colour_map_problem()));
 }
