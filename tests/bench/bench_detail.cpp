@@ -79,6 +79,35 @@ void BM_DetailOptimization(benchmark::State& state, const std::string& name) {
   state.counters["peak_rss_MiB"] = peak_rss_mib();
 }
 
+// The window's omega slider: the same T0, another omega. A new optimiser per
+// change (before) against DetailOptimizer::set_options (the numeric
+// factorisation only), then the optimisation itself.
+void BM_DetailOmegaChange(benchmark::State& state, const std::string& name, bool reuse) {
+  const Pair* p = load(name);
+  if (!p) {
+    state.SkipWithError(("shared data missing for " + name).c_str());
+    return;
+  }
+  cagex::DetailOptions o;
+  cagex::DetailOptimizer kept(p->T0, o);
+  cagex::DetailResult r;
+  int k = 0;
+  for (auto _ : state) {
+    o.omega = (k++ % 2) ? 0.1 : 0.2;
+    if (reuse) {
+      kept.set_options(o);
+      r = kept.optimize(p->T1_soft);
+    } else {
+      r = cagex::DetailOptimizer(p->T0, o).optimize(p->T1_soft);
+    }
+    benchmark::DoNotOptimize(r.X.data());
+  }
+  state.counters["vertices"] = p->T0.num_vertices();
+  state.counters["iterations"] = r.iterations;
+  state.counters["s_factorize"] = r.seconds_factorize;
+  state.counters["s_solve"] = r.seconds_solve;
+}
+
 void BM_Interpolation(benchmark::State& state, const std::string& name, cagex::InterpolationMethod method) {
   const Pair* p = load(name);
   if (!p) {
@@ -111,6 +140,10 @@ void BM_Interpolation(benchmark::State& state, const std::string& name, cagex::I
 using M = cagex::InterpolationMethod;
 BENCHMARK_CAPTURE(BM_DetailOptimization, horse, std::string("horse"))->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_DetailOptimization, elephant, std::string("elephant"))->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_DetailOmegaChange, horse_new, std::string("horse"), false)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_DetailOmegaChange, horse_reuse, std::string("horse"), true)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_DetailOmegaChange, elephant_new, std::string("elephant"), false)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_DetailOmegaChange, elephant_reuse, std::string("elephant"), true)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Interpolation, horse_arap, std::string("horse"), M::Arap)->Arg(3)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Interpolation, horse_geodesic, std::string("horse"), M::Geodesic)->Arg(3)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Interpolation, elephant_arap, std::string("elephant"), M::Arap)->Arg(8)->Unit(benchmark::kMillisecond);

@@ -210,6 +210,37 @@ TEST(StageFilters, WarningsBelongToTheStageThatRaisedThem) {
   EXPECT_EQ(cv::warnings_of(t1), std::vector<std::string>{"upstream: 3 faces of T1 are inverted"});
 }
 
+// Issue 18: an omega change (the window's slider) keeps the optimiser of the
+// same T0 and only refactorises; the result equals a fresh optimisation bit
+// for bit. Another T0 builds a new one.
+TEST(StageFilters, DetailFilterReusesItsOptimiserForAnotherOmega) {
+  auto t0 = producer(kT0);
+  const SurfaceMesh T1 = cagex::test::bent(kT0, 3.0);
+  auto t1p = producer(T1);
+  vtkNew<vtkDetailOptimizationFilter> detail;
+  detail->SetInputConnection(t0->GetOutputPort());
+  detail->SetTransferredConnection(t1p->GetOutputPort());
+  detail->Update();
+  EXPECT_EQ(detail->GetOptimizersBuilt(), 1);
+  cagex::DetailOptions o;
+  for (double omega : {0.3, 0.05}) {
+    o.omega = omega;
+    detail->SetOptions(o);
+    detail->Update();
+    const cagex::DetailStage fresh = cagex::optimize_target(kT0, T1, o);
+    EXPECT_TRUE(cv::from_polydata(detail->GetOutput(), "T_op").V == fresh.T_op.V) << "omega " << omega;
+    EXPECT_EQ(detail->GetResult().iterations, fresh.detail.iterations);
+  }
+  EXPECT_EQ(detail->GetOptimizersBuilt(), 1);
+  EXPECT_EQ(detail->GetOptimizersReused(), 2);
+  SurfaceMesh other = kT0;
+  other.V *= 2.0;
+  auto t0b = producer(other);
+  detail->SetInputConnection(t0b->GetOutputPort());
+  detail->Update();
+  EXPECT_EQ(detail->GetOptimizersBuilt(), 2);
+}
+
 }  // namespace
 
 namespace {

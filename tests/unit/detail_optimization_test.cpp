@@ -94,6 +94,31 @@ TEST(DetailOptimization, WorksOnQuadOpenAndMultiComponentMeshes) {
   }
 }
 
+// set_options (another omega) refactorises on the kept analysis: the same
+// result as a new optimiser, bit for bit; a bad omega is refused and leaves
+// the optimiser as it was.
+TEST(DetailOptimization, SetOptionsEqualsAFreshOptimiser) {
+  const SurfaceMesh T0 = noisy_sphere(3, 0.03);
+  const Eigen::MatrixX3d T1 = smoothed(T0, 10);
+  DetailOptimizer optimizer(T0);
+  const DetailResult first = optimizer.optimize(T1);
+  DetailOptions o;
+  o.omega = 0.4;
+  optimizer.set_options(o);
+  EXPECT_TRUE(optimizer.optimize(T1).X == optimize_detail(T0, T1, o).X);
+  EXPECT_TRUE(optimizer.detail_loss(T1).isApprox(detail_loss(T0, T1), 1e-12));
+  DetailOptions bad = o;
+  bad.omega = -1;
+  EXPECT_THROW(optimizer.set_options(bad), Error);
+  EXPECT_EQ(optimizer.options().omega, 0.4);
+  optimizer.set_options(DetailOptions{});
+  EXPECT_TRUE(optimizer.optimize(T1).X == first.X);
+  DetailOptions other_laplacian;
+  other_laplacian.laplacian.clamp_fraction *= 2;
+  EXPECT_FALSE(DetailOptimizer::reusable(DetailOptions{}, other_laplacian));
+  EXPECT_THROW(optimizer.set_options(other_laplacian), Error);
+}
+
 TEST(DetailOptimization, ScaleInvariant) {
   const SurfaceMesh T0 = noisy_sphere(2, 0.03);
   const Eigen::MatrixX3d T1 = smoothed(T0, 5);

@@ -16,6 +16,14 @@
 vtkStandardNewMacro(vtkDetailOptimizationFilter);
 
 vtkDetailOptimizationFilter::vtkDetailOptimizationFilter() { this->SetNumberOfInputPorts(2); }
+vtkDetailOptimizationFilter::~vtkDetailOptimizationFilter() = default;
+
+namespace {
+bool same_mesh(const cagex::SurfaceMesh& a, const cagex::SurfaceMesh& b) {
+  return a.V.rows() == b.V.rows() && a.V == b.V && a.face_starts() == b.face_starts() &&
+         a.face_vertices() == b.face_vertices();
+}
+}  // namespace
 
 int vtkDetailOptimizationFilter::RequestData(vtkInformation*, vtkInformationVector** in, vtkInformationVector* out) {
   vtkPolyData* t0 = vtkPolyData::GetData(in[0]);
@@ -32,12 +40,25 @@ int vtkDetailOptimizationFilter::RequestData(vtkInformation*, vtkInformationVect
     this->InvertedFaces = 0;
     this->Warnings.clear();
     if (!this->Enabled) return;
-    const cagex::SurfaceMesh rest = cv::from_polydata(t0, "T0");
+    cagex::SurfaceMesh rest = cv::from_polydata(t0, "T0");
     cv::AlgorithmProgress progress(this);
-    cagex::DetailStage st = cagex::optimize_target(rest, cv::from_polydata(t1, "T1"), this->Options, &progress);
+    // The same T0 (an omega change, or a re-run of the stages after it): the
+    // optimiser is kept and only refactorised for a new omega.
+    if (this->Optimizer && same_mesh(rest, this->CachedT0) &&
+        cagex::DetailOptimizer::reusable(this->Optimizer->options(), this->Options)) {
+      this->Optimizer->set_options(this->Options);
+      ++this->OptimizersReused;
+    } else {
+      this->Optimizer.reset();
+      this->CachedT0 = std::move(rest);
+      this->Optimizer = std::make_unique<cagex::DetailOptimizer>(this->CachedT0, this->Options, &progress);
+      ++this->OptimizersBuilt;
+    }
+    cagex::DetailStage st =
+        cagex::optimize_target(this->CachedT0, cv::from_polydata(t1, "T1"), *this->Optimizer, {}, &progress);
     cv::set_points(output, st.T_op.V);
     cv::attach_map(output, cagex::magnitude_map("detail_loss", "Detail loss | |Lx| - |L x0| |",
-                                                cagex::detail_loss(rest, st.T_op.V, this->Options.laplacian)));
+                                                this->Optimizer->detail_loss(st.T_op.V)));
     auto energy = vtkSmartPointer<vtkDoubleArray>::New();
     energy->SetName("detail_energy");
     for (double e : st.detail.energy) energy->InsertNextValue(e);

@@ -64,6 +64,7 @@ struct DetailOptimizer::Impl {
   DetailOptions options;
   double w2 = 0.0;
   RowSparse L_rows, Lt_rows;
+  Eigen::SparseMatrix<double> Lt;  // kept for set_options' refactorisation
   detail::SparseCholesky cholesky;
   Eigen::VectorXd r, sign;
   Eigen::MatrixX3d N0;
@@ -89,11 +90,12 @@ DetailOptimizer::DetailOptimizer(const SurfaceMesh& T0, const DetailOptions& opt
   m.w2 = options.omega * options.omega;
   const auto t0 = Clock::now();
   const Eigen::SparseMatrix<double> L = row_normalized_laplacian(T0, options.laplacian);
-  const Eigen::SparseMatrix<double> Lt = L.transpose();
+  Eigen::SparseMatrix<double> Lt = L.transpose();
   m.L_rows = L;  // for the parallel products of the iterations
   m.Lt_rows = Lt;
+  m.Lt = Lt;
   // L^T L + omega^2 I, factorised from L^T without forming the product.
-  if (!m.cholesky.factorize_normal(Lt, m.w2))
+  if (!m.cholesky.factorize_normal(m.Lt, m.w2))
     throw Error(ErrorKind::NumericalFailure,
                 "optimize_detail: factorisation of L^T L + omega^2 I failed (" +
                     std::to_string(nv) + " vertices)");
@@ -109,6 +111,48 @@ DetailOptimizer::DetailOptimizer(const SurfaceMesh& T0, const DetailOptions& opt
     // Only a clear sign counts (|cos| > 0.5); otherwise no flip test.
     m.sign(v) = along > 0.5 * m.r(v) ? 1.0 : (along < -0.5 * m.r(v) ? -1.0 : 0.0);
   }
+}
+
+const DetailOptions& DetailOptimizer::options() const { return impl_->options; }
+
+bool DetailOptimizer::reusable(const DetailOptions& a, const DetailOptions& b) {
+  return a.laplacian.clamp_fraction == b.laplacian.clamp_fraction;
+}
+
+void DetailOptimizer::set_options(const DetailOptions& options) {
+  Impl& m = *impl_;
+  if (!reusable(m.options, options))
+    throw Error(ErrorKind::InvalidArgument, "optimize_detail: another Laplacian needs a new optimiser");
+  if (!(options.omega > 0) || !std::isfinite(options.omega))
+    throw Error(ErrorKind::InvalidArgument,
+                "optimize_detail: omega must be positive, got " + std::to_string(options.omega));
+  if (options.max_iterations < 0)
+    throw Error(ErrorKind::InvalidArgument, "optimize_detail: max_iterations must be >= 0");
+  if (options.omega != m.options.omega) {
+    const auto t0 = Clock::now();
+    const double w2 = options.omega * options.omega;
+    if (!m.cholesky.refactorize_normal(m.Lt, w2)) {
+      // Put the old factorisation back (it succeeded before).
+      m.cholesky.refactorize_normal(m.Lt, m.w2);
+      throw Error(ErrorKind::NumericalFailure,
+                  "optimize_detail: factorisation of L^T L + omega^2 I failed (" +
+                      std::to_string(m.T0.num_vertices()) + " vertices)");
+    }
+    m.w2 = w2;
+    m.seconds_factorize = seconds_since(t0);
+  }
+  m.options = options;
+}
+
+Eigen::VectorXd DetailOptimizer::detail_loss(const Eigen::MatrixX3d& X) const {
+  const Impl& m = *impl_;
+  if (X.rows() != m.T0.num_vertices())
+    throw Error(ErrorKind::Mismatch, "detail_loss: positions have " + std::to_string(X.rows()) +
+                                         " rows, T0 has " + std::to_string(m.T0.num_vertices()) +
+                                         " vertices");
+  Eigen::MatrixX3d LX;
+  multiply(m.L_rows, X, LX);
+  return (row_norms(LX) - m.r).cwiseAbs();
 }
 
 DetailResult optimize_detail(const SurfaceMesh& T0, const Eigen::MatrixX3d& T1,

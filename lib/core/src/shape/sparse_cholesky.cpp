@@ -200,6 +200,20 @@ bool SparseCholesky::factorize_normal(const Eigen::SparseMatrix<double>& A, doub
   return factorize(K);
 }
 
+bool SparseCholesky::refactorize_normal(const Eigen::SparseMatrix<double>& A, double beta) {
+#ifdef CAGEX_HAVE_CHOLMOD
+  if (impl_->use_cholmod) {
+    if (!impl_->normal) return factorize_normal(A, beta);
+    return impl_->cholmod.factorize_normal(A, beta);
+  }
+#endif
+  Eigen::SparseMatrix<double> K = A * A.transpose();
+  Eigen::SparseMatrix<double> I(K.rows(), K.cols());
+  I.setIdentity();
+  K += beta * I;
+  return factorize(K);  // the pattern of analyze() above
+}
+
 const char* SparseCholesky::backend() const { return impl_->use_cholmod ? "cholmod" : "eigen-simplicial-llt"; }
 
 }  // namespace cagex::detail

@@ -30,6 +30,9 @@ class SparseCholesky {
   // Analyses and factorises A A^T + beta I (A n by m, any pattern) without
   // forming A A^T when CHOLMOD is used; false when not positive definite.
   bool factorize_normal(const Eigen::SparseMatrix<double>& A, double beta);
+  // The numeric factorisation of A A^T + beta I again, with the analysis of
+  // the last factorize_normal() (same A pattern, another beta or values).
+  bool refactorize_normal(const Eigen::SparseMatrix<double>& A, double beta);
   // B  n by k right-hand sides.
   Eigen::MatrixXd solve(const Eigen::MatrixXd& B) const;
   // The same into X, reusing the solver's workspace between calls (for many

@@ -87,6 +87,17 @@ class DetailOptimizer {
   DetailOptimizer& operator=(const DetailOptimizer&) = delete;
   DetailResult optimize(const Eigen::MatrixX3d& T1, const Eigen::MatrixX3d& warm_start = {},
                         Progress* progress = nullptr) const;
+  // Another omega (the window's slider): only the numeric factorisation of
+  // L^T L + omega^2 I is redone (the Laplacian, the detail magnitudes and the
+  // symbolic analysis are kept); the other options are replaced too. Throws
+  // as the constructor; on a throw the optimiser keeps its old omega.
+  void set_options(const DetailOptions& options);
+  const DetailOptions& options() const;
+  // True when an optimiser made with `a` can take `b` by set_options (only
+  // omega and the iteration settings differ, not the Laplacian).
+  static bool reusable(const DetailOptions& a, const DetailOptions& b);
+  // detail_loss(T0, X) with this optimiser's Laplacian (no rebuild).
+  Eigen::VectorXd detail_loss(const Eigen::MatrixX3d& X) const;
 
  private:
   struct Impl;

@@ -7,6 +7,7 @@
 
 #include <vtkPolyDataAlgorithm.h>
 
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -35,10 +36,15 @@ class CAGEX_VTK_EXPORT vtkDetailOptimizationFilter : public vtkPolyDataAlgorithm
   int GetInvertedFaces() const { return this->InvertedFaces; }
   const std::vector<std::string>& GetWarnings() const { return this->Warnings; }
   void SetTransferredConnection(vtkAlgorithmOutput* o) { this->SetInputConnection(1, o); }
+  // How many times RequestData built a new optimiser (Laplacian, analysis and
+  // factorisation) and how many reused the last one: a run on the same T0
+  // with another omega refactorises numerically only (the window's slider).
+  int GetOptimizersBuilt() const { return this->OptimizersBuilt; }
+  int GetOptimizersReused() const { return this->OptimizersReused; }
 
  protected:
   vtkDetailOptimizationFilter();
-  ~vtkDetailOptimizationFilter() override = default;
+  ~vtkDetailOptimizationFilter() override;
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
 
   cagex::DetailOptions Options;
@@ -46,6 +52,10 @@ class CAGEX_VTK_EXPORT vtkDetailOptimizationFilter : public vtkPolyDataAlgorithm
   cagex::DetailResult Result;
   int InvertedFaces = 0;
   std::vector<std::string> Warnings;
+  // The last T0 and its optimiser (which refers to CachedT0).
+  cagex::SurfaceMesh CachedT0;
+  std::unique_ptr<cagex::DetailOptimizer> Optimizer;
+  int OptimizersBuilt = 0, OptimizersReused = 0;
 
  private:
   vtkDetailOptimizationFilter(const vtkDetailOptimizationFilter&) = delete;
