@@ -1,0 +1,81 @@
+// Issue 15: on the bundled example (quadruped -> longneck, the project's own
+// models) the default pipeline keeps the legs' thickness: the area change
+// log2(area of T_op / area of T0) of every leg face lies within +-0.5 (the
+// linear cage map alone flattened the forward front leg to -1.3). Leg faces
+// are those whose vertices all have their largest skinning weight on a leg
+// joint below the shoulder or hip (examples.h).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <set>
+#include <string>
+
+#include "cagex/examples.h"
+#include "cagex/mesh/mesh_io.h"
+#include "cagex/pipeline/pipeline.h"
+#include "cagex/quality/distortion.h"
+#include "test_support.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+bool is_leg_joint(const std::string& name) {
+  for (const char* prefix : {"elbow", "fetlock", "hoof_front", "stifle", "hock", "hoof_hind"})
+    if (name.rfind(prefix, 0) == 0) return true;
+  return false;
+}
+
+TEST(ExampleLegs, DefaultPipelineKeepsTheLegsThickness) {
+  const fs::path ex = cagex::test::source_dir() / "resources/examples";
+  if (!fs::exists(ex / "quadruped-rest.obj")) GTEST_SKIP() << "no examples in " << ex;
+  cagex::PipelineInputs in;
+  in.s0 = cagex::read_mesh(ex / "quadruped-rest.obj");
+  in.s1 = cagex::read_mesh(ex / "quadruped-gallop.obj");
+  in.t0 = {cagex::read_mesh(ex / "longneck-rest.obj")};
+  const cagex::examples::CreatureSpec spec = cagex::examples::longneck_spec();
+  const Eigen::MatrixXd W = cagex::examples::skinning_weights(spec, in.t0[0]);
+  ASSERT_EQ(W.rows(), in.t0[0].num_vertices());
+  std::vector<char> leg(static_cast<std::size_t>(W.rows()));
+  for (Eigen::Index v = 0; v < W.rows(); ++v) {
+    Eigen::Index j = 0;
+    W.row(v).maxCoeff(&j);
+    leg[static_cast<std::size_t>(v)] = is_leg_joint(spec.skeleton.joints[static_cast<std::size_t>(j)].name);
+  }
+  for (cagex::CoordinateKind kind : {cagex::CoordinateKind::MeanValue, cagex::CoordinateKind::Green}) {
+    cagex::PipelineParams params;  // the defaults
+    params.coords = kind;
+    params.interpolation.frames = 0;
+    const cagex::PipelineResult r = cagex::run_pipeline(in, params);
+    const cagex::TargetResult& t = r.targets[0];
+    struct Row {
+      const char* name;
+      const cagex::SurfaceMesh* mesh;
+    };
+    for (const Row& row : {Row{"T1", &t.T1}, Row{"T_op", &t.result()}}) {
+      const Eigen::VectorXd a = cagex::face_area_log2_ratio(in.t0[0], *row.mesh);
+      double lo = 0, hi = 0;
+      int faces = 0, outside = 0;
+      for (int f = 0; f < in.t0[0].num_faces(); ++f) {
+        bool all = true;
+        for (int v : in.t0[0].face(f)) all = all && leg[static_cast<std::size_t>(v)];
+        if (!all) continue;
+        ++faces;
+        lo = std::min(lo, a(f));
+        hi = std::max(hi, a(f));
+        if (std::abs(a(f)) > 0.5) ++outside;
+      }
+      std::printf("%s %s: %d leg faces, log2 area ratio %.3f .. %.3f, %d outside +-0.5\n",
+                  cagex::to_string(kind), row.name, faces, lo, hi, outside);
+      ASSERT_GT(faces, 200);
+      if (row.mesh == &t.result()) {
+        EXPECT_GE(lo, -0.5) << cagex::to_string(kind);
+        EXPECT_LE(hi, 0.5) << cagex::to_string(kind);
+      }
+    }
+  }
+}
+
+}  // namespace
