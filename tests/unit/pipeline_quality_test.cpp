@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "cagex/fit/alignment.h"
@@ -161,6 +162,29 @@ TEST(PipelineQuality, SelfTransferOfTheHorse) {
     EXPECT_NEAR(r.targets[0].error->rms, r.fit.residual_relative, 1e-9);
     EXPECT_LT(r.targets[0].error->rms, 0.5 * r.targets[0].do_nothing_error->rms);
   }
+}
+
+// The known answers are not fold-free themselves (Sumner's deformation
+// transfer made them): by the same measure as the pipeline's (folds.h) the
+// lion poses fold tens of faces of the lion's rest mesh. A result with a few
+// inverted faces there is not necessarily worse than the answer.
+TEST(PipelineQuality, KnownAnswersHaveInvertedFacesToo) {
+  CAGEX_REQUIRE_SHARED(dir, "sumner");
+  int lion = 0, camel = 0;
+  for (const auto& [name, poses, total] :
+       {std::tuple<std::string, int, int*>{"camel", 5, &camel}, std::tuple<std::string, int, int*>{"lion", 4, &lion}}) {
+    const cagex::SurfaceMesh T0 = cagex::read_mesh(dir / name / (name + "-reference.obj"));
+    for (int p = 1; p <= poses; ++p) {
+      char file[64];
+      std::snprintf(file, sizeof file, "%s-%02d.obj", name.c_str(), p);
+      const cagex::SurfaceMesh R = cagex::read_mesh(dir / name / file);
+      const int n = static_cast<int>(cagex::inverted_faces(T0, R.V).size());
+      std::printf("%s: %d of %d faces inverted relative to %s-reference\n", file, n, T0.num_faces(), name.c_str());
+      *total += n;
+    }
+  }
+  EXPECT_GT(lion, 0);
+  EXPECT_GT(camel, 0);
 }
 
 // The project's own examples: quadruped -> longneck, also as a quad and an
