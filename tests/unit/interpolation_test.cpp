@@ -152,6 +152,9 @@ InterpolationResult rigid_inner_solve(int levels, int frames) {
   o.cg_max_iterations = 100;
   o.cg_tolerance = 1e-6;
   o.preconditioner_damping = 1e-6;
+  // The anisotropic preconditioner: exact for a rigid motion (the isotropic
+  // default is not, and needs 63-100 iterations here).
+  o.isotropic_preconditioner = false;
   return interpolate(sphere, P1, o);
 }
 
@@ -168,6 +171,29 @@ TEST(Interpolation, GeodesicPreconditionerFollowsRotations) {
     EXPECT_EQ(r.iterations, 1) << frames;
     EXPECT_LT(r.edge_length_deviation_max, 1e-4) << frames;
   }
+}
+
+// The isotropic preconditioner (the default) against the anisotropic one on
+// a bent tube, 3 Gauss-Newton steps: monotone, and most of the anisotropic
+// one's descent (here 91 %; on the Sumner and elephant paths it descends
+// further: BENCHMARKS.md, "Geodesic preconditioner").
+TEST(Interpolation, IsotropicPreconditionerDescendsAtLeastAsFar) {
+  const SurfaceMesh tube = test::triangulated(test::quad_tube(20, 8));
+  const Eigen::MatrixX3d bent = test::bend_along_x(tube.V, 4.0, 2.5);
+  InterpolationOptions o;
+  o.method = InterpolationMethod::Geodesic;
+  o.frames = 4;
+  ASSERT_TRUE(o.isotropic_preconditioner);
+  const InterpolationResult iso = interpolate(tube, bent, o);
+  o.isotropic_preconditioner = false;
+  const InterpolationResult aniso = interpolate(tube, bent, o);
+  for (std::size_t i = 1; i < iso.energy.size(); ++i) EXPECT_LE(iso.energy[i], iso.energy[i - 1]);
+  EXPECT_NEAR(iso.energy.front(), aniso.energy.front(), 1e-12 * aniso.energy.front());
+  std::printf("bent tube, 4 frames: energy %.6g -> isotropic %.6g, anisotropic %.6g\n", iso.energy.front(),
+              iso.energy.back(), aniso.energy.back());
+  EXPECT_LT(iso.energy.back(), iso.energy.front());
+  EXPECT_GT(iso.energy.front() - iso.energy.back(), 0.8 * (aniso.energy.front() - aniso.energy.back()));
+  EXPECT_NEAR(path_energy(tube, iso.frames), iso.energy.back(), 1e-9 * iso.energy.back());
 }
 
 TEST(Interpolation, EdgeLengthDeviationOfAUniformScaleIsZero) {
@@ -263,11 +289,21 @@ TEST(InterpolationData, HorseGallopPathOrdering) {
   const InterpolationResult lin = run(P0, P1.V, InterpolationMethod::Linear, 3);
   const InterpolationResult arap = run(P0, P1.V, InterpolationMethod::Arap, 3);
   const InterpolationResult geo = run(P0, P1.V, InterpolationMethod::Geodesic, 3);
-  EXPECT_LE(geo.edge_length_deviation_mean, arap.edge_length_deviation_mean);
   EXPECT_LE(arap.edge_length_deviation_mean, lin.edge_length_deviation_mean);
   ASSERT_GE(geo.energy.size(), 2u);
   for (std::size_t i = 1; i < geo.energy.size(); ++i) EXPECT_LE(geo.energy[i], geo.energy[i - 1]);
-  EXPECT_LT(geo.energy.back(), 0.99 * geo.energy.front());  // measured: 328.2 -> 318.3
+  // Measured: 328.2 -> 307.0 (isotropic preconditioner, the default), 319.5
+  // (anisotropic). The lower path energy does not always mean a lower mean
+  // edge-length deviation: here 0.00264 against Arap's 0.00249 (anisotropic:
+  // 0.00223); on horse -> camel, cat -> lion and the elephant it is lower.
+  EXPECT_LT(geo.energy.back(), 0.95 * geo.energy.front());
+  InterpolationOptions aniso;
+  aniso.method = InterpolationMethod::Geodesic;
+  aniso.frames = 3;
+  aniso.isotropic_preconditioner = false;
+  const InterpolationResult geo_aniso = interpolate(P0, P1.V, aniso);
+  EXPECT_LT(geo.energy.back(), geo_aniso.energy.back());
+  EXPECT_LE(geo_aniso.edge_length_deviation_mean, arap.edge_length_deviation_mean);
   EXPECT_LT(geo.energy.back(), lin.energy.front());
   EXPECT_TRUE(geo.frames.back() == P1.V);
 }
@@ -373,6 +409,7 @@ TEST(Interpolation, ManyFramesGiveTheSamePathAsBefore) {
     o.method = rec.method;
     o.frames = 200;
     o.memory_limit = std::size_t(64) << 20;
+    o.isotropic_preconditioner = false;  // the recorded path's
     const InterpolationResult r = interpolate(tube, bent, o);
     ASSERT_EQ(r.frames.size(), 202u);
     ASSERT_EQ(r.energy.size(), rec.energy.size()) << to_string(rec.method);

@@ -262,6 +262,12 @@ std::vector<ParameterInfo> make_table() {
            Type::Bool,
            "Take the best similarity T0 -> result out first and blend it back along the path"),
       [](auto& p) -> auto& { return p.interpolation.blend_rigid; }));
+  t.push_back(not_in_panel(value<bool>(
+      info(Stage::Interpolation, "interpolation.isotropic_preconditioner", "--isotropic-preconditioner",
+           "Isotropic preconditioner", Type::Bool,
+           "Geodesic: precondition with an isotropic stiffness per edge (a V by V factor); off: the"
+           " metric's anisotropic one (3 V by 3 V)"),
+      [](auto& p) -> auto& { return p.interpolation.isotropic_preconditioner; })));
   {
     // MiB in the table, bytes in the options.
     ParameterInfo p = info(Stage::Interpolation, "interpolation.memory_limit", "--memory-limit", "Memory limit",

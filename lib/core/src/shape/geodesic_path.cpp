@@ -254,11 +254,19 @@ std::vector<Eigen::Matrix3d> fit_vertex_rotations(const Eigen::MatrixX2i& E, con
 // take hours the dense way); below, the products are those of the dense Q.
 // R_jv: the rotation of the polar decomposition of sum over the edges (v, u)
 // of w_e e_j e_0^T (the local step of as-rigid-as-possible fitting).
+// Isotropic variant (the default, InterpolationOptions::isotropic_preconditioner):
+// K0 = K0_iso (x) I3, each edge's block 2 w_e e e^T replaced by 2 w_e |e|^2 I.
+// It has no stiff direction to misalign, and its factor is V by V (the
+// elephant's: 1/9 of the entries, about 1/27 of the flops): measured on the
+// Sumner and elephant paths it is 3-6x faster and ends at a lower path energy
+// in the same 3 Gauss-Newton steps (BENCHMARKS.md, "Geodesic preconditioner").
 class RotatedTimeKroneckerPreconditioner {
  public:
-  RotatedTimeKroneckerPreconditioner(const Eigen::SparseMatrix<double>& K0, int n)
+  // isotropic: K0 is V by V, the scalar stiffness of K0 (x) I3.
+  RotatedTimeKroneckerPreconditioner(const Eigen::SparseMatrix<double>& K0, int n, bool isotropic = false)
       : n_(n),
-        nv_(static_cast<int>(K0.rows() / 3)),
+        nv_(static_cast<int>(isotropic ? K0.rows() : K0.rows() / 3)),
+        isotropic_(isotropic),
         // Supernodal only for the large factors (measured with OpenBLAS on 2
         // cores: the horse's 25k system, flops / nnz(L) = 105, factorises and
         // solves 2x faster simplicial; the elephant's 127k, ratio 226, is
@@ -289,7 +297,20 @@ class RotatedTimeKroneckerPreconditioner {
     times_sine_transform(R_, Y_, progress);
     for (int k = 0; k < n_; ++k) Y_.col(k) /= mu_(k);
     check_cancelled(progress, kStage);
-    cholesky_.solve_into(Y_, S_);
+    if (isotropic_) {
+      // (K (x) I3)^-1 on each column: the 3 coordinates as 3 columns of a V-row system.
+      Yi_.resize(nv_, 3L * n_);
+      for (int k = 0; k < n_; ++k)
+        for (int v = 0; v < nv_; ++v)
+          for (int c = 0; c < 3; ++c) Yi_(v, 3L * k + c) = Y_(3L * v + c, k);
+      cholesky_.solve_into(Yi_, Si_);
+      S_.resize(m, n_);
+      for (int k = 0; k < n_; ++k)
+        for (int v = 0; v < nv_; ++v)
+          for (int c = 0; c < 3; ++c) S_(3L * v + c, k) = Si_(v, 3L * k + c);
+    } else {
+      cholesky_.solve_into(Y_, S_);
+    }
     times_sine_transform(S_, R_, progress);
     z.resize(r.size());
     for_frames(0, n_, progress, kStage, [&](int j) {
@@ -402,6 +423,8 @@ class RotatedTimeKroneckerPreconditioner {
   }
 
   int n_, nv_;
+  bool isotropic_ = false;
+  mutable Eigen::MatrixXd Yi_, Si_;  // isotropic: V by 3 n
   detail::SparseCholesky cholesky_;
   Eigen::VectorXd mu_;  // eigenvalues of T
   std::vector<Eigen::Matrix3d> rotations_;  // frame-major, n V
@@ -465,6 +488,28 @@ Eigen::SparseMatrix<double> metric_stiffness(const Eigen::MatrixX2i& E, const Ei
   return K;
 }
 
+// The isotropic K0 (InterpolationOptions::isotropic_preconditioner): V by V,
+// lower triangle, K0_iso (x) I3 with each edge's block 2 w_e e e^T replaced by
+// 2 w_e |e|^2 I (its largest eigenvalue), plus the same diagonal.
+Eigen::SparseMatrix<double> isotropic_metric_stiffness(const Eigen::MatrixX2i& E, const Eigen::VectorXd& weight,
+                                                       const Eigen::MatrixX3d& P0, double diagonal) {
+  const int nv = static_cast<int>(P0.rows());
+  std::vector<Eigen::Triplet<double>> t;
+  t.reserve(3 * static_cast<std::size_t>(E.rows()) + nv);
+  for (int v = 0; v < nv; ++v) t.emplace_back(v, v, diagonal);
+  for (int e = 0; e < E.rows(); ++e) {
+    const int a = E(e, 0), b = E(e, 1);
+    if (a == b) continue;
+    const double k = 2.0 * weight(e) * (P0.row(a) - P0.row(b)).squaredNorm();
+    t.emplace_back(a, a, k);
+    t.emplace_back(b, b, k);
+    t.emplace_back(std::max(a, b), std::min(a, b), -k);
+  }
+  Eigen::SparseMatrix<double> K(nv, nv);
+  K.setFromTriplets(t.begin(), t.end());
+  return K;
+}
+
 // The preconditioner's factor; it needs only P0, so it is built while the
 // starting path is computed.
 Preconditioner geodesic_preconditioner(
@@ -472,6 +517,9 @@ Preconditioner geodesic_preconditioner(
     const InterpolationOptions& options) {
   const double h = mean_edge_length(E, P0);
   const double shift = h > 0 ? options.preconditioner_damping / (h * h) : options.preconditioner_damping;
+  if (options.isotropic_preconditioner)
+    return Preconditioner(new RotatedTimeKroneckerPreconditioner(
+        isotropic_metric_stiffness(E, weight, P0, 2.0 * lambda + shift), n, true));
   return Preconditioner(
       new RotatedTimeKroneckerPreconditioner(metric_stiffness(E, weight, P0, 2.0 * lambda + shift), n));
 }

@@ -188,8 +188,10 @@ std::size_t interpolation_memory_estimate(int vertices, int triangles, const Int
     // vectors (g, x, r, z, p, J^T J p), 9 V n rotation entries, the
     // preconditioner's three buffers and the solver's two, and a block of the
     // sine transform.
-    const double k0 = factor(6.0 * V + 9.0 * E);
-    const double refine = path + (6.0 + 3.0 + 3.0 + 2.0) * unknowns + 8.0 * n * std::min(n, 64.0);
+    // The isotropic factor is V by V and needs two more buffers (V by 3 n).
+    const double k0 = options.isotropic_preconditioner ? factor(V + E) : factor(6.0 * V + 9.0 * E);
+    const double buffers = options.isotropic_preconditioner ? 2.0 : 0.0;
+    const double refine = path + (6.0 + 3.0 + 3.0 + 2.0 + buffers) * unknowns + 8.0 * n * std::min(n, 64.0);
     work = std::max(work, refine) + k0;
   }
   const double bytes = common + work;

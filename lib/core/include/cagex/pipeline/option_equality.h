@@ -46,7 +46,8 @@ inline bool operator==(const InterpolationOptions& a, const InterpolationOptions
          a.l2_weight == b.l2_weight && a.metric_at == b.metric_at &&
          a.max_iterations == b.max_iterations && a.relative_tolerance == b.relative_tolerance &&
          a.cg_tolerance == b.cg_tolerance && a.cg_max_iterations == b.cg_max_iterations &&
-         a.preconditioner_damping == b.preconditioner_damping && a.memory_limit == b.memory_limit;
+         a.preconditioner_damping == b.preconditioner_damping &&
+         a.isotropic_preconditioner == b.isotropic_preconditioner && a.memory_limit == b.memory_limit;
 }
 template <class T>
 bool operator!=(const T& a, const T& b) {

@@ -86,6 +86,11 @@ struct InterpolationOptions {
   // the tiny l2 term and the Gauss-Newton model is poor, as a
   // Levenberg-Marquardt term would (0.1 to 1 descend fastest on the horse).
   double preconditioner_damping = 0.3;
+  // Geodesic: the preconditioner's stiffness per edge isotropic (2 w_e |e|^2 I,
+  // a V by V factor) instead of the metric's anisotropic 2 w_e e e^T (3 V by
+  // 3 V): 3-6x faster and a lower path energy after the same steps on the
+  // shared poses (BENCHMARKS.md, "Geodesic preconditioner").
+  bool isotropic_preconditioner = true;
   // Bytes interpolate() may use (interpolation_memory_estimate()); more is
   // refused with Error(InvalidArgument) before anything is allocated. 0: the
   // memory available now (MemAvailable of /proc/meminfo; no limit where
