@@ -11,6 +11,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -227,6 +228,17 @@ void progress_line(const StudyArgs& a, std::size_t done, std::size_t total, cons
   }
 }
 
+// A project with a cage correction (the window's cage editing): it applies to
+// the configurations with the project's own cage only (study_configurations).
+void say_cage_correction(const StudyArgs& a, const cagex::PipelineParams& base,
+                         const std::vector<cagex::StudyConfig>& configs) {
+  if (a.quiet || base.cage_correction.empty()) return;
+  const auto kept = std::count_if(configs.begin(), configs.end(), [](const cagex::StudyConfig& c) { return c.cage_corrected; });
+  std::cerr << "cagex: note: the project's cage correction (" << base.cage_correction.size()
+            << " vertices) was made on its own cage: it applies to " << kept << " of " << configs.size()
+            << " configurations (those with that cage); the others run without it\n";
+}
+
 // ---- In one process, sharing what the configurations share.
 
 void run_in_process(const StudyArgs& a, CLI::App* sub) {
@@ -235,6 +247,7 @@ void run_in_process(const StudyArgs& a, CLI::App* sub) {
   const PipelineParams& base = spec.base;
   // Every axis value is checked before anything is read or computed.
   const std::vector<StudyConfig> configs = study_configurations(base, spec.axes);
+  say_cage_correction(a, base, configs);
   const fs::path out = base.out;
   prepare_folder(out);
 
@@ -301,6 +314,7 @@ void write_manifest(const StudyArgs& a, CLI::App* sub) {
   const StudySpec spec = resolve_spec(a, sub);
   const PipelineParams& base = spec.base;
   const std::vector<StudyConfig> configs = study_configurations(base, spec.axes);
+  say_cage_correction(a, base, configs);
   // The jobs read the inputs; they must be there (checked here, not read).
   std::vector<fs::path> files{base.s0, base.s1};
   files.insert(files.end(), base.t0.begin(), base.t0.end());

@@ -56,6 +56,11 @@ StudyPanel::StudyPanel(MainWindow* window) : QWidget(window), window_(window) {
   folder_ = new QLineEdit(QDir::temp().filePath("cage-explorer-study"), this);
   transfer_only_ = new QCheckBox("Transfer stages only (no refinement, detail optimisation or path)", this);
   transfer_only_->setChecked(true);
+  coords_->setObjectName("study.coords");
+  cages_->setObjectName("study.cages");
+  regularizers_->setObjectName("study.regularizers");
+  weights_->setObjectName("study.weights");
+  folder_->setObjectName("study.folder");
   coords_->setToolTip("mvc, gc, hc (comma-separated)");
   cages_->setToolTip("box, icosahedron, sphere42, sphere162, joint, custom; joint:N / custom:N with N vertices");
   regularizers_->setToolTip("linear, affine, tikhonov, smoothness, none");
@@ -76,11 +81,17 @@ StudyPanel::StudyPanel(MainWindow* window) : QWidget(window), window_(window) {
   buttons->addWidget(cancel_);
   buttons->addWidget(progress_, 1);
   layout->addLayout(buttons);
+  correction_ = new QLabel(this);
+  correction_->setObjectName("study.correction");
+  correction_->setWordWrap(true);
+  correction_->hide();
+  layout->addWidget(correction_);
   recommendation_ = new QLabel(this);
   recommendation_->setWordWrap(true);
   recommendation_->setTextInteractionFlags(Qt::TextSelectableByMouse);
   layout->addWidget(recommendation_);
   table_ = new QTableWidget(0, static_cast<int>(std::size(kColumns)), this);
+  table_->setObjectName("study.table");
   QStringList headers;
   for (const char* c : kColumns) headers << c;
   table_->setHorizontalHeaderLabels(headers);
@@ -97,6 +108,20 @@ StudyPanel::StudyPanel(MainWindow* window) : QWidget(window), window_(window) {
 }
 
 int StudyPanel::rows() const { return table_->rowCount(); }
+
+QString StudyPanel::correction_note() const {
+  const PipelineController* c = window_->controller();
+  const std::size_t n = c->cage_correction().size();
+  if (n == 0) return {};
+  const PipelineParams p = c->params(0);
+  QString cage = QString(cagex::to_string(p.cage.kind));
+  if (p.cage.kind == CageKind::Joint || p.cage.kind == CageKind::Custom) cage += QString(":%1").arg(p.cage.vertex_budget);
+  if (p.cage.kind == CageKind::File) cage = "cage file";
+  return QString("The cage correction (%1 vertices moved) was made on the window's %2 cage: the configurations with "
+                 "that cage run with it (\"edited\" in the Cage column), the others without it.")
+      .arg(n)
+      .arg(cage);
+}
 
 void StudyPanel::update_buttons() {
   run_->setEnabled(!running());
@@ -162,6 +187,10 @@ bool StudyPanel::start(const QString& folder, std::function<void(bool)> done) {
             if (done) done(ok);
           });
   log->append(0, "study: " + program + " " + args.join(' '));
+  const QString note = correction_note();
+  correction_->setText(note);
+  correction_->setVisible(!note.isEmpty());
+  if (!note.isEmpty()) log->append(1, "study: " + note);
   progress_->setValue(0);
   table_->setRowCount(0);
   recommendation_->clear();
@@ -197,7 +226,11 @@ void StudyPanel::fill_table() {
     };
     number(0, "rank");
     text(1, "coords")->setData(Qt::UserRole + 1, c.value("name").toString());
-    text(2, "cage");
+    QTableWidgetItem* cage = text(2, "cage");
+    if (c.value("cage_correction").toBool()) {
+      cage->setText(cage->text() + " (edited)");
+      cage->setToolTip("Run with the window's cage correction (it was made on this cage)");
+    }
     text(3, "regularizer");
     number(4, "regularize");
     number(5, "cage_vertices");

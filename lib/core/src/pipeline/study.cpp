@@ -240,6 +240,12 @@ std::vector<StudyConfig> study_configurations(const PipelineParams& base, const 
           set_parameter_text(c.params, "fit.weight", weight, "--regularize");
           // As for cagex run: --regularize 0 means no regulariser.
           if (c.params.fit.weight == 0.0) c.params.fit.regularizer = Regularizer::None;
+          // The correction was made on the base's cage: another cage runs without it.
+          const CageOptions& a = c.params.cage;
+          const CageOptions& b = base.cage;
+          if (a.kind != b.kind || a.vertex_budget != b.vertex_budget || a.margin != b.margin || a.file != b.file)
+            c.params.cage_correction.clear();
+          c.cage_corrected = !c.params.cage_correction.empty();
           c.coords = coords;
           c.cage = cage.text;
           c.regularizer = reg;
@@ -563,7 +569,8 @@ json study_entry_json(const StudyEntry& e) {
             {"cage", e.config.cage},
             {"regularizer", e.config.regularizer},
             {"regularize", e.config.params.fit.weight},
-            {"seconds", e.seconds}};
+            {"seconds", e.seconds},
+            {"cage_correction", e.config.cage_corrected}};
   if (e.failed()) {
     c["status"] = "failed";
     c["error"] = e.error;
@@ -595,6 +602,7 @@ StudyEntry study_entry_from_json(const json& j) {
     e.config.params.fit.weight = j.at("regularize").get<double>();
     e.config.regularize = number_text(e.config.params.fit.weight);
     e.seconds = j.value("seconds", 0.0);
+    e.config.cage_corrected = j.value("cage_correction", false);
     if (j.value("status", std::string("ok")) == "failed") {
       e.error = j.at("error").get<std::string>();
       if (e.error.empty()) e.error = "failed";

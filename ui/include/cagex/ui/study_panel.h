@@ -5,6 +5,11 @@
 // into the window (its project file) and runs it. The study itself is the
 // command line's (`cagex study`, run as a child process like File > Report),
 // so the window computes nothing of it.
+//
+// A cage correction of the window (Edit > Edit cage vertices) was made on the
+// window's cage: the configurations with that cage run with it (their Cage
+// cell says "edited"), the others without it, as the panel's note says
+// (study_configurations keeps it only where the cage is the project's).
 #pragma once
 
 #include <QString>
@@ -37,6 +42,8 @@ class StudyPanel : public QWidget {
   bool load_row(int row);
   int rows() const;
   QString study_dir() const { return study_dir_; }
+  // What the panel says about the window's cage correction (empty without one).
+  QString correction_note() const;
 
  private:
   void fill_table();
@@ -48,6 +55,7 @@ class StudyPanel : public QWidget {
   QPushButton *run_, *cancel_;
   QProgressBar* progress_;
   QLabel* recommendation_;
+  QLabel* correction_;  // the cage correction's note
   QTableWidget* table_;
   QProcess* process_ = nullptr;
   QString study_dir_;

@@ -135,6 +135,10 @@ struct StudyConfig {
   std::string label; // "gc, joint:40, smoothness 0.1"
   std::string coords, cage, regularizer, regularize;  // the axis values
   PipelineParams params;  // out: empty (the caller sets the run folder)
+  // The base's cage correction (the window's cage editing) is kept only by a
+  // configuration whose cage is the base's own (the same cage options): the
+  // offsets were made on that cage's vertices and mean nothing on another.
+  bool cage_corrected = false;
 };
 
 // Every combination, the cage varying slowest and the weight fastest (cage,
