@@ -63,7 +63,7 @@ void HistogramView::set_data(const QString& title, ScalarRange range, const std:
   chart_->SetTitle(empty ? "Histogram: choose a colour map (and run)" : title.toStdString());
   if (empty) {
     summary_->clear();
-    widget_->renderWindow()->Render();
+    render_if_shown();
     return;
   }
   auto table = vtkSmartPointer<vtkTable>::New();
@@ -108,7 +108,14 @@ void HistogramView::set_data(const QString& title, ScalarRange range, const std:
   bottom->SetRange(range.min, range.max);
   bottom->SetTitle(title.toStdString());
   summary_->setText(lines.join("<br><br>"));
-  widget_->renderWindow()->Render();
+  render_if_shown();
+}
+
+void HistogramView::render_if_shown() {
+  // A hidden chart (its dock behind the Log's tab) is drawn when it is shown
+  // (the widget paints itself then): each refresh of the views drew it on
+  // the GUI thread before.
+  if (widget_->isVisible()) widget_->renderWindow()->Render();
 }
 
 QString HistogramView::summary() const { return summary_->text(); }

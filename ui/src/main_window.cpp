@@ -541,8 +541,7 @@ bool MainWindow::run() { return controller_->run(); }
 void MainWindow::on_results() {
   const int frames = views_->frame_count();
   timeline_->set_frame_count(frames);
-  views_->set_frame(frames - 1);
-  views_->refresh();
+  views_->set_frame(frames - 1);  // refreshes the views (once: a second refresh drew them all again)
 }
 
 

@@ -100,12 +100,9 @@ MetricsPanel::MetricsPanel(const PipelineController* controller, QWidget* parent
 
 nlohmann::json MetricsPanel::branch_metrics(int branch) const {
   const BranchResults& r = controller_->results(branch);
-  if (!r.result) return nullptr;
-  try {
-    return metrics_json(r.params, *r.result);
-  } catch (const std::exception&) {
-    return nullptr;
-  }
+  // Made on the run's worker thread (BranchResults::metrics).
+  if (!r.result || !r.metrics) return nullptr;
+  return *r.metrics;
 }
 
 void MetricsPanel::refresh() {

@@ -23,6 +23,7 @@
 
 #include "cagex/mesh/error.h"
 #include "cagex/pipeline/parameters.h"
+#include "cagex/pipeline/project.h"
 #include "cagex/vtk/convert.h"
 #include "cagex/vtk/stage_data.h"
 #include "mesh_conversion.h"
@@ -492,16 +493,23 @@ bool PipelineController::run() {
   auto state = std::make_shared<RunState>();
   state->compare = comparison_;
   for (int b = 0; b < 2; ++b) state->params[b] = params(b);
-  if (inputs_[int(InputSlot::Reference)])
-    state->reference = std::make_shared<const SurfaceMesh>(
-        cagex::vtk::from_polydata(inputs_[int(InputSlot::Reference)], "reference"));
+  // The reference's conversion is the worker's (a GUI-owned copy that no
+  // one changes while the run goes: loading is refused meanwhile).
+  vtkSmartPointer<vtkPolyData> reference_mesh = inputs_[int(InputSlot::Reference)];
   for (auto& branch : state->seconds) branch.fill(-1.0);
   state->previous = book.branch_seconds;
   run_ = state;
   StagePipeline* p = pipeline_.get();
   const std::array<QString, 2> labels{{branch_label(0), branch_label(1)}};
   // The worker: the GUI thread does not touch the pipeline until it ends.
-  worker_ = QThread::create([p, state, labels] {
+  worker_ = QThread::create([p, state, labels, reference_mesh] {
+    if (reference_mesh) {
+      try {
+        state->reference = std::make_shared<const SurfaceMesh>(cagex::vtk::from_polydata(reference_mesh, "reference"));
+      } catch (const std::exception&) {
+        // Not a mesh the error measure can use: the run goes on without it (as before, when loaded).
+      }
+    }
     for (int b = 0; b < (state->compare ? 2 : 1); ++b) {
       cagex::vtk::StageBranch& branch = p->branches[b];
       const auto start = Clock::now();
@@ -546,6 +554,11 @@ bool PipelineController::run() {
         try {
           auto result = std::make_shared<PipelineResult>(cagex::vtk::collect_result(branch, state->reference.get()));
           result->stage_seconds = std::move(stage_seconds);
+          try {
+            r.metrics = std::make_shared<const nlohmann::json>(metrics_json(r.params, *result));
+          } catch (const std::exception&) {
+            r.metrics = nullptr;  // the Metrics dock shows none
+          }
           r.result = std::move(result);
           if (b == 0) {  // what the cage editing's preview multiplies (preview_cage)
             r.target_coordinates = std::make_shared<const CageCoordinates>(

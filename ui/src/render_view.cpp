@@ -94,6 +94,16 @@ RenderView::RenderView(const QString& title, QWidget* parent) : QWidget(parent),
     static_cast<vtkRenderer*>(renderer)->ResetCameraClippingRange();
   });
   renderer_->AddObserver(vtkCommand::StartEvent, clip);
+  // The texts fitted to the view's size at every render, also Qt's own after
+  // a resize (a layout switch then draws each view once, not once before
+  // and once after the resize).
+  vtkNew<vtkCallbackCommand> texts;
+  texts->SetClientData(this);
+  texts->SetCallback([](vtkObject*, unsigned long, void* self, void*) {
+    auto* view = static_cast<RenderView*>(self);
+    view->fit_texts(view->text_scale_);
+  });
+  renderer_->AddObserver(vtkCommand::StartEvent, texts);
 
   vtkNew<vtkCallbackCommand> moved;
   moved->SetClientData(this);
@@ -137,14 +147,34 @@ void RenderView::set_items(const std::vector<Item>& items) {
 }
 
 void RenderView::rebuild() {
-  for (auto& a : actors_) renderer_->RemoveActor(a);
-  actors_.clear();
+  // An item whose mesh was shown before keeps its actor and mapper: the
+  // mapper uploads a mesh to OpenGL once, not at every refresh (a new
+  // mapper per refresh made each refresh of the elephant's views upload
+  // every mesh again). Only what changed is set (VTK's setters do not
+  // modify an object for an equal value).
+  std::vector<vtkSmartPointer<vtkActor>> kept;
+  std::vector<bool> reused(actors_.size(), false);
   for (const Item& item : items_) {
     if (!item.mesh) continue;
-    vtkNew<vtkPolyDataMapper> mapper;
-    mapper->SetInputData(item.mesh);
-    auto actor = vtkSmartPointer<vtkActor>::New();
-    actor->SetMapper(mapper);
+    vtkSmartPointer<vtkActor> actor;
+    for (std::size_t k = 0; k < actors_.size(); ++k) {
+      if (reused[k]) continue;
+      vtkMapper* m = actors_[k]->GetMapper();
+      if (m && m->GetInputDataObject(0, 0) == item.mesh && actor_is_cage_[k] == item.is_cage) {
+        actor = actors_[k];
+        reused[k] = true;
+        break;
+      }
+    }
+    if (!actor) {
+      vtkNew<vtkPolyDataMapper> mapper;
+      mapper->SetInputData(item.mesh);
+      actor = vtkSmartPointer<vtkActor>::New();
+      actor->SetMapper(mapper);
+      renderer_->AddActor(actor);
+      changed_ = true;
+    }
+    auto* mapper = vtkPolyDataMapper::SafeDownCast(actor->GetMapper());
     actor->SetPosition(item.offset[0], item.offset[1], item.offset[2]);
     vtkProperty* p = actor->GetProperty();
     if (item.is_cage) {
@@ -171,18 +201,39 @@ void RenderView::rebuild() {
       p->SetSpecularPower(20);
       p->SetInterpolationToPhong();
       if (wireframe_) p->SetRepresentationToWireframe();
+      else p->SetRepresentationToSurface();
       p->SetEdgeVisibility(edges_);
       p->SetEdgeColor(0.15, 0.15, 0.2);
     }
-    renderer_->AddActor(actor);
-    actors_.push_back(actor);
+    kept.push_back(actor);
   }
+  for (std::size_t k = 0; k < actors_.size(); ++k)
+    if (!reused[k]) {
+      renderer_->RemoveActor(actors_[k]);
+      changed_ = true;
+    }
+  actors_ = std::move(kept);
+  actor_is_cage_.clear();
+  for (const Item& item : items_)
+    if (item.mesh) actor_is_cage_.push_back(item.is_cage);
   scalar_bar_->SetVisibility(lut_ && scalar_bar_on_);
+}
+
+bool RenderView::render_if_changed() {
+  // Something set since the last render (items, colouring, texts, display
+  // options), or a shown mesh moved in place (the cage editing).
+  bool moved = false;
+  for (vtkActor* a : actors_)
+    moved |= a->GetMapper()->GetInputDataObject(0, 0)->GetMTime() > rendered_at_.GetMTime();
+  if (!changed_ && !moved) return false;
+  render();
+  return true;
 }
 
 void RenderView::set_active(bool on) {
   if (on == active_) return;
   active_ = on;
+  changed_ = true;
   // Drawn by VTK (a Qt frame would make the view's pixels smaller than the
   // widget): the title in the cage's orange, bold.
   vtkTextProperty* p = title_actor_->GetTextProperty();
@@ -198,15 +249,19 @@ bool RenderView::eventFilter(QObject* watched, QEvent* event) {
 }
 
 void RenderView::set_title(const QString& title) {
+  changed_ |= title != QString::fromUtf8(title_actor_->GetInput() ? title_actor_->GetInput() : "");
   title_ = title;
   title_actor_->SetInput(title.toUtf8().constData());
 }
 
 void RenderView::set_annotation(const QString& text) {
+  changed_ |= text != annotation();
   annotation_actor_->SetInput(text.toUtf8().constData());
 }
 
 void RenderView::set_colouring(vtkLookupTable* lut, const QString& bar_title) {
+  changed_ |= lut != lut_.GetPointer() || (lut && bar_title != bar_title_);
+  bar_title_ = bar_title;
   lut_ = lut;
   if (lut) {
     scalar_bar_->SetLookupTable(lut);
@@ -228,18 +283,22 @@ void RenderView::set_colouring(vtkLookupTable* lut, const QString& bar_title) {
 }
 
 void RenderView::set_show_cage(bool on) {
+  changed_ |= show_cage_ != on;
   show_cage_ = on;
   rebuild();
 }
 void RenderView::set_wireframe(bool on) {
+  changed_ |= wireframe_ != on;
   wireframe_ = on;
   rebuild();
 }
 void RenderView::set_edges(bool on) {
+  changed_ |= edges_ != on;
   edges_ = on;
   rebuild();
 }
 void RenderView::set_scalar_bar(bool on) {
+  changed_ |= scalar_bar_on_ != on;
   scalar_bar_on_ = on;
   rebuild();
 }
@@ -324,6 +383,8 @@ void RenderView::render() {
   fit_texts(text_scale_);
   renderer_->ResetCameraClippingRange();
   window_->Render();
+  changed_ = false;
+  rendered_at_.Modified();
 }
 
 QImage RenderView::capture(int magnification, bool transparent) {

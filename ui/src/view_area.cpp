@@ -83,9 +83,11 @@ bool ViewArea::is_visible_in_layout(int index) const {
 }
 
 void ViewArea::relayout() {
-  for (RenderView* v : views_) {
-    grid_->removeWidget(v);
-    v->hide();
+  // A view that stays is not hidden and shown again (each show of a VTK
+  // widget is a new draw at the new size).
+  for (int i = 0; i < kViewCount; ++i) {
+    grid_->removeWidget(views_[i]);
+    if (!is_visible_in_layout(i)) views_[i]->hide();
   }
   int slot = 0;
   for (int i = 0; i < kViewCount; ++i) {
@@ -100,16 +102,21 @@ void ViewArea::relayout() {
 }
 
 void ViewArea::set_layout_mode(ViewLayout layout) {
+  if (layout == layout_) return;
   layout_ = layout;
   relayout();
-  render_all();
+  // Qt draws the views it shows or resizes (QVTKOpenGLNativeWidget renders
+  // in its paintGL, the texts fitted at the start of every render): drawing
+  // them here too drew each twice, the first time at the old size.
 }
 
 void ViewArea::set_active_view(int index) {
   active_ = std::clamp(index, 0, kViewCount - 1);
   if (layout_ == ViewLayout::Single) relayout();
   mark_active();
-  render_all();
+  // The views whose mark changed (or that the layout shows anew).
+  for (RenderView* v : views_)
+    if (v->isVisible()) v->render_if_changed();
 }
 
 int ViewArea::active_index() const {
@@ -287,7 +294,10 @@ const Colouring* ViewArea::colouring(const ColourRequest& request, std::vector<C
 }
 
 const Colouring* ViewArea::remember(const ColourRequest& request, Colouring c) {
-  const ColourKey key = key_of(request);
+  return remember(key_of(request), request, std::move(c));
+}
+
+const Colouring* ViewArea::remember(const ColourKey& key, const ColourRequest& request, Colouring c) {
   auto it = colour_cache_.find(key);
   if (it != colour_cache_.end()) return &it->second.colouring;
   // At most this many colourings are kept (the oldest go first).
@@ -302,28 +312,57 @@ const Colouring* ViewArea::remember(const ColourRequest& request, Colouring c) {
 
 void ViewArea::start_colour_worker(std::vector<ColourRequest> requests) {
   if (colour_worker_ || requests.empty()) return;  // the end of the running job refreshes again
-  // The worker colours its own copies: the GUI thread keeps rendering the
-  // originals meanwhile. One copy per distinct mesh.
-  std::map<const vtkPolyData*, vtkSmartPointer<vtkPolyData>> copies;
-  auto copy = [&](const vtkSmartPointer<vtkPolyData>& m) -> vtkSmartPointer<vtkPolyData> {
-    if (!m) return nullptr;
-    auto& c = copies[m.GetPointer()];
-    if (!c) {
-      c = vtkSmartPointer<vtkPolyData>::New();
-      c->DeepCopy(m);
-    }
-    return c;
+  // The worker colours its own copies, one per distinct mesh. The meshes
+  // that nothing changes after the hand-over (inputs, frames, T_op) are
+  // copied by the worker (four copies of the elephant cost the GUI thread
+  // tens of ms); T1 and the deformed cage, which the cage editing moves in
+  // place, are copied here. Their bounds are computed first, so that the
+  // GUI thread's renders only read the cached values meanwhile.
+  const BranchResults& a = controller_->results(0);
+  struct Source {
+    vtkSmartPointer<vtkPolyData> mesh;  // copy on the worker
+    vtkSmartPointer<vtkPolyData> copy;  // made here
   };
-  auto job = std::make_shared<std::vector<std::pair<ColourRequest, Colouring>>>();
-  std::vector<ColourRequest> copied;
+  std::map<const vtkPolyData*, std::shared_ptr<Source>> sources;
+  auto source = [&](const vtkSmartPointer<vtkPolyData>& m) -> std::shared_ptr<Source> {
+    if (!m) return nullptr;
+    auto& s = sources[m.GetPointer()];
+    if (!s) {
+      s = std::make_shared<Source>();
+      if (m == a.t1 || m == a.deformed_cage) {
+        s->copy = vtkSmartPointer<vtkPolyData>::New();
+        s->copy->DeepCopy(m);
+      } else {
+        double bounds[6];
+        m->GetBounds(bounds);
+        s->mesh = m;
+      }
+    }
+    return s;
+  };
+  struct Task {
+    ColourMap map;
+    std::shared_ptr<Source> mesh, rest, reference;
+  };
+  auto job = std::make_shared<std::vector<ColourResult>>();
+  std::vector<Task> tasks;
   for (const ColourRequest& r : requests) {
-    job->push_back({r, Colouring{}});
-    copied.push_back({r.map, copy(r.mesh), copy(r.rest), copy(r.reference)});
+    job->push_back({key_of(r), r, Colouring{}});
+    tasks.push_back({r.map, source(r.mesh), source(r.rest), source(r.reference)});
   }
   colour_job_ = job;
-  colour_worker_ = QThread::create([job, copied] {
-    for (std::size_t i = 0; i < copied.size(); ++i)
-      (*job)[i].second = colour_mesh(copied[i].map, copied[i].mesh, copied[i].rest, copied[i].reference);
+  colour_worker_ = QThread::create([job, tasks] {
+    auto copy_of = [](const std::shared_ptr<Source>& s) -> vtkPolyData* {
+      if (!s) return nullptr;
+      if (!s->copy) {
+        s->copy = vtkSmartPointer<vtkPolyData>::New();
+        s->copy->DeepCopy(s->mesh);
+      }
+      return s->copy;
+    };
+    for (std::size_t i = 0; i < tasks.size(); ++i)
+      (*job)[i].colouring = colour_mesh(tasks[i].map, copy_of(tasks[i].mesh), copy_of(tasks[i].rest),
+                                        copy_of(tasks[i].reference));
   });
   connect(colour_worker_, &QThread::finished, this, &ViewArea::on_colours_done, Qt::QueuedConnection);
   colour_worker_->start();
@@ -333,7 +372,8 @@ void ViewArea::on_colours_done() {
   colour_worker_->wait();
   delete colour_worker_;
   colour_worker_ = nullptr;
-  for (auto& [request, c] : *colour_job_) remember(request, std::move(c));
+  // Under the key the mesh had when it was asked for (T1 may have moved since).
+  for (auto& r : *colour_job_) remember(r.key, r.request, std::move(r.colouring));
   colour_job_.reset();
   refresh();  // shows them, and starts the next job for anything still missing
 }
@@ -410,7 +450,17 @@ void ViewArea::refresh() {
       locked_map_ = map_;
     }
   }
-  vtkSmartPointer<vtkLookupTable> lut = coloured ? make_lookup_table(diverging, range_, colormap) : nullptr;
+  // The same table while its range and colours stay: the views' mappers
+  // then keep their colours (a new table makes each map every value again).
+  vtkSmartPointer<vtkLookupTable> lut;
+  if (coloured) {
+    const LutKey key{diverging, range_, colormap};
+    if (!lut_ || !(lut_key_ == key)) {
+      lut_ = make_lookup_table(diverging, range_, colormap);
+      lut_key_ = key;
+    }
+    lut = lut_;
+  }
 
   auto item = [](vtkPolyData* mesh, bool cage, double dx = 0) {
     RenderView::Item it;
@@ -478,8 +528,12 @@ void ViewArea::refresh() {
   if (s1 && s1 != fitted_sources_) {
     fitted_sources_ = s1;
     views_[Sources]->reset_camera();
+    views_[Sources]->render();
   }
-  render_all();
+  // Only the views that show something new are drawn again (playback
+  // changes the result views only).
+  for (RenderView* v : views_)
+    if (v->isVisible()) v->render_if_changed();
 }
 
 QImage ViewArea::capture(bool whole_area, int magnification, bool transparent) {

@@ -39,6 +39,7 @@ class HistogramView : public QWidget {
   QVTKOpenGLNativeWidget* chart_widget() const { return widget_; }
 
  private:
+  void render_if_shown();
   QVTKOpenGLNativeWidget* widget_ = nullptr;
   QLabel* summary_ = nullptr;
   vtkSmartPointer<vtkContextView> view_;

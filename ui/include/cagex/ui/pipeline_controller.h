@@ -15,6 +15,7 @@
 #include <memory>
 #include <vector>
 
+#include <nlohmann/json_fwd.hpp>
 #include <vtkSmartPointer.h>
 
 #include "cagex/pipeline/pipeline.h"
@@ -76,6 +77,10 @@ struct BranchResults {
   // filters' own results; stage times are not filled in): the metrics and
   // the exported files are made from it by lib/core.
   std::shared_ptr<const PipelineResult> result;
+  // metrics_json(params, *result): made on the worker with the result (the
+  // inputs' validation of three meshes took ~0.1-0.3 s on the elephant,
+  // too long for the GUI thread); null without a result.
+  std::shared_ptr<const nlohmann::json> metrics;
   PipelineParams params;  // the parameters (and input paths) it was made with
   vtkSmartPointer<vtkPolyData> aligned_s0, aligned_s1, cage, deformed_cage, t1, t_op;
   std::vector<vtkSmartPointer<vtkPolyData>> frames;  // T0 -> T_op

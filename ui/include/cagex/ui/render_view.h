@@ -11,6 +11,7 @@
 #include <vector>
 
 #include <vtkSmartPointer.h>
+#include <vtkTimeStamp.h>
 
 class QVTKOpenGLNativeWidget;
 class vtkActor;
@@ -58,6 +59,12 @@ class RenderView : public QWidget {
   vtkCamera* camera() const;
   void reset_camera();
   void render();
+  // Renders only when something shown changed since the last render (the
+  // items, colouring, texts or display options were set to something else,
+  // or a shown mesh was modified): a refresh of the views redraws the ones
+  // that show something new (software OpenGL redraws a view of the elephant
+  // in tens of ms). True when it rendered.
+  bool render_if_changed();
 
   vtkGenericOpenGLRenderWindow* render_window() const;
   vtkRenderer* renderer() const;
@@ -109,6 +116,10 @@ class RenderView : public QWidget {
   vtkSmartPointer<vtkLookupTable> lut_;
   std::vector<Item> items_;
   std::vector<vtkSmartPointer<vtkActor>> actors_;
+  std::vector<bool> actor_is_cage_;  // per actor: shows a cage
+  QString bar_title_;
+  bool changed_ = true;              // set since the last render
+  vtkTimeStamp rendered_at_;         // the last render
   bool show_cage_ = true, wireframe_ = false, edges_ = false, scalar_bar_on_ = true;
   unsigned long camera_observer_ = 0;
   std::array<double, 11> camera_pose_{};  // at the last camera_moved

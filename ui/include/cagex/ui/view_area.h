@@ -11,7 +11,9 @@
 #include <deque>
 #include <map>
 #include <memory>
+#include <string>
 #include <tuple>
+#include <vector>
 
 #include <vtkSmartPointer.h>
 
@@ -21,6 +23,7 @@
 class QGridLayout;
 class QThread;
 class vtkCamera;
+class vtkLookupTable;
 class vtkPolyData;
 
 namespace cagex::ui {
@@ -128,6 +131,7 @@ class ViewArea : public QWidget {
   // about to be) computed on the worker.
   const Colouring* colouring(const ColourRequest& request, std::vector<ColourRequest>& missing);
   const Colouring* remember(const ColourRequest& request, Colouring c);
+  const Colouring* remember(const ColourKey& key, const ColourRequest& request, Colouring c);
   void start_colour_worker(std::vector<ColourRequest> requests);
   void on_colours_done();
   struct CachedColouring {
@@ -137,7 +141,23 @@ class ViewArea : public QWidget {
   std::map<ColourKey, CachedColouring> colour_cache_;
   std::deque<ColourKey> colour_order_;  // oldest first, for the bound
   QThread* colour_worker_ = nullptr;
-  std::shared_ptr<std::vector<std::pair<ColourRequest, Colouring>>> colour_job_;
+  struct ColourResult {
+    ColourKey key;  // at the request (a mesh moved meanwhile keeps its old key)
+    ColourRequest request;
+    Colouring colouring;
+  };
+  std::shared_ptr<std::vector<ColourResult>> colour_job_;
+  // The lookup table of the last refresh, kept while its range and colours stay.
+  struct LutKey {
+    bool diverging = false;
+    std::array<double, 2> range{{0, 0}};
+    std::string colormap;
+    bool operator==(const LutKey& o) const {
+      return diverging == o.diverging && range == o.range && colormap == o.colormap;
+    }
+  };
+  vtkSmartPointer<vtkLookupTable> lut_;
+  LutKey lut_key_;
 
   const PipelineController* controller_;
   std::array<RenderView*, kViewCount> views_{};
