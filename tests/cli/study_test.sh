@@ -172,4 +172,16 @@ for bad in "--coords mvc,xyz|xyz" "--cage box,ball|ball" "--cage box:20|box:20" 
   lines=$(wc -l < "$TMP/err")
   check "[ $rc -ne 0 ] && [ '$lines' -eq 1 ] && grep -q \"'$val'\" '$TMP/err' && [ ! -d '$TMP/bad' ]" "bad value $opt: $(cat "$TMP/err")"
 done
+
+# A base project with a cage correction (the window's cage edits, made on its joint:40 cage): the joint:40
+# configuration keeps it, box (8 vertices, no vertex 30) runs without it instead of failing; a note says so.
+cat > "$TMP/corrected.json" <<JSON
+{"s0": "$EX/quadruped-rest.obj", "s1": "$EX/quadruped-gallop.obj", "t0": "$EX/longneck-rest.obj",
+ "cage": {"kind": "joint", "vertices": 40}, "refine": {"enabled": false}, "detail": {"enabled": false},
+ "interpolation": {"frames": 0}, "cage_correction": [{"vertex": 30, "offset": [0.02, 0.0, -0.01]}],
+ "study": {"coords": ["mvc"], "cage": ["box", "joint:40"], "regularizer": ["linear"], "regularize": [0.1]}}
+JSON
+"$CAGEX" study "$TMP/corrected.json" --out "$TMP/corrected" 2> "$TMP/cerr" > /dev/null; rc=$?
+check "[ $rc -eq 0 ] && grep -q 'cage correction (1 vertices) was made on its own cage: it applies to 1 of 2 configurations' '$TMP/cerr'" "cage correction: exit $rc, $(grep -m1 correction "$TMP/cerr")"
+check "python3 -c \"import json; s={c['cage']: c for c in json.load(open('$TMP/corrected/study.json'))['configurations']}; assert s['box']['status']=='ok' and not s['box']['cage_correction'] and s['joint:40']['cage_correction'], s; p=json.load(open('$TMP/corrected/projects/mvc_joint40_linear_0.1.json')); assert p['cage_correction'][0]['vertex']==30; assert not json.load(open('$TMP/corrected/projects/mvc_box_linear_0.1.json')).get('cage_correction')\"" "the correction only in the joint:40 configuration"
 exit $fail

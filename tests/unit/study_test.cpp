@@ -394,4 +394,29 @@ TEST(Study, AxisValuesMeanWhatCagexRunsOptionsMean) {
   EXPECT_EQ(names.size(), c.size());
 }
 
+// A base with a cage correction (the window's cage edits, made on the base's
+// joint:40 cage): the configurations with that cage keep it, the others
+// (another budget, another kind) run without it; study.json says which.
+TEST(Study, TheCageCorrectionStaysWithTheCageItWasMadeOn) {
+  PipelineParams base;
+  base.cage.kind = CageKind::Joint;
+  base.cage.vertex_budget = 40;
+  base.cage_correction = {{12, Eigen::Vector3d(0.01, -0.02, 0.0)}};
+  StudyAxes a;
+  a.coords = {"mvc", "gc"};
+  a.cage = {"box", "joint:40", "joint:20", "joint"};
+  a.regularizer = {"linear"};
+  a.regularize = {"0.1"};
+  const auto c = study_configurations(base, a);
+  ASSERT_EQ(c.size(), 8u);
+  for (const StudyConfig& x : c) {
+    const bool own = x.cage == "joint:40" || x.cage == "joint";  // "joint": the base's budget
+    EXPECT_EQ(x.cage_corrected, own) << x.name;
+    EXPECT_EQ(x.params.cage_correction.size(), own ? 1u : 0u) << x.name;
+    StudyEntry e;
+    e.config = x;
+    EXPECT_EQ(study_entry_from_json(study_entry_json(e)).config.cage_corrected, own) << x.name;
+  }
+}
+
 }  // namespace
