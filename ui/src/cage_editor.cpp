@@ -81,6 +81,7 @@ void CageEditor::set_enabled(bool on) {
 }
 
 void CageEditor::rebuild() {
+  const bool had_handles = !handles_.empty();
   for (auto& h : handles_) h->EnabledOff();
   handles_.clear();
   observers_.clear();
@@ -88,7 +89,11 @@ void CageEditor::rebuild() {
   rebuild_after_drag_ = false;
   vtkRenderWindowInteractor* interactor = view_->render_window()->GetInteractor();
   if (!enabled_ || !controller_->can_edit_cage() || !interactor) {
-    view_->render();
+    // Drawn again only when handles went or the view shows something new
+    // (after a run the views' refresh has drawn it: a second draw of the
+    // elephant's T1 view cost the GUI thread 50-100 ms more).
+    if (had_handles) view_->render();
+    else view_->render_if_changed();
     return;
   }
   const Eigen::MatrixX3d V = controller_->edited_cage();
