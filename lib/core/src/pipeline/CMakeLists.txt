@@ -3,7 +3,7 @@
 # and project files, metrics and outputs
 # (project.cpp); studies of many configurations with their shared stages
 # (study.cpp).
-add_library(cagex_pipeline STATIC parameters.cpp pipeline.cpp project.cpp sequence.cpp run_info.cpp study.cpp)
+add_library(cagex_pipeline STATIC local_cages.cpp parameters.cpp pipeline.cpp project.cpp sequence.cpp run_info.cpp study.cpp)
 target_link_libraries(cagex_pipeline
   PUBLIC cagex_fit cagex_cage cagex_coordinates cagex_shape cagex_quality cagex_mesh Eigen3::Eigen
          nlohmann_json::nlohmann_json

@@ -160,9 +160,11 @@ std::vector<int> grown_vertices(const SurfaceMesh& mesh, const std::vector<int>&
 }  // namespace
 
 TransferStage transfer_target(const CageCoordinates& coords_t0, const Cage& cage,
-                              const Eigen::MatrixX3d& deformed_V, const SurfaceMesh& T0) {
+                              const Eigen::MatrixX3d& deformed_V, const SurfaceMesh& T0,
+                              const LocalCages* local) {
   TransferStage st;
   st.T1 = with_positions(T0, transfer(coords_t0, cage, deformed_V));
+  if (local) st.T1.V = blend_local_cages(*local, st.T1.V);
   st.check.inverted = inverted_faces(T0, st.T1.V);
   st.check.inverted_faces = static_cast<int>(st.check.inverted.size());
   st.check.outside_points = static_cast<int>(coords_t0.outside.size());
@@ -383,6 +385,14 @@ PipelineResult run_pipeline_impl(const PipelineInputs& in, const PipelineParams&
   res.fit = fitter.fit(res.S1_aligned.V, {}, progress);
   res.deformed_cage_V = corrected_cage(res.fit.deformed_cage_V, params.cage_correction);
   timer.stop("fit");
+  // Local cages: the source's rigid parts, once (single poses only).
+  const bool local = params.local_cages.enabled && in.s1_frames.size() <= 1;
+  RigidSegmentation segmentation;
+  if (local) {
+    timer.start();
+    segmentation = segment_rigid_parts(res.S0_aligned, res.S1_aligned.V, params.local_cages.parts);
+    timer.stop("local_cages");
+  }
 
   // 5. Every target: transfer and checks (paper Fig. 18), detail (Eq. 5),
   // path (Eq. 6), errors against the reference.
@@ -397,12 +407,25 @@ PipelineResult run_pipeline_impl(const PipelineInputs& in, const PipelineParams&
     const std::shared_ptr<const CageCoordinates> ct_kept = coordinates(T0.V, "target " + std::to_string(k));
     const CageCoordinates& ct = *ct_kept;
     timer.stop("coordinates_target");
-    timer.start();
-    TransferStage ts = transfer_target(ct, res.cage, res.deformed_cage_V, T0);
     TargetResult tr;
+    if (local) {
+      timer.start();
+      tr.local = true;
+      tr.local_cages = fit_local_cages(res.S0_aligned, res.S1_aligned.V, segmentation, cs, res.cage,
+                                       res.deformed_cage_V, T0, transfer(ct, res.cage, res.deformed_cage_V),
+                                       params.coords, params.coord_options, params.fit,
+                                       params.local_cages.blend, progress);
+      timer.stop("local_cages");
+    } else if (params.local_cages.enabled) {
+      tr.transfer_warnings.push_back(
+          "local cages are not applied to a source sequence (only single poses)");
+    }
+    timer.start();
+    TransferStage ts = transfer_target(ct, res.cage, res.deformed_cage_V, T0, local ? &tr.local_cages : nullptr);
+    tr.local_cages.positions.clear();
     tr.T1 = std::move(ts.T1);
     tr.check = std::move(ts.check);
-    tr.transfer_warnings = std::move(ts.warnings);
+    for (auto& w : ts.warnings) tr.transfer_warnings.push_back(std::move(w));
     outside.push_back(tr.check.outside_points);
     timer.stop("transfer");
     check_cancelled(progress, "transfer");

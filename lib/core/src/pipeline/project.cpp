@@ -343,6 +343,25 @@ json metrics_json(const PipelineParams& params, const PipelineResult& r) {
                {"inverted_faces", t.check.inverted_faces},
                {"outside_points", t.check.outside_points},
                {"deformed_cage_self_intersections", t.check.deformed_cage_self_intersections}};
+    if (t.local) {
+      const LocalCages& lc = t.local_cages;
+      json parts = json::array();
+      for (const LocalPartReport& pr : lc.parts)
+        parts.push_back({{"source_vertices", pr.source_vertices},
+                         {"target_vertices", pr.target_vertices},
+                         {"caged", pr.caged},
+                         {"note", pr.note},
+                         {"cage_vertices", pr.cage_vertices},
+                         {"target_weighted", pr.target_weighted},
+                         {"global_residual_relative", pr.global_residual_relative},
+                         {"local_residual_relative", pr.local_residual_relative}});
+      tj["local_cages"] = {{"parts", static_cast<int>(lc.parts.size())},
+                           {"caged_parts", lc.caged_parts},
+                           {"requested_parts", params.local_cages.parts},
+                           {"blend", params.local_cages.blend},
+                           {"seconds", lc.seconds},
+                           {"per_part", parts}};
+    }
     if (t.error) tj["reference"] = reference_json(*t.error);
     if (t.error_refined) tj["reference_refined"] = reference_json(*t.error_refined);
     if (t.error_optimized) tj["reference_optimized"] = reference_json(*t.error_optimized);

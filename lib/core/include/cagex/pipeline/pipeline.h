@@ -25,6 +25,7 @@
 #include "cagex/shape/interpolation.h"
 #include "cagex/mesh/mesh.h"
 #include "cagex/mesh/progress.h"
+#include "cagex/pipeline/local_cages.h"
 #include "cagex/pipeline/sequence.h"
 #include "cagex/shape/refinement.h"
 #include "cagex/fit/transfer.h"
@@ -59,6 +60,9 @@ struct PipelineParams {
   // the corrected cage, fit.deformed_cage_V the fit's own. Single poses
   // only (a source sequence refits every frame).
   CageCorrection cage_correction;
+  // Per-part local cages blended with the global one at the transfer
+  // (local_cages.h; fit.local_cages, fit.local_parts). Single poses only.
+  LocalCageOptions local_cages;
   // Shape-preserving refinement (refinement.h) of every target after the
   // transfer; the detail optimisation then starts from its result.
   bool refine = true;
@@ -76,6 +80,10 @@ struct TargetResult {
   SurfaceMesh T1;  // T0's faces (quads stay quads), transferred positions
   TransferCheck check;
   std::vector<std::string> transfer_warnings;
+  // Local cages (params.local_cages.enabled, single poses): their report;
+  // T1 is the blend (the per-part positions are not kept).
+  bool local = false;
+  LocalCages local_cages;
   bool refined = false;
   SurfaceMesh T_ref;     // refined: the shape-preserving refinement of T1
   RefineResult refine;   // refined: its report (X is moved into T_ref)
@@ -160,8 +168,11 @@ struct TransferStage {
   TransferCheck check;
   std::vector<std::string> warnings;
 };
+// local: when given, T1 is its blend of the global transfer with the local
+// cages' (fit_local_cages on this target), and the checks are made on it.
 TransferStage transfer_target(const CageCoordinates& coords_t0, const Cage& cage,
-                              const Eigen::MatrixX3d& deformed_V, const SurfaceMesh& T0);
+                              const Eigen::MatrixX3d& deformed_V, const SurfaceMesh& T0,
+                              const LocalCages* local = nullptr);
 
 // Shape-preserving refinement of one target (refinement.h) with its checks.
 struct RefineStage {

@@ -1,0 +1,234 @@
+// Local cages (cagex/pipeline/local_cages.h, issue 15): on a bar whose end
+// rotates about a joint (S0 -> S1), transferred to a thicker, differently
+// meshed bar whose answer is the same rigid rotation of its end, local cages
+// lower the error of one global cage; their weights are a smooth partition
+// of unity; the options go through the parameter table and project files.
+#include "cagex/pipeline/local_cages.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "cagex/mesh/error.h"
+#include "cagex/pipeline/parameters.h"
+#include "cagex/pipeline/pipeline.h"
+#include "cagex/pipeline/project.h"
+#include "test_support.h"
+
+namespace cagex {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// A closed tube along x from 0 to length (rings along x, n around), capped,
+// outward oriented.
+SurfaceMesh bar(double length, double radius, int rings, int n) {
+  SurfaceMesh m;
+  m.V.resize(rings * n + 2, 3);
+  for (int i = 0; i < rings; ++i)
+    for (int j = 0; j < n; ++j) {
+      const double a = 2 * kPi * j / n;
+      m.V.row(i * n + j) << length * i / (rings - 1), radius * std::cos(a), radius * std::sin(a);
+    }
+  const int c0 = rings * n, c1 = rings * n + 1;
+  m.V.row(c0) << 0, 0, 0;
+  m.V.row(c1) << length, 0, 0;
+  for (int i = 0; i + 1 < rings; ++i)
+    for (int j = 0; j < n; ++j) {
+      const int a = i * n + j, b = (i + 1) * n + j, c = (i + 1) * n + (j + 1) % n, d = i * n + (j + 1) % n;
+      m.add_face({a, c, b});
+      m.add_face({a, d, c});
+    }
+  for (int j = 0; j < n; ++j) {
+    m.add_face({c0, (j + 1) % n, j});
+    m.add_face({c1, (rings - 1) * n + j, (rings - 1) * n + (j + 1) % n});
+  }
+  return m;
+}
+
+// An elbow: every point turned about the z axis through (joint, 0, 0) by
+// angle times a smoothstep of x over [joint - 0.4, joint + 0.4]; the two
+// ends move rigidly, the elbow bends without folding (the turn rate stays
+// below 1 / radius).
+Eigen::MatrixX3d bend(const Eigen::MatrixX3d& V, double joint, double angle) {
+  Eigen::MatrixX3d X = V;
+  for (int i = 0; i < V.rows(); ++i) {
+    const double u = std::clamp((V(i, 0) - joint + 0.4) / 0.8, 0.0, 1.0);
+    const double a = angle * u * u * (3 - 2 * u);
+    const double c = std::cos(a), s = std::sin(a);
+    const double x = V(i, 0) - joint, y = V(i, 1);
+    X(i, 0) = joint + c * x - s * y;
+    X(i, 1) = s * x + c * y;
+  }
+  return X;
+}
+
+struct BarCase {
+  PipelineInputs in;
+  BarCase() {
+    in.s0 = bar(3.0, 0.25, 61, 12);
+    in.s1 = in.s0;
+    in.s1.V = bend(in.s0.V, 2.0, kPi / 4);
+    const SurfaceMesh t0 = bar(3.0, 0.3, 121, 10);  // thicker, finer along x, coarser around
+    SurfaceMesh answer = t0;
+    answer.V = bend(t0.V, 2.0, kPi / 4);
+    in.t0 = {t0};
+    in.references = {answer};
+  }
+};
+
+PipelineParams bar_params(CoordinateKind kind, bool local) {
+  PipelineParams p;
+  p.coords = kind;
+  p.align.mode = AlignMode::None;
+  p.refine = false;
+  p.optimize = false;
+  p.interpolation.frames = 0;
+  p.local_cages.enabled = local;
+  p.local_cages.parts = 2;
+  p.local_cages.blend = 0.08;
+  return p;
+}
+
+TEST(LocalCages, SegmentationFindsTheTwoRigidPartsOfABentBar) {
+  const BarCase c;
+  const RigidSegmentation seg = segment_rigid_parts(c.in.s0, c.in.s1.V, 2);
+  ASSERT_EQ(seg.num_parts, 2);
+  // The fixed end (x < 1.6) is in the larger part, the turned end (x > 2.4)
+  // in the other; the elbow between goes either way.
+  int wrong = 0;
+  for (int v = 0; v < c.in.s0.num_vertices(); ++v) {
+    const double x = c.in.s0.V(v, 0);
+    if (std::abs(x - 2.0) < 0.4) continue;
+    wrong += seg.part[v] != (x > 2.0 ? 1 : 0);
+  }
+  EXPECT_EQ(wrong, 0);
+  EXPECT_GT(seg.sizes[0], seg.sizes[1]);
+  // Deterministic.
+  EXPECT_EQ(segment_rigid_parts(c.in.s0, c.in.s1.V, 2).part, seg.part);
+}
+
+TEST(LocalCages, LowerTheErrorOfTheGlobalCageForMvcAndGc) {
+  const BarCase c;
+  for (CoordinateKind kind : {CoordinateKind::MeanValue, CoordinateKind::Green}) {
+    SCOPED_TRACE(to_string(kind));
+    const PipelineResult global = run_pipeline(c.in, bar_params(kind, false));
+    const PipelineResult local = run_pipeline(c.in, bar_params(kind, true));
+    const TargetResult& g = global.targets[0];
+    const TargetResult& l = local.targets[0];
+    ASSERT_TRUE(g.error && l.error);
+    ASSERT_TRUE(l.local);
+    EXPECT_FALSE(g.local);
+    ASSERT_EQ(l.local_cages.caged_parts, 1);
+    const LocalPartReport& part = l.local_cages.parts[1];
+    EXPECT_TRUE(part.caged);
+    EXPECT_EQ(part.cage_vertices, 8);
+    // The box reproduces the end's rigid motion: its fit is far better than the global cage's.
+    EXPECT_LT(part.local_residual_relative, 0.2 * part.global_residual_relative);
+    // Measured: MVC 0.052 -> 0.032, GC 0.043 -> 0.028; inverted faces 253 -> 105, 129 -> 46.
+    EXPECT_LT(l.error->rms, 0.7 * g.error->rms) << "global " << g.error->rms << " local " << l.error->rms;
+    EXPECT_LT(l.check.inverted_faces, g.check.inverted_faces / 2);
+    // The metrics report the parts.
+    const nlohmann::json m = metrics_json(bar_params(kind, true), local);
+    const nlohmann::json& lj = m["targets"][0]["local_cages"];
+    EXPECT_EQ(lj["parts"], 2);
+    EXPECT_EQ(lj["caged_parts"], 1);
+    EXPECT_EQ(lj["per_part"][1]["cage_vertices"], 8);
+    EXPECT_DOUBLE_EQ(lj["per_part"][1]["local_residual_relative"].get<double>(), part.local_residual_relative);
+    EXPECT_FALSE(metrics_json(bar_params(kind, false), global)["targets"][0].contains("local_cages"));
+  }
+}
+
+TEST(LocalCages, WorkWithTheRefinementAndEq5) {
+  const BarCase c;
+  for (CoordinateKind kind : {CoordinateKind::MeanValue, CoordinateKind::Green}) {
+    SCOPED_TRACE(to_string(kind));
+    PipelineParams pg = bar_params(kind, false), pl = bar_params(kind, true);
+    pg.refine = pl.refine = true;
+    pg.optimize = pl.optimize = true;
+    const TargetResult g = run_pipeline(c.in, pg).targets[0];
+    const TargetResult l = run_pipeline(c.in, pl).targets[0];
+    ASSERT_TRUE(g.error_optimized && l.error_optimized);
+    EXPECT_LT(l.error_optimized->rms, g.error_optimized->rms);
+    EXPECT_EQ(l.T_op_inverted_faces, 0);
+  }
+}
+
+TEST(LocalCages, WeightsAreASmoothPartitionOfUnity) {
+  const BarCase c;
+  PipelineParams p = bar_params(CoordinateKind::MeanValue, true);
+  const PipelineResult r = run_pipeline(c.in, p);
+  const TargetResult& t = r.targets[0];
+  p.local_cages.enabled = false;
+  const TargetResult g = run_pipeline(c.in, p).targets[0];
+  const SurfaceMesh& T0 = c.in.t0[0];
+  const Eigen::MatrixXd& W = t.local_cages.weights;
+  ASSERT_EQ(W.rows(), T0.num_vertices());
+  ASSERT_EQ(W.cols(), 2);
+  EXPECT_LT((W.rowwise().sum().array() - 1.0).abs().maxCoeff(), 1e-12);
+  EXPECT_GE(W.minCoeff(), 0.0);
+  EXPECT_LE(W.maxCoeff(), 1.0);
+  // The local cage moves the end, the global one the rest.
+  double tip = 0, root = 0;
+  for (int v = 0; v < T0.num_vertices(); ++v) {
+    if (T0.V(v, 0) > 2.6) tip = std::max(tip, 1.0 - W(v, 1));
+    if (T0.V(v, 0) < 1.4) root = std::max(root, W(v, 1));
+  }
+  EXPECT_LT(tip, 0.05);
+  EXPECT_LT(root, 0.05);
+  // No seam: along every edge the weight changes by little (the step 0 -> 1
+  // is spread over several rings), and T1's edges are stretched no more
+  // than the global cage's T1 stretches them (edge length over the
+  // answer's, at most).
+  double jump = 0, stretch = 0, stretch_global = 0;
+  const SurfaceMesh& answer = c.in.references[0];
+  for (int f = 0; f < T0.num_faces(); ++f) {
+    const FaceRef face = T0.face(f);
+    for (int i = 0; i < face.size; ++i) {
+      const int a = face[i], b = face[(i + 1) % face.size];
+      jump = std::max(jump, std::abs(W(a, 1) - W(b, 1)));
+      const double len = (answer.V.row(a) - answer.V.row(b)).norm();
+      stretch = std::max(stretch, (t.T1.V.row(a) - t.T1.V.row(b)).norm() / len);
+      stretch_global = std::max(stretch_global, (g.T1.V.row(a) - g.T1.V.row(b)).norm() / len);
+    }
+  }
+  EXPECT_LT(jump, 0.25);
+  EXPECT_LE(stretch, stretch_global);
+}
+
+TEST(LocalCages, OptionsGoThroughTheTableAndTheProjectFile) {
+  PipelineParams p;
+  EXPECT_FALSE(p.local_cages.enabled);  // off by default
+  set_parameter(p, "fit.local_cages", true, "test");
+  set_parameter_text(p, "fit.local_parts", "5", "test");
+  EXPECT_TRUE(p.local_cages.enabled);
+  EXPECT_EQ(p.local_cages.parts, 5);
+  EXPECT_EQ(parameter_info("fit.local_cages").cli, "--local-cages");
+  EXPECT_EQ(parameter_info("fit.local_parts").cli, "--local-parts");
+  const test::TempDir dir("local-cages");
+  write_project(dir / "p.json", p);
+  const PipelineParams q = read_project(dir / "p.json");
+  EXPECT_TRUE(q.local_cages.enabled);
+  EXPECT_EQ(q.local_cages.parts, 5);
+  // Bad values are refused, naming the key.
+  for (const nlohmann::json& bad : {nlohmann::json(0), nlohmann::json(65), nlohmann::json(2.5), nlohmann::json("x")})
+    EXPECT_THROW(set_parameter(p, "fit.local_parts", bad, "test"), Error) << bad.dump();
+  EXPECT_THROW(set_parameter(p, "fit.local_cages", nlohmann::json("yes"), "test"), Error);
+  EXPECT_THROW(set_parameter_text(p, "fit.local_parts", "many", "test"), Error);
+  try {
+    set_parameter(p, "fit.local_parts", 0, "p.json");
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("p.json: fit.local_parts"), std::string::npos) << e.what();
+  }
+  PipelineParams code;
+  code.local_cages.parts = 0;
+  EXPECT_THROW(validate_parameters(code, "run"), Error);
+  const SurfaceMesh b = bar(1, 0.1, 5, 6);
+  EXPECT_THROW(segment_rigid_parts(b, b.V, 0), Error);
+  EXPECT_THROW(segment_rigid_parts(b, b.V.topRows(3), 2), Error);
+}
+
+}  // namespace
+}  // namespace cagex
