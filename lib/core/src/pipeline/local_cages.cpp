@@ -373,7 +373,8 @@ LocalCages fit_local_cages(const SurfaceMesh& S0, const Eigen::MatrixX3d& S1, co
       const Eigen::MatrixX3d Y = transfer(ct, L.rest, L.deformed);
       for (std::size_t i = 0; i < rows.size(); ++i) X.row(rows[i]) = Y.row(static_cast<Eigen::Index>(i));
     }
-    out.parts[L.part].target_weighted = static_cast<int>(rows.size());
+    out.parts[L.part].target_weighted = static_cast<int>(
+        std::count_if(rows.begin(), rows.end(), [&](int v) { return out.weights(v, k + 1) >= 0.01; }));
     out.positions.push_back(std::move(X));
     out.rest_cages.push_back(L.rest);
     out.deformed_cages.push_back({L.deformed, L.rest.F});

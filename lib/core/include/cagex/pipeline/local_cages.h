@@ -17,10 +17,11 @@
 //      to the global cage;
 //   3. the results are blended on T0 with partition-of-unity weights: each
 //      caged part's membership diffused over T0's surface by one implicit
-//      step (I - t L) w = indicator (L the row-normalised Laplacian, t for a
-//      blend width of kBlendWidth of T0's diagonal), times a smooth falloff
-//      that is 1 inside the box's inner 85 % and 0 on its boundary; the
-//      global cage takes w_0 = 1 - sum_k w_k:
+//      heat step (M + tau S) D = M indicator (S the cotangent / polygon
+//      stiffness of laplacian.h, M the lumped vertex areas, sqrt(tau) = the
+//      blend width, fit.local_blend of T0's diagonal), times a C1 falloff
+//      that is 0 on the box (inflated by three widths) and 1 two widths
+//      inside it; the global cage takes w_0 = 1 - sum_k w_k:
 //        T1 = w_0 T1_global + sum_k w_k T1_k.
 // Off by default (BENCHMARKS.md "Local cages (issue 15)" has the measurement).
 #pragma once
@@ -38,10 +39,10 @@ namespace cagex {
 
 struct LocalCageOptions {
   bool enabled = false;  // fit.local_cages
-  int parts = 6;         // fit.local_parts: rigid motions the source is segmented with
+  int parts = 4;         // fit.local_parts: rigid motions the source is segmented with
   // fit.local_blend: the blend's length scale (the heat step's sqrt(tau) and
   // the boxes' falloff depth / 2) as a fraction of T0's bounding-box diagonal.
-  double blend = 0.05;
+  double blend = 0.03;
 };
 
 // Near-rigid parts of the motion S0 -> S1 (same vertex order, S0's faces).
@@ -65,7 +66,7 @@ struct LocalPartReport {
   // diagonal: of the global cage's fit, and of the local cage's (0 when not fitted).
   double global_residual_relative = 0;
   double local_residual_relative = 0;
-  int target_weighted = 0;  // T0 vertices with a positive weight of this local cage
+  int target_weighted = 0;  // T0 vertices with a weight of at least 0.01 of this local cage
 };
 
 // The local cages of one target.
