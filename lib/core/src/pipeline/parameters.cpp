@@ -198,7 +198,7 @@ std::vector<ParameterInfo> make_table() {
   t.push_back(not_in_panel(value<bool>(
       info(Stage::Fit, "fit.local_cages", "--local-cages", "Local cages", Type::Bool,
            "Beyond the paper (its future work): segment S0 into near-rigid parts of S0 -> S1, fit an"
-           " oriented box cage to each part the global cage fits worst, blend them on T0 with smooth"
+           " oriented box cage to each part the global cage fits worse than the whole source, blend them on T0 with smooth"
            " partition-of-unity weights (global cage elsewhere); single poses, command line and project file only"),
       [](auto& p) -> auto& { return p.local_cages.enabled; })));
   t.push_back(not_in_panel(number<int>(
