@@ -213,4 +213,27 @@ PY
 rc=$?
 check "[ $rc -eq 2 ] && grep -q '1 --sequence-reference files for 2 frames' '$TMP/err.txt'" "a wrong count of per-frame answers: exit $rc: $(cat "$TMP/err.txt")"
 
+# Local cages (issue 15): the option, the metrics, the global cage as the
+# default, bad values refused with exit 2.
+"$CAGEX" run --s0 "$EX/quadruped-rest.obj" --s1 "$EX/quadruped-gallop.obj" --t0 "$EX/longneck-rest.obj" \
+  --reference "$EX/longneck-gallop-reference.obj" --local-cages --frames 0 --out "$TMP/local" --quiet
+check "[ \$? -eq 0 ]" "--local-cages runs"
+python3 - "$TMP/local/metrics.json" "$TMP/threads/metrics.json" <<'PY' || fail=1
+import json, sys
+m = json.load(open(sys.argv[1]))
+t = m["targets"][0]
+lc = t["local_cages"]
+assert lc["parts"] == len(lc["per_part"]) and 0 < lc["caged_parts"] <= lc["parts"], lc
+for p in lc["per_part"]:
+    if p["caged"]:
+        assert p["cage_vertices"] == 8 and p["local_residual_relative"] < p["global_residual_relative"], p
+assert t["optimize"]["inverted_faces"] == 0, t["optimize"]
+assert "local_cages" not in json.load(open(sys.argv[2]))["targets"][0]  # off by default
+print("ok: local cages", lc["parts"], "parts,", lc["caged_parts"], "caged, T_op error", t["reference_optimized"]["rms"])
+PY
+"$CAGEX" run --s0 "$EX/quadruped-rest.obj" --s1 "$EX/quadruped-gallop.obj" --t0 "$EX/longneck-rest.obj" \
+  --local-cages --local-parts 0 --out "$TMP/local_bad" 2> "$TMP/err.txt"
+rc=$?
+check "[ $rc -eq 2 ] && grep -q 'fit.local_parts' '$TMP/err.txt' && [ ! -e '$TMP/local_bad' ]" "--local-parts 0: exit $rc: $(cat "$TMP/err.txt")"
+
 exit $fail
