@@ -10,7 +10,7 @@
 #   cagex_fit          alignment, cage fit, transfer (paper 3.1-3.2)       -> cage, quality
 #   cagex_shape        Laplacians, detail optimisation, interpolation,
 #                      shape-preserving refinement                         -> mesh, quality
-#   cagex_pipeline     the parameter table, the whole run, sequences, project files -> all
+#   cagex_pipeline     the parameter table, the whole run, local cages, sequences, project files -> all
 #   cagex_export       glTF and mesh-sequence export of animations         -> mesh, shape
 foreach(stage mesh quality coordinates cage fit shape pipeline export)
   add_subdirectory(src/${stage})

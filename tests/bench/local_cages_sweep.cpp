@@ -81,7 +81,7 @@ int main(int argc, char** argv) {
     const cagex::SurfaceMesh S0 = cagex::read_mesh(dir / pd.src / (std::string(pd.src) + "-reference.obj"));
     const cagex::SurfaceMesh T0 = cagex::read_mesh(dir / pd.tgt / (std::string(pd.tgt) + "-reference.obj"));
     for (int k = 1; k <= pd.poses; ++k) {
-      char nn[8];
+      char nn[16];
       std::snprintf(nn, sizeof nn, "-%02d.obj", k);
       PoseRow row{std::string(pd.src) + "->" + pd.tgt, k, pd.offset, {}};
       cagex::PipelineInputs in;
@@ -110,8 +110,8 @@ int main(int argc, char** argv) {
           c.offset = tr.error_optimized->rms_offset_removed;
           c.inverted_T1 = tr.check.inverted_faces;
           c.inverted_op = tr.T_op_inverted_faces;
-          for (const auto& [name, s] : r.stage_seconds)
-            if (name == "local_cages") c.local_s = s;
+          for (const auto& [stage, s] : r.stage_seconds)
+            if (stage == "local_cages") c.local_s = s;
           if (tr.local) {
             c.parts = static_cast<int>(tr.local_cages.parts.size());
             c.caged = tr.local_cages.caged_parts;

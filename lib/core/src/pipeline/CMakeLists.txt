@@ -1,5 +1,5 @@
 # cagex_pipeline: the one parameter description (parameters.cpp), the whole
-# run for every target (pipeline.cpp), whole source sequences (sequence.cpp)
+# run for every target (pipeline.cpp), local cages (local_cages.cpp), whole source sequences (sequence.cpp)
 # and project files, metrics and outputs
 # (project.cpp); studies of many configurations with their shared stages
 # (study.cpp).

@@ -80,7 +80,6 @@ struct LocalCages {
   std::vector<Eigen::MatrixX3d> positions;   // caged_parts of T0 vertices by 3
   std::vector<Cage> rest_cages, deformed_cages;
   double seconds = 0;
-  std::vector<std::string> warnings;
 };
 
 // S0, S1: the aligned source poses (S0's faces); coords_s0 and deformed_V:
