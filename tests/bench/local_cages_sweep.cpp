@@ -59,8 +59,8 @@ int main(int argc, char** argv) {
     double blend;
   };
   std::vector<Setting> grid{{0, 0}};
-  for (int parts : quick ? std::vector<int>{6} : std::vector<int>{4, 6, 8})
-    for (double blend : quick ? std::vector<double>{0.05} : std::vector<double>{0.03, 0.06, 0.1})
+  for (int parts : quick ? std::vector<int>{6} : std::vector<int>{3, 4, 6, 8})
+    for (double blend : quick ? std::vector<double>{0.05} : std::vector<double>{0.015, 0.03, 0.06, 0.1})
       grid.push_back({parts, blend});
   auto name = [&](std::size_t g) {
     char b[32];

@@ -61,7 +61,8 @@ struct PipelineParams {
   // only (a source sequence refits every frame).
   CageCorrection cage_correction;
   // Per-part local cages blended with the global one at the transfer
-  // (local_cages.h; fit.local_cages, fit.local_parts). Single poses only.
+  // (local_cages.h; fit.local_cages, fit.local_parts, fit.local_blend).
+  // Single poses only.
   LocalCageOptions local_cages;
   // Shape-preserving refinement (refinement.h) of every target after the
   // transfer; the detail optimisation then starts from its result.
