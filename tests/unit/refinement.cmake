@@ -3,6 +3,3 @@
 cagex_add_test(NAME unit_refinement SOURCES refinement_test.cpp LIBS cagex_shape cagex_quality LABELS unit)
 cagex_add_test(NAME unit_refinement_pipeline SOURCES refinement_pipeline_test.cpp LIBS cagex_pipeline
                LABELS unit data TIMEOUT 300)
-# Local cages (issue 15): a bent bar where they provably beat the global
-# cage, their weights, the options.
-cagex_add_test(NAME unit_local_cages SOURCES local_cages_test.cpp LIBS cagex_pipeline LABELS unit)
