@@ -96,6 +96,73 @@ double rms_distance(const Eigen::MatrixX3d& A, const Eigen::MatrixX3d& B) {
   return std::sqrt((A - B).rowwise().squaredNorm().mean());
 }
 
+// Nearest row of P to each row of Q, by a uniform grid over P (about two
+// points per cell): the same answer as a brute-force search (the smallest
+// squared distance, ties to the lowest index), in O(|Q|) cells visited
+// instead of |P| |Q| distances (42k x 42k on the elephant).
+std::vector<int> nearest_rows(const Eigen::MatrixX3d& P, const Eigen::MatrixX3d& Q) {
+  const int np = static_cast<int>(P.rows()), nq = static_cast<int>(Q.rows());
+  std::vector<int> out(static_cast<std::size_t>(nq), 0);
+  if (np == 0) return out;
+  const Eigen::RowVector3d lo = P.colwise().minCoeff(), hi = P.colwise().maxCoeff();
+  const Eigen::RowVector3d extent = (hi - lo).cwiseMax(1e-12 * std::max(1.0, (hi - lo).norm()));
+  const double volume = extent.prod();
+  double h = std::cbrt(2.0 * volume / np);
+  if (!(h > 0) || !std::isfinite(h)) h = extent.maxCoeff();
+  Eigen::Array3i dims;
+  for (int c = 0; c < 3; ++c) dims[c] = std::clamp(static_cast<int>(std::ceil(extent[c] / h)), 1, 1024);
+  auto cell_of = [&](const Eigen::RowVector3d& x, int c) {
+    return std::clamp(static_cast<int>(std::floor((x[c] - lo[c]) / h)), 0, dims[c] - 1);
+  };
+  auto index = [&](int i, int j, int k) { return (static_cast<long>(k) * dims[1] + j) * dims[0] + i; };
+  const long cells = static_cast<long>(dims[0]) * dims[1] * dims[2];
+  std::vector<int> start(static_cast<std::size_t>(cells) + 1, 0), order(static_cast<std::size_t>(np));
+  std::vector<long> cell(static_cast<std::size_t>(np));
+  for (int v = 0; v < np; ++v) {
+    cell[v] = index(cell_of(P.row(v), 0), cell_of(P.row(v), 1), cell_of(P.row(v), 2));
+    ++start[static_cast<std::size_t>(cell[v]) + 1];
+  }
+  std::partial_sum(start.begin(), start.end(), start.begin());
+  {
+    std::vector<int> fill(start.begin(), start.end() - 1);
+    for (int v = 0; v < np; ++v) order[static_cast<std::size_t>(fill[static_cast<std::size_t>(cell[v])]++)] = v;
+  }
+  tbb::parallel_for(tbb::blocked_range<int>(0, nq), [&](const tbb::blocked_range<int>& r) {
+    for (int q = r.begin(); q < r.end(); ++q) {
+      const Eigen::RowVector3d x = Q.row(q);
+      const int ci = cell_of(x, 0), cj = cell_of(x, 1), ck = cell_of(x, 2);
+      double best = std::numeric_limits<double>::infinity();
+      int best_v = -1;
+      // Rings of cells around x's (clamped) cell; stop when the ring's
+      // nearest possible point is farther than the best found.
+      for (int ring = 0;; ++ring) {
+        bool any_cell = false;
+        for (int k = ck - ring; k <= ck + ring; ++k)
+          for (int j = cj - ring; j <= cj + ring; ++j)
+            for (int i = ci - ring; i <= ci + ring; ++i) {
+              if (std::max({std::abs(i - ci), std::abs(j - cj), std::abs(k - ck)}) != ring) continue;
+              if (i < 0 || j < 0 || k < 0 || i >= dims[0] || j >= dims[1] || k >= dims[2]) continue;
+              any_cell = true;
+              const long c = index(i, j, k);
+              for (int s = start[static_cast<std::size_t>(c)]; s < start[static_cast<std::size_t>(c) + 1]; ++s) {
+                const int v = order[static_cast<std::size_t>(s)];
+                const double d = (P.row(v) - x).squaredNorm();
+                if (d < best || (d == best && v < best_v)) best = d, best_v = v;
+              }
+            }
+        // Every point outside rings 0..ring is at least ring * h from x
+        // along some axis (x's own offset from its clamped cell only adds).
+        const double reach = ring * h;
+        if (best_v >= 0 && reach * reach > best) break;
+        if (!any_cell && best_v >= 0) break;
+        if (!any_cell && ring > dims.maxCoeff() + 1) break;
+      }
+      out[static_cast<std::size_t>(q)] = best_v;
+    }
+  });
+  return out;
+}
+
 }  // namespace
 
 RigidSegmentation segment_rigid_parts(const SurfaceMesh& S0, const Eigen::MatrixX3d& S1, int parts) {
@@ -237,13 +304,10 @@ LocalCages fit_local_cages(const SurfaceMesh& S0, const Eigen::MatrixX3d& S1, co
 
   // T0's memberships: the part of the nearest aligned S0 vertex.
   std::vector<int> tpart(static_cast<std::size_t>(nt));
-  tbb::parallel_for(tbb::blocked_range<int>(0, nt), [&](const tbb::blocked_range<int>& r) {
-    for (int v = r.begin(); v < r.end(); ++v) {
-      Eigen::Index i = 0;
-      (S0.V.rowwise() - T0.V.row(v)).rowwise().squaredNorm().minCoeff(&i);
-      tpart[v] = seg.part[i];
-    }
-  });
+  {
+    const std::vector<int> nearest = nearest_rows(S0.V, T0.V);
+    for (int v = 0; v < nt; ++v) tpart[v] = seg.part[nearest[static_cast<std::size_t>(v)]];
+  }
   std::vector<std::vector<int>> tgt(static_cast<std::size_t>(seg.num_parts));
   for (int v = 0; v < nt; ++v) tgt[tpart[v]].push_back(v);
 
