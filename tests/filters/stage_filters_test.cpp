@@ -271,6 +271,7 @@ void expect_same_run(const SurfaceMesh& S0, const SurfaceMesh& S1, const Surface
     m.erase("stage_seconds");
     m.erase("total_seconds");
     for (auto& t : m["targets"]) {
+      if (t.contains("local_cages")) t["local_cages"].erase("seconds");
       for (const char* k : {"refine", "optimize", "interpolation"})
         if (t.contains(k))
           for (const char* s : {"seconds", "seconds_factorize", "seconds_solve", "seconds_start",
@@ -304,6 +305,28 @@ TEST(StageFilters, ExamplesThroughTheFiltersEqualRunPipeline) {
   expect_same_run(cagex::read_mesh(ex / "quadruped-rest.obj"), cagex::read_mesh(ex / "quadruped-gallop.obj"),
                   cagex::read_mesh(ex / "longneck-rest.obj"), cagex::read_mesh(ex / "longneck-gallop-reference.obj"),
                   cagex::PipelineParams{});
+}
+
+// Local cages (issue 15) through the window's filters: the same T1 and
+// metrics (with their local_cages block) as run_pipeline.
+TEST(StageFilters, LocalCagesThroughTheFiltersEqualRunPipeline) {
+  const std::filesystem::path ex = cagex::test::source_dir() / "resources/examples";
+  if (!std::filesystem::exists(ex / "quadruped-rest.obj")) GTEST_SKIP() << "no examples in " << ex;
+  cagex::PipelineParams params;
+  params.local_cages.enabled = true;
+  params.interpolation.frames = 0;
+  const SurfaceMesh S0 = cagex::read_mesh(ex / "quadruped-rest.obj"), S1 = cagex::read_mesh(ex / "quadruped-gallop.obj"),
+                    T0 = cagex::read_mesh(ex / "longneck-rest.obj"),
+                    R = cagex::read_mesh(ex / "longneck-gallop-reference.obj");
+  expect_same_run(S0, S1, T0, R, params);
+  Pipeline p(S0, S1, T0);
+  cv::apply_parameters(p.branch, params);
+  ASSERT_TRUE(cv::update_frame(p.branch, 0));
+  EXPECT_TRUE(p.branch.transfer->GetLocalApplied());
+  EXPECT_GT(p.branch.transfer->GetLocalCages().caged_parts, 0);
+  EXPECT_TRUE(cv::branch_parameters(p.branch).local_cages.enabled);
+  params.coords = cagex::CoordinateKind::Green;
+  expect_same_run(S0, S1, T0, R, params);
 }
 
 // No filter states a default of its own: a new branch carries the core's.

@@ -34,6 +34,8 @@ StageBranch make_stage_branch(vtkAlgorithmOutput* s0, vtkAlgorithmOutput* s1,
   b.transfer->SetInputConnection(0, b.coords_target->GetOutputPort());
   b.transfer->SetCageConnection(b.cage->GetOutputPort());
   b.transfer->SetDeformedCageConnection(b.correct->GetOutputPort());
+  b.transfer->SetSourceConnection(b.coords_source->GetOutputPort());
+  b.transfer->SetSourcePoseConnection(b.align->GetOutputPort(1));
   b.refine = vtkSmartPointer<vtkShapeRefinementFilter>::New();
   b.refine->SetInputConnection(0, t0);
   b.refine->SetTransferredConnection(b.transfer->GetOutputPort());
@@ -56,6 +58,7 @@ void apply_parameters(StageBranch& b, const PipelineParams& p) {
   }
   b.fit->SetOptions(p.fit);
   b.correct->SetCorrection(p.cage_correction);
+  b.transfer->SetLocalCages(p.local_cages, p.coords, p.coord_options, p.fit);
   b.refine->SetEnabled(p.refine);
   b.refine->SetOptions(p.refinement);
   b.detail->SetEnabled(p.optimize);
@@ -71,6 +74,7 @@ PipelineParams branch_parameters(const StageBranch& b) {
   p.coord_options = b.coords_source->GetOptions();
   p.fit = b.fit->GetOptions();
   p.cage_correction = b.correct->GetCorrection();
+  p.local_cages = b.transfer->GetLocalCageOptions();
   p.refine = b.refine->GetEnabled();
   p.refinement = b.refine->GetOptions();
   p.optimize = b.detail->GetEnabled();
@@ -112,6 +116,8 @@ PipelineResult collect_result(const StageBranch& b, const SurfaceMesh* reference
   t.T1 = output_mesh(b.transfer, 0, "T1");
   t.check = b.transfer->GetCheck();
   t.transfer_warnings = b.transfer->GetWarnings();
+  t.local = b.transfer->GetLocalApplied();
+  if (t.local) t.local_cages = b.transfer->GetLocalCages();
   t.refined = b.refine->GetEnabled();
   if (t.refined) {
     t.T_ref = output_mesh(b.refine, 0, "T_ref");

@@ -6,6 +6,8 @@
 #include <vtkObjectFactory.h>
 #include <vtkPolyData.h>
 
+#include "cagex/mesh/error.h"
+#include "cagex/pipeline/option_equality.h"
 #include "cagex/pipeline/pipeline.h"
 #include "cagex/vtk/convert.h"
 #include "cagex/vtk/stage_data.h"
@@ -13,7 +15,26 @@
 
 vtkStandardNewMacro(vtkCageTransferFilter);
 
-vtkCageTransferFilter::vtkCageTransferFilter() { this->SetNumberOfInputPorts(3); }
+vtkCageTransferFilter::vtkCageTransferFilter() { this->SetNumberOfInputPorts(5); }
+
+int vtkCageTransferFilter::FillInputPortInformation(int port, vtkInformation* info) {
+  if (!this->Superclass::FillInputPortInformation(port, info)) return 0;
+  if (port >= 3) info->Set(vtkAlgorithm::INPUT_IS_OPTIONAL(), 1);  // only for local cages
+  return 1;
+}
+
+void vtkCageTransferFilter::SetLocalCages(const cagex::LocalCageOptions& local, cagex::CoordinateKind kind,
+                                          const cagex::CoordinateOptions& coord_options,
+                                          const cagex::FitOptions& fit) {
+  const bool same = local.enabled == this->Local.enabled && local.parts == this->Local.parts &&
+                    local.blend == this->Local.blend &&
+                    (!local.enabled || (kind == this->Kind && coord_options == this->CoordOptions && fit == this->Fit));
+  this->Local = local;
+  this->Kind = kind;
+  this->CoordOptions = coord_options;
+  this->Fit = fit;
+  if (!same) this->Modified();
+}
 
 int vtkCageTransferFilter::RequestData(vtkInformation*, vtkInformationVector** in, vtkInformationVector* out) {
   vtkPolyData* t0 = vtkPolyData::GetData(in[0]);
@@ -29,8 +50,31 @@ int vtkCageTransferFilter::RequestData(vtkInformation*, vtkInformationVector** i
     const cagex::Cage c = cv::cage_from_polydata(cage);
     const cagex::CageCoordinates coords = cv::coordinates_of(t0, "T0");
     this->UpdateProgress(0.1);
+    const Eigen::MatrixX3d deformed_V = cv::points_of(deformed);
+    const cagex::SurfaceMesh T0 = cv::from_polydata(t0, "T0");
+    this->LocalApplied = false;
+    this->LocalResult = cagex::LocalCages{};
+    if (this->Local.enabled) {
+      // The same calls as run_pipeline's (pipeline.cpp), so the window gives
+      // cagex run's T1.
+      vtkPolyData* source = vtkPolyData::GetData(in[3]);
+      vtkPolyData* pose = vtkPolyData::GetData(in[4]);
+      if (!source || !pose)
+        throw cagex::Error(cagex::ErrorKind::InvalidArgument,
+                           "transfer: local cages need the aligned S0 with its coordinates and the aligned S1");
+      const cagex::SurfaceMesh S0 = cv::from_polydata(source, "aligned S0");
+      const Eigen::MatrixX3d S1 = cv::points_of(pose);
+      const cagex::CageCoordinates cs = cv::coordinates_of(source, "aligned S0");
+      cv::AlgorithmProgress progress(this);
+      const cagex::RigidSegmentation segmentation = cagex::segment_rigid_parts(S0, S1, this->Local.parts);
+      this->LocalResult = cagex::fit_local_cages(S0, S1, segmentation, cs, c, deformed_V, T0,
+                                                 cagex::transfer(coords, c, deformed_V), this->Kind,
+                                                 this->CoordOptions, this->Fit, this->Local.blend, &progress);
+      this->LocalApplied = true;
+    }
     cagex::TransferStage st =
-        cagex::transfer_target(coords, c, cv::points_of(deformed), cv::from_polydata(t0, "T0"));
+        cagex::transfer_target(coords, c, deformed_V, T0, this->LocalApplied ? &this->LocalResult : nullptr);
+    this->LocalResult.positions.clear();
     this->Check = st.check;
     this->Warnings = st.warnings;
     cagex::vtk::shallow_copy_without_warnings(output, t0);

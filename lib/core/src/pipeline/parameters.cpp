@@ -193,20 +193,20 @@ std::vector<ParameterInfo> make_table() {
       info(Stage::Fit, "fit.tolerance", "--fit-tolerance", "Fit tolerance", Type::Double,
            "Full fit: stop when the energy falls by less than this fraction"),
       0.0, 1.0, [](auto& p) -> auto& { return p.fit.tolerance; })));
-  // Local cages: not in the window's panels yet (its transfer filter has no
-  // source poses to segment; README "Local cages").
-  t.push_back(not_in_panel(value<bool>(
+  // Local cages (the window's Fit panel; its transfer filter makes them as
+  // run_pipeline does).
+  t.push_back((value<bool>(
       info(Stage::Fit, "fit.local_cages", "--local-cages", "Local cages", Type::Bool,
            "Beyond the paper (its future work): segment S0 into near-rigid parts of S0 -> S1, fit an"
            " oriented box cage to each part the global cage fits worse than the whole source, blend them on T0 with smooth"
-           " partition-of-unity weights (global cage elsewhere); single poses, command line and project file only"),
+           " partition-of-unity weights (global cage elsewhere); single poses"),
       [](auto& p) -> auto& { return p.local_cages.enabled; })));
-  t.push_back(not_in_panel(number<int>(
+  t.push_back((number<int>(
       info(Stage::Fit, "fit.local_parts", "--local-parts", "Local parts", Type::Int,
            "Local cages: rigid motions the source is segmented with (pieces of one motion that do not"
            " touch become separate parts)"),
       1, 64, [](auto& p) -> auto& { return p.local_cages.parts; })));
-  t.push_back(not_in_panel(number<double>(
+  t.push_back((number<double>(
       info(Stage::Fit, "fit.local_blend", "--local-blend", "Local blend", Type::Double,
            "Local cages: width of the blend between a local cage and the global one (heat diffusion of"
            " the part memberships on T0), relative to T0's bounding-box diagonal"),
