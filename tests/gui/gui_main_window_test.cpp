@@ -285,6 +285,33 @@ TEST(GuiMainWindow, ChangingOmegaRerunsOnlyOptimiseAndInterpolate) {
   }
 }
 
+// Local cages (issue 15) in the window: the Fit panel's option runs them and
+// gives cagex run's result; T1's folds that the refinement repaired are not
+// warned about (as cagex run does), those it did not repair would be.
+TEST(GuiMainWindow, LocalCagesRunAndRepairedFoldsAreNotWarnings) {
+  REQUIRE_EXAMPLE();
+  auto w = make_window();
+  ASSERT_TRUE(run_example(*w));
+  PipelineController* c = w->controller();
+  ASSERT_TRUE(c->set_parameter(StageId::Fit, "fit.local_cages", true));
+  EXPECT_EQ(c->status(StageId::Transfer).state, NodeState::OutOfDate);
+  ASSERT_TRUE(w->run());
+  ASSERT_TRUE(c->wait_for_run(kRunTimeoutMs));
+  ASSERT_TRUE(c->results(0).result);
+  const cagex::TargetResult& t = c->results(0).result->targets.at(0);
+  ASSERT_TRUE(t.local);
+  EXPECT_GT(t.local_cages.caged_parts, 0);
+  // On the example, local cages fold 2 faces of T1 and the refinement repairs them.
+  EXPECT_GT(t.check.inverted_faces, 0);
+  EXPECT_EQ(t.refine.inverted_after, 0);
+  // cagex run's result (stage_filters_test checks it bit for bit; here the error).
+  ASSERT_TRUE(t.error_optimized.has_value());
+  EXPECT_NEAR(t.error_optimized->rms, 0.0261, 0.0005);
+  for (const QString& e : w->log_panel()->entries())
+    EXPECT_FALSE(e.contains("faces of T1 are inverted")) << e.toStdString();
+  EXPECT_NE(c->status(StageId::Transfer).state, NodeState::Warning);
+}
+
 TEST(GuiMainWindow, ABadFileIsLoggedAndTheAppStaysUsable) {
   REQUIRE_EXAMPLE();
   auto w = make_window();

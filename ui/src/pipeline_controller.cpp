@@ -523,10 +523,18 @@ bool PipelineController::run() {
         if (auto* out = vtkPolyData::SafeDownCast(interp->GetOutputDataObject(0))) frame->DeepCopy(out);
         frames.push_back(frame);
       }
+      // T1's folds are warned about only where the refinement did not repair
+      // them, as cagex run does (PipelineResult::warnings); else they are in
+      // the metrics only.
+      const bool folds_repaired =
+          branch.refine->GetEnabled() && branch.refine->GetResult().inverted_after == 0;
+      QStringList fold_warnings;
+      for (const std::string& w : branch.transfer->GetCheck().fold_warnings) fold_warnings << QString::fromStdString(w);
       for (int s = 0; s < kStageCount; ++s)
         for (vtkAlgorithm* alg : stage_algorithms(branch, stage_at(s))) {
           ok = ok && alg->GetAbortExecute() == 0;
           for (auto& w : attached_warnings(alg)) {
+            if (folds_repaired && alg == branch.transfer.Get() && fold_warnings.contains(w)) continue;
             state->results[b].warnings << w;
             // Posted again only by a stage that ran again (an omega change
             // does not repost the transfer's warnings).
