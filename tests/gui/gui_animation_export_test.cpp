@@ -41,8 +41,8 @@
 #include "cagex/ui/main_window.h"
 #include "cagex/ui/reactions.h"
 #include "cagex/ui/render_view.h"
-#include "cagex/ui/surface_format.h"
 #include "cagex/ui/timeline_widget.h"
+#include "gui_test_support.h"
 #include "test_support.h"
 
 using namespace cagex::ui;
@@ -611,12 +611,3 @@ TEST(GuiAnimationExport, DialogFitsTheDefaultWindow) {
   }
 }
 
-int main(int argc, char** argv) {
-  ::testing::InitGoogleTest(&argc, argv);
-  QStandardPaths::setTestModeEnabled(true);
-  set_default_surface_format();
-  QApplication app(argc, argv);
-  QApplication::setOrganizationName("cage-explorer-test");
-  QApplication::setApplicationName("gui_animation_export");
-  return RUN_ALL_TESTS();
-}

@@ -21,7 +21,6 @@
 #include <QElapsedTimer>
 #include <QFile>
 #include <QProcess>
-#include <QSettings>
 #include <QSpinBox>
 #include <QUndoStack>
 #include <QtTest/QTest>
@@ -40,8 +39,8 @@
 #include "cagex/ui/reactions.h"
 #include "cagex/ui/render_view.h"
 #include "cagex/ui/stage_panel.h"
-#include "cagex/ui/surface_format.h"
 #include "cagex/vtk/convert.h"
+#include "gui_test_support.h"
 #include "test_support.h"
 
 using namespace cagex::ui;
@@ -51,13 +50,7 @@ namespace {
 constexpr int kRunTimeoutMs = 90000;
 
 std::unique_ptr<MainWindow> make_window() {
-  MainWindow::Options options;
-  options.open_example_on_first_start = false;
-  options.auto_run = false;
-  options.restore_layout = false;
-  auto w = std::make_unique<MainWindow>(options);
-  w->show();
-  EXPECT_TRUE(QTest::qWaitForWindowExposed(w.get()));
+  auto w = cagex::ui::test::shown_window();
   QApplication::processEvents();
   return w;
 }
@@ -594,16 +587,3 @@ TEST(GuiCageEdit, HandlesAtTheDefaultSizeShowAndLeaveTheModelVisible) {
               with.width(), with.height(), n, handle_pixels, 100.0 * double(changed) / area);
 }
 
-int main(int argc, char** argv) {
-  ::testing::InitGoogleTest(&argc, argv);
-  static cagex::test::TempDir settings_dir("gui-cage-edit-settings");
-  QSettings::setPath(QSettings::NativeFormat, QSettings::UserScope,
-                     QString::fromStdString(settings_dir.path().string()));
-  QSettings::setPath(QSettings::IniFormat, QSettings::UserScope,
-                     QString::fromStdString(settings_dir.path().string()));
-  set_default_surface_format();
-  QApplication app(argc, argv);
-  QApplication::setOrganizationName("cage-explorer-test");
-  QApplication::setApplicationName("gui_cage_edit");
-  return RUN_ALL_TESTS();
-}

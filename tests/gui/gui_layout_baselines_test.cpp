@@ -20,7 +20,6 @@
 #include <QDockWidget>
 #include <QFile>
 #include <QImage>
-#include <QSettings>
 #include <QtTest/QTest>
 
 #include <algorithm>
@@ -31,8 +30,8 @@
 #include <vtkPolyData.h>
 
 #include "cagex/ui/main_window.h"
-#include "cagex/ui/surface_format.h"
 #include "cagex/ui/view_area.h"
+#include "gui_test_support.h"
 #include "test_support.h"
 
 using namespace cagex::ui;
@@ -81,13 +80,7 @@ Comparison compare(const QImage& actual, const QImage& baseline) {
 TEST(GuiLayoutBaselines, TheDefaultSizeLooksAsItsBaselines) {
   if (!QFile::exists(MainWindow::examples_dir() + "/quadruped-rest.obj"))
     GTEST_SKIP() << "bundled example not found in " << MainWindow::examples_dir().toStdString();
-  MainWindow::Options options;
-  options.open_example_on_first_start = false;
-  options.auto_run = false;
-  options.restore_layout = false;
-  auto w = std::make_unique<MainWindow>(options);
-  w->show();
-  ASSERT_TRUE(QTest::qWaitForWindowExposed(w.get()));
+  auto w = cagex::ui::test::shown_window();
   ASSERT_EQ(w->size(), QSize(1240, 820));
   ASSERT_TRUE(w->open_example(true));
   ASSERT_TRUE(w->controller()->wait_for_run(120000));
@@ -137,14 +130,3 @@ TEST(GuiLayoutBaselines, TheDefaultSizeLooksAsItsBaselines) {
   }
 }
 
-int main(int argc, char** argv) {
-  ::testing::InitGoogleTest(&argc, argv);
-  static cagex::test::TempDir settings_dir("gui-baselines-settings");
-  QSettings::setPath(QSettings::NativeFormat, QSettings::UserScope, QString::fromStdString(settings_dir.path().string()));
-  QSettings::setPath(QSettings::IniFormat, QSettings::UserScope, QString::fromStdString(settings_dir.path().string()));
-  set_default_surface_format();
-  QApplication app(argc, argv);
-  QApplication::setOrganizationName("cage-explorer-test");
-  QApplication::setApplicationName("gui_layout_baselines");
-  return RUN_ALL_TESTS();
-}

@@ -26,8 +26,8 @@
 #include "cagex/ui/reactions.h"
 #include "cagex/ui/render_view.h"
 #include "cagex/ui/stage_panel.h"
-#include "cagex/ui/surface_format.h"
 #include "cagex/ui/timeline_widget.h"
+#include "gui_test_support.h"
 #include "test_support.h"
 
 using namespace cagex::ui;
@@ -408,12 +408,3 @@ TEST(GuiMainWindow, MismatchedS1IsRefusedWhenLoaded) {
   EXPECT_FALSE(last.contains("0x")) << last.toStdString();
 }
 
-int main(int argc, char** argv) {
-  ::testing::InitGoogleTest(&argc, argv);
-  QStandardPaths::setTestModeEnabled(true);  // QSettings away from the user's
-  set_default_surface_format();
-  QApplication app(argc, argv);
-  QApplication::setOrganizationName("cage-explorer-test");
-  QApplication::setApplicationName("gui_main_window");
-  return RUN_ALL_TESTS();
-}

@@ -2,7 +2,7 @@
 # (scripts/with-display.sh, QT_QPA_PLATFORM=xcb).
 if(TARGET cagex_ui)
   cagex_add_test(NAME gui_main_window SOURCES ${CMAKE_CURRENT_LIST_DIR}/gui_main_window_test.cpp
-                 LIBS cagex_ui Qt5::Test LABELS gui render TIMEOUT 120)
+                 LIBS cagex_gui_test_support cagex_ui Qt5::Test LABELS gui render TIMEOUT 120)
   vtk_module_autoinit(TARGETS gui_main_window MODULES ${VTK_LIBRARIES})
   # The window's export equals `cagex run` of the same project (issue 11).
   add_test(NAME gui_export_equals_cli

@@ -14,7 +14,6 @@
 
 #include <QApplication>
 #include <QElapsedTimer>
-#include <QSettings>
 #include <QTimer>
 #include <QtTest/QTest>
 
@@ -30,9 +29,9 @@
 #include "cagex/ui/main_window.h"
 #include "cagex/ui/metrics_panel.h"
 #include "cagex/ui/render_view.h"
-#include "cagex/ui/surface_format.h"
 #include "cagex/ui/timeline_widget.h"
 #include "cagex/ui/view_area.h"
+#include "gui_test_support.h"
 #include "test_support.h"
 
 using namespace cagex::ui;
@@ -112,13 +111,7 @@ TEST(GuiStall, TheElephantNeverFreezesTheWindow) {
   CAGEX_REQUIRE_SHARED(pose01, "elephant/elephant-gallop-01.obj");
   CAGEX_REQUIRE_SHARED(pose05, "elephant/elephant-gallop-05.obj");
   const QString s0 = QString::fromStdString(pose01.string()), s1 = QString::fromStdString(pose05.string());
-  MainWindow::Options options;
-  options.open_example_on_first_start = false;
-  options.auto_run = false;
-  options.restore_layout = false;
-  auto w = std::make_unique<MainWindow>(options);
-  w->show();
-  ASSERT_TRUE(QTest::qWaitForWindowExposed(w.get()));
+  auto w = cagex::ui::test::shown_window();
   PipelineController* c = w->controller();
   ViewArea* views = w->views();
   // Loading is the user's wait for a file (read_mesh on the GUI thread): timed, not part of the phases.
@@ -253,14 +246,3 @@ TEST(GuiStall, TheElephantNeverFreezesTheWindow) {
               static_cast<long long>(redraws_bound), static_cast<long long>(uploads_bound));
 }
 
-int main(int argc, char** argv) {
-  ::testing::InitGoogleTest(&argc, argv);
-  static cagex::test::TempDir settings_dir("gui-stall-settings");
-  QSettings::setPath(QSettings::NativeFormat, QSettings::UserScope, QString::fromStdString(settings_dir.path().string()));
-  QSettings::setPath(QSettings::IniFormat, QSettings::UserScope, QString::fromStdString(settings_dir.path().string()));
-  set_default_surface_format();
-  QApplication app(argc, argv);
-  QApplication::setOrganizationName("cage-explorer-test");
-  QApplication::setApplicationName("gui_stall");
-  return RUN_ALL_TESTS();
-}

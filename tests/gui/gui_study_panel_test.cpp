@@ -14,7 +14,6 @@
 #include <QJsonObject>
 #include <QLabel>
 #include <QLineEdit>
-#include <QSettings>
 #include <QTableWidget>
 #include <QtTest/QTest>
 
@@ -25,7 +24,7 @@
 #include "cagex/ui/log_panel.h"
 #include "cagex/ui/main_window.h"
 #include "cagex/ui/study_panel.h"
-#include "cagex/ui/surface_format.h"
+#include "gui_test_support.h"
 #include "test_support.h"
 
 using namespace cagex::ui;
@@ -40,13 +39,7 @@ constexpr int kTimeoutMs = 240000;
   }
 
 std::unique_ptr<MainWindow> example_window() {
-  MainWindow::Options options;
-  options.open_example_on_first_start = false;
-  options.auto_run = false;
-  options.restore_layout = false;
-  auto w = std::make_unique<MainWindow>(options);
-  w->show();
-  EXPECT_TRUE(QTest::qWaitForWindowExposed(w.get()));
+  auto w = cagex::ui::test::shown_window();
   EXPECT_TRUE(w->open_example(true));
   EXPECT_TRUE(w->controller()->wait_for_run(kTimeoutMs));
   EXPECT_TRUE(w->controller()->results(0).t_op);
@@ -179,17 +172,10 @@ TEST(GuiStudyPanel, TheCageCorrectionGoesOnlyToItsOwnCage) {
   }
 }
 
-int main(int argc, char** argv) {
-  ::testing::InitGoogleTest(&argc, argv);
-  static cagex::test::TempDir settings_dir("gui-study-settings");
-  QSettings::setPath(QSettings::NativeFormat, QSettings::UserScope, QString::fromStdString(settings_dir.path().string()));
-  QSettings::setPath(QSettings::IniFormat, QSettings::UserScope, QString::fromStdString(settings_dir.path().string()));
-  // The panel runs `cagex study`: the build's, found on PATH.
+// The panel runs `cagex study`: the build's, found on PATH (set before main,
+// whose QApplication is made in gui_test_support.cpp).
+const bool kCliOnPath = [] {
   const QString cli_dir = QFileInfo(QStringLiteral(CAGEX_PROGRAM)).absolutePath();
   qputenv("PATH", (cli_dir + ":" + qEnvironmentVariable("PATH")).toLocal8Bit());
-  set_default_surface_format();
-  QApplication app(argc, argv);
-  QApplication::setOrganizationName("cage-explorer-test");
-  QApplication::setApplicationName("gui_study_panel");
-  return RUN_ALL_TESTS();
-}
+  return true;
+}();

@@ -63,8 +63,8 @@
 #include "cagex/ui/reactions.h"
 #include "cagex/ui/render_view.h"
 #include "cagex/ui/stage_panel.h"
-#include "cagex/ui/surface_format.h"
 #include "cagex/ui/view_area.h"
+#include "gui_test_support.h"
 #include "test_support.h"
 
 using namespace cagex::ui;
@@ -707,18 +707,6 @@ TEST(GuiWindow, TheActiveViewIsMarkedAndOnScreen) {
   EXPECT_FALSE(transfer->is_active());
 }
 
-int main(int argc, char** argv) {
-  ::testing::InitGoogleTest(&argc, argv);
-  // QSettings in a folder of this run, never the user's.
-  static cagex::test::TempDir settings_dir("gui-window-settings");
-  QSettings::setPath(QSettings::NativeFormat, QSettings::UserScope, QString::fromStdString(settings_dir.path().string()));
-  QSettings::setPath(QSettings::IniFormat, QSettings::UserScope, QString::fromStdString(settings_dir.path().string()));
-  set_default_surface_format();
-  QApplication app(argc, argv);
-  QApplication::setOrganizationName("cage-explorer-test");
-  QApplication::setApplicationName("gui_window");
-  return RUN_ALL_TESTS();
-}
 
 // The comparison's times are what each branch's stages cost (a stage that was
 // up to date counts its last run), in metrics.json's stage_seconds too;
