@@ -21,6 +21,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_data.h"
 #include "cagex/mesh/mesh_io.h"
 #include "cagex/pipeline/pipeline.h"
 #include "cagex/pipeline/study.h"
@@ -41,12 +42,8 @@ struct Cell {
 
 int main(int argc, char** argv) {
   const bool quick = argc > 1 && std::strcmp(argv[1], "--quick") == 0;
-  const char* env = std::getenv("CAGEX_SHARED_DATA");
-  const fs::path dir = fs::path(env ? env : CAGEX_SHARED_DATA_DEFAULT) / "sumner";
-  if (!fs::exists(dir / "horse/horse-01.obj") || !fs::exists(dir / "lion/lion-04.obj")) {
-    std::fprintf(stderr, "local_cages_sweep: %s: Sumner meshes not found (set CAGEX_SHARED_DATA)\n", dir.c_str());
-    return 2;
-  }
+  const fs::path dir = sumner_dir("local_cages_sweep");
+  if (dir.empty()) return 2;
   struct PairDef {
     const char *src, *tgt;
     int poses;

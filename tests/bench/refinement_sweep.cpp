@@ -26,6 +26,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_data.h"
 #include "cagex/shape/detail_optimization.h"
 #include "cagex/quality/folds.h"
 #include "cagex/mesh/mesh_io.h"
@@ -84,12 +85,8 @@ struct Cell {
 
 int main(int argc, char** argv) {
   const bool quick = argc > 1 && std::strcmp(argv[1], "--quick") == 0;
-  const char* env = std::getenv("CAGEX_SHARED_DATA");
-  const fs::path dir = fs::path(env ? env : CAGEX_SHARED_DATA_DEFAULT) / "sumner";
-  if (!fs::exists(dir / "horse/horse-01.obj") || !fs::exists(dir / "lion/lion-04.obj")) {
-    std::fprintf(stderr, "refinement_sweep: %s: Sumner meshes not found (set CAGEX_SHARED_DATA)\n", dir.c_str());
-    return 2;
-  }
+  const fs::path dir = sumner_dir("refinement_sweep");
+  if (dir.empty()) return 2;
   const Pair hc = load(dir, "horse", "camel", 5), cl = load(dir, "cat", "lion", 4);
   std::vector<Pose> poses;
   for (const auto* pr : {&hc, &cl})

@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_data.h"
 #include "cagex/fit/alignment.h"
 #include "cagex/cage/cage_builder.h"
 #include "cagex/fit/cage_fit.h"
@@ -102,13 +103,8 @@ Mean score(const Pair& p, const Prepared& pr, const cagex::FitOptions& fo) {
 
 int main(int argc, char** argv) {
   const bool quick = argc > 1 && std::strcmp(argv[1], "--quick") == 0;
-  const char* env = std::getenv("CAGEX_SHARED_DATA");
-  const fs::path dir = fs::path(env ? env : CAGEX_SHARED_DATA_DEFAULT) / "sumner";
-  if (!fs::exists(dir / "horse/horse-01.obj") || !fs::exists(dir / "lion/lion-04.obj")) {
-    std::fprintf(stderr, "transfer_quality_sweep: %s: Sumner meshes not found (set CAGEX_SHARED_DATA)\n",
-                 dir.c_str());
-    return 2;
-  }
+  const fs::path dir = sumner_dir("transfer_quality_sweep");
+  if (dir.empty()) return 2;
   const Pair hc = load(dir, "horse", "camel", 5), cl = load(dir, "cat", "lion", 4);
   std::printf("%-52s %-17s  %s\n", "setting", "horse -> camel", "cat -> lion");
   print("do nothing", baseline(hc, false), baseline(cl, false));
