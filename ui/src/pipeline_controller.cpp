@@ -523,11 +523,9 @@ bool PipelineController::run() {
         if (auto* out = vtkPolyData::SafeDownCast(interp->GetOutputDataObject(0))) frame->DeepCopy(out);
         frames.push_back(frame);
       }
-      // T1's folds are warned about only where the refinement did not repair
-      // them, as cagex run does (PipelineResult::warnings); else they are in
-      // the metrics only.
+      // T1's folds: warnings by cagex run's rule (pipeline.h).
       const bool folds_repaired =
-          branch.refine->GetEnabled() && branch.refine->GetResult().inverted_after == 0;
+          !cagex::t1_folds_are_warnings(branch.refine->GetEnabled(), branch.refine->GetResult());
       QStringList fold_warnings;
       for (const std::string& w : branch.transfer->GetCheck().fold_warnings) fold_warnings << QString::fromStdString(w);
       for (int s = 0; s < kStageCount; ++s)

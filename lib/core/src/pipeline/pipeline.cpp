@@ -60,9 +60,7 @@ std::vector<std::string> PipelineResult::warnings() const {
         targets.size() > 1 ? "target " + std::to_string(k) + ": " : std::string();
     const TargetResult& t = targets[k];
     append(out, tag + "transfer: ", t.transfer_warnings);
-    // T1's folds matter where T1 is the result, or where the refinement
-    // did not repair them; else they are in the metrics only.
-    if (!(t.refined && t.refine.inverted_after == 0))
+    if (t1_folds_are_warnings(t.refined, t.refine))
       append(out, tag + "transfer: ", t.check.fold_warnings);
     append(out, tag + "refine: ", targets[k].refine_warnings);
     append(out, tag + "optimise: ", targets[k].detail_warnings);

@@ -46,6 +46,15 @@ void summarize(const Eigen::VectorXd& loss, double& mean, double& max) {
   max = loss.size() ? loss.maxCoeff() : 0.0;
 }
 
+// The options' checks of the constructor and set_options.
+void check_options(const DetailOptions& options) {
+  if (!(options.omega > 0) || !std::isfinite(options.omega))
+    throw Error(ErrorKind::InvalidArgument,
+                "optimize_detail: omega must be positive, got " + std::to_string(options.omega));
+  if (options.max_iterations < 0)
+    throw Error(ErrorKind::InvalidArgument, "optimize_detail: max_iterations must be >= 0");
+}
+
 }  // namespace
 
 Eigen::VectorXd detail_loss(const SurfaceMesh& T0, const Eigen::MatrixX3d& X,
@@ -80,11 +89,7 @@ DetailOptimizer::~DetailOptimizer() = default;
 DetailOptimizer::DetailOptimizer(const SurfaceMesh& T0, const DetailOptions& options, Progress* progress)
     : impl_(std::make_unique<Impl>(T0, options)) {
   const int nv = T0.num_vertices();
-  if (!(options.omega > 0) || !std::isfinite(options.omega))
-    throw Error(ErrorKind::InvalidArgument,
-                "optimize_detail: omega must be positive, got " + std::to_string(options.omega));
-  if (options.max_iterations < 0)
-    throw Error(ErrorKind::InvalidArgument, "optimize_detail: max_iterations must be >= 0");
+  check_options(options);
   report(progress, "detail optimisation", 0.0);
   Impl& m = *impl_;
   m.w2 = options.omega * options.omega;
@@ -123,11 +128,7 @@ void DetailOptimizer::set_options(const DetailOptions& options) {
   Impl& m = *impl_;
   if (!reusable(m.options, options))
     throw Error(ErrorKind::InvalidArgument, "optimize_detail: another Laplacian needs a new optimiser");
-  if (!(options.omega > 0) || !std::isfinite(options.omega))
-    throw Error(ErrorKind::InvalidArgument,
-                "optimize_detail: omega must be positive, got " + std::to_string(options.omega));
-  if (options.max_iterations < 0)
-    throw Error(ErrorKind::InvalidArgument, "optimize_detail: max_iterations must be >= 0");
+  check_options(options);
   if (options.omega != m.options.omega) {
     const auto t0 = Clock::now();
     const double w2 = options.omega * options.omega;

@@ -109,6 +109,14 @@ struct TargetResult {
   const SurfaceMesh& transferred() const { return refined ? T_ref : T1; }
 };
 
+// T1's folds (TransferCheck::fold_warnings) are warnings where T1 is the
+// result or the refinement left folds; where the refinement repaired every
+// one they are in the metrics only. The rule of PipelineResult::warnings()
+// and of the window's log.
+inline bool t1_folds_are_warnings(bool refined, const RefineResult& refine) {
+  return !(refined && refine.inverted_after == 0);
+}
+
 struct PipelineResult {
   Alignment alignment;
   SurfaceMesh S0_aligned, S1_aligned;
