@@ -22,7 +22,16 @@ if ! xdpyinfo >/dev/null 2>&1; then
   fi
 fi
 export QT_QPA_PLATFORM="${QT_QPA_PLATFORM:-xcb}"
+# Qt wants a private runtime folder; without one (a root shell, CI) it warns
+# on every start ("XDG_RUNTIME_DIR not set"): make one for this command.
+runtime=""
+if [ -z "${XDG_RUNTIME_DIR:-}" ]; then
+  runtime="$(mktemp -d)"
+  chmod 700 "$runtime"
+  export XDG_RUNTIME_DIR="$runtime"
+fi
 status=0
 "$@" || status=$?
 if [ -n "$started" ]; then kill "$started" 2>/dev/null || true; wait "$started" 2>/dev/null || true; fi
+if [ -n "$runtime" ]; then rm -rf "$runtime"; fi
 exit $status
