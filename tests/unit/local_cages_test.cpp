@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "cagex/coordinates/coordinates.h"
 #include "cagex/mesh/error.h"
 #include "cagex/pipeline/parameters.h"
 #include "cagex/pipeline/pipeline.h"
@@ -199,7 +200,13 @@ TEST(LocalCages, WeightsAreASmoothPartitionOfUnity) {
 
 TEST(LocalCages, OptionsGoThroughTheTableAndTheProjectFile) {
   PipelineParams p;
-  EXPECT_FALSE(p.local_cages.enabled);  // off by default
+  // On by default, 6 parts, blend 0.06 (chosen by leave-one-pose-out with GC).
+  EXPECT_TRUE(p.local_cages.enabled);
+  EXPECT_EQ(p.local_cages.parts, 6);
+  EXPECT_EQ(p.local_cages.blend, 0.06);
+  EXPECT_EQ(p.coords, CoordinateKind::Green);
+  set_parameter(p, "fit.local_cages", false, "test");
+  EXPECT_FALSE(p.local_cages.enabled);
   set_parameter(p, "fit.local_cages", true, "test");
   set_parameter_text(p, "fit.local_parts", "5", "test");
   EXPECT_TRUE(p.local_cages.enabled);
@@ -228,6 +235,31 @@ TEST(LocalCages, OptionsGoThroughTheTableAndTheProjectFile) {
   const SurfaceMesh b = bar(1, 0.1, 5, 6);
   EXPECT_THROW(segment_rigid_parts(b, b.V, 0), Error);
   EXPECT_THROW(segment_rigid_parts(b, b.V.topRows(3), 2), Error);
+}
+
+// The window's cage editing (and `cagex run` with a cage_correction) moves
+// the global cage: with local cages, T1 moves by the global cage's weight
+// times the global product, w0 .* phi(:, v) d^T, as long as the same parts
+// are caged (the correction changes their ranking only through the global
+// residual); the window's preview blends the same way (pipeline_controller.cpp).
+TEST(LocalCages, ACageCorrectionMovesT1ByTheGlobalWeightTimesItsProduct) {
+  const BarCase c;
+  PipelineParams p = bar_params(CoordinateKind::MeanValue, true);
+  const PipelineResult plain = run_pipeline(c.in, p);
+  ASSERT_TRUE(plain.targets[0].local);
+  const LocalCages& lc = plain.targets[0].local_cages;
+  ASSERT_GT(lc.caged_parts, 0);
+  p.cage_correction = {{3, Eigen::Vector3d(0.01, -0.02, 0.015)}};
+  const PipelineResult edited = run_pipeline(c.in, p);
+  ASSERT_EQ(edited.targets[0].local_cages.caged_parts, lc.caged_parts);
+  ASSERT_TRUE(edited.targets[0].local_cages.weights == lc.weights);
+  const CageCoordinates ct = compute_coordinates(p.coords, c.in.t0[0].V, plain.cage, p.coord_options);
+  const Eigen::MatrixX3d change = ct.phi.col(3) * p.cage_correction[0].offset.transpose();
+  const Eigen::MatrixX3d expected = lc.weights.col(0).asDiagonal() * change;
+  EXPECT_LT((edited.targets[0].T1.V - plain.targets[0].T1.V - expected).cwiseAbs().maxCoeff(), 1e-12);
+  // Inside a local box the edit is (mostly) overridden: the global weight is
+  // below one somewhere.
+  EXPECT_LT(lc.weights.col(0).minCoeff(), 0.5);
 }
 
 }  // namespace

@@ -572,6 +572,9 @@ bool PipelineController::run() {
             r.rest_cage = std::make_shared<const Cage>(cagex::vtk::cage_from_polydata(
                 vtkPolyData::SafeDownCast(branch.cage->GetOutputDataObject(0)), "cage"));
             r.fitted_cage = cagex::vtk::points_of(vtkPolyData::SafeDownCast(branch.fit->GetOutputDataObject(0)));
+            r.local_cages = branch.transfer->GetLocalApplied()
+                                ? std::make_shared<const LocalCages>(branch.transfer->GetLocalCages())
+                                : nullptr;
           }
         } catch (const std::exception&) {
           ok = false;  // the filters reported why
@@ -735,8 +738,12 @@ bool PipelineController::preview_cage(const CageCorrection& correction) {
     log(2, QString::fromStdString(e.what()));
     return false;
   }
-  // The transfer stage's product (paper Eq. 4) on the run's own coordinates.
-  const Eigen::MatrixX3d T1 = cagex::transfer(*r.target_coordinates, *r.rest_cage, V);
+  // The transfer stage's product (paper Eq. 4) on the run's own coordinates,
+  // blended with the run's local cages. The run that follows the edit fits
+  // the local cages again on the corrected cage (it ranks the parts by the
+  // global cage's residual), which can cage another set of parts.
+  Eigen::MatrixX3d T1 = cagex::transfer(*r.target_coordinates, *r.rest_cage, V);
+  if (r.local_cages) T1 = cagex::blend_local_cages(*r.local_cages, T1);
   write_points(r.deformed_cage, V);
   write_points(r.t1, T1);
   preview_seconds_ = timer.nsecsElapsed() * 1e-9;

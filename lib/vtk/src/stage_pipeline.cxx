@@ -117,7 +117,10 @@ PipelineResult collect_result(const StageBranch& b, const SurfaceMesh* reference
   t.check = b.transfer->GetCheck();
   t.transfer_warnings = b.transfer->GetWarnings();
   t.local = b.transfer->GetLocalApplied();
-  if (t.local) t.local_cages = b.transfer->GetLocalCages();
+  if (t.local) {
+    t.local_cages = b.transfer->GetLocalCages();
+    t.local_cages.positions.clear();  // as run_pipeline's result
+  }
   t.refined = b.refine->GetEnabled();
   if (t.refined) {
     t.T_ref = output_mesh(b.refine, 0, "T_ref");

@@ -74,7 +74,7 @@ int vtkCageTransferFilter::RequestData(vtkInformation*, vtkInformationVector** i
     }
     cagex::TransferStage st =
         cagex::transfer_target(coords, c, deformed_V, T0, this->LocalApplied ? &this->LocalResult : nullptr);
-    this->LocalResult.positions.clear();
+    // The positions stay: the window's cage editing blends its preview with them.
     this->Check = st.check;
     this->Warnings = st.warnings;
     cagex::vtk::shallow_copy_without_warnings(output, t0);

@@ -97,6 +97,10 @@ struct BranchResults {
   std::shared_ptr<const CageCoordinates> target_coordinates;
   std::shared_ptr<const Cage> rest_cage;
   Eigen::MatrixX3d fitted_cage;
+  // The run's local cages (weights and positions on T0), null without: the
+  // preview's T1 is then blend_local_cages(*local_cages, A_t V (+ B_t N(V))),
+  // the run's T1 for the same local cages.
+  std::shared_ptr<const LocalCages> local_cages;
 };
 
 class PipelineController : public QObject {

@@ -34,7 +34,8 @@ class CAGEX_VTK_EXPORT vtkCageTransferFilter : public vtkPolyDataAlgorithm {
   void SetLocalCages(const cagex::LocalCageOptions& local, cagex::CoordinateKind kind,
                      const cagex::CoordinateOptions& coord_options, const cagex::FitOptions& fit);
   const cagex::LocalCageOptions& GetLocalCageOptions() const { return this->Local; }
-  // The last run's local cages (valid when GetLocalApplied()).
+  // The last run's local cages (valid when GetLocalApplied()), with their
+  // positions on T0: blend_local_cages(GetLocalCages(), global T1) is T1.
   bool GetLocalApplied() const { return this->LocalApplied; }
   const cagex::LocalCages& GetLocalCages() const { return this->LocalResult; }
 
