@@ -10,12 +10,14 @@
 #include "cagex/mesh/error.h"
 #include "cagex/mesh/mesh_io.h"
 #include "cagex/fit/transfer.h"
+#include "cagex/pipeline/pipeline.h"
 #include "command.h"
 
 namespace {
 
 struct DeformArgs {
-  std::string model, cage, deformed, coords = "mvc", out;
+  std::string model, cage, deformed, out;
+  std::string coords = cagex::to_string(cagex::PipelineParams{}.coords);  // cagex run's default
   bool allow_outside = false, quiet = false;
 };
 

@@ -223,7 +223,8 @@ void run(const RunArgs& a, CLI::App* sub) {
     if (result.sequence.frames > 0)
       os << "; sequence of " << result.sequence.frames << " frames, " << 1.0 / result.sequence.seconds_per_frame
          << " frames/s, temporal coherence (output / source acceleration) "
-         << result.sequence.targets[0].coherence.ratio;
+         << result.sequence.targets[0].coherence.ratio
+         << (params.local_cages.enabled ? " (global cage: local cages are for single poses)" : "");
     if (result.sequence.frames > 0 && !result.sequence.targets[0].reference_error.empty()) {
       double sum = 0.0;
       for (const auto& e : result.sequence.targets[0].reference_error) sum += e.rms;

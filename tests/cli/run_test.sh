@@ -213,23 +213,34 @@ PY
 rc=$?
 check "[ $rc -eq 2 ] && grep -q '1 --sequence-reference files for 2 frames' '$TMP/err.txt'" "a wrong count of per-frame answers: exit $rc: $(cat "$TMP/err.txt")"
 
-# Local cages (issue 15): the option, the metrics, the global cage as the
-# default, bad values refused with exit 2.
+# Local cages (issue 15): on by default (6 parts, blend 0.06), the metrics,
+# --no-local-cages gives the global cage alone, a source sequence takes the
+# global cage and says so in metrics.json, bad values refused with exit 2.
 "$CAGEX" run --s0 "$EX/quadruped-rest.obj" --s1 "$EX/quadruped-gallop.obj" --t0 "$EX/longneck-rest.obj" \
-  --reference "$EX/longneck-gallop-reference.obj" --local-cages --frames 0 --out "$TMP/local" --quiet
-check "[ \$? -eq 0 ]" "--local-cages runs"
-python3 - "$TMP/local/metrics.json" "$TMP/threads/metrics.json" <<'PY' || fail=1
+  --reference "$EX/longneck-gallop-reference.obj" --frames 0 --out "$TMP/local" --quiet
+check "[ \$? -eq 0 ]" "the default run (local cages) runs"
+"$CAGEX" run --s0 "$EX/quadruped-rest.obj" --s1 "$EX/quadruped-gallop.obj" --t0 "$EX/longneck-rest.obj" \
+  --reference "$EX/longneck-gallop-reference.obj" --no-local-cages --frames 0 --out "$TMP/global" --quiet
+check "[ \$? -eq 0 ]" "--no-local-cages runs"
+python3 - "$TMP/local/metrics.json" "$TMP/global/metrics.json" "$TMP/seqref/metrics.json" <<'PY' || fail=1
 import json, sys
 m = json.load(open(sys.argv[1]))
 t = m["targets"][0]
 lc = t["local_cages"]
+assert lc["applied"] and lc["requested_parts"] == 6 and lc["blend"] == 0.06, lc
 assert lc["parts"] == len(lc["per_part"]) and 0 < lc["caged_parts"] <= lc["parts"], lc
 for p in lc["per_part"]:
     if p["caged"]:
         assert p["cage_vertices"] == 8 and p["local_residual_relative"] < p["global_residual_relative"], p
 assert t["optimize"]["inverted_faces"] == 0, t["optimize"]
-assert "local_cages" not in json.load(open(sys.argv[2]))["targets"][0]  # off by default
-print("ok: local cages", lc["parts"], "parts,", lc["caged_parts"], "caged, T_op error", t["reference_optimized"]["rms"])
+g = json.load(open(sys.argv[2]))["targets"][0]
+assert "local_cages" not in g, g.get("local_cages")
+# Measured: the local cages lower the example's error (0.0339 -> 0.0257).
+assert t["reference_optimized"]["rms"] < 0.9 * g["reference_optimized"]["rms"], (t["reference_optimized"], g["reference_optimized"])
+s = json.load(open(sys.argv[3]))["targets"][0]["local_cages"]
+assert s["applied"] is False and "source sequence" in s["reason"], s
+print("ok: local cages", lc["parts"], "parts,", lc["caged_parts"], "caged, T_op error", t["reference_optimized"]["rms"],
+      "against", g["reference_optimized"]["rms"], "with the global cage")
 PY
 "$CAGEX" run --s0 "$EX/quadruped-rest.obj" --s1 "$EX/quadruped-gallop.obj" --t0 "$EX/longneck-rest.obj" \
   --local-cages --local-parts 0 --out "$TMP/local_bad" 2> "$TMP/err.txt"

@@ -270,6 +270,7 @@ void expect_same_run(const SurfaceMesh& S0, const SurfaceMesh& S1, const Surface
   auto strip = [](nlohmann::json m) {
     m.erase("stage_seconds");
     m.erase("total_seconds");
+    m["run"].erase("date");  // the two runs can straddle a second
     for (auto& t : m["targets"]) {
       if (t.contains("local_cages")) t["local_cages"].erase("seconds");
       for (const char* k : {"refine", "optimize", "interpolation"})

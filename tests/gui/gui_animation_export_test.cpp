@@ -339,14 +339,16 @@ TEST(GuiAnimationExport, OggVideoHasTheFramesAndSizeAndIsNotBlank) {
   ASSERT_EQ(int(pixels.size()), 320 * 240);
   int dark = 0;
   for (unsigned char p : pixels) dark += p < 200;
-  EXPECT_GT(dark, 320 * 240 / 50) << "frame " << frames / 2 << " is (nearly) blank: " << dark
+  // The example's mid frame covers 1.7 % of the picture with pixels below
+  // 200 (looked at: the creature on white); a blank frame has none.
+  EXPECT_GT(dark, 320 * 240 / 100) << "frame " << frames / 2 << " is (nearly) blank: " << dark
                                   << " dark pixels";
   EXPECT_LT(dark, 320 * 240 * 9 / 10);
   EXPECT_EQ(hidden_entries(dir.path()), 0);
 }
 
 // Comparison mode: branch B's animation equals `cagex export` of `cagex run
-// P --coords gc` (B's coordinates; the comparison's default), A's does not.
+// P --coords mvc` (B's coordinates; the comparison's default), A's does not.
 TEST(GuiAnimationExport, BranchBEqualsTheCommandLineRunOfItsSettings) {
   REQUIRE_EXAMPLE();
   auto w = make_window();
@@ -355,13 +357,13 @@ TEST(GuiAnimationExport, BranchBEqualsTheCommandLineRunOfItsSettings) {
   ASSERT_TRUE(w->run());
   ASSERT_TRUE(w->controller()->wait_for_run(kRunTimeoutMs));
   ASSERT_TRUE(w->controller()->results(1).result);
-  ASSERT_EQ(w->controller()->comparison_setting("coords").toString(), "gc");
+  ASSERT_EQ(w->controller()->comparison_setting("coords").toString(), "mvc");
   cagex::test::TempDir dir("gui-anim-b");
   const fs::path project = dir / "window.json";
   ASSERT_TRUE(SaveProjectReaction::save(*w, q(project)));
   QString out;
   ASSERT_EQ(run_program(CAGEX_PROGRAM,
-                        {"run", q(project), "--coords", "gc", "--out", q(dir / "run_b"), "--quiet"},
+                        {"run", q(project), "--coords", "mvc", "--out", q(dir / "run_b"), "--quiet"},
                         &out),
             0)
       << out.toStdString();

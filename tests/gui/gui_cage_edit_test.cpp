@@ -31,6 +31,7 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 
+#include "cagex/fit/transfer.h"
 #include "cagex/mesh/mesh_io.h"
 #include "cagex/pipeline/project.h"
 #include "cagex/ui/cage_editor.h"
@@ -62,6 +63,14 @@ bool run_example(MainWindow& w) {
          w.controller()->results(0).t_op;
 }
 
+// MVC with the global cage alone: T1 = phi V, linear in the cage (the
+// defaults' GC and local cages are in WithLocalCagesThePreviewIsTheRunsBlend).
+void paper_transfer(MainWindow& w) {
+  PipelineController* c = w.controller();
+  ASSERT_TRUE(c->set_parameter(StageId::Coordinates, "coordinates.kind", "mvc"));
+  ASSERT_TRUE(c->set_parameter(StageId::Fit, "fit.local_cages", false));
+}
+
 Eigen::MatrixX3d t1_of(const MainWindow& w) {
   return cagex::vtk::points_of(w.controller()->results(0).t1);
 }
@@ -89,6 +98,7 @@ QAction* action(MainWindow& w, const char* name) { return w.findChild<QAction*>(
 TEST(GuiCageEdit, DragMovesT1ByTheMatrixProductAndUndoRestoresIt) {
   REQUIRE_EXAMPLE();
   auto w = make_window();
+  paper_transfer(*w);
   ASSERT_TRUE(run_example(*w));
   PipelineController* c = w->controller();
   ASSERT_TRUE(c->can_edit_cage());
@@ -196,9 +206,50 @@ TEST(GuiCageEdit, DragMovesT1ByTheMatrixProductAndUndoRestoresIt) {
   EXPECT_EQ(saved.V, c->edited_cage());
 }
 
+// The defaults (GC, local cages): the preview is the global cage's product
+// blended with the run's local cages, T1 = blend(A_t V' + B_t N(V')), and the
+// run after the drag gives the same T1 (its local cages are fitted again on
+// the corrected cage; a small edit cages the same parts).
+TEST(GuiCageEdit, WithLocalCagesThePreviewIsTheRunsBlend) {
+  REQUIRE_EXAMPLE();
+  auto w = make_window();
+  ASSERT_TRUE(run_example(*w));
+  PipelineController* c = w->controller();
+  const BranchResults& r = c->results(0);
+  ASSERT_TRUE(r.local_cages);
+  ASSERT_GT(r.local_cages->caged_parts, 0);
+  const auto local = r.local_cages;
+  const cagex::Cage rest = *r.rest_cage;
+  const auto coords = r.target_coordinates;
+  ASSERT_EQ(coords->kind, cagex::CoordinateKind::Green);
+  const Eigen::MatrixX3d T1_run = t1_of(*w);
+  const Eigen::MatrixX3d fitted = r.fitted_cage;
+  action(*w, "edit.cage")->setChecked(true);
+  CageEditor* editor = w->cage_editor();
+  const int v = most_influential_vertex(r);
+  const double diag = bbox_diagonal(T1_run);
+  const Eigen::Vector3d d(0.01 * diag, -0.005 * diag, 0.0);
+  editor->begin_drag(v);
+  editor->drag_to(fitted.row(v).transpose() + d);
+  const Eigen::MatrixX3d live = t1_of(*w);
+  editor->end_drag();
+  Eigen::MatrixX3d V = fitted;
+  V.row(v) += d.transpose();
+  const Eigen::MatrixX3d expected = cagex::blend_local_cages(*local, cagex::transfer(*coords, rest, V));
+  EXPECT_LT((live - expected).cwiseAbs().maxCoeff(), 1e-12 * diag);
+  // Inside the local boxes the global cage's edit is (mostly) overridden.
+  const Eigen::MatrixX3d global_only = cagex::transfer(*coords, rest, V);
+  EXPECT_GT((live - global_only).cwiseAbs().maxCoeff(), 1e-3 * diag);
+  ASSERT_TRUE(run(*w));
+  const cagex::PipelineResult& after = *c->results(0).result;
+  ASSERT_EQ(after.targets[0].local_cages.caged_parts, local->caged_parts);
+  EXPECT_LT((t1_of(*w) - live).cwiseAbs().maxCoeff(), 1e-12 * diag);
+}
+
 TEST(GuiCageEdit, ADragDuringARunCancelsItAndIsAppliedAfter) {
   REQUIRE_EXAMPLE();
   auto w = make_window();
+  paper_transfer(*w);
   ASSERT_TRUE(run_example(*w));
   PipelineController* c = w->controller();
   action(*w, "edit.cage")->setChecked(true);
@@ -546,7 +597,11 @@ TEST(GuiCageEdit, DragEventsOnHorseToCamel) {
   editor->end_drag();
   Eigen::MatrixX3d V = fitted;
   V.row(v) += Eigen::RowVector3d(0.05 * diag, 0, 0);
-  EXPECT_LT((t1_of(*w) - r.target_coordinates->phi * V).cwiseAbs().maxCoeff(), 1e-9 * diag);
+  // The defaults: GC's product, blended with the run's local cages.
+  ASSERT_TRUE(r.local_cages);
+  const Eigen::MatrixX3d expected =
+      cagex::blend_local_cages(*r.local_cages, cagex::transfer(*r.target_coordinates, *r.rest_cage, V));
+  EXPECT_LT((t1_of(*w) - expected).cwiseAbs().maxCoeff(), 1e-9 * diag);
   auto median = [](std::vector<double> x) {
     std::sort(x.begin(), x.end());
     return x[x.size() / 2];

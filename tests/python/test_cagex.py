@@ -266,7 +266,10 @@ class Defaults(unittest.TestCase):
         d = cagex.defaults()
         self.assertEqual(d["cage_kind"], "joint")
         self.assertEqual(d["cage_vertices"], 40)
-        self.assertEqual(d["coordinates_kind"], "mvc")
+        self.assertEqual(d["coordinates_kind"], "gc")
+        self.assertIs(d["fit_local_cages"], True)
+        self.assertEqual(d["fit_local_parts"], 6)
+        self.assertEqual(d["fit_local_blend"], 0.06)
         self.assertEqual(d["fit_regularizer"], "linear")
         self.assertEqual(d["fit_weight"], 0.1)
         self.assertIs(d["detail_enabled"], True)
@@ -323,7 +326,10 @@ class Stages(unittest.TestCase):
 
     @classmethod
     def setUpClass(cls):
-        cls.run_result = cagex.run(s0=S0, s1=S1, t0=T0, interpolation_frames=2, interpolation_method="linear")
+        # The paper's own stages (MVC, the global cage), which the stage
+        # functions below reproduce one by one.
+        cls.run_result = cagex.run(s0=S0, s1=S1, t0=T0, interpolation_frames=2, interpolation_method="linear",
+                                   coordinates_kind="mvc", fit_local_cages=False)
         cls.t0 = cagex.read_mesh(T0)
 
     def test_mesh_views(self):

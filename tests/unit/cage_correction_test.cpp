@@ -92,6 +92,7 @@ TEST(CageCorrection, RunPipelineTransfersThroughTheCorrectedCage) {
   params.align.mode = AlignMode::None;
   params.cage.kind = CageKind::Box;
   params.coords = CoordinateKind::MeanValue;
+  params.local_cages.enabled = false;  // the global cage's product (below: with them)
   params.refine = false;
   params.optimize = false;
   params.interpolation.frames = 0;

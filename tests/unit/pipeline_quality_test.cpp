@@ -154,13 +154,22 @@ TEST(PipelineQuality, SelfTransferOfTheHorse) {
   params.interpolation.frames = 0;
   for (C kind : {C::MeanValue, C::Green}) {
     params.coords = kind;
+    params.local_cages.enabled = false;
     const cagex::PipelineResult r = cagex::run_pipeline(in, params);
     ASSERT_TRUE(r.targets[0].error.has_value());
-    std::printf("self-transfer horse-01, %s: error %.4f, do nothing %.4f, fit residual %.4f\n", cagex::to_string(kind),
-                r.targets[0].error->rms, r.targets[0].do_nothing_error->rms, r.fit.residual_relative);
+    // With the local cages (the default) the parts the global cage fits
+    // worst get their own cage: T1 is then closer than the fitted map.
+    params.local_cages.enabled = true;
+    const cagex::PipelineResult l = cagex::run_pipeline(in, params);
+    ASSERT_TRUE(l.targets[0].error.has_value());
+    std::printf("self-transfer horse-01, %s: error %.4f (local cages %.4f), do nothing %.4f, fit residual %.4f\n",
+                cagex::to_string(kind), r.targets[0].error->rms, l.targets[0].error->rms,
+                r.targets[0].do_nothing_error->rms, r.fit.residual_relative);
     // The transfer of the source onto itself is exactly the fitted map.
     EXPECT_NEAR(r.targets[0].error->rms, r.fit.residual_relative, 1e-9);
     EXPECT_LT(r.targets[0].error->rms, 0.5 * r.targets[0].do_nothing_error->rms);
+    EXPECT_GT(l.targets[0].local_cages.caged_parts, 0);
+    EXPECT_LT(l.targets[0].error->rms, 0.8 * r.targets[0].error->rms);
   }
 }
 

@@ -87,6 +87,9 @@ cagex::PipelineParams small_params(cagex::CoordinateKind kind, bool optimize) {
   p.cage.kind = cagex::CageKind::Sphere42;
   p.align.mode = cagex::AlignMode::None;
   p.optimize = optimize;
+  // A source sequence takes the global cage: the single poses it is
+  // compared with do too.
+  p.local_cages.enabled = false;
   p.interpolation.frames = 0;
   return p;
 }

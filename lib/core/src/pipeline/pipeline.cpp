@@ -414,10 +414,9 @@ PipelineResult run_pipeline_impl(const PipelineInputs& in, const PipelineParams&
                                        params.coords, params.coord_options, params.fit,
                                        params.local_cages.blend, progress);
       timer.stop("local_cages");
-    } else if (params.local_cages.enabled) {
-      tr.transfer_warnings.push_back(
-          "local cages are not applied to a source sequence (only single poses)");
     }
+    // A source sequence takes the global cage (local cages are on by default,
+    // so this is not a warning): metrics.json's local_cages says so.
     timer.start();
     TransferStage ts = transfer_target(ct, res.cage, res.deformed_cage_V, T0, local ? &tr.local_cages : nullptr);
     tr.local_cages.positions.clear();

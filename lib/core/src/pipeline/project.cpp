@@ -355,12 +355,17 @@ json metrics_json(const PipelineParams& params, const PipelineResult& r) {
                          {"target_weighted", pr.target_weighted},
                          {"global_residual_relative", pr.global_residual_relative},
                          {"local_residual_relative", pr.local_residual_relative}});
-      tj["local_cages"] = {{"parts", static_cast<int>(lc.parts.size())},
+      tj["local_cages"] = {{"applied", true},
+                           {"parts", static_cast<int>(lc.parts.size())},
                            {"caged_parts", lc.caged_parts},
                            {"requested_parts", params.local_cages.parts},
                            {"blend", params.local_cages.blend},
                            {"seconds", lc.seconds},
                            {"per_part", parts}};
+    } else if (params.local_cages.enabled) {
+      tj["local_cages"] = {{"applied", false},
+                           {"reason", "a source sequence: local cages are made for single poses, every frame took the "
+                                      "global cage"}};
     }
     if (t.error) tj["reference"] = reference_json(*t.error);
     if (t.error_refined) tj["reference_refined"] = reference_json(*t.error_refined);

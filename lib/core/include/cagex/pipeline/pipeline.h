@@ -52,7 +52,10 @@ struct PipelineParams {
 
   AlignOptions align;
   CageOptions cage;
-  CoordinateKind coords = CoordinateKind::MeanValue;
+  // GC by default: with local cages it meets both held-out goals where MVC
+  // misses cat -> lion, and its T1 folds a quarter as many faces (README,
+  // "Which coordinates are the default").
+  CoordinateKind coords = CoordinateKind::Green;
   CoordinateOptions coord_options;
   FitOptions fit;
   // The user's correction of the fitted cage (transfer.h; the window's cage
