@@ -36,23 +36,23 @@ run longneck longneck-rest.obj longneck-gallop-reference.obj \
 run longneck-quad longneck-quad-rest.obj longneck-quad-gallop-reference.obj --edges
 run longneck-open longneck-open-rest.obj longneck-open-gallop-reference.obj
 
-echo "== cagex report: the example's report (HTML and PDF), and GC (the default) against MVC"
+echo "== cagex report: the example's report (HTML and PDF), and MVC against GC"
 "$display" "$cagex" report "$out/longneck" --out "$out/longneck/report.html" --pdf "$out/longneck/report.pdf"
 "$display" "$cagex" run --s0 "$ex/quadruped-rest.obj" --s1 "$ex/quadruped-gallop.obj" \
   --t0 "$ex/longneck-rest.obj" --reference "$ex/longneck-gallop-reference.obj" \
-  --optimize --frames 3 --interp geodesic --coords mvc --out "$out/longneck-mvc" --quiet
-"$display" "$cagex" report "$out/longneck" "$out/longneck-mvc" --title "GC (longneck, the default) against MVC (longneck-mvc)" \
-  --out "$out/gc-vs-mvc.html" --pdf "$out/gc-vs-mvc.pdf"
+  --optimize --frames 3 --interp geodesic --coords gc --out "$out/longneck-gc" --quiet
+"$display" "$cagex" report "$out/longneck" "$out/longneck-gc" --title "MVC (longneck) against GC (longneck-gc)" \
+  --out "$out/mvc-vs-gc.html" --pdf "$out/mvc-vs-gc.pdf"
 
 echo "== cagex study: 12 configurations (coordinates x cage x regulariser) ranked, one recommended"
 "$display" "$cagex" study --s0 "$ex/quadruped-rest.obj" --s1 "$ex/quadruped-gallop.obj" \
   --t0 "$ex/longneck-rest.obj" --reference "$ex/longneck-gallop-reference.obj" \
   --coords mvc,gc --cage box,joint:20,joint:40 --regularizer linear,smoothness --regularize 0.1 \
-  --no-refine --no-optimize --frames 0 --out "$out/study" --pdf "$out/study/study.pdf" 2>/dev/null  # prints the recommendation
+  --no-local-cages --no-refine --no-optimize --frames 0 --out "$out/study" --pdf "$out/study/study.pdf" 2>/dev/null  # prints the recommendation
 
 echo "== results: $out/{longneck,longneck-quad,longneck-open}/ (meshes, metrics.json, screenshots/)"
 echo "   animation: $out/longneck.glb (glTF 2.0, shape keys), $out/longneck.ogv (video)"
-echo "   report: $out/longneck/report.{html,pdf}; GC against MVC: $out/gc-vs-mvc.{html,pdf}"
+echo "   report: $out/longneck/report.{html,pdf}; MVC against GC: $out/mvc-vs-gc.{html,pdf}"
 echo "   study: $out/study/study.{html,pdf} (ranking, pictures), $out/study/runs/ (one run folder per configuration)"
 if [ -z "${CI:-}" ] && [ -n "${DISPLAY:-}" ] && xdpyinfo >/dev/null 2>&1 && [ -t 0 ]; then
   echo "== opening cage-explorer on the bundled example"

@@ -8,8 +8,7 @@ and with two shape keys of one object, and checks the shape keys (count,
 positions against the frames `cagex run` writes, keyframes) and the cage
 objects. Blender stores positions as float32, so the add-on's inputs are the
 OBJ coordinates rounded to float32 and its results are compared with the
-command line's within 1e-5 of the target's bounding-box diagonal (MVC with
-the global cage; the defaults, GC with local cages, within 0.01).
+command line's within 1e-5 of the target's bounding-box diagonal.
 """
 import json
 import os
@@ -23,15 +22,8 @@ import numpy as np
 args = sys.argv[sys.argv.index("--") + 1:]
 ZIP, CLI, EXAMPLES, WORK = args
 FRAMES = 3
-# The close comparison takes MVC and the global cage, whose fit is a linear
-# least-squares problem: the inputs' float32 rounding moves it by 1e-5 of the
-# diagonal at most. The defaults (GC, local cages) are checked separately
-# below: GC's Gauss-Newton fit is not convex (the rounding moved it by 6.5e-4
-# with the global cage) and the local cages segment the source, a discrete
-# choice (0.004 in all).
-PARAMS = dict(interpolation_frames=FRAMES, interpolation_method="geodesic", detail_enabled=True,
-              coordinates_kind="mvc", fit_local_cages=False)
-CLI_PARAMS = ["--frames", str(FRAMES), "--interp", "geodesic", "--optimize", "--coords", "mvc", "--no-local-cages"]
+PARAMS = dict(interpolation_frames=FRAMES, interpolation_method="geodesic", detail_enabled=True)
+CLI_PARAMS = ["--frames", str(FRAMES), "--interp", "geodesic", "--optimize"]
 failures = []
 
 
@@ -113,34 +105,6 @@ def main():
             worst = max(worst, np.abs(positions(key.data) - X).max() / diag)
     print("largest difference to the command line's frames: {:.3g} of the diagonal".format(worst))
     check(worst < 1e-5, "shape keys equal the command line's frames within 1e-5 of the diagonal")
-
-    # With the defaults (local cages on): the operator's result against the
-    # command line's default run; measured 0.004 of the diagonal (float32
-    # inputs), and clearly away from the global cage's result.
-    out_local = os.path.join(WORK, "cli-local")
-    subprocess.run([CLI, "run", "--s0", os.path.join(EXAMPLES, "quadruped-rest.obj"),
-                    "--s1", os.path.join(EXAMPLES, "quadruped-gallop.obj"),
-                    "--t0", os.path.join(EXAMPLES, "longneck-rest.obj"), "--out", out_local, "--quiet",
-                    "--frames", str(FRAMES), "--interp", "geodesic", "--optimize"], check=True)
-    cli_local = read_obj_vertices(os.path.join(out_local, "T_op.obj"))
-    t0l = t0.copy()
-    t0l.data = t0.data.copy()
-    t0l.shape_key_clear()
-    t0l.name = "longneck-local"
-    bpy.context.collection.objects.link(t0l)
-    defaults = dict(PARAMS)
-    del defaults["fit_local_cages"], defaults["coordinates_kind"]
-    result = bpy.ops.object.cagex_transfer_pose(source="OBJECTS", s0=s0.name, s1=s1.name, target=t0l.name,
-                                                **defaults)
-    check(result == {"FINISHED"}, "the operator finished with the default local cages")
-    key = t0l.data.shape_keys.key_blocks.get("cagex_frame_{:03d}".format(FRAMES + 1))
-    if key is not None:
-        to_cli = np.abs(positions(key.data) - cli_local).max() / diag
-        to_global = np.abs(positions(key.data) - cli_frames[-1]).max() / diag
-        print("local cages: largest difference to the command line's T_op {:.3g}, to the global cage's {:.3g}"
-              .format(to_cli, to_global))
-        check(to_cli < 0.01 and to_global > 3 * to_cli,
-              "the default (local cages) result is the command line's within 0.01 of the diagonal")
 
     # Keyed on the timeline: frame i fully on at 1 + 10 i, the others off.
     scene = bpy.context.scene

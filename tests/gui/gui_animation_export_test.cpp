@@ -348,7 +348,7 @@ TEST(GuiAnimationExport, OggVideoHasTheFramesAndSizeAndIsNotBlank) {
 }
 
 // Comparison mode: branch B's animation equals `cagex export` of `cagex run
-// P --coords mvc` (B's coordinates; the comparison's default), A's does not.
+// P --coords gc` (B's coordinates; the comparison's default), A's does not.
 TEST(GuiAnimationExport, BranchBEqualsTheCommandLineRunOfItsSettings) {
   REQUIRE_EXAMPLE();
   auto w = make_window();
@@ -357,13 +357,13 @@ TEST(GuiAnimationExport, BranchBEqualsTheCommandLineRunOfItsSettings) {
   ASSERT_TRUE(w->run());
   ASSERT_TRUE(w->controller()->wait_for_run(kRunTimeoutMs));
   ASSERT_TRUE(w->controller()->results(1).result);
-  ASSERT_EQ(w->controller()->comparison_setting("coords").toString(), "mvc");
+  ASSERT_EQ(w->controller()->comparison_setting("coords").toString(), "gc");
   cagex::test::TempDir dir("gui-anim-b");
   const fs::path project = dir / "window.json";
   ASSERT_TRUE(SaveProjectReaction::save(*w, q(project)));
   QString out;
   ASSERT_EQ(run_program(CAGEX_PROGRAM,
-                        {"run", q(project), "--coords", "mvc", "--out", q(dir / "run_b"), "--quiet"},
+                        {"run", q(project), "--coords", "gc", "--out", q(dir / "run_b"), "--quiet"},
                         &out),
             0)
       << out.toStdString();

@@ -64,7 +64,7 @@ bool run_example(MainWindow& w) {
 }
 
 // MVC with the global cage alone: T1 = phi V, linear in the cage (the
-// defaults' GC and local cages are in WithLocalCagesThePreviewIsTheRunsBlend).
+// defaults' local cages are in WithLocalCagesThePreviewIsTheRunsBlend).
 void paper_transfer(MainWindow& w) {
   PipelineController* c = w.controller();
   ASSERT_TRUE(c->set_parameter(StageId::Coordinates, "coordinates.kind", "mvc"));
@@ -206,8 +206,8 @@ TEST(GuiCageEdit, DragMovesT1ByTheMatrixProductAndUndoRestoresIt) {
   EXPECT_EQ(saved.V, c->edited_cage());
 }
 
-// The defaults (GC, local cages): the preview is the global cage's product
-// blended with the run's local cages, T1 = blend(A_t V' + B_t N(V')), and the
+// The defaults (local cages): the preview is the global cage's product
+// blended with the run's local cages, T1 = blend(A_t V'), and the
 // run after the drag gives the same T1 (its local cages are fitted again on
 // the corrected cage; a small edit cages the same parts).
 TEST(GuiCageEdit, WithLocalCagesThePreviewIsTheRunsBlend) {
@@ -221,7 +221,7 @@ TEST(GuiCageEdit, WithLocalCagesThePreviewIsTheRunsBlend) {
   const auto local = r.local_cages;
   const cagex::Cage rest = *r.rest_cage;
   const auto coords = r.target_coordinates;
-  ASSERT_EQ(coords->kind, cagex::CoordinateKind::Green);
+  ASSERT_EQ(coords->kind, cagex::CoordinateKind::MeanValue);
   const Eigen::MatrixX3d T1_run = t1_of(*w);
   const Eigen::MatrixX3d fitted = r.fitted_cage;
   action(*w, "edit.cage")->setChecked(true);
@@ -597,7 +597,7 @@ TEST(GuiCageEdit, DragEventsOnHorseToCamel) {
   editor->end_drag();
   Eigen::MatrixX3d V = fitted;
   V.row(v) += Eigen::RowVector3d(0.05 * diag, 0, 0);
-  // The defaults: GC's product, blended with the run's local cages.
+  // The defaults: the product, blended with the run's local cages.
   ASSERT_TRUE(r.local_cages);
   const Eigen::MatrixX3d expected =
       cagex::blend_local_cages(*r.local_cages, cagex::transfer(*r.target_coordinates, *r.rest_cage, V));

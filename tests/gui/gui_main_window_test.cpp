@@ -165,8 +165,8 @@ TEST(GuiMainWindow, ComparisonModeRunsTwoBranchesOnOneScale) {
   const BranchResults& a = w->controller()->results(0);
   const BranchResults& b = w->controller()->results(1);
   ASSERT_TRUE(a.t_op && b.t_op);
-  EXPECT_TRUE(a.label.startsWith("GC")) << a.label.toStdString();  // the default
-  EXPECT_TRUE(b.label.startsWith("MVC")) << b.label.toStdString();  // the comparison's
+  EXPECT_TRUE(a.label.startsWith("MVC")) << a.label.toStdString();
+  EXPECT_TRUE(b.label.startsWith("GC")) << b.label.toStdString();
   ViewArea* views = w->views();
   EXPECT_TRUE(views->is_visible_in_layout(ViewArea::Result));
   EXPECT_TRUE(views->is_visible_in_layout(ViewArea::Comparison));
@@ -287,9 +287,8 @@ TEST(GuiMainWindow, ChangingOmegaRerunsOnlyOptimiseAndInterpolate) {
 
 // Local cages (issue 15) in the window: the Fit panel's option runs them and
 // gives cagex run's result; T1's folds that the refinement repaired are not
-// warned about (as cagex run does), those it did not repair would be. MVC
-// with 4 parts / blend 0.03, which folds 2 faces of the example's T1 (the
-// defaults, GC 6 / 0.06, fold none).
+// warned about (as cagex run does), those it did not repair would be. The
+// defaults (MVC, 4 parts / blend 0.03) fold 2 faces of the example's T1.
 TEST(GuiMainWindow, LocalCagesRunAndRepairedFoldsAreNotWarnings) {
   REQUIRE_EXAMPLE();
   auto w = make_window();

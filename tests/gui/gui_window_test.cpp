@@ -500,8 +500,8 @@ TEST(GuiWindow, MetricsDockEqualsMetricsJson) {
 
   QTableWidget* table = w->metrics_panel()->table();
   ASSERT_EQ(table->columnCount(), 3);
-  EXPECT_TRUE(table->horizontalHeaderItem(1)->text().startsWith("A: GC"));
-  EXPECT_TRUE(table->horizontalHeaderItem(2)->text().startsWith("B: MVC"));
+  EXPECT_TRUE(table->horizontalHeaderItem(1)->text().startsWith("A: MVC"));
+  EXPECT_TRUE(table->horizontalHeaderItem(2)->text().startsWith("B: GC"));
   std::set<std::string> keys;
   for (const auto& [k, v] : a) keys.insert(k);
   for (const auto& [k, v] : b) keys.insert(k);
@@ -550,7 +550,7 @@ TEST(GuiWindow, MetricsDockEqualsMetricsJson) {
   ASSERT_TRUE(f.open(QIODevice::ReadOnly));
   const QStringList lines = QString::fromUtf8(f.readAll()).split('\n', Qt::SkipEmptyParts);
   EXPECT_EQ(lines.size(), table->rowCount() + 1);
-  EXPECT_TRUE(lines[0].startsWith("metric,\"A: GC")) << lines[0].toStdString();
+  EXPECT_TRUE(lines[0].startsWith("metric,\"A: MVC")) << lines[0].toStdString();
   // Copy: everything when nothing is selected, tab-separated.
   table->clearSelection();
   w->metrics_panel()->copy_to_clipboard();
@@ -728,9 +728,9 @@ TEST(GuiWindow, BranchTimesAreStageCostsAndWarningsNameTheirBranch) {
     for (const QString& l : lines) n += l.contains(text) ? 1 : 0;
     return n;
   };
-  EXPECT_EQ(count_with(posted, "A (GC, joint cage) / Refine: refinement stopped after 1 iterations"), 1)
+  EXPECT_EQ(count_with(posted, "A (MVC, joint cage) / Refine: refinement stopped after 1 iterations"), 1)
       << posted.join("\n").toStdString();
-  EXPECT_EQ(count_with(posted, "B (MVC, joint cage) / Refine: refinement stopped after 1 iterations"), 1)
+  EXPECT_EQ(count_with(posted, "B (GC, joint cage) / Refine: refinement stopped after 1 iterations"), 1)
       << posted.join("\n").toStdString();
 
   auto stage_seconds = [](const BranchResults& r) {
@@ -879,8 +879,8 @@ TEST(GuiWindow, MetricsDockHistogramOfTheShownColourMap) {
     EXPECT_EQ(h->stats(b).mean, s.mean);
     EXPECT_EQ(h->stats(b).p95, s.p95);
   }
-  EXPECT_TRUE(h->summary().contains("A: GC")) << h->summary().toStdString();
-  EXPECT_TRUE(h->summary().contains("B: MVC")) << h->summary().toStdString();
+  EXPECT_TRUE(h->summary().contains("A: MVC")) << h->summary().toStdString();
+  EXPECT_TRUE(h->summary().contains("B: GC")) << h->summary().toStdString();
   EXPECT_TRUE(h->summary().contains("95th percentile"));
   // The branches differ (MVC vs GC): not one series drawn twice.
   EXPECT_NE(h->counts(0), h->counts(1));

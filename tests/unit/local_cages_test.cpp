@@ -200,11 +200,11 @@ TEST(LocalCages, WeightsAreASmoothPartitionOfUnity) {
 
 TEST(LocalCages, OptionsGoThroughTheTableAndTheProjectFile) {
   PipelineParams p;
-  // On by default, 6 parts, blend 0.06 (chosen by leave-one-pose-out with GC).
+  // On by default, 4 parts, blend 0.03 (chosen by leave-one-pose-out).
   EXPECT_TRUE(p.local_cages.enabled);
-  EXPECT_EQ(p.local_cages.parts, 6);
-  EXPECT_EQ(p.local_cages.blend, 0.06);
-  EXPECT_EQ(p.coords, CoordinateKind::Green);
+  EXPECT_EQ(p.local_cages.parts, 4);
+  EXPECT_EQ(p.local_cages.blend, 0.03);
+  EXPECT_EQ(p.coords, CoordinateKind::MeanValue);
   set_parameter(p, "fit.local_cages", false, "test");
   EXPECT_FALSE(p.local_cages.enabled);
   set_parameter(p, "fit.local_cages", true, "test");

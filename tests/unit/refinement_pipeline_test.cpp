@@ -23,6 +23,9 @@ TEST(RefinementPipeline, LowersTheErrorOnHorseToCamel) {
   PipelineParams params;
   params.optimize = false;
   params.interpolation.frames = 0;
+  // The global cage's T1 (with the default local cages this pose's Eq. 5
+  // folds no face, so the revert below would not happen).
+  params.local_cages.enabled = false;
   ASSERT_TRUE(params.refine);  // on by default
   const PipelineResult r = run_pipeline(in, params);
   const TargetResult& t = r.targets[0];

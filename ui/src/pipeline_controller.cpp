@@ -202,8 +202,8 @@ PipelineController::PipelineController(QObject* parent)
       const std::string key = spec.key.toStdString();
       spec.get = [this, key] { return to_variant(get_parameter(params_[0], key)); };
     }
-  // Comparison default: GC (A, the default) against MVC (B), paper Sec. 4.
-  set_parameter_text(params_[1], "coordinates.kind", "mvc", "comparison");
+  // Comparison default: MVC (A) against GC (B), paper Sec. 4.
+  set_parameter_text(params_[1], "coordinates.kind", "gc", "comparison");
   for (int b = 0; b < 2; ++b) cagex::vtk::apply_parameters(pipeline_->branches[b], params_[b]);
   RunBook& book = *book_;
   for (auto& branch : book.branch_seconds) branch.fill(-1.0);

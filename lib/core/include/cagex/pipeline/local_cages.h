@@ -38,14 +38,14 @@
 namespace cagex {
 
 struct LocalCageOptions {
-  // On by default, 6 parts and blend 0.06: chosen by leave-one-pose-out on
-  // the Sumner pairs with GC (the default coordinates), the same choice on
-  // every held-out pose (BENCHMARKS.md "Local cages (issue 15)").
+  // On by default, 4 parts and blend 0.03: chosen by leave-one-pose-out on
+  // the Sumner pairs over both coordinate kinds and every setting (MVC 4 /
+  // 0.03 on most held-out poses; BENCHMARKS.md "Local cages (issue 15)").
   bool enabled = true;  // fit.local_cages
-  int parts = 6;        // fit.local_parts: rigid motions the source is segmented with
+  int parts = 4;        // fit.local_parts: rigid motions the source is segmented with
   // fit.local_blend: the blend's length scale (the heat step's sqrt(tau) and
   // the boxes' falloff depth / 2) as a fraction of T0's bounding-box diagonal.
-  double blend = 0.06;
+  double blend = 0.03;
 };
 
 // Near-rigid parts of the motion S0 -> S1 (same vertex order, S0's faces).

@@ -52,10 +52,10 @@ struct PipelineParams {
 
   AlignOptions align;
   CageOptions cage;
-  // GC by default: with local cages it meets both held-out goals where MVC
-  // misses cat -> lion, and its T1 folds a quarter as many faces (README,
-  // "Which coordinates are the default").
-  CoordinateKind coords = CoordinateKind::Green;
+  // MVC by default: chosen by leave-one-pose-out with the local cages, and
+  // GC's non-convex fit jitters in source sequences (README, "Which
+  // coordinates are the default").
+  CoordinateKind coords = CoordinateKind::MeanValue;
   CoordinateOptions coord_options;
   FitOptions fit;
   // The user's correction of the fitted cage (transfer.h; the window's cage
