@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <cstring>
 #include <random>
 
 #include "cagex/mesh/error.h"
@@ -150,6 +151,78 @@ TEST(Refinement, SeveralComponentsAndOpenBoundaries) {
   EXPECT_EQ(r.inverted_after, 0);
 }
 
+bool same_bits(const Eigen::MatrixX3d& a, const Eigen::MatrixX3d& b) {
+  return a.rows() == b.rows() && std::memcmp(a.data(), b.data(), sizeof(double) * a.size()) == 0;
+}
+
+void expect_same_result(const RefineResult& a, const RefineResult& b) {
+  EXPECT_TRUE(same_bits(a.X, b.X));
+  EXPECT_EQ(a.energy, b.energy);  // every double equal
+  EXPECT_EQ(a.iterations, b.iterations);
+  EXPECT_EQ(a.converged, b.converged);
+  EXPECT_EQ(a.inverted_before, b.inverted_before);
+  EXPECT_EQ(a.inverted_after_arap, b.inverted_after_arap);
+  EXPECT_EQ(a.inverted_after, b.inverted_after);
+  EXPECT_EQ(a.repaired_regions, b.repaired_regions);
+  EXPECT_EQ(a.repair_note, b.repair_note);
+}
+
+TEST(Refinement, TheRefinerMadeOnceIsRefineShapeToTheBit) {
+  // One refiner, several T1s in turn (a sequence's frames, one of them
+  // folded so the repair runs): each result is refine_shape's of that T1.
+  const SurfaceMesh sphere = test::icosphere(3);
+  int n = -1;  // a neighbour of vertex 17: sliding 17 past it folds its fan
+  for (int f = 0; f < sphere.num_faces() && n < 0; ++f)
+    for (int k = 0; k < 3; ++k)
+      if (sphere.face(f)[k] == 17) n = sphere.face(f)[(k + 1) % 3];
+  Eigen::MatrixX3d folded = sphere.V;
+  folded.row(17) = (sphere.V.row(17) + 2.0 * (sphere.V.row(n) - sphere.V.row(17))).normalized();
+  ASSERT_GT(inverted_faces(sphere, folded).size(), 0u);
+  Eigen::MatrixX3d squashed = sphere.V;
+  squashed.col(2) *= 0.5;
+  for (int steps : {20, 0}) {  // no steps: the fold reaches the repair
+    SCOPED_TRACE(steps);
+    RefineOptions o;
+    o.max_iterations = steps;
+    const ShapeRefiner refiner(sphere, o);
+    for (const Eigen::MatrixX3d* T1 : {&squashed, &folded, &squashed}) {
+      const RefineResult a = refiner.refine(*T1);
+      const RefineResult b = refine_shape(sphere, *T1, o);
+      expect_same_result(a, b);
+      EXPECT_FALSE(a.warm_started);
+      EXPECT_EQ(a.seconds_factorize, refiner.refine(*T1).seconds_factorize);  // the constructor's, every time
+    }
+    if (steps == 0) {
+      EXPECT_GT(refiner.refine(folded).repaired_regions, 0);  // the repair ran
+    }
+  }
+  // The tube with the default options (the stopping rule decides the steps).
+  const SurfaceMesh tube = test::triangulated(test::quad_tube(24, 12));
+  const ShapeRefiner tubes(tube);
+  for (double angle : {0.6, 1.2}) expect_same_result(tubes.refine(squashed_bend(tube, angle)),
+                                                     refine_shape(tube, squashed_bend(tube, angle)));
+}
+
+TEST(Refinement, AWarmStartIsTakenOnlyWhenItsEnergyIsLower) {
+  const SurfaceMesh tube = test::triangulated(test::quad_tube(24, 12));
+  const Eigen::MatrixX3d T1 = squashed_bend(tube, 1.2);
+  const ShapeRefiner refiner(tube);
+  const RefineResult cold = refiner.refine(T1);
+  // Its own answer: taken, and the energy ends no higher than the cold run's.
+  const RefineResult warm = refiner.refine(T1, cold.X);
+  EXPECT_TRUE(warm.warm_started);
+  EXPECT_EQ(warm.energy.front(), cold.energy.front());  // energy[0] is x1's either way
+  EXPECT_LE(warm.energy.back(), cold.energy.back());
+  EXPECT_LE(warm.iterations, cold.iterations);
+  // A worse start (far off): ignored, the result is the cold run's to the bit.
+  const Eigen::MatrixX3d far = T1 * 3.0;
+  const RefineResult ignored = refiner.refine(T1, far);
+  EXPECT_FALSE(ignored.warm_started);
+  expect_same_result(ignored, cold);
+  EXPECT_THROW(refiner.refine(T1, Eigen::MatrixX3d::Zero(3, 3)), Error);
+  EXPECT_THROW(refiner.refine(Eigen::MatrixX3d::Zero(3, 3)), Error);
+}
+
 TEST(Refinement, BadInputs) {
   const SurfaceMesh mesh = test::icosphere(1);
   EXPECT_THROW(refine_shape(mesh, Eigen::MatrixX3d::Zero(3, 3)), Error);
@@ -161,6 +234,7 @@ TEST(Refinement, BadInputs) {
   o = RefineOptions{};
   o.max_iterations = -1;
   EXPECT_THROW(refine_shape(mesh, mesh.V, o), Error);
+  EXPECT_THROW(ShapeRefiner(mesh, o), Error);
   try {
     refine_shape(mesh, Eigen::MatrixX3d::Zero(3, 3));
   } catch (const Error& e) {

@@ -7,6 +7,7 @@
 #include <iterator>
 #include <chrono>
 #include <cmath>
+#include <memory>
 #include <numeric>
 #include <string>
 
@@ -359,32 +360,74 @@ double refinement_energy(const SurfaceMesh& T0, const Eigen::MatrixX3d& X, const
   return sum_in_order(E) + pull_energy(pull_weights(T0, weight), X, T1);
 }
 
-RefineResult refine_shape(const SurfaceMesh& T0, const Eigen::MatrixX3d& T1, const RefineOptions& options,
-                          Progress* progress, int T1_inverted) {
-  const int nv = T0.num_vertices();
-  if (T1.rows() != nv)
-    throw Error(ErrorKind::Mismatch,
-                "refine_shape: T1 has " + std::to_string(T1.rows()) + " vertices, T0 has " + std::to_string(nv));
+struct ShapeRefiner::Impl {
+  const SurfaceMesh& T0;
+  RefineOptions options;
+  RowSparse W;                       // the ARAP weights w_ij
+  std::unique_ptr<ArapTerms> terms;  // refers to W and T0.V
+  Eigen::VectorXd lambda;            // the pull weights
+  detail::SparseCholesky cholesky;   // 2 K + Lambda
+  double seconds_factorize = 0;
+  // solve_into's workspace, reused by every iteration and call.
+  mutable Eigen::MatrixXd rhs, solution;
+
+  Impl(const SurfaceMesh& T0_, const RefineOptions& options_) : T0(T0_), options(options_) {}
+};
+
+ShapeRefiner::~ShapeRefiner() = default;
+
+const RefineOptions& ShapeRefiner::options() const { return impl_->options; }
+
+ShapeRefiner::ShapeRefiner(const SurfaceMesh& T0, const RefineOptions& options, Progress* progress)
+    : impl_(std::make_unique<Impl>(T0, options)) {
   if (!(options.weight > 0) || !std::isfinite(options.weight))
     throw Error(ErrorKind::InvalidArgument,
                 "refine_shape: weight must be positive, got " + std::to_string(options.weight));
   if (options.max_iterations < 0 || options.repair_max_rings < 0 || options.repair_iterations < 0)
     throw Error(ErrorKind::InvalidArgument, "refine_shape: iteration and ring counts must be >= 0");
   report(progress, kStage, 0.0);
-  RefineResult res;
-
-  auto t0 = Clock::now();
-  const RowSparse W = arap_weights(T0, options.laplacian);
-  const ArapTerms terms(W, T0.V);
-  const Eigen::VectorXd lambda = pull_weights(T0, options.weight);
+  Impl& m = *impl_;
+  const int nv = T0.num_vertices();
+  const auto t0 = Clock::now();
+  m.W = arap_weights(T0, options.laplacian);
+  m.terms = std::make_unique<ArapTerms>(m.W, T0.V);
+  m.lambda = pull_weights(T0, options.weight);
   std::vector<int> all(nv), identity(nv);
   std::iota(all.begin(), all.end(), 0);
   identity = all;
-  detail::SparseCholesky cholesky;
-  factorize(cholesky, system_matrix(W, all, identity, lambda), "global step");
-  res.seconds_factorize = seconds_since(t0);
+  factorize(m.cholesky, system_matrix(m.W, all, identity, m.lambda), "global step");
+  m.seconds_factorize = seconds_since(t0);
+}
 
-  t0 = Clock::now();
+RefineResult refine_shape(const SurfaceMesh& T0, const Eigen::MatrixX3d& T1, const RefineOptions& options,
+                          Progress* progress, int T1_inverted) {
+  if (T1.rows() != T0.num_vertices())
+    throw Error(ErrorKind::Mismatch, "refine_shape: T1 has " + std::to_string(T1.rows()) + " vertices, T0 has " +
+                                         std::to_string(T0.num_vertices()));
+  return ShapeRefiner(T0, options, progress).refine(T1, {}, progress, T1_inverted);
+}
+
+RefineResult ShapeRefiner::refine(const Eigen::MatrixX3d& T1, const Eigen::MatrixX3d& warm_start,
+                                  Progress* progress, int T1_inverted) const {
+  const Impl& m = *impl_;
+  const SurfaceMesh& T0 = m.T0;
+  const RefineOptions& options = m.options;
+  const RowSparse& W = m.W;
+  const ArapTerms& terms = *m.terms;
+  const Eigen::VectorXd& lambda = m.lambda;
+  const detail::SparseCholesky& cholesky = m.cholesky;
+  const int nv = T0.num_vertices();
+  if (T1.rows() != nv)
+    throw Error(ErrorKind::Mismatch,
+                "refine_shape: T1 has " + std::to_string(T1.rows()) + " vertices, T0 has " + std::to_string(nv));
+  if (warm_start.size() != 0 && warm_start.rows() != nv)
+    throw Error(ErrorKind::Mismatch, "refine_shape: the warm start has " + std::to_string(warm_start.rows()) +
+                                         " vertices, T0 has " + std::to_string(nv));
+  report(progress, kStage, 0.0);
+  RefineResult res;
+  res.seconds_factorize = m.seconds_factorize;
+
+  auto t0 = Clock::now();
   std::vector<Eigen::Matrix3d> R(nv);
   Eigen::VectorXd E(nv);
   Eigen::MatrixX3d X = T1;
@@ -394,8 +437,22 @@ RefineResult refine_shape(const SurfaceMesh& T0, const Eigen::MatrixX3d& T1, con
   };
   double energy = local_step();
   res.energy.push_back(energy);
+  if (warm_start.size() != 0) {
+    const Eigen::MatrixX3d X1 = std::move(X);
+    X = warm_start;
+    const double energy_warm = local_step();
+    if (energy_warm < energy) {
+      energy = energy_warm;
+      res.warm_started = true;
+    } else {  // back to x1 and its rotations
+      X = X1;
+      local_step();
+    }
+  }
   const Eigen::MatrixXd pull = lambda.asDiagonal() * T1;
-  Eigen::MatrixXd rhs(nv, 3), solution;
+  Eigen::MatrixXd& rhs = m.rhs;
+  Eigen::MatrixXd& solution = m.solution;
+  rhs.resize(nv, 3);
   for (int it = 0; it < options.max_iterations; ++it) {
     check_cancelled(progress, kStage);
     parallel_rows(nv, [&](int i) { rhs.row(i) = 2.0 * terms.rhs(i, R) + pull.row(i); });

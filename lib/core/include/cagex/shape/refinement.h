@@ -29,6 +29,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -63,13 +64,44 @@ struct RefineResult {
   Eigen::MatrixX3d X;          // #V by 3 refined positions
   std::vector<double> energy;  // energy[0] at x1 (with its best rotations), then per iteration
   int iterations = 0;
+  bool warm_started = false;   // started from the warm start (ShapeRefiner::refine), not from x1
   bool converged = false;      // stopped by relative_tolerance
   int inverted_before = 0;     // inverted faces of T1
   int inverted_after_arap = 0; // after the alternation, before the repair
   int inverted_after = 0;      // after the repair (the result)
   int repaired_regions = 0;    // regions whose repair was kept
   std::string repair_note;     // why folds remain (empty when none remain)
+  // seconds_factorize: the weights, the pull and the factorisation of
+  // 2 K + Lambda (ShapeRefiner's constructor: every result of one refiner
+  // reports that one).
   double seconds_factorize = 0, seconds_solve = 0, seconds_repair = 0;
+};
+
+// The refinement of many transfers T1 of one target (a source sequence):
+// the weights w_ij, the rest terms, the pull weights and the factorisation
+// of 2 K + Lambda depend on T0 and the options only, so the constructor
+// makes them once and each refine() runs the local/global alternation and
+// the fold repair alone. refine_shape(T0, T1, options) is
+// ShapeRefiner(T0, options).refine(T1), to the bit.
+// warm_start (#V by 3, e.g. the previous frame's T_ref moved by this frame's
+// change of T1) is the starting point when its energy is lower than x1's
+// (energy[0] is x1's either way; warm_started says which). T0 must outlive
+// the refiner; refine() is not thread-safe (one solver workspace).
+// Throws as refine_shape: the option checks and the factorisation in the
+// constructor, the vertex counts and Cancelled in refine().
+class ShapeRefiner {
+ public:
+  ShapeRefiner(const SurfaceMesh& T0, const RefineOptions& options = {}, Progress* progress = nullptr);
+  ~ShapeRefiner();
+  ShapeRefiner(const ShapeRefiner&) = delete;
+  ShapeRefiner& operator=(const ShapeRefiner&) = delete;
+  RefineResult refine(const Eigen::MatrixX3d& T1, const Eigen::MatrixX3d& warm_start = {},
+                      Progress* progress = nullptr, int T1_inverted = -1) const;
+  const RefineOptions& options() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
 };
 
 // T0  rest target (its faces and positions: the weights and the rest shape).
