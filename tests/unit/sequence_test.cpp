@@ -88,6 +88,7 @@ cagex::PipelineParams small_params(cagex::CoordinateKind kind, bool optimize) {
   p.align.mode = cagex::AlignMode::None;
   p.optimize = optimize;
   p.interpolation.frames = 0;
+  p.local_cages.enabled = false;  // single poses only: a sequence's frames use the global cage
   return p;
 }
 
@@ -122,9 +123,12 @@ TEST(Sequence, EveryFrameEqualsARunOfThatPoseAlone) {
       // convex: started from the previous frame's cage it stops at a nearby
       // point of about the same residual (within 1 %).
       const bool mvc = kind == cagex::CoordinateKind::MeanValue;
-      EXPECT_LT((r.sequence.targets[0].frames[k] - alone.targets[0].T1.V).cwiseAbs().maxCoeff(),
+      // Every frame is refined as the single pose is (refine is on by default).
+      ASSERT_TRUE(alone.targets[0].refined);
+      EXPECT_LT((r.sequence.targets[0].frames[k] - alone.targets[0].T_ref.V).cwiseAbs().maxCoeff(),
                 (mvc ? 1e-10 : 2e-3) * diag)
           << "frame " << k;
+      EXPECT_EQ(r.sequence.targets[0].refined_inverted_faces[k], alone.targets[0].refine.inverted_after);
       EXPECT_NEAR(r.sequence.fit_residual_relative[k], alone.fit.residual_relative,
                   mvc ? 1e-9 : 0.01 * alone.fit.residual_relative);
     }
@@ -212,24 +216,27 @@ TEST(Sequence, DetailOptimisationPerFrameReusesOneFactorisationAndStartsWarm) {
   const auto& st = r.sequence.targets[0];
   ASSERT_EQ(st.frames.size(), 4u);
   ASSERT_EQ(st.detail_iterations.size(), 4u);
-  // The optimiser made once, fed T1, is optimize_detail exactly.
+  // The optimiser made once, fed Eq. 5's input (T_ref: the refinement is on
+  // by default), is optimize_detail exactly.
+  ASSERT_TRUE(r.targets[0].refined);
   const cagex::DetailOptimizer optimizer(T0, params.detail);
   const double diag = cagex::bounding_box_diagonal(T0.V);
   {
-    const cagex::DetailResult a = optimizer.optimize(r.targets[0].T1.V);
-    const cagex::DetailResult b = cagex::optimize_detail(T0, r.targets[0].T1.V, params.detail);
+    const cagex::DetailResult a = optimizer.optimize(r.targets[0].T_ref.V);
+    const cagex::DetailResult b = cagex::optimize_detail(T0, r.targets[0].T_ref.V, params.detail);
     EXPECT_EQ(a.iterations, b.iterations);
     EXPECT_LT((a.X - b.X).cwiseAbs().maxCoeff(), 1e-12 * diag);
     EXPECT_LT((st.frames[0] - b.X).cwiseAbs().maxCoeff(), 1e-12 * diag);
   }
   // Later frames: the Eq. 5 energy of the sequence's frame, warm-started
-  // from the previous one, is no worse than a cold start's from T1.
+  // from the previous one, is no worse than a cold start's from its input
+  // (T_ref).
   for (int k = 1; k < 4; ++k) {
     cagex::PipelineInputs one = in;
     one.s1.V = frames[k];
     one.s1_frames.clear();
     const cagex::PipelineResult alone = cagex::run_pipeline(one, params);
-    const Eigen::MatrixX3d& T1 = alone.targets[0].T1.V;
+    const Eigen::MatrixX3d& T1 = alone.targets[0].transferred().V;
     const cagex::DetailResult cold = optimizer.optimize(T1);
     const cagex::DetailResult warm = optimizer.optimize(T1, st.frames[k]);  // its own answer: a fixed point
     EXPECT_LE(warm.energy.back(), cold.energy.back() * 1.02) << "frame " << k;
@@ -314,6 +321,15 @@ TEST(Sequence, RunFolderHoldsT0AndEveryFrameAndMetricsDescribeTheSequence) {
   EXPECT_EQ(m["sequence"]["frames"], 4);
   EXPECT_GT(m["sequence"]["seconds_per_frame"].get<double>(), 0.0);
   EXPECT_TRUE(m["sequence"]["temporal_coherence"].contains("ratio"));
+  // Every frame refined (on by default): its folds before and after and its steps.
+  const nlohmann::json& t = m["sequence"]["targets"][0];
+  for (const char* key : {"transfer_inverted_faces", "refined_inverted_faces", "refine_iterations",
+                          "refine_warm_started", "inverted_faces"})
+    EXPECT_EQ(t[key].size(), 4u) << key;
+  EXPECT_GT(t["refine_iterations"][3].get<int>(), 0);
+  EXPECT_TRUE(t.contains("temporal_coherence_transfer"));
+  EXPECT_TRUE(t.contains("refined_inverted_faces_sum"));
+  for (const auto& w : m["warnings"]) EXPECT_EQ(w.get<std::string>().find("not applied"), std::string::npos) << w;
   // The project file keeps the sequence.
   const nlohmann::json pj = cagex::project_to_json(p, dir.path());
   ASSERT_TRUE(pj["s1"].is_array());

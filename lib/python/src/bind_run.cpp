@@ -348,7 +348,7 @@ bounding-box diagonal (aligned S0, T0); ratio = output / source.)doc")
             for (const auto& f : t.frames) out.append(py::cast(f, py::return_value_policy::reference_internal, self));
             return out;
           },
-          "per source frame (M, 3): T_op when optimised, else T1 (views)")
+          "per source frame (M, 3): T_op when optimised, else T_ref when refined, else T1 (views)")
       .def_property_readonly(
           "output_frames",
           [](py::object self) {
@@ -360,6 +360,13 @@ bounding-box diagonal (aligned S0, T0); ratio = output / source.)doc")
           },
           "with in-betweens: every output frame (frames[k] at k * (inbetweens + 1)); empty without")
       .def_readonly("inverted_faces", &SequenceTarget::inverted_faces, "per frame (-1: not checked)")
+      .def_readonly("transfer_inverted_faces", &SequenceTarget::transfer_inverted_faces,
+                    "per frame, of T1, when refined")
+      .def_readonly("refined_inverted_faces", &SequenceTarget::refined_inverted_faces,
+                    "per frame, of T_ref after the fold repair, when refined")
+      .def_readonly("refine_iterations", &SequenceTarget::refine_iterations, "per frame, when refined")
+      .def_readonly("refine_warm_started", &SequenceTarget::refine_warm_started,
+                    "per frame, 1 when the refinement started warm (sequence.refine_warm_start)")
       .def_readonly("detail_iterations", &SequenceTarget::detail_iterations)
       .def_property_readonly(
           "reference_error",
@@ -370,7 +377,10 @@ bounding-box diagonal (aligned S0, T0); ratio = output / source.)doc")
           },
           "per frame {rms, max, rms_offset_removed} to its answer (sequence_reference); empty without")
       .def_readonly("coherence", &SequenceTarget::coherence)
-      .def_readonly("coherence_transfer", &SequenceTarget::coherence_transfer, "of the transfers T1, when optimised");
+      .def_readonly("coherence_transfer", &SequenceTarget::coherence_transfer,
+                    "of the transfers T1, when refined or optimised")
+      .def_readonly("coherence_refined", &SequenceTarget::coherence_refined,
+                    "of the refined frames T_ref, when refined and optimised");
 
   py::class_<SequenceResult>(m, "SequenceResult", "A whole source sequence S0 -> S1_0, S1_1, ... (frames 0: none)")
       .def_readonly("frames", &SequenceResult::frames, "source frames (0: the single pose S1)")

@@ -239,6 +239,11 @@ std::vector<ParameterInfo> make_table() {
       info(Stage::Refine, "refine.tolerance", "--refine-tolerance", "Tolerance", Type::Double,
            "Stop when one ARAP step lowers the energy by less than this fraction"),
       0.0, 1.0, [](auto& p) -> auto& { return p.refinement.relative_tolerance; })));
+  t.push_back(not_in_panel(value<bool>(
+      info(Stage::Refine, "sequence.refine_warm_start", "--refine-warm-start", "Warm start", Type::Bool,
+           "Source sequences: refine each frame from the previous frame's refinement offset moved with this"
+           " frame's T1 when that has the lower energy; off: every frame from its own T1, as a single pose"),
+      [](auto& p) -> auto& { return p.sequence.refine_warm_start; })));
   t.push_back(value<bool>(
       info(Stage::Refine, "refine.repair", "--repair-folds", "Repair folds", Type::Bool,
            "Re-place the neighbourhood of each face still inverted by T0's and relax it locally"),

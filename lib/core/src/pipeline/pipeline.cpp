@@ -195,10 +195,11 @@ TransferStage transfer_target(const CageCoordinates& coords_t0, const Cage& cage
   return st;
 }
 
-RefineStage refine_target(const SurfaceMesh& T0, const SurfaceMesh& T1, const RefineOptions& options,
-                          Progress* progress, int T1_inverted) {
+namespace {
+
+RefineStage refine_stage(RefineResult refine, const SurfaceMesh& T1) {
   RefineStage st;
-  st.refine = refine_shape(T0, T1.V, options, progress, T1_inverted);
+  st.refine = std::move(refine);
   st.T_ref = with_positions(T1, st.refine.X);
   st.refine.X.resize(0, 3);
   if (!st.refine.repair_note.empty()) st.warnings.push_back(st.refine.repair_note);
@@ -206,6 +207,18 @@ RefineStage refine_target(const SurfaceMesh& T0, const SurfaceMesh& T1, const Re
     st.warnings.push_back("refinement stopped after " + std::to_string(st.refine.iterations) +
                           " iterations without converging (refine.iterations)");
   return st;
+}
+
+}  // namespace
+
+RefineStage refine_target(const SurfaceMesh& T0, const SurfaceMesh& T1, const RefineOptions& options,
+                          Progress* progress, int T1_inverted) {
+  return refine_stage(refine_shape(T0, T1.V, options, progress, T1_inverted), T1);
+}
+
+RefineStage refine_target(const SurfaceMesh& T1, const ShapeRefiner& refiner, const Eigen::MatrixX3d& warm_start,
+                          Progress* progress, int T1_inverted) {
+  return refine_stage(refiner.refine(T1.V, warm_start, progress, T1_inverted), T1);
 }
 
 DetailStage optimize_target(const SurfaceMesh& T0, const SurfaceMesh& T1,
@@ -398,6 +411,7 @@ PipelineResult run_pipeline_impl(const PipelineInputs& in, const PipelineParams&
   const bool sequence = in.s1_frames.size() > 1;
   // A sequence keeps every target's coordinates and factorisation.
   std::vector<std::shared_ptr<const CageCoordinates>> target_coords;
+  std::vector<std::shared_ptr<const ShapeRefiner>> refiners;
   std::vector<std::shared_ptr<const DetailOptimizer>> optimizers;
   for (std::size_t k = 0; k < in.t0.size(); ++k) {
     const SurfaceMesh& T0 = in.t0[k];
@@ -427,13 +441,18 @@ PipelineResult run_pipeline_impl(const PipelineInputs& in, const PipelineParams&
     outside.push_back(tr.check.outside_points);
     timer.stop("transfer");
     check_cancelled(progress, "transfer");
-    // Not for source sequences yet: every frame would need its own
-    // refinement, and frame 0 alone refined would jump against the others.
-    if (params.refine && sequence)
-      tr.refine_warnings.push_back("not applied to a source sequence (only single poses are refined)");
-    if (params.refine && !sequence) {
+    if (params.refine) {
       timer.start();
-      RefineStage rs = refine_target(T0, tr.T1, params.refinement, progress, tr.check.inverted_faces);
+      RefineStage rs;
+      if (sequence) {
+        // One factorisation for every frame; frame 0 refined with it is the
+        // single pose's refinement to the bit.
+        auto refiner = std::make_shared<const ShapeRefiner>(T0, params.refinement, progress);
+        rs = refine_target(tr.T1, *refiner, {}, progress, tr.check.inverted_faces);
+        refiners.push_back(std::move(refiner));
+      } else {
+        rs = refine_target(T0, tr.T1, params.refinement, progress, tr.check.inverted_faces);
+      }
       tr.refined = true;
       tr.T_ref = std::move(rs.T_ref);
       tr.refine = std::move(rs.refine);
@@ -476,7 +495,7 @@ PipelineResult run_pipeline_impl(const PipelineInputs& in, const PipelineParams&
   }
   if (sequence) {
     timer.start();
-    transfer_sequence(in, params, fitter, target_coords, optimizers, res, progress);
+    transfer_sequence(in, params, fitter, target_coords, refiners, optimizers, res, progress);
     timer.stop("sequence");
   }
   // The cage report counts outside points of the source and of every target,

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cctype>
 #include <fstream>
+#include <numeric>
 #include <set>
 #include <sstream>
 #include <system_error>
@@ -445,6 +446,8 @@ json metrics_json(const PipelineParams& params, const PipelineResult& r) {
       json tj = {{"inverted_faces", t.inverted_faces},
                  {"inverted_faces_max",
                   t.inverted_faces.empty() ? 0 : *std::max_element(t.inverted_faces.begin(), t.inverted_faces.end())},
+                 {"inverted_faces_sum", std::accumulate(t.inverted_faces.begin(), t.inverted_faces.end(), 0,
+                                                        [](int a, int b) { return a + std::max(b, 0); })},
                  {"temporal_coherence", coherence(t.coherence)}};
       if (!t.reference_error.empty()) {
         json rms = json::array(), off = json::array(), mx = json::array();
@@ -460,9 +463,24 @@ json metrics_json(const PipelineParams& params, const PipelineResult& r) {
                            {"rms_mean", sum / n},
                            {"rms_offset_removed_mean", sum_off / n}};
       }
+      auto sum_max = [](const std::vector<int>& v) {
+        int sum = 0, mx = 0;
+        for (int x : v) sum += std::max(x, 0), mx = std::max(mx, x);
+        return std::make_pair(sum, mx);
+      };
+      if (!t.refine_iterations.empty()) {
+        tj["transfer_inverted_faces"] = t.transfer_inverted_faces;
+        tj["refined_inverted_faces"] = t.refined_inverted_faces;
+        tj["refined_inverted_faces_sum"] = sum_max(t.refined_inverted_faces).first;
+        tj["refined_inverted_faces_max"] = sum_max(t.refined_inverted_faces).second;
+        tj["refine_iterations"] = t.refine_iterations;
+        tj["refine_warm_started"] = t.refine_warm_started;
+        tj["temporal_coherence_transfer"] = coherence(t.coherence_transfer);
+      }
       if (!t.detail_iterations.empty()) {
         tj["detail_iterations"] = t.detail_iterations;
         tj["temporal_coherence_transfer"] = coherence(t.coherence_transfer);
+        if (!t.refine_iterations.empty()) tj["temporal_coherence_refined"] = coherence(t.coherence_refined);
       }
       sj["targets"].push_back(tj);
     }

@@ -213,18 +213,24 @@ TemporalCoherence temporal_coherence(const std::vector<Eigen::MatrixX3d>& source
 
 void transfer_sequence(const PipelineInputs& in, const PipelineParams& params, const CageFitter& fitter,
                        const std::vector<std::shared_ptr<const CageCoordinates>>& target_coords,
+                       const std::vector<std::shared_ptr<const ShapeRefiner>>& refiners,
                        const std::vector<std::shared_ptr<const DetailOptimizer>>& optimizers, PipelineResult& res,
                        Progress* progress) {
   const auto start = std::chrono::steady_clock::now();
   const std::string stage = "sequence";
   SequenceResult& sq = res.sequence;
   const std::size_t n = in.s1_frames.size(), targets = in.t0.size();
+  const bool refine = !refiners.empty();
   const bool optimize = !optimizers.empty();
   const bool check = params.sequence.check_frames;
+  const bool warm_refine = params.sequence.refine_warm_start;
   sq.frames = static_cast<int>(n);
   for (const auto& f : params.s1_frames) sq.files.push_back(f.generic_string());
   sq.targets.resize(targets);
-  std::vector<std::vector<Eigen::MatrixX3d>> transfers(optimize ? targets : 0);
+  // Per target and frame: the transfers T1 (when the output is not T1) and
+  // the refined frames T_ref (when refined and then optimised).
+  std::vector<std::vector<Eigen::MatrixX3d>> transfers(refine || optimize ? targets : 0);
+  std::vector<std::vector<Eigen::MatrixX3d>> refined(refine && optimize ? targets : 0);
   // Frame 0 is run_pipeline's S1.
   sq.fit_residual_relative.push_back(res.fit.residual_relative);
   sq.fit_iterations.push_back(res.fit.iterations);
@@ -233,11 +239,17 @@ void transfer_sequence(const PipelineInputs& in, const PipelineParams& params, c
     SequenceTarget& st = sq.targets[k];
     st.rest = in.t0[k].V;
     st.frames.push_back(t.result().V);
-    st.inverted_faces.push_back(t.optimized ? t.T_op_inverted_faces : t.check.inverted_faces);
-    if (optimize) {
-      st.detail_iterations.push_back(t.detail.iterations);
-      transfers[k].push_back(t.T1.V);
+    st.inverted_faces.push_back(t.optimized ? t.T_op_inverted_faces
+                                            : t.refined ? t.refine.inverted_after : t.check.inverted_faces);
+    if (refine || optimize) transfers[k].push_back(t.T1.V);
+    if (refine) {
+      st.transfer_inverted_faces.push_back(t.check.inverted_faces);
+      st.refined_inverted_faces.push_back(t.refine.inverted_after);
+      st.refine_iterations.push_back(t.refine.iterations);
+      st.refine_warm_started.push_back(0);
+      if (optimize) refined[k].push_back(t.T_ref.V);
     }
+    if (optimize) st.detail_iterations.push_back(t.detail.iterations);
   }
   // Warnings that frame 0 gave already (the run's own) are not repeated;
   // new ones are kept once, with the first frame that gave them.
@@ -267,30 +279,57 @@ void transfer_sequence(const PipelineInputs& in, const PipelineParams& params, c
       if (check) {
         ts = transfer_target(*target_coords[k], res.cage, fit.deformed_cage_V, in.t0[k]);
         warn(f, tag + "transfer: ", ts.warnings);
-        warn(f, tag + "transfer: ", ts.check.fold_warnings);  // frames are not refined
       } else {  // the product alone (positions only: the faces are T0's)
         ts.T1.V = transfer(*target_coords[k], res.cage, fit.deformed_cage_V);
         ts.check.inverted_faces = -1;
       }
+      // The shape-preserving refinement with the target's one factorisation
+      // (T_ref takes T1's faces: T0's when checked, none otherwise, where
+      // only the positions are used).
+      RefineStage rs;
+      if (refine) {
+        // Warm start: the previous frame's refinement offset, moved with this frame's transfer.
+        const Eigen::MatrixX3d warm =
+            warm_refine ? Eigen::MatrixX3d(ts.T1.V + ((optimize ? refined[k].back() : st.frames.back()) -
+                                                      transfers[k].back()))
+                        : Eigen::MatrixX3d();
+        rs = refine_target(ts.T1, *refiners[k], warm, nullptr, ts.check.inverted_faces);
+        warn(f, tag + "refine: ", rs.warnings);
+        st.transfer_inverted_faces.push_back(ts.check.inverted_faces >= 0 ? ts.check.inverted_faces
+                                                                          : rs.refine.inverted_before);
+        st.refined_inverted_faces.push_back(rs.refine.inverted_after);
+        st.refine_iterations.push_back(rs.refine.iterations);
+        st.refine_warm_started.push_back(rs.refine.warm_started ? 1 : 0);
+      }
+      if (check && t1_folds_are_warnings(refine, rs.refine)) warn(f, tag + "transfer: ", ts.check.fold_warnings);
       if (!optimize) {
-        st.inverted_faces.push_back(ts.check.inverted_faces);
-        st.frames.push_back(std::move(ts.T1.V));
+        st.inverted_faces.push_back(refine && check ? rs.refine.inverted_after : ts.check.inverted_faces);
+        if (refine) {
+          transfers[k].push_back(std::move(ts.T1.V));
+          st.frames.push_back(std::move(rs.T_ref.V));
+        } else {
+          st.frames.push_back(std::move(ts.T1.V));
+        }
         continue;
       }
-      // Warm start: the previous frame's detail, moved with this frame's transfer.
-      const Eigen::MatrixX3d warm = ts.T1.V + (st.frames.back() - transfers[k].back());
+      // Eq. 5 from the refined frame (as for a single pose), warm-started
+      // from the previous frame's detail moved with this frame's input.
+      const SurfaceMesh& x1 = refine ? rs.T_ref : ts.T1;
+      const Eigen::MatrixX3d& previous_x1 = refine ? refined[k].back() : transfers[k].back();
+      const Eigen::MatrixX3d warm = x1.V + (st.frames.back() - previous_x1);
       DetailStage ds;
       if (check) {
-        ds = optimize_target(in.t0[k], ts.T1, *optimizers[k], warm);  // ts.T1 has T0's faces here
+        ds = optimize_target(in.t0[k], x1, *optimizers[k], warm);  // x1 has T0's faces here
         warn(f, tag + "optimise: ", ds.warnings);
       } else {
-        ds.detail = optimizers[k]->optimize(ts.T1.V, warm);
+        ds.detail = optimizers[k]->optimize(x1.V, warm);
         ds.T_op.V = std::move(ds.detail.X);
         ds.inverted_faces = -1;
       }
       st.inverted_faces.push_back(ds.inverted_faces);
       st.detail_iterations.push_back(ds.detail.iterations);
       transfers[k].push_back(std::move(ts.T1.V));
+      if (refine) refined[k].push_back(std::move(rs.T_ref.V));
       st.frames.push_back(std::move(ds.T_op.V));
     }
     report(progress, stage, static_cast<double>(f) / static_cast<double>(n - 1));
@@ -307,7 +346,10 @@ void transfer_sequence(const PipelineInputs& in, const PipelineParams& params, c
     const double target_diagonal = bounding_box_diagonal(in.t0[k].V);
     SequenceTarget& st = sq.targets[k];
     st.coherence = temporal_coherence(aligned, source_diagonal, st.frames, target_diagonal);
-    if (optimize) st.coherence_transfer = temporal_coherence(aligned, source_diagonal, transfers[k], target_diagonal);
+    if (refine || optimize)
+      st.coherence_transfer = temporal_coherence(aligned, source_diagonal, transfers[k], target_diagonal);
+    if (refine && optimize)
+      st.coherence_refined = temporal_coherence(aligned, source_diagonal, refined[k], target_diagonal);
   }
   // In-betweens, after the timing (they are not the transfer's work).
   const int between = params.sequence.inbetweens;

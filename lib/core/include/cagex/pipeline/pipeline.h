@@ -192,6 +192,10 @@ struct RefineStage {
 // T1_inverted: T1's inverted-face count (TransferCheck) when known, else -1.
 RefineStage refine_target(const SurfaceMesh& T0, const SurfaceMesh& T1, const RefineOptions& options,
                           Progress* progress = nullptr, int T1_inverted = -1);
+// The same with a refiner made once for T0 (a source sequence's frames),
+// from warm_start when its energy is lower (ShapeRefiner::refine).
+RefineStage refine_target(const SurfaceMesh& T1, const ShapeRefiner& refiner, const Eigen::MatrixX3d& warm_start = {},
+                          Progress* progress = nullptr, int T1_inverted = -1);
 
 // Detail optimisation of one target (paper Eq. 5) with its checks.
 struct DetailStage {

@@ -2,8 +2,10 @@
 // pose): S0 -> S1_0, S1_1, ... transferred frame by frame through one cage.
 // The coordinates of S0 and of every target are computed once; each frame
 // costs one small cage fit (CageFitter, cage_fit.h: the normal matrix is
-// factorised once) and one product A_t V_C1 per target, plus, with detail
-// optimisation, the alternation of Eq. 5 reusing one factorisation per
+// factorised once) and one product A_t V_C1 per target, plus, with the
+// refinement, its local/global alternation and fold repair reusing one
+// factorisation per target (ShapeRefiner), and with detail optimisation the
+// alternation of Eq. 5 from the refined frame, reusing one factorisation per
 // target (DetailOptimizer) and warm-started from the previous frame.
 // run_pipeline (pipeline.h) runs it when PipelineInputs::s1_frames holds
 // more than one frame.
@@ -62,6 +64,11 @@ struct SequenceOptions {
   // than the frame's transfer itself (about 50 ms on 84k faces); false checks
   // the first frame only and reports -1 for the others.
   bool check_frames = true;
+  // The refinement of frame k > 0 starts from the previous frame's refined
+  // offset (T_ref - T1) moved with this frame's T1 when that has the lower
+  // energy (ShapeRefiner::refine), as Eq. 5 starts from the previous frame's
+  // detail; false: every frame from its own T1, as a single pose.
+  bool refine_warm_start = false;
   // In-betweens: frames interpolated between consecutive output frames
   // (with the run's interpolation method, interpolation.h), written and
   // exported with them; 0: the source's frames only.
@@ -71,12 +78,21 @@ struct SequenceOptions {
 // One target's sequence.
 struct SequenceTarget {
   Eigen::MatrixX3d rest;  // T0's positions: the animation's base
-  // Per source frame: T_op when optimised, else T1 (T0's faces, vertex order).
+  // Per source frame: T_op when optimised, else T_ref when refined, else T1
+  // (T0's faces, vertex order).
   std::vector<Eigen::MatrixX3d> frames;
   std::vector<int> inverted_faces;        // per frame, of the frame's output relative to T0 (-1: not checked)
+  // Per frame, when refined (refinement.h, RefineResult): T1's inverted
+  // faces, T_ref's (after the fold repair; counted whether or not frames
+  // are checked), the ARAP iterations, whether it started warm (0 / 1).
+  std::vector<int> transfer_inverted_faces;
+  std::vector<int> refined_inverted_faces;
+  std::vector<int> refine_iterations;
+  std::vector<int> refine_warm_started;
   std::vector<int> detail_iterations;     // per frame, when optimised
   TemporalCoherence coherence;            // of frames
-  TemporalCoherence coherence_transfer;   // of the transfers T1 (before detail optimisation), when optimised
+  TemporalCoherence coherence_transfer;   // of the transfers T1, when refined or optimised
+  TemporalCoherence coherence_refined;    // of the refined frames T_ref, when refined and optimised
   // With in-betweens: every output frame, frames[k] at k * (inbetweens + 1)
   // and the in-betweens between; empty without.
   std::vector<Eigen::MatrixX3d> output_frames;
