@@ -324,7 +324,7 @@ TEST(Sequence, RunFolderHoldsT0AndEveryFrameAndMetricsDescribeTheSequence) {
   // Every frame refined (on by default): its folds before and after and its steps.
   const nlohmann::json& t = m["sequence"]["targets"][0];
   for (const char* key : {"transfer_inverted_faces", "refined_inverted_faces", "refine_iterations",
-                          "refine_warm_started", "inverted_faces"})
+                          "refine_warm_started", "refine_seconds", "inverted_faces"})
     EXPECT_EQ(t[key].size(), 4u) << key;
   EXPECT_GT(t["refine_iterations"][3].get<int>(), 0);
   EXPECT_TRUE(t.contains("temporal_coherence_transfer"));

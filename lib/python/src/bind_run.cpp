@@ -365,6 +365,8 @@ bounding-box diagonal (aligned S0, T0); ratio = output / source.)doc")
       .def_readonly("refined_inverted_faces", &SequenceTarget::refined_inverted_faces,
                     "per frame, of T_ref after the fold repair, when refined")
       .def_readonly("refine_iterations", &SequenceTarget::refine_iterations, "per frame, when refined")
+      .def_readonly("refine_seconds", &SequenceTarget::refine_seconds,
+                    "per frame, when refined: the alternation and the fold repair (wall seconds)")
       .def_readonly("refine_warm_started", &SequenceTarget::refine_warm_started,
                     "per frame, 1 when the refinement started warm (sequence.refine_warm_start)")
       .def_readonly("detail_iterations", &SequenceTarget::detail_iterations)

@@ -475,6 +475,7 @@ json metrics_json(const PipelineParams& params, const PipelineResult& r) {
         tj["refined_inverted_faces_max"] = sum_max(t.refined_inverted_faces).second;
         tj["refine_iterations"] = t.refine_iterations;
         tj["refine_warm_started"] = t.refine_warm_started;
+        tj["refine_seconds"] = t.refine_seconds;
         tj["temporal_coherence_transfer"] = coherence(t.coherence_transfer);
       }
       if (!t.detail_iterations.empty()) {

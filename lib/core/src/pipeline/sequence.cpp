@@ -247,6 +247,7 @@ void transfer_sequence(const PipelineInputs& in, const PipelineParams& params, c
       st.refined_inverted_faces.push_back(t.refine.inverted_after);
       st.refine_iterations.push_back(t.refine.iterations);
       st.refine_warm_started.push_back(0);
+      st.refine_seconds.push_back(t.refine.seconds_solve + t.refine.seconds_repair);
       if (optimize) refined[k].push_back(t.T_ref.V);
     }
     if (optimize) st.detail_iterations.push_back(t.detail.iterations);
@@ -300,6 +301,7 @@ void transfer_sequence(const PipelineInputs& in, const PipelineParams& params, c
         st.refined_inverted_faces.push_back(rs.refine.inverted_after);
         st.refine_iterations.push_back(rs.refine.iterations);
         st.refine_warm_started.push_back(rs.refine.warm_started ? 1 : 0);
+        st.refine_seconds.push_back(rs.refine.seconds_solve + rs.refine.seconds_repair);
       }
       if (check && t1_folds_are_warnings(refine, rs.refine)) warn(f, tag + "transfer: ", ts.check.fold_warnings);
       if (!optimize) {

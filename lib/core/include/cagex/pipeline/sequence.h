@@ -89,6 +89,7 @@ struct SequenceTarget {
   std::vector<int> refined_inverted_faces;
   std::vector<int> refine_iterations;
   std::vector<int> refine_warm_started;
+  std::vector<double> refine_seconds;     // per frame, when refined: the alternation and the repair (wall)
   std::vector<int> detail_iterations;     // per frame, when optimised
   TemporalCoherence coherence;            // of frames
   TemporalCoherence coherence_transfer;   // of the transfers T1, when refined or optimised
