@@ -87,9 +87,6 @@ cagex::PipelineParams small_params(cagex::CoordinateKind kind, bool optimize) {
   p.cage.kind = cagex::CageKind::Sphere42;
   p.align.mode = cagex::AlignMode::None;
   p.optimize = optimize;
-  // A source sequence takes the global cage: the single poses it is
-  // compared with do too.
-  p.local_cages.enabled = false;
   p.interpolation.frames = 0;
   p.local_cages.enabled = false;  // single poses only: a sequence's frames use the global cage
   return p;
