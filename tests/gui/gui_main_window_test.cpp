@@ -27,6 +27,8 @@
 #include "cagex/ui/render_view.h"
 #include "cagex/ui/stage_panel.h"
 #include "cagex/ui/timeline_widget.h"
+#include "cagex/ui/view_area.h"
+#include "cagex/vtk/convert.h"
 #include "gui_test_support.h"
 #include "test_support.h"
 
@@ -299,6 +301,10 @@ TEST(GuiMainWindow, LocalCagesRunAndRepairedFoldsAreNotWarnings) {
   ASSERT_TRUE(c->set_parameter(StageId::Fit, "fit.local_blend", 0.03));
   ASSERT_TRUE(run_example(*w));
   ASSERT_FALSE(c->results(0).result->targets.at(0).local);
+  // Without local cages the Target and Transfer views draw the mesh and the cage.
+  QApplication::processEvents();
+  EXPECT_FALSE(c->results(0).local_cages_deformed);
+  EXPECT_EQ(w->views()->view(ViewArea::Transfer)->actor_count(), 2);
   ASSERT_TRUE(c->set_parameter(StageId::Fit, "fit.local_cages", true));
   EXPECT_EQ(c->status(StageId::Transfer).state, NodeState::OutOfDate);
   ASSERT_TRUE(w->run());
@@ -313,6 +319,15 @@ TEST(GuiMainWindow, LocalCagesRunAndRepairedFoldsAreNotWarnings) {
   // cagex run's result (stage_filters_test checks it bit for bit; here the error).
   ASSERT_TRUE(t.error_optimized.has_value());
   EXPECT_NEAR(t.error_optimized->rms, 0.0261, 0.0005);
+  // The local boxes are drawn too: around T0 in the Target view, fitted to
+  // S1 in the Transfer view (8 vertices a box, the run's own cages).
+  QApplication::processEvents();
+  const BranchResults& r = c->results(0);
+  ASSERT_TRUE(r.local_cages_rest && r.local_cages_deformed);
+  EXPECT_EQ(r.local_cages_deformed->GetNumberOfPoints(), 8 * t.local_cages.caged_parts);
+  EXPECT_EQ(cagex::vtk::points_of(r.local_cages_deformed).topRows(8), t.local_cages.deformed_cages.at(0).V);
+  EXPECT_EQ(w->views()->view(ViewArea::Transfer)->actor_count(), 3);
+  EXPECT_EQ(w->views()->view(ViewArea::Target)->actor_count(), 3);
   for (const QString& e : w->log_panel()->entries())
     EXPECT_FALSE(e.contains("faces of T1 are inverted")) << e.toStdString();
   EXPECT_NE(c->status(StageId::Transfer).state, NodeState::Warning);

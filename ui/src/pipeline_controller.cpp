@@ -105,6 +105,21 @@ class StageObserver : public vtkCommand {
   Clock::time_point start_;
 };
 
+// The local cages' boxes as one triangle mesh (each box its own vertices).
+vtkSmartPointer<vtkPolyData> boxes_polydata(const std::vector<Cage>& boxes) {
+  SurfaceMesh all;
+  int rows = 0;
+  for (const Cage& c : boxes) rows += c.num_vertices();
+  all.V.resize(rows, 3);
+  int base = 0;
+  for (const Cage& c : boxes) {
+    all.V.middleRows(base, c.num_vertices()) = c.V;
+    for (int f = 0; f < c.num_faces(); ++f) all.add_face({base + c.F(f, 0), base + c.F(f, 1), base + c.F(f, 2)});
+    base += c.num_vertices();
+  }
+  return cagex::vtk::to_polydata(all);
+}
+
 vtkSmartPointer<vtkPolyData> copy_of(vtkAlgorithmOutput* port) {
   if (!port) return nullptr;
   vtkAlgorithm* alg = port->GetProducer();
@@ -546,6 +561,12 @@ bool PipelineController::run() {
       r.deformed_cage = copy_of(branch.correct->GetOutputPort());  // the fit plus the user's correction
       r.t1 = copy_of(branch.transfer->GetOutputPort());
       r.t_op = copy_of(branch.detail->GetOutputPort());
+      r.local_cages_rest = r.local_cages_deformed = nullptr;
+      if (branch.transfer->GetLocalApplied() && branch.transfer->GetLocalCages().caged_parts > 0) {
+        const LocalCages& lc = branch.transfer->GetLocalCages();
+        r.local_cages_rest = boxes_polydata(lc.rest_cages);
+        r.local_cages_deformed = boxes_polydata(lc.deformed_cages);
+      }
       r.params = state->params[b];
       // What the branch's stages cost: this run's, or their last run's.
       std::vector<std::pair<std::string, double>> stage_seconds;

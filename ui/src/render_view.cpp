@@ -180,7 +180,8 @@ void RenderView::rebuild() {
     if (item.is_cage) {
       mapper->ScalarVisibilityOff();
       p->SetRepresentationToWireframe();
-      p->SetColor(1.0, 0.62, 0.15);
+      if (item.local_cage) p->SetColor(0.1, 0.75, 0.8);
+      else p->SetColor(1.0, 0.62, 0.15);
       p->SetLineWidth(1.5);
       p->LightingOff();
       actor->SetVisibility(show_cage_);

@@ -475,8 +475,15 @@ void ViewArea::refresh() {
   const double dx = 1.3 * std::max(width_of(s0), width_of(s1));
   views_[Sources]->set_items({item(s0, false), item(a.cage, true), item(s1, false, dx),
                               item(a.deformed_cage, true, dx)});
-  views_[Target]->set_items({item(shown_or_plain(Target), false), item(a.cage, true)});
-  views_[Transfer]->set_items({item(shown_or_plain(Transfer), false), item(a.deformed_cage, true)});
+  auto local = [&](vtkPolyData* boxes) {
+    RenderView::Item it = item(boxes, true);
+    it.local_cage = true;
+    return it;
+  };
+  views_[Target]->set_items(
+      {item(shown_or_plain(Target), false), item(a.cage, true), local(a.local_cages_rest)});
+  views_[Transfer]->set_items(
+      {item(shown_or_plain(Transfer), false), item(a.deformed_cage, true), local(a.local_cages_deformed)});
   views_[Result]->set_items({item(shown_or_plain(Result), false)});
   views_[Comparison]->set_items({item(shown_or_plain(Comparison), false)});
 

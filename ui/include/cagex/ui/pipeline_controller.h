@@ -83,6 +83,10 @@ struct BranchResults {
   std::shared_ptr<const nlohmann::json> metrics;
   PipelineParams params;  // the parameters (and input paths) it was made with
   vtkSmartPointer<vtkPolyData> aligned_s0, aligned_s1, cage, deformed_cage, t1, t_op;
+  // The local cages' boxes (all of them in one mesh each; null without
+  // local cages): around T0 and fitted to S1, drawn in the Target and
+  // Transfer views beside the global cage.
+  vtkSmartPointer<vtkPolyData> local_cages_rest, local_cages_deformed;
   std::vector<vtkSmartPointer<vtkPolyData>> frames;  // T0 -> T_op
   // What the branch's stages cost: each stage's last execution (a stage that
   // was up to date counts what it cost when it ran), as in result->stage_seconds.

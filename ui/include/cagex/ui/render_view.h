@@ -35,10 +35,12 @@ class RenderView : public QWidget {
   struct Item {
     vtkSmartPointer<vtkPolyData> mesh;  // active scalars (if any) are coloured by the table
     bool is_cage = false;
+    bool local_cage = false;  // a cage drawn in the local cages' colour (teal), else orange
     std::array<double, 3> offset{{0, 0, 0}};  // actor translation (side-by-side sources)
   };
   void set_items(const std::vector<Item>& items);
   int item_count() const { return int(items_.size()); }
+  int actor_count() const { return int(actors_.size()); }  // the items with a mesh
 
   // The active view's title is marked (orange, bold); it is the one "screenshot of the active view" saves. A click in a
   // view makes it active.
