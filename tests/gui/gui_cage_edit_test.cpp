@@ -249,7 +249,6 @@ TEST(GuiCageEdit, WithLocalCagesThePreviewIsTheRunsBlend) {
 TEST(GuiCageEdit, ADragDuringARunCancelsItAndIsAppliedAfter) {
   REQUIRE_EXAMPLE();
   auto w = make_window();
-  paper_transfer(*w);
   ASSERT_TRUE(run_example(*w));
   PipelineController* c = w->controller();
   action(*w, "edit.cage")->setChecked(true);
