@@ -184,6 +184,11 @@ std::vector<BadFile> corpus() {
                                base64(std::string(2, '\x78') + std::string(38, '\x55'));
   const std::string blocks =
       base64(bytes_of<std::uint32_t>({0xffffffffu, 96, 96, 40})) + base64(std::string(40, 'x'));
+  // Found by fuzz_vtp: a header whose last block claims 2 GB (VTK allocated it).
+  const std::string big_last_block =
+      base64(bytes_of<std::uint32_t>({1, 32768, 2147877504u, 40})) + base64(std::string(40, 'x'));
+  const std::string big_block =
+      base64(bytes_of<std::uint32_t>({1, 0x80000000u, 0, 40})) + base64(std::string(40, 'x'));
   const std::string wide_normals =
       "   <PointData><DataArray type=\"Float32\" Name=\"Normals\" "
       "NumberOfComponents=\"1000000000000\" format=\"ascii\">0</DataArray></PointData>\n";
@@ -325,6 +330,10 @@ std::vector<BadFile> corpus() {
        "DataArray 'Normals'"},
       {"VtpCompressedHeaderClaims4e9Blocks", "blocks.vtp", vtp(blocks, pieces("4", "1"), "", zlib),
        ErrorKind::Truncated, "4294967295 compressed blocks"},
+      {"VtpCompressedLastBlockLargerThanTheBlockSize", "lastblock.vtp", vtp(big_last_block, pieces("4", "1"), "", zlib),
+       ErrorKind::ParseError, "the header's last block (2147877504 bytes) is larger than its block size (32768)"},
+      {"VtpCompressedBlockOf2GBFrom40Bytes", "bigblock.vtp", vtp(big_block, pieces("4", "1"), "", zlib),
+       ErrorKind::TooLarge, "2147483648 uncompressed bytes from 40 compressed ones"},
       {"VtpCorruptZlibBlock", "zlib.vtp", vtp(not_zlib, pieces("4", "1"), "", zlib),
        ErrorKind::ParseError, "VTK: "},
       {"VtpNotPolyData", "grid.vtp",

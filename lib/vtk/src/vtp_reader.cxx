@@ -314,6 +314,7 @@ std::uint64_t check_array_data(ArrayBytes& bytes, const Layout& layout, const st
   std::uint64_t need = header_word(header, 0, layout);
   if (layout.compressed) {
     const std::uint64_t blocks = need;
+    const std::uint64_t block_size = header_word(header, 1, layout), last_size = header_word(header, 2, layout);
     need = 0;
     std::string size;
     for (std::uint64_t b = 0; b < blocks; ++b) {
@@ -326,6 +327,24 @@ std::uint64_t check_array_data(ArrayBytes& bytes, const Layout& layout, const st
                       " of their sizes");
       }
       need += std::min<std::uint64_t>(header_word(size, 0, layout), UINT64_MAX - need);
+    }
+    // VTK allocates the uncompressed sizes the header declares before it
+    // inflates anything: a last block larger than the block size, or more
+    // than zlib can make of the compressed bytes (at most about 1032:1), is
+    // refused before that (found by fuzz_vtp: a last block of 2 GB).
+    if (blocks > 0) {
+      if (last_size > block_size)
+        fail_line(ErrorKind::ParseError, name, array.line(),
+                  where() + "the header's last block (" + std::to_string(last_size) +
+                      " bytes) is larger than its block size (" + std::to_string(block_size) + ")");
+      const uint128 inflated =
+          static_cast<uint128>(blocks - 1) * block_size + (last_size > 0 ? last_size : block_size);
+      if (inflated > static_cast<uint128>(need) * 1032 + static_cast<uint128>(blocks) * 1024)
+        fail_line(ErrorKind::TooLarge, name, array.line(),
+                  where() + "the header declares " + std::to_string(static_cast<unsigned long long>(
+                                                         std::min<uint128>(inflated, UINT64_MAX))) +
+                      " uncompressed bytes from " + std::to_string(need) +
+                      " compressed ones, more than zlib can make of them");
     }
   }
   const std::uint64_t got = bytes.read(need, nullptr);
