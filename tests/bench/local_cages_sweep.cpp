@@ -3,8 +3,12 @@
 // (01..04, raw and with the mean offset removed, as the lion poses pin one
 // vertex), with the default refinement and Eq. 5 after the transfer.
 //
-//   local_cages_sweep [--quick]
+//   local_cages_sweep [--quick] [--kinds mvc,gc] [--parts 3,4,6,8] [--blends 0.015,0.03,0.06,0.1]
+//                     [--margins 1] [--anchors 0] [--poses N]
 //
+// (--margins: fit.local_margin, --anchors: fit.local_anchor; one value each
+// by default, the default's, and then the settings are named parts / blend;
+// with more, parts / blend / margin / anchor.)
 // For MVC and GC, every pose runs the default pipeline (run_pipeline with a
 // StudyCache: the alignment, cage and coordinates are shared) with the
 // global cage and with local cages for every fit.local_parts of the grid.
@@ -40,8 +44,42 @@ struct Cell {
 
 }  // namespace
 
+std::vector<double> list_of(const char* s) {
+  std::vector<double> out;
+  for (const char* p = s; *p;) {
+    char* end = nullptr;
+    out.push_back(std::strtod(p, &end));
+    if (end == p) break;
+    p = *end == ',' ? end + 1 : end;
+  }
+  return out;
+}
+
 int main(int argc, char** argv) {
-  const bool quick = argc > 1 && std::strcmp(argv[1], "--quick") == 0;
+  bool quick = false;
+  std::vector<double> parts_list{3, 4, 6, 8}, blends{0.015, 0.03, 0.06, 0.1}, anchors{cagex::LocalCageOptions{}.anchor},
+      margins{cagex::LocalCageOptions{}.margin};
+  std::vector<cagex::CoordinateKind> kinds{cagex::CoordinateKind::MeanValue, cagex::CoordinateKind::Green};
+  int max_poses = 5;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    const char* v = i + 1 < argc ? argv[i + 1] : "";
+    if (a == "--quick") quick = true, parts_list = {6}, blends = {0.05}, max_poses = 1;
+    else if (a == "--parts") parts_list = list_of(v), ++i;
+    else if (a == "--blends") blends = list_of(v), ++i;
+    else if (a == "--anchors") anchors = list_of(v), ++i;
+    else if (a == "--margins") margins = list_of(v), ++i;
+    else if (a == "--poses") max_poses = std::atoi(v), ++i;
+    else if (a == "--kinds") {
+      kinds.clear();
+      if (std::strstr(v, "mvc")) kinds.push_back(cagex::CoordinateKind::MeanValue);
+      if (std::strstr(v, "gc")) kinds.push_back(cagex::CoordinateKind::Green);
+      ++i;
+    } else {
+      std::fprintf(stderr, "local_cages_sweep: unknown option %s\n", a.c_str());
+      return 2;
+    }
+  }
   const fs::path dir = sumner_dir("local_cages_sweep");
   if (dir.empty()) return 2;
   struct PairDef {
@@ -49,23 +87,28 @@ int main(int argc, char** argv) {
     int poses;
     bool offset;
   };
-  const std::vector<PairDef> pairs = {{"horse", "camel", quick ? 1 : 5, false}, {"cat", "lion", quick ? 1 : 4, true}};
-  // Grid: parts 0 = the global cage; else (fit.local_parts, fit.local_blend).
+  const std::vector<PairDef> pairs = {{"horse", "camel", std::min(5, max_poses), false},
+                                      {"cat", "lion", std::min(4, max_poses), true}};
+  // Grid: parts 0 = the global cage; else (fit.local_parts, fit.local_blend,
+  // fit.local_margin, fit.local_anchor).
   struct Setting {
     int parts;
-    double blend;
+    double blend, margin, anchor;
   };
-  std::vector<Setting> grid{{0, 0}};
-  for (int parts : quick ? std::vector<int>{6} : std::vector<int>{3, 4, 6, 8})
-    for (double blend : quick ? std::vector<double>{0.05} : std::vector<double>{0.015, 0.03, 0.06, 0.1})
-      grid.push_back({parts, blend});
+  std::vector<Setting> grid{{0, 0, 0, 0}};
+  for (double parts : parts_list)
+    for (double blend : blends)
+      for (double margin : margins)
+        for (double anchor : anchors) grid.push_back({static_cast<int>(parts), blend, margin, anchor});
   auto name = [&](std::size_t g) {
-    char b[32];
+    char b[64];
     if (grid[g].parts == 0) return std::string("global");
-    std::snprintf(b, sizeof b, "%d/%g", grid[g].parts, grid[g].blend);
+    if (anchors.size() == 1 && margins.size() == 1) std::snprintf(b, sizeof b, "%d/%g", grid[g].parts, grid[g].blend);
+    else
+      std::snprintf(b, sizeof b, "%d/%g/%g/%g", grid[g].parts, grid[g].blend, grid[g].margin, grid[g].anchor);
     return std::string(b);
   };
-  const cagex::CoordinateKind kinds[2] = {cagex::CoordinateKind::MeanValue, cagex::CoordinateKind::Green};
+  const int nk = static_cast<int>(kinds.size());
   struct PoseRow {
     std::string pair;
     int index;
@@ -86,14 +129,19 @@ int main(int argc, char** argv) {
       in.s1 = cagex::read_mesh(dir / pd.src / (std::string(pd.src) + nn));
       in.t0 = {T0};
       in.references = {cagex::read_mesh(dir / pd.tgt / (std::string(pd.tgt) + nn))};
-      for (int m = 0; m < 2; ++m) {
+      for (int m = 0; m < nk; ++m) {
         cagex::StudyCache cache;
         for (std::size_t g = 0; g < grid.size(); ++g) {
           cagex::PipelineParams params;
           params.coords = kinds[m];
           params.interpolation.frames = 0;
           params.local_cages.enabled = grid[g].parts > 0;
-          if (grid[g].parts > 0) params.local_cages.parts = grid[g].parts, params.local_cages.blend = grid[g].blend;
+          if (grid[g].parts > 0) {
+            params.local_cages.parts = grid[g].parts;
+            params.local_cages.blend = grid[g].blend;
+            params.local_cages.margin = grid[g].margin;
+            params.local_cages.anchor = grid[g].anchor;
+          }
           const auto t = Clock::now();
           const std::clock_t c0 = std::clock();
           const cagex::PipelineResult r = cagex::run_pipeline(in, params, cache);
@@ -138,7 +186,7 @@ int main(int argc, char** argv) {
     return r.offset ? r.cells[m][g].offset : r.cells[m][g].raw;
   };
   std::printf("\n| coords | pair | global mean | best fixed parts (mean, all poses) | held-out mean (parts chosen per held-out pose) |\n|---|---|---|---|---|\n");
-  for (int m = 0; m < 2; ++m)
+  for (int m = 0; m < nk; ++m)
     for (const PairDef& pd : pairs) {
       const std::string pair_name = std::string(pd.src) + "->" + pd.tgt;
       std::vector<int> idx;

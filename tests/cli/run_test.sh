@@ -213,7 +213,8 @@ PY
 rc=$?
 check "[ $rc -eq 2 ] && grep -q '1 --sequence-reference files for 2 frames' '$TMP/err.txt'" "a wrong count of per-frame answers: exit $rc: $(cat "$TMP/err.txt")"
 
-# Local cages (issue 15): on by default (4 parts, blend 0.03), the metrics,
+# Local cages (issue 15): on by default (6 parts, blend 0.03, margin 1, the
+# linear blend), the metrics,
 # --no-local-cages gives the global cage alone, a source sequence takes the
 # global cage and says so in metrics.json, bad values refused with exit 2.
 "$CAGEX" run --s0 "$EX/quadruped-rest.obj" --s1 "$EX/quadruped-gallop.obj" --t0 "$EX/longneck-rest.obj" \
@@ -227,15 +228,17 @@ import json, sys
 m = json.load(open(sys.argv[1]))
 t = m["targets"][0]
 lc = t["local_cages"]
-assert lc["applied"] and lc["requested_parts"] == 4 and lc["blend"] == 0.03, lc
+assert lc["applied"] and lc["requested_parts"] == 6 and lc["blend"] == 0.03, lc
+assert lc["margin"] == 1.0 and lc["anchor"] == 0.0 and lc["blend_kind"] == "linear", lc
 assert lc["parts"] == len(lc["per_part"]) and 0 < lc["caged_parts"] <= lc["parts"], lc
 for p in lc["per_part"]:
     if p["caged"]:
         assert p["cage_vertices"] == 8 and p["local_residual_relative"] < p["global_residual_relative"], p
+        assert p["fit_vertices"] >= p["source_vertices"], p
 assert t["optimize"]["inverted_faces"] == 0, t["optimize"]
 g = json.load(open(sys.argv[2]))["targets"][0]
 assert "local_cages" not in g, g.get("local_cages")
-# Measured: the local cages lower the example's error (0.0300 -> 0.0261).
+# Measured: the local cages lower the example's error (0.0300 -> 0.0256).
 assert t["reference_optimized"]["rms"] < 0.9 * g["reference_optimized"]["rms"], (t["reference_optimized"], g["reference_optimized"])
 s = json.load(open(sys.argv[3]))["targets"][0]["local_cages"]
 assert s["applied"] is False and "source sequence" in s["reason"], s

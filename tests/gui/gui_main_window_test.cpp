@@ -289,8 +289,9 @@ TEST(GuiMainWindow, ChangingOmegaRerunsOnlyOptimiseAndInterpolate) {
 
 // Local cages (issue 15) in the window: the Fit panel's option runs them and
 // gives cagex run's result; T1's folds that the refinement repaired are not
-// warned about (as cagex run does), those it did not repair would be. The
-// defaults (MVC, 4 parts / blend 0.03) fold 2 faces of the example's T1.
+// warned about (as cagex run does), those it did not repair would be. MVC
+// with 4 parts / blend 0.03 and no fit margin (the defaults are 6 / 0.03 /
+// 1, which fold none) folds 2 faces of the example's T1.
 TEST(GuiMainWindow, LocalCagesRunAndRepairedFoldsAreNotWarnings) {
   REQUIRE_EXAMPLE();
   auto w = make_window();
@@ -299,6 +300,7 @@ TEST(GuiMainWindow, LocalCagesRunAndRepairedFoldsAreNotWarnings) {
   ASSERT_TRUE(c->set_parameter(StageId::Fit, "fit.local_cages", false));
   ASSERT_TRUE(c->set_parameter(StageId::Fit, "fit.local_parts", 4));
   ASSERT_TRUE(c->set_parameter(StageId::Fit, "fit.local_blend", 0.03));
+  ASSERT_TRUE(c->set_parameter(StageId::Fit, "fit.local_margin", 0.0));
   ASSERT_TRUE(run_example(*w));
   ASSERT_FALSE(c->results(0).result->targets.at(0).local);
   // Without local cages the Target and Transfer views draw the mesh and the cage.

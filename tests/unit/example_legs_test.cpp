@@ -2,13 +2,18 @@
 // models) the refinement keeps the legs' thickness: with the global cage the
 // area change log2(area of T_op / area of T0) of every leg face lies within
 // +-0.5 (the linear cage map alone flattened the forward front leg to -1.3).
-// With the local cages (the default, MVC 4 parts / blend 0.03) the goal is
-// missed on a few faces: where two leg boxes blend at a joint, the linear
-// blend of two different motions shrinks the faces (linear blend skinning's
-// collapse), measured 17 of 1232 faces outside +-0.5, the lowest -2.06; the
-// test holds that state so that it cannot get worse unseen. Leg faces are those whose
-// vertices all have their largest skinning weight on a leg joint below the
-// shoulder or hip (examples.h).
+// With the local cages (the default, MVC 6 parts / blend 0.03 / margin 1)
+// the goal is missed on a few faces where two leg boxes blend at a joint
+// (the linear blend of two different motions shrinks them, linear blend
+// skinning's collapse): measured 5 of 1232 faces outside +-0.5, the lowest
+// -0.69 (4 parts / 0.03 without the margin, the previous default: 17, -2.06).
+// The known answer itself, made by linear blend skinning, has 5 leg faces
+// outside +-0.5 (the lowest -0.73): the default is held to no more than it.
+// The gradient blend (fit.local_anchor 0.2) keeps every leg face within
+// +-0.5 (the lowest -0.46) at some error (T_op 0.0256 -> 0.0263), which is
+// why it is not the default. Leg faces are those whose vertices all have
+// their largest skinning weight on a leg joint below the shoulder or hip
+// (examples.h).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -50,12 +55,41 @@ TEST(ExampleLegs, DefaultPipelineKeepsTheLegsThickness) {
     W.row(v).maxCoeff(&j);
     leg[static_cast<std::size_t>(v)] = is_leg_joint(spec.skeleton.joints[static_cast<std::size_t>(j)].name);
   }
+  in.references = {cagex::read_mesh(ex / "longneck-gallop-reference.obj")};
+  auto leg_stats = [&](const cagex::SurfaceMesh& mesh) {
+    const Eigen::VectorXd a = cagex::face_area_log2_ratio(in.t0[0], mesh);
+    struct {
+      double lo = 0, hi = 0;
+      int faces = 0, outside = 0;
+    } st;
+    for (int f = 0; f < in.t0[0].num_faces(); ++f) {
+      bool all = true;
+      for (int v : in.t0[0].face(f)) all = all && leg[static_cast<std::size_t>(v)];
+      if (!all) continue;
+      ++st.faces;
+      st.lo = std::min(st.lo, a(f));
+      st.hi = std::max(st.hi, a(f));
+      if (std::abs(a(f)) > 0.5) ++st.outside;
+    }
+    return st;
+  };
+  const auto answer = leg_stats(in.references[0]);
+  std::printf("the known answer: %d leg faces, log2 area ratio %.3f .. %.3f, %d outside +-0.5\n", answer.faces,
+              answer.lo, answer.hi, answer.outside);
   using K = cagex::CoordinateKind;
-  for (const auto& [kind, local] : {std::pair{K::MeanValue, false}, std::pair{K::Green, false},
-                                    std::pair{K::MeanValue, true}}) {
+  struct Case {
+    K kind;
+    bool local;
+    double anchor;
+  };
+  for (const Case& cs : {Case{K::MeanValue, false, 0.0}, Case{K::Green, false, 0.0}, Case{K::MeanValue, true, 0.0},
+                         Case{K::MeanValue, true, 0.2}}) {
+    const K kind = cs.kind;
+    const bool local = cs.local;
     cagex::PipelineParams params;  // the defaults
     params.coords = kind;
     params.local_cages.enabled = local;
+    params.local_cages.anchor = cs.anchor;
     params.interpolation.frames = 0;
     const cagex::PipelineResult r = cagex::run_pipeline(in, params);
     const cagex::TargetResult& t = r.targets[0];
@@ -64,29 +98,20 @@ TEST(ExampleLegs, DefaultPipelineKeepsTheLegsThickness) {
       const cagex::SurfaceMesh* mesh;
     };
     for (const Row& row : {Row{"T1", &t.T1}, Row{"T_op", &t.result()}}) {
-      const Eigen::VectorXd a = cagex::face_area_log2_ratio(in.t0[0], *row.mesh);
-      double lo = 0, hi = 0;
-      int faces = 0, outside = 0;
-      for (int f = 0; f < in.t0[0].num_faces(); ++f) {
-        bool all = true;
-        for (int v : in.t0[0].face(f)) all = all && leg[static_cast<std::size_t>(v)];
-        if (!all) continue;
-        ++faces;
-        lo = std::min(lo, a(f));
-        hi = std::max(hi, a(f));
-        if (std::abs(a(f)) > 0.5) ++outside;
-      }
-      std::printf("%s%s %s: %d leg faces, log2 area ratio %.3f .. %.3f, %d outside +-0.5\n",
-                  cagex::to_string(kind), local ? " local cages" : "", row.name, faces, lo, hi, outside);
-      ASSERT_GT(faces, 200);
-      if (row.mesh == &t.result() && !local) {
-        EXPECT_GE(lo, -0.5) << cagex::to_string(kind);
-        EXPECT_LE(hi, 0.5) << cagex::to_string(kind);
-      }
-      if (row.mesh == &t.result() && local) {  // the goal missed, as measured
-        EXPECT_LE(outside, 20) << cagex::to_string(kind);
-        EXPECT_GE(lo, -2.2) << cagex::to_string(kind);
-        EXPECT_LE(hi, 0.5) << cagex::to_string(kind);
+      const auto st = leg_stats(*row.mesh);
+      std::printf("%s%s%s %s: %d leg faces, log2 area ratio %.3f .. %.3f, %d outside +-0.5; error %.4f\n",
+                  cagex::to_string(kind), local ? " local cages" : "", cs.anchor > 0 ? " gradient blend" : "",
+                  row.name, st.faces, st.lo, st.hi, st.outside,
+                  row.mesh == &t.T1 ? t.error->rms : t.error_optimized->rms);
+      ASSERT_GT(st.faces, 200);
+      if (row.mesh != &t.result()) continue;
+      if (!local || cs.anchor > 0) {  // the goal
+        EXPECT_GE(st.lo, -0.5) << cagex::to_string(kind);
+        EXPECT_LE(st.hi, 0.5) << cagex::to_string(kind);
+      } else {  // the default: no more faces outside than the known answer has
+        EXPECT_LE(st.outside, answer.outside);
+        EXPECT_GE(st.lo, -0.8);
+        EXPECT_LE(st.hi, 0.5);
       }
     }
   }

@@ -9,10 +9,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "cagex/coordinates/coordinates.h"
 #include "cagex/mesh/error.h"
 #include "cagex/pipeline/parameters.h"
+#include "cagex/quality/distortion.h"
 #include "cagex/pipeline/pipeline.h"
 #include "cagex/pipeline/project.h"
 #include "test_support.h"
@@ -125,8 +127,10 @@ TEST(LocalCages, LowerTheErrorOfTheGlobalCageForMvcAndGc) {
     const LocalPartReport& part = l.local_cages.parts[1];
     EXPECT_TRUE(part.caged);
     EXPECT_EQ(part.cage_vertices, 8);
-    // The box reproduces the end's rigid motion: its fit is far better than the global cage's.
-    EXPECT_LT(part.local_residual_relative, 0.2 * part.global_residual_relative);
+    // The box reproduces the end's rigid motion: its fit is far better than
+    // the global cage's (measured 0.1 of it for MVC, 0.23 for GC: it is also
+    // fitted to the elbow's points within one blend width, fit.local_margin).
+    EXPECT_LT(part.local_residual_relative, 0.3 * part.global_residual_relative);
     // Measured: MVC 0.052 -> 0.032, GC 0.043 -> 0.028; inverted faces 253 -> 105, 129 -> 46.
     EXPECT_LT(l.error->rms, 0.7 * g.error->rms) << "global " << g.error->rms << " local " << l.error->rms;
     EXPECT_LT(l.check.inverted_faces, g.check.inverted_faces / 2);
@@ -200,10 +204,13 @@ TEST(LocalCages, WeightsAreASmoothPartitionOfUnity) {
 
 TEST(LocalCages, OptionsGoThroughTheTableAndTheProjectFile) {
   PipelineParams p;
-  // On by default, 4 parts, blend 0.03 (chosen by leave-one-pose-out).
+  // On by default, 6 parts, blend 0.03, margin 1, the linear blend (chosen
+  // by leave-one-pose-out).
   EXPECT_TRUE(p.local_cages.enabled);
-  EXPECT_EQ(p.local_cages.parts, 4);
+  EXPECT_EQ(p.local_cages.parts, 6);
   EXPECT_EQ(p.local_cages.blend, 0.03);
+  EXPECT_EQ(p.local_cages.margin, 1.0);
+  EXPECT_EQ(p.local_cages.anchor, 0.0);
   EXPECT_EQ(p.coords, CoordinateKind::MeanValue);
   set_parameter(p, "fit.local_cages", false, "test");
   EXPECT_FALSE(p.local_cages.enabled);
@@ -213,11 +220,19 @@ TEST(LocalCages, OptionsGoThroughTheTableAndTheProjectFile) {
   EXPECT_EQ(p.local_cages.parts, 5);
   EXPECT_EQ(parameter_info("fit.local_cages").cli, "--local-cages");
   EXPECT_EQ(parameter_info("fit.local_parts").cli, "--local-parts");
+  EXPECT_EQ(parameter_info("fit.local_margin").cli, "--local-margin");
+  EXPECT_EQ(parameter_info("fit.local_anchor").cli, "--local-anchor");
+  set_parameter_text(p, "fit.local_margin", "2", "test");
+  set_parameter_text(p, "fit.local_anchor", "0.1", "test");
+  EXPECT_THROW(set_parameter_text(p, "fit.local_anchor", "-1", "test"), Error);
+  EXPECT_THROW(set_parameter_text(p, "fit.local_margin", "-1", "test"), Error);
   const test::TempDir dir("local-cages");
   write_project(dir / "p.json", p);
   const PipelineParams q = read_project(dir / "p.json");
   EXPECT_TRUE(q.local_cages.enabled);
   EXPECT_EQ(q.local_cages.parts, 5);
+  EXPECT_EQ(q.local_cages.margin, 2.0);
+  EXPECT_EQ(q.local_cages.anchor, 0.1);
   // Bad values are refused, naming the key.
   for (const nlohmann::json& bad : {nlohmann::json(0), nlohmann::json(65), nlohmann::json(2.5), nlohmann::json("x")})
     EXPECT_THROW(set_parameter(p, "fit.local_parts", bad, "test"), Error) << bad.dump();
@@ -239,9 +254,9 @@ TEST(LocalCages, OptionsGoThroughTheTableAndTheProjectFile) {
 
 // The window's cage editing (and `cagex run` with a cage_correction) moves
 // the global cage: with local cages, T1 moves by the global cage's weight
-// times the global product, w0 .* phi(:, v) d^T, as long as the same parts
-// are caged (the correction changes their ranking only through the global
-// residual); the window's preview blends the same way (pipeline_controller.cpp).
+// times the global product, w0 .* phi(:, v) d^T (the parts are ranked by
+// the fit before the correction, so the same parts are caged); the window's
+// preview blends the same way (pipeline_controller.cpp).
 TEST(LocalCages, ACageCorrectionMovesT1ByTheGlobalWeightTimesItsProduct) {
   const BarCase c;
   PipelineParams p = bar_params(CoordinateKind::MeanValue, true);
@@ -253,6 +268,10 @@ TEST(LocalCages, ACageCorrectionMovesT1ByTheGlobalWeightTimesItsProduct) {
   const PipelineResult edited = run_pipeline(c.in, p);
   ASSERT_EQ(edited.targets[0].local_cages.caged_parts, lc.caged_parts);
   ASSERT_TRUE(edited.targets[0].local_cages.weights == lc.weights);
+  // The parts are ranked by the fit before the correction: the same global
+  // residuals, whatever the edit.
+  for (std::size_t k = 0; k < lc.parts.size(); ++k)
+    EXPECT_EQ(edited.targets[0].local_cages.parts[k].global_residual_relative, lc.parts[k].global_residual_relative);
   const CageCoordinates ct = compute_coordinates(p.coords, c.in.t0[0].V, plain.cage, p.coord_options);
   const Eigen::MatrixX3d change = ct.phi.col(3) * p.cage_correction[0].offset.transpose();
   const Eigen::MatrixX3d expected = lc.weights.col(0).asDiagonal() * change;
@@ -260,6 +279,129 @@ TEST(LocalCages, ACageCorrectionMovesT1ByTheGlobalWeightTimesItsProduct) {
   // Inside a local box the edit is (mostly) overridden: the global weight is
   // below one somewhere.
   EXPECT_LT(lc.weights.col(0).minCoeff(), 0.5);
+}
+
+// fit.local_margin: a local cage is also fitted to the source points within
+// margin blend widths of its part that lie inside its box (and judged on
+// its part's own points). On this bar's smooth elbow that costs a little
+// (measured T1 0.0320 -> 0.0334 for MVC: the box is one affine compromise
+// and the elbow bends); on the Sumner pairs and the examples it lowers the
+// error (BENCHMARKS.md "Local cages (issue 15)").
+TEST(LocalCages, TheFitMarginAddsTheSourcePointsAroundThePart) {
+  const BarCase c;
+  PipelineParams p = bar_params(CoordinateKind::MeanValue, true);
+  p.local_cages.margin = 0;
+  const TargetResult without = run_pipeline(c.in, p).targets[0];
+  p.local_cages.margin = 1;
+  const TargetResult with = run_pipeline(c.in, p).targets[0];
+  ASSERT_EQ(without.local_cages.caged_parts, 1);
+  ASSERT_EQ(with.local_cages.caged_parts, 1);
+  const LocalPartReport &a = without.local_cages.parts[1], &b = with.local_cages.parts[1];
+  EXPECT_EQ(a.fit_vertices, a.source_vertices);
+  EXPECT_EQ(b.source_vertices, a.source_vertices);
+  // One blend width is 0.08 of the bar's diagonal (about 0.24 along x): at
+  // 12 vertices a ring and 20 rings a unit, some 4 to 5 rings of the other part.
+  EXPECT_GT(b.fit_vertices, a.fit_vertices + 3 * 12);
+  EXPECT_LT(b.fit_vertices, a.fit_vertices + 7 * 12);
+  // The part's own fit is still far better than the global cage's.
+  EXPECT_LT(b.local_residual_relative, 0.3 * b.global_residual_relative);
+  const nlohmann::json m = metrics_json(p, run_pipeline(c.in, p));
+  EXPECT_EQ(m["targets"][0]["local_cages"]["per_part"][1]["fit_vertices"], b.fit_vertices);
+  EXPECT_EQ(m["targets"][0]["local_cages"]["margin"], 1.0);
+  p.local_cages.margin = -1;
+  EXPECT_THROW(run_pipeline(c.in, p), Error);
+}
+
+// The gradient blend (local_cages.h, 4.), on a bar 4 long and 0.6 thick
+// whose two maps are the identity and a quarter turn about the z axis
+// through its middle, blended over x in [2 - half_zone, 2 + half_zone]: the
+// linear blend shrinks the joint's cross-section (at the middle it is
+// (I + R) / 2, which scales the plane by cos 45 deg), the gradient blend
+// turns its faces by 45 deg instead.
+struct TwoMaps {
+  SurfaceMesh T0 = bar(4.0, 0.3, 81, 16);
+  LocalCages local;
+  Eigen::MatrixX3d identity;
+  explicit TwoMaps(double half_zone = 0.3) {
+    identity = T0.V;
+    Eigen::MatrixX3d turned = T0.V;
+    for (int i = 0; i < T0.num_vertices(); ++i) {
+      const double x = T0.V(i, 0) - 2.0, y = T0.V(i, 1);
+      turned(i, 0) = 2.0 - y;  // (x, y) -> (-y, x) about (2, 0)
+      turned(i, 1) = x;
+    }
+    local.caged_parts = 1;
+    local.weights.resize(T0.num_vertices(), 2);
+    for (int i = 0; i < T0.num_vertices(); ++i) {
+      const double u = std::clamp((T0.V(i, 0) - 2.0 + half_zone) / (2 * half_zone), 0.0, 1.0);
+      const double w = u * u * (3 - 2 * u);
+      local.weights(i, 0) = 1 - w;
+      local.weights(i, 1) = w;
+    }
+    local.positions = {turned};
+  }
+};
+
+double lowest_area_log2(const SurfaceMesh& rest, const Eigen::MatrixX3d& X) {
+  SurfaceMesh d = rest;
+  d.V = X;
+  return face_area_log2_ratio(rest, d).minCoeff();
+}
+
+TEST(LocalCages, TheGradientBlendKeepsAJointsCrossSectionWhereTheLinearBlendShrinksIt) {
+  TwoMaps c(0.6);
+  const Eigen::MatrixX3d linear = blend_local_cages(c.local, c.identity);
+  // An anchor of a quarter of the diagonal.
+  const double diagonal = (c.T0.V.colwise().maxCoeff() - c.T0.V.colwise().minCoeff()).norm();
+  c.local.gradient = make_gradient_blend(c.T0, 0.25 * diagonal);
+  const Eigen::MatrixX3d gradient = blend_local_cages(c.local, c.identity);
+  // The joint's middle ring (x = 2) across the bend, in the xy plane (0.6
+  // at rest; a bend that keeps the cross-section keeps it): the linear
+  // blend's is cos 45 deg of it.
+  auto width = [&c](const Eigen::MatrixX3d& X) {
+    double w = 0;
+    for (int i = 0; i < c.T0.num_vertices(); ++i)
+      for (int j = 0; j < c.T0.num_vertices(); ++j)
+        if (std::abs(c.T0.V(i, 0) - 2.0) < 1e-9 && std::abs(c.T0.V(j, 0) - 2.0) < 1e-9)
+          w = std::max(w, (X.row(i).head<2>() - X.row(j).head<2>()).norm());
+    return w;
+  };
+  // Measured: width 0.424 -> 0.528, the lowest log2 area ratio -2.35 ->
+  // -0.75 (a bend this tight compresses its inner side: the least-squares
+  // integration of turned, unstretched gradients cannot reach 0.6).
+  EXPECT_NEAR(width(linear), 0.6 * std::cos(kPi / 4), 0.005);
+  EXPECT_GT(width(gradient), 0.5);
+  const double lo_linear = lowest_area_log2(c.T0, linear), lo_gradient = lowest_area_log2(c.T0, gradient);
+  EXPECT_LT(lo_linear, -2.0);
+  EXPECT_GT(lo_gradient, -1.0);
+  // Each end stays near its own map: the anchor holds the transition between
+  // the maps' positions (measured 0.08, of a bar 4 long).
+  double end_error = 0;
+  for (int i = 0; i < c.T0.num_vertices(); ++i) {
+    const double x = c.T0.V(i, 0);
+    if (x < 0.5) end_error = std::max(end_error, (gradient.row(i) - c.identity.row(i)).norm());
+    if (x > 3.5) end_error = std::max(end_error, (gradient.row(i) - c.local.positions[0].row(i)).norm());
+  }
+  EXPECT_LT(end_error, 0.12);
+  std::printf("width %.3f -> %.3f, lowest log2 area ratio %.3f -> %.3f, ends %.3f\n", width(linear), width(gradient),
+              lo_linear, lo_gradient, end_error);
+}
+
+TEST(LocalCages, TheGradientBlendOfMapsThatAgreeIsThatMap) {
+  // Every map the same bend: whatever the weights, the blend is the bend.
+  TwoMaps c;
+  const Eigen::MatrixX3d bent = bend(c.T0.V, 2.0, kPi / 3);
+  c.local.positions = {bent};
+  c.local.gradient = make_gradient_blend(c.T0, 0.1 * 4.0);
+  EXPECT_LT((blend_local_cages(c.local, bent) - bent).cwiseAbs().maxCoeff(), 1e-9);
+  // And where one map has all the weight everywhere, it is that map.
+  c.local.weights.col(0).setOnes();
+  c.local.weights.col(1).setZero();
+  const Eigen::MatrixX3d other = bend(c.T0.V, 1.0, -kPi / 5);
+  EXPECT_LT((blend_local_cages(c.local, other) - other).cwiseAbs().maxCoeff(), 1e-9);
+  // A mismatched T1 is refused.
+  EXPECT_THROW(blend_local_cages(c.local, other.topRows(10)), Error);
+  EXPECT_THROW(make_gradient_blend(c.T0, 0.0), Error);
 }
 
 }  // namespace

@@ -36,6 +36,7 @@ StageBranch make_stage_branch(vtkAlgorithmOutput* s0, vtkAlgorithmOutput* s1,
   b.transfer->SetDeformedCageConnection(b.correct->GetOutputPort());
   b.transfer->SetSourceConnection(b.coords_source->GetOutputPort());
   b.transfer->SetSourcePoseConnection(b.align->GetOutputPort(1));
+  b.transfer->SetFittedCageConnection(b.fit->GetOutputPort());
   b.refine = vtkSmartPointer<vtkShapeRefinementFilter>::New();
   b.refine->SetInputConnection(0, t0);
   b.refine->SetTransferredConnection(b.transfer->GetOutputPort());

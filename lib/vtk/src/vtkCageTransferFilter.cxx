@@ -15,7 +15,7 @@
 
 vtkStandardNewMacro(vtkCageTransferFilter);
 
-vtkCageTransferFilter::vtkCageTransferFilter() { this->SetNumberOfInputPorts(5); }
+vtkCageTransferFilter::vtkCageTransferFilter() { this->SetNumberOfInputPorts(6); }
 
 int vtkCageTransferFilter::FillInputPortInformation(int port, vtkInformation* info) {
   if (!this->Superclass::FillInputPortInformation(port, info)) return 0;
@@ -27,7 +27,8 @@ void vtkCageTransferFilter::SetLocalCages(const cagex::LocalCageOptions& local, 
                                           const cagex::CoordinateOptions& coord_options,
                                           const cagex::FitOptions& fit) {
   const bool same = local.enabled == this->Local.enabled && local.parts == this->Local.parts &&
-                    local.blend == this->Local.blend &&
+                    local.blend == this->Local.blend && local.anchor == this->Local.anchor &&
+                    local.margin == this->Local.margin &&
                     (!local.enabled || (kind == this->Kind && coord_options == this->CoordOptions && fit == this->Fit));
   this->Local = local;
   this->Kind = kind;
@@ -67,9 +68,14 @@ int vtkCageTransferFilter::RequestData(vtkInformation*, vtkInformationVector** i
       const cagex::CageCoordinates cs = cv::coordinates_of(source, "aligned S0");
       cv::AlgorithmProgress progress(this);
       const cagex::RigidSegmentation segmentation = cagex::segment_rigid_parts(S0, S1, this->Local.parts);
-      this->LocalResult = cagex::fit_local_cages(S0, S1, segmentation, cs, c, deformed_V, T0,
+      // The parts are ranked by the fitted cage's residual, before any correction.
+      vtkPolyData* fitted = vtkPolyData::GetData(in[5]);
+      const Eigen::MatrixX3d ranking_V = fitted ? cv::points_of(fitted) : deformed_V;
+      if (ranking_V.rows() != deformed_V.rows())
+        throw cagex::Error(cagex::ErrorKind::Mismatch, "transfer: the fitted cage does not match the deformed cage");
+      this->LocalResult = cagex::fit_local_cages(S0, S1, segmentation, cs, c, ranking_V, T0,
                                                  cagex::transfer(coords, c, deformed_V), this->Kind,
-                                                 this->CoordOptions, this->Fit, this->Local.blend, &progress);
+                                                 this->CoordOptions, this->Fit, this->Local, &progress);
       this->LocalApplied = true;
     }
     cagex::TransferStage st =

@@ -4,12 +4,16 @@
 #include "cagex/pipeline/local_cages.h"
 
 #include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
+#include <Eigen/LU>
 #include <Eigen/SparseCholesky>
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <limits>
 #include <numeric>
+#include <unordered_map>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
@@ -94,6 +98,39 @@ Eigen::MatrixX3d rows_of(const Eigen::MatrixX3d& P, const std::vector<int>& idx)
 double rms_distance(const Eigen::MatrixX3d& A, const Eigen::MatrixX3d& B) {
   if (A.rows() == 0) return 0;
   return std::sqrt((A - B).rowwise().squaredNorm().mean());
+}
+
+// Whether each row of Q lies within reach of some row of P: a hash grid of
+// P with cells of the reach's size, each query looking at its 27 cells.
+std::vector<char> within_reach(const Eigen::MatrixX3d& P, const Eigen::MatrixX3d& Q, double reach) {
+  std::vector<char> out(static_cast<std::size_t>(Q.rows()), 0);
+  if (P.rows() == 0 || !(reach > 0)) return out;
+  const Eigen::RowVector3d lo = P.colwise().minCoeff();
+  auto key = [](long i, long j, long k) { return (i * 73856093L) ^ (j * 19349663L) ^ (k * 83492791L); };
+  auto cell = [&](const Eigen::RowVector3d& x, int c) { return static_cast<long>(std::floor((x[c] - lo[c]) / reach)); };
+  std::unordered_map<long, std::vector<int>> grid;
+  for (int v = 0; v < P.rows(); ++v) grid[key(cell(P.row(v), 0), cell(P.row(v), 1), cell(P.row(v), 2))].push_back(v);
+  const double r2 = reach * reach;
+  tbb::parallel_for(tbb::blocked_range<int>(0, static_cast<int>(Q.rows())), [&](const tbb::blocked_range<int>& r) {
+    for (int q = r.begin(); q < r.end(); ++q) {
+      const Eigen::RowVector3d x = Q.row(q);
+      const long ci = cell(x, 0), cj = cell(x, 1), ck = cell(x, 2);
+      bool found = false;
+      for (long i = ci - 1; i <= ci + 1 && !found; ++i)
+        for (long j = cj - 1; j <= cj + 1 && !found; ++j)
+          for (long k = ck - 1; k <= ck + 1 && !found; ++k) {
+            const auto it = grid.find(key(i, j, k));
+            if (it == grid.end()) continue;
+            for (int v : it->second)
+              if ((P.row(v) - x).squaredNorm() <= r2) {
+                found = true;
+                break;
+              }
+          }
+      out[static_cast<std::size_t>(q)] = found;
+    }
+  });
+  return out;
 }
 
 // Nearest row of P to each row of Q, by a uniform grid over P (about two
@@ -278,11 +315,147 @@ RigidSegmentation segment_rigid_parts(const SurfaceMesh& S0, const Eigen::Matrix
   return seg;
 }
 
+// The gradient blend (local_cages.h, 4.): per triangle of T0 (polygons
+// fanned from their first corner) the inverse of its frame
+// [e1 e2 n / sqrt|n|] (n = e1 x e2) and a_f grad(phi_c) of its corners'
+// hat functions; the system (K + mu M) with K_ij = sum_f a_f grad phi_i .
+// grad phi_j (the triangles' cotangent stiffness, unclamped, so that one
+// map's own gradients give back that map) and M the lumped areas.
+class GradientBlend {
+ public:
+  GradientBlend(const SurfaceMesh& T0, double anchor_length) : n_(T0.num_vertices()) {
+    const double diag = diagonal(T0.V);
+    const double min_area = 1e-14 * diag * diag;
+    for (int f = 0; f < T0.num_faces(); ++f) {
+      const FaceRef face = T0.face(f);
+      for (int i = 1; i + 1 < face.size; ++i) {
+        Tri t;
+        t.v = {face[0], face[i], face[i + 1]};
+        const Eigen::Vector3d p0 = T0.V.row(t.v[0]).transpose(), p1 = T0.V.row(t.v[1]).transpose(),
+                              p2 = T0.V.row(t.v[2]).transpose();
+        const Eigen::Vector3d n = (p1 - p0).cross(p2 - p0);
+        const double a = 0.5 * n.norm();
+        if (!(a > min_area)) continue;  // no gradient: left out of both sides
+        Eigen::Matrix3d frame;
+        frame << p1 - p0, p2 - p0, n / std::sqrt(n.norm());
+        t.frame_inverse = frame.inverse();
+        t.area = a;
+        const Eigen::Vector3d u = n / n.norm();
+        const Eigen::Vector3d p[3] = {p0, p1, p2};
+        for (int c = 0; c < 3; ++c) t.ag[c] = 0.5 * u.cross(p[(c + 2) % 3] - p[(c + 1) % 3]);
+        tris_.push_back(t);
+      }
+    }
+    mass_ = Eigen::VectorXd::Zero(n_);
+    std::vector<Eigen::Triplet<double>> trip;
+    trip.reserve(tris_.size() * 9 + static_cast<std::size_t>(n_));
+    for (const Tri& t : tris_)
+      for (int a = 0; a < 3; ++a) {
+        mass_[t.v[a]] += t.area / 3;
+        for (int b = 0; b < 3; ++b) trip.emplace_back(t.v[a], t.v[b], t.ag[a].dot(t.ag[b]) / t.area);
+      }
+    const double mean_mass = n_ > 0 ? mass_.sum() / n_ : 0;
+    for (int v = 0; v < n_; ++v)
+      if (!(mass_[v] > 0)) mass_[v] = mean_mass > 0 ? mean_mass : 1.0;  // no triangle: kept at the linear blend
+    mu_ = 1.0 / (anchor_length * anchor_length);
+    for (int v = 0; v < n_; ++v) trip.emplace_back(v, v, mu_ * mass_[v]);
+    Eigen::SparseMatrix<double> A(n_, n_);
+    A.setFromTriplets(trip.begin(), trip.end());
+    ldlt_.compute(A);
+    if (ldlt_.info() != Eigen::Success)
+      throw Error(ErrorKind::NumericalFailure, "local cages: the gradient blend's matrix could not be factorised");
+  }
+
+  Eigen::MatrixX3d blend(const LocalCages& local, const Eigen::MatrixX3d& T1_global,
+                         const Eigen::MatrixX3d& linear) const {
+    const int K = local.caged_parts;
+    auto map = [&](int m) -> const Eigen::MatrixX3d& {
+      return m == 0 ? T1_global : local.positions[static_cast<std::size_t>(m - 1)];
+    };
+    auto jacobian = [&](const Tri& t, int m) {
+      const Eigen::MatrixX3d& X = map(m);
+      const Eigen::Vector3d q0 = X.row(t.v[0]).transpose(), e1 = X.row(t.v[1]).transpose() - q0,
+                            e2 = X.row(t.v[2]).transpose() - q0;
+      const Eigen::Vector3d n = e1.cross(e2);
+      const double nn = n.norm();
+      Eigen::Matrix3d frame;
+      frame << e1, e2, nn > 0 ? Eigen::Vector3d(n / std::sqrt(nn)) : Eigen::Vector3d::Zero();
+      return Eigen::Matrix3d(frame * t.frame_inverse);
+    };
+    std::vector<Eigen::Matrix3d> J(tris_.size());
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, tris_.size()), [&](const tbb::blocked_range<std::size_t>& r) {
+      Eigen::VectorXd w(K + 1);
+      for (std::size_t i = r.begin(); i < r.end(); ++i) {
+        const Tri& t = tris_[i];
+        w.setZero();
+        for (int c = 0; c < 3; ++c) w += local.weights.row(t.v[c]).transpose() / 3.0;
+        Eigen::Index top = 0;
+        const double wmax = w.maxCoeff(&top);
+        if (wmax >= 1.0 - 1e-12) {
+          J[i] = jacobian(t, static_cast<int>(top));  // one map: its own gradient
+          continue;
+        }
+        // The maps' Jacobians averaged rotation-aware: rotations as unit
+        // quaternions (signs taken towards the heaviest map's), stretches
+        // linearly.
+        const Eigen::Matrix3d Jt = jacobian(t, static_cast<int>(top));
+        const Eigen::Matrix3d Rt = polar_rotation(Jt);
+        const Eigen::Quaterniond qt(Rt);
+        Eigen::Vector4d q = Eigen::Vector4d::Zero();
+        Eigen::Matrix3d S = Eigen::Matrix3d::Zero();
+        double total = 0;
+        for (int m = 0; m <= K; ++m) {
+          if (!(w[m] > 0)) continue;
+          const Eigen::Matrix3d Jm = m == top ? Jt : jacobian(t, m);
+          const Eigen::Matrix3d Rm = m == top ? Rt : polar_rotation(Jm);
+          const Eigen::Matrix3d Sm = Rm.transpose() * Jm;
+          Eigen::Quaterniond qm(Rm);
+          if (qm.dot(qt) < 0) qm.coeffs() = -qm.coeffs();
+          q += w[m] * qm.coeffs();
+          S += w[m] * 0.5 * (Sm + Sm.transpose());
+          total += w[m];
+        }
+        Eigen::Quaterniond qb;
+        qb.coeffs() = q;
+        qb.normalize();
+        J[i] = qb.toRotationMatrix() * (S / total);
+      }
+    });
+    // The blended gradients leave out the weights' own gradients (the
+    // linear blend's (X_m - X_n) grad w terms, which shear a joint whose
+    // maps disagree): the transition between the maps' positions is left to
+    // the anchor, over its length.
+    Eigen::MatrixX3d rhs = mu_ * (mass_.asDiagonal() * linear);
+    for (std::size_t i = 0; i < tris_.size(); ++i)
+      for (int c = 0; c < 3; ++c) rhs.row(tris_[i].v[c]) += (J[i] * tris_[i].ag[c]).transpose();
+    Eigen::MatrixX3d X = ldlt_.solve(rhs);
+    if (!X.allFinite())
+      throw Error(ErrorKind::NumericalFailure, "local cages: the gradient blend gave non-finite positions");
+    return X;
+  }
+
+  int num_vertices() const { return n_; }
+
+ private:
+  struct Tri {
+    std::array<int, 3> v;
+    Eigen::Matrix3d frame_inverse;
+    Eigen::Vector3d ag[3];  // a_f grad phi of each corner
+    double area = 0;
+  };
+  int n_ = 0;
+  std::vector<Tri> tris_;
+  Eigen::VectorXd mass_;
+  double mu_ = 0;
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt_;
+};
+
 LocalCages fit_local_cages(const SurfaceMesh& S0, const Eigen::MatrixX3d& S1, const RigidSegmentation& seg,
                            const CageCoordinates& coords_s0, const Cage& cage, const Eigen::MatrixX3d& deformed_V,
                            const SurfaceMesh& T0, const Eigen::MatrixX3d& T1_global, CoordinateKind kind,
-                           const CoordinateOptions& coord_options, const FitOptions& fit, double blend,
-                           Progress* progress) {
+                           const CoordinateOptions& coord_options, const FitOptions& fit,
+                           const LocalCageOptions& options, Progress* progress) {
+  const double blend = options.blend;
   const auto start = std::chrono::steady_clock::now();
   const int ns = S0.num_vertices(), nt = T0.num_vertices();
   if (static_cast<int>(seg.part.size()) != ns || S1.rows() != ns)
@@ -293,6 +466,10 @@ LocalCages fit_local_cages(const SurfaceMesh& S0, const Eigen::MatrixX3d& S1, co
   const double s1_diag = std::max(diagonal(S1), 1e-300);
   if (!(blend > 0) || !std::isfinite(blend))
     throw Error(ErrorKind::InvalidArgument, "local cages: the blend width must be positive");
+  if (!(options.anchor >= 0) || !std::isfinite(options.anchor))
+    throw Error(ErrorKind::InvalidArgument, "local cages: the anchor length must be 0 or positive");
+  if (!(options.margin >= 0) || !std::isfinite(options.margin))
+    throw Error(ErrorKind::InvalidArgument, "local cages: the fit margin must be 0 or positive");
   const double width = blend * diagonal(T0.V);  // the blend's length scale
 
   // The global fit's residual per part.
@@ -360,11 +537,40 @@ LocalCages fit_local_cages(const SurfaceMesh& S0, const Eigen::MatrixX3d& S1, co
     // weight has mostly decayed where the falloff (two widths deep) begins.
     L.half = (hi - lo) / 2 * 1.1 + Eigen::Vector3d::Constant(3 * width + 0.01 * (hi - lo).norm());
     L.rest = box_cage(E, L.centre, L.half);
-    const Eigen::MatrixX3d P0 = rows_of(S0.V, src[p]), P1 = rows_of(S1, src[p]);
+    // The points it is fitted to: the part's, and the source points around
+    // it (within fit margin blend widths of the part, inside its box), so
+    // that where the blend mixes it with its neighbours it follows the
+    // source's motion there too instead of extrapolating its own.
+    std::vector<int> fit_rows = src[p];
+    if (options.margin > 0) {
+      // The other parts' points inside the box, then those within reach of
+      // the part.
+      std::vector<int> inside;
+      for (int v = 0; v < ns; ++v) {
+        if (seg.part[v] == p) continue;
+        const Eigen::Vector3d u = E.transpose() * S0.V.row(v).transpose();
+        if (((u - L.centre).cwiseAbs() - L.half).maxCoeff() < 0) inside.push_back(v);
+      }
+      if (!inside.empty()) {
+        const std::vector<char> near =
+            within_reach(rows_of(S0.V, src[p]), rows_of(S0.V, inside), options.margin * width);
+        for (std::size_t i = 0; i < inside.size(); ++i)
+          if (near[i]) fit_rows.push_back(inside[i]);
+      }
+    }
+    rep.fit_vertices = static_cast<int>(fit_rows.size());
+    const Eigen::MatrixX3d P0 = rows_of(S0.V, fit_rows), P1 = rows_of(S1, fit_rows);
     const CageCoordinates cp = compute_coordinates(kind, P0, L.rest, coord_options, progress);
     const CageFitter fitter(cp, L.rest, P0, fit, progress);
     L.deformed = fitter.fit(P1, {}, progress).deformed_cage_V;
-    rep.local_residual_relative = rms_distance(transfer(cp, L.rest, L.deformed), P1) / s1_diag;
+    // Judged on the part's own points, as the global fit is.
+    if (fit_rows.size() == src[p].size()) {
+      rep.local_residual_relative = rms_distance(transfer(cp, L.rest, L.deformed), P1) / s1_diag;
+    } else {
+      const Eigen::MatrixX3d Q0 = rows_of(S0.V, src[p]), Q1 = rows_of(S1, src[p]);
+      const CageCoordinates cq = compute_coordinates(kind, Q0, L.rest, coord_options, progress);
+      rep.local_residual_relative = rms_distance(transfer(cq, L.rest, L.deformed), Q1) / s1_diag;
+    }
     if (rep.local_residual_relative >= rep.global_residual_relative) {
       rep.note = "its local cage fits it no better than the global cage";
       continue;
@@ -450,8 +656,18 @@ LocalCages fit_local_cages(const SurfaceMesh& S0, const Eigen::MatrixX3d& S1, co
     if (s > 1.0) out.weights.row(v).tail(K) /= s;
     out.weights(v, 0) = std::max(0.0, 1.0 - out.weights.row(v).tail(K).sum());
   }
+  if (options.anchor > 0) {
+    check_cancelled(progress, "local cages");
+    out.gradient = make_gradient_blend(T0, options.anchor * diagonal(T0.V));
+  }
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return out;
+}
+
+std::shared_ptr<const GradientBlend> make_gradient_blend(const SurfaceMesh& T0, double anchor_length) {
+  if (!(anchor_length > 0) || !std::isfinite(anchor_length))
+    throw Error(ErrorKind::InvalidArgument, "local cages: the gradient blend's anchor length must be positive");
+  return std::make_shared<const GradientBlend>(T0, anchor_length);
 }
 
 Eigen::MatrixX3d blend_local_cages(const LocalCages& local, const Eigen::MatrixX3d& T1_global) {
@@ -461,7 +677,11 @@ Eigen::MatrixX3d blend_local_cages(const LocalCages& local, const Eigen::MatrixX
   Eigen::MatrixX3d X = local.weights.col(0).asDiagonal() * T1_global;
   for (int k = 0; k < local.caged_parts; ++k)
     X += local.weights.col(k + 1).asDiagonal() * local.positions[static_cast<std::size_t>(k)];
-  return X;
+  if (!local.gradient) return X;
+  if (local.gradient->num_vertices() != T1_global.rows() ||
+      static_cast<int>(local.positions.size()) != local.caged_parts)
+    throw Error(ErrorKind::Mismatch, "local cages: the gradient blend does not match T1");
+  return local.gradient->blend(local, T1_global, X);
 }
 
 }  // namespace cagex

@@ -211,6 +211,19 @@ std::vector<ParameterInfo> make_table() {
            "Local cages: width of the blend between a local cage and the global one (heat diffusion of"
            " the part memberships on T0), relative to T0's bounding-box diagonal"),
       0.001, 1.0, [](auto& p) -> auto& { return p.local_cages.blend; })));
+  t.push_back((number<double>(
+      info(Stage::Fit, "fit.local_margin", "--local-margin", "Local fit margin", Type::Double,
+           "Local cages: each local cage is also fitted to the source points within this many blend widths"
+           " around its part (inside its box), so that where the blend mixes it with its neighbours it follows"
+           " the source's motion; 0: the part's points only"),
+      0.0, 10.0, [](auto& p) -> auto& { return p.local_cages.margin; })));
+  t.push_back((number<double>(
+      info(Stage::Fit, "fit.local_anchor", "--local-anchor", "Local anchor", Type::Double,
+           "Local cages: blend the maps' face gradients (rotations as quaternions, stretches linearly) and"
+           " integrate them, held to the linear blend over lengths beyond this fraction of T0's diagonal, so"
+           " that a joint between two boxes does not collapse (it moves the parts a little from where their"
+           " cages put them); 0: the linear blend"),
+      0.0, 10.0, [](auto& p) -> auto& { return p.local_cages.anchor; })));
   t.push_back(not_in_panel(value<bool>(
       info(Stage::Fit, "sequence.check_frames", "--check-frames", "Check every frame", Type::Bool,
            "Source sequences: check every frame's output for inverted faces and the deformed cage for "

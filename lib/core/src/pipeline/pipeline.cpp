@@ -423,10 +423,12 @@ PipelineResult run_pipeline_impl(const PipelineInputs& in, const PipelineParams&
     if (local) {
       timer.start();
       tr.local = true;
+      // Parts ranked by the fitted cage's residual (before a cage correction,
+      // so that an edit does not change which parts are caged).
       tr.local_cages = fit_local_cages(res.S0_aligned, res.S1_aligned.V, segmentation, cs, res.cage,
-                                       res.deformed_cage_V, T0, transfer(ct, res.cage, res.deformed_cage_V),
+                                       res.fit.deformed_cage_V, T0, transfer(ct, res.cage, res.deformed_cage_V),
                                        params.coords, params.coord_options, params.fit,
-                                       params.local_cages.blend, progress);
+                                       params.local_cages, progress);
       timer.stop("local_cages");
     }
     // A source sequence takes the global cage (local cages are on by default,
@@ -434,6 +436,7 @@ PipelineResult run_pipeline_impl(const PipelineInputs& in, const PipelineParams&
     timer.start();
     TransferStage ts = transfer_target(ct, res.cage, res.deformed_cage_V, T0, local ? &tr.local_cages : nullptr);
     tr.local_cages.positions.clear();
+    tr.local_cages.gradient.reset();
     tr.T1 = std::move(ts.T1);
     tr.check = std::move(ts.check);
     for (auto& w : ts.warnings) tr.transfer_warnings.push_back(std::move(w));

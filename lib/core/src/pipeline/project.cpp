@@ -353,6 +353,7 @@ json metrics_json(const PipelineParams& params, const PipelineResult& r) {
                          {"caged", pr.caged},
                          {"note", pr.note},
                          {"cage_vertices", pr.cage_vertices},
+                         {"fit_vertices", pr.fit_vertices},
                          {"target_weighted", pr.target_weighted},
                          {"global_residual_relative", pr.global_residual_relative},
                          {"local_residual_relative", pr.local_residual_relative}});
@@ -361,6 +362,9 @@ json metrics_json(const PipelineParams& params, const PipelineResult& r) {
                            {"caged_parts", lc.caged_parts},
                            {"requested_parts", params.local_cages.parts},
                            {"blend", params.local_cages.blend},
+                           {"margin", params.local_cages.margin},
+                           {"anchor", params.local_cages.anchor},
+                           {"blend_kind", params.local_cages.anchor > 0 ? "gradient" : "linear"},
                            {"seconds", lc.seconds},
                            {"per_part", parts}};
     } else if (params.local_cages.enabled) {

@@ -120,7 +120,7 @@ def _add_cage_object(context, name, V, F):
 
 # The operator's options that are run() keywords (the parameter table's).
 _RUN_OPTIONS = ("cage_kind", "cage_vertices", "cage_margin", "coordinates_kind", "fit_regularizer", "fit_weight",
-                "fit_local_cages", "fit_local_parts", "fit_local_blend", "refine_enabled", "refine_weight", "detail_enabled", "detail_omega", "interpolation_frames",
+                "fit_local_cages", "fit_local_parts", "fit_local_blend", "fit_local_margin", "fit_local_anchor", "refine_enabled", "refine_weight", "detail_enabled", "detail_omega", "interpolation_frames",
                 "interpolation_method")
 
 
@@ -151,6 +151,8 @@ class CAGEX_OT_transfer_pose(bpy.types.Operator):
     fit_local_cages: _bool("fit.local_cages")
     fit_local_parts: _number("fit.local_parts")
     fit_local_blend: _number("fit.local_blend")
+    fit_local_margin: _number("fit.local_margin")
+    fit_local_anchor: _number("fit.local_anchor")
     refine_enabled: _bool("refine.enabled")
     refine_weight: _number("refine.weight")
     detail_enabled: _bool("detail.enabled")

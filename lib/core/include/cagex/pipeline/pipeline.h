@@ -64,8 +64,9 @@ struct PipelineParams {
   // only (a source sequence refits every frame).
   CageCorrection cage_correction;
   // Per-part local cages blended with the global one at the transfer
-  // (local_cages.h; fit.local_cages, fit.local_parts, fit.local_blend).
-  // Single poses only.
+  // (local_cages.h; fit.local_cages, fit.local_parts, fit.local_blend,
+  // fit.local_margin, fit.local_anchor). Single poses only; the parts are
+  // ranked by the fit before the cage_correction.
   LocalCageOptions local_cages;
   // Shape-preserving refinement (refinement.h) of every target after the
   // transfer; the detail optimisation then starts from its result.

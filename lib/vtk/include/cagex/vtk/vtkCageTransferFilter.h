@@ -1,7 +1,10 @@
 // vtkCageTransferFilter (paper Eq. 4): T1 = A_t V_C1 (+ the Green face
 // term). Inputs: port 0 T0 carrying its coordinates, port 1 the rest cage,
 // port 2 the deformed cage; for local cages (SetLocalCages, enabled) also
-// port 3 the aligned S0 carrying its coordinates and port 4 the aligned S1.
+// port 3 the aligned S0 carrying its coordinates and port 4 the aligned S1,
+// and optionally port 5 the fitted cage before the user's correction (its
+// residual ranks the parts, so that an edit of the cage does not change
+// which parts are caged; without it, port 2's).
 // Output: T1 (T0's faces: quads stay quads).
 // Field data: "inverted_face_count", "deformed_cage_self_intersections",
 // "warnings" for the paper's failure case (Fig. 18).
@@ -31,6 +34,7 @@ class CAGEX_VTK_EXPORT vtkCageTransferFilter : public vtkPolyDataAlgorithm {
   // coordinate kind and fit options.
   void SetSourceConnection(vtkAlgorithmOutput* o) { this->SetInputConnection(3, o); }
   void SetSourcePoseConnection(vtkAlgorithmOutput* o) { this->SetInputConnection(4, o); }
+  void SetFittedCageConnection(vtkAlgorithmOutput* o) { this->SetInputConnection(5, o); }
   void SetLocalCages(const cagex::LocalCageOptions& local, cagex::CoordinateKind kind,
                      const cagex::CoordinateOptions& coord_options, const cagex::FitOptions& fit);
   const cagex::LocalCageOptions& GetLocalCageOptions() const { return this->Local; }
