@@ -56,7 +56,6 @@ std::vector<double> list_of(const char* s) {
 }
 
 int main(int argc, char** argv) {
-  bool quick = false;
   std::vector<double> parts_list{3, 4, 6, 8}, blends{0.015, 0.03, 0.06, 0.1}, anchors{cagex::LocalCageOptions{}.anchor},
       margins{cagex::LocalCageOptions{}.margin};
   std::vector<cagex::CoordinateKind> kinds{cagex::CoordinateKind::MeanValue, cagex::CoordinateKind::Green};
@@ -64,7 +63,7 @@ int main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     const char* v = i + 1 < argc ? argv[i + 1] : "";
-    if (a == "--quick") quick = true, parts_list = {6}, blends = {0.05}, max_poses = 1;
+    if (a == "--quick") parts_list = {6}, blends = {0.05}, max_poses = 1;
     else if (a == "--parts") parts_list = list_of(v), ++i;
     else if (a == "--blends") blends = list_of(v), ++i;
     else if (a == "--anchors") anchors = list_of(v), ++i;

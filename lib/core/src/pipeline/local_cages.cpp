@@ -548,8 +548,8 @@ LocalCages fit_local_cages(const SurfaceMesh& S0, const Eigen::MatrixX3d& S1, co
       std::vector<int> inside;
       for (int v = 0; v < ns; ++v) {
         if (seg.part[v] == p) continue;
-        const Eigen::Vector3d u = E.transpose() * S0.V.row(v).transpose();
-        if (((u - L.centre).cwiseAbs() - L.half).maxCoeff() < 0) inside.push_back(v);
+        const Eigen::Vector3d w = E.transpose() * S0.V.row(v).transpose();
+        if (((w - L.centre).cwiseAbs() - L.half).maxCoeff() < 0) inside.push_back(v);
       }
       if (!inside.empty()) {
         const std::vector<char> near =
