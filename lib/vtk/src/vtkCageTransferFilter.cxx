@@ -26,9 +26,7 @@ int vtkCageTransferFilter::FillInputPortInformation(int port, vtkInformation* in
 void vtkCageTransferFilter::SetLocalCages(const cagex::LocalCageOptions& local, cagex::CoordinateKind kind,
                                           const cagex::CoordinateOptions& coord_options,
                                           const cagex::FitOptions& fit) {
-  const bool same = local.enabled == this->Local.enabled && local.parts == this->Local.parts &&
-                    local.blend == this->Local.blend && local.anchor == this->Local.anchor &&
-                    local.margin == this->Local.margin &&
+  const bool same = local == this->Local &&
                     (!local.enabled || (kind == this->Kind && coord_options == this->CoordOptions && fit == this->Fit));
   this->Local = local;
   this->Kind = kind;

@@ -563,13 +563,12 @@ LocalCages fit_local_cages(const SurfaceMesh& S0, const Eigen::MatrixX3d& S1, co
     const CageCoordinates cp = compute_coordinates(kind, P0, L.rest, coord_options, progress);
     const CageFitter fitter(cp, L.rest, P0, fit, progress);
     L.deformed = fitter.fit(P1, {}, progress).deformed_cage_V;
-    // Judged on the part's own points, as the global fit is.
-    if (fit_rows.size() == src[p].size()) {
-      rep.local_residual_relative = rms_distance(transfer(cp, L.rest, L.deformed), P1) / s1_diag;
-    } else {
-      const Eigen::MatrixX3d Q0 = rows_of(S0.V, src[p]), Q1 = rows_of(S1, src[p]);
-      const CageCoordinates cq = compute_coordinates(kind, Q0, L.rest, coord_options, progress);
-      rep.local_residual_relative = rms_distance(transfer(cq, L.rest, L.deformed), Q1) / s1_diag;
+    // Judged on the part's own points (the first rows of the fit set), as
+    // the global fit is.
+    {
+      const Eigen::Index own = static_cast<Eigen::Index>(src[p].size());
+      rep.local_residual_relative =
+          rms_distance(transfer(cp, L.rest, L.deformed).topRows(own), P1.topRows(own)) / s1_diag;
     }
     if (rep.local_residual_relative >= rep.global_residual_relative) {
       rep.note = "its local cage fits it no better than the global cage";

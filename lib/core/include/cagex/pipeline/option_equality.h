@@ -8,6 +8,7 @@
 #include "cagex/cage/cage_builder.h"
 #include "cagex/fit/cage_fit.h"
 #include "cagex/coordinates/coordinates.h"
+#include "cagex/pipeline/local_cages.h"
 #include "cagex/shape/detail_optimization.h"
 #include "cagex/shape/interpolation.h"
 #include "cagex/shape/refinement.h"
@@ -28,6 +29,10 @@ inline bool operator==(const CoordinateOptions& a, const CoordinateOptions& b) {
 inline bool operator==(const FitOptions& a, const FitOptions& b) {
   return a.mode == b.mode && a.regularizer == b.regularizer && a.weight == b.weight &&
          a.max_iterations == b.max_iterations && a.tolerance == b.tolerance;
+}
+inline bool operator==(const LocalCageOptions& a, const LocalCageOptions& b) {
+  return a.enabled == b.enabled && a.parts == b.parts && a.blend == b.blend && a.margin == b.margin &&
+         a.anchor == b.anchor;
 }
 inline bool operator==(const DetailOptions& a, const DetailOptions& b) {
   return a.omega == b.omega && a.max_iterations == b.max_iterations &&
