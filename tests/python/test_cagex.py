@@ -401,9 +401,18 @@ class Stages(unittest.TestCase):
         T_ref, _, _ = cagex.refine_target(self.t0, mesh, check["inverted_faces"])
         self.assertTrue(same_bits(T_ref.V, ref.X))
         d = cagex.optimize_detail(self.t0, ref.X)
-        self.assertTrue(same_bits(d.X, r.targets[0].T_op.V))
         self.assertLessEqual(d.energy[-1], d.energy[0])
-        path = cagex.interpolate(self.t0, d.X, method="linear", frames=2)
+        # The stage: Eq. 5, then the input put back where it thinned or folded faces.
+        T_op, report, _ = cagex.optimize_target(self.t0, T_ref)
+        self.assertTrue(same_bits(T_op.V, r.targets[0].T_op.V))
+        self.assertEqual(report.guarded_faces, r.targets[0].detail.guarded_faces)
+        self.assertEqual(report.iterations, d.iterations)
+        # Without the guard only folds are mended: where Eq. 5 folded none, the stage is Eq. 5.
+        unguarded, unguarded_report, _ = cagex.optimize_target(self.t0, T_ref, area_guard=0)
+        self.assertEqual(unguarded_report.guarded_faces, 0)
+        if unguarded_report.reverted_vertices == 0:
+            self.assertTrue(same_bits(unguarded.V, d.X))
+        path = cagex.interpolate(self.t0, T_op.V, method="linear", frames=2)
         self.assertEqual(len(path.frames), 4)
         for a, b in zip(path.frames, r.targets[0].frames):
             self.assertTrue(same_bits(a, b))

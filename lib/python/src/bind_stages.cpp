@@ -325,7 +325,11 @@ T0's faces, RefineResult (its X moved into T_ref: empty), warnings).)doc");
       .def_readonly("detail_loss_mean_after", &DetailResult::detail_loss_mean_after)
       .def_readonly("detail_loss_max_after", &DetailResult::detail_loss_max_after)
       .def_readonly("seconds_factorize", &DetailResult::seconds_factorize)
-      .def_readonly("seconds_solve", &DetailResult::seconds_solve);
+      .def_readonly("seconds_solve", &DetailResult::seconds_solve)
+      .def_readonly("reverted_vertices", &DetailResult::reverted_vertices,
+                    "optimize_target: vertices given back (some of) the input's positions")
+      .def_readonly("guarded_faces", &DetailResult::guarded_faces,
+                    "optimize_target: faces Eq. 5 pushed out of the area guard's band");
   {
     const DetailOptions d;
     m.def(
@@ -343,6 +347,20 @@ T0's faces, RefineResult (its X moved into T_ref: empty), warnings).)doc");
 min_x sum_v (||(L x)_v|| - ||delta_v(x0)||)^2 + omega^2 ||x - x1||^2 with
 x0 = T0 (Mesh, gives L), x1 = T1 (M, 3); omega dimensionless. DetailResult.)doc");
   }
+  m.def(
+      "optimize_target",
+      [](const SurfaceMesh& T0, const SurfaceMesh& T1, double area_guard, py::object progress) {
+        DetailOptions o;
+        o.area_guard = area_guard;
+        DetailStage s = call_long(progress, [&](Progress* p) { return optimize_target(T0, T1, o, p); });
+        return py::make_tuple(std::move(s.T_op), std::move(s.detail), s.warnings);
+      },
+      "T0"_a, "T1"_a, "area_guard"_a = DetailOptions{}.area_guard, "progress"_a = py::none(), R"doc(
+The detail stage of the run with its default options: Eq. 5 from T1 (Mesh:
+T_ref or T1), then the input's positions put back around the faces Eq. 5
+folded or pushed out of +-area_guard in log2 area change (0: folds only).
+(T_op Mesh with T1's faces, DetailResult (its X moved into T_op: empty),
+warnings).)doc");
   m.def(
       "detail_loss", [](const SurfaceMesh& T0, const Eigen::MatrixX3d& X) { return detail_loss(T0, X); }, "T0"_a,
       "X"_a, "(M,) | ||(L X)_v|| - ||(L T0)_v|| | per vertex, model units");

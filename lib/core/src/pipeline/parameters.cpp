@@ -283,6 +283,12 @@ std::vector<ParameterInfo> make_table() {
       info(Stage::Detail, "detail.relative_tolerance", "--detail-tolerance", "Tolerance",
            Type::Double, "Stop when the energy of Eq. 5 falls by less than this fraction"),
       0.0, 1.0, [](auto& p) -> auto& { return p.detail.relative_tolerance; })));
+  t.push_back(not_in_panel(number<double>(
+      info(Stage::Detail, "detail.area_guard", "--detail-area-guard", "Area guard", Type::Double,
+           "Put the input's positions back around faces that Eq. 5 pushed out of +-this band of"
+           " log2(area / T0's area) while its input had them inside (issue 15's limbs); 0: only"
+           " around faces it folds"),
+      0.0, 10.0, [](auto& p) -> auto& { return p.detail.area_guard; })));
   // Interpolation (paper Sec. 3.4, Eq. 6).
   t.push_back(number<int>(
       info(Stage::Interpolation, "interpolation.frames", "--frames", "Frames", Type::Int,

@@ -11,6 +11,7 @@
 #include "cagex/mesh/error.h"
 #include "cagex/pipeline/parameters.h"
 #include "cagex/pipeline/study.h"
+#include "cagex/quality/folds.h"
 #include "sequence_stage.h"
 
 namespace cagex {
@@ -129,30 +130,240 @@ int folds_where_the_cage_intersects(const CageCoordinates& coords, const Cage& c
   return count;
 }
 
-// The vertices of the given faces grown by `rings` rings (through shared
-// faces), sorted.
-std::vector<int> grown_vertices(const SurfaceMesh& mesh, const std::vector<int>& faces, int rings) {
-  const int nv = mesh.num_vertices();
+// Eq. 5 restores detail magnitudes, and on the way it can fold a face that
+// its input (T_ref or T1) had not folded (horse -> camel pose 01: one of
+// 43814 after a fold-free T_ref) or thin one: it pushed 31-809 faces per
+// Sumner pose out of log2 area change +-0.5 against T0 where its input had
+// them inside, and on the bundled example it took 4 leg faces from about
+// -0.4 to -0.6 (issue 15). Its moves are small (a few thousandths of the
+// diagonal), so around the faces it made bad (a new fold, or a face pushed
+// out of +-guard; guard 0: folds only) the input's positions are put back:
+// ring by ring (1 to 3), on every connected piece of the region on its own,
+// on the bad faces' corners and `rings` rings around them, blended out over
+// kTaper more rings (a hard edge thins the faces across it). A piece is kept
+// when that lowers the cost of the faces whose verdict it can change (a fold
+// costs 1, a face out of the band its distance from it in log2, whether or
+// not the input had them, so that putting the input back does not undo what
+// Eq. 5 mended). Verdicts are judged locally (the fold test of folds.h
+// depends on a face's vertex neighbourhood alone; its inside-out test of
+// whole closed components does not apply to a piece). X: T_op's positions,
+// folded: its inverted faces (both updated); d: reverted_vertices and
+// guarded_faces.
+void put_back_where_eq5_harms(const SurfaceMesh& T0, const Eigen::MatrixX3d& input, double guard,
+                              Eigen::MatrixX3d& X, std::vector<int>& folded, DetailResult& d) {
+  constexpr int kTaper = 2;
+  const int nv = T0.num_vertices(), nf = T0.num_faces();
+  const double diag = bounding_box_diagonal(T0.V);
+  const double tiny = 1e-14 * diag * diag;
+  std::vector<double> rest_area(static_cast<std::size_t>(nf));
+  for (int f = 0; f < nf; ++f)
+    rest_area[static_cast<std::size_t>(f)] = face_vector_area(T0.V, T0.face(f)).norm();
+  // As face_area_log2_ratio.
+  auto log2_area = [&](const Eigen::MatrixX3d& Y, int f) {
+    const double a0 = rest_area[static_cast<std::size_t>(f)];
+    return a0 > tiny ? std::log2(std::max(face_vector_area(Y, T0.face(f)).norm(), tiny) / a0) : 0.0;
+  };
+  auto out_of_band = [&](double a) { return guard > 0 && std::abs(a) > guard; };
+  auto cost_of = [&](bool inverted, double a) {
+    return (inverted ? 1.0 : 0.0) + (guard > 0 ? std::max(0.0, std::abs(a) - guard) : 0.0);
+  };
   std::vector<std::vector<int>> around(static_cast<std::size_t>(nv));
-  for (int f = 0; f < mesh.num_faces(); ++f)
-    for (int v : mesh.face(f)) around[v].push_back(f);
-  std::vector<char> in(static_cast<std::size_t>(nv), 0);
-  std::vector<int> frontier;
-  for (int f : faces)
-    for (int v : mesh.face(f))
-      if (!in[v]) in[v] = 1, frontier.push_back(v);
-  std::vector<int> all = frontier;
-  for (int r = 0; r < rings; ++r) {
-    std::vector<int> next;
-    for (int v : frontier)
-      for (int f : around[v])
-        for (int u : mesh.face(f))
-          if (!in[u]) in[u] = 1, next.push_back(u);
-    all.insert(all.end(), next.begin(), next.end());
-    frontier = std::move(next);
+  for (int f = 0; f < nf; ++f)
+    for (int v : T0.face(f)) around[static_cast<std::size_t>(v)].push_back(f);
+  // The faces with a corner in `vertices` (sorted, unique).
+  std::vector<char> mark(static_cast<std::size_t>(nf), 0);
+  auto faces_at = [&](const std::vector<int>& vertices) {
+    std::vector<int> out;
+    for (int v : vertices)
+      for (int f : around[static_cast<std::size_t>(v)])
+        if (!mark[static_cast<std::size_t>(f)])
+          mark[static_cast<std::size_t>(f)] = 1, out.push_back(f);
+    for (int f : out) mark[static_cast<std::size_t>(f)] = 0;
+    std::sort(out.begin(), out.end());
+    return out;
+  };
+  auto corners_of = [&](const std::vector<int>& faces) {
+    std::vector<char> in(static_cast<std::size_t>(nv), 0);
+    std::vector<int> out;
+    for (int f : faces)
+      for (int v : T0.face(f))
+        if (!in[static_cast<std::size_t>(v)]) in[static_cast<std::size_t>(v)] = 1, out.push_back(v);
+    return out;
+  };
+  // Fold verdicts of `faces` (sorted) under Y, on the submesh of the faces
+  // around them (every face sharing a corner with one of them).
+  auto inverted_among = [&](const std::vector<int>& faces, const Eigen::MatrixX3d& Y) {
+    std::vector<char> verdict(faces.size(), 0);
+    if (faces.empty()) return verdict;
+    const std::vector<int> near = faces_at(corners_of(faces));
+    std::vector<int> local(static_cast<std::size_t>(nv), -1), global;
+    SurfaceMesh piece;
+    std::vector<int> corners;
+    for (int f : near) {
+      corners.clear();
+      for (int v : T0.face(f)) {
+        if (local[static_cast<std::size_t>(v)] < 0)
+          local[static_cast<std::size_t>(v)] = static_cast<int>(global.size()), global.push_back(v);
+        corners.push_back(local[static_cast<std::size_t>(v)]);
+      }
+      piece.add_face(corners);
+    }
+    piece.V.resize(static_cast<Eigen::Index>(global.size()), 3);
+    Eigen::MatrixX3d B(piece.V.rows(), 3);
+    for (std::size_t k = 0; k < global.size(); ++k) {
+      piece.V.row(static_cast<Eigen::Index>(k)) = T0.V.row(global[k]);
+      B.row(static_cast<Eigen::Index>(k)) = Y.row(global[k]);
+    }
+    std::vector<char> bad(near.size(), 0);
+    for (int f : inverted_faces(piece, B)) bad[static_cast<std::size_t>(f)] = 1;
+    for (std::size_t i = 0, j = 0; i < faces.size(); ++i) {
+      while (near[j] < faces[i]) ++j;
+      verdict[i] = bad[j];
+    }
+    return verdict;
+  };
+  // The input's verdicts: its areas now, its folds where they are asked.
+  std::vector<double> input_area(static_cast<std::size_t>(guard > 0 ? nf : 0));
+  for (std::size_t f = 0; f < input_area.size(); ++f)
+    input_area[f] = log2_area(input, static_cast<int>(f));
+  std::vector<signed char> input_inverted(static_cast<std::size_t>(nf), -1);  // -1: not judged yet
+  auto judge_input = [&](const std::vector<int>& faces) {
+    std::vector<int> ask;
+    for (int f : faces)
+      if (input_inverted[static_cast<std::size_t>(f)] < 0) ask.push_back(f);
+    const std::vector<char> v = inverted_among(ask, input);
+    for (std::size_t i = 0; i < ask.size(); ++i)
+      input_inverted[static_cast<std::size_t>(ask[i])] = v[i];
+  };
+  // The current state: T_op's folds and areas.
+  std::vector<char> inverted(static_cast<std::size_t>(nf), 0);
+  for (int f : folded) inverted[static_cast<std::size_t>(f)] = 1;
+  std::vector<double> area(static_cast<std::size_t>(guard > 0 ? nf : 0));
+  for (std::size_t f = 0; f < area.size(); ++f) area[f] = log2_area(X, static_cast<int>(f));
+  judge_input(folded);
+  // New: a fold the input has not, or a face out of the band the input has inside.
+  auto is_new = [&](int f, bool inv, double a) {
+    const std::size_t i = static_cast<std::size_t>(f);
+    return (inv && input_inverted[i] == 0) || (out_of_band(a) && !out_of_band(input_area[i]));
+  };
+  auto added_now = [&] {
+    std::vector<int> out;
+    for (int f = 0; f < nf; ++f)
+      if (is_new(f, inverted[static_cast<std::size_t>(f)],
+                 guard > 0 ? area[static_cast<std::size_t>(f)] : 0.0))
+        out.push_back(f);
+    return out;
+  };
+  std::vector<int> added = added_now();
+  for (int f : added)
+    if (out_of_band(area[static_cast<std::size_t>(f)]) &&
+        !out_of_band(input_area[static_cast<std::size_t>(f)]))
+      ++d.guarded_faces;
+  std::vector<char> reverted(static_cast<std::size_t>(nv), 0);
+  bool moved = false;
+  for (int rings = 1; rings <= 3 && !added.empty(); ++rings) {
+    // Ring distance from the bad faces' corners, up to rings + kTaper.
+    std::vector<int> ring(static_cast<std::size_t>(nv), -1);
+    std::vector<int> frontier = corners_of(added), region;
+    for (int v : frontier) ring[static_cast<std::size_t>(v)] = 0;
+    region = frontier;
+    for (int r = 1; r <= rings + kTaper; ++r) {
+      std::vector<int> next;
+      for (int v : frontier)
+        for (int f : around[static_cast<std::size_t>(v)])
+          for (int u : T0.face(f))
+            if (ring[static_cast<std::size_t>(u)] < 0)
+              ring[static_cast<std::size_t>(u)] = r, next.push_back(u);
+      region.insert(region.end(), next.begin(), next.end());
+      frontier = std::move(next);
+    }
+    auto share = [&](int v) {  // how much of the input's position v takes
+      const int r = ring[static_cast<std::size_t>(v)];
+      return r <= rings ? 1.0 : 1.0 - static_cast<double>(r - rings) / (kTaper + 1);
+    };
+    // The connected pieces of the vertices that move.
+    std::vector<int> piece_of(static_cast<std::size_t>(nv), -1);
+    std::vector<std::vector<int>> pieces;
+    for (int seed : region) {
+      if (piece_of[static_cast<std::size_t>(seed)] >= 0 || !(share(seed) > 0)) continue;
+      const int id = static_cast<int>(pieces.size());
+      pieces.emplace_back();
+      std::vector<int> stack{seed};
+      piece_of[static_cast<std::size_t>(seed)] = id;
+      while (!stack.empty()) {
+        const int v = stack.back();
+        stack.pop_back();
+        pieces.back().push_back(v);
+        for (int f : around[static_cast<std::size_t>(v)])
+          for (int u : T0.face(f))
+            if (ring[static_cast<std::size_t>(u)] >= 0 &&
+                piece_of[static_cast<std::size_t>(u)] < 0 && share(u) > 0)
+              piece_of[static_cast<std::size_t>(u)] = id, stack.push_back(u);
+      }
+    }
+    auto put_back = [&](Eigen::MatrixX3d& Y, const std::vector<int>& piece) {
+      for (int v : piece) {
+        const double t = share(v);
+        Y.row(v) = (1.0 - t) * X.row(v) + t * input.row(v);
+      }
+    };
+    // The faces whose verdict a piece can change: those with a corner within
+    // one ring of it.
+    auto judged_of = [&](const std::vector<int>& piece) {
+      return faces_at(corners_of(faces_at(piece)));
+    };
+    Eigen::MatrixX3d trial = X;
+    std::vector<std::vector<int>> judged(pieces.size());
+    std::vector<int> all_judged;
+    for (std::size_t k = 0; k < pieces.size(); ++k) {
+      put_back(trial, pieces[k]);
+      judged[k] = judged_of(pieces[k]);
+      all_judged.insert(all_judged.end(), judged[k].begin(), judged[k].end());
+    }
+    std::sort(all_judged.begin(), all_judged.end());
+    all_judged.erase(std::unique(all_judged.begin(), all_judged.end()), all_judged.end());
+    const std::vector<char> trial_inv = inverted_among(all_judged, trial);
+    auto position = [&](int f) {
+      return static_cast<std::size_t>(std::lower_bound(all_judged.begin(), all_judged.end(), f) -
+                                      all_judged.begin());
+    };
+    Eigen::MatrixX3d Y = X;
+    std::vector<int> changed;
+    for (std::size_t k = 0; k < pieces.size(); ++k) {
+      double now = 0, then = 0;
+      for (int f : judged[k]) {
+        now += cost_of(inverted[static_cast<std::size_t>(f)],
+                       guard > 0 ? area[static_cast<std::size_t>(f)] : 0.0);
+        then += cost_of(trial_inv[position(f)], guard > 0 ? log2_area(trial, f) : 0.0);
+      }
+      if (!(then < now)) continue;
+      put_back(Y, pieces[k]);
+      for (int v : pieces[k]) reverted[static_cast<std::size_t>(v)] = 1;
+      changed.insert(changed.end(), judged[k].begin(), judged[k].end());
+    }
+    if (changed.empty()) continue;
+    X = std::move(Y);
+    moved = true;
+    std::sort(changed.begin(), changed.end());
+    changed.erase(std::unique(changed.begin(), changed.end()), changed.end());
+    const std::vector<char> now_inv = inverted_among(changed, X);
+    for (std::size_t i = 0; i < changed.size(); ++i) {
+      const std::size_t f = static_cast<std::size_t>(changed[i]);
+      inverted[f] = now_inv[i];
+      if (guard > 0) area[f] = log2_area(X, changed[i]);
+    }
+    std::vector<int> now_folded;
+    for (int f = 0; f < nf; ++f)
+      if (inverted[static_cast<std::size_t>(f)]) now_folded.push_back(f);
+    judge_input(now_folded);
+    added = added_now();
   }
-  std::sort(all.begin(), all.end());
-  return all;
+  d.reverted_vertices = static_cast<int>(std::count(reverted.begin(), reverted.end(), 1));
+  if (moved) {
+    folded.clear();
+    for (int f = 0; f < nf; ++f)
+      if (inverted[static_cast<std::size_t>(f)]) folded.push_back(f);
+  }
 }
 
 }  // namespace
@@ -226,50 +437,28 @@ DetailStage optimize_target(const SurfaceMesh& T0, const SurfaceMesh& T1,
   return optimize_target(T0, T1, DetailOptimizer(T0, options, progress), {}, progress);
 }
 
-DetailStage optimize_target(const SurfaceMesh& T0, const SurfaceMesh& T1, const DetailOptimizer& optimizer,
-                            const Eigen::MatrixX3d& warm_start, Progress* progress) {
+DetailStage optimize_target(const SurfaceMesh& T0, const SurfaceMesh& T1,
+                            const DetailOptimizer& optimizer, const Eigen::MatrixX3d& warm_start,
+                            Progress* progress) {
   DetailStage st;
   st.detail = optimizer.optimize(T1.V, warm_start, progress);
   st.T_op = with_positions(T1, st.detail.X);
   st.detail.X.resize(0, 3);
   std::vector<int> folded = inverted_faces(T0, st.T_op.V);
+  put_back_where_eq5_harms(T0, T1.V, optimizer.options().area_guard, st.T_op.V, folded, st.detail);
   if (!folded.empty()) {
-    // Eq. 5 can fold faces that its input (T_ref or T1) did not have folded
-    // (horse -> camel pose 01: one of 43814 after a fold-free T_ref). Its
-    // moves are small (a few thousandths of the diagonal), so around such
-    // faces the input's positions are put back, the region grown ring by
-    // ring while that removes more of them.
     const std::vector<int> before = inverted_faces(T0, T1.V);
-    std::vector<char> was(static_cast<std::size_t>(T0.num_faces()), 0);
-    for (int f : before) was[f] = 1;
-    auto added_of = [&](const std::vector<int>& now) {
-      std::vector<int> added;
-      for (int f : now)
-        if (!was[f]) added.push_back(f);
-      return added;
-    };
-    std::vector<int> added = added_of(folded);
-    for (int rings = 1; rings <= 3 && !added.empty(); ++rings) {
-      const std::vector<int> region = grown_vertices(T0, added, rings);
-      Eigen::MatrixX3d X = st.T_op.V;
-      for (int v : region) X.row(v) = T1.V.row(v);
-      std::vector<int> now = inverted_faces(T0, X);
-      std::vector<int> now_added = added_of(now);
-      if (now_added.size() < added.size()) {
-        st.T_op.V = std::move(X);
-        st.detail.reverted_vertices = static_cast<int>(region.size());
-        folded = std::move(now);
-        added = std::move(now_added);
-      }
-    }
-    if (!folded.empty()) {
-      std::string w = std::to_string(folded.size()) + " of " + std::to_string(T0.num_faces()) +
-                      " faces of T_op are inverted relative to T0";
-      if (!added.empty())
-        w += ", " + std::to_string(added.size()) + " more than in its input (" +
-             std::to_string(before.size()) + "): --no-optimize keeps the input as the result";
-      st.warnings.push_back(w);
-    }
+    std::vector<char> was_inverted(static_cast<std::size_t>(T0.num_faces()), 0);
+    for (int f : before) was_inverted[static_cast<std::size_t>(f)] = 1;
+    const auto more = std::count_if(folded.begin(), folded.end(), [&](int f) {
+      return !was_inverted[static_cast<std::size_t>(f)];
+    });
+    std::string w = std::to_string(folded.size()) + " of " + std::to_string(T0.num_faces()) +
+                    " faces of T_op are inverted relative to T0";
+    if (more > 0)
+      w += ", " + std::to_string(more) + " more than in its input (" + std::to_string(before.size()) +
+           "): --no-optimize keeps the input as the result";
+    st.warnings.push_back(w);
   }
   st.inverted_faces = static_cast<int>(folded.size());
   if (!st.detail.converged) {

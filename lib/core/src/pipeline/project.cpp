@@ -395,6 +395,7 @@ json metrics_json(const PipelineParams& params, const PipelineResult& r) {
                         {"energy", d.energy},
                         {"inverted_faces", t.T_op_inverted_faces},
                         {"reverted_vertices", d.reverted_vertices},
+                        {"area_guarded_faces", d.guarded_faces},
                         {"detail_loss_mean_before", d.detail_loss_mean_before},
                         {"detail_loss_max_before", d.detail_loss_max_before},
                         {"detail_loss_mean_after", d.detail_loss_mean_after},

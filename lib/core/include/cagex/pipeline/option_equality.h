@@ -38,7 +38,7 @@ inline bool operator==(const DetailOptions& a, const DetailOptions& b) {
   return a.omega == b.omega && a.max_iterations == b.max_iterations &&
          a.relative_tolerance == b.relative_tolerance && a.tiny_fraction == b.tiny_fraction &&
          a.flip_fallback == b.flip_fallback && a.extrapolation == b.extrapolation &&
-         a.laplacian.clamp_fraction == b.laplacian.clamp_fraction;
+         a.area_guard == b.area_guard && a.laplacian.clamp_fraction == b.laplacian.clamp_fraction;
 }
 inline bool operator==(const RefineOptions& a, const RefineOptions& b) {
   return a.weight == b.weight && a.max_iterations == b.max_iterations &&

@@ -45,6 +45,12 @@ struct DetailOptions {
   // After each alternation step, try x + beta (x - x_prev) (beta adapted
   // between 0.25 and 8) and keep it only if the energy is lower.
   bool extrapolation = true;
+  // The pipeline's guard after Eq. 5 (optimize_target): around faces that
+  // Eq. 5 pushed out of +-area_guard in log2(area / T0's area) while its
+  // input had them inside, the input's positions are put back (as around
+  // the faces it folds). 0.5 is issue 15's band for "keeps its thickness";
+  // 0: folds alone.
+  double area_guard = 0.5;
   LaplacianOptions laplacian;
 };
 
@@ -61,6 +67,9 @@ struct DetailResult {
   // Set by the pipeline's optimize_target: vertices put back at their input
   // positions around faces that Eq. 5 folded and its input had not.
   int reverted_vertices = 0;
+  // Set by optimize_target: faces that Eq. 5 pushed out of the area guard's
+  // band (before the input's positions were put back around them).
+  int guarded_faces = 0;
 };
 
 // T0  rest target (its faces and positions define L and r).
