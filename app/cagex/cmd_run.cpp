@@ -224,7 +224,9 @@ void run(const RunArgs& a, CLI::App* sub) {
       os << "; sequence of " << result.sequence.frames << " frames, " << 1.0 / result.sequence.seconds_per_frame
          << " frames/s, temporal coherence (output / source acceleration) "
          << result.sequence.targets[0].coherence.ratio
-         << (params.local_cages.enabled ? " (global cage: local cages are for single poses)" : "");
+         << (params.local_cages.enabled && !result.targets.empty() && result.targets[0].local
+                 ? " (local cages: the parts of frame " + std::to_string(result.local_cages_frame) + ")"
+                 : std::string());
     if (result.sequence.frames > 0 && !result.sequence.targets[0].reference_error.empty()) {
       double sum = 0.0;
       for (const auto& e : result.sequence.targets[0].reference_error) sum += e.rms;

@@ -240,8 +240,11 @@ g = json.load(open(sys.argv[2]))["targets"][0]
 assert "local_cages" not in g, g.get("local_cages")
 # Measured: the local cages lower the example's error (0.0300 -> 0.0256).
 assert t["reference_optimized"]["rms"] < 0.9 * g["reference_optimized"]["rms"], (t["reference_optimized"], g["reference_optimized"])
+assert lc["decided_on_frame"] == 0, lc
+# A source sequence (the gallop, then the rest pose): the parts are decided on
+# the frame furthest from S0, the gallop, frame 0, so they are the single pose's.
 s = json.load(open(sys.argv[3]))["targets"][0]["local_cages"]
-assert s["applied"] is False and "source sequence" in s["reason"], s
+assert s["applied"] and s["decided_on_frame"] == 0 and s["caged_parts"] == lc["caged_parts"], s
 print("ok: local cages", lc["parts"], "parts,", lc["caged_parts"], "caged, T_op error", t["reference_optimized"]["rms"],
       "against", g["reference_optimized"]["rms"], "with the global cage")
 PY

@@ -12,6 +12,7 @@
 #include <cstdio>
 
 #include "cagex/coordinates/coordinates.h"
+#include "cagex/fit/transfer.h"
 #include "cagex/mesh/error.h"
 #include "cagex/pipeline/parameters.h"
 #include "cagex/quality/distortion.h"
@@ -402,6 +403,81 @@ TEST(LocalCages, TheGradientBlendOfMapsThatAgreeIsThatMap) {
   // A mismatched T1 is refused.
   EXPECT_THROW(blend_local_cages(c.local, other.topRows(10)), Error);
   EXPECT_THROW(make_gradient_blend(c.T0, 0.0), Error);
+}
+
+// A source sequence (the bar bending 15, 30, 45 and 30 degrees): the parts
+// are decided once, on the frame furthest from S0 (45 degrees), and every
+// frame keeps them (the same caged part and weights), its box fitted to that
+// frame; every bent frame is closer to its answer than the global cage's, and
+// the deciding frame is its single pose's run (MVC: the same linear fit).
+TEST(LocalCages, ASourceSequenceKeepsThePartsOfItsFurthestFrame) {
+  const BarCase c;
+  const double angles[] = {kPi / 12, kPi / 6, kPi / 4, kPi / 6};
+  PipelineInputs in = c.in;
+  in.references.clear();
+  for (double a : angles) {
+    in.s1_frames.push_back(bend(c.in.s0.V, 2.0, a));
+    SurfaceMesh answer = c.in.t0[0];
+    answer.V = bend(c.in.t0[0].V, 2.0, a);
+    in.sequence_references.push_back(answer.V);
+  }
+  in.s1.V = in.s1_frames[0];
+  in.references = {c.in.t0[0]};
+  in.references[0].V = in.sequence_references[0];
+  const PipelineResult local = run_pipeline(in, bar_params(CoordinateKind::MeanValue, true));
+  const PipelineResult global = run_pipeline(in, bar_params(CoordinateKind::MeanValue, false));
+  EXPECT_EQ(local.local_cages_frame, 2);
+  ASSERT_TRUE(local.targets[0].local);
+  EXPECT_EQ(local.targets[0].local_cages.caged_parts, 1);
+  const auto& le = local.sequence.targets[0].reference_error;
+  const auto& ge = global.sequence.targets[0].reference_error;
+  ASSERT_EQ(le.size(), 4u);
+  ASSERT_EQ(ge.size(), 4u);
+  for (std::size_t f = 0; f < 4; ++f) {
+    std::printf("frame %zu: error %.4f with the local cages, %.4f with the global cage\n", f, le[f].rms, ge[f].rms);
+    EXPECT_LT(le[f].rms, 0.8 * ge[f].rms) << "frame " << f;
+  }
+  // The deciding frame alone.
+  PipelineInputs one = c.in;
+  one.s1.V = in.s1_frames[2];
+  one.references = {c.in.t0[0]};
+  one.references[0].V = in.sequence_references[2];
+  const PipelineResult alone = run_pipeline(one, bar_params(CoordinateKind::MeanValue, true));
+  EXPECT_EQ(alone.local_cages_frame, 0);
+  const double diag = bounding_box_diagonal(c.in.t0[0].V);
+  EXPECT_LT((local.sequence.targets[0].frames[2] - alone.targets[0].T1.V).cwiseAbs().maxCoeff(), 1e-10 * diag);
+  EXPECT_EQ(metrics_json(bar_params(CoordinateKind::MeanValue, true), local)["targets"][0]["local_cages"]
+                ["decided_on_frame"],
+            2);
+}
+
+// The rig posed on its deciding pose is fit_local_cages, to the bit; posed
+// on another pose it keeps the weights and fits the boxes to that pose.
+TEST(LocalCages, ARigPosedOnItsDecidingPoseIsFitLocalCages) {
+  const BarCase c;
+  const PipelineResult r = run_pipeline(c.in, bar_params(CoordinateKind::MeanValue, false));
+  const CageCoordinates cs = compute_coordinates(CoordinateKind::MeanValue, r.S0_aligned.V, r.cage);
+  const CageCoordinates ct = compute_coordinates(CoordinateKind::MeanValue, c.in.t0[0].V, r.cage);
+  const Eigen::MatrixX3d T1g = transfer(ct, r.cage, r.deformed_cage_V);
+  const LocalCageOptions o = bar_params(CoordinateKind::MeanValue, true).local_cages;
+  const RigidSegmentation seg = segment_rigid_parts(r.S0_aligned, r.S1_aligned.V, o.parts);
+  const LocalCages once = fit_local_cages(r.S0_aligned, r.S1_aligned.V, seg, cs, r.cage, r.deformed_cage_V,
+                                          c.in.t0[0], T1g, CoordinateKind::MeanValue, {}, {}, o);
+  const LocalCageRig rig(r.S0_aligned, r.S1_aligned.V, seg, cs, r.cage, r.deformed_cage_V, c.in.t0[0],
+                         CoordinateKind::MeanValue, {}, {}, o);
+  const LocalCages posed = rig.pose(r.S1_aligned.V, T1g);
+  ASSERT_EQ(once.caged_parts, 1);
+  ASSERT_EQ(posed.caged_parts, 1);
+  EXPECT_TRUE((blend_local_cages(posed, T1g).array() == blend_local_cages(once, T1g).array()).all());
+  EXPECT_TRUE((rig.decided(T1g).positions[0].array() == once.positions[0].array()).all());
+  // Another pose: the same weights, the box moved less (a smaller bend).
+  const Eigen::MatrixX3d S1b = bend(r.S0_aligned.V, 2.0, kPi / 8);
+  const LocalCages other = rig.pose(S1b, T1g);
+  EXPECT_TRUE((other.weights.array() == once.weights.array()).all());
+  const double moved = (once.deformed_cages[0].V - once.rest_cages[0].V).norm();
+  const double moved_b = (other.deformed_cages[0].V - other.rest_cages[0].V).norm();
+  EXPECT_LT(moved_b, 0.7 * moved);
+  EXPECT_THROW(rig.pose(S1b.topRows(10), T1g), Error);
 }
 
 }  // namespace

@@ -37,7 +37,9 @@ TEST(SequenceRefinement, EveryFrameIsRefinedWithOneFactorisationAndFrameZeroIsTh
   in.s1.V = in.s1_frames[0];
   cagex::PipelineParams params;
   params.interpolation.frames = 0;
-  params.local_cages.enabled = false;  // single poses only: frame 0 alone must use the global cage too
+  // The global cage: a sequence decides its local cages on its furthest
+  // frame, so its frames would not be their single poses' runs.
+  params.local_cages.enabled = false;
   params.optimize = false;
   const cagex::SurfaceMesh& T0 = in.t0[0];
 

@@ -88,7 +88,9 @@ cagex::PipelineParams small_params(cagex::CoordinateKind kind, bool optimize) {
   p.align.mode = cagex::AlignMode::None;
   p.optimize = optimize;
   p.interpolation.frames = 0;
-  p.local_cages.enabled = false;  // single poses only: a sequence's frames use the global cage
+  // The global cage: a sequence decides its local cages on its furthest
+  // frame, so its frames would not be their single poses' runs.
+  p.local_cages.enabled = false;
   return p;
 }
 

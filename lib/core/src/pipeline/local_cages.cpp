@@ -450,18 +450,42 @@ class GradientBlend {
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt_;
 };
 
-LocalCages fit_local_cages(const SurfaceMesh& S0, const Eigen::MatrixX3d& S1, const RigidSegmentation& seg,
+// One caged part: its box, the source rows it is fitted to (with their
+// coordinates and fitter, made once), the T0 rows it moves (with their
+// coordinates), and its deformed box on the deciding pose.
+struct LocalCageRig::Box {
+  int part = 0;
+  Cage rest;
+  std::vector<int> fit_rows;
+  std::unique_ptr<CageCoordinates> coords;  // of the fit rows (the fitter refers to it)
+  std::unique_ptr<CageFitter> fitter;
+  Eigen::MatrixX3d deformed;  // fitted to the deciding pose
+  std::vector<int> rows;      // T0 rows it moves
+  std::unique_ptr<CageCoordinates> target_coords;  // of those rows (null: none)
+};
+
+struct LocalCageRig::Impl {
+  int nt = 0, ns = 0;
+  LocalCages decided;  // the report and weights (positions and deformed cages: of the deciding pose)
+  std::vector<std::unique_ptr<Box>> boxes;
+  double build_seconds = 0;
+};
+
+LocalCageRig::~LocalCageRig() = default;
+
+LocalCageRig::LocalCageRig(const SurfaceMesh& S0, const Eigen::MatrixX3d& S1, const RigidSegmentation& seg,
                            const CageCoordinates& coords_s0, const Cage& cage, const Eigen::MatrixX3d& deformed_V,
-                           const SurfaceMesh& T0, const Eigen::MatrixX3d& T1_global, CoordinateKind kind,
-                           const CoordinateOptions& coord_options, const FitOptions& fit,
-                           const LocalCageOptions& options, Progress* progress) {
+                           const SurfaceMesh& T0, CoordinateKind kind, const CoordinateOptions& coord_options,
+                           const FitOptions& fit, const LocalCageOptions& options, Progress* progress)
+    : impl_(std::make_unique<Impl>()) {
   const double blend = options.blend;
   const auto start = std::chrono::steady_clock::now();
   const int ns = S0.num_vertices(), nt = T0.num_vertices();
+  impl_->ns = ns;
+  impl_->nt = nt;
   if (static_cast<int>(seg.part.size()) != ns || S1.rows() != ns)
     throw Error(ErrorKind::Mismatch, "local cages: the segmentation or S1 does not match S0");
-  if (T1_global.rows() != nt) throw Error(ErrorKind::Mismatch, "local cages: T1 does not match T0");
-  LocalCages out;
+  LocalCages& out = impl_->decided;
   out.parts.resize(static_cast<std::size_t>(seg.num_parts));
   const double s1_diag = std::max(diagonal(S1), 1e-300);
   if (!(blend > 0) || !std::isfinite(blend))
@@ -494,6 +518,7 @@ LocalCages fit_local_cages(const SurfaceMesh& S0, const Eigen::MatrixX3d& S1, co
     Eigen::MatrixX3d deformed;
     Eigen::Matrix3d E;
     Eigen::Vector3d centre, half;
+    std::unique_ptr<Box> box;
   };
   std::vector<Local> locals;
   for (int p = 0; p < seg.num_parts; ++p) {
@@ -560,9 +585,13 @@ LocalCages fit_local_cages(const SurfaceMesh& S0, const Eigen::MatrixX3d& S1, co
     }
     rep.fit_vertices = static_cast<int>(fit_rows.size());
     const Eigen::MatrixX3d P0 = rows_of(S0.V, fit_rows), P1 = rows_of(S1, fit_rows);
-    const CageCoordinates cp = compute_coordinates(kind, P0, L.rest, coord_options, progress);
-    const CageFitter fitter(cp, L.rest, P0, fit, progress);
-    L.deformed = fitter.fit(P1, {}, progress).deformed_cage_V;
+    L.box = std::make_unique<Box>();
+    Box& box = *L.box;
+    box.rest = L.rest;
+    box.coords = std::make_unique<CageCoordinates>(compute_coordinates(kind, P0, box.rest, coord_options, progress));
+    const CageCoordinates& cp = *box.coords;
+    box.fitter = std::make_unique<CageFitter>(cp, box.rest, P0, fit, progress);
+    L.deformed = box.fitter->fit(P1, {}, progress).deformed_cage_V;
     // Judged on the part's own points (the first rows of the fit set), as
     // the global fit is.
     {
@@ -576,6 +605,9 @@ LocalCages fit_local_cages(const SurfaceMesh& S0, const Eigen::MatrixX3d& S1, co
     }
     rep.caged = true;
     rep.cage_vertices = L.rest.num_vertices();
+    box.part = p;
+    box.fit_rows = std::move(fit_rows);
+    box.deformed = L.deformed;
     locals.push_back(std::move(L));
   }
   const int K = static_cast<int>(locals.size());
@@ -583,8 +615,8 @@ LocalCages fit_local_cages(const SurfaceMesh& S0, const Eigen::MatrixX3d& S1, co
   out.weights = Eigen::MatrixXd::Zero(nt, K + 1);
   out.weights.col(0).setOnes();
   if (K == 0) {
-    out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    return out;
+    impl_->build_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return;
   }
 
   // Memberships diffused on T0 by one implicit heat step,
@@ -620,11 +652,10 @@ LocalCages fit_local_cages(const SurfaceMesh& S0, const Eigen::MatrixX3d& S1, co
     }
   }
   D = D.cwiseMax(0.0).cwiseMin(1.0);
-  out.positions.reserve(static_cast<std::size_t>(K));
   for (int k = 0; k < K; ++k) {
     check_cancelled(progress, "local cages");
-    const Local& L = locals[k];
-    std::vector<int> rows;
+    Local& L = locals[k];
+    Box& box = *L.box;
     for (int v = 0; v < nt; ++v) {
       if (D(v, k) <= 1e-6) continue;
       // Depth inside the box along each axis, in falloff widths.
@@ -634,19 +665,15 @@ LocalCages fit_local_cages(const SurfaceMesh& S0, const Eigen::MatrixX3d& S1, co
       const double w = b * D(v, k);
       if (w <= 1e-6) continue;
       out.weights(v, k + 1) = w;
-      rows.push_back(v);
+      box.rows.push_back(v);
     }
-    Eigen::MatrixX3d X = T1_global;
-    if (!rows.empty()) {
-      const CageCoordinates ct = compute_coordinates(kind, rows_of(T0.V, rows), L.rest, coord_options, progress);
-      const Eigen::MatrixX3d Y = transfer(ct, L.rest, L.deformed);
-      for (std::size_t i = 0; i < rows.size(); ++i) X.row(rows[i]) = Y.row(static_cast<Eigen::Index>(i));
-    }
-    out.parts[L.part].target_weighted = static_cast<int>(
-        std::count_if(rows.begin(), rows.end(), [&](int v) { return out.weights(v, k + 1) >= 0.01; }));
-    out.positions.push_back(std::move(X));
+    if (!box.rows.empty())
+      box.target_coords = std::make_unique<CageCoordinates>(
+          compute_coordinates(kind, rows_of(T0.V, box.rows), box.rest, coord_options, progress));
+    out.parts[L.part].target_weighted = static_cast<int>(std::count_if(
+        box.rows.begin(), box.rows.end(), [&](int v) { return out.weights(v, k + 1) >= 0.01; }));
     out.rest_cages.push_back(L.rest);
-    out.deformed_cages.push_back({L.deformed, L.rest.F});
+    impl_->boxes.push_back(std::move(L.box));
   }
   // The global cage takes the rest (D's columns sum to at most 1 by the
   // maximum principle, the falloff only lowers them).
@@ -659,8 +686,63 @@ LocalCages fit_local_cages(const SurfaceMesh& S0, const Eigen::MatrixX3d& S1, co
     check_cancelled(progress, "local cages");
     out.gradient = make_gradient_blend(T0, options.anchor * diagonal(T0.V));
   }
-  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  impl_->build_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+LocalCages LocalCageRig::pose_with(const std::vector<Eigen::MatrixX3d>& deformed,
+                                   const Eigen::MatrixX3d& T1_global, double seconds) const {
+  const Impl& m = *impl_;
+  if (T1_global.rows() != m.nt) throw Error(ErrorKind::Mismatch, "local cages: T1 does not match T0");
+  LocalCages out = m.decided;
+  out.positions.clear();
+  out.deformed_cages.clear();
+  out.positions.reserve(m.boxes.size());
+  for (std::size_t k = 0; k < m.boxes.size(); ++k) {
+    const Box& box = *m.boxes[k];
+    Eigen::MatrixX3d X = T1_global;
+    if (box.target_coords) {
+      const Eigen::MatrixX3d Y = transfer(*box.target_coords, box.rest, deformed[k]);
+      for (std::size_t i = 0; i < box.rows.size(); ++i) X.row(box.rows[i]) = Y.row(static_cast<Eigen::Index>(i));
+    }
+    out.positions.push_back(std::move(X));
+    out.deformed_cages.push_back({deformed[k], box.rest.F});
+  }
+  out.seconds = seconds;
   return out;
+}
+
+LocalCages LocalCageRig::decided(const Eigen::MatrixX3d& T1_global) const {
+  const auto start = std::chrono::steady_clock::now();
+  std::vector<Eigen::MatrixX3d> deformed;
+  for (const auto& box : impl_->boxes) deformed.push_back(box->deformed);
+  return pose_with(deformed, T1_global,
+                   impl_->build_seconds +
+                       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+}
+
+LocalCages LocalCageRig::pose(const Eigen::MatrixX3d& S1, const Eigen::MatrixX3d& T1_global,
+                              Progress* progress) const {
+  const auto start = std::chrono::steady_clock::now();
+  if (S1.rows() != impl_->ns) throw Error(ErrorKind::Mismatch, "local cages: S1 does not match S0");
+  std::vector<Eigen::MatrixX3d> deformed;
+  for (const auto& box : impl_->boxes) {
+    check_cancelled(progress, "local cages");
+    deformed.push_back(box->fitter->fit(rows_of(S1, box->fit_rows), {}, progress).deformed_cage_V);
+  }
+  return pose_with(deformed, T1_global,
+                   std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+}
+
+const LocalCages& LocalCageRig::report() const { return impl_->decided; }
+
+LocalCages fit_local_cages(const SurfaceMesh& S0, const Eigen::MatrixX3d& S1, const RigidSegmentation& seg,
+                           const CageCoordinates& coords_s0, const Cage& cage, const Eigen::MatrixX3d& deformed_V,
+                           const SurfaceMesh& T0, const Eigen::MatrixX3d& T1_global, CoordinateKind kind,
+                           const CoordinateOptions& coord_options, const FitOptions& fit,
+                           const LocalCageOptions& options, Progress* progress) {
+  if (T1_global.rows() != T0.num_vertices()) throw Error(ErrorKind::Mismatch, "local cages: T1 does not match T0");
+  const LocalCageRig rig(S0, S1, seg, coords_s0, cage, deformed_V, T0, kind, coord_options, fit, options, progress);
+  return rig.decided(T1_global);
 }
 
 std::shared_ptr<const GradientBlend> make_gradient_blend(const SurfaceMesh& T0, double anchor_length) {

@@ -199,7 +199,8 @@ std::vector<ParameterInfo> make_table() {
       info(Stage::Fit, "fit.local_cages", "--local-cages", "Local cages", Type::Bool,
            "Beyond the paper (its future work): segment S0 into near-rigid parts of S0 -> S1, fit an"
            " oriented box cage to each part the global cage fits worse than the whole source, blend them on T0 with smooth"
-           " partition-of-unity weights (global cage elsewhere); single poses"),
+           " partition-of-unity weights (global cage elsewhere); a source sequence keeps the parts of its"
+           " frame furthest from S0"),
       [](auto& p) -> auto& { return p.local_cages.enabled; })));
   t.push_back((number<int>(
       info(Stage::Fit, "fit.local_parts", "--local-parts", "Local parts", Type::Int,

@@ -585,12 +585,27 @@ PipelineResult run_pipeline_impl(const PipelineInputs& in, const PipelineParams&
   res.fit = fitter.fit(res.S1_aligned.V, {}, progress);
   res.deformed_cage_V = corrected_cage(res.fit.deformed_cage_V, params.cage_correction);
   timer.stop("fit");
-  // Local cages: the source's rigid parts, once (single poses only).
-  const bool local = params.local_cages.enabled && in.s1_frames.size() <= 1;
+  // Local cages: the source's rigid parts, once, decided on S1 or, for a
+  // source sequence, on the frame that moves furthest from S0 (the rigid
+  // parts show best where the motion is largest; every frame then keeps
+  // them, so no part appears or drops between frames).
+  const bool local = params.local_cages.enabled;
   RigidSegmentation segmentation;
+  Eigen::MatrixX3d decide_S1, decide_V;  // the deciding pose and its global fit (before any correction)
   if (local) {
     timer.start();
-    segmentation = segment_rigid_parts(res.S0_aligned, res.S1_aligned.V, params.local_cages.parts);
+    decide_S1 = res.S1_aligned.V;
+    decide_V = res.fit.deformed_cage_V;
+    if (in.s1_frames.size() > 1) {
+      double furthest = (res.S1_aligned.V - res.S0_aligned.V).squaredNorm();
+      for (std::size_t f = 1; f < in.s1_frames.size(); ++f) {
+        Eigen::MatrixX3d A = apply_transform(res.alignment.transform, in.s1_frames[f]);
+        const double d = (A - res.S0_aligned.V).squaredNorm();
+        if (d > furthest) furthest = d, decide_S1 = std::move(A), res.local_cages_frame = static_cast<int>(f);
+      }
+      if (res.local_cages_frame > 0) decide_V = fitter.fit(decide_S1, {}, progress).deformed_cage_V;
+    }
+    segmentation = segment_rigid_parts(res.S0_aligned, decide_S1, params.local_cages.parts);
     timer.stop("local_cages");
   }
 
@@ -602,6 +617,7 @@ PipelineResult run_pipeline_impl(const PipelineInputs& in, const PipelineParams&
   std::vector<std::shared_ptr<const CageCoordinates>> target_coords;
   std::vector<std::shared_ptr<const ShapeRefiner>> refiners;
   std::vector<std::shared_ptr<const DetailOptimizer>> optimizers;
+  std::vector<std::shared_ptr<const LocalCageRig>> rigs;
   for (std::size_t k = 0; k < in.t0.size(); ++k) {
     const SurfaceMesh& T0 = in.t0[k];
     timer.start();
@@ -614,14 +630,15 @@ PipelineResult run_pipeline_impl(const PipelineInputs& in, const PipelineParams&
       tr.local = true;
       // Parts ranked by the fitted cage's residual (before a cage correction,
       // so that an edit does not change which parts are caged).
-      tr.local_cages = fit_local_cages(res.S0_aligned, res.S1_aligned.V, segmentation, cs, res.cage,
-                                       res.fit.deformed_cage_V, T0, transfer(ct, res.cage, res.deformed_cage_V),
-                                       params.coords, params.coord_options, params.fit,
-                                       params.local_cages, progress);
+      auto rig = std::make_shared<const LocalCageRig>(res.S0_aligned, decide_S1, segmentation, cs, res.cage,
+                                                      decide_V, T0, params.coords, params.coord_options,
+                                                      params.fit, params.local_cages, progress);
+      const Eigen::MatrixX3d T1_global = transfer(ct, res.cage, res.deformed_cage_V);
+      tr.local_cages = res.local_cages_frame == 0 ? rig->decided(T1_global)
+                                                  : rig->pose(res.S1_aligned.V, T1_global, progress);
+      if (sequence) rigs.push_back(std::move(rig));
       timer.stop("local_cages");
     }
-    // A source sequence takes the global cage (local cages are on by default,
-    // so this is not a warning): metrics.json's local_cages says so.
     timer.start();
     TransferStage ts = transfer_target(ct, res.cage, res.deformed_cage_V, T0, local ? &tr.local_cages : nullptr);
     tr.local_cages.positions.clear();
@@ -686,7 +703,7 @@ PipelineResult run_pipeline_impl(const PipelineInputs& in, const PipelineParams&
   }
   if (sequence) {
     timer.start();
-    transfer_sequence(in, params, fitter, target_coords, refiners, optimizers, res, progress);
+    transfer_sequence(in, params, fitter, target_coords, rigs, refiners, optimizers, res, progress);
     timer.stop("sequence");
   }
   // The cage report counts outside points of the source and of every target,

@@ -366,11 +366,8 @@ json metrics_json(const PipelineParams& params, const PipelineResult& r) {
                            {"anchor", params.local_cages.anchor},
                            {"blend_kind", params.local_cages.anchor > 0 ? "gradient" : "linear"},
                            {"seconds", lc.seconds},
+                           {"decided_on_frame", r.local_cages_frame},
                            {"per_part", parts}};
-    } else if (params.local_cages.enabled) {
-      tj["local_cages"] = {{"applied", false},
-                           {"reason", "a source sequence: local cages are made for single poses, every frame took the "
-                                      "global cage"}};
     }
     if (t.error) tj["reference"] = reference_json(*t.error);
     if (t.error_refined) tj["reference_refined"] = reference_json(*t.error_refined);

@@ -213,6 +213,7 @@ TemporalCoherence temporal_coherence(const std::vector<Eigen::MatrixX3d>& source
 
 void transfer_sequence(const PipelineInputs& in, const PipelineParams& params, const CageFitter& fitter,
                        const std::vector<std::shared_ptr<const CageCoordinates>>& target_coords,
+                       const std::vector<std::shared_ptr<const LocalCageRig>>& rigs,
                        const std::vector<std::shared_ptr<const ShapeRefiner>>& refiners,
                        const std::vector<std::shared_ptr<const DetailOptimizer>>& optimizers, PipelineResult& res,
                        Progress* progress) {
@@ -277,11 +278,18 @@ void transfer_sequence(const PipelineInputs& in, const PipelineParams& params, c
       const std::string tag = targets > 1 ? "target " + std::to_string(k) + ": " : std::string();
       SequenceTarget& st = sq.targets[k];
       TransferStage ts;
+      // The target's local cages fitted to this frame (the parts and weights
+      // of the deciding frame).
+      LocalCages local;
+      Eigen::MatrixX3d global;
+      if (!rigs.empty() || !check) global = transfer(*target_coords[k], res.cage, fit.deformed_cage_V);
+      if (!rigs.empty()) local = rigs[k]->pose(aligned[f], global);
+      const LocalCages* lc = rigs.empty() ? nullptr : &local;
       if (check) {
-        ts = transfer_target(*target_coords[k], res.cage, fit.deformed_cage_V, in.t0[k]);
+        ts = transfer_target(*target_coords[k], res.cage, fit.deformed_cage_V, in.t0[k], lc);
         warn(f, tag + "transfer: ", ts.warnings);
       } else {  // the product alone (positions only: the faces are T0's)
-        ts.T1.V = transfer(*target_coords[k], res.cage, fit.deformed_cage_V);
+        ts.T1.V = lc ? blend_local_cages(*lc, global) : std::move(global);
         ts.check.inverted_faces = -1;
       }
       // The shape-preserving refinement with the target's one factorisation

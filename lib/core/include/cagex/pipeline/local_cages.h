@@ -130,6 +130,41 @@ LocalCages fit_local_cages(const SurfaceMesh& S0, const Eigen::MatrixX3d& S1, co
                            const CoordinateOptions& coord_options, const FitOptions& fit,
                            const LocalCageOptions& options, Progress* progress = nullptr);
 
+// The local cages of one target made once and posed many times (a source
+// sequence): the parts, which of them are caged, their boxes, the fitters of
+// their source rows, the weights on T0 and the target rows' coordinates are
+// decided on one pose (S1, deformed_V: its global fit before any cage
+// correction), and pose() fits the same boxes to another pose. Every frame
+// thus has the same parts and weights (no part appears or drops between
+// frames). fit_local_cages(...) is LocalCageRig(...).decided(T1_global), to
+// the bit. S0, coords_s0, cage and T0 need not outlive the rig.
+class LocalCageRig {
+ public:
+  LocalCageRig(const SurfaceMesh& S0, const Eigen::MatrixX3d& S1, const RigidSegmentation& segmentation,
+               const CageCoordinates& coords_s0, const Cage& cage, const Eigen::MatrixX3d& deformed_V,
+               const SurfaceMesh& T0, CoordinateKind kind, const CoordinateOptions& coord_options,
+               const FitOptions& fit, const LocalCageOptions& options, Progress* progress = nullptr);
+  ~LocalCageRig();
+  LocalCageRig(const LocalCageRig&) = delete;
+  LocalCageRig& operator=(const LocalCageRig&) = delete;
+  // The deciding pose's local cages on T1_global (its global transfer).
+  LocalCages decided(const Eigen::MatrixX3d& T1_global) const;
+  // The boxes fitted to S1 (an aligned pose in S0's vertex order), on
+  // T1_global (that pose's global transfer). Throws Error(Mismatch) when the
+  // sizes differ. Thread-safe.
+  LocalCages pose(const Eigen::MatrixX3d& S1, const Eigen::MatrixX3d& T1_global,
+                  Progress* progress = nullptr) const;
+  // The report of the deciding pose (parts, weights; no positions).
+  const LocalCages& report() const;
+
+ private:
+  struct Box;
+  struct Impl;
+  LocalCages pose_with(const std::vector<Eigen::MatrixX3d>& deformed, const Eigen::MatrixX3d& T1_global,
+                       double seconds) const;
+  std::unique_ptr<Impl> impl_;
+};
+
 // The gradient blend's factorisation on T0 (fit_local_cages makes it when
 // the anchor is positive); anchor_length in T0's units, > 0.
 std::shared_ptr<const GradientBlend> make_gradient_blend(const SurfaceMesh& T0, double anchor_length);

@@ -65,8 +65,9 @@ struct PipelineParams {
   CageCorrection cage_correction;
   // Per-part local cages blended with the global one at the transfer
   // (local_cages.h; fit.local_cages, fit.local_parts, fit.local_blend,
-  // fit.local_margin, fit.local_anchor). Single poses only; the parts are
-  // ranked by the fit before the cage_correction.
+  // fit.local_margin, fit.local_anchor). The parts are ranked by the fit
+  // before the cage_correction; a source sequence decides them on its frame
+  // furthest from S0 and fits the same boxes to every frame (LocalCageRig).
   LocalCageOptions local_cages;
   // Shape-preserving refinement (refinement.h) of every target after the
   // transfer; the detail optimisation then starts from its result.
@@ -85,8 +86,10 @@ struct TargetResult {
   SurfaceMesh T1;  // T0's faces (quads stay quads), transferred positions
   TransferCheck check;
   std::vector<std::string> transfer_warnings;
-  // Local cages (params.local_cages.enabled, single poses): their report;
-  // T1 is the blend (the per-part positions are not kept).
+  // Local cages (params.local_cages.enabled): their report (for a source
+  // sequence, of the deciding frame, PipelineResult::local_cages_frame, with
+  // this pose's deformed boxes); T1 is the blend (the per-part positions are
+  // not kept).
   bool local = false;
   LocalCages local_cages;
   bool refined = false;
@@ -122,6 +125,9 @@ inline bool t1_folds_are_warnings(bool refined, const RefineResult& refine) {
 }
 
 struct PipelineResult {
+  // The source frame the local cages' parts were decided on: 0 for a single
+  // pose, else the frame furthest from S0.
+  int local_cages_frame = 0;
   Alignment alignment;
   SurfaceMesh S0_aligned, S1_aligned;
   Cage cage;                                     // the rest cage
