@@ -255,10 +255,11 @@ void put_back_where_eq5_harms(const SurfaceMesh& T0, const Eigen::MatrixX3d& inp
     return out;
   };
   std::vector<int> added = added_now();
-  for (int f : added)
-    if (out_of_band(area[static_cast<std::size_t>(f)]) &&
-        !out_of_band(input_area[static_cast<std::size_t>(f)]))
-      ++d.guarded_faces;
+  if (guard > 0)  // (area and input_area are empty without the guard)
+    for (int f : added)
+      if (out_of_band(area[static_cast<std::size_t>(f)]) &&
+          !out_of_band(input_area[static_cast<std::size_t>(f)]))
+        ++d.guarded_faces;
   std::vector<char> reverted(static_cast<std::size_t>(nv), 0);
   bool moved = false;
   for (int rings = 1; rings <= 3 && !added.empty(); ++rings) {
