@@ -190,38 +190,6 @@ void put_back_where_eq5_harms(const SurfaceMesh& T0, const Eigen::MatrixX3d& inp
         if (!in[static_cast<std::size_t>(v)]) in[static_cast<std::size_t>(v)] = 1, out.push_back(v);
     return out;
   };
-  // Fold verdicts of `faces` (sorted) under Y, on the submesh of the faces
-  // around them (every face sharing a corner with one of them).
-  auto inverted_among = [&](const std::vector<int>& faces, const Eigen::MatrixX3d& Y) {
-    std::vector<char> verdict(faces.size(), 0);
-    if (faces.empty()) return verdict;
-    const std::vector<int> near = faces_at(corners_of(faces));
-    std::vector<int> local(static_cast<std::size_t>(nv), -1), global;
-    SurfaceMesh piece;
-    std::vector<int> corners;
-    for (int f : near) {
-      corners.clear();
-      for (int v : T0.face(f)) {
-        if (local[static_cast<std::size_t>(v)] < 0)
-          local[static_cast<std::size_t>(v)] = static_cast<int>(global.size()), global.push_back(v);
-        corners.push_back(local[static_cast<std::size_t>(v)]);
-      }
-      piece.add_face(corners);
-    }
-    piece.V.resize(static_cast<Eigen::Index>(global.size()), 3);
-    Eigen::MatrixX3d B(piece.V.rows(), 3);
-    for (std::size_t k = 0; k < global.size(); ++k) {
-      piece.V.row(static_cast<Eigen::Index>(k)) = T0.V.row(global[k]);
-      B.row(static_cast<Eigen::Index>(k)) = Y.row(global[k]);
-    }
-    std::vector<char> bad(near.size(), 0);
-    for (int f : inverted_faces(piece, B)) bad[static_cast<std::size_t>(f)] = 1;
-    for (std::size_t i = 0, j = 0; i < faces.size(); ++i) {
-      while (near[j] < faces[i]) ++j;
-      verdict[i] = bad[j];
-    }
-    return verdict;
-  };
   // The input's verdicts: its areas now, its folds where they are asked.
   std::vector<double> input_area(static_cast<std::size_t>(guard > 0 ? nf : 0));
   for (std::size_t f = 0; f < input_area.size(); ++f)
@@ -231,7 +199,7 @@ void put_back_where_eq5_harms(const SurfaceMesh& T0, const Eigen::MatrixX3d& inp
     std::vector<int> ask;
     for (int f : faces)
       if (input_inverted[static_cast<std::size_t>(f)] < 0) ask.push_back(f);
-    const std::vector<char> v = inverted_among(ask, input);
+    const std::vector<char> v = inverted_among(T0, ask, input, &around);
     for (std::size_t i = 0; i < ask.size(); ++i)
       input_inverted[static_cast<std::size_t>(ask[i])] = v[i];
   };
@@ -323,7 +291,7 @@ void put_back_where_eq5_harms(const SurfaceMesh& T0, const Eigen::MatrixX3d& inp
     }
     std::sort(all_judged.begin(), all_judged.end());
     all_judged.erase(std::unique(all_judged.begin(), all_judged.end()), all_judged.end());
-    const std::vector<char> trial_inv = inverted_among(all_judged, trial);
+    const std::vector<char> trial_inv = inverted_among(T0, all_judged, trial, &around);
     auto position = [&](int f) {
       return static_cast<std::size_t>(std::lower_bound(all_judged.begin(), all_judged.end(), f) -
                                       all_judged.begin());
@@ -347,7 +315,7 @@ void put_back_where_eq5_harms(const SurfaceMesh& T0, const Eigen::MatrixX3d& inp
     moved = true;
     std::sort(changed.begin(), changed.end());
     changed.erase(std::unique(changed.begin(), changed.end()), changed.end());
-    const std::vector<char> now_inv = inverted_among(changed, X);
+    const std::vector<char> now_inv = inverted_among(T0, changed, X, &around);
     for (std::size_t i = 0; i < changed.size(); ++i) {
       const std::size_t f = static_cast<std::size_t>(changed[i]);
       inverted[f] = now_inv[i];
@@ -371,9 +339,9 @@ void put_back_where_eq5_harms(const SurfaceMesh& T0, const Eigen::MatrixX3d& inp
 
 TransferStage transfer_target(const CageCoordinates& coords_t0, const Cage& cage,
                               const Eigen::MatrixX3d& deformed_V, const SurfaceMesh& T0,
-                              const LocalCages* local) {
+                              const LocalCages* local, const Eigen::MatrixX3d* global) {
   TransferStage st;
-  st.T1 = with_positions(T0, transfer(coords_t0, cage, deformed_V));
+  st.T1 = with_positions(T0, global ? *global : transfer(coords_t0, cage, deformed_V));
   if (local) st.T1.V = blend_local_cages(*local, st.T1.V);
   st.check.inverted = inverted_faces(T0, st.T1.V);
   st.check.inverted_faces = static_cast<int>(st.check.inverted.size());
@@ -626,6 +594,7 @@ PipelineResult run_pipeline_impl(const PipelineInputs& in, const PipelineParams&
     const CageCoordinates& ct = *ct_kept;
     timer.stop("coordinates_target");
     TargetResult tr;
+    Eigen::MatrixX3d T1_global;  // with local cages: the global cage's transfer (made once)
     if (local) {
       timer.start();
       tr.local = true;
@@ -634,14 +603,15 @@ PipelineResult run_pipeline_impl(const PipelineInputs& in, const PipelineParams&
       auto rig = std::make_shared<const LocalCageRig>(res.S0_aligned, decide_S1, segmentation, cs, res.cage,
                                                       decide_V, T0, params.coords, params.coord_options,
                                                       params.fit, params.local_cages, progress);
-      const Eigen::MatrixX3d T1_global = transfer(ct, res.cage, res.deformed_cage_V);
+      T1_global = transfer(ct, res.cage, res.deformed_cage_V);
       tr.local_cages = res.local_cages_frame == 0 ? rig->decided(T1_global)
                                                   : rig->pose(res.S1_aligned.V, T1_global, progress);
       if (sequence) rigs.push_back(std::move(rig));
       timer.stop("local_cages");
     }
     timer.start();
-    TransferStage ts = transfer_target(ct, res.cage, res.deformed_cage_V, T0, local ? &tr.local_cages : nullptr);
+    TransferStage ts = transfer_target(ct, res.cage, res.deformed_cage_V, T0, local ? &tr.local_cages : nullptr,
+                                       local ? &T1_global : nullptr);
     tr.local_cages.positions.clear();
     tr.local_cages.gradient.reset();
     tr.T1 = std::move(ts.T1);

@@ -286,7 +286,8 @@ void transfer_sequence(const PipelineInputs& in, const PipelineParams& params, c
       if (!rigs.empty()) local = rigs[k]->pose(aligned[f], global);
       const LocalCages* lc = rigs.empty() ? nullptr : &local;
       if (check) {
-        ts = transfer_target(*target_coords[k], res.cage, fit.deformed_cage_V, in.t0[k], lc);
+        ts = transfer_target(*target_coords[k], res.cage, fit.deformed_cage_V, in.t0[k], lc,
+                             lc ? &global : nullptr);
         warn(f, tag + "transfer: ", ts.warnings);
       } else {  // the product alone (positions only: the faces are T0's)
         ts.T1.V = lc ? blend_local_cages(*lc, global) : std::move(global);

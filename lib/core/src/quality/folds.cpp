@@ -177,4 +177,58 @@ std::vector<int> inverted_faces(const SurfaceMesh& mesh, const Eigen::MatrixX3d&
   return out;
 }
 
+std::vector<char> inverted_among(const SurfaceMesh& mesh, const std::vector<int>& faces,
+                                 const Eigen::MatrixX3d& V1,
+                                 const std::vector<std::vector<int>>* vertex_faces) {
+  std::vector<char> verdict(faces.size(), 0);
+  if (faces.empty()) return verdict;
+  const int nv = mesh.num_vertices();
+  std::vector<char> corner(static_cast<std::size_t>(nv), 0);
+  for (int f : faces)
+    for (int v : mesh.face(f)) corner[static_cast<std::size_t>(v)] = 1;
+  std::vector<int> near;  // the faces sharing a corner with one of `faces`, sorted
+  if (vertex_faces) {
+    for (int f : faces)
+      for (int v : mesh.face(f))
+        if (corner[static_cast<std::size_t>(v)] == 1) {
+          corner[static_cast<std::size_t>(v)] = 2;  // listed
+          near.insert(near.end(), (*vertex_faces)[static_cast<std::size_t>(v)].begin(),
+                      (*vertex_faces)[static_cast<std::size_t>(v)].end());
+        }
+    std::sort(near.begin(), near.end());
+    near.erase(std::unique(near.begin(), near.end()), near.end());
+  } else {
+    for (int f = 0; f < mesh.num_faces(); ++f)
+      for (int v : mesh.face(f))
+        if (corner[static_cast<std::size_t>(v)]) {
+          near.push_back(f);
+          break;
+        }
+  }
+  std::vector<int> local(static_cast<std::size_t>(nv), -1), global;
+  SurfaceMesh piece;
+  std::vector<int> corners;
+  for (int f : near) {
+    corners.clear();
+    for (int v : mesh.face(f)) {
+      if (local[static_cast<std::size_t>(v)] < 0)
+        local[static_cast<std::size_t>(v)] = static_cast<int>(global.size()), global.push_back(v);
+      corners.push_back(local[static_cast<std::size_t>(v)]);
+    }
+    piece.add_face(corners);
+  }
+  piece.V.resize(static_cast<Eigen::Index>(global.size()), 3);
+  Eigen::MatrixX3d B(piece.V.rows(), 3);
+  for (std::size_t k = 0; k < global.size(); ++k) {
+    piece.V.row(static_cast<Eigen::Index>(k)) = mesh.V.row(global[k]);
+    B.row(static_cast<Eigen::Index>(k)) = V1.row(global[k]);
+  }
+  const std::vector<char> fold = folded(piece, B);
+  for (std::size_t i = 0, j = 0; i < faces.size(); ++i) {
+    while (near[j] < faces[i]) ++j;
+    verdict[i] = fold[j];
+  }
+  return verdict;
+}
+
 }  // namespace cagex

@@ -290,9 +290,8 @@ Eigen::MatrixX3d repair_region(const SurfaceMesh& T0, const RowSparse& W, const 
 // The inverted-face test (folds.h) is local: a face's verdict depends on the
 // positions of the vertices of the faces around it. So the faces whose
 // verdict a move of `moved` can change (a vertex within one ring of it) are
-// judged on the submesh of the faces within two rings, for the old and the
-// new positions. (The inside-out test of closed components does not apply
-// to a piece; the final count is the whole mesh's.)
+// judged locally (inverted_among), for the old and the new positions (the
+// final count is the whole mesh's).
 struct LocalFolds {
   std::vector<int> faces;          // the faces whose verdict may change
   std::vector<int> before, after;  // those inverted, with the old and the new positions
@@ -300,47 +299,18 @@ struct LocalFolds {
 
 LocalFolds local_folds(const SurfaceMesh& T0, const RowSparse& W, const std::vector<std::vector<int>>& vertex_faces,
                        const std::vector<int>& moved, const Eigen::MatrixX3d& X_old, const Eigen::MatrixX3d& X_new) {
-  std::vector<char> near1, near2;
+  std::vector<char> near1;
   const std::vector<int> ring1 = grow_rings(W, moved, 1, near1);
-  const std::vector<int> ring2 = grow_rings(W, moved, 2, near2);
-  auto faces_at = [&](const std::vector<int>& vertices) {
-    std::vector<int> f;
-    for (int v : vertices) f.insert(f.end(), vertex_faces[v].begin(), vertex_faces[v].end());
-    std::sort(f.begin(), f.end());
-    f.erase(std::unique(f.begin(), f.end()), f.end());
-    return f;
-  };
   LocalFolds out;
-  out.faces = faces_at(ring1);
-  const std::vector<int> piece_faces = faces_at(ring2);
-  // The submesh of piece_faces, its vertices renumbered.
-  std::vector<int> local(T0.num_vertices(), -1), global;
-  SurfaceMesh piece;
-  std::vector<int> corners;
-  for (int f : piece_faces) {
-    corners.clear();
-    for (int v : T0.face(f)) {
-      if (local[v] < 0) local[v] = static_cast<int>(global.size()), global.push_back(v);
-      corners.push_back(local[v]);
-    }
-    piece.add_face(corners);
+  for (int v : ring1) out.faces.insert(out.faces.end(), vertex_faces[v].begin(), vertex_faces[v].end());
+  std::sort(out.faces.begin(), out.faces.end());
+  out.faces.erase(std::unique(out.faces.begin(), out.faces.end()), out.faces.end());
+  const std::vector<char> before = inverted_among(T0, out.faces, X_old, &vertex_faces),
+                          after = inverted_among(T0, out.faces, X_new, &vertex_faces);
+  for (std::size_t i = 0; i < out.faces.size(); ++i) {
+    if (before[i]) out.before.push_back(out.faces[i]);
+    if (after[i]) out.after.push_back(out.faces[i]);
   }
-  piece.V.resize(static_cast<Eigen::Index>(global.size()), 3);
-  Eigen::MatrixX3d A(piece.V.rows(), 3), B(piece.V.rows(), 3);
-  for (std::size_t k = 0; k < global.size(); ++k) {
-    piece.V.row(static_cast<Eigen::Index>(k)) = T0.V.row(global[k]);
-    A.row(static_cast<Eigen::Index>(k)) = X_old.row(global[k]);
-    B.row(static_cast<Eigen::Index>(k)) = X_new.row(global[k]);
-  }
-  std::vector<char> judged(piece_faces.size(), 0);
-  for (std::size_t k = 0, j = 0; k < piece_faces.size(); ++k) {
-    while (j < out.faces.size() && out.faces[j] < piece_faces[k]) ++j;
-    judged[k] = j < out.faces.size() && out.faces[j] == piece_faces[k];
-  }
-  for (int f : inverted_faces(piece, A))
-    if (judged[f]) out.before.push_back(piece_faces[f]);
-  for (int f : inverted_faces(piece, B))
-    if (judged[f]) out.after.push_back(piece_faces[f]);
   return out;
 }
 

@@ -189,9 +189,11 @@ struct TransferStage {
 };
 // local: when given, T1 is its blend of the global transfer with the local
 // cages' (fit_local_cages on this target), and the checks are made on it.
+// global: the global transfer transfer(coords_t0, cage, deformed_V) when the
+// caller has made it already (it is not made twice).
 TransferStage transfer_target(const CageCoordinates& coords_t0, const Cage& cage,
                               const Eigen::MatrixX3d& deformed_V, const SurfaceMesh& T0,
-                              const LocalCages* local = nullptr);
+                              const LocalCages* local = nullptr, const Eigen::MatrixX3d* global = nullptr);
 
 // Shape-preserving refinement of one target (refinement.h) with its checks.
 struct RefineStage {

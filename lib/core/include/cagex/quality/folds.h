@@ -30,4 +30,15 @@ Eigen::Vector3d face_vector_area(const Eigen::MatrixX3d& V, FaceRef face);
 // have one row per vertex of mesh.
 std::vector<int> inverted_faces(const SurfaceMesh& mesh, const Eigen::MatrixX3d& V1);
 
+// The fold verdicts of some faces only (faces: sorted indices), judged on the
+// submesh of the faces that share a corner with them: a face's fold test
+// depends on its vertex neighbourhood alone, so the verdict is the whole
+// mesh's (the inside-out test of closed components does not apply to a
+// piece). For local repairs that move a few vertices. vertex_faces (the
+// faces of every vertex), when given, keeps the work local; else the faces
+// are scanned once. Returns one 0/1 per face of `faces`.
+std::vector<char> inverted_among(const SurfaceMesh& mesh, const std::vector<int>& faces,
+                                 const Eigen::MatrixX3d& V1,
+                                 const std::vector<std::vector<int>>* vertex_faces = nullptr);
+
 }  // namespace cagex
