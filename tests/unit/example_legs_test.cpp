@@ -1,20 +1,18 @@
 // Issue 15: on the bundled example (quadruped -> longneck, the project's own
-// models) the refinement keeps the legs' thickness: with the global cage the
-// area change log2(area of T_op / area of T0) of every leg face lies within
-// +-0.5 (the linear cage map alone flattened the forward front leg to -1.3).
-// With the local cages (the default, MVC 6 parts / blend 0.03 / margin 1)
-// one face is left outside, at -0.93, where two leg boxes blend at a joint
-// (the linear blend of two different motions shrinks it, linear blend
-// skinning's collapse; the refinement takes it from -1.32 to -0.93, and the
-// known answer has it at -0.64). Before Eq. 5's area guard four more were
-// outside (-0.5 .. -0.69): Eq. 5 had moved them from about -0.4, and the
-// guard puts its input back around such faces. The known answer itself,
-// made by linear blend skinning, has 5 leg faces outside +-0.5 (the lowest
-// -0.73). The gradient blend (fit.local_anchor 0.2) leaves one at -0.61
-// (its T_ref's, which Eq. 5 alone had brought inside) at some error (T_op
-// 0.0256 -> 0.0263), which is why it is not the default. Leg faces are those
-// whose vertices all have their largest skinning weight on a leg joint below
-// the shoulder or hip (examples.h).
+// models) the refinement keeps the legs' thickness: the area change
+// log2(area of T_op / area of T0) of every leg face lies within +-0.5 (the
+// linear cage map alone flattened the forward front leg to -1.3), with the
+// global cage (MVC and GC) and with the local cages (the default, MVC 6
+// parts / blend 0.03 / margin 1, and the gradient blend). With the local
+// cages one face at the right elbow, where two leg boxes blend (T1 -1.32:
+// the linear blend of two motions shrinks a joint, linear blend skinning's
+// collapse), stayed at -0.93 after the ARAP steps; the refinement's area
+// repair brings it inside. Eq. 5's area guard keeps Eq. 5 from thinning the
+// faces around it again (without the guard Eq. 5 pushes more faces out than
+// T_ref has). The known answer itself, made by linear blend skinning, has 5
+// leg faces outside +-0.5 (the lowest -0.73). Leg faces are those whose
+// vertices all have their largest skinning weight on a leg joint below the
+// shoulder or hip (examples.h).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -83,8 +81,8 @@ TEST(ExampleLegs, DefaultPipelineKeepsTheLegsThickness) {
     bool local;
     double anchor;
   };
-  // The default without Eq. 5's area guard: 5 faces outside (4 of them
-  // Eq. 5's), the lowest -0.69.
+  // The default without Eq. 5's area guard: Eq. 5 pushes faces out that
+  // T_ref has inside.
   {
     cagex::PipelineParams params;
     params.interpolation.frames = 0;
@@ -119,14 +117,10 @@ TEST(ExampleLegs, DefaultPipelineKeepsTheLegsThickness) {
                   row.mesh == &t.T1 ? t.error->rms : t.error_optimized->rms);
       ASSERT_GT(st.faces, 200);
       if (row.mesh != &t.result()) continue;
-      if (!local) {  // the goal
-        EXPECT_GE(st.lo, -0.5) << cagex::to_string(kind);
-        EXPECT_LE(st.hi, 0.5) << cagex::to_string(kind);
-      } else {  // the local cages: one face of a blended joint, no worse than T_ref leaves it
-        EXPECT_LE(st.outside, 1);
-        EXPECT_GE(st.lo, -1.0);
-        EXPECT_LE(st.hi, 0.5);
-      }
+      // The goal, every case.
+      EXPECT_EQ(st.outside, 0) << cagex::to_string(kind) << (local ? " local cages" : "");
+      EXPECT_GE(st.lo, -0.5) << cagex::to_string(kind) << (local ? " local cages" : "");
+      EXPECT_LE(st.hi, 0.5) << cagex::to_string(kind) << (local ? " local cages" : "");
     }
   }
 }

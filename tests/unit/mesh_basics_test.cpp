@@ -2,6 +2,10 @@
 
 #include "cagex/mesh/error.h"
 #include "cagex/mesh/mesh.h"
+#include "cagex/mesh/rotation.h"
+
+#include <Eigen/Geometry>
+#include <random>
 
 using cagex::SurfaceMesh;
 
@@ -35,4 +39,36 @@ TEST(SurfaceMesh, TriangleRoundTrip) {
   EXPECT_TRUE(m.is_triangle_mesh());
   EXPECT_EQ(m.triangles(), F);
   EXPECT_NEAR(cagex::bounding_box_diagonal(m.V), std::sqrt(2.0), 1e-15);
+}
+
+// nearest_rotation (closed form, the refinement's local step and the fold
+// test) is the proper polar decomposition's R: on general matrices, on
+// rank-2 ones (the moments of a nearly planar vertex ring), on reflections
+// and on rank 1 and 0 (where it falls back).
+TEST(Rotation, NearestRotationIsThePolarDecompositionsRotation) {
+  std::mt19937 rng(3);
+  std::normal_distribution<double> g;
+  auto random_matrix = [&] {
+    Eigen::Matrix3d M;
+    for (int i = 0; i < 9; ++i) M(i) = g(rng);
+    return M;
+  };
+  for (int trial = 0; trial < 300; ++trial) {
+    Eigen::Matrix3d M = random_matrix();
+    if (trial % 3 == 1) {  // rank 2: points in a plane
+      const Eigen::Vector3d n = Eigen::Vector3d(g(rng), g(rng), g(rng)).normalized();
+      M = M * (Eigen::Matrix3d::Identity() - n * n.transpose());
+    } else if (trial % 3 == 2) {  // nearly planar, and reflecting half the time
+      M.col(2) *= 1e-4;
+      if (trial % 2) M.col(0) *= -1;
+    }
+    const Eigen::Matrix3d R = cagex::nearest_rotation(M), P = cagex::polar_decomposition(M).R;
+    EXPECT_NEAR(R.determinant(), 1.0, 1e-9) << trial;
+    EXPECT_LE((R.transpose() * R - Eigen::Matrix3d::Identity()).norm(), 1e-9) << trial;
+    EXPECT_LE((R - P).norm(), 1e-7) << trial << "\n" << M;
+  }
+  const Eigen::Vector3d a(1, 2, 3), b(0.5, -1, 2);
+  const Eigen::Matrix3d rank1 = a * b.transpose();
+  EXPECT_NEAR(cagex::nearest_rotation(rank1).determinant(), 1.0, 1e-9);
+  EXPECT_TRUE(cagex::nearest_rotation(Eigen::Matrix3d::Zero()).isIdentity());
 }

@@ -1,6 +1,7 @@
 // Shape-preserving refinement (ARAP towards T0 with a pull to T1, fold
-// repair): monotone energy, rigid motions of T0 are fixed points, polygon
-// meshes, scale invariance, a constructed fold repaired, bad inputs.
+// repair, area repair): monotone energy, rigid motions of T0 are fixed
+// points, polygon meshes, scale invariance, a constructed fold repaired, a
+// pinched patch thickened, bad inputs.
 #include "cagex/shape/refinement.h"
 
 #include <gtest/gtest.h>
@@ -10,6 +11,7 @@
 #include <random>
 
 #include "cagex/mesh/error.h"
+#include "cagex/quality/distortion.h"
 #include "cagex/quality/folds.h"
 #include "detail_test_meshes.h"
 
@@ -134,11 +136,67 @@ TEST(Refinement, FoldRepairRemovesAConstructedFold) {
   for (int v = 0; v < sphere.num_vertices(); ++v) moved += (r.X.row(v) - T1.row(v)).norm() > 1e-12;
   EXPECT_GT(moved, 0);
   EXPECT_LT(moved, sphere.num_vertices() / 4);
-  // Off, the fold stays and the stage says why.
+  // Off, the fold stays and the stage says why (with the area repair off
+  // too: its faces are also out of the area band, and that repair removes
+  // the fold as well).
   o.repair_folds = false;
+  o.area_band = 0;
   const RefineResult off = refine_shape(sphere, T1, o);
   EXPECT_EQ(off.inverted_after, off.inverted_before);
   EXPECT_NE(off.repair_note.find("off"), std::string::npos);
+}
+
+SurfaceMesh with_positions(const SurfaceMesh& mesh, const Eigen::MatrixX3d& V) {
+  SurfaceMesh out = mesh;
+  out.V = V;
+  return out;
+}
+
+TEST(Refinement, AreaRepairThickensAPinchedPatch) {
+  // The ring of one sphere vertex pulled towards it: its fan shrinks to a
+  // tenth of its area (log2 -3.3) and the faces beyond stretch, as a cage
+  // flattens a limb. With no ARAP steps the area repair alone must bring
+  // them back within +-0.5 without folding a face, moving only their
+  // neighbourhood; off, they stay.
+  // Two such patches far apart: two clusters of one pass.
+  const SurfaceMesh sphere = test::icosphere(3);
+  Eigen::MatrixX3d T1 = sphere.V;
+  int far = 0;
+  for (int v = 0; v < sphere.num_vertices(); ++v)
+    if ((sphere.V.row(v) - sphere.V.row(17)).norm() > (sphere.V.row(far) - sphere.V.row(17)).norm()) far = v;
+  for (const int centre : {17, far})
+    for (int f = 0; f < sphere.num_faces(); ++f)
+      for (int k = 0; k < 3; ++k)
+        if (sphere.face(f)[k] == centre)
+          for (int u : sphere.face(f))
+            if (u != centre) T1.row(u) = sphere.V.row(centre) + 0.3 * (sphere.V.row(u) - sphere.V.row(centre));
+  const Eigen::VectorXd before = face_area_log2_ratio(sphere, with_positions(sphere, T1));
+  const int outside_before = static_cast<int>((before.array().abs() > 0.5).count());
+  ASSERT_GE(outside_before, 12);
+  ASSERT_LT(before.minCoeff(), -3.0);
+  ASSERT_TRUE(inverted_faces(sphere, T1).empty());
+  RefineOptions o;
+  o.max_iterations = 0;
+  const RefineResult r = refine_shape(sphere, T1, o);
+  EXPECT_EQ(r.outside_band_before, outside_before);
+  EXPECT_EQ(r.outside_band_after, 0);
+  EXPECT_GE(r.area_repaired_regions, 2);
+  const Eigen::VectorXd after = face_area_log2_ratio(sphere, with_positions(sphere, r.X));
+  EXPECT_LE(after.cwiseAbs().maxCoeff(), 0.5);
+  EXPECT_EQ(r.inverted_after, 0);
+  EXPECT_TRUE(inverted_faces(sphere, r.X).empty());
+  int moved = 0;
+  for (int v = 0; v < sphere.num_vertices(); ++v) moved += (r.X.row(v) - T1.row(v)).norm() > 1e-12;
+  EXPECT_GT(moved, 0);
+  EXPECT_LT(moved, sphere.num_vertices() / 4);
+  // Off: nothing moves, nothing is counted.
+  o.area_band = 0;
+  const RefineResult off = refine_shape(sphere, T1, o);
+  EXPECT_TRUE(off.X.isApprox(T1, 0)) << (off.X - T1).norm();
+  EXPECT_EQ(off.outside_band_before, 0);
+  EXPECT_EQ(off.area_repaired_regions, 0);
+  // T0 itself has nothing out of the band.
+  EXPECT_EQ(refine_shape(sphere, sphere.V, o = {}).outside_band_before, 0);
 }
 
 TEST(Refinement, SeveralComponentsAndOpenBoundaries) {
@@ -165,6 +223,9 @@ void expect_same_result(const RefineResult& a, const RefineResult& b) {
   EXPECT_EQ(a.inverted_after, b.inverted_after);
   EXPECT_EQ(a.repaired_regions, b.repaired_regions);
   EXPECT_EQ(a.repair_note, b.repair_note);
+  EXPECT_EQ(a.outside_band_before, b.outside_band_before);
+  EXPECT_EQ(a.outside_band_after, b.outside_band_after);
+  EXPECT_EQ(a.area_repaired_regions, b.area_repaired_regions);
 }
 
 TEST(Refinement, TheRefinerMadeOnceIsRefineShapeToTheBit) {

@@ -267,6 +267,10 @@ inverted), warnings) (paper Fig. 18's checks).)doc");
       .def_readonly("inverted_after", &RefineResult::inverted_after, "after the fold repair (the result)")
       .def_readonly("repaired_regions", &RefineResult::repaired_regions)
       .def_readonly("repair_note", &RefineResult::repair_note, "why folds remain (empty when none remain)")
+      .def_readonly("outside_band_before", &RefineResult::outside_band_before,
+                    "faces out of +-area_band (log2 area change) before the area repair")
+      .def_readonly("outside_band_after", &RefineResult::outside_band_after, "and after it")
+      .def_readonly("area_repaired_regions", &RefineResult::area_repaired_regions)
       .def_readonly("seconds_factorize", &RefineResult::seconds_factorize)
       .def_readonly("seconds_solve", &RefineResult::seconds_solve)
       .def_readonly("seconds_repair", &RefineResult::seconds_repair);
@@ -276,7 +280,7 @@ inverted), warnings) (paper Fig. 18's checks).)doc");
         "refine_shape",
         [](const SurfaceMesh& T0, const Eigen::MatrixX3d& T1, double weight, int max_iterations,
            double relative_tolerance, bool repair_folds, int repair_max_rings, int repair_iterations,
-           int T1_inverted, py::object progress) {
+           double area_band, int area_max_rings, int T1_inverted, py::object progress) {
           RefineOptions o;
           o.weight = weight;
           o.max_iterations = max_iterations;
@@ -284,16 +288,20 @@ inverted), warnings) (paper Fig. 18's checks).)doc");
           o.repair_folds = repair_folds;
           o.repair_max_rings = repair_max_rings;
           o.repair_iterations = repair_iterations;
+          o.area_band = area_band;
+          o.area_max_rings = area_max_rings;
           return call_long(progress, [&](Progress* p) { return refine_shape(T0, T1, o, p, T1_inverted); });
         },
         "T0"_a, "T1"_a, "weight"_a = d.weight, "max_iterations"_a = d.max_iterations,
         "relative_tolerance"_a = d.relative_tolerance, "repair_folds"_a = d.repair_folds,
         "repair_max_rings"_a = d.repair_max_rings, "repair_iterations"_a = d.repair_iterations,
+        "area_band"_a = d.area_band, "area_max_rings"_a = d.area_max_rings,
         "T1_inverted"_a = -1, "progress"_a = py::none(), R"doc(
 min_x sum_i sum_j w_ij |(x_i - x_j) - R_i (p_i - p_j)|^2 + sum_i lambda_i |x_i - x1_i|^2
 with p = T0 (Mesh: the cotangent weights and the rest shape), x1 = T1 (M, 3)
 and lambda_i = weight * A_i / A (weight dimensionless), then a local repair of
-the faces still inverted. T1_inverted: T1's inverted-face count when known
+the faces still inverted and of those whose log2 area change is out of
++-area_band (0: off) on up to area_max_rings rings. T1_inverted: T1's inverted-face count when known
 (the transfer's check), else -1. Returns RefineResult.)doc");
   }
   m.def(

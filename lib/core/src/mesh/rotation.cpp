@@ -37,4 +37,66 @@ Eigen::Matrix3d polar_rotation(const Eigen::Matrix3d& M) {
   return polar_decomposition(M).R;
 }
 
+// Horn's quaternion form (1987): tr(R(q)^T C) = q^T N q for a unit
+// quaternion q = (w, x, y, z), N the symmetric traceless 4 x 4 matrix below,
+// so the maximiser is N's eigenvector of the largest eigenvalue. That
+// eigenvalue is the largest root of det(N - l I) = l^4 + c2 l^2 + c1 l + c0
+// with c2 = -2 |C|_F^2, c1 = -8 det C, c0 = det N, found by Newton's method
+// from above (sqrt(3) |C|_F bounds every root; upper_bound, when given and
+// smaller, starts it closer), as Theobald's QCP does
+// (2005); the eigenvector is orthogonal to the rows of N - l I, the
+// generalised cross product of three of them (the largest of the four
+// choices). R(q) is orthonormal with det +1 by construction. Where the root
+// is not simple (C of rank below 2), or the product is lost in round-off,
+// polar_rotation.
+Eigen::Matrix3d nearest_rotation(const Eigen::Matrix3d& C, double upper_bound) {
+  const double norm2 = C.squaredNorm();
+  if (!(norm2 > 0) || !std::isfinite(norm2)) return polar_rotation(C);
+  Eigen::Matrix4d N;
+  N(0, 0) = C(0, 0) + C(1, 1) + C(2, 2);
+  N(1, 1) = C(0, 0) - C(1, 1) - C(2, 2);
+  N(2, 2) = -C(0, 0) + C(1, 1) - C(2, 2);
+  N(3, 3) = -C(0, 0) - C(1, 1) + C(2, 2);
+  N(0, 1) = N(1, 0) = C(2, 1) - C(1, 2);
+  N(0, 2) = N(2, 0) = C(0, 2) - C(2, 0);
+  N(0, 3) = N(3, 0) = C(1, 0) - C(0, 1);
+  N(1, 2) = N(2, 1) = C(0, 1) + C(1, 0);
+  N(1, 3) = N(3, 1) = C(0, 2) + C(2, 0);
+  N(2, 3) = N(3, 2) = C(1, 2) + C(2, 1);
+  const double c2 = -2.0 * norm2, c1 = -8.0 * C.determinant(), c0 = N.determinant();
+  double l = std::sqrt(3.0 * norm2);
+  if (upper_bound > 0 && upper_bound < l) l = upper_bound;
+  for (int it = 0; it < 50; ++it) {
+    const double l2 = l * l;
+    const double p = (l2 + c2) * l2 + c1 * l + c0, dp = (4.0 * l2 + 2.0 * c2) * l + c1;
+    if (!(dp > 0)) break;
+    const double step = p / dp;
+    l -= step;
+    if (std::abs(step) <= 1e-13 * l) break;
+  }
+  Eigen::Matrix4d A = N;
+  A.diagonal().array() -= l;
+  // The vector orthogonal to rows a, b, c (the cofactors of the fourth row).
+  auto cross4 = [&](int a, int b, int c) {
+    const Eigen::Vector4d u = A.row(a), v = A.row(b), w = A.row(c);
+    auto det3 = [&](int i, int j, int k) {
+      return u(i) * (v(j) * w(k) - v(k) * w(j)) - u(j) * (v(i) * w(k) - v(k) * w(i)) +
+             u(k) * (v(i) * w(j) - v(j) * w(i));
+    };
+    return Eigen::Vector4d(det3(1, 2, 3), -det3(0, 2, 3), det3(0, 1, 3), -det3(0, 1, 2));
+  };
+  Eigen::Vector4d q = cross4(1, 2, 3);
+  for (const Eigen::Vector4d& other : {cross4(0, 2, 3), cross4(0, 1, 3), cross4(0, 1, 2)})
+    if (other.squaredNorm() > q.squaredNorm()) q = other;
+  const double qn = q.norm(), scale = std::sqrt(norm2);
+  if (!(qn > 1e-9 * scale * scale * scale) || !std::isfinite(qn)) return polar_rotation(C);
+  q /= qn;
+  const double w = q(0), x = q(1), y = q(2), z = q(3);
+  Eigen::Matrix3d R;
+  R << w * w + x * x - y * y - z * z, 2 * (x * y - w * z), 2 * (x * z + w * y),
+      2 * (x * y + w * z), w * w - x * x + y * y - z * z, 2 * (y * z - w * x),
+      2 * (x * z - w * y), 2 * (y * z + w * x), w * w - x * x - y * y + z * z;
+  return R;
+}
+
 }  // namespace cagex

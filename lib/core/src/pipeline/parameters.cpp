@@ -266,6 +266,16 @@ std::vector<ParameterInfo> make_table() {
       info(Stage::Refine, "refine.repair_rings", "--repair-rings", "Repair rings", Type::Int,
            "Fold repair: the neighbourhood grows up to this many vertex rings"),
       1, 100, [](auto& p) -> auto& { return p.refinement.repair_max_rings; }));
+  t.push_back(not_in_panel(number<double>(
+      info(Stage::Refine, "refine.area_band", "--refine-area-band", "Area band", Type::Double,
+           "Area repair: re-place and relax the neighbourhood of each face whose log2(area / T0's area)"
+           " is out of +-this band, kept where it lowers the faces out of the band and folds none (issue"
+           " 15's limbs); 0: off"),
+      0.0, 10.0, [](auto& p) -> auto& { return p.refinement.area_band; })));
+  t.push_back(not_in_panel(number<int>(
+      info(Stage::Refine, "refine.area_rings", "--area-repair-rings", "Area repair rings", Type::Int,
+           "Area repair: the neighbourhood grows 1, 2, 4, ... vertex rings up to this many; 0: off"),
+      0, 100, [](auto& p) -> auto& { return p.refinement.area_max_rings; })));
   // Detail optimisation (paper Eq. 5).
   t.push_back(value<bool>(
       info(Stage::Detail, "detail.enabled", "--optimize", "Optimise", Type::Bool,

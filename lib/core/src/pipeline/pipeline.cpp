@@ -11,6 +11,7 @@
 #include "cagex/mesh/error.h"
 #include "cagex/pipeline/parameters.h"
 #include "cagex/pipeline/study.h"
+#include "cagex/quality/distortion.h"
 #include "cagex/quality/folds.h"
 #include "sequence_stage.h"
 
@@ -153,16 +154,8 @@ void put_back_where_eq5_harms(const SurfaceMesh& T0, const Eigen::MatrixX3d& inp
                               Eigen::MatrixX3d& X, std::vector<int>& folded, DetailResult& d) {
   constexpr int kTaper = 2;
   const int nv = T0.num_vertices(), nf = T0.num_faces();
-  const double diag = bounding_box_diagonal(T0.V);
-  const double tiny = 1e-14 * diag * diag;
-  std::vector<double> rest_area(static_cast<std::size_t>(nf));
-  for (int f = 0; f < nf; ++f)
-    rest_area[static_cast<std::size_t>(f)] = face_vector_area(T0.V, T0.face(f)).norm();
-  // As face_area_log2_ratio.
-  auto log2_area = [&](const Eigen::MatrixX3d& Y, int f) {
-    const double a0 = rest_area[static_cast<std::size_t>(f)];
-    return a0 > tiny ? std::log2(std::max(face_vector_area(Y, T0.face(f)).norm(), tiny) / a0) : 0.0;
-  };
+  const AreaBand band(T0, guard);
+  auto log2_area = [&](const Eigen::MatrixX3d& Y, int f) { return band.log2_ratio(Y, f); };
   auto out_of_band = [&](double a) { return guard > 0 && std::abs(a) > guard; };
   auto cost_of = [&](bool inverted, double a) {
     return (inverted ? 1.0 : 0.0) + (guard > 0 ? std::max(0.0, std::abs(a) - guard) : 0.0);

@@ -381,6 +381,11 @@ json metrics_json(const PipelineParams& params, const PipelineResult& r) {
                       {"inverted_faces_after_arap", rf.inverted_after_arap},
                       {"inverted_faces_after", rf.inverted_after},
                       {"repaired_regions", rf.repaired_regions}, {"repair_note", rf.repair_note},
+                      {"area_band", params.refinement.area_band},
+                      {"area_repair_rings", params.refinement.area_max_rings},
+                      {"outside_band_before", rf.outside_band_before},
+                      {"outside_band_after", rf.outside_band_after},
+                      {"area_repaired_regions", rf.area_repaired_regions},
                       {"seconds_factorize", rf.seconds_factorize}, {"seconds_solve", rf.seconds_solve},
                       {"seconds_repair", rf.seconds_repair}};
     }

@@ -39,6 +39,32 @@ Eigen::VectorXd face_area_log2_ratio(const SurfaceMesh& rest, const SurfaceMesh&
   return out;
 }
 
+AreaBand::AreaBand(const SurfaceMesh& rest, double band)
+    : rest_(rest), band_(band), rest_area_(static_cast<std::size_t>(rest.num_faces())) {
+  const double d = bounding_box_diagonal(rest.V);
+  tiny_ = 1e-14 * d * d;  // as face_area_log2_ratio
+  for (int f = 0; f < rest.num_faces(); ++f)
+    rest_area_[static_cast<std::size_t>(f)] = face_vector_area(rest.V, rest.face(f)).norm();
+}
+
+double AreaBand::log2_ratio(const Eigen::MatrixX3d& Y, int f) const {
+  const double a0 = rest_area_[static_cast<std::size_t>(f)];
+  return a0 > tiny_ ? std::log2(std::max(face_vector_area(Y, rest_.face(f)).norm(), tiny_) / a0) : 0.0;
+}
+
+double AreaBand::excess(const Eigen::MatrixX3d& Y, int f) const {
+  return std::max(0.0, std::abs(log2_ratio(Y, f)) - band_);
+}
+
+double AreaBand::cost(const Eigen::MatrixX3d& Y, const std::vector<int>& faces) const {
+  double c = 0;
+  for (int f : faces) {
+    const double e = excess(Y, f);
+    if (e > 0) c += 1.0 + e;
+  }
+  return c;
+}
+
 Eigen::VectorXd conformal_distortion(const SurfaceMesh& rest, const SurfaceMesh& deformed) {
   require_same(rest, deformed, "conformal distortion");
   std::vector<int> face_of;

@@ -6,7 +6,6 @@
 #include <tbb/parallel_for.h>
 
 #include <Eigen/Geometry>
-#include <Eigen/SVD>
 #include <algorithm>
 #include <cstdint>
 #include <numeric>
@@ -100,7 +99,7 @@ std::vector<char> folded(const SurfaceMesh& mesh, const Eigen::MatrixX3d& V1) {
             }
           H -= s0 * s1.transpose() / m;
           // The rotation nearest to H^T (Kabsch): it turns the p's onto the q's.
-          const Eigen::Matrix3d R = polar_decomposition(H.transpose()).R;
+          const Eigen::Matrix3d R = nearest_rotation(H.transpose());
           out[f] = (R * n0).dot(n1) < 0.0;
         }
       });

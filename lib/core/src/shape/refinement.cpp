@@ -2,7 +2,6 @@
 // factorisation, and a local fold repair (see refinement.h).
 #include "cagex/shape/refinement.h"
 
-#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <iterator>
 #include <chrono>
@@ -12,11 +11,13 @@
 #include <string>
 
 #include "cagex/mesh/error.h"
+#include "cagex/quality/distortion.h"
 #include "cagex/quality/folds.h"
 #include "cagex/mesh/rotation.h"
 #include "sparse_cholesky.h"
 
 #include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 
 namespace cagex {
@@ -33,28 +34,6 @@ void parallel_rows(int n, const Body& body) {
   tbb::parallel_for(tbb::blocked_range<int>(0, n, 2048), [&](const tbb::blocked_range<int>& r) {
     for (int i = r.begin(); i != r.end(); ++i) body(i);
   });
-}
-
-// The rotation maximising tr(R^T C) (det R = +1): the local step. A surface
-// vertex's C = sum_j w_ij e'_ij e_ij^T has rank 2 or nearly (its edges lie
-// close to a plane), where the Newton polar iteration of rotation.h falls
-// back to a Jacobi SVD; here C^T C's closed-form 3 x 3 eigenvectors v3, v2
-// (largest singular values) give u_k = C v_k / sigma_k, and the third axis
-// pair u1 = u2 x u3, v1 = v2 x v3 puts the sign on the smallest singular
-// value, which is the proper maximiser. Rank below 2: the SVD.
-Eigen::Matrix3d arap_rotation(const Eigen::Matrix3d& C) {
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
-  eig.computeDirect(C.transpose() * C);  // ascending eigenvalues
-  const Eigen::Vector3d lambda = eig.eigenvalues();
-  if (!(lambda(2) > 0) || !(lambda(1) > 1e-12 * lambda(2))) return polar_rotation(C);
-  const Eigen::Vector3d v3 = eig.eigenvectors().col(2).normalized();
-  Eigen::Vector3d v2 = eig.eigenvectors().col(1);
-  v2 = (v2 - v2.dot(v3) * v3).normalized();
-  const Eigen::Vector3d u3 = (C * v3).normalized();
-  Eigen::Vector3d u2 = C * v2;
-  u2 = (u2 - u2.dot(u3) * u3).normalized();
-  if (!u2.allFinite() || !u3.allFinite()) return polar_rotation(C);
-  return u2.cross(u3) * v2.cross(v3).transpose() + u2 * v2.transpose() + u3 * v3.transpose();
 }
 
 // Symmetric ARAP weights w_ij > 0 (off-diagonal only, row-major): -S_ij of
@@ -89,10 +68,14 @@ RowSparse arap_weights(const SurfaceMesh& T0, const LaplacianOptions& options) {
 // The ARAP part of the energy and the rotations: for every vertex in rows
 // (all when empty), R_i = polar(sum_j w_ij e'_ij e_ij^T) and
 // E_i = sum_j w_ij |e'_ij - R_i e_ij|^2 = sum w |e'|^2 - 2 tr(R_i^T S_i) + sum w |e|^2.
+// Positions stored by rows (a vertex's three coordinates together): the
+// local step gathers every neighbour's row.
+using RowPositions = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;
+
 struct ArapTerms {
   const RowSparse& W;
-  const Eigen::MatrixX3d& P;  // rest positions
-  Eigen::VectorXd rest_sq;    // sum_j w_ij |p_i - p_j|^2
+  RowPositions P;          // rest positions
+  Eigen::VectorXd rest_sq; // sum_j w_ij |p_i - p_j|^2
 
   ArapTerms(const RowSparse& w, const Eigen::MatrixX3d& p) : W(w), P(p), rest_sq(p.rows()) {
     parallel_rows(static_cast<int>(P.rows()), [&](int i) {
@@ -102,7 +85,9 @@ struct ArapTerms {
     });
   }
 
-  void rotation(int i, const Eigen::MatrixX3d& X, std::vector<Eigen::Matrix3d>& R, Eigen::VectorXd& E) const {
+  // X: Eigen::MatrixX3d or RowPositions (the same arithmetic either way).
+  template <class Positions>
+  void rotation(int i, const Positions& X, std::vector<Eigen::Matrix3d>& R, Eigen::VectorXd& E) const {
     Eigen::Matrix3d C = Eigen::Matrix3d::Zero();
     double deformed_sq = 0;
     for (RowSparse::InnerIterator it(W, i); it; ++it) {
@@ -111,7 +96,7 @@ struct ArapTerms {
       C.noalias() += it.value() * e * e0.transpose();
       deformed_sq += it.value() * e.squaredNorm();
     }
-    R[i] = arap_rotation(C);
+    R[i] = nearest_rotation(C, 0.5 * (deformed_sq + rest_sq(i)));
     E(i) = std::max(0.0, deformed_sq - 2.0 * (R[i].transpose() * C).trace() + rest_sq(i));
   }
 
@@ -225,16 +210,20 @@ struct Repair {
 // motion of each connected piece's border (the vertices just outside), then
 // `iterations` ARAP steps of the whole energy with everything outside the
 // core held fixed.
-Eigen::MatrixX3d repair_region(const SurfaceMesh& T0, const RowSparse& W, const ArapTerms& terms,
-                               const Eigen::MatrixX3d& X0, const Eigen::MatrixX3d& T1, const Eigen::VectorXd& lambda,
-                               const std::vector<int>& folded, int rings, int iterations, std::vector<int>& core_out) {
+// X: the current positions on entry; on return the core's rows are the
+// repair's (the rest untouched). Rot, E: #V-sized workspace (only the
+// region's entries are written and read). bordered: false when a piece of
+// the core has no border (a whole component; left where it was).
+void repair_region_in_place(const SurfaceMesh& T0, const RowSparse& W, const ArapTerms& terms, Eigen::MatrixX3d& X,
+                            const Eigen::MatrixX3d& T1, const Eigen::VectorXd& lambda, const std::vector<int>& folded,
+                            int rings, int iterations, std::vector<int>& core_out, std::vector<Eigen::Matrix3d>& Rot,
+                            Eigen::VectorXd& E, bool* bordered = nullptr) {
   const int nv = T0.num_vertices();
   std::vector<char> in_core;
   const std::vector<int> core = grow_rings(W, face_vertices(T0, folded), rings, in_core);
   std::vector<int> index(nv, -1);
   for (std::size_t r = 0; r < core.size(); ++r) index[core[r]] = static_cast<int>(r);
 
-  Eigen::MatrixX3d X = X0;
   // Connected pieces of the core, each re-placed rigidly onto its border.
   std::vector<int> piece(nv, -1);
   int pieces = 0;
@@ -251,7 +240,10 @@ Eigen::MatrixX3d repair_region(const SurfaceMesh& T0, const RowSparse& W, const 
     ++pieces;
     std::sort(border.begin(), border.end());
     border.erase(std::unique(border.begin(), border.end()), border.end());
-    if (border.size() < 3) continue;  // a whole component: keep its positions as the start
+    if (border.size() < 3) {  // a whole component: keep its positions as the start
+      if (bordered) *bordered = false;
+      continue;
+    }
     // Kabsch of the border: T0 -> current.
     Eigen::RowVector3d cp = Eigen::RowVector3d::Zero(), cx = Eigen::RowVector3d::Zero();
     for (int b : border) cp += T0.V.row(b), cx += X.row(b);
@@ -265,8 +257,6 @@ Eigen::MatrixX3d repair_region(const SurfaceMesh& T0, const RowSparse& W, const 
 
   detail::SparseCholesky cholesky;
   factorize(cholesky, system_matrix(W, core, index, lambda), "fold repair");
-  std::vector<Eigen::Matrix3d> Rot(nv, Eigen::Matrix3d::Identity());
-  Eigen::VectorXd E(nv);
   // Rotations of the core and of its border (every vertex whose term involves a core vertex).
   std::vector<char> touched;
   const std::vector<int> region = grow_rings(W, core, 1, touched);
@@ -284,6 +274,14 @@ Eigen::MatrixX3d repair_region(const SurfaceMesh& T0, const RowSparse& W, const 
     for (std::size_t r = 0; r < core.size(); ++r) X.row(core[r]) = solution.row(static_cast<Eigen::Index>(r));
   }
   core_out = core;
+}
+
+Eigen::MatrixX3d repair_region(const SurfaceMesh& T0, const RowSparse& W, const ArapTerms& terms,
+                               const Eigen::MatrixX3d& X0, const Eigen::MatrixX3d& T1, const Eigen::VectorXd& lambda,
+                               const std::vector<int>& folded, int rings, int iterations, std::vector<int>& core_out,
+                               std::vector<Eigen::Matrix3d>& Rot, Eigen::VectorXd& E) {
+  Eigen::MatrixX3d X = X0;
+  repair_region_in_place(T0, W, terms, X, T1, lambda, folded, rings, iterations, core_out, Rot, E);
   return X;
 }
 
@@ -312,6 +310,44 @@ LocalFolds local_folds(const SurfaceMesh& T0, const RowSparse& W, const std::vec
     if (after[i]) out.after.push_back(out.faces[i]);
   }
   return out;
+}
+
+// The faces around each vertex (degrees counted first: one allocation each).
+std::vector<std::vector<int>> faces_around(const SurfaceMesh& mesh) {
+  std::vector<int> degree(static_cast<std::size_t>(mesh.num_vertices()), 0);
+  for (int f = 0; f < mesh.num_faces(); ++f)
+    for (int v : mesh.face(f)) ++degree[static_cast<std::size_t>(v)];
+  std::vector<std::vector<int>> out(static_cast<std::size_t>(mesh.num_vertices()));
+  for (std::size_t v = 0; v < out.size(); ++v) out[v].reserve(static_cast<std::size_t>(degree[v]));
+  for (int f = 0; f < mesh.num_faces(); ++f)
+    for (int v : mesh.face(f)) out[static_cast<std::size_t>(v)].push_back(f);
+  return out;
+}
+
+// The clusters of the faces in bad: the connected pieces (through the
+// weights) of their corners grown by `rings`, each with its faces.
+std::vector<std::vector<int>> clusters_of(const SurfaceMesh& T0, const RowSparse& W, const std::vector<int>& bad,
+                                          int rings) {
+  const int nv = T0.num_vertices();
+  std::vector<char> in_core;
+  const std::vector<int> core_all = grow_rings(W, face_vertices(T0, bad), rings, in_core);
+  std::vector<int> piece(nv, -1);
+  int pieces = 0;
+  for (int s0 : core_all) {
+    if (piece[s0] >= 0) continue;
+    std::vector<int> stack{s0};
+    piece[s0] = pieces;
+    while (!stack.empty()) {
+      const int v = stack.back();
+      stack.pop_back();
+      for (RowSparse::InnerIterator it(W, v); it; ++it)
+        if (in_core[it.col()] && piece[it.col()] < 0) piece[it.col()] = pieces, stack.push_back(static_cast<int>(it.col()));
+    }
+    ++pieces;
+  }
+  std::vector<std::vector<int>> clusters(pieces);
+  for (int f : bad) clusters[piece[T0.face(f)[0]]].push_back(f);
+  return clusters;
 }
 
 }  // namespace
@@ -401,8 +437,10 @@ RefineResult ShapeRefiner::refine(const Eigen::MatrixX3d& T1, const Eigen::Matri
   std::vector<Eigen::Matrix3d> R(nv);
   Eigen::VectorXd E(nv);
   Eigen::MatrixX3d X = T1;
+  RowPositions X_rows;
   auto local_step = [&]() {
-    parallel_rows(nv, [&](int i) { terms.rotation(i, X, R, E); });
+    X_rows = X;
+    parallel_rows(nv, [&](int i) { terms.rotation(i, X_rows, R, E); });
     return sum_in_order(E) + pull_energy(lambda, X, T1);
   };
   double energy = local_step();
@@ -452,13 +490,12 @@ RefineResult ShapeRefiner::refine(const Eigen::MatrixX3d& T1, const Eigen::Matri
   res.inverted_before = T1_inverted >= 0 ? T1_inverted : static_cast<int>(inverted_faces(T0, T1).size());
   std::vector<int> folded = inverted_faces(T0, X);
   res.inverted_after_arap = static_cast<int>(folded.size());
+  std::vector<std::vector<int>> vertex_faces;  // made by the first repair that needs it
   if (options.repair_folds && !folded.empty()) {
     int rings = 1;
     // Each attempt either lowers the count (and the same ring size is tried on
     // what remains) or grows the ring; at most twice the ring count in all.
-    std::vector<std::vector<int>> vertex_faces(nv);
-    for (int f = 0; f < T0.num_faces(); ++f)
-      for (int v : T0.face(f)) vertex_faces[v].push_back(f);
+    if (vertex_faces.empty()) vertex_faces = faces_around(T0);
     // Each attempt repairs every cluster of folded faces (the connected
     // pieces of their `rings`-ring neighbourhood) on its own and keeps the
     // clusters whose count drops; when none does, the ring grows. At most
@@ -467,30 +504,13 @@ RefineResult ShapeRefiner::refine(const Eigen::MatrixX3d& T1, const Eigen::Matri
                           attempt < 2 * options.repair_max_rings;
          ++attempt) {
       check_cancelled(progress, kStage);
-      std::vector<char> in_core;
-      const std::vector<int> core_all = grow_rings(W, face_vertices(T0, folded), rings, in_core);
-      std::vector<int> piece(nv, -1);
-      int pieces = 0;
-      for (int s0 : core_all) {
-        if (piece[s0] >= 0) continue;
-        std::vector<int> stack{s0};
-        piece[s0] = pieces;
-        while (!stack.empty()) {
-          const int v = stack.back();
-          stack.pop_back();
-          for (RowSparse::InnerIterator it(W, v); it; ++it)
-            if (in_core[it.col()] && piece[it.col()] < 0) piece[it.col()] = pieces, stack.push_back(static_cast<int>(it.col()));
-        }
-        ++pieces;
-      }
-      std::vector<std::vector<int>> clusters(pieces);
-      for (int f : folded) clusters[piece[T0.face(f)[0]]].push_back(f);
+      const std::vector<std::vector<int>> clusters = clusters_of(T0, W, folded, rings);
       bool improved = false;
       for (const std::vector<int>& cluster : clusters) {
         if (cluster.empty()) continue;
         std::vector<int> core;
         Eigen::MatrixX3d candidate =
-            repair_region(T0, W, terms, X, T1, lambda, cluster, rings, options.repair_iterations, core);
+            repair_region(T0, W, terms, X, T1, lambda, cluster, rings, options.repair_iterations, core, R, E);
         const LocalFolds local = local_folds(T0, W, vertex_faces, core, X, candidate);
         if (local.after.size() >= local.before.size()) continue;
         X = std::move(candidate);
@@ -506,8 +526,135 @@ RefineResult ShapeRefiner::refine(const Eigen::MatrixX3d& T1, const Eigen::Matri
       }
       if (!improved) ++rings;  // nothing better: a larger neighbourhood next
     }
-    if (res.repaired_regions > 0) folded = inverted_faces(T0, X);  // the whole mesh's verdict
   }
+  if (options.area_band > 0 && options.area_max_rings > 0) {
+    // The area repair: the faces whose log2 area change is out of
+    // +-area_band, cluster by cluster as the fold repair, for 1, 2, 4, ...
+    // rings up to area_max_rings, one pass each. A cluster's region is kept
+    // when the faces with a corner in it cost less (AreaBand::cost: 1 per
+    // face out of the band plus its distance) and the faces within a ring of
+    // it have no more folds; a region that holds a whole component is left.
+    if (vertex_faces.empty()) vertex_faces = faces_around(T0);
+    const AreaBand band(T0, options.area_band);
+    std::vector<int> outside;
+    for (int f = 0; f < T0.num_faces(); ++f)
+      if (band.excess(X, f) > 0) outside.push_back(f);
+    res.outside_band_before = static_cast<int>(outside.size());
+    auto faces_of = [&](const std::vector<int>& vertices) {
+      std::vector<int> faces;
+      for (int v : vertices) faces.insert(faces.end(), vertex_faces[v].begin(), vertex_faces[v].end());
+      std::sort(faces.begin(), faces.end());
+      faces.erase(std::unique(faces.begin(), faces.end()), faces.end());
+      return faces;
+    };
+    // sorted := (sorted minus `judged`) plus those of `judged` that keep(f).
+    auto update = [](std::vector<int>& sorted, const std::vector<int>& judged, auto keep) {
+      std::vector<int> next;
+      std::set_difference(sorted.begin(), sorted.end(), judged.begin(), judged.end(), std::back_inserter(next));
+      for (std::size_t k = 0; k < judged.size(); ++k)
+        if (keep(k)) next.push_back(judged[k]);
+      std::sort(next.begin(), next.end());
+      sorted = std::move(next);
+    };
+    // A candidate: the repair of one cluster from the pass's positions X,
+    // its core rows, the faces it moves and judges, and its verdicts.
+    struct Candidate {
+      std::vector<int> core, moved, judged, influence;  // influence: the vertices the verdicts read
+      Eigen::MatrixX3d positions;                       // the core's rows
+      std::vector<char> after;                          // judged faces inverted with the repair
+      bool bordered = true, better = false;
+    };
+    struct Workspace {
+      Eigen::MatrixX3d X;  // == X outside an evaluation
+      std::vector<Eigen::Matrix3d> R;
+      Eigen::VectorXd E;
+      int pass = -1;
+    };
+    auto evaluate = [&](const std::vector<int>& cluster, int rings, Workspace& ws) {
+      Candidate c;
+      repair_region_in_place(T0, W, terms, ws.X, T1, lambda, cluster, rings, options.repair_iterations, c.core, ws.R,
+                             ws.E, &c.bordered);
+      c.positions.resize(static_cast<Eigen::Index>(c.core.size()), 3);
+      for (std::size_t r = 0; r < c.core.size(); ++r) c.positions.row(static_cast<Eigen::Index>(r)) = ws.X.row(c.core[r]);
+      if (c.bordered) {
+        std::vector<char> near1;
+        c.judged = faces_of(grow_rings(W, c.core, 1, near1));
+        c.influence = face_vertices(T0, faces_of(face_vertices(T0, c.judged)));
+        // The areas first (cheap; most candidates stop here), then the folds.
+        c.moved = faces_of(c.core);
+        c.better = band.cost(ws.X, c.moved) < band.cost(X, c.moved);
+        if (c.better) c.after = inverted_among(T0, c.judged, ws.X, &vertex_faces);
+      }
+      for (int v : c.core) ws.X.row(v) = X.row(v);
+      return c;
+    };
+    const std::size_t max_cluster = std::max<std::size_t>(1, static_cast<std::size_t>(0.02 * T0.num_faces()));
+    tbb::enumerable_thread_specific<Workspace> workspaces;
+    Workspace serial;
+    std::vector<char> changed(static_cast<std::size_t>(nv), 0);
+    int pass = 0;
+    for (int rings = 1; !outside.empty() && rings <= options.area_max_rings;
+         rings = rings == options.area_max_rings ? rings + 1 : std::min(2 * rings, options.area_max_rings), ++pass) {
+      check_cancelled(progress, kStage);
+      std::vector<std::vector<int>> clusters = clusters_of(T0, W, outside, rings);
+      // A cluster of more than 2 % of the faces is a part whose area changed
+      // as a whole (a swollen body under another source's scale), not a
+      // local defect: left (re-placing it by T0 would undo the transfer).
+      for (std::vector<int>& cluster : clusters)
+        if (cluster.size() > max_cluster) cluster.clear();
+      // Every cluster's candidate from the same X, in parallel; then kept in
+      // order. A candidate reads X within 2 rings of its core and its
+      // verdicts within 3; one whose 3 rings hold a vertex that an earlier
+      // one of the pass moved is made again from the positions then, so the
+      // result is that of one cluster after the other, on any thread count.
+      std::vector<Candidate> candidates(clusters.size());
+      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, clusters.size(), 1),
+                        [&](const tbb::blocked_range<std::size_t>& range) {
+                          Workspace& ws = workspaces.local();
+                          if (ws.pass != pass) {
+                            ws.X = X;
+                            ws.R.resize(static_cast<std::size_t>(nv));
+                            ws.E.resize(nv);
+                            ws.pass = pass;
+                          }
+                          for (std::size_t k = range.begin(); k != range.end(); ++k)
+                            if (!clusters[k].empty()) candidates[k] = evaluate(clusters[k], rings, ws);
+                        });
+      std::vector<int> moved_now;
+      for (std::size_t k = 0; k < clusters.size(); ++k) {
+        Candidate& c = candidates[k];
+        if (clusters[k].empty() || !c.bordered) continue;
+        if (std::any_of(c.influence.begin(), c.influence.end(), [&](int v) { return changed[v] != 0; })) {
+          serial.X = X;
+          serial.R.resize(static_cast<std::size_t>(nv));
+          serial.E.resize(nv);
+          c = evaluate(clusters[k], rings, serial);
+        }
+        if (!c.bordered || !c.better) continue;
+        std::vector<int> folded_here;  // X's verdicts there
+        std::set_intersection(folded.begin(), folded.end(), c.judged.begin(), c.judged.end(),
+                              std::back_inserter(folded_here));
+        if (std::count(c.after.begin(), c.after.end(), 1) > static_cast<std::ptrdiff_t>(folded_here.size())) continue;
+        for (std::size_t r = 0; r < c.core.size(); ++r) {
+          X.row(c.core[r]) = c.positions.row(static_cast<Eigen::Index>(r));
+          changed[c.core[r]] = 1;
+          moved_now.push_back(c.core[r]);
+        }
+        update(folded, c.judged, [&](std::size_t i) { return c.after[i] != 0; });
+        update(outside, c.moved, [&](std::size_t i) { return band.excess(X, c.moved[i]) > 0; });
+        ++res.area_repaired_regions;
+      }
+      for (int v : moved_now) changed[v] = 0;
+    }
+    res.outside_band_after = static_cast<int>(outside.size());
+  }
+  // The whole mesh's verdict after the fold repair (it judged its clusters
+  // locally). The area repair keeps `folded` itself: its local verdicts are
+  // the whole mesh's fold test on the faces a region can change, and it
+  // keeps no region that folds a face there (the test's other half, a closed
+  // component turned inside out as a whole, a local move cannot cause
+  // without folding faces at its border).
+  if (res.repaired_regions > 0) folded = inverted_faces(T0, X);
   res.inverted_after = static_cast<int>(folded.size());
   if (res.inverted_after > 0)
     res.repair_note = !options.repair_folds

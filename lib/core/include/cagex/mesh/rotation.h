@@ -22,4 +22,14 @@ PolarDecomposition polar_decomposition(const Eigen::Matrix3d& M, bool proper = t
 // inverses; the SVD for singular or reflecting M. The identity for M = 0.
 Eigen::Matrix3d polar_rotation(const Eigen::Matrix3d& M);
 
+// R of polar_decomposition(M) (det +1, the rotation maximising tr(R^T M)),
+// without an SVD: Horn's quaternion form, the largest eigenvalue of its 4 x 4
+// matrix by Newton's method (Theobald's QCP), also for the rank-2 matrices of
+// nearly planar point sets (a surface vertex's ring, a face's neighbourhood)
+// where the Newton polar iteration above falls back to the SVD; about 4x
+// faster than the SVD. polar_rotation below rank 2. upper_bound: any bound
+// >= max_R tr(R^T M) (e.g. (sum w |a|^2 + sum w |b|^2) / 2 for
+// M = sum w a b^T), which saves Newton steps; 0: none.
+Eigen::Matrix3d nearest_rotation(const Eigen::Matrix3d& M, double upper_bound = 0);
+
 }  // namespace cagex

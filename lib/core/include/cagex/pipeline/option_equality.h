@@ -44,6 +44,7 @@ inline bool operator==(const RefineOptions& a, const RefineOptions& b) {
   return a.weight == b.weight && a.max_iterations == b.max_iterations &&
          a.relative_tolerance == b.relative_tolerance && a.repair_folds == b.repair_folds &&
          a.repair_max_rings == b.repair_max_rings && a.repair_iterations == b.repair_iterations &&
+         a.area_band == b.area_band && a.area_max_rings == b.area_max_rings &&
          a.laplacian.clamp_fraction == b.laplacian.clamp_fraction;
 }
 inline bool operator==(const InterpolationOptions& a, const InterpolationOptions& b) {

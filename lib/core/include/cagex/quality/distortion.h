@@ -16,6 +16,26 @@ namespace cagex {
 // squared bbox diagonal) get 0.
 Eigen::VectorXd face_area_log2_ratio(const SurfaceMesh& rest, const SurfaceMesh& deformed);
 
+// A band of area change, face by face, for positions Y of the rest mesh's
+// vertices: log2_ratio(Y, f) is face_area_log2_ratio's value of face f, and
+// excess(Y, f) = max(0, |log2_ratio| - band), its distance out of +-band.
+// cost(Y, faces): sum over the faces out of the band of 1 + excess (a face
+// out of it counts 1 and its distance). Shared by the refinement's area
+// repair and Eq. 5's area guard; the rest mesh must outlive it.
+class AreaBand {
+ public:
+  AreaBand(const SurfaceMesh& rest, double band);
+  double band() const { return band_; }
+  double log2_ratio(const Eigen::MatrixX3d& Y, int f) const;
+  double excess(const Eigen::MatrixX3d& Y, int f) const;
+  double cost(const Eigen::MatrixX3d& Y, const std::vector<int>& faces) const;
+
+ private:
+  const SurfaceMesh& rest_;
+  double band_, tiny_;
+  std::vector<double> rest_area_;
+};
+
 // #F per polygon face: conformal (angle) distortion sigma_1 / sigma_2 >= 1 of
 // the per-triangle deformation gradient J (3 by 2, from the rest triangle's
 // own 2D frame to the deformed triangle), 1 = angles kept (rotation plus

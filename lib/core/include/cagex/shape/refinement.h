@@ -14,8 +14,9 @@
 // weight is dimensionless and means the same at any resolution and in any
 // units (both terms are lengths squared). Local/global alternation: R_i =
 // the rotation of the polar decomposition of sum_j w_ij (x_i - x_j)(p_i -
-// p_j)^T, then (2 K + Lambda) x = 2 b + Lambda x1 with K the weighted graph
-// Laplacian of w and b_i = sum_j w_ij (R_i + R_j) / 2 (p_i - p_j);
+// p_j)^T (nearest_rotation, rotation.h), then (2 K + Lambda) x = 2 b +
+// Lambda x1 with K the weighted graph Laplacian of w and
+// b_i = sum_j w_ij (R_i + R_j) / 2 (p_i - p_j);
 // 2 K + Lambda is factorised once, both steps minimise E exactly, so the
 // energy never increases.
 //
@@ -26,6 +27,17 @@
 // border held fixed; a cluster's repair is kept only when it lowers the
 // number of inverted faces there, and the ring is grown (up to
 // repair_max_rings) when no cluster improves.
+//
+// Area repair: then the faces whose area changed by more than a factor
+// 2^area_band either way (a limb flattened into a blade, a swollen foot) are
+// repaired the same way, cluster by cluster, one pass each on 1, 2, 4 rings
+// up to area_max_rings; a region is kept when the faces it moves cost less
+// (1 per face out of the band plus its distance, in log2) and no face within
+// a ring of it folds that was not folded; a cluster of more than 2 % of the
+// faces (a part whose area changed as a whole) is left. The candidates of a
+// pass are made in parallel and kept in order, with the serial result. The
+// folds it judges locally; the result's count is the whole mesh's after the
+// fold repair, kept up to date.
 #pragma once
 
 #include <Eigen/Core>
@@ -57,6 +69,13 @@ struct RefineOptions {
   bool repair_folds = true;
   int repair_max_rings = 8;     // the neighbourhood grows 1, 2, ... rings
   int repair_iterations = 10;   // local ARAP steps per attempt
+  // Area repair (after the fold repair): the faces whose area change
+  // |log2(a / a0)| exceeds area_band (issue 15's band for the limbs'
+  // thickness; 0: off) are repaired as the folds are, on 1, 2, 4 rings up
+  // to area_max_rings (BENCHMARKS.md, "Area repair": 8 rings raised cat ->
+  // lion 01's error by 6 % and broke the horse's 50 ms).
+  double area_band = 0.5;
+  int area_max_rings = 4;
   LaplacianOptions laplacian;   // clamp of the cotangent weights
 };
 
@@ -70,6 +89,9 @@ struct RefineResult {
   int inverted_after_arap = 0; // after the alternation, before the repair
   int inverted_after = 0;      // after the repair (the result)
   int repaired_regions = 0;    // regions whose repair was kept
+  int outside_band_before = 0;    // faces out of +-area_band before the area repair
+  int outside_band_after = 0;     // and after it (0 and 0 when it is off)
+  int area_repaired_regions = 0;  // regions whose area repair was kept
   std::string repair_note;     // why folds remain (empty when none remain)
   // seconds_factorize: the weights, the pull and the factorisation of
   // 2 K + Lambda (ShapeRefiner's constructor: every result of one refiner
@@ -81,7 +103,7 @@ struct RefineResult {
 // the weights w_ij, the rest terms, the pull weights and the factorisation
 // of 2 K + Lambda depend on T0 and the options only, so the constructor
 // makes them once and each refine() runs the local/global alternation and
-// the fold repair alone. refine_shape(T0, T1, options) is
+// the repairs alone. refine_shape(T0, T1, options) is
 // ShapeRefiner(T0, options).refine(T1), to the bit.
 // warm_start (#V by 3, e.g. the previous frame's T_ref moved by this frame's
 // change of T1) is the starting point when its energy is lower than x1's
