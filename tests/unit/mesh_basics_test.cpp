@@ -67,8 +67,41 @@ TEST(Rotation, NearestRotationIsThePolarDecompositionsRotation) {
     EXPECT_LE((R.transpose() * R - Eigen::Matrix3d::Identity()).norm(), 1e-9) << trial;
     EXPECT_LE((R - P).norm(), 1e-7) << trial << "\n" << M;
   }
+  // The ARAP caller's path: M = sum w a b^T from point pairs, with its bound
+  // (sum w |a|^2 + sum w |b|^2) / 2; and a bound that is too small.
+  for (int trial = 0; trial < 100; ++trial) {
+    Eigen::Matrix3d M = Eigen::Matrix3d::Zero();
+    double sq = 0;
+    const Eigen::Matrix3d turn = Eigen::AngleAxisd(g(rng), Eigen::Vector3d(g(rng), g(rng), g(rng)).normalized()).matrix();
+    for (int k = 0; k < 6; ++k) {
+      const double w = 0.1 + std::abs(g(rng));
+      const Eigen::Vector3d b(g(rng), g(rng), 0.05 * g(rng)), a = turn * b + 0.2 * Eigen::Vector3d(g(rng), g(rng), g(rng));
+      M += w * a * b.transpose();
+      sq += w * (a.squaredNorm() + b.squaredNorm());
+    }
+    const Eigen::Matrix3d P = cagex::polar_decomposition(M).R;
+    EXPECT_LE((cagex::nearest_rotation(M, 0.5 * sq) - P).norm(), 1e-7) << trial;
+    EXPECT_LE((cagex::nearest_rotation(M, 1e-3 * M.norm()) - P).norm(), 1e-7) << trial;
+  }
+  // Nearly collinear (s2 / s1 = 1e-6) and a reflection with s2 ~ s3: the
+  // maximum of tr(R^T M) is reached (there R itself is barely determined).
+  const Eigen::Matrix3d U = Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()).matrix(),
+                        V = Eigen::AngleAxisd(-1.1, Eigen::Vector3d(-2, 1, 0.5).normalized()).matrix();
+  for (const Eigen::Vector3d& s : {Eigen::Vector3d(1, 1e-6, 0), Eigen::Vector3d(1, 0.5, 0.5 - 1e-7)})
+    for (const double flip : {1.0, -1.0}) {
+      const Eigen::Matrix3d M = U * Eigen::Vector3d(s(0), s(1), flip * s(2)).asDiagonal() * V.transpose();
+      const Eigen::Matrix3d R = cagex::nearest_rotation(M), P = cagex::polar_decomposition(M).R;
+      EXPECT_NEAR(R.determinant(), 1.0, 1e-9);
+      EXPECT_NEAR((R.transpose() * M).trace(), (P.transpose() * M).trace(), 1e-9) << s.transpose() << " " << flip;
+    }
   const Eigen::Vector3d a(1, 2, 3), b(0.5, -1, 2);
   const Eigen::Matrix3d rank1 = a * b.transpose();
-  EXPECT_NEAR(cagex::nearest_rotation(rank1).determinant(), 1.0, 1e-9);
+  const Eigen::Matrix3d R1 = cagex::nearest_rotation(rank1);
+  EXPECT_NEAR(R1.determinant(), 1.0, 1e-9);
+  EXPECT_NEAR((R1.transpose() * rank1).trace(), a.norm() * b.norm(), 1e-9);  // the maximum, a |a| |b|
   EXPECT_TRUE(cagex::nearest_rotation(Eigen::Matrix3d::Zero()).isIdentity());
+  const Eigen::Matrix3d tiny = 1e-60 * random_matrix();  // no under- or overflow at extreme scales
+  EXPECT_LE((cagex::nearest_rotation(tiny) - cagex::polar_decomposition(tiny).R).norm(), 1e-7);
+  const Eigen::Matrix3d huge = 1e60 * random_matrix();
+  EXPECT_LE((cagex::nearest_rotation(huge) - cagex::polar_decomposition(huge).R).norm(), 1e-7);
 }

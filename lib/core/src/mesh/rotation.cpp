@@ -46,12 +46,17 @@ Eigen::Matrix3d polar_rotation(const Eigen::Matrix3d& M) {
 // smaller, starts it closer), as Theobald's QCP does
 // (2005); the eigenvector is orthogonal to the rows of N - l I, the
 // generalised cross product of three of them (the largest of the four
-// choices). R(q) is orthonormal with det +1 by construction. Where the root
-// is not simple (C of rank below 2), or the product is lost in round-off,
-// polar_rotation.
-Eigen::Matrix3d nearest_rotation(const Eigen::Matrix3d& C, double upper_bound) {
-  const double norm2 = C.squaredNorm();
-  if (!(norm2 > 0) || !std::isfinite(norm2)) return polar_rotation(C);
+// choices). R(q) is orthonormal with det +1 by construction. Where the
+// largest root is close to another one (C of rank below 2 or nearly, a
+// reflection with two close singular values), polar_rotation.
+// C is scaled to |C|_F = 1 first (the quartic's c0 is of degree 4 in C:
+// no under- or overflow at any scale).
+Eigen::Matrix3d nearest_rotation(const Eigen::Matrix3d& M, double upper_bound) {
+  const double size = M.norm();
+  if (!(size > 0) || !std::isfinite(size)) return polar_rotation(M);
+  const Eigen::Matrix3d C = M / size;
+  upper_bound /= size;
+  const double norm2 = 1.0;
   Eigen::Matrix4d N;
   N(0, 0) = C(0, 0) + C(1, 1) + C(2, 2);
   N(1, 1) = C(0, 0) - C(1, 1) - C(2, 2);
@@ -64,11 +69,17 @@ Eigen::Matrix3d nearest_rotation(const Eigen::Matrix3d& C, double upper_bound) {
   N(1, 3) = N(3, 1) = C(0, 2) + C(2, 0);
   N(2, 3) = N(3, 2) = C(1, 2) + C(2, 1);
   const double c2 = -2.0 * norm2, c1 = -8.0 * C.determinant(), c0 = N.determinant();
+  auto poly = [&](double l) { return ((l * l + c2) * l + c1) * l + c0; };
+  auto slope = [&](double l) { return (4.0 * l * l + 2.0 * c2) * l + c1; };
   double l = std::sqrt(3.0 * norm2);
-  if (upper_bound > 0 && upper_bound < l) l = upper_bound;
+  // The caller's bound is taken only where no root lies above it: p and its
+  // derivatives all >= 0 there (Budan-Fourier: no sign change, no root
+  // beyond). A bound below the largest root would end at a smaller one.
+  if (upper_bound > 0 && upper_bound < l && poly(upper_bound) >= 0 && slope(upper_bound) >= 0 &&
+      6.0 * upper_bound * upper_bound + c2 >= 0)
+    l = upper_bound;
   for (int it = 0; it < 50; ++it) {
-    const double l2 = l * l;
-    const double p = (l2 + c2) * l2 + c1 * l + c0, dp = (4.0 * l2 + 2.0 * c2) * l + c1;
+    const double p = poly(l), dp = slope(l);
     if (!(dp > 0)) break;
     const double step = p / dp;
     l -= step;
@@ -88,8 +99,12 @@ Eigen::Matrix3d nearest_rotation(const Eigen::Matrix3d& C, double upper_bound) {
   Eigen::Vector4d q = cross4(1, 2, 3);
   for (const Eigen::Vector4d& other : {cross4(0, 2, 3), cross4(0, 1, 3), cross4(0, 1, 2)})
     if (other.squaredNorm() > q.squaredNorm()) q = other;
-  const double qn = q.norm(), scale = std::sqrt(norm2);
-  if (!(qn > 1e-9 * scale * scale * scale) || !std::isfinite(qn)) return polar_rotation(C);
+  // |q| is about the product of the gaps from the largest eigenvalue to the
+  // other three (8 s1 s2 (s1 + s2) for rank 2, |C| = 1): below 1e-3 (s2 / s1
+  // under about 2e-4, or a reflection with s2 close to s3) the eigenvector
+  // loses digits as (|C| / gap)^2, and the SVD decides.
+  const double qn = q.norm();  // |C| = 1
+  if (!(qn > 1e-3) || !std::isfinite(qn)) return polar_rotation(M);
   q /= qn;
   const double w = q(0), x = q(1), y = q(2), z = q(3);
   Eigen::Matrix3d R;

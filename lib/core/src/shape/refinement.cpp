@@ -19,6 +19,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
 
 namespace cagex {
 namespace {
@@ -213,7 +214,8 @@ struct Repair {
 // X: the current positions on entry; on return the core's rows are the
 // repair's (the rest untouched). Rot, E: #V-sized workspace (only the
 // region's entries are written and read). bordered: false when a piece of
-// the core has no border (a whole component; left where it was).
+// the core has fewer than 3 border vertices (a whole component, or a piece
+// hanging on 1 or 2: no rigid motion to place it by; left where it was).
 void repair_region_in_place(const SurfaceMesh& T0, const RowSparse& W, const ArapTerms& terms, Eigen::MatrixX3d& X,
                             const Eigen::MatrixX3d& T1, const Eigen::VectorXd& lambda, const std::vector<int>& folded,
                             int rings, int iterations, std::vector<int>& core_out, std::vector<Eigen::Matrix3d>& Rot,
@@ -295,10 +297,12 @@ struct LocalFolds {
   std::vector<int> before, after;  // those inverted, with the old and the new positions
 };
 
-LocalFolds local_folds(const SurfaceMesh& T0, const RowSparse& W, const std::vector<std::vector<int>>& vertex_faces,
+LocalFolds local_folds(const SurfaceMesh& T0, const std::vector<std::vector<int>>& vertex_faces,
                        const std::vector<int>& moved, const Eigen::MatrixX3d& X_old, const Eigen::MatrixX3d& X_new) {
-  std::vector<char> near1;
-  const std::vector<int> ring1 = grow_rings(W, moved, 1, near1);
+  // By faces, not W: W lacks the pairs whose cotangent weight is 0.
+  std::vector<int> moved_faces;
+  for (int v : moved) moved_faces.insert(moved_faces.end(), vertex_faces[v].begin(), vertex_faces[v].end());
+  const std::vector<int> ring1 = face_vertices(T0, moved_faces);
   LocalFolds out;
   for (int v : ring1) out.faces.insert(out.faces.end(), vertex_faces[v].begin(), vertex_faces[v].end());
   std::sort(out.faces.begin(), out.faces.end());
@@ -511,7 +515,7 @@ RefineResult ShapeRefiner::refine(const Eigen::MatrixX3d& T1, const Eigen::Matri
         std::vector<int> core;
         Eigen::MatrixX3d candidate =
             repair_region(T0, W, terms, X, T1, lambda, cluster, rings, options.repair_iterations, core, R, E);
-        const LocalFolds local = local_folds(T0, W, vertex_faces, core, X, candidate);
+        const LocalFolds local = local_folds(T0, vertex_faces, core, X, candidate);
         if (local.after.size() >= local.before.size()) continue;
         X = std::move(candidate);
         // folded := (folded minus the judged faces) plus those judged inverted now.
@@ -561,7 +565,7 @@ RefineResult ShapeRefiner::refine(const Eigen::MatrixX3d& T1, const Eigen::Matri
     struct Candidate {
       std::vector<int> core, moved, judged, influence;  // influence: the vertices the verdicts read
       Eigen::MatrixX3d positions;                       // the core's rows
-      std::vector<char> after;                          // judged faces inverted with the repair
+      std::vector<char> before, after;                  // judged faces folded without / with the repair
       bool bordered = true, better = false;
     };
     struct Workspace {
@@ -577,13 +581,18 @@ RefineResult ShapeRefiner::refine(const Eigen::MatrixX3d& T1, const Eigen::Matri
       c.positions.resize(static_cast<Eigen::Index>(c.core.size()), 3);
       for (std::size_t r = 0; r < c.core.size(); ++r) c.positions.row(static_cast<Eigen::Index>(r)) = ws.X.row(c.core[r]);
       if (c.bordered) {
-        std::vector<char> near1;
-        c.judged = faces_of(grow_rings(W, c.core, 1, near1));
+        // Rings by faces (W lacks the pairs whose cotangent weight is 0):
+        // moved, the faces with a corner in the core; judged, those whose
+        // fold verdict reads a core vertex; influence, what the verdicts read.
+        c.moved = faces_of(c.core);
+        c.judged = faces_of(face_vertices(T0, c.moved));
         c.influence = face_vertices(T0, faces_of(face_vertices(T0, c.judged)));
         // The areas first (cheap; most candidates stop here), then the folds.
-        c.moved = faces_of(c.core);
         c.better = band.cost(ws.X, c.moved) < band.cost(X, c.moved);
-        if (c.better) c.after = inverted_among(T0, c.judged, ws.X, &vertex_faces);
+        if (c.better) {
+          c.before = inverted_among(T0, c.judged, X, &vertex_faces);
+          c.after = inverted_among(T0, c.judged, ws.X, &vertex_faces);
+        }
       }
       for (int v : c.core) ws.X.row(v) = X.row(v);
       return c;
@@ -617,8 +626,12 @@ RefineResult ShapeRefiner::refine(const Eigen::MatrixX3d& T1, const Eigen::Matri
                             ws.E.resize(nv);
                             ws.pass = pass;
                           }
+                          // Isolated: while a nested parallel loop (the fold
+                          // test, a solve) waits, this thread must not take
+                          // another cluster into the same workspace.
                           for (std::size_t k = range.begin(); k != range.end(); ++k)
-                            if (!clusters[k].empty()) candidates[k] = evaluate(clusters[k], rings, ws);
+                            if (!clusters[k].empty())
+                              tbb::this_task_arena::isolate([&] { candidates[k] = evaluate(clusters[k], rings, ws); });
                         });
       std::vector<int> moved_now;
       for (std::size_t k = 0; k < clusters.size(); ++k) {
@@ -631,16 +644,19 @@ RefineResult ShapeRefiner::refine(const Eigen::MatrixX3d& T1, const Eigen::Matri
           c = evaluate(clusters[k], rings, serial);
         }
         if (!c.bordered || !c.better) continue;
-        std::vector<int> folded_here;  // X's verdicts there
-        std::set_intersection(folded.begin(), folded.end(), c.judged.begin(), c.judged.end(),
-                              std::back_inserter(folded_here));
-        if (std::count(c.after.begin(), c.after.end(), 1) > static_cast<std::ptrdiff_t>(folded_here.size())) continue;
+        if (std::count(c.after.begin(), c.after.end(), 1) > std::count(c.before.begin(), c.before.end(), 1)) continue;
         for (std::size_t r = 0; r < c.core.size(); ++r) {
           X.row(c.core[r]) = c.positions.row(static_cast<Eigen::Index>(r));
           changed[c.core[r]] = 1;
           moved_now.push_back(c.core[r]);
         }
-        update(folded, c.judged, [&](std::size_t i) { return c.after[i] != 0; });
+        // folded there: the local verdicts, and the faces counted only as
+        // part of a closed component turned inside out (a local move that
+        // folds none does not turn a component over).
+        update(folded, c.judged, [&](std::size_t i) {
+          return c.after[i] != 0 ||
+                 (c.before[i] == 0 && std::binary_search(folded.begin(), folded.end(), c.judged[i]));
+        });
         update(outside, c.moved, [&](std::size_t i) { return band.excess(X, c.moved[i]) > 0; });
         ++res.area_repaired_regions;
       }
@@ -649,11 +665,7 @@ RefineResult ShapeRefiner::refine(const Eigen::MatrixX3d& T1, const Eigen::Matri
     res.outside_band_after = static_cast<int>(outside.size());
   }
   // The whole mesh's verdict after the fold repair (it judged its clusters
-  // locally). The area repair keeps `folded` itself: its local verdicts are
-  // the whole mesh's fold test on the faces a region can change, and it
-  // keeps no region that folds a face there (the test's other half, a closed
-  // component turned inside out as a whole, a local move cannot cause
-  // without folding faces at its border).
+  // locally; the area repair keeps `folded` up to date itself).
   if (res.repaired_regions > 0) folded = inverted_faces(T0, X);
   res.inverted_after = static_cast<int>(folded.size());
   if (res.inverted_after > 0)

@@ -27,9 +27,11 @@ Eigen::Matrix3d polar_rotation(const Eigen::Matrix3d& M);
 // matrix by Newton's method (Theobald's QCP), also for the rank-2 matrices of
 // nearly planar point sets (a surface vertex's ring, a face's neighbourhood)
 // where the Newton polar iteration above falls back to the SVD; about 4x
-// faster than the SVD. polar_rotation below rank 2. upper_bound: any bound
-// >= max_R tr(R^T M) (e.g. (sum w |a|^2 + sum w |b|^2) / 2 for
-// M = sum w a b^T), which saves Newton steps; 0: none.
+// faster than the SVD. polar_rotation where the largest eigenvalue is close
+// to another (rank below 2 or nearly, a reflection with two close singular
+// values). upper_bound: a bound >= max_R tr(R^T M) (e.g. (sum w |a|^2 +
+// sum w |b|^2) / 2 for M = sum w a b^T, w > 0), which saves Newton steps; 0:
+// none (one found too small is ignored).
 Eigen::Matrix3d nearest_rotation(const Eigen::Matrix3d& M, double upper_bound = 0);
 
 }  // namespace cagex
