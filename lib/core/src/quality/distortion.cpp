@@ -28,21 +28,16 @@ void require_same(const SurfaceMesh& rest, const SurfaceMesh& deformed, const ch
 
 Eigen::VectorXd face_area_log2_ratio(const SurfaceMesh& rest, const SurfaceMesh& deformed) {
   require_same(rest, deformed, "area ratio");
-  const double d = bounding_box_diagonal(rest.V);
-  const double tiny = 1e-14 * d * d;
+  const AreaBand band(rest, 0.0);
   Eigen::VectorXd out(rest.num_faces());
-  for (int f = 0; f < rest.num_faces(); ++f) {
-    const double a0 = face_vector_area(rest.V, rest.face(f)).norm();
-    const double a1 = face_vector_area(deformed.V, deformed.face(f)).norm();
-    out[f] = a0 > tiny ? std::log2(std::max(a1, tiny) / a0) : 0.0;
-  }
+  for (int f = 0; f < rest.num_faces(); ++f) out[f] = band.log2_ratio(deformed.V, f);
   return out;
 }
 
 AreaBand::AreaBand(const SurfaceMesh& rest, double band)
     : rest_(rest), band_(band), rest_area_(static_cast<std::size_t>(rest.num_faces())) {
   const double d = bounding_box_diagonal(rest.V);
-  tiny_ = 1e-14 * d * d;  // as face_area_log2_ratio
+  tiny_ = 1e-14 * d * d;  // degenerate rest faces get 0
   for (int f = 0; f < rest.num_faces(); ++f)
     rest_area_[static_cast<std::size_t>(f)] = face_vector_area(rest.V, rest.face(f)).norm();
 }

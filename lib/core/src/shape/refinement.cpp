@@ -201,11 +201,6 @@ std::vector<int> face_vertices(const SurfaceMesh& mesh, const std::vector<int>& 
   return vertices;
 }
 
-struct Repair {
-  Eigen::MatrixX3d X;
-  int inverted = 0;
-};
-
 // One repair attempt on the faces in folded: the core (the folded faces'
 // vertices grown by rings) is re-placed by T0's core under the best rigid
 // motion of each connected piece's border (the vertices just outside), then
@@ -287,6 +282,15 @@ Eigen::MatrixX3d repair_region(const SurfaceMesh& T0, const RowSparse& W, const 
   return X;
 }
 
+// The faces with a corner in `vertices`, sorted, each once.
+std::vector<int> faces_at(const std::vector<std::vector<int>>& vertex_faces, const std::vector<int>& vertices) {
+  std::vector<int> faces;
+  for (int v : vertices) faces.insert(faces.end(), vertex_faces[v].begin(), vertex_faces[v].end());
+  std::sort(faces.begin(), faces.end());
+  faces.erase(std::unique(faces.begin(), faces.end()), faces.end());
+  return faces;
+}
+
 // The inverted-face test (folds.h) is local: a face's verdict depends on the
 // positions of the vertices of the faces around it. So the faces whose
 // verdict a move of `moved` can change (a vertex within one ring of it) are
@@ -300,13 +304,8 @@ struct LocalFolds {
 LocalFolds local_folds(const SurfaceMesh& T0, const std::vector<std::vector<int>>& vertex_faces,
                        const std::vector<int>& moved, const Eigen::MatrixX3d& X_old, const Eigen::MatrixX3d& X_new) {
   // By faces, not W: W lacks the pairs whose cotangent weight is 0.
-  std::vector<int> moved_faces;
-  for (int v : moved) moved_faces.insert(moved_faces.end(), vertex_faces[v].begin(), vertex_faces[v].end());
-  const std::vector<int> ring1 = face_vertices(T0, moved_faces);
   LocalFolds out;
-  for (int v : ring1) out.faces.insert(out.faces.end(), vertex_faces[v].begin(), vertex_faces[v].end());
-  std::sort(out.faces.begin(), out.faces.end());
-  out.faces.erase(std::unique(out.faces.begin(), out.faces.end()), out.faces.end());
+  out.faces = faces_at(vertex_faces, face_vertices(T0, faces_at(vertex_faces, moved)));
   const std::vector<char> before = inverted_among(T0, out.faces, X_old, &vertex_faces),
                           after = inverted_among(T0, out.faces, X_new, &vertex_faces);
   for (std::size_t i = 0; i < out.faces.size(); ++i) {
@@ -380,6 +379,10 @@ struct ShapeRefiner::Impl {
   double seconds_factorize = 0;
   // solve_into's workspace, reused by every iteration and call.
   mutable Eigen::MatrixXd rhs, solution;
+  // T0's faces around each vertex and its face areas for the area band:
+  // made by the first refine() whose repairs need them, kept for the next.
+  mutable std::vector<std::vector<int>> vertex_faces;
+  mutable std::unique_ptr<AreaBand> band;
 
   Impl(const SurfaceMesh& T0_, const RefineOptions& options_) : T0(T0_), options(options_) {}
 };
@@ -494,7 +497,7 @@ RefineResult ShapeRefiner::refine(const Eigen::MatrixX3d& T1, const Eigen::Matri
   res.inverted_before = T1_inverted >= 0 ? T1_inverted : static_cast<int>(inverted_faces(T0, T1).size());
   std::vector<int> folded = inverted_faces(T0, X);
   res.inverted_after_arap = static_cast<int>(folded.size());
-  std::vector<std::vector<int>> vertex_faces;  // made by the first repair that needs it
+  std::vector<std::vector<int>>& vertex_faces = m.vertex_faces;
   if (options.repair_folds && !folded.empty()) {
     int rings = 1;
     // Each attempt either lowers the count (and the same ring size is tried on
@@ -539,18 +542,13 @@ RefineResult ShapeRefiner::refine(const Eigen::MatrixX3d& T1, const Eigen::Matri
     // face out of the band plus its distance) and the faces within a ring of
     // it have no more folds; a region that holds a whole component is left.
     if (vertex_faces.empty()) vertex_faces = faces_around(T0);
-    const AreaBand band(T0, options.area_band);
+    if (!m.band) m.band = std::make_unique<AreaBand>(T0, options.area_band);
+    const AreaBand& band = *m.band;
     std::vector<int> outside;
     for (int f = 0; f < T0.num_faces(); ++f)
       if (band.excess(X, f) > 0) outside.push_back(f);
     res.outside_band_before = static_cast<int>(outside.size());
-    auto faces_of = [&](const std::vector<int>& vertices) {
-      std::vector<int> faces;
-      for (int v : vertices) faces.insert(faces.end(), vertex_faces[v].begin(), vertex_faces[v].end());
-      std::sort(faces.begin(), faces.end());
-      faces.erase(std::unique(faces.begin(), faces.end()), faces.end());
-      return faces;
-    };
+    auto faces_of = [&](const std::vector<int>& vertices) { return faces_at(vertex_faces, vertices); };
     // sorted := (sorted minus `judged`) plus those of `judged` that keep(f).
     auto update = [](std::vector<int>& sorted, const std::vector<int>& judged, auto keep) {
       std::vector<int> next;
@@ -602,8 +600,9 @@ RefineResult ShapeRefiner::refine(const Eigen::MatrixX3d& T1, const Eigen::Matri
     Workspace serial;
     std::vector<char> changed(static_cast<std::size_t>(nv), 0);
     int pass = 0;
-    for (int rings = 1; !outside.empty() && rings <= options.area_max_rings;
-         rings = rings == options.area_max_rings ? rings + 1 : std::min(2 * rings, options.area_max_rings), ++pass) {
+    const int max_rings = options.area_max_rings;
+    for (int rings = 1; !outside.empty() && rings <= max_rings;  // 1, 2, 4, ..., max_rings
+         rings = rings < max_rings ? std::min(2 * rings, max_rings) : max_rings + 1, ++pass) {
       check_cancelled(progress, kStage);
       std::vector<std::vector<int>> clusters = clusters_of(T0, W, outside, rings);
       // A cluster of more than 2 % of the faces is a part whose area changed
